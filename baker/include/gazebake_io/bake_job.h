@@ -1,0 +1,34 @@
+#pragma once
+// The `gazebake bake` job: read inputs, validate once, run the model, write the
+// track atomically. Shared by the CLI and the tests.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "gazebake/status.h"
+
+namespace gazebake::io {
+
+struct BakeOptions {
+  std::string viewer_path;
+  std::string model = "paper";  // preset name or model file
+  std::string face_layout_path;  // empty: the default layout
+  uint64_t seed = 0;
+  double fps = 30.0;
+  std::optional<double> start_s;     // default: the trajectory's start
+  std::optional<double> duration_s;  // default: to the trajectory's end
+  std::string out_path;
+};
+
+struct BakeSummary {
+  size_t frames = 0;
+  size_t fixations = 0;
+  size_t blinks = 0;
+  size_t head_shifts = 0;
+  double duration_s = 0.0;
+};
+
+// On error nothing is written and an existing output is unchanged.
+Result<BakeSummary> RunBakeJob(const BakeOptions& options);
+
+}  // namespace gazebake::io

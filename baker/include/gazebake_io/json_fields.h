@@ -1,0 +1,47 @@
+#pragma once
+// Reading JSON objects field by field, with errors that name the field's path
+// (e.g. "walk.json: keyframes[3].rotation") and unknown fields rejected.
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "gazebake/gaze_math.h"
+#include "gazebake/status.h"
+
+namespace gazebake::io {
+
+// Parses text as JSON; a syntax error names the source, line and column.
+Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source);
+
+class JsonObject {
+ public:
+  // `path` is the field path used in messages; empty for the document root.
+  JsonObject(const nlohmann::json& value, std::string source, std::string path);
+
+  // Each getter fails when the field has the wrong type; `optional` getters leave
+  // `out` unchanged when the field is absent.
+  Status Number(const std::string& key, double& out, bool required) const;
+  Status Boolean(const std::string& key, bool& out, bool required) const;
+  Status String(const std::string& key, std::string& out, bool required) const;
+  Status Vector3(const std::string& key, Vec3& out, bool required) const;
+  Status Object(const std::string& key, const nlohmann::json*& out, bool required) const;
+  Status Array(const std::string& key, const nlohmann::json*& out, bool required) const;
+  // Fails on any field not in `known`.
+  Status OnlyFields(const std::set<std::string>& known) const;
+
+  std::string FieldName(const std::string& key) const;
+  Status Error(const std::string& key, const std::string& what) const;
+  const std::string& source() const { return source_; }
+  bool Has(const std::string& key) const { return value_.contains(key); }
+
+ private:
+  const nlohmann::json& value_;
+  std::string source_;
+  std::string path_;
+};
+
+// An error for an object that is not a JSON object at all.
+Status ExpectObject(const nlohmann::json& value, const std::string& source, const std::string& path);
+
+}  // namespace gazebake::io

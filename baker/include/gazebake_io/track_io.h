@@ -1,0 +1,28 @@
+#pragma once
+// The track file "gazebake-track" version 1 (docs/track-format.md): a public contract.
+#include <cstdint>
+#include <string>
+
+#include "gazebake/track.h"
+
+namespace gazebake::io {
+
+struct TrackHeader {
+  uint64_t seed = 0;
+  std::string model_name;
+  std::string model_hash;
+  std::string viewer_hash;
+  double fps = 30.0;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  double simulation_rate_hz = 1000.0;
+};
+
+// Deterministic text: fixed key order and fixed decimals (times 1e-6 s, angles
+// 1e-4 degrees, quaternions 1e-7), so equal tracks give equal bytes.
+std::string TrackToJson(const GazeTrack& track, const TrackHeader& header);
+
+// Fixed-decimal formatting without a negative zero; trailing zeros removed.
+std::string FormatFixed(double value, int decimals);
+
+}  // namespace gazebake::io

@@ -1,0 +1,83 @@
+// gazebake: the command line. Exit status 0 on success, 2 on bad input or usage.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "gazebake/model.h"
+#include "gazebake_io/bake_job.h"
+#include "gazebake_io/model_io.h"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+int Fail(const std::string& message) {
+  std::cerr << "gazebake: error: " << message << "\n";
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gazebake: bakes natural, reproducible gaze (eyes, head, blinks) from a seed"};
+  app.set_version_flag("--version", "gazebake " GAZEBAKE_VERSION);
+  app.require_subcommand(1);
+
+  gazebake::io::BakeOptions bake;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  CLI::App* bake_command = app.add_subcommand("bake", "Bake a gaze track for a viewer trajectory");
+  bake_command->add_option("--viewer", bake.viewer_path, "Viewer trajectory (.csv or .json)")
+      ->required();
+  bake_command->add_option("--model", bake.model,
+                           "Model preset (paper, simple, face-tracking, random) or model file")
+      ->capture_default_str();
+  bake_command->add_option("--seed", bake.seed, "Random seed")->capture_default_str();
+  bake_command->add_option("--fps", bake.fps, "Output frames per second")->capture_default_str();
+  CLI::Option* start_option =
+      bake_command->add_option("--start", start_s, "Start time in the trajectory (s)");
+  CLI::Option* duration_option =
+      bake_command->add_option("--duration", duration_s, "Duration (s); default: to the end");
+  bake_command->add_option("--face-layout", bake.face_layout_path,
+                           "Face-layout file (viewer calibration)");
+  bake_command->add_option("--out", bake.out_path, "Output track (.json)")->required();
+
+  std::string model_name;
+  CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
+  model_command->require_subcommand(1);
+  CLI::App* model_show = model_command->add_subcommand("show", "Print a preset as a model file");
+  model_show->add_option("name", model_name, "Preset name")->required();
+  model_command->add_subcommand("list", "List the presets");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& success) {
+    return app.exit(success);
+  } catch (const CLI::ParseError& error) {
+    app.exit(error);
+    return kExitBadInput;
+  }
+
+  if (bake_command->parsed()) {
+    if (*start_option) bake.start_s = start_s;
+    if (*duration_option) bake.duration_s = duration_s;
+    const auto summary = gazebake::io::RunBakeJob(bake);
+    if (!summary.ok()) return Fail(summary.status().message());
+    const auto& s = summary.value();
+    std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
+                bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
+                s.head_shifts);
+    return 0;
+  }
+  if (model_show->parsed()) {
+    const auto model = gazebake::PresetModel(model_name);
+    if (!model.ok()) return Fail(model.status().message());
+    std::cout << gazebake::io::ModelToJson(model.value());
+    return 0;
+  }
+  for (const std::string& name : gazebake::PresetNames()) {
+    const auto model = gazebake::PresetModel(name);
+    std::cout << name << "\t" << model.value().description << "\n";
+  }
+  return 0;
+}

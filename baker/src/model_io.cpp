@@ -1,0 +1,382 @@
+#include "gazebake_io/model_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/json_fields.h"
+
+namespace gazebake::io {
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+constexpr int kModelVersion = 1;
+
+std::string Code(Region region) { return std::string(RegionCode(region)); }
+
+Status ParseRegion(const JsonObject& object, const std::string& key, Region& out, bool required) {
+  if (!required && !object.Has(key)) return Status::Ok();
+  std::string code;
+  if (Status s = object.String(key, code, true); !s.ok()) return s;
+  const auto region = RegionFromCode(code);
+  if (!region) {
+    return object.Error(key, "unknown region code '" + code +
+                                 "' (codes: PUP PLE PRE PFL PFR PN PM PDN)");
+  }
+  out = *region;
+  return Status::Ok();
+}
+
+Status ParseDuration(const json& value, const std::string& source, const std::string& path,
+                     DurationModel& out) {
+  if (Status s = ExpectObject(value, source, path); !s.ok()) return s;
+  const JsonObject object(value, source, path);
+  if (Status s = object.OnlyFields({"distribution", "mean_s", "sd_s", "floor_s"}); !s.ok()) {
+    return s;
+  }
+  std::string distribution = "lognormal";
+  if (Status s = object.String("distribution", distribution, false); !s.ok()) return s;
+  if (distribution == "lognormal") {
+    out.distribution = DurationDistribution::kLogNormal;
+  } else if (distribution == "uniform") {
+    out.distribution = DurationDistribution::kUniform;
+  } else {
+    return object.Error("distribution", "'" + distribution + "' is not lognormal or uniform");
+  }
+  if (Status s = object.Number("mean_s", out.mean_s, true); !s.ok()) return s;
+  if (Status s = object.Number("sd_s", out.sd_s, true); !s.ok()) return s;
+  if (out.sd_s < 0.0) return object.Error("sd_s", "a standard deviation cannot be negative");
+  if (Status s = object.Number("floor_s", out.floor_s, false); !s.ok()) return s;
+  return Status::Ok();
+}
+
+Status ParseMarkov(const JsonObject& object, const std::string& source, SequenceModel& out) {
+  if (Status s = object.OnlyFields({"type", "initial_region", "transitions", "durations"}); !s.ok()) {
+    return s;
+  }
+  if (Status s = ParseRegion(object, "initial_region", out.initial_region, false); !s.ok()) {
+    return s;
+  }
+  const json* transitions = nullptr;
+  if (Status s = object.Object("transitions", transitions, true); !s.ok()) return s;
+  const std::string transitions_path = object.FieldName("transitions");
+  out.transitions = {};
+  for (const auto& row : transitions->items()) {
+    const auto from = RegionFromCode(row.key());
+    const std::string row_path = transitions_path + "." + row.key();
+    if (!from) return Status::Error(source + ": " + row_path + ": unknown region code");
+    if (!row.value().is_object()) {
+      return Status::Error(source + ": " + row_path + ": expected an object of probabilities");
+    }
+    for (const auto& cell : row.value().items()) {
+      const auto to = RegionFromCode(cell.key());
+      const std::string cell_path = row_path + "." + cell.key();
+      if (!to) return Status::Error(source + ": " + cell_path + ": unknown region code");
+      if (!cell.value().is_number()) {
+        return Status::Error(source + ": " + cell_path + ": expected a number");
+      }
+      out.transitions[RegionIndex(*from)][RegionIndex(*to)] = cell.value().get<double>();
+    }
+  }
+  for (Region region : kAllRegions) {
+    if (!transitions->contains(Code(region))) {
+      return Status::Error(source + ": " + transitions_path + "." + Code(region) +
+                           ": missing row (every region needs one)");
+    }
+  }
+  const json* durations = nullptr;
+  if (Status s = object.Object("durations", durations, true); !s.ok()) return s;
+  const std::string durations_path = object.FieldName("durations");
+  for (const auto& item : durations->items()) {
+    if (!RegionFromCode(item.key())) {
+      return Status::Error(source + ": " + durations_path + "." + item.key() +
+                           ": unknown region code");
+    }
+  }
+  for (Region region : kAllRegions) {
+    const auto it = durations->find(Code(region));
+    const std::string path = durations_path + "." + Code(region);
+    if (it == durations->end()) return Status::Error(source + ": " + path + ": missing");
+    if (Status s = ParseDuration(*it, source, path, out.durations[RegionIndex(region)]); !s.ok()) {
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ParseSequence(const json& value, const std::string& source, SequenceModel& out) {
+  const JsonObject object(value, source, "sequence");
+  std::string type;
+  if (Status s = object.String("type", type, true); !s.ok()) return s;
+  out = SequenceModel{};
+  if (type == "markov") {
+    out.kind = SequenceKind::kMarkov;
+    return ParseMarkov(object, source, out);
+  }
+  if (type == "cycle") {
+    out.kind = SequenceKind::kCycle;
+    if (Status s = object.OnlyFields({"type", "steps"}); !s.ok()) return s;
+    const json* steps = nullptr;
+    if (Status s = object.Array("steps", steps, true); !s.ok()) return s;
+    for (size_t i = 0; i < steps->size(); ++i) {
+      const std::string path = "sequence.steps[" + std::to_string(i) + "]";
+      if (Status s = ExpectObject((*steps)[i], source, path); !s.ok()) return s;
+      const JsonObject step(( *steps)[i], source, path);
+      if (Status s = step.OnlyFields({"region", "duration_s"}); !s.ok()) return s;
+      CycleStep cycle_step;
+      if (Status s = ParseRegion(step, "region", cycle_step.region, true); !s.ok()) return s;
+      if (Status s = step.Number("duration_s", cycle_step.duration_s, true); !s.ok()) return s;
+      out.cycle.push_back(cycle_step);
+    }
+    return Status::Ok();
+  }
+  if (type == "fixed") {
+    out.kind = SequenceKind::kFixed;
+    if (Status s = object.OnlyFields({"type", "region"}); !s.ok()) return s;
+    return ParseRegion(object, "region", out.fixed_region, true);
+  }
+  if (type == "random_rotation") {
+    out.kind = SequenceKind::kRandomRotation;
+    if (Status s = object.OnlyFields({"type", "range_deg", "interval_min_s", "interval_max_s"});
+        !s.ok()) {
+      return s;
+    }
+    if (Status s = object.Number("range_deg", out.random_range_deg, false); !s.ok()) return s;
+    if (Status s = object.Number("interval_min_s", out.random_interval_min_s, false); !s.ok()) {
+      return s;
+    }
+    return object.Number("interval_max_s", out.random_interval_max_s, false);
+  }
+  return object.Error("type", "'" + type + "' is not markov, cycle, fixed or random_rotation");
+}
+
+// Optional section of plain numbers/booleans: each key maps onto a member.
+struct NumberField {
+  const char* key;
+  double* value;
+};
+struct BoolField {
+  const char* key;
+  bool* value;
+};
+
+Status ParseSection(const JsonObject& root, const std::string& key,
+                    std::initializer_list<NumberField> numbers,
+                    std::initializer_list<BoolField> booleans, std::string* mode = nullptr) {
+  const json* section = nullptr;
+  if (Status s = root.Object(key, section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), key);
+  std::set<std::string> known;
+  for (const NumberField& field : numbers) known.insert(field.key);
+  for (const BoolField& field : booleans) known.insert(field.key);
+  if (mode != nullptr) known.insert("mode");
+  if (Status s = object.OnlyFields(known); !s.ok()) return s;
+  for (const NumberField& field : numbers) {
+    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+  }
+  for (const BoolField& field : booleans) {
+    if (Status s = object.Boolean(field.key, *field.value, false); !s.ok()) return s;
+  }
+  if (mode != nullptr) return object.String("mode", *mode, false);
+  return Status::Ok();
+}
+
+std::string HeadModeName(HeadMode mode) {
+  return mode == HeadMode::kAlwaysTrackFace ? "always_track_face" : "when_target_leaves_eye_range";
+}
+
+}  // namespace
+
+Result<GazeModel> ParseModelJson(const std::string& text, const std::string& source) {
+  Result<json> parsed = ParseJsonText(text, source);
+  if (!parsed.ok()) return parsed.status();
+  const json& document = parsed.value();
+  if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
+  const JsonObject root(document, source, "");
+  if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence",
+                                  "saccade", "eyes", "head", "blinks"});
+      !s.ok()) {
+    return s;
+  }
+  std::string format;
+  if (Status s = root.String("format", format, true); !s.ok()) return s;
+  if (format != "gazebake-model") return root.Error("format", "expected \"gazebake-model\"");
+  double version = 0;
+  if (Status s = root.Number("version", version, true); !s.ok()) return s;
+  if (version != kModelVersion) {
+    return root.Error("version", "this gazebake reads model files of version 1");
+  }
+  GazeModel model;  // every optional field defaults to the paper preset's value
+  if (Status s = root.String("name", model.name, true); !s.ok()) return s;
+  if (Status s = root.String("description", model.description, false); !s.ok()) return s;
+  const json* sequence = nullptr;
+  if (Status s = root.Object("sequence", sequence, true); !s.ok()) return s;
+  if (Status s = ParseSequence(*sequence, source, model.sequence); !s.ok()) return s;
+  if (model.sequence.kind == SequenceKind::kRandomRotation) model.head.mode = HeadMode::kAlwaysTrackFace;
+
+  SaccadeModel& saccade = model.saccade;
+  if (Status s = ParseSection(root, "saccade",
+                              {{"fraction_per_step", &saccade.fraction_per_step},
+                               {"reference_rate_hz", &saccade.reference_rate_hz},
+                               {"finish_threshold_deg", &saccade.finish_threshold_deg}},
+                              {});
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
+    return s;
+  }
+  HeadModel& head = model.head;
+  std::string head_mode = HeadModeName(head.mode);
+  if (Status s = ParseSection(root, "head",
+                              {{"yaw_limit_deg", &head.yaw_limit_deg},
+                               {"pitch_limit_deg", &head.pitch_limit_deg},
+                               {"max_speed_deg_s", &head.max_speed_deg_s},
+                               {"max_acceleration_deg_s2", &head.max_acceleration_deg_s2},
+                               {"gain_per_s", &head.gain_per_s},
+                               {"settle_deg", &head.settle_deg},
+                               {"retarget_deg", &head.retarget_deg}},
+                              {}, &head_mode);
+      !s.ok()) {
+    return s;
+  }
+  if (head_mode == "when_target_leaves_eye_range") {
+    head.mode = HeadMode::kWhenTargetLeavesEyeRange;
+  } else if (head_mode == "always_track_face") {
+    head.mode = HeadMode::kAlwaysTrackFace;
+  } else {
+    return Status::Error(source + ": head.mode: '" + head_mode +
+                         "' is not when_target_leaves_eye_range or always_track_face");
+  }
+  BlinkModel& blinks = model.blinks;
+  if (Status s = ParseSection(root, "blinks",
+                              {{"interval_mean_s", &blinks.interval_mean_s},
+                               {"interval_sd_s", &blinks.interval_sd_s},
+                               {"close_s", &blinks.close_s},
+                               {"closed_s", &blinks.closed_s},
+                               {"open_s", &blinks.open_s},
+                               {"refractory_s", &blinks.refractory_s}},
+                              {{"spontaneous", &blinks.spontaneous},
+                               {"on_gaze_shift", &blinks.on_gaze_shift}});
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = ValidateModel(model); !s.ok()) return Status::Error(source + ": " + s.message());
+  return model;
+}
+
+std::string ModelToJson(const GazeModel& model) {
+  ordered_json document;
+  document["format"] = "gazebake-model";
+  document["version"] = kModelVersion;
+  document["name"] = model.name;
+  document["description"] = model.description;
+  ordered_json sequence;
+  const SequenceModel& seq = model.sequence;
+  switch (seq.kind) {
+    case SequenceKind::kMarkov: {
+      sequence["type"] = "markov";
+      sequence["initial_region"] = Code(seq.initial_region);
+      ordered_json transitions;
+      for (Region from : kAllRegions) {
+        ordered_json row;
+        for (Region to : kAllRegions) {
+          row[Code(to)] = seq.transitions[RegionIndex(from)][RegionIndex(to)];
+        }
+        transitions[Code(from)] = row;
+      }
+      sequence["transitions"] = transitions;
+      ordered_json durations;
+      for (Region region : kAllRegions) {
+        const DurationModel& d = seq.durations[RegionIndex(region)];
+        ordered_json entry;
+        entry["distribution"] = d.distribution == DurationDistribution::kUniform ? "uniform" : "lognormal";
+        entry["mean_s"] = d.mean_s;
+        entry["sd_s"] = d.sd_s;
+        if (d.distribution == DurationDistribution::kUniform) entry["floor_s"] = d.floor_s;
+        durations[Code(region)] = entry;
+      }
+      sequence["durations"] = durations;
+      break;
+    }
+    case SequenceKind::kCycle: {
+      sequence["type"] = "cycle";
+      ordered_json steps = ordered_json::array();
+      for (const CycleStep& step : seq.cycle) {
+        ordered_json entry;
+        entry["region"] = Code(step.region);
+        entry["duration_s"] = step.duration_s;
+        steps.push_back(entry);
+      }
+      sequence["steps"] = steps;
+      break;
+    }
+    case SequenceKind::kFixed:
+      sequence["type"] = "fixed";
+      sequence["region"] = Code(seq.fixed_region);
+      break;
+    case SequenceKind::kRandomRotation:
+      sequence["type"] = "random_rotation";
+      sequence["range_deg"] = seq.random_range_deg;
+      sequence["interval_min_s"] = seq.random_interval_min_s;
+      sequence["interval_max_s"] = seq.random_interval_max_s;
+      break;
+  }
+  document["sequence"] = sequence;
+  document["saccade"] = {{"fraction_per_step", model.saccade.fraction_per_step},
+                         {"reference_rate_hz", model.saccade.reference_rate_hz},
+                         {"finish_threshold_deg", model.saccade.finish_threshold_deg}};
+  document["eyes"] = {{"range_deg", model.eye_range_deg}};
+  const HeadModel& head = model.head;
+  document["head"] = {{"mode", HeadModeName(head.mode)},
+                      {"yaw_limit_deg", head.yaw_limit_deg},
+                      {"pitch_limit_deg", head.pitch_limit_deg},
+                      {"max_speed_deg_s", head.max_speed_deg_s},
+                      {"max_acceleration_deg_s2", head.max_acceleration_deg_s2},
+                      {"gain_per_s", head.gain_per_s},
+                      {"settle_deg", head.settle_deg},
+                      {"retarget_deg", head.retarget_deg}};
+  const BlinkModel& blinks = model.blinks;
+  document["blinks"] = {{"spontaneous", blinks.spontaneous},
+                        {"interval_mean_s", blinks.interval_mean_s},
+                        {"interval_sd_s", blinks.interval_sd_s},
+                        {"on_gaze_shift", blinks.on_gaze_shift},
+                        {"close_s", blinks.close_s},
+                        {"closed_s", blinks.closed_s},
+                        {"open_s", blinks.open_s},
+                        {"refractory_s", blinks.refractory_s}};
+  return document.dump(2) + "\n";
+}
+
+Result<GazeModel> LoadModel(const std::string& name_or_path) {
+  for (const std::string& preset : PresetNames()) {
+    if (preset == name_or_path) return PresetModel(preset);
+  }
+  std::error_code error;
+  if (!std::filesystem::exists(name_or_path, error)) {
+    return Status::Error("unknown model '" + name_or_path +
+                         "': not a preset (paper, simple, face-tracking, random) nor a file");
+  }
+  Result<std::string> text = ReadTextFile(name_or_path);
+  if (!text.ok()) return text.status();
+  return ParseModelJson(text.value(), name_or_path);
+}
+
+std::string Fnv1aHex(const std::string& bytes) {
+  uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 0x100000001b3ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+std::string ModelHash(const GazeModel& model) { return Fnv1aHex(ModelToJson(model)); }
+
+}  // namespace gazebake::io

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(gazebake_bench bench_bake.cpp)
+target_link_libraries(gazebake_bench PRIVATE gazebake_io benchmark::benchmark)

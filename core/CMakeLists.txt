@@ -1,0 +1,16 @@
+# The gaze model and kinematics. Pure: no file I/O, no clocks, no globals.
+# It links Eigen only; format readers and the CLI live in baker/.
+add_library(gazebake_core
+  src/blink.cpp
+  src/face_layout.cpp
+  src/fixation_sequence.cpp
+  src/gaze_math.cpp
+  src/head_motion.cpp
+  src/model.cpp
+  src/random.cpp
+  src/regions.cpp
+  src/simulation.cpp
+  src/trajectory.cpp
+)
+target_include_directories(gazebake_core PUBLIC include)
+target_link_libraries(gazebake_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,21 @@
+#pragma once
+// The character's head in its rest pose, in world space.
+#include "gazebake/gaze_math.h"
+
+namespace gazebake {
+
+struct CharacterHead {
+  // The body's frame: its +Z is the character's forward, +Y its up.
+  Quat body_rotation = Quat::Identity();
+  // The point the head rotates about (the top of the neck).
+  Vec3 head_pivot = Vec3(0.0, 1.52, 0.0);
+  // Eye centres relative to the pivot, in the body frame, head at rest.
+  // The character's left is +X.
+  Vec3 left_eye_offset = Vec3(0.032, 0.08, 0.07);
+  Vec3 right_eye_offset = Vec3(-0.032, 0.08, 0.07);
+};
+
+// A character standing at the origin, facing +Z, eyes 1.60 m above the ground.
+inline CharacterHead DefaultCharacterHead() { return CharacterHead{}; }
+
+}  // namespace gazebake

@@ -1,0 +1,38 @@
+#pragma once
+// Which target the eyes go to next and how long they rest there (MODEL.md §3, §4, §8).
+// The n-th target depends only on the model and the seed, never on kinematics,
+// so event times can change (say, with the viewer's path) without changing the sequence.
+#include <cstdint>
+#include <limits>
+
+#include "gazebake/gaze_math.h"
+#include "gazebake/model.h"
+#include "gazebake/random.h"
+
+namespace gazebake {
+
+struct FixationTarget {
+  bool is_region = true;
+  Region region = Region::kPN;  // when is_region
+  YawPitch head_direction;      // when !is_region: an eye rotation relative to the head
+  double duration_s = std::numeric_limits<double>::infinity();  // rest after arriving
+};
+
+double SampleDuration(Rng& rng, const DurationModel& duration);
+
+class FixationSequence {
+ public:
+  // Precondition: ValidateModel passed for the model holding `sequence`.
+  FixationSequence(const SequenceModel& sequence, uint64_t seed);
+  FixationTarget Next();
+
+ private:
+  const SequenceModel& sequence_;
+  Rng region_rng_;
+  Rng duration_rng_;
+  Rng random_target_rng_;
+  long long index_ = 0;
+  Region previous_ = Region::kPN;
+};
+
+}  // namespace gazebake

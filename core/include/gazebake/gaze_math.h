@@ -1,0 +1,42 @@
+#pragma once
+// Small geometric helpers. Conventions (used everywhere in gazebake):
+// right-handed, +Y up, the character faces +Z, so the character's left is +X.
+// Yaw is a rotation about +Y (positive turns toward the character's left);
+// pitch is positive looking up. A (yaw, pitch) direction is
+// (sin(yaw) cos(pitch), sin(pitch), cos(yaw) cos(pitch)).
+#include <Eigen/Geometry>
+
+namespace gazebake {
+
+using Vec3 = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;
+
+inline constexpr double kPi = 3.14159265358979323846;
+constexpr double DegToRad(double degrees) { return degrees * (kPi / 180.0); }
+constexpr double RadToDeg(double radians) { return radians * (180.0 / kPi); }
+
+struct YawPitch {
+  double yaw = 0.0;    // radians
+  double pitch = 0.0;  // radians
+};
+
+// Rotation that takes +Z to the (yaw, pitch) direction with no roll: Ry(yaw) * Rx(-pitch).
+Quat YawPitchRotation(YawPitch angles);
+Vec3 YawPitchDirection(YawPitch angles);
+// Inverse of YawPitchDirection for a non-zero vector.
+YawPitch DirectionYawPitch(const Vec3& direction);
+
+// Angle in radians between two non-zero vectors, accurate for small angles.
+double AngleBetween(const Vec3& a, const Vec3& b);
+
+// Unit direction `direction` limited to a cone of half-angle `max_angle` around +Z,
+// moved along the great circle toward +Z when outside it.
+Vec3 ClampToCone(const Vec3& direction, double max_angle);
+
+// Spherical interpolation of unit vectors, t in [0, 1].
+Vec3 SlerpDirection(const Vec3& from, const Vec3& to, double t);
+
+// Quaternion in the hemisphere of `reference` (q and -q are the same rotation).
+Quat SameHemisphere(const Quat& q, const Quat& reference);
+
+}  // namespace gazebake

@@ -1,0 +1,113 @@
+#pragma once
+// A gaze model as data (MODEL.md §3-§8). Presets build one; model files load one.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "gazebake/regions.h"
+#include "gazebake/status.h"
+
+namespace gazebake {
+
+using TransitionMatrix = std::array<std::array<double, kRegionCount>, kRegionCount>;
+
+enum class DurationDistribution {
+  kLogNormal,  // exactly the given mean and SD (the default reading of Table 1)
+  kUniform,    // the literal reading: uniform on [mean - SD, mean + SD], clipped at a floor
+};
+
+struct DurationModel {
+  DurationDistribution distribution = DurationDistribution::kLogNormal;
+  double mean_s = 0.2;
+  double sd_s = 0.2;
+  double floor_s = 0.0;  // uniform only: shorter draws become this
+};
+
+// Which target comes next and how long the eyes rest on it.
+enum class SequenceKind {
+  kMarkov,          // the paper's model: Markov chain + per-region durations
+  kCycle,           // "simple": a fixed cycle of regions with fixed durations
+  kFixed,           // "face-tracking": one region, for ever
+  kRandomRotation,  // "random": uniform eye rotations within a cone, uniform intervals
+};
+
+struct CycleStep {
+  Region region = Region::kPN;
+  double duration_s = 0.0;
+};
+
+struct SequenceModel {
+  SequenceKind kind = SequenceKind::kMarkov;
+  // kMarkov
+  Region initial_region = Region::kPFR;
+  TransitionMatrix transitions{};  // rows: from, columns: to, in Region order
+  std::array<DurationModel, kRegionCount> durations{};
+  // kCycle
+  std::vector<CycleStep> cycle;
+  // kFixed
+  Region fixed_region = Region::kPN;
+  // kRandomRotation
+  double random_range_deg = 20.0;
+  double random_interval_min_s = 0.0;
+  double random_interval_max_s = 3.0;
+};
+
+// Saccades in continuous time: remaining(t) = remaining(0) * (1 - fraction)^(t * rate).
+struct SaccadeModel {
+  double fraction_per_step = 0.8;
+  double reference_rate_hz = 90.0;
+  double finish_threshold_deg = 0.1;
+};
+
+enum class HeadMode {
+  kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye range
+  kAlwaysTrackFace,           // "random" model: the head always faces the viewer
+};
+
+// The head turns with a bounded-speed, bounded-acceleration profile that
+// brakes in time (see docs/model.md).
+struct HeadModel {
+  HeadMode mode = HeadMode::kWhenTargetLeavesEyeRange;
+  double yaw_limit_deg = 76.4;
+  double pitch_limit_deg = 30.0;
+  double max_speed_deg_s = 150.0;
+  double max_acceleration_deg_s2 = 600.0;
+  double gain_per_s = 8.0;           // speed near the goal: gain * remaining angle
+  double settle_deg = 0.5;           // a head shift ends within this of its goal
+  double retarget_deg = 5.0;         // a new shift starts only if the goal is this far
+};
+
+struct BlinkModel {
+  bool spontaneous = true;
+  double interval_mean_s = 3.5;  // about 17 blinks a minute
+  double interval_sd_s = 1.0;    // log-normal intervals
+  bool on_gaze_shift = true;     // blink when a head shift starts (|θhead − θeye| > eye range)
+  double close_s = 0.06;
+  double closed_s = 0.03;
+  double open_s = 0.12;
+  double refractory_s = 0.4;     // no blink starts this soon after another ended
+};
+
+struct GazeModel {
+  std::string name = "paper";
+  std::string description;
+  SequenceModel sequence;
+  SaccadeModel saccade;
+  double eye_range_deg = 20.0;
+  HeadModel head;
+  BlinkModel blinks;
+};
+
+// Field names in messages are those of the model file format (docs/model-file.md).
+Status ValidateModel(const GazeModel& model);
+
+// Presets. The paper's transition matrix is illustrative, not measured (MODEL.md §3).
+GazeModel PaperModel();
+GazeModel SimpleModel();
+GazeModel FaceTrackingModel();
+GazeModel RandomModel();
+std::vector<std::string> PresetNames();
+// Empty name lists; an unknown name gives an error status.
+Result<GazeModel> PresetModel(const std::string& name);
+
+}  // namespace gazebake

@@ -1,0 +1,40 @@
+#pragma once
+// The bake job: validated inputs in, a track out. Deterministic from the seed.
+//
+// The model runs in continuous time on a fixed internal step (simulation_rate_hz),
+// independent of the output frame rate; event times are solved within a step
+// where the rule allows it (fixation ends exactly, saccade ends by the exact
+// exponential), and output frames interpolate between internal steps.
+#include <cstdint>
+
+#include "gazebake/character.h"
+#include "gazebake/face_layout.h"
+#include "gazebake/model.h"
+#include "gazebake/status.h"
+#include "gazebake/track.h"
+#include "gazebake/trajectory.h"
+
+namespace gazebake {
+
+struct BakeSettings {
+  uint64_t seed = 0;
+  double start_s = 0.0;     // trajectory time of the first frame
+  double duration_s = 0.0;  // the bake covers [start_s, start_s + duration_s]
+  double fps = 30.0;
+  double simulation_rate_hz = 1000.0;
+};
+
+struct BakeSpec {
+  GazeModel model;
+  FaceLayout layout = DefaultFaceLayout();
+  CharacterHead character = DefaultCharacterHead();
+  BakeSettings settings;
+};
+
+// Everything RunBake needs to hold, checked once. Messages name the setting or field.
+Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
+
+// Precondition: ValidateBake(spec, viewer).ok().
+GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
+
+}  // namespace gazebake

@@ -1,0 +1,51 @@
+#pragma once
+// What a bake produces: timed events and per-frame poses (docs/track-format.md).
+#include <optional>
+#include <vector>
+
+#include "gazebake/gaze_math.h"
+#include "gazebake/regions.h"
+
+namespace gazebake {
+
+enum class EventType { kFixation, kSaccade, kBlink, kHeadShift };
+enum class BlinkCause { kSpontaneous, kGazeShift };
+
+struct GazeEvent {
+  EventType type = EventType::kFixation;
+  double t0 = 0.0;  // seconds, trajectory time
+  double t1 = 0.0;
+  // Cut short by the end of the bake.
+  bool truncated = false;
+  // kFixation: the region; empty when the target is an eye rotation (model "random").
+  std::optional<Region> region;
+  // kFixation without a region: the eye rotation relative to the head.
+  YawPitch eye_rotation;
+  // kSaccade: from and to regions (empty for eye-rotation targets).
+  std::optional<Region> from;
+  std::optional<Region> to;
+  // kBlink
+  BlinkCause cause = BlinkCause::kSpontaneous;
+};
+
+// Arrays of equal length, one entry per output frame.
+struct TrackFrames {
+  std::vector<double> t;
+  std::vector<double> eye_yaw_deg;    // cyclopean gaze relative to the head's forward
+  std::vector<double> eye_pitch_deg;
+  std::vector<double> head_yaw_deg;   // head relative to the body's forward
+  std::vector<double> head_pitch_deg;
+  std::vector<double> blink;          // 0 open, 1 closed
+  std::vector<Quat> left_eye_rotation;   // local to the head, rest looking along +Z
+  std::vector<Quat> right_eye_rotation;
+  std::vector<Quat> head_rotation;       // local to the body
+
+  size_t size() const { return t.size(); }
+};
+
+struct GazeTrack {
+  std::vector<GazeEvent> events;  // ordered by t0
+  TrackFrames frames;
+};
+
+}  // namespace gazebake

@@ -1,0 +1,65 @@
+#pragma once
+// The viewer's head trajectory: keyframes in seconds, interpolated in between
+// (positions linearly, rotations by slerp on a consistent hemisphere).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "gazebake/gaze_math.h"
+#include "gazebake/status.h"
+
+namespace gazebake {
+
+struct ViewerKeyframe {
+  double t = 0.0;         // seconds
+  Vec3 position;          // metres, world
+  Quat rotation;          // head orientation; the viewer looks along its -Z
+};
+
+struct ViewerPose {
+  Vec3 position;
+  Quat rotation;
+};
+
+// Raw keyframes as read. `source_lines[i]`, when present, names where keyframe i
+// came from (e.g. "walk.csv:12") so errors can point there.
+struct RawTrajectory {
+  std::vector<ViewerKeyframe> keyframes;
+  std::vector<std::string> source_lines;
+};
+
+// Checks: at least one keyframe, finite values, strictly increasing times,
+// non-zero rotations (any length: rotations are normalised, as a quaternion's
+// length carries no meaning, but a zero one has no rotation at all).
+Status ValidateTrajectory(const RawTrajectory& raw);
+
+class ViewerTrajectory {
+ public:
+  // Precondition: ValidateTrajectory(raw).ok().
+  explicit ViewerTrajectory(const RawTrajectory& raw);
+
+  double StartTime() const { return keyframes_.front().t; }
+  double EndTime() const { return keyframes_.back().t; }
+  const std::vector<ViewerKeyframe>& keyframes() const { return keyframes_; }
+
+  // Pose at time t, clamped to the keyframe range. O(log n).
+  ViewerPose Sample(double t) const;
+
+ private:
+  ViewerPose Interpolate(size_t segment, double t) const;
+  std::vector<ViewerKeyframe> keyframes_;  // unit rotations, each in the hemisphere of the previous
+  friend class TrajectoryCursor;
+};
+
+// Sequential sampling for non-decreasing times: amortised O(1) per sample.
+class TrajectoryCursor {
+ public:
+  explicit TrajectoryCursor(const ViewerTrajectory& trajectory) : trajectory_(trajectory) {}
+  ViewerPose Sample(double t);
+
+ private:
+  const ViewerTrajectory& trajectory_;
+  size_t segment_ = 0;
+};
+
+}  // namespace gazebake

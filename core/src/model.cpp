@@ -1,0 +1,232 @@
+#include "gazebake/model.h"
+
+#include <cmath>
+#include <string>
+
+namespace gazebake {
+namespace {
+
+constexpr double kRowSumTolerance = 1e-6;
+
+std::string Code(Region region) { return std::string(RegionCode(region)); }
+
+// One check: `value` must be finite and within [low, high].
+Status CheckRange(const std::string& field, double value, double low, double high) {
+  if (!std::isfinite(value)) return Status::Error(field + ": must be a finite number");
+  if (value < low || value > high) {
+    return Status::Error(field + ": " + std::to_string(value) + " is outside [" +
+                         std::to_string(low) + ", " + std::to_string(high) + "]");
+  }
+  return Status::Ok();
+}
+
+Status ValidateDuration(const std::string& field, const DurationModel& duration) {
+  if (Status s = CheckRange(field + ".mean_s", duration.mean_s, 1e-6, 60.0); !s.ok()) return s;
+  if (Status s = CheckRange(field + ".sd_s", duration.sd_s, 0.0, 60.0); !s.ok()) return s;
+  if (Status s = CheckRange(field + ".floor_s", duration.floor_s, 0.0, 60.0); !s.ok()) return s;
+  if (duration.distribution == DurationDistribution::kUniform &&
+      duration.mean_s + duration.sd_s <= 0.0) {
+    return Status::Error(field + ": uniform range [mean - sd, mean + sd] is empty");
+  }
+  return Status::Ok();
+}
+
+Status ValidateSequence(const SequenceModel& sequence) {
+  switch (sequence.kind) {
+    case SequenceKind::kMarkov:
+      for (Region from : kAllRegions) {
+        const std::string row = "sequence.transitions." + Code(from);
+        double sum = 0.0;
+        for (Region to : kAllRegions) {
+          const double p = sequence.transitions[RegionIndex(from)][RegionIndex(to)];
+          const std::string field = row + "." + Code(to);
+          if (std::isnan(p)) return Status::Error(field + ": is NaN");
+          if (!std::isfinite(p) || p < 0.0 || p > 1.0) {
+            return Status::Error(field + ": " + std::to_string(p) +
+                                 " is not a probability in [0, 1]");
+          }
+          sum += p;
+        }
+        if (std::fabs(sum - 1.0) > kRowSumTolerance) {
+          return Status::Error(row + ": row sums to " + std::to_string(sum) +
+                               ", not 1 (within 1e-6); rows are never renormalised");
+        }
+      }
+      for (Region region : kAllRegions) {
+        const std::string field = "sequence.durations." + Code(region);
+        if (Status s = ValidateDuration(field, sequence.durations[RegionIndex(region)]); !s.ok()) {
+          return s;
+        }
+      }
+      return Status::Ok();
+    case SequenceKind::kCycle:
+      if (sequence.cycle.empty()) return Status::Error("sequence.steps: the cycle is empty");
+      for (size_t i = 0; i < sequence.cycle.size(); ++i) {
+        const std::string field = "sequence.steps[" + std::to_string(i) + "].duration_s";
+        if (Status s = CheckRange(field, sequence.cycle[i].duration_s, 1e-6, 3600.0); !s.ok()) {
+          return s;
+        }
+      }
+      return Status::Ok();
+    case SequenceKind::kFixed:
+      return Status::Ok();
+    case SequenceKind::kRandomRotation:
+      if (Status s = CheckRange("sequence.range_deg", sequence.random_range_deg, 0.0, 90.0);
+          !s.ok()) {
+        return s;
+      }
+      if (Status s = CheckRange("sequence.interval_min_s", sequence.random_interval_min_s, 0.0,
+                                3600.0);
+          !s.ok()) {
+        return s;
+      }
+      if (Status s = CheckRange("sequence.interval_max_s", sequence.random_interval_max_s,
+                                sequence.random_interval_min_s, 3600.0);
+          !s.ok()) {
+        return s;
+      }
+      return Status::Ok();
+  }
+  return Status::Error("sequence.type: unknown");
+}
+
+}  // namespace
+
+Status ValidateModel(const GazeModel& model) {
+  if (model.name.empty()) return Status::Error("name: must not be empty");
+  if (Status s = ValidateSequence(model.sequence); !s.ok()) return s;
+  const SaccadeModel& saccade = model.saccade;
+  if (Status s = CheckRange("saccade.fraction_per_step", saccade.fraction_per_step, 1e-6,
+                            1.0 - 1e-9);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("saccade.reference_rate_hz", saccade.reference_rate_hz, 1.0, 10000.0);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("saccade.finish_threshold_deg", saccade.finish_threshold_deg, 1e-4,
+                            10.0);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
+  if (model.sequence.kind == SequenceKind::kRandomRotation &&
+      model.sequence.random_range_deg > model.eye_range_deg) {
+    return Status::Error("sequence.range_deg: larger than eyes.range_deg");
+  }
+  const HeadModel& head = model.head;
+  if (Status s = CheckRange("head.yaw_limit_deg", head.yaw_limit_deg, 0.0, 180.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("head.pitch_limit_deg", head.pitch_limit_deg, 0.0, 89.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("head.max_speed_deg_s", head.max_speed_deg_s, 1.0, 2000.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("head.max_acceleration_deg_s2", head.max_acceleration_deg_s2, 1.0,
+                            100000.0);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("head.gain_per_s", head.gain_per_s, 0.1, 1000.0); !s.ok()) return s;
+  if (Status s = CheckRange("head.settle_deg", head.settle_deg, 0.01, 10.0); !s.ok()) return s;
+  if (Status s = CheckRange("head.retarget_deg", head.retarget_deg, 0.0, 90.0); !s.ok()) return s;
+  const BlinkModel& blinks = model.blinks;
+  if (Status s = CheckRange("blinks.interval_mean_s", blinks.interval_mean_s, 0.05, 3600.0);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("blinks.interval_sd_s", blinks.interval_sd_s, 0.0, 3600.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("blinks.close_s", blinks.close_s, 0.001, 2.0); !s.ok()) return s;
+  if (Status s = CheckRange("blinks.closed_s", blinks.closed_s, 0.0, 2.0); !s.ok()) return s;
+  if (Status s = CheckRange("blinks.open_s", blinks.open_s, 0.001, 2.0); !s.ok()) return s;
+  if (Status s = CheckRange("blinks.refractory_s", blinks.refractory_s, 0.0, 60.0); !s.ok()) {
+    return s;
+  }
+  return Status::Ok();
+}
+
+GazeModel PaperModel() {
+  GazeModel model;
+  model.name = "paper";
+  model.description =
+      "Nakamoto & Tsuruno: Markov chain over 8 face regions with Table 1 fixation durations. "
+      "The transition matrix is illustrative, not measured: the paper's fitted numbers are "
+      "not published.";
+  SequenceModel& sequence = model.sequence;
+  sequence.kind = SequenceKind::kMarkov;
+  sequence.initial_region = Region::kPFR;
+  // Rows and columns: PUP PLE PRE PFL PFR PN PM PDN (MODEL.md §3).
+  sequence.transitions = {{
+      {.10, .30, .30, .05, .05, .15, .03, .02},
+      {.08, .15, .35, .10, .02, .20, .07, .03},
+      {.08, .35, .15, .02, .10, .20, .07, .03},
+      {.03, .30, .08, .10, .05, .25, .15, .04},
+      {.03, .08, .30, .05, .10, .25, .15, .04},
+      {.05, .25, .25, .05, .05, .12, .18, .05},
+      {.03, .15, .15, .06, .06, .30, .13, .12},
+      {.02, .10, .10, .05, .05, .25, .35, .08},
+  }};
+  // Table 1 (seconds).
+  auto set = [&](Region region, double mean, double sd) {
+    sequence.durations[RegionIndex(region)] = {DurationDistribution::kLogNormal, mean, sd, 0.0};
+  };
+  set(Region::kPDN, 0.19, 0.35);
+  set(Region::kPFL, 0.24, 0.25);
+  set(Region::kPLE, 0.11, 0.14);
+  set(Region::kPM, 0.19, 0.22);
+  set(Region::kPN, 0.16, 0.30);
+  set(Region::kPFR, 0.20, 0.30);
+  set(Region::kPRE, 0.20, 0.38);
+  set(Region::kPUP, 0.11, 0.15);
+  return model;
+}
+
+GazeModel SimpleModel() {
+  GazeModel model;
+  model.name = "simple";
+  model.description =
+      "The paper's simple comparison model (§4.4): face centre 459.42 ms, right eye 408.21 ms, "
+      "left eye 408.21 ms, repeated.";
+  model.sequence.kind = SequenceKind::kCycle;
+  model.sequence.cycle = {{Region::kPN, 0.45942}, {Region::kPRE, 0.40821}, {Region::kPLE, 0.40821}};
+  return model;
+}
+
+GazeModel FaceTrackingModel() {
+  GazeModel model;
+  model.name = "face-tracking";
+  model.description = "The paper's face-tracking comparison model (§4.4): the eyes follow the "
+                      "centre of the face (PN), always.";
+  model.sequence.kind = SequenceKind::kFixed;
+  model.sequence.fixed_region = Region::kPN;
+  return model;
+}
+
+GazeModel RandomModel() {
+  GazeModel model;
+  model.name = "random";
+  model.description =
+      "The paper's random comparison model (§4.4): the head always faces the viewer; after "
+      "resting 0-3.0 s (uniform) the eyes jump to a uniformly random rotation within 20 degrees.";
+  model.sequence.kind = SequenceKind::kRandomRotation;
+  model.head.mode = HeadMode::kAlwaysTrackFace;
+  return model;
+}
+
+std::vector<std::string> PresetNames() { return {"paper", "simple", "face-tracking", "random"}; }
+
+Result<GazeModel> PresetModel(const std::string& name) {
+  if (name == "paper") return PaperModel();
+  if (name == "simple") return SimpleModel();
+  if (name == "face-tracking") return FaceTrackingModel();
+  if (name == "random") return RandomModel();
+  return Status::Error("unknown model preset '" + name +
+                       "' (presets: paper, simple, face-tracking, random)");
+}
+
+}  // namespace gazebake

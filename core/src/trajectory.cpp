@@ -1,0 +1,76 @@
+#include "gazebake/trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gazebake {
+namespace {
+
+std::string Where(const RawTrajectory& raw, size_t i) {
+  if (i < raw.source_lines.size()) return raw.source_lines[i];
+  return "keyframe " + std::to_string(i);
+}
+
+bool IsFinite(const Quat& q) {
+  return std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) &&
+         std::isfinite(q.z());
+}
+
+}  // namespace
+
+Status ValidateTrajectory(const RawTrajectory& raw) {
+  if (raw.keyframes.empty()) return Status::Error("the trajectory has no keyframes");
+  for (size_t i = 0; i < raw.keyframes.size(); ++i) {
+    const ViewerKeyframe& key = raw.keyframes[i];
+    if (!std::isfinite(key.t)) return Status::Error(Where(raw, i) + ": time is not finite");
+    if (!std::isfinite(key.position.x()) || !std::isfinite(key.position.y()) ||
+        !std::isfinite(key.position.z())) {
+      return Status::Error(Where(raw, i) + ": position is not finite");
+    }
+    if (!IsFinite(key.rotation)) return Status::Error(Where(raw, i) + ": rotation is not finite");
+    if (key.rotation.norm() < 1e-6) {
+      return Status::Error(Where(raw, i) + ": rotation is a zero quaternion");
+    }
+    if (i > 0 && !(key.t > raw.keyframes[i - 1].t)) {
+      return Status::Error(Where(raw, i) + ": time " + std::to_string(key.t) +
+                           " does not increase (previous " +
+                           std::to_string(raw.keyframes[i - 1].t) + ")");
+    }
+  }
+  return Status::Ok();
+}
+
+ViewerTrajectory::ViewerTrajectory(const RawTrajectory& raw) : keyframes_(raw.keyframes) {
+  for (size_t i = 0; i < keyframes_.size(); ++i) {
+    keyframes_[i].rotation.normalize();
+    // Recorded data flips between q and -q; slerp must not take the long way.
+    if (i > 0) {
+      keyframes_[i].rotation = SameHemisphere(keyframes_[i].rotation, keyframes_[i - 1].rotation);
+    }
+  }
+}
+
+ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t) const {
+  const ViewerKeyframe& a = keyframes_[segment];
+  if (segment + 1 >= keyframes_.size() || t <= a.t) return {a.position, a.rotation};
+  const ViewerKeyframe& b = keyframes_[segment + 1];
+  if (t >= b.t) return {b.position, b.rotation};
+  const double u = (t - a.t) / (b.t - a.t);
+  return {a.position + u * (b.position - a.position), a.rotation.slerp(u, b.rotation)};
+}
+
+ViewerPose ViewerTrajectory::Sample(double t) const {
+  // Last keyframe with time <= t.
+  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
+                                [](double value, const ViewerKeyframe& k) { return value < k.t; });
+  const size_t segment = after == keyframes_.begin() ? 0 : (after - keyframes_.begin()) - 1;
+  return Interpolate(segment, t);
+}
+
+ViewerPose TrajectoryCursor::Sample(double t) {
+  const auto& keys = trajectory_.keyframes_;
+  while (segment_ + 1 < keys.size() && keys[segment_ + 1].t <= t) ++segment_;
+  return trajectory_.Interpolate(segment_, t);
+}
+
+}  // namespace gazebake
