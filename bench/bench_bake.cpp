@@ -1,1 +1,93 @@
-int main(){}
+// Benchmarks: the core simulation and a whole bake (read, simulate, write).
+// Run: ./build/bench/gazebake_bench  (figures in docs/performance.md)
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "gazebake/simulation.h"
+#include "gazebake_io/bake_job.h"
+
+namespace {
+
+using namespace gazebake;
+
+constexpr double kTenMinutes = 600.0;
+
+// A viewer circling the character at 60 Hz for `duration_s`, like a headset recording.
+RawTrajectory CirclingViewer(double duration_s) {
+  RawTrajectory raw;
+  const int samples = static_cast<int>(duration_s * 60) + 1;
+  for (int i = 0; i < samples; ++i) {
+    const double t = i / 60.0;
+    const double angle = 1.4 * std::sin(t * 0.2);  // +-80 degrees around the character
+    const Vec3 position(1.2 * std::sin(angle), 1.65, 1.2 * std::cos(angle));
+    raw.keyframes.push_back({t, position, Quat(Eigen::AngleAxisd(angle, Vec3::UnitY()))});
+  }
+  return raw;
+}
+
+void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel& model) {
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec;
+  spec.model = model;
+  spec.settings.duration_s = kTenMinutes;
+  spec.settings.fps = 30;
+  size_t frames = 0;
+  for (auto _ : state) {
+    const GazeTrack track = RunBake(spec, viewer);
+    frames = track.frames.size();
+    benchmark::DoNotOptimize(track.events.data());
+  }
+  const double steps = kTenMinutes * spec.settings.simulation_rate_hz;
+  state.counters["sim_steps_per_s"] =
+      benchmark::Counter(steps * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+void BM_CoreStillViewer10Min(benchmark::State& state) {
+  RawTrajectory raw;
+  raw.keyframes.push_back({0.0, Vec3(0, 1.65, 1.2), Quat::Identity()});
+  raw.keyframes.push_back({kTenMinutes, Vec3(0, 1.65, 1.2), Quat::Identity()});
+  RunCore(state, raw, PaperModel());
+}
+BENCHMARK(BM_CoreStillViewer10Min)->Unit(benchmark::kMillisecond);
+
+void BM_CoreCirclingViewer10Min(benchmark::State& state) {
+  RunCore(state, CirclingViewer(kTenMinutes), PaperModel());
+}
+BENCHMARK(BM_CoreCirclingViewer10Min)->Unit(benchmark::kMillisecond);
+
+// The whole `gazebake bake` job on a 10-minute, 60 Hz CSV: parse, simulate, write JSON.
+void BM_WholeBake10MinCsv(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "gazebake-bench";
+  std::filesystem::create_directories(dir);
+  const std::string viewer_path = (dir / "viewer.csv").string();
+  {
+    std::ofstream out(viewer_path);
+    out << "t,px,py,pz,qx,qy,qz,qw\n";
+    char line[256];
+    for (const ViewerKeyframe& k : CirclingViewer(kTenMinutes).keyframes) {
+      std::snprintf(line, sizeof(line), "%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.7f\n", k.t,
+                    k.position.x(), k.position.y(), k.position.z(), k.rotation.x(), k.rotation.y(),
+                    k.rotation.z(), k.rotation.w());
+      out << line;
+    }
+  }
+  io::BakeOptions options;
+  options.viewer_path = viewer_path;
+  options.out_path = (dir / "track.json").string();
+  for (auto _ : state) {
+    const auto summary = io::RunBakeJob(options);
+    if (!summary.ok()) state.SkipWithError(summary.status().message().c_str());
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_WholeBake10MinCsv)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

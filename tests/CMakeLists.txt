@@ -1,4 +1,22 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-add_executable(gazebake_tests placeholder_test.cpp)
+
+add_executable(gazebake_tests
+  blink_test.cpp
+  cli_test.cpp
+  gaze_math_test.cpp
+  head_motion_test.cpp
+  io_test.cpp
+  model_test.cpp
+  random_test.cpp
+  simulation_statistics_test.cpp
+  simulation_test.cpp
+  test_support.cpp
+  trajectory_test.cpp
+)
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
+target_compile_definitions(gazebake_tests PRIVATE
+  GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAZEBAKE_CLI="$<TARGET_FILE:gazebake>")
+add_dependencies(gazebake_tests gazebake)
+gtest_discover_tests(gazebake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

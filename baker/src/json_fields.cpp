@@ -10,7 +10,8 @@ Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string&
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
     const size_t byte = std::min(error.byte == 0 ? 0 : error.byte - 1, text.size());
-    const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + byte, '\n'));
+    const size_t line =
+        1 + static_cast<size_t>(std::count(text.begin(), text.begin() + byte, '\n'));
     const size_t line_start = text.rfind('\n', byte == 0 ? 0 : byte - 1);
     const size_t column = line_start == std::string::npos ? byte + 1 : byte - line_start;
     return Status::Error(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
@@ -78,8 +79,7 @@ Status JsonObject::Vector3(const std::string& key, Vec3& out, bool required) con
   return Status::Ok();
 }
 
-Status JsonObject::Object(const std::string& key, const nlohmann::json*& out,
-                          bool required) const {
+Status JsonObject::Object(const std::string& key, const nlohmann::json*& out, bool required) const {
   const auto it = value_.find(key);
   if (it == value_.end()) return required ? Error(key, "missing") : Status::Ok();
   if (!it->is_object()) return Error(key, "expected a JSON object");

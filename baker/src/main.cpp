@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
   CLI::App* bake_command = app.add_subcommand("bake", "Bake a gaze track for a viewer trajectory");
   bake_command->add_option("--viewer", bake.viewer_path, "Viewer trajectory (.csv or .json)")
       ->required();
-  bake_command->add_option("--model", bake.model,
-                           "Model preset (paper, simple, face-tracking, random) or model file")
+  bake_command
+      ->add_option("--model", bake.model,
+                   "Model preset (paper, simple, face-tracking, random) or model file")
       ->capture_default_str();
   bake_command->add_option("--seed", bake.seed, "Random seed")->capture_default_str();
   bake_command->add_option("--fps", bake.fps, "Output frames per second")->capture_default_str();

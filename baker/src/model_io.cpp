@@ -23,8 +23,8 @@ Status ParseRegion(const JsonObject& object, const std::string& key, Region& out
   if (Status s = object.String(key, code, true); !s.ok()) return s;
   const auto region = RegionFromCode(code);
   if (!region) {
-    return object.Error(key, "unknown region code '" + code +
-                                 "' (codes: PUP PLE PRE PFL PFR PN PM PDN)");
+    return object.Error(
+        key, "unknown region code '" + code + "' (codes: PUP PLE PRE PFL PFR PN PM PDN)");
   }
   out = *region;
   return Status::Ok();
@@ -54,7 +54,8 @@ Status ParseDuration(const json& value, const std::string& source, const std::st
 }
 
 Status ParseMarkov(const JsonObject& object, const std::string& source, SequenceModel& out) {
-  if (Status s = object.OnlyFields({"type", "initial_region", "transitions", "durations"}); !s.ok()) {
+  if (Status s = object.OnlyFields({"type", "initial_region", "transitions", "durations"});
+      !s.ok()) {
     return s;
   }
   if (Status s = ParseRegion(object, "initial_region", out.initial_region, false); !s.ok()) {
@@ -124,7 +125,7 @@ Status ParseSequence(const json& value, const std::string& source, SequenceModel
     for (size_t i = 0; i < steps->size(); ++i) {
       const std::string path = "sequence.steps[" + std::to_string(i) + "]";
       if (Status s = ExpectObject((*steps)[i], source, path); !s.ok()) return s;
-      const JsonObject step(( *steps)[i], source, path);
+      const JsonObject step((*steps)[i], source, path);
       if (Status s = step.OnlyFields({"region", "duration_s"}); !s.ok()) return s;
       CycleStep cycle_step;
       if (Status s = ParseRegion(step, "region", cycle_step.region, true); !s.ok()) return s;
@@ -197,8 +198,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const json& document = parsed.value();
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
-  if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence",
-                                  "saccade", "eyes", "head", "blinks"});
+  if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
+                                  "eyes", "head", "blinks"});
       !s.ok()) {
     return s;
   }
@@ -216,7 +217,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const json* sequence = nullptr;
   if (Status s = root.Object("sequence", sequence, true); !s.ok()) return s;
   if (Status s = ParseSequence(*sequence, source, model.sequence); !s.ok()) return s;
-  if (model.sequence.kind == SequenceKind::kRandomRotation) model.head.mode = HeadMode::kAlwaysTrackFace;
+  if (model.sequence.kind == SequenceKind::kRandomRotation)
+    model.head.mode = HeadMode::kAlwaysTrackFace;
 
   SaccadeModel& saccade = model.saccade;
   if (Status s = ParseSection(root, "saccade",
@@ -253,15 +255,15 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
                          "' is not when_target_leaves_eye_range or always_track_face");
   }
   BlinkModel& blinks = model.blinks;
-  if (Status s = ParseSection(root, "blinks",
-                              {{"interval_mean_s", &blinks.interval_mean_s},
-                               {"interval_sd_s", &blinks.interval_sd_s},
-                               {"close_s", &blinks.close_s},
-                               {"closed_s", &blinks.closed_s},
-                               {"open_s", &blinks.open_s},
-                               {"refractory_s", &blinks.refractory_s}},
-                              {{"spontaneous", &blinks.spontaneous},
-                               {"on_gaze_shift", &blinks.on_gaze_shift}});
+  if (Status s = ParseSection(
+          root, "blinks",
+          {{"interval_mean_s", &blinks.interval_mean_s},
+           {"interval_sd_s", &blinks.interval_sd_s},
+           {"close_s", &blinks.close_s},
+           {"closed_s", &blinks.closed_s},
+           {"open_s", &blinks.open_s},
+           {"refractory_s", &blinks.refractory_s}},
+          {{"spontaneous", &blinks.spontaneous}, {"on_gaze_shift", &blinks.on_gaze_shift}});
       !s.ok()) {
     return s;
   }
@@ -294,7 +296,8 @@ std::string ModelToJson(const GazeModel& model) {
       for (Region region : kAllRegions) {
         const DurationModel& d = seq.durations[RegionIndex(region)];
         ordered_json entry;
-        entry["distribution"] = d.distribution == DurationDistribution::kUniform ? "uniform" : "lognormal";
+        entry["distribution"] =
+            d.distribution == DurationDistribution::kUniform ? "uniform" : "lognormal";
         entry["mean_s"] = d.mean_s;
         entry["sd_s"] = d.sd_s;
         if (d.distribution == DurationDistribution::kUniform) entry["floor_s"] = d.floor_s;

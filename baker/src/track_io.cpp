@@ -15,10 +15,14 @@ std::string Quoted(std::string_view text) { return "\"" + std::string(text) + "\
 
 std::string EventTypeName(EventType type) {
   switch (type) {
-    case EventType::kFixation: return "fixation";
-    case EventType::kSaccade: return "saccade";
-    case EventType::kBlink: return "blink";
-    case EventType::kHeadShift: return "head_shift";
+    case EventType::kFixation:
+      return "fixation";
+    case EventType::kSaccade:
+      return "saccade";
+    case EventType::kBlink:
+      return "blink";
+    case EventType::kHeadShift:
+      return "head_shift";
   }
   return "unknown";
 }
@@ -35,7 +39,8 @@ void AppendEvent(std::string& out, const GazeEvent& event) {
     case EventType::kFixation:
       out += ", \"region\": " + OptionalRegion(event.region);
       if (!event.region) {
-        out += ", \"eye_yaw_deg\": " + FormatFixed(RadToDeg(event.eye_rotation.yaw), kAngleDecimals);
+        out +=
+            ", \"eye_yaw_deg\": " + FormatFixed(RadToDeg(event.eye_rotation.yaw), kAngleDecimals);
         out += ", \"eye_pitch_deg\": " +
                FormatFixed(RadToDeg(event.eye_rotation.pitch), kAngleDecimals);
       }

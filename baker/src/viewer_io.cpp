@@ -16,7 +16,8 @@ constexpr std::array<std::string_view, 8> kCsvColumns = {"t",  "px", "py", "pz",
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -134,15 +135,23 @@ Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string
   return raw;
 }
 
-Result<RawTrajectory> ParseViewerText(const std::string& text, const std::string& path) {
+Status CheckViewerExtension(const std::string& path) {
   const std::string extension = Lower(std::filesystem::path(path).extension().string());
-  if (extension == ".csv") return ParseViewerCsv(text, path);
-  if (extension == ".json") return ParseViewerJson(text, path);
+  if (extension == ".csv" || extension == ".json") return Status::Ok();
   return Status::Error(path + ": unknown viewer format '" + extension +
                        "' (use .csv or .json; see docs/viewer-formats.md)");
 }
 
+Result<RawTrajectory> ParseViewerText(const std::string& text, const std::string& path) {
+  if (Status s = CheckViewerExtension(path); !s.ok()) return s;
+  if (Lower(std::filesystem::path(path).extension().string()) == ".csv") {
+    return ParseViewerCsv(text, path);
+  }
+  return ParseViewerJson(text, path);
+}
+
 Result<RawTrajectory> ReadViewerFile(const std::string& path) {
+  if (Status s = CheckViewerExtension(path); !s.ok()) return s;
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   return ParseViewerText(text.value(), path);

@@ -11,7 +11,8 @@ double SampleDuration(Rng& rng, const DurationModel& duration) {
       if (duration.sd_s == 0.0) return duration.mean_s;
       return SampleLogNormal(rng, LogNormalFromMeanSd(duration.mean_s, duration.sd_s));
     case DurationDistribution::kUniform: {
-      const double value = rng.Uniform(duration.mean_s - duration.sd_s, duration.mean_s + duration.sd_s);
+      const double value =
+          rng.Uniform(duration.mean_s - duration.sd_s, duration.mean_s + duration.sd_s);
       return std::max(value, duration.floor_s);
     }
   }
@@ -59,8 +60,8 @@ FixationTarget FixationSequence::Next() {
       } while (angles.yaw * angles.yaw + angles.pitch * angles.pitch > range * range);
       target.is_region = false;
       target.head_direction = angles;
-      target.duration_s =
-          random_target_rng_.Uniform(sequence_.random_interval_min_s, sequence_.random_interval_max_s);
+      target.duration_s = random_target_rng_.Uniform(sequence_.random_interval_min_s,
+                                                     sequence_.random_interval_max_s);
       break;
     }
   }

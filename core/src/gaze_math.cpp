@@ -27,16 +27,18 @@ double AngleBetween(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-Vec3 ClampToCone(const Vec3& direction, double max_angle) {
-  const double angle = AngleBetween(direction, Vec3::UnitZ());
-  if (angle <= max_angle) return direction;
+Cone::Cone(double angle)
+    : half_angle(angle), cos_half_angle(std::cos(angle)), sin_half_angle(std::sin(angle)) {}
+
+Vec3 ClampToCone(const Vec3& direction, const Cone& cone) {
+  if (!cone.Excludes(direction)) return direction;
   const double sideways = std::hypot(direction.x(), direction.y());
   if (sideways == 0.0) {
     // Straight behind: any great circle leads back; pick the one through +X.
-    return {std::sin(max_angle), 0.0, std::cos(max_angle)};
+    return {cone.sin_half_angle, 0.0, cone.cos_half_angle};
   }
-  const double scale = std::sin(max_angle) / sideways;
-  return {direction.x() * scale, direction.y() * scale, std::cos(max_angle)};
+  const double scale = cone.sin_half_angle / sideways;
+  return {direction.x() * scale, direction.y() * scale, cone.cos_half_angle};
 }
 
 Vec3 SlerpDirection(const Vec3& from, const Vec3& to, double t) {

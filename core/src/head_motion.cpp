@@ -23,8 +23,8 @@ HeadState StepHead(const HeadState& state, YawPitch goal, const HeadModel& model
   double command_yaw = 0.0;
   double command_pitch = 0.0;
   if (remaining > 0.0) {
-    const double speed = std::min({max_speed, std::sqrt(2.0 * max_acceleration * remaining),
-                                   model.gain_per_s * remaining});
+    const double speed = std::min(
+        {max_speed, std::sqrt(2.0 * max_acceleration * remaining), model.gain_per_s * remaining});
     command_yaw = speed * error_yaw / remaining;
     command_pitch = speed * error_pitch / remaining;
   }

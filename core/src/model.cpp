@@ -75,8 +75,8 @@ Status ValidateSequence(const SequenceModel& sequence) {
           !s.ok()) {
         return s;
       }
-      if (Status s = CheckRange("sequence.interval_min_s", sequence.random_interval_min_s, 0.0,
-                                3600.0);
+      if (Status s =
+              CheckRange("sequence.interval_min_s", sequence.random_interval_min_s, 0.0, 3600.0);
           !s.ok()) {
         return s;
       }
@@ -96,8 +96,8 @@ Status ValidateModel(const GazeModel& model) {
   if (model.name.empty()) return Status::Error("name: must not be empty");
   if (Status s = ValidateSequence(model.sequence); !s.ok()) return s;
   const SaccadeModel& saccade = model.saccade;
-  if (Status s = CheckRange("saccade.fraction_per_step", saccade.fraction_per_step, 1e-6,
-                            1.0 - 1e-9);
+  if (Status s =
+          CheckRange("saccade.fraction_per_step", saccade.fraction_per_step, 1e-6, 1.0 - 1e-9);
       !s.ok()) {
     return s;
   }
@@ -105,8 +105,8 @@ Status ValidateModel(const GazeModel& model) {
       !s.ok()) {
     return s;
   }
-  if (Status s = CheckRange("saccade.finish_threshold_deg", saccade.finish_threshold_deg, 1e-4,
-                            10.0);
+  if (Status s =
+          CheckRange("saccade.finish_threshold_deg", saccade.finish_threshold_deg, 1e-4, 10.0);
       !s.ok()) {
     return s;
   }
@@ -125,8 +125,8 @@ Status ValidateModel(const GazeModel& model) {
   if (Status s = CheckRange("head.max_speed_deg_s", head.max_speed_deg_s, 1.0, 2000.0); !s.ok()) {
     return s;
   }
-  if (Status s = CheckRange("head.max_acceleration_deg_s2", head.max_acceleration_deg_s2, 1.0,
-                            100000.0);
+  if (Status s =
+          CheckRange("head.max_acceleration_deg_s2", head.max_acceleration_deg_s2, 1.0, 100000.0);
       !s.ok()) {
     return s;
   }
@@ -200,8 +200,9 @@ GazeModel SimpleModel() {
 GazeModel FaceTrackingModel() {
   GazeModel model;
   model.name = "face-tracking";
-  model.description = "The paper's face-tracking comparison model (§4.4): the eyes follow the "
-                      "centre of the face (PN), always.";
+  model.description =
+      "The paper's face-tracking comparison model (§4.4): the eyes follow the "
+      "centre of the face (PN), always.";
   model.sequence.kind = SequenceKind::kFixed;
   model.sequence.fixed_region = Region::kPN;
   return model;

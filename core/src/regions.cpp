@@ -5,7 +5,7 @@ namespace {
 constexpr std::array<std::string_view, kRegionCount> kCodes = {"PUP", "PLE", "PRE", "PFL",
                                                                "PFR", "PN",  "PM",  "PDN"};
 constexpr std::array<std::string_view, kRegionCount> kDescriptions = {
-    "forehead",       "left eye",  "right eye", "left side of face",
+    "forehead",           "left eye", "right eye", "left side of face",
     "right side of face", "nose tip", "mouth",     "chin"};
 }  // namespace
 

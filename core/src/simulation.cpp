@@ -31,7 +31,6 @@ struct HeadPose {
 struct AimGoal {
   Vec3 direction;  // world, limited to the eye range
   double distance = 1.0;
-  double unclamped_angle = 0.0;  // radians from the head's forward, before the limit
 };
 
 // What is kept of each internal step for interpolating output frames.
@@ -46,10 +45,14 @@ class Simulator {
   Simulator(const BakeSpec& spec, const ViewerTrajectory& viewer)
       : spec_(spec),
         model_(spec.model),
+        viewer_(viewer),
         cursor_(viewer),
         sequence_(spec.model.sequence, spec.settings.seed),
         blink_rng_(spec.settings.seed, RandomStream::kBlink),
-        eye_range_(DegToRad(spec.model.eye_range_deg)) {}
+        eye_range_(DegToRad(spec.model.eye_range_deg)),
+        // remaining(t) = remaining(0) * exp(-rate * t), from (1 - fraction) per reference frame.
+        saccade_decay_rate_(spec.model.saccade.reference_rate_hz *
+                            -std::log1p(-spec.model.saccade.fraction_per_step)) {}
 
   GazeTrack Run();
 
@@ -65,7 +68,8 @@ class Simulator {
   void SpontaneousBlinks(double t_end_of_step);
   void TryBlink(double t, BlinkCause cause);
   void UpdateHead(double t, double dt, const ViewerPose& viewer);
-  void AdvanceEyes(double t_begin, double t_end, const ViewerPose& viewer, const HeadPose& pose);
+  void StartSaccade(double t, const HeadPose& pose);
+  void AdvanceEyes(double t_end, const ViewerPose& viewer, const HeadPose& pose);
   void EmitFrames(const StepSample& a, const StepSample& b, bool final_step);
   void EmitFrame(double t, YawPitch head, const Vec3& gaze_point);
   void Finish(double t_end);
@@ -73,10 +77,12 @@ class Simulator {
 
   const BakeSpec& spec_;
   const GazeModel& model_;
-  TrajectoryCursor cursor_;
+  const ViewerTrajectory& viewer_;
+  TrajectoryCursor cursor_;  // for the steps, whose times only increase
   FixationSequence sequence_;
   Rng blink_rng_;
-  const double eye_range_;
+  const Cone eye_range_;
+  const double saccade_decay_rate_;
 
   GazeTrack track_;
   // Eyes
@@ -86,10 +92,14 @@ class Simulator {
   double fixation_start_ = 0.0;
   double fixation_end_ = 0.0;
   double saccade_start_ = 0.0;
+  double saccade_end_ = 0.0;
+  Quat saccade_offset_ = Quat::Identity();  // gaze = offset * target direction, shrinking
+  double saccade_distance_offset_ = 0.0;
   Vec3 gaze_direction_ = Vec3::UnitZ();
   double gaze_distance_ = 1.0;
   // Head
   HeadState head_;
+  HeadPose pose_;  // of head_.angles
   YawPitch head_goal_;
   bool head_shift_active_ = false;
   double head_shift_start_ = 0.0;
@@ -116,7 +126,8 @@ HeadPose Simulator::PoseFor(YawPitch head) const {
 
 Vec3 Simulator::FaceCentre(const ViewerPose& viewer) const {
   const FaceLayout& layout = spec_.layout;
-  return viewer.position + viewer.rotation * (layout.tracked_to_origin + layout.Offset(Region::kPN));
+  return viewer.position +
+         viewer.rotation * (layout.tracked_to_origin + layout.Offset(Region::kPN));
 }
 
 Vec3 Simulator::TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
@@ -136,14 +147,14 @@ AimGoal Simulator::Aim(const Vec3& point, const HeadPose& pose) const {
   AimGoal goal;
   goal.distance = std::max(offset.norm(), 1e-3);
   const Vec3 in_head = pose.world.conjugate() * (offset / goal.distance);
-  goal.unclamped_angle = AngleBetween(in_head, Vec3::UnitZ());
   goal.direction = pose.world * ClampToCone(in_head, eye_range_);
   return goal;
 }
 
 YawPitch Simulator::HeadGoal(const ViewerPose& viewer) const {
   const CharacterHead& character = spec_.character;
-  const Vec3 in_body = character.body_rotation.conjugate() * (FaceCentre(viewer) - character.head_pivot);
+  const Vec3 in_body =
+      character.body_rotation.conjugate() * (FaceCentre(viewer) - character.head_pivot);
   return ClampHeadAngles(DirectionYawPitch(in_body), model_.head);
 }
 
@@ -153,7 +164,8 @@ void Simulator::Initialise(double t, const ViewerPose& viewer) {
   head_.angles = HeadGoal(viewer);
   head_.velocity = {};
   head_goal_ = head_.angles;
-  const HeadPose pose = PoseFor(head_.angles);
+  pose_ = PoseFor(head_.angles);
+  const HeadPose& pose = pose_;
   target_ = sequence_.Next();
   const AimGoal goal = Aim(TargetPoint(target_, viewer, pose), pose);
   gaze_direction_ = goal.direction;
@@ -161,7 +173,8 @@ void Simulator::Initialise(double t, const ViewerPose& viewer) {
   phase_ = Phase::kFixation;
   fixation_start_ = t;
   fixation_end_ = t + target_.duration_s;
-  if (model_.blinks.spontaneous) next_spontaneous_ = t + SampleBlinkInterval(blink_rng_, model_.blinks);
+  if (model_.blinks.spontaneous)
+    next_spontaneous_ = t + SampleBlinkInterval(blink_rng_, model_.blinks);
 }
 
 void Simulator::TryBlink(double t, BlinkCause cause) {
@@ -177,8 +190,8 @@ void Simulator::TryBlink(double t, BlinkCause cause) {
   last_blink_end_ = event.t1;
   // Any blink restarts the spontaneous clock.
   if (blinks.spontaneous) {
-    next_spontaneous_ =
-        std::max(t + SampleBlinkInterval(blink_rng_, blinks), last_blink_end_ + blinks.refractory_s);
+    next_spontaneous_ = std::max(t + SampleBlinkInterval(blink_rng_, blinks),
+                                 last_blink_end_ + blinks.refractory_s);
   }
 }
 
@@ -192,9 +205,9 @@ void Simulator::UpdateHead(double t, double dt, const ViewerPose& viewer) {
   const YawPitch live_goal = HeadGoal(viewer);
   const double goal_distance =
       std::hypot(live_goal.yaw - head_.angles.yaw, live_goal.pitch - head_.angles.pitch);
-  const HeadPose pose = PoseFor(head_.angles);
-  const AimGoal aim = Aim(TargetPoint(target_, viewer, pose), pose);
-  const bool target_out_of_range = aim.unclamped_angle > eye_range_;
+  // pose_ is still the head's pose before this step.
+  const Vec3 to_target = (TargetPoint(target_, viewer, pose_) - pose_.cyclopean).normalized();
+  const bool target_out_of_range = eye_range_.Excludes(pose_.world.conjugate() * to_target);
 
   if (!head_shift_active_) {
     const bool wanted = head.mode == HeadMode::kAlwaysTrackFace ? true : target_out_of_range;
@@ -209,6 +222,7 @@ void Simulator::UpdateHead(double t, double dt, const ViewerPose& viewer) {
   // otherwise the head settles on the goal it last had.
   if (head_shift_active_ || head.mode == HeadMode::kAlwaysTrackFace) head_goal_ = live_goal;
   head_ = StepHead(head_, head_goal_, head, dt);
+  pose_ = PoseFor(head_.angles);
   if (head_shift_active_) {
     const double remaining =
         std::hypot(head_goal_.yaw - head_.angles.yaw, head_goal_.pitch - head_.angles.pitch);
@@ -223,69 +237,68 @@ void Simulator::UpdateHead(double t, double dt, const ViewerPose& viewer) {
   }
 }
 
-void Simulator::AdvanceEyes(double t_begin, double t_end, const ViewerPose& viewer,
-                            const HeadPose& pose) {
-  const SaccadeModel& saccade = model_.saccade;
-  const double threshold = DegToRad(saccade.finish_threshold_deg);
-  // remaining(t) = remaining(0) * exp(-decay_rate * t)
-  const double decay_rate = saccade.reference_rate_hz * -std::log1p(-saccade.fraction_per_step);
-  double t = t_begin;
+void Simulator::StartSaccade(double t, const HeadPose& pose) {
+  // The saccade is kept as the offset from the gaze to its (moving) target, and
+  // that offset shrinks as remaining(t) = remaining(0) * exp(-rate * t). Measured
+  // against the target, not the world, the rule holds exactly while the viewer
+  // and the head move, so the saccade's end is known when it starts.
+  const AimGoal goal = Aim(TargetPoint(target_, viewer_.Sample(t), pose), pose);
+  saccade_start_ = t;
+  saccade_offset_ = Quat::FromTwoVectors(goal.direction, gaze_direction_);
+  saccade_distance_offset_ = gaze_distance_ - goal.distance;
+  const double remaining = AngleBetween(goal.direction, gaze_direction_);
+  const double threshold = DegToRad(model_.saccade.finish_threshold_deg);
+  saccade_end_ =
+      remaining > threshold ? t + std::log(remaining / threshold) / saccade_decay_rate_ : t;
+  phase_ = Phase::kSaccade;
+}
+
+void Simulator::AdvanceEyes(double t_end, const ViewerPose& viewer, const HeadPose& pose) {
   for (;;) {
     if (phase_ == Phase::kFixation) {
-      if (fixation_end_ > t_end) {
-        // Resting: the gaze stays on the target in the world while the head moves (VOR).
-        const AimGoal goal = Aim(TargetPoint(target_, viewer, pose), pose);
-        gaze_direction_ = goal.direction;
-        gaze_distance_ = goal.distance;
-        return;
-      }
+      if (fixation_end_ > t_end) break;
       GazeEvent fixation;
       fixation.type = EventType::kFixation;
       fixation.t0 = fixation_start_;
       fixation.t1 = fixation_end_;
-      if (target_.is_region) fixation.region = target_.region;
-      else fixation.eye_rotation = target_.head_direction;
+      if (target_.is_region)
+        fixation.region = target_.region;
+      else
+        fixation.eye_rotation = target_.head_direction;
       track_.events.push_back(fixation);
       previous_target_ = target_;
       target_ = sequence_.Next();
-      phase_ = Phase::kSaccade;
-      saccade_start_ = fixation_end_;
-      t = std::max(t, fixation_end_);
+      StartSaccade(fixation_end_, pose);
       continue;
     }
-    // Saccade: the remaining angle decays exponentially; solve the finish time exactly.
-    const AimGoal goal = Aim(TargetPoint(target_, viewer, pose), pose);
-    const double remaining = AngleBetween(gaze_direction_, goal.direction);
-    double t_finish = t;
-    if (remaining > threshold) {
-      const double decay = std::exp(-decay_rate * (t_end - t));
-      if (remaining * decay > threshold) {
-        const double moved = 1.0 - decay;
-        gaze_direction_ = SlerpDirection(gaze_direction_, goal.direction, moved);
-        gaze_distance_ += (goal.distance - gaze_distance_) * moved;
-        // Keep the state inside the eye range as the head turns under it.
-        gaze_direction_ =
-            pose.world * ClampToCone(pose.world.conjugate() * gaze_direction_, eye_range_);
-        return;
-      }
-      t_finish = t + std::log(remaining / threshold) / decay_rate;
-    }
-    if (t_finish > saccade_start_) {
+    if (saccade_end_ > t_end) break;
+    if (saccade_end_ > saccade_start_) {
       GazeEvent event;
       event.type = EventType::kSaccade;
       event.t0 = saccade_start_;
-      event.t1 = t_finish;
+      event.t1 = saccade_end_;
       if (previous_target_.is_region) event.from = previous_target_.region;
       if (target_.is_region) event.to = target_.region;
       track_.events.push_back(event);
     }
+    phase_ = Phase::kFixation;
+    fixation_start_ = saccade_end_;
+    fixation_end_ = saccade_end_ + target_.duration_s;
+  }
+  // The gaze at t_end: on the target while resting (it stays on the target in the
+  // world while the head moves: VOR), or offset from it by the shrinking saccade offset.
+  const AimGoal goal = Aim(TargetPoint(target_, viewer, pose), pose);
+  if (phase_ == Phase::kFixation) {
     gaze_direction_ = goal.direction;
     gaze_distance_ = goal.distance;
-    phase_ = Phase::kFixation;
-    fixation_start_ = t_finish;
-    fixation_end_ = t_finish + target_.duration_s;
-    t = t_finish;
+    return;
   }
+  const double left = std::exp(-saccade_decay_rate_ * (t_end - saccade_start_));
+  const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
+  // Limited to the eye range: the head may have turned under the eyes.
+  gaze_direction_ =
+      pose.world * ClampToCone(pose.world.conjugate() * (offset * goal.direction), eye_range_);
+  gaze_distance_ = goal.distance + saccade_distance_offset_ * left;
 }
 
 double Simulator::BlinkAt(double t) {
@@ -311,7 +324,8 @@ void Simulator::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
   frames.head_yaw_deg.push_back(RadToDeg(head.yaw));
   frames.head_pitch_deg.push_back(RadToDeg(head.pitch));
   frames.blink.push_back(BlinkAt(t));
-  frames.left_eye_rotation.push_back(YawPitchRotation(DirectionYawPitch(eye_direction(pose.left_eye))));
+  frames.left_eye_rotation.push_back(
+      YawPitchRotation(DirectionYawPitch(eye_direction(pose.left_eye))));
   frames.right_eye_rotation.push_back(
       YawPitchRotation(DirectionYawPitch(eye_direction(pose.right_eye))));
   frames.head_rotation.push_back(YawPitchRotation(head));
@@ -339,8 +353,10 @@ void Simulator::Finish(double t_end) {
     fixation.t0 = fixation_start_;
     fixation.t1 = t_end;
     fixation.truncated = true;
-    if (target_.is_region) fixation.region = target_.region;
-    else fixation.eye_rotation = target_.head_direction;
+    if (target_.is_region)
+      fixation.region = target_.region;
+    else
+      fixation.eye_rotation = target_.head_direction;
     track_.events.push_back(fixation);
   } else if (t_end > saccade_start_) {
     GazeEvent event;
@@ -376,7 +392,8 @@ GazeTrack Simulator::Run() {
   const double t_end = settings.start_s + settings.duration_s;
   const double dt = 1.0 / settings.simulation_rate_hz;
   const long long steps = std::max(
-      1LL, static_cast<long long>(std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
+      1LL,
+      static_cast<long long>(std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
   frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
   TrackFrames& frames = track_.frames;
   const size_t frame_capacity = static_cast<size_t>(frame_count_);
@@ -389,8 +406,7 @@ GazeTrack Simulator::Run() {
   }
 
   Initialise(t_start, cursor_.Sample(t_start));
-  StepSample previous{t_start, head_.angles,
-                      PoseFor(head_.angles).cyclopean + gaze_direction_ * gaze_distance_};
+  StepSample previous{t_start, head_.angles, pose_.cyclopean + gaze_direction_ * gaze_distance_};
   EmitFrames(previous, previous, false);
   for (long long k = 1; k <= steps; ++k) {
     // Times from the step index, not accumulated, so rounding does not drift.
@@ -398,9 +414,8 @@ GazeTrack Simulator::Run() {
     const ViewerPose viewer = cursor_.Sample(t);
     SpontaneousBlinks(t);
     UpdateHead(t, t - previous.t, viewer);
-    const HeadPose pose = PoseFor(head_.angles);
-    AdvanceEyes(previous.t, t, viewer, pose);
-    const StepSample current{t, head_.angles, pose.cyclopean + gaze_direction_ * gaze_distance_};
+    AdvanceEyes(t, viewer, pose_);
+    const StepSample current{t, head_.angles, pose_.cyclopean + gaze_direction_ * gaze_distance_};
     EmitFrames(previous, current, k == steps);
     previous = current;
   }
@@ -429,8 +444,8 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   }
   if (settings.start_s < viewer.StartTime() - kTimeSlack) {
     return Status::Error("start: " + Seconds(settings.start_s) +
-                         " is before the viewer trajectory begins (" +
-                         Seconds(viewer.StartTime()) + ")");
+                         " is before the viewer trajectory begins (" + Seconds(viewer.StartTime()) +
+                         ")");
   }
   if (settings.start_s + settings.duration_s > viewer.EndTime() + kTimeSlack) {
     return Status::Error("duration: the bake ends at " +

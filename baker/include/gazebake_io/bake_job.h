@@ -11,7 +11,7 @@ namespace gazebake::io {
 
 struct BakeOptions {
   std::string viewer_path;
-  std::string model = "paper";  // preset name or model file
+  std::string model = "paper";   // preset name or model file
   std::string face_layout_path;  // empty: the default layout
   uint64_t seed = 0;
   double fps = 30.0;

@@ -42,6 +42,7 @@ class JsonObject {
 };
 
 // An error for an object that is not a JSON object at all.
-Status ExpectObject(const nlohmann::json& value, const std::string& source, const std::string& path);
+Status ExpectObject(const nlohmann::json& value, const std::string& source,
+                    const std::string& path);
 
 }  // namespace gazebake::io

@@ -11,6 +11,8 @@ namespace gazebake::io {
 
 Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string& source);
 Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string& source);
+// Fails unless the path ends in .csv or .json (any case).
+Status CheckViewerExtension(const std::string& path);
 // Picks the format by the extension of `path` (.csv, .json), parses and validates.
 Result<RawTrajectory> ParseViewerText(const std::string& text, const std::string& path);
 // Picks the format by extension (.csv, .json), parses and validates.

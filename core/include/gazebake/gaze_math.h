@@ -29,9 +29,19 @@ YawPitch DirectionYawPitch(const Vec3& direction);
 // Angle in radians between two non-zero vectors, accurate for small angles.
 double AngleBetween(const Vec3& a, const Vec3& b);
 
-// Unit direction `direction` limited to a cone of half-angle `max_angle` around +Z,
-// moved along the great circle toward +Z when outside it.
-Vec3 ClampToCone(const Vec3& direction, double max_angle);
+// A cone around +Z, with its trigonometry computed once.
+struct Cone {
+  explicit Cone(double half_angle);
+  double half_angle;  // radians, below pi / 2
+  double cos_half_angle;
+  double sin_half_angle;
+  // For a unit vector: strictly outside the cone.
+  bool Excludes(const Vec3& unit_direction) const { return unit_direction.z() < cos_half_angle; }
+};
+
+// Unit `direction` limited to the cone, moved along the great circle toward +Z
+// when outside it.
+Vec3 ClampToCone(const Vec3& direction, const Cone& cone);
 
 // Spherical interpolation of unit vectors, t in [0, 1].
 Vec3 SlerpDirection(const Vec3& from, const Vec3& to, double t);

@@ -60,7 +60,8 @@ struct SaccadeModel {
 };
 
 enum class HeadMode {
-  kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye range
+  kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye
+                              // range
   kAlwaysTrackFace,           // "random" model: the head always faces the viewer
 };
 
@@ -72,9 +73,9 @@ struct HeadModel {
   double pitch_limit_deg = 30.0;
   double max_speed_deg_s = 150.0;
   double max_acceleration_deg_s2 = 600.0;
-  double gain_per_s = 8.0;           // speed near the goal: gain * remaining angle
-  double settle_deg = 0.5;           // a head shift ends within this of its goal
-  double retarget_deg = 5.0;         // a new shift starts only if the goal is this far
+  double gain_per_s = 8.0;    // speed near the goal: gain * remaining angle
+  double settle_deg = 0.5;    // a head shift ends within this of its goal
+  double retarget_deg = 5.0;  // a new shift starts only if the goal is this far
 };
 
 struct BlinkModel {
@@ -85,7 +86,7 @@ struct BlinkModel {
   double close_s = 0.06;
   double closed_s = 0.03;
   double open_s = 0.12;
-  double refractory_s = 0.4;     // no blink starts this soon after another ended
+  double refractory_s = 0.4;  // no blink starts this soon after another ended
 };
 
 struct GazeModel {

@@ -10,10 +10,10 @@ namespace gazebake {
 // one sub-process's settings (say, blinks) leaves the others' draws unchanged.
 // The numeric values are part of the reproducibility promise: never renumber.
 enum class RandomStream : uint64_t {
-  kRegion = 1,         // which region next
-  kDuration = 2,       // how long each fixation lasts
-  kBlink = 3,          // spontaneous blink intervals
-  kRandomTarget = 4,   // the comparison model "random": jump targets and intervals
+  kRegion = 1,        // which region next
+  kDuration = 2,      // how long each fixation lasts
+  kBlink = 3,         // spontaneous blink intervals
+  kRandomTarget = 4,  // the comparison model "random": jump targets and intervals
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

@@ -28,7 +28,8 @@ class Status {
 template <typename T>
 class Result {
  public:
-  Result(T value) : value_(std::move(value)), status_(Status::Ok()) {}  // NOLINT: implicit by design
+  Result(T value)
+      : value_(std::move(value)), status_(Status::Ok()) {}  // NOLINT: implicit by design
   Result(Status error) : status_(std::move(error)) { assert(!status_.ok()); }  // NOLINT
 
   bool ok() const { return status_.ok(); }

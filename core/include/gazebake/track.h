@@ -31,14 +31,14 @@ struct GazeEvent {
 // Arrays of equal length, one entry per output frame.
 struct TrackFrames {
   std::vector<double> t;
-  std::vector<double> eye_yaw_deg;    // cyclopean gaze relative to the head's forward
+  std::vector<double> eye_yaw_deg;  // cyclopean gaze relative to the head's forward
   std::vector<double> eye_pitch_deg;
-  std::vector<double> head_yaw_deg;   // head relative to the body's forward
+  std::vector<double> head_yaw_deg;  // head relative to the body's forward
   std::vector<double> head_pitch_deg;
-  std::vector<double> blink;          // 0 open, 1 closed
-  std::vector<Quat> left_eye_rotation;   // local to the head, rest looking along +Z
+  std::vector<double> blink;            // 0 open, 1 closed
+  std::vector<Quat> left_eye_rotation;  // local to the head, rest looking along +Z
   std::vector<Quat> right_eye_rotation;
-  std::vector<Quat> head_rotation;       // local to the body
+  std::vector<Quat> head_rotation;  // local to the body
 
   size_t size() const { return t.size(); }
 };

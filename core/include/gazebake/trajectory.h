@@ -11,9 +11,9 @@
 namespace gazebake {
 
 struct ViewerKeyframe {
-  double t = 0.0;         // seconds
-  Vec3 position;          // metres, world
-  Quat rotation;          // head orientation; the viewer looks along its -Z
+  double t = 0.0;  // seconds
+  Vec3 position;   // metres, world
+  Quat rotation;   // head orientation; the viewer looks along its -Z
 };
 
 struct ViewerPose {

@@ -1,0 +1,191 @@
+// The gazebake binary, run as a user would: exit codes, messages, files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gazebake_io/model_io.h"
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using testing::ReadFile;
+using testing::RunCli;
+using testing::SourcePath;
+using testing::TempDir;
+
+const std::string kWalk = SourcePath("examples/walkaround.json");
+
+TEST(Cli, BakesATrackAndSaysWhere) {
+  const TempDir dir;
+  const std::string out = dir.Path("track.json");
+  const auto result = RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--out", out});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("wrote " + out), std::string::npos) << result.out;
+  const auto track = nlohmann::json::parse(ReadFile(out));
+  EXPECT_EQ(track["format"], "gazebake-track");
+  EXPECT_EQ(track["version"], 1);
+  EXPECT_EQ(track["seed"], 3);
+  EXPECT_EQ(track["model"], "paper");
+  EXPECT_EQ(track["fps"], 30);
+  const auto& frames = track["frames"];
+  const size_t n = frames["t"].size();
+  EXPECT_EQ(n, 1201u);
+  for (const char* key : {"eye_yaw_deg", "eye_pitch_deg", "head_yaw_deg", "head_pitch_deg", "blink",
+                          "left_eye_rotation", "right_eye_rotation", "head_rotation"}) {
+    EXPECT_EQ(frames[key].size(), n) << key;
+  }
+  EXPECT_EQ(frames["head_rotation"][0].size(), 4u);
+  EXPECT_EQ(track["events"][0]["type"], "fixation");
+  EXPECT_EQ(track["events"][0]["region"], "PFR");
+}
+
+TEST(Cli, SameSeedGivesByteIdenticalFiles) {
+  const TempDir dir;
+  ASSERT_EQ(
+      RunCli({"bake", "--viewer", kWalk, "--seed", "9", "--out", dir.Path("a.json")}).exit_code, 0);
+  ASSERT_EQ(
+      RunCli({"bake", "--viewer", kWalk, "--seed", "9", "--out", dir.Path("b.json")}).exit_code, 0);
+  EXPECT_EQ(ReadFile(dir.Path("a.json")), ReadFile(dir.Path("b.json")));
+}
+
+// Golden file: any change to the model, the numbers or the format shows here.
+// Regenerate deliberately with tools/update-golden.sh and explain why in the commit.
+TEST(Cli, MatchesTheGoldenTrack) {
+  const TempDir dir;
+  const auto result = RunCli({"bake", "--viewer", kWalk, "--seed", "7", "--duration", "10", "--fps",
+                              "24", "--out", dir.Path("golden.json")});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string expected = ReadFile(SourcePath("tests/golden/walkaround_seed7_10s_24fps.json"));
+  ASSERT_FALSE(expected.empty());
+  EXPECT_TRUE(ReadFile(dir.Path("golden.json")) == expected)
+      << "the track differs from tests/golden/walkaround_seed7_10s_24fps.json";
+}
+
+TEST(Cli, ModelShowPrintsAnEditableModelFile) {
+  for (const std::string& name : PresetNames()) {
+    const auto result = RunCli({"model", "show", name});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    const auto parsed = io::ParseModelJson(result.out, "stdout");
+    ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+    EXPECT_EQ(parsed.value().name, name);
+  }
+  const auto unknown = RunCli({"model", "show", "nope"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown model preset 'nope'"), std::string::npos);
+}
+
+TEST(Cli, AModelFileBakes) {
+  const TempDir dir;
+  dir.Write("mine.json", RunCli({"model", "show", "simple"}).out);
+  const auto result = RunCli(
+      {"bake", "--viewer", kWalk, "--model", dir.Path("mine.json"), "--out", dir.Path("t.json")});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(dir.Path("t.json")))["model"], "simple");
+}
+
+struct BadRun {
+  std::string name;
+  std::vector<std::string> args;  // "{dir}" is replaced by the test's folder
+  std::string expected;           // in stderr
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadRun> {};
+
+TEST_P(CliBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
+  const TempDir dir;
+  dir.Write("bad_header.csv", "time,x\n0,0\n");
+  dir.Write("backwards.csv",
+            "t,px,py,pz,qx,qy,qz,qw\n0,0,1.6,1,0,0,0,1\n1,0,1.6,1,0,0,0,1\n0.5,0,1.6,1,0,0,0,1\n");
+  dir.Write("nan.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.6,1,0,0,0,1\nnan,0,1.6,1,0,0,0,1\n");
+  dir.Write("zero_q.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.6,1,0,0,0,1\n1,0,1.6,1,0,0,0,0\n");
+  dir.Write("bad_row.json",
+            io::ModelToJson(PaperModel())
+                .replace(io::ModelToJson(PaperModel()).find("\"PUP\": 0.1,"), 11, "\"PUP\": 0.5,"));
+  std::vector<std::string> args;
+  for (std::string arg : GetParam().args) {
+    const size_t at = arg.find("{dir}");
+    if (at != std::string::npos) arg.replace(at, 5, dir.Path(""));
+    args.push_back(arg);
+  }
+  size_t files_before = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
+    ++files_before;
+
+  const auto result = RunCli(args);
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_NE(result.err.find(GetParam().expected), std::string::npos)
+      << "stderr: " << result.err << "\nwanted: " << GetParam().expected;
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("out.json")));
+  size_t files_after = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
+    ++files_after;
+  EXPECT_EQ(files_after, files_before) << "a failed run left a file behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, CliBadInput,
+    ::testing::Values(
+        BadRun{"MissingViewer",
+               {"bake", "--viewer", "{dir}/none.csv", "--out", "{dir}/out.json"},
+               "none.csv: cannot open"},
+        BadRun{"BadHeader",
+               {"bake", "--viewer", "{dir}/bad_header.csv", "--out", "{dir}/out.json"},
+               "bad_header.csv:1: expected the header t,px,py,pz,qx,qy,qz,qw"},
+        BadRun{"NonIncreasingTime",
+               {"bake", "--viewer", "{dir}/backwards.csv", "--out", "{dir}/out.json"},
+               "backwards.csv:4: time 0.5"},
+        BadRun{"NanTime",
+               {"bake", "--viewer", "{dir}/nan.csv", "--out", "{dir}/out.json"},
+               "nan.csv:3: time is not finite"},
+        BadRun{"ZeroQuaternion",
+               {"bake", "--viewer", "{dir}/zero_q.csv", "--out", "{dir}/out.json"},
+               "zero_q.csv:3: rotation is a zero quaternion"},
+        BadRun{"UnknownModel",
+               {"bake", "--viewer", kWalk, "--model", "wise", "--out", "{dir}/out.json"},
+               "unknown model 'wise'"},
+        BadRun{
+            "InvalidModelFile",
+            {"bake", "--viewer", kWalk, "--model", "{dir}/bad_row.json", "--out", "{dir}/out.json"},
+            "bad_row.json: sequence.transitions.PUP: row sums to"},
+        BadRun{"OutputDirectoryMissing",
+               {"bake", "--viewer", kWalk, "--out", "{dir}/no/such/dir/out.json"},
+               "does not exist"},
+        BadRun{"WrongOutputExtension",
+               {"bake", "--viewer", kWalk, "--out", "{dir}/out.txt"},
+               "must be a track file ending in .json"},
+        BadRun{"DurationPastTheEnd",
+               {"bake", "--viewer", kWalk, "--duration", "100", "--out", "{dir}/out.json"},
+               "after the viewer trajectory ends"},
+        BadRun{
+            "BadFps", {"bake", "--viewer", kWalk, "--fps", "0", "--out", "{dir}/out.json"}, "fps"},
+        BadRun{"MissingOut", {"bake", "--viewer", kWalk}, "--out is required"},
+        BadRun{"NoSubcommand", {}, "A subcommand is required"},
+        BadRun{"NotANumber",
+               {"bake", "--viewer", kWalk, "--seed", "abc", "--out", "{dir}/out.json"},
+               "--seed"}),
+    [](const ::testing::TestParamInfo<BadRun>& param_info) { return param_info.param.name; });
+
+TEST(Cli, AFailedRunLeavesAnExistingOutputUnchanged) {
+  const TempDir dir;
+  dir.Write("out.json", "precious");
+  const auto result =
+      RunCli({"bake", "--viewer", kWalk, "--model", "nope", "--out", dir.Path("out.json")});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(ReadFile(dir.Path("out.json")), "precious");
+}
+
+TEST(Cli, RefusesToOverwriteTheViewerFile) {
+  const TempDir dir;
+  const std::string viewer = ReadFile(kWalk);
+  dir.Write("walk.json", viewer);
+  const auto result =
+      RunCli({"bake", "--viewer", dir.Path("walk.json"), "--out", dir.Path("walk.json")});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("would overwrite the viewer file"), std::string::npos) << result.err;
+  EXPECT_EQ(ReadFile(dir.Path("walk.json")), viewer);
+}
+
+}  // namespace
+}  // namespace gazebake

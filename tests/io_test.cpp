@@ -1,0 +1,223 @@
+#include <gtest/gtest.h>
+
+#include "gazebake_io/face_layout_io.h"
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/model_io.h"
+#include "gazebake_io/track_io.h"
+#include "gazebake_io/viewer_io.h"
+#include "test_support.h"
+
+namespace gazebake::io {
+namespace {
+
+std::string ErrorOf(const Status& status) { return status.ok() ? "(ok)" : status.message(); }
+
+TEST(ViewerCsv, ReadsKeyframes) {
+  const auto raw = ParseViewerCsv(
+      "t,px,py,pz,qx,qy,qz,qw\n0,0,1.6,1,0,0,0,1\r\n0.5, 0.1,1.6,1,0,0.1,0,0.99\n\n", "v.csv");
+  ASSERT_TRUE(raw.ok()) << ErrorOf(raw.status());
+  ASSERT_EQ(raw.value().keyframes.size(), 2u);
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].t, 0.5);
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].position.x(), 0.1);
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].rotation.y(), 0.1);
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].rotation.w(), 0.99);
+}
+
+struct BadInput {
+  std::string text;
+  std::string expected;  // in the message
+};
+
+TEST(ViewerCsv, RejectsBadInputNamingTheLine) {
+  const std::vector<BadInput> cases = {
+      {"", "v.csv: empty file"},
+      {"time,x,y,z\n", "v.csv:1: expected the header t,px,py,pz,qx,qy,qz,qw"},
+      {"t,px,py,pz,qx,qy,qz,qw\n", "v.csv: no keyframes"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,0,0,0,0,0,0\n", "v.csv:2: expected 8 comma-separated values"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,0,0,zero,0,0,0,1\n",
+       "v.csv:2: column pz: 'zero' is not a number"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n0,0,0,0,0,0,0,1\n", "v.csv:3: time 0"},
+      {"t,px,py,pz,qx,qy,qz,qw\n1,0,0,0,0,0,0,1\n0.5,0,0,0,0,0,0,1\n", "does not increase"},
+      {"t,px,py,pz,qx,qy,qz,qw\nnan,0,0,0,0,0,0,1\n", "v.csv:2: time is not finite"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,0,0,0,0,0,0,0\n", "v.csv:2: rotation is a zero quaternion"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,0,0,0,nan,0,0,1\n", "v.csv:2: rotation is not finite"},
+      {"t,px,py,pz,qx,qy,qz,qw\n0,inf,0,0,0,0,0,1\n", "v.csv:2: position is not finite"},
+  };
+  for (const BadInput& c : cases) {
+    const auto raw = ParseViewerCsv(c.text, "v.csv");
+    ASSERT_FALSE(raw.ok()) << c.text;
+    EXPECT_NE(raw.status().message().find(c.expected), std::string::npos)
+        << "got: " << raw.status().message() << "\nwanted: " << c.expected;
+  }
+}
+
+TEST(ViewerJson, ReadsKeyframes) {
+  const auto raw =
+      ParseViewerJson(R"({"keyframes":[{"t":0,"position":[0,1.6,1],"rotation":[0,0,0,1]},)"
+                      R"({"t":2,"position":[1,1.6,1],"rotation":[0,0.2,0,0.98]}]})",
+                      "v.json");
+  ASSERT_TRUE(raw.ok()) << ErrorOf(raw.status());
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].rotation.y(), 0.2);
+  EXPECT_DOUBLE_EQ(raw.value().keyframes[1].position.x(), 1.0);
+}
+
+TEST(ViewerJson, RejectsBadInputNamingTheField) {
+  const std::vector<BadInput> cases = {
+      {"{", "v.json:1:2: invalid JSON"},
+      {"[]", "v.json: the document: expected a JSON object"},
+      {"{}", "v.json: keyframes: missing"},
+      {R"({"keyframes":[]})", "v.json: keyframes: the array is empty"},
+      {R"({"keyframes":[{"t":0,"position":[0,0],"rotation":[0,0,0,1]}]})",
+       "v.json: keyframes[0].position: expected an array of 3 numbers"},
+      {R"({"keyframes":[{"t":0,"position":[0,0,0],"rotation":[0,0,1]}]})",
+       "keyframes[0].rotation: expected [x, y, z, w]"},
+      {R"({"keyframes":[{"t":"0","position":[0,0,0],"rotation":[0,0,0,1]}]})",
+       "keyframes[0].t: expected a number"},
+      {R"({"keyframes":[{"t":0,"position":[0,0,0],"rotation":[0,0,0,0]}]})",
+       "v.json: keyframes[0]: rotation is a zero quaternion"},
+      {R"({"keyframes":[{"t":0,"position":[0,0,0],"rotation":[0,0,0,1]},)"
+       R"({"t":0,"position":[0,0,0],"rotation":[0,0,0,1]}]})",
+       "v.json: keyframes[1]: time 0"},
+      {R"({"keyframes":[{"t":0,"pos":[0,0,0],"rotation":[0,0,0,1]}]})",
+       "keyframes[0].pos: unknown field"},
+  };
+  for (const BadInput& c : cases) {
+    const auto raw = ParseViewerJson(c.text, "v.json");
+    ASSERT_FALSE(raw.ok()) << c.text;
+    EXPECT_NE(raw.status().message().find(c.expected), std::string::npos)
+        << "got: " << raw.status().message() << "\nwanted: " << c.expected;
+  }
+}
+
+TEST(ViewerFile, UnknownExtensionAndMissingFile) {
+  EXPECT_NE(ErrorOf(ReadViewerFile("walk.txt").status()).find("unknown viewer format"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(ReadViewerFile("/nonexistent/walk.csv").status()).find("/nonexistent/walk.csv"),
+            std::string::npos);
+}
+
+TEST(ModelFile, EveryPresetRoundTrips) {
+  for (const std::string& name : PresetNames()) {
+    const GazeModel model = PresetModel(name).value();
+    const std::string text = ModelToJson(model);
+    const auto parsed = ParseModelJson(text, name + ".json");
+    ASSERT_TRUE(parsed.ok()) << ErrorOf(parsed.status());
+    EXPECT_EQ(ModelToJson(parsed.value()), text) << name;
+    EXPECT_EQ(ModelHash(parsed.value()), ModelHash(model));
+  }
+}
+
+TEST(ModelFile, OptionalSectionsDefaultToThePaperValues) {
+  const auto parsed =
+      ParseModelJson(R"({"format":"gazebake-model","version":1,"name":"mine",)"
+                     R"("sequence":{"type":"cycle","steps":[{"region":"PLE","duration_s":0.3}]}})",
+                     "mine.json");
+  ASSERT_TRUE(parsed.ok()) << ErrorOf(parsed.status());
+  EXPECT_EQ(parsed.value().sequence.cycle.size(), 1u);
+  EXPECT_DOUBLE_EQ(parsed.value().head.yaw_limit_deg, 76.4);
+  EXPECT_DOUBLE_EQ(parsed.value().eye_range_deg, 20.0);
+}
+
+// The paper preset's text with one substitution applied.
+std::string PaperWith(const std::string& from, const std::string& to) {
+  std::string text = ModelToJson(PaperModel());
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(ModelFile, RejectsInvalidModelsNamingTheField) {
+  const std::vector<BadInput> cases = {
+      {"not json", "m.json:1:2: invalid JSON"},
+      {PaperWith("\"gazebake-model\"", "\"other\""), "m.json: format: expected \"gazebake-model\""},
+      {PaperWith("\"version\": 1", "\"version\": 2"), "m.json: version"},
+      {PaperWith("\"PUP\": 0.1,", "\"PUP\": 0.2,"),
+       "m.json: sequence.transitions.PUP: row sums to 1.1"},
+      {PaperWith("\"PUP\": 0.1,", "\"PUP\": -0.1,"), "sequence.transitions.PUP.PUP"},
+      {PaperWith("\"PUP\": 0.1,", "\"PXX\": 0.1,"),
+       "sequence.transitions.PUP.PXX: unknown region code"},
+      {PaperWith("\"PUP\": 0.1,", "\"PUP\": \"0.1\","),
+       "sequence.transitions.PUP.PUP: expected a number"},
+      {PaperWith("\"initial_region\": \"PFR\"", "\"initial_region\": \"EYE\""),
+       "sequence.initial_region: unknown region code 'EYE'"},
+      {PaperWith("\"sd_s\": 0.15", "\"sd_s\": -0.15"),
+       "sequence.durations.PUP.sd_s: a standard deviation cannot be negative"},
+      {PaperWith("\"distribution\": \"lognormal\"", "\"distribution\": \"gamma\""),
+       "sequence.durations.PUP.distribution"},
+      {PaperWith("\"type\": \"markov\"", "\"type\": \"hmm\""), "sequence.type: 'hmm'"},
+      {PaperWith("\"yaw_limit_deg\": 76.4", "\"yaw_limit_deg\": 200"), "head.yaw_limit_deg"},
+      {PaperWith("\"interval_mean_s\": 3.5", "\"interval_mean_s\": 3.5, \"typo\": 1"),
+       "blinks.typo: unknown field"},
+      {PaperWith("\"mode\": \"when_target_leaves_eye_range\"", "\"mode\": \"sometimes\""),
+       "head.mode: 'sometimes'"},
+  };
+  for (const BadInput& c : cases) {
+    const auto parsed = ParseModelJson(c.text, "m.json");
+    ASSERT_FALSE(parsed.ok()) << c.expected;
+    EXPECT_NE(parsed.status().message().find(c.expected), std::string::npos)
+        << "got: " << parsed.status().message() << "\nwanted: " << c.expected;
+  }
+  // NaN cannot be written in JSON; a row with a missing region is caught instead.
+  std::string text = ModelToJson(PaperModel());
+  const size_t row = text.find("\"PDN\": {\n        \"PUP\"");
+  ASSERT_NE(row, std::string::npos);
+  text.replace(row, 5, "\"XXX\"");
+  EXPECT_NE(ErrorOf(ParseModelJson(text, "m.json").status()).find("sequence.transitions.XXX"),
+            std::string::npos);
+}
+
+TEST(ModelFile, LoadModelFindsPresetsAndFiles) {
+  EXPECT_EQ(LoadModel("simple").value().name, "simple");
+  EXPECT_NE(ErrorOf(LoadModel("no-such-model").status()).find("unknown model 'no-such-model'"),
+            std::string::npos);
+  const testing::TempDir dir;
+  dir.Write("m.json", ModelToJson(RandomModel()));
+  EXPECT_EQ(LoadModel(dir.Path("m.json")).value().name, "random");
+}
+
+TEST(FaceLayoutFile, ReadsAFullCalibrationAndRejectsPartialOnes) {
+  const std::string good =
+      R"({"format":"gazebake-face-layout","version":1,"tracked_to_origin":[0,0,0.05],"regions":{)"
+      R"("PUP":[0,0.06,0],"PLE":[-0.03,0,0],"PRE":[0.03,0,0],"PFL":[-0.06,-0.04,0],)"
+      R"("PFR":[0.06,-0.04,0],"PN":[0,-0.04,-0.02],"PM":[0,-0.07,0],"PDN":[0,-0.11,0]}})";
+  const auto layout = ParseFaceLayoutJson(good, "f.json");
+  ASSERT_TRUE(layout.ok()) << ErrorOf(layout.status());
+  EXPECT_DOUBLE_EQ(layout.value().tracked_to_origin.z(), 0.05);
+  EXPECT_DOUBLE_EQ(layout.value().Offset(Region::kPLE).x(), -0.03);
+
+  std::string missing = good;
+  missing.replace(missing.find("\"PDN\":[0,-0.11,0]"), 17, "\"PXX\":[0,-0.11,0]");
+  EXPECT_NE(ErrorOf(ParseFaceLayoutJson(missing, "f.json").status()).find("f.json: regions.PXX"),
+            std::string::npos);
+  std::string far = good;
+  far.replace(far.find("[0,0.06,0]"), 10, "[0,6,0]");
+  EXPECT_NE(ErrorOf(ParseFaceLayoutJson(far, "f.json").status()).find("regions.PUP"),
+            std::string::npos);
+}
+
+TEST(TrackJson, FormatsNumbersDeterministically) {
+  EXPECT_EQ(FormatFixed(0.0, 6), "0");
+  EXPECT_EQ(FormatFixed(-0.0000001, 6), "0");
+  EXPECT_EQ(FormatFixed(1.5, 6), "1.5");
+  EXPECT_EQ(FormatFixed(-2.25, 4), "-2.25");
+  EXPECT_EQ(FormatFixed(76.4, 4), "76.4");
+  EXPECT_EQ(FormatFixed(30, 6), "30");
+}
+
+TEST(AtomicWrite, ReplacesWholeFilesAndLeavesNothingOnFailure) {
+  const testing::TempDir dir;
+  const std::string path = dir.Path("out.json");
+  ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
+  ASSERT_TRUE(WriteFileAtomically(path, "second").ok());
+  EXPECT_EQ(testing::ReadFile(path), "second");
+  EXPECT_FALSE(WriteFileAtomically(dir.Path("missing/out.json"), "x").ok());
+  EXPECT_FALSE(WriteFileAtomically(dir.Path(""), "x").ok());
+  size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.Path(""))) {
+    ++files;
+  }
+  EXPECT_EQ(files, 1u);  // no temporary left behind
+}
+
+}  // namespace
+}  // namespace gazebake::io

@@ -1,2 +1,0 @@
-#include <gtest/gtest.h>
-TEST(P, P) { EXPECT_TRUE(true); }

@@ -1,0 +1,361 @@
+#include "gazebake/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "gazebake_io/track_io.h"
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using testing::Bake;
+using testing::StillViewer;
+using testing::Walkaround;
+
+std::vector<GazeEvent> EventsOf(const GazeTrack& track, EventType type) {
+  std::vector<GazeEvent> out;
+  for (const GazeEvent& e : track.events) {
+    if (e.type == type) out.push_back(e);
+  }
+  return out;
+}
+
+bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].type != b[i].type || a[i].t0 != b[i].t0 || a[i].t1 != b[i].t1 ||
+        a[i].region != b[i].region || a[i].from != b[i].from || a[i].to != b[i].to ||
+        a[i].cause != b[i].cause || a[i].truncated != b[i].truncated) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The aim error (ACL-style named metric): the angle between where an eye points
+// in a frame and the direction from that eye to the centre of the region of the
+// fixation at that time, over fixation frames whose target is inside the eye range.
+struct AimError {
+  double worst_deg = 0.0;
+  double worst_t = 0.0;
+  size_t frames_checked = 0;
+};
+
+AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, double eye_range_deg) {
+  const ViewerTrajectory viewer(raw);
+  const FaceLayout layout = DefaultFaceLayout();
+  const CharacterHead character = DefaultCharacterHead();
+  const TrackFrames& f = track.frames;
+  AimError result;
+  size_t frame = 0;
+  for (const GazeEvent& fixation : EventsOf(track, EventType::kFixation)) {
+    if (!fixation.region) continue;
+    while (frame < f.size() && f.t[frame] < fixation.t0) ++frame;
+    for (size_t i = frame; i < f.size() && f.t[i] <= fixation.t1; ++i) {
+      const ViewerPose pose = viewer.Sample(f.t[i]);
+      const Vec3 target = pose.position + pose.rotation * (layout.tracked_to_origin +
+                                                           layout.Offset(*fixation.region));
+      const Quat head = character.body_rotation * f.head_rotation[i];
+      // Targets near or past the eye range are not reachable by the eyes alone
+      // (the range limits the gaze from the point between the eyes).
+      const Vec3 cyclopean =
+          character.head_pivot +
+          head * (0.5 * (character.left_eye_offset + character.right_eye_offset));
+      const Vec3 target_in_head = head.conjugate() * (target - cyclopean).normalized();
+      if (RadToDeg(AngleBetween(target_in_head, Vec3::UnitZ())) > eye_range_deg - 0.5) continue;
+      for (int eye = 0; eye < 2; ++eye) {
+        const Vec3 centre = character.head_pivot + head * (eye == 0 ? character.left_eye_offset
+                                                                    : character.right_eye_offset);
+        const Quat& local = eye == 0 ? f.left_eye_rotation[i] : f.right_eye_rotation[i];
+        const Vec3 wanted = (target - centre).normalized();
+        // Each eye has the range too: with near targets one eye reaches it first.
+        if (RadToDeg(AngleBetween(head.conjugate() * wanted, Vec3::UnitZ())) >
+            eye_range_deg - 0.5) {
+          continue;
+        }
+        const double error = RadToDeg(AngleBetween(head * (local * Vec3::UnitZ()), wanted));
+        ++result.frames_checked;
+        if (error > result.worst_deg) {
+          result.worst_deg = error;
+          result.worst_t = f.t[i];
+        }
+      }
+    }
+  }
+  return result;
+}
+
+TEST(Bake, SameInputsAndSeedGiveByteIdenticalTracks) {
+  const RawTrajectory raw = Walkaround();
+  io::TrackHeader header;
+  const std::string a = io::TrackToJson(Bake(PaperModel(), raw, 11), header);
+  const std::string b = io::TrackToJson(Bake(PaperModel(), raw, 11), header);
+  const std::string c = io::TrackToJson(Bake(PaperModel(), raw, 12), header);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Bake, EventTimesDoNotDependOnTheFrameRate) {
+  const RawTrajectory raw = Walkaround();
+  const GazeTrack at24 = Bake(PaperModel(), raw, 5, -1, 24);
+  const GazeTrack at30 = Bake(PaperModel(), raw, 5, -1, 30);
+  const GazeTrack at60 = Bake(PaperModel(), raw, 5, -1, 60);
+  EXPECT_TRUE(SameEvents(at24.events, at30.events));
+  EXPECT_TRUE(SameEvents(at30.events, at60.events));
+  EXPECT_EQ(at24.frames.size(), 40u * 24 + 1);
+  EXPECT_EQ(at60.frames.size(), 40u * 60 + 1);
+  // And the poses agree where the frames coincide (t = k / 6 s).
+  for (size_t k = 0; k < at30.frames.size(); k += 5) {
+    ASSERT_NEAR(at30.frames.eye_yaw_deg[k], at60.frames.eye_yaw_deg[2 * k], 1e-9);
+    ASSERT_NEAR(at30.frames.head_yaw_deg[k], at24.frames.head_yaw_deg[k * 4 / 5], 1e-9);
+  }
+}
+
+TEST(Bake, ChangingBlinkSettingsLeavesFixationsUnchanged) {
+  const RawTrajectory raw = Walkaround();
+  GazeModel other = PaperModel();
+  other.blinks.interval_mean_s = 2.0;
+  other.blinks.close_s = 0.1;
+  other.blinks.refractory_s = 1.0;
+  other.blinks.on_gaze_shift = false;
+  const GazeTrack a = Bake(PaperModel(), raw, 3);
+  const GazeTrack b = Bake(other, raw, 3);
+  EXPECT_TRUE(SameEvents(EventsOf(a, EventType::kFixation), EventsOf(b, EventType::kFixation)));
+  EXPECT_TRUE(SameEvents(EventsOf(a, EventType::kSaccade), EventsOf(b, EventType::kSaccade)));
+  EXPECT_FALSE(SameEvents(EventsOf(a, EventType::kBlink), EventsOf(b, EventType::kBlink)));
+  EXPECT_EQ(a.frames.eye_yaw_deg, b.frames.eye_yaw_deg);
+}
+
+TEST(Bake, EventsAreOrderedAndInsideTheBake) {
+  const GazeTrack track = Bake(PaperModel(), Walkaround(), 9);
+  double previous = -1;
+  for (const GazeEvent& e : track.events) {
+    ASSERT_GE(e.t0, previous);
+    ASSERT_LE(e.t0, e.t1);
+    ASSERT_GE(e.t0, 0.0);
+    ASSERT_LE(e.t1, 40.0);
+    previous = e.t0;
+  }
+  // Fixations and saccades alternate without gaps: each fixation starts where the
+  // saccade that reached it ends.
+  double gaze_time = 0.0;
+  for (const GazeEvent& e : track.events) {
+    if (e.type != EventType::kFixation && e.type != EventType::kSaccade) continue;
+    ASSERT_NEAR(e.t0, gaze_time, 1e-12);
+    gaze_time = e.t1;
+  }
+  EXPECT_DOUBLE_EQ(gaze_time, 40.0);
+}
+
+TEST(Bake, WalkingViewerTurnsTheHeadWithinLimitsAndBringsGazeShiftBlinks) {
+  const RawTrajectory raw = Walkaround();
+  const GazeModel model = PaperModel();
+  const GazeTrack track = Bake(model, raw, 1);
+  const auto& yaw = track.frames.head_yaw_deg;
+  const double max_yaw = *std::max_element(yaw.begin(), yaw.end());
+  const double min_yaw = *std::min_element(yaw.begin(), yaw.end());
+  // The viewer goes to 110 degrees left and 70 right.
+  EXPECT_NEAR(max_yaw, model.head.yaw_limit_deg, 1e-6);  // the neck reaches its limit
+  EXPECT_LT(min_yaw, -50.0);
+  EXPECT_GE(min_yaw, -model.head.yaw_limit_deg);
+  for (double pitch : track.frames.head_pitch_deg) {
+    ASSERT_LE(std::fabs(pitch), model.head.pitch_limit_deg);
+  }
+  EXPECT_GE(EventsOf(track, EventType::kHeadShift).size(), 3u);
+  size_t gaze_shift_blinks = 0;
+  for (const GazeEvent& blink : EventsOf(track, EventType::kBlink)) {
+    gaze_shift_blinks += blink.cause == BlinkCause::kGazeShift;
+  }
+  EXPECT_GE(gaze_shift_blinks, 2u);
+  // Eyes stay within their range even when the viewer is beyond the neck's reach.
+  for (size_t i = 0; i < track.frames.size(); ++i) {
+    const double angle = std::hypot(track.frames.eye_yaw_deg[i], track.frames.eye_pitch_deg[i]);
+    ASSERT_LE(RadToDeg(AngleBetween(YawPitchDirection({DegToRad(track.frames.eye_yaw_deg[i]),
+                                                       DegToRad(track.frames.eye_pitch_deg[i])}),
+                                    Vec3::UnitZ())),
+              model.eye_range_deg + 1e-9)
+        << "t=" << track.frames.t[i] << " " << angle;
+    for (const Quat* q :
+         {&track.frames.left_eye_rotation[i], &track.frames.right_eye_rotation[i]}) {
+      ASSERT_LE(RadToDeg(AngleBetween(*q * Vec3::UnitZ(), Vec3::UnitZ())),
+                model.eye_range_deg + 1e-9);
+    }
+  }
+}
+
+TEST(Bake, EyesPointAtTheFixatedRegion) {
+  const RawTrajectory raw = Walkaround();
+  const GazeModel model = PaperModel();
+  const GazeTrack track = Bake(model, raw, 2);
+  const AimError error = MeasureAimError(track, raw, model.eye_range_deg);
+  // Measured 0.034 degrees (seed 2): frames interpolate 1 ms steps of a moving
+  // viewer and head, and a frame just after a saccade's end can lie up to
+  // finish_threshold_deg (0.1) off.
+  EXPECT_GT(error.frames_checked, 1500u);
+  EXPECT_LT(error.worst_deg, 0.05) << "worst at t=" << error.worst_t;
+}
+
+TEST(Bake, StillViewerEyesPointAtTheRegionAlmostExactly) {
+  const RawTrajectory raw = StillViewer(30);
+  const GazeTrack track = Bake(PaperModel(), raw, 2);
+  const AimError error = MeasureAimError(track, raw, 20.0);
+  EXPECT_GT(error.frames_checked, 1000u);
+  // Bounded by finish_threshold_deg: a fixation starts once the saccade is that close.
+  EXPECT_LT(error.worst_deg, 0.1) << "worst at t=" << error.worst_t;
+}
+
+TEST(Bake, ConvergesOnNearTargets) {
+  // Each eye aims from its own centre: at 0.7 m the eyes turn inward.
+  RawTrajectory raw;
+  raw.keyframes.push_back({0.0, Vec3(0, 1.6, 0.7), Quat::Identity()});
+  raw.keyframes.push_back({5.0, Vec3(0, 1.6, 0.7), Quat::Identity()});
+  const GazeTrack track = Bake(FaceTrackingModel(), raw, 0);
+  const Vec3 left = track.frames.left_eye_rotation[10] * Vec3::UnitZ();
+  const Vec3 right = track.frames.right_eye_rotation[10] * Vec3::UnitZ();
+  // The left eye is at +X: it turns toward -X, the right eye toward +X.
+  EXPECT_LT(left.x(), 0.0);
+  EXPECT_GT(right.x(), 0.0);
+  EXPECT_NEAR(RadToDeg(AngleBetween(left, right)), RadToDeg(2 * std::atan(0.032 / 0.64)), 0.3);
+}
+
+TEST(Bake, TrajectoryWindowIsChecked) {
+  const ViewerTrajectory viewer(StillViewer(10));
+  BakeSpec spec;
+  spec.model = PaperModel();
+  spec.settings.start_s = 2;
+  spec.settings.duration_s = 9;
+  Status s = ValidateBake(spec, viewer);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("after the viewer trajectory ends"), std::string::npos);
+  spec.settings.start_s = -1;
+  spec.settings.duration_s = 2;
+  EXPECT_NE(ValidateBake(spec, viewer).message().find("before"), std::string::npos);
+  spec.settings.start_s = 0;
+  spec.settings.fps = 0;
+  EXPECT_NE(ValidateBake(spec, viewer).message().find("fps"), std::string::npos);
+  spec.settings.fps = 30;
+  spec.settings.duration_s = 0;
+  EXPECT_NE(ValidateBake(spec, viewer).message().find("duration"), std::string::npos);
+}
+
+TEST(Bake, StartOffsetBakesAWindow) {
+  const RawTrajectory raw = StillViewer(20);
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec;
+  spec.model = PaperModel();
+  spec.settings.start_s = 5;
+  spec.settings.duration_s = 2;
+  const GazeTrack track = RunBake(spec, viewer);
+  EXPECT_EQ(track.frames.size(), 61u);
+  EXPECT_DOUBLE_EQ(track.frames.t.front(), 5.0);
+  EXPECT_DOUBLE_EQ(track.frames.t.back(), 7.0);
+  EXPECT_DOUBLE_EQ(track.events.front().t0, 5.0);
+}
+
+// Simulation step error (named metric): the same bake at 1 kHz and 4 kHz
+// internal rate. Fixation durations are exact at any rate; a saccade's end is
+// solved exactly for a still target but integrated for a moving one, so saccade
+// durations differ by a fraction of a step. Absolute times accumulate those
+// differences, so the metric is per event.
+TEST(Bake, SimulationRateErrorIsSmall) {
+  const RawTrajectory raw = Walkaround();
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec;
+  spec.model = PaperModel();
+  spec.settings.seed = 4;
+  spec.settings.duration_s = 40;
+  const GazeTrack coarse = RunBake(spec, viewer);
+  spec.settings.simulation_rate_hz = 4000;
+  const GazeTrack fine = RunBake(spec, viewer);
+  const auto fixations_a = EventsOf(coarse, EventType::kFixation);
+  const auto fixations_b = EventsOf(fine, EventType::kFixation);
+  const size_t n = std::min(fixations_a.size(), fixations_b.size()) - 1;  // last is truncated
+  ASSERT_GT(n, 150u);
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(fixations_a[i].region, fixations_b[i].region);
+    ASSERT_NEAR(fixations_a[i].t1 - fixations_a[i].t0, fixations_b[i].t1 - fixations_b[i].t0, 1e-9);
+  }
+  const auto saccades_a = EventsOf(coarse, EventType::kSaccade);
+  const auto saccades_b = EventsOf(fine, EventType::kSaccade);
+  double worst = 0.0;
+  size_t worst_index = 0;
+  for (size_t i = 0; i + 1 < std::min(saccades_a.size(), saccades_b.size()); ++i) {
+    const double difference =
+        std::fabs((saccades_a[i].t1 - saccades_a[i].t0) - (saccades_b[i].t1 - saccades_b[i].t0));
+    if (difference > worst) {
+      worst = difference;
+      worst_index = i;
+    }
+  }
+  // Measured 4.4e-5 s: the saccade end is solved in closed form, so only the
+  // head pose under the eyes differs between rates.
+  EXPECT_LT(worst, 1e-4) << "worst saccade-duration difference " << worst << " s at saccade "
+                         << worst_index << " (t=" << saccades_a[worst_index].t0 << ")";
+}
+
+TEST(SimpleModel, CyclesNoseRightEyeLeftEyeWithTheStudysDurations) {
+  const GazeTrack track = Bake(SimpleModel(), StillViewer(30), 0);
+  const auto fixations = EventsOf(track, EventType::kFixation);
+  ASSERT_GT(fixations.size(), 40u);
+  const Region cycle[] = {Region::kPN, Region::kPRE, Region::kPLE};
+  const double durations[] = {0.45942, 0.40821, 0.40821};
+  for (size_t i = 0; i < fixations.size(); ++i) {
+    ASSERT_EQ(fixations[i].region, cycle[i % 3]) << i;
+    if (fixations[i].truncated) continue;
+    ASSERT_NEAR(fixations[i].t1 - fixations[i].t0, durations[i % 3], 1e-9) << i;
+  }
+}
+
+TEST(FaceTrackingModel, LooksOnlyAtTheNose) {
+  const GazeTrack track = Bake(FaceTrackingModel(), Walkaround(), 0);
+  const auto fixations = EventsOf(track, EventType::kFixation);
+  ASSERT_FALSE(fixations.empty());
+  for (const GazeEvent& e : fixations) EXPECT_EQ(e.region, Region::kPN);
+  EXPECT_TRUE(EventsOf(track, EventType::kSaccade).empty());
+}
+
+TEST(RandomModel, JumpsWithinRangeAtIntervalsUpToThreeSeconds) {
+  const GazeTrack track = Bake(RandomModel(), StillViewer(600), 0);
+  const auto fixations = EventsOf(track, EventType::kFixation);
+  ASSERT_GT(fixations.size(), 300u);
+  double sum = 0.0;
+  size_t complete = 0;
+  for (const GazeEvent& e : fixations) {
+    EXPECT_FALSE(e.region.has_value());
+    EXPECT_LE(std::fabs(RadToDeg(e.eye_rotation.yaw)), 20.0);
+    EXPECT_LE(std::fabs(RadToDeg(e.eye_rotation.pitch)), 20.0);
+    if (e.truncated) continue;
+    const double interval = e.t1 - e.t0;
+    ASSERT_GE(interval, 0.0);
+    ASSERT_LE(interval, 3.0);
+    sum += interval;
+    ++complete;
+  }
+  // Uniform on [0, 3]: mean 1.5, SD sqrt(0.75); 4 standard errors.
+  EXPECT_NEAR(sum / complete, 1.5, 4 * std::sqrt(0.75 / complete));
+  // Eyes reach the drawn rotation: frames cover yaw and pitch out toward 20 degrees.
+  const auto& yaw = track.frames.eye_yaw_deg;
+  EXPECT_GT(*std::max_element(yaw.begin(), yaw.end()), 15.0);
+  EXPECT_LT(*std::min_element(yaw.begin(), yaw.end()), -15.0);
+}
+
+TEST(RandomModel, HeadAlwaysFacesTheViewer) {
+  const RawTrajectory raw = Walkaround();
+  const GazeTrack track = Bake(RandomModel(), raw, 0);
+  const ViewerTrajectory viewer(raw);
+  // When the viewer is within the neck's reach and walking slowly, the head
+  // follows within a few degrees (t in [0, 8] s: in front, then walking left).
+  for (size_t i = 0; i < track.frames.size() && track.frames.t[i] < 8.0; ++i) {
+    const Vec3 face =
+        viewer.Sample(track.frames.t[i]).position +
+        viewer.Sample(track.frames.t[i]).rotation * DefaultFaceLayout().Offset(Region::kPN);
+    const YawPitch wanted = DirectionYawPitch(face - DefaultCharacterHead().head_pivot);
+    ASSERT_NEAR(track.frames.head_yaw_deg[i], RadToDeg(wanted.yaw), 6.0) << track.frames.t[i];
+  }
+}
+
+}  // namespace
+}  // namespace gazebake

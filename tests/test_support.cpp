@@ -1,0 +1,104 @@
+#include "test_support.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "gazebake_io/viewer_io.h"
+
+extern char** environ;
+
+namespace gazebake::testing {
+
+std::string SourcePath(const std::string& relative) {
+  return std::string(GAZEBAKE_SOURCE_DIR) + "/" + relative;
+}
+
+RawTrajectory StillViewer(double duration_s) {
+  RawTrajectory raw;
+  const Vec3 position(0.0, 1.65, 1.2);
+  raw.keyframes.push_back({0.0, position, Quat::Identity()});
+  raw.keyframes.push_back({duration_s, position, Quat::Identity()});
+  return raw;
+}
+
+RawTrajectory Walkaround() {
+  auto raw = io::ReadViewerFile(SourcePath("examples/walkaround.json"));
+  if (!raw.ok()) throw std::runtime_error(raw.status().message());
+  return raw.value();
+}
+
+GazeTrack Bake(const GazeModel& model, const RawTrajectory& raw, uint64_t seed, double duration_s,
+               double fps) {
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec;
+  spec.model = model;
+  spec.settings.seed = seed;
+  spec.settings.fps = fps;
+  spec.settings.start_s = viewer.StartTime();
+  spec.settings.duration_s = duration_s > 0 ? duration_s : viewer.EndTime() - viewer.StartTime();
+  const Status status = ValidateBake(spec, viewer);
+  if (!status.ok()) throw std::runtime_error(status.message());
+  return RunBake(spec, viewer);
+}
+
+TempDir::TempDir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "gazebake-test-XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code error;
+  std::filesystem::remove_all(path_, error);
+}
+
+void TempDir::Write(const std::string& name, const std::string& content) const {
+  std::ofstream out(path_ / name, std::ios::binary);
+  out << content;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+CliResult RunCli(const std::vector<std::string>& args) {
+  const TempDir capture;
+  const std::string out_path = capture.Path("stdout");
+  const std::string err_path = capture.Path("stderr");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  std::vector<std::string> argv_storage = {GAZEBAKE_CLI};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& arg : argv_storage) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  CliResult result;
+  if (posix_spawn(&pid, GAZEBAKE_CLI, &actions, nullptr, argv.data(), environ) != 0) {
+    posix_spawn_file_actions_destroy(&actions);
+    throw std::runtime_error("cannot start " GAZEBAKE_CLI);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = ReadFile(out_path);
+  result.err = ReadFile(err_path);
+  return result;
+}
+
+}  // namespace gazebake::testing

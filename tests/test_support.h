@@ -1,0 +1,44 @@
+#pragma once
+// Helpers shared by the tests: trajectories, temporary folders, running the CLI.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "gazebake/simulation.h"
+#include "gazebake/trajectory.h"
+
+namespace gazebake::testing {
+
+std::string SourcePath(const std::string& relative);
+
+// A viewer standing still 1.2 m in front of the default character, looking at it.
+RawTrajectory StillViewer(double duration_s);
+// examples/walkaround.json.
+RawTrajectory Walkaround();
+
+GazeTrack Bake(const GazeModel& model, const RawTrajectory& raw, uint64_t seed,
+               double duration_s = -1.0, double fps = 30.0);
+
+// A fresh, empty folder removed at destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::string Path(const std::string& name) const { return (path_ / name).string(); }
+  void Write(const std::string& name, const std::string& content) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs the gazebake binary with `args` (no shell quoting needed: each is passed as is).
+CliResult RunCli(const std::vector<std::string>& args);
+
+std::string ReadFile(const std::string& path);
+
+}  // namespace gazebake::testing
