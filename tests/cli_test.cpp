@@ -91,6 +91,9 @@ struct BadRun {
   std::string expected;           // in stderr
 };
 
+// gtest prints a parameter's bytes unless told how to name it.
+void PrintTo(const BadRun& run, std::ostream* os) { *os << run.name; }
+
 class CliBadInput : public ::testing::TestWithParam<BadRun> {};
 
 TEST_P(CliBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
