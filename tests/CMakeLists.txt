@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(gazebake_tests
   blink_test.cpp
+  fixation_sequence_test.cpp
   cli_test.cpp
   gaze_math_test.cpp
   head_motion_test.cpp

@@ -42,6 +42,7 @@ struct AimError {
   double worst_deg = 0.0;
   double worst_t = 0.0;
   size_t frames_checked = 0;
+  size_t frames_with_head_moving = 0;  // where the VOR keeps the gaze on the target
 };
 
 AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, double eye_range_deg) {
@@ -78,6 +79,9 @@ AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, doubl
         }
         const double error = RadToDeg(AngleBetween(head * (local * Vec3::UnitZ()), wanted));
         ++result.frames_checked;
+        if (i > 0 && std::fabs(f.head_yaw_deg[i] - f.head_yaw_deg[i - 1]) > 0.1) {
+          ++result.frames_with_head_moving;
+        }
         if (error > result.worst_deg) {
           result.worst_deg = error;
           result.worst_t = f.t[i];
@@ -195,6 +199,7 @@ TEST(Bake, EyesPointAtTheFixatedRegion) {
   // viewer and head, and a frame just after a saccade's end can lie up to
   // finish_threshold_deg (0.1) off.
   EXPECT_GT(error.frames_checked, 1500u);
+  EXPECT_GT(error.frames_with_head_moving, 100u);  // the head turns under resting eyes
   EXPECT_LT(error.worst_deg, 0.05) << "worst at t=" << error.worst_t;
 }
 

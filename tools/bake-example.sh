@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
-tools/build.sh build
+tools/build.sh build --target gazebake
 mkdir -p out
 ./build/baker/gazebake bake --viewer examples/walkaround.json --seed 1 --out out/walkaround_track.json
