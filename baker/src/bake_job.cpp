@@ -1,10 +1,12 @@
 #include "gazebake_io/bake_job.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "gazebake/simulation.h"
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
+#include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
@@ -19,10 +21,89 @@ std::string Lower(std::string s) {
 
 }  // namespace
 
+namespace {
+
+bool IsCharacterExtension(const std::string& extension) {
+  return extension == ".glb" || extension == ".vrm" || extension == ".gltf";
+}
+
+// The rig of a character: from the rig file, or detected; complete or an error.
+Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_path) {
+  if (!rig_path.empty()) return LoadRig(rig_path, character);
+  const RigDetection detection = DetectRig(character);
+  if (!detection.missing.empty()) {
+    std::string missing;
+    for (const std::string& part : detection.missing)
+      missing += (missing.empty() ? "" : ", ") + part;
+    return Status::Error(character.path + ": found no " + missing + " (looked for " +
+                         detection.rig.source +
+                         "); map them in a rig file with --rig (docs/characters.md), and see "
+                         "what was found with: gazebake inspect " +
+                         character.path);
+  }
+  return detection.rig;
+}
+
+// A .gltf written elsewhere needs the input's external files beside it.
+Status CopyExternalResources(const GltfCharacter& character, const std::string& out_path,
+                             std::vector<std::string>& warnings) {
+  namespace fs = std::filesystem;
+  const fs::path from_dir = fs::absolute(character.path).parent_path();
+  const fs::path to_dir = fs::absolute(out_path).parent_path();
+  std::error_code error;
+  if (fs::equivalent(from_dir, to_dir, error)) return Status::Ok();
+  for (const std::string& uri : ExternalResourceUris(character)) {
+    if (uri.find("..") != std::string::npos || (!uri.empty() && uri[0] == '/') ||
+        uri.find("%") != std::string::npos) {
+      return Status::Error(character.path + ": cannot copy the resource '" + uri +
+                           "' beside the output; write the output next to the input");
+    }
+    const fs::path source = from_dir / uri;
+    if (!fs::exists(source)) {
+      // Only images can be missing here (tinygltf loaded every buffer); the output
+      // refers to the file just as the input does.
+      warnings.push_back(source.string() +
+                         " is missing; the output refers to it as the input does");
+      continue;
+    }
+    Result<std::string> bytes = ReadTextFile(source.string());
+    if (!bytes.ok()) return bytes.status();
+    const fs::path target = to_dir / uri;
+    if (fs::exists(target)) {
+      Result<std::string> existing = ReadTextFile(target.string());
+      if (existing.ok() && existing.value() == bytes.value()) continue;
+      return Status::Error(target.string() + ": exists and differs from " +
+                           (from_dir / uri).string() + "; not overwritten");
+    }
+    if (fs::path(uri).has_parent_path()) fs::create_directories(target.parent_path(), error);
+    if (Status s = WriteFileAtomically(target.string(), bytes.value()); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   const std::string extension = Lower(std::filesystem::path(options.out_path).extension().string());
-  if (extension != ".json") {
-    return Status::Error(options.out_path + ": the output must be a track file ending in .json");
+  std::optional<GltfCharacter> character;
+  if (!options.character_path.empty()) {
+    if (SameFile(options.out_path, options.character_path)) {
+      return Status::Error(options.out_path + ": the output may not be the input character");
+    }
+    const std::string input_extension =
+        Lower(std::filesystem::path(options.character_path).extension().string());
+    if (IsCharacterExtension(extension) && (extension == ".gltf") != (input_extension == ".gltf")) {
+      return Status::Error(
+          options.out_path + ": write a " +
+          (input_extension == ".gltf" ? std::string(".gltf") : std::string(".glb or .vrm")) +
+          " for a " + input_extension + " character");
+    }
+  } else if (IsCharacterExtension(extension)) {
+    return Status::Error(options.out_path + ": baking into a character needs --character");
+  }
+  if (extension != ".json" && !IsCharacterExtension(extension)) {
+    return Status::Error(options.out_path +
+                         ": the output must be a track (.json) or a character (.glb, .vrm, .gltf)");
   }
   if (SameFile(options.out_path, options.viewer_path)) {
     return Status::Error(options.out_path + ": the output would overwrite the viewer file");
@@ -41,6 +122,24 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
     Result<FaceLayout> layout = LoadFaceLayout(options.face_layout_path);
     if (!layout.ok()) return layout.status();
     spec.layout = layout.value();
+  }
+  std::optional<Rig> rig;
+  if (!options.character_path.empty()) {
+    Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path);
+    if (!loaded.ok()) return loaded.status();
+    character = std::move(loaded).value();
+    Result<Rig> found = CharacterRig(*character, options.rig_path);
+    if (!found.ok()) return found.status();
+    rig = found.value();
+    spec.character = CharacterHeadFromRig(*character, *rig);
+    if (IsCharacterExtension(extension)) {
+      for (const std::string& name : character->animation_names) {
+        if (name == options.animation_name && !options.replace) {
+          return Status::Error(options.character_path + ": already has an animation named '" +
+                               name + "' (use --replace to replace it, or --animation-name)");
+        }
+      }
+    }
   }
   const ViewerTrajectory viewer(raw.value());
   BakeSettings& settings = spec.settings;
@@ -63,11 +162,35 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   header.start_s = settings.start_s;
   header.duration_s = settings.duration_s;
   header.simulation_rate_hz = settings.simulation_rate_hz;
-  if (Status s = WriteFileAtomically(options.out_path, TrackToJson(track, header)); !s.ok()) {
-    return s;
-  }
-
   BakeSummary summary;
+  std::string output;
+  if (extension == ".json") {
+    output = TrackToJson(track, header);
+  } else {
+    GazeAnimationOptions animation;
+    animation.name = options.animation_name;
+    animation.replace = options.replace;
+    animation.start_s = settings.start_s;
+    animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
+                            {"seed", header.seed},
+                            {"model", header.model_name},
+                            {"model_hash", header.model_hash},
+                            {"viewer_hash", header.viewer_hash},
+                            {"start_s", header.start_s},
+                            {"duration_s", header.duration_s},
+                            {"fps", header.fps}};
+    Result<std::string> baked = BakeGazeAnimation(*character, *rig, track.frames, animation);
+    if (!baked.ok()) return baked.status();
+    output = std::move(baked).value();
+    if (extension == ".gltf") {
+      if (Status s = CopyExternalResources(*character, options.out_path, summary.warnings);
+          !s.ok()) {
+        return s;
+      }
+    }
+  }
+  if (Status s = WriteFileAtomically(options.out_path, output); !s.ok()) return s;
+
   summary.frames = track.frames.size();
   summary.duration_s = settings.duration_s;
   for (const GazeEvent& event : track.events) {

@@ -5,6 +5,7 @@
 
 #include "gazebake/model.h"
 #include "gazebake_io/bake_job.h"
+#include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
 
 namespace {
@@ -41,7 +42,21 @@ int main(int argc, char** argv) {
       bake_command->add_option("--duration", duration_s, "Duration (s); default: to the end");
   bake_command->add_option("--face-layout", bake.face_layout_path,
                            "Face-layout file (viewer calibration)");
-  bake_command->add_option("--out", bake.out_path, "Output track (.json)")->required();
+  bake_command->add_option("--character", bake.character_path,
+                           "Character to bake into (.glb, .vrm, .gltf)");
+  bake_command->add_option("--rig", bake.rig_path, "Rig mapping file (default: detect)");
+  bake_command->add_option("--animation-name", bake.animation_name, "Name of the new animation")
+      ->capture_default_str();
+  bake_command->add_flag("--replace", bake.replace, "Replace an animation of the same name");
+  bake_command
+      ->add_option("--out", bake.out_path,
+                   "Output: a track (.json) or, with --character, a character (.glb, .vrm, .gltf)")
+      ->required();
+
+  std::string inspect_path;
+  CLI::App* inspect_command =
+      app.add_subcommand("inspect", "Show what gazebake finds in a character file");
+  inspect_command->add_option("file", inspect_path, "Character (.glb, .vrm, .gltf)")->required();
 
   std::string model_name;
   CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
@@ -65,9 +80,18 @@ int main(int argc, char** argv) {
     const auto summary = gazebake::io::RunBakeJob(bake);
     if (!summary.ok()) return Fail(summary.status().message());
     const auto& s = summary.value();
+    for (const std::string& warning : s.warnings)
+      std::cerr << "gazebake: warning: " << warning << "\n";
     std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
                 bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
                 s.head_shifts);
+    return 0;
+  }
+  if (inspect_command->parsed()) {
+    const auto character = gazebake::io::LoadGltfCharacter(inspect_path);
+    if (!character.ok()) return Fail(character.status().message());
+    const auto detection = gazebake::io::DetectRig(character.value());
+    std::cout << gazebake::io::InspectReport(character.value(), detection);
     return 0;
   }
   if (model_show->parsed()) {

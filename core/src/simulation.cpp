@@ -118,6 +118,13 @@ HeadPose Simulator::PoseFor(YawPitch head) const {
   HeadPose pose;
   pose.world = character.body_rotation * YawPitchRotation(head);
   pose.pivot = character.head_pivot;
+  if (character.neck_share > 0.0) {
+    // The neck's part of the head's rotation, as a rotation in the world.
+    const Quat head_in_world = pose.world * character.body_rotation.conjugate();
+    const Quat neck_in_world = Quat::Identity().slerp(character.neck_share, head_in_world);
+    pose.pivot =
+        character.neck_pivot + neck_in_world * (character.head_pivot - character.neck_pivot);
+  }
   pose.left_eye = pose.pivot + pose.world * character.left_eye_offset;
   pose.right_eye = pose.pivot + pose.world * character.right_eye_offset;
   pose.cyclopean = 0.5 * (pose.left_eye + pose.right_eye);
@@ -429,6 +436,13 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   if (Status s = ValidateModel(spec.model); !s.ok()) return Status::Error("model: " + s.message());
   if (Status s = ValidateFaceLayout(spec.layout); !s.ok()) {
     return Status::Error("face layout: " + s.message());
+  }
+  const CharacterHead& character = spec.character;
+  if (!(character.neck_share >= 0.0 && character.neck_share <= 1.0)) {
+    return Status::Error("neck share: outside [0, 1]");
+  }
+  if ((character.left_eye_offset - character.right_eye_offset).norm() < 1e-4) {
+    return Status::Error("character: the eyes are at the same place");
   }
   const BakeSettings& settings = spec.settings;
   if (!std::isfinite(settings.fps) || settings.fps < 1.0 || settings.fps > 1000.0) {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gazebake/status.h"
 
@@ -17,7 +18,13 @@ struct BakeOptions {
   double fps = 30.0;
   std::optional<double> start_s;     // default: the trajectory's start
   std::optional<double> duration_s;  // default: to the trajectory's end
-  std::string out_path;
+  // A character (.glb, .gltf, .vrm): its rest pose places the head and eyes, and
+  // an --out of the same kind gets the gaze animation.
+  std::string character_path;
+  std::string rig_path;  // empty: detect the rig
+  std::string animation_name = "gaze";
+  bool replace = false;
+  std::string out_path;  // .json: a track; .glb/.vrm/.gltf: the character with the animation
 };
 
 struct BakeSummary {
@@ -26,6 +33,7 @@ struct BakeSummary {
   size_t blinks = 0;
   size_t head_shifts = 0;
   double duration_s = 0.0;
+  std::vector<std::string> warnings;  // for the user; the bake succeeded
 };
 
 // On error nothing is written and an existing output is unchanged.

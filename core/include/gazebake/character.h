@@ -13,6 +13,11 @@ struct CharacterHead {
   // The character's left is +X.
   Vec3 left_eye_offset = Vec3(0.032, 0.08, 0.07);
   Vec3 right_eye_offset = Vec3(-0.032, 0.08, 0.07);
+  // Optional neck: when neck_share > 0 the neck turns by that fraction of the
+  // head's rotation about neck_pivot, carrying the head pivot with it, and the
+  // head turns the rest.
+  Vec3 neck_pivot = Vec3(0.0, 1.45, 0.0);
+  double neck_share = 0.0;
 };
 
 // A character standing at the origin, facing +Z, eyes 1.60 m above the ground.

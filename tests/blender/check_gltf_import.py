@@ -1,0 +1,106 @@
+"""Run inside Blender: imports a baked glTF with Blender's own importer and checks
+that the gaze animation arrived: rotation keys on the eye and head nodes and keys
+on the blink shape key, at the frames the animation's times give.
+
+    blender -b --factory-startup --python check_gltf_import.py -- FILE.glb EXPECT.json
+
+EXPECT.json: {"animation": "gaze", "nodes": ["LeftEye", ...], "shape_key": "Blink",
+              "times": [t0, t1, ...]} (seconds). Exit status 0 when all holds.
+"""
+import json
+import sys
+
+import numpy
+
+# Debian's Blender 3.4 importer still calls numpy.bool, which current numpy removed.
+if not hasattr(numpy, "bool"):
+    numpy.bool = bool
+
+import bpy  # noqa: E402
+
+
+def fail(message):
+    print("FAIL: " + message)
+    sys.stdout.flush()
+    sys.exit(1)
+
+
+def main():
+    args = sys.argv[sys.argv.index("--") + 1:]
+    path, expect_path = args[0], args[1]
+    with open(expect_path) as f:
+        expect = json.load(f)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    result = bpy.ops.import_scene.gltf(filepath=path)
+    if result != {"FINISHED"}:
+        fail("import returned %s" % result)
+    fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
+    times = expect["times"]
+    expected_frames = [t * fps for t in times]
+
+    def check_keys(fcurves, what):
+        if not fcurves:
+            fail("no curves for " + what)
+        for curve in fcurves:
+            frames = [k.co.x for k in curve.keyframe_points]
+            if len(frames) != len(expected_frames):
+                fail("%s %s: %d keys, expected %d" % (what, curve.data_path, len(frames), len(expected_frames)))
+            # Blender may offset all keys by a constant (its start frame); the spacing must match.
+            offset = frames[0] - expected_frames[0]
+            worst = max(abs(f - e - offset) for f, e in zip(frames, expected_frames))
+            if worst > 1e-3:
+                fail("%s %s: key times differ by up to %g frames" % (what, curve.data_path, worst))
+        return len(fcurves)
+
+    for name in expect["nodes"]:
+        obj = bpy.data.objects.get(name)
+        if obj is None:
+            fail("no object named " + name)
+        anim = obj.animation_data
+        if anim is None or anim.action is None:
+            # The importer may keep the action in an NLA track.
+            actions = [s.action for t in (anim.nla_tracks if anim else []) for s in t.strips]
+            action = next((a for a in actions if a and expect["animation"] in a.name), None)
+        else:
+            action = anim.action
+        if action is None:
+            fail("no action on " + name)
+        curves = [c for c in action.fcurves if c.data_path == "rotation_quaternion"]
+        if len(curves) != 4:
+            fail("%s: %d rotation_quaternion curves, expected 4" % (name, len(curves)))
+        check_keys(curves, name)
+        # The eyes really move: their rotation is not constant.
+        values = [k.co.y for c in curves for k in c.keyframe_points]
+        if max(values) - min(values) < 1e-3:
+            fail(name + ": rotation keys are constant")
+        print("ok: %s action %s, %d keys" % (name, action.name, len(curves[0].keyframe_points)))
+
+    if expect.get("shape_key"):
+        found = False
+        for mesh in bpy.data.meshes:
+            keys = mesh.shape_keys
+            if keys is None or expect["shape_key"] not in keys.key_blocks:
+                continue
+            anim = keys.animation_data
+            action = anim.action if anim else None
+            if action is None and anim:
+                actions = [s.action for t in anim.nla_tracks for s in t.strips]
+                action = actions[0] if actions else None
+            if action is None:
+                continue
+            path = 'key_blocks["%s"].value' % expect["shape_key"]
+            curves = [c for c in action.fcurves if c.data_path == path]
+            check_keys(curves, mesh.name + " " + path)
+            values = [k.co.y for k in curves[0].keyframe_points]
+            if max(values) < 0.5:
+                fail("the blink never closes the eyes (max %g)" % max(values))
+            print("ok: shape key %s on %s, %d keys" % (expect["shape_key"], mesh.name, len(values)))
+            found = True
+        if not found:
+            fail("no animated shape key " + expect["shape_key"])
+    print("PASS")
+    sys.stdout.flush()
+    sys.exit(0)
+
+
+main()
