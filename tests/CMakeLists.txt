@@ -6,6 +6,7 @@ add_executable(gazebake_tests
   fixation_sequence_test.cpp
   cli_test.cpp
   gaze_math_test.cpp
+  gltf_test.cpp
   head_motion_test.cpp
   io_test.cpp
   model_test.cpp

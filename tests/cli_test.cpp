@@ -157,7 +157,7 @@ INSTANTIATE_TEST_SUITE_P(
                "does not exist"},
         BadRun{"WrongOutputExtension",
                {"bake", "--viewer", kWalk, "--out", "{dir}/out.txt"},
-               "must be a track file ending in .json"},
+               "the output must be a track (.json)"},
         BadRun{"DurationPastTheEnd",
                {"bake", "--viewer", kWalk, "--duration", "100", "--out", "{dir}/out.json"},
                "after the viewer trajectory ends"},

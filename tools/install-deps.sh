@@ -1,16 +1,32 @@
 #!/usr/bin/env bash
-# Installs the Debian packages gazebake builds and tests with, if any is missing.
+# Installs what gazebake builds with, if anything is missing; with --test, also
+# what its tests use (Blender and numpy for Blender's glTF importer, Node.js and
+# the Khronos glTF-Validator from npm).
 set -euo pipefail
+with_tests=0
+if [ "${1:-}" = "--test" ]; then with_tests=1; fi
 packages=(cmake ninja-build g++ clang-format
           libeigen3-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev
           libgtest-dev libbenchmark-dev)
+if [ $with_tests -eq 1 ]; then
+  packages+=(blender python3-numpy)
+  command -v node >/dev/null 2>&1 || packages+=(nodejs)
+  command -v npm >/dev/null 2>&1 || packages+=(npm)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
-echo "installing: ${missing[*]}"
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-$sudo apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+# The Khronos glTF-Validator (npm gltf-validator), pinned by tools/validator/package-lock.json.
+validator="$(dirname "$0")/validator"
+if [ $with_tests -eq 1 ] && [ ! -d "$validator/node_modules/gltf-validator" ]; then
+  echo "installing: gltf-validator (npm)"
+  (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi
