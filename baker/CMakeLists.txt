@@ -5,6 +5,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 add_library(gazebake_io
   src/bake_job.cpp
   src/gltf_character.cpp
+  src/gltf_viewer.cpp
   src/tinygltf_impl.cpp
   src/face_layout_io.cpp
   src/file_io.cpp

@@ -90,7 +90,7 @@ TEST(ViewerJson, RejectsBadInputNamingTheField) {
 }
 
 TEST(ViewerFile, UnknownExtensionAndMissingFile) {
-  EXPECT_NE(ErrorOf(ReadViewerFile("walk.txt").status()).find("unknown viewer format"),
+  EXPECT_NE(ErrorOf(ReadViewerFile("walk.dat").status()).find("unknown viewer format"),
             std::string::npos);
   EXPECT_NE(ErrorOf(ReadViewerFile("/nonexistent/walk.csv").status()).find("/nonexistent/walk.csv"),
             std::string::npos);
@@ -217,6 +217,131 @@ TEST(AtomicWrite, ReplacesWholeFilesAndLeavesNothingOnFailure) {
     ++files;
   }
   EXPECT_EQ(files, 1u);  // no temporary left behind
+}
+
+}  // namespace
+}  // namespace gazebake::io
+
+namespace gazebake::io {
+namespace {
+
+const std::string kCorbillon = testing::SourcePath("../shared/data/hmd-corbillon-mmsys18");
+
+TEST(CorbillonTrace, EulerAndQuaternionFilesGiveTheSameViewer) {
+  ViewerSource euler;
+  euler.path = kCorbillon + "/user1_euler.txt";
+  ViewerSource quaternion;
+  quaternion.path = kCorbillon + "/user1_quaternion.txt";
+  const auto a = ReadViewer(euler);
+  const auto b = ReadViewer(quaternion);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  ASSERT_EQ(a.value().keyframes.size(), 16053u);
+  ASSERT_EQ(a.value().keyframes.size(), b.value().keyframes.size());
+  double worst = 0.0;
+  for (size_t i = 0; i < a.value().keyframes.size(); ++i) {
+    worst = std::max(
+        worst, a.value().keyframes[i].rotation.angularDistance(b.value().keyframes[i].rotation));
+    ASSERT_EQ(a.value().keyframes[i].position, Vec3(0, 1.65, 1.2));
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(CorbillonTrace, MapsItsFrameOntoTheViewers) {
+  // Identity looks along the trace's +X, which is the viewer's -Z; a turn to the
+  // left about the trace's +Z (up) is a turn about +Y.
+  const double s = std::sqrt(0.5);
+  const auto raw = ParseCorbillonTrace("timestamp viewpoint w x y z\n0 0 1 0 0 0\n1 0 " +
+                                           std::to_string(s) + " 0 0 " + std::to_string(s) + "\n",
+                                       "t.txt", Vec3(1, 2, 3));
+  ASSERT_TRUE(raw.ok()) << raw.status().message();
+  EXPECT_NEAR(raw.value().keyframes[0].rotation.angularDistance(Quat::Identity()), 0.0, 1e-12);
+  const Vec3 forward = raw.value().keyframes[1].rotation * -Vec3::UnitZ();
+  EXPECT_NEAR((forward - Vec3(-1, 0, 0)).norm(), 0.0, 1e-6);  // the viewer's left
+  EXPECT_EQ(raw.value().keyframes[1].position, Vec3(1, 2, 3));
+}
+
+TEST(CorbillonTrace, RejectsBadInputNamingTheLine) {
+  EXPECT_NE(ErrorOf(ParseCorbillonTrace("t w x y z\n", "t.txt", Vec3::Zero()).status())
+                .find("t.txt:1: expected the header"),
+            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(ParseCorbillonTrace("timestamp viewpoint w x y z\n0 0 1 0 0\n", "t.txt", Vec3::Zero())
+                  .status())
+          .find("t.txt:2: expected 6 values"),
+      std::string::npos);
+  EXPECT_NE(ErrorOf(ParseCorbillonTrace("timestamp viewpoint w x y z\n0 0 1 0 q 0\n", "t.txt",
+                                        Vec3::Zero())
+                        .status())
+                .find("t.txt:2: column y: 'q' is not a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(ParseCorbillonTrace("timestamp viewpoint w x y z\n0 0 0 0 0 0\n", "t.txt",
+                                        Vec3::Zero())
+                        .status())
+                .find("t.txt:2: rotation is a zero quaternion"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(ParseCorbillonTrace("timestamp viewpoint w x y z\n1 0 1 0 0 0\n0.5 0 1 0 0 0\n",
+                                        "t.txt", Vec3::Zero())
+                        .status())
+                .find("t.txt:3: time 0.5"),
+            std::string::npos);
+}
+
+TEST(UnityConvention, MirrorsPositionsAndRotationsInZ) {
+  const testing::TempDir dir;
+  const double s = std::sin(DegToRad(15)), c = std::cos(DegToRad(15));
+  dir.Write("u.csv", "t,px,py,pz,qx,qy,qz,qw\n0,1,2,3,0," + std::to_string(s) + ",0," +
+                         std::to_string(c) + "\n");
+  ViewerSource source;
+  source.path = dir.Path("u.csv");
+  source.convention = ViewerConvention::kUnity;
+  const auto raw = ReadViewer(source);
+  ASSERT_TRUE(raw.ok()) << raw.status().message();
+  EXPECT_EQ(raw.value().keyframes[0].position, Vec3(1, 2, -3));
+  // Unity's camera looks along +Z; turned 30 degrees about +Y it looks toward +X, which
+  // mirrored is still +X; gazebake's viewer looks along -Z, so it turned -30 degrees.
+  const Vec3 forward = raw.value().keyframes[0].rotation * -Vec3::UnitZ();
+  EXPECT_NEAR((forward - Vec3(std::sin(DegToRad(30)), 0, -std::cos(DegToRad(30)))).norm(), 0.0,
+              1e-6);
+}
+
+TEST(GltfViewer, FollowsAnAnimatedCameraNode) {
+  ViewerSource source;
+  source.path = testing::SourcePath("examples/camera_orbit.gltf");
+  source.node = "ViewerCamera";
+  const auto raw = ReadViewer(source);
+  ASSERT_TRUE(raw.ok()) << raw.status().message();
+  const auto& keys = raw.value().keyframes;
+  ASSERT_EQ(keys.size(), 20u * 60 + 1);
+  EXPECT_NEAR((keys.front().position - Vec3(0, 1.7, 1.3)).norm(), 0.0, 1e-6);
+  // At t = 9 s the camera is 60 degrees to the character's left, looking at it.
+  const ViewerPose at9 = ViewerTrajectory(raw.value()).Sample(9.0);
+  EXPECT_NEAR(RadToDeg(std::atan2(at9.position.x(), at9.position.z())), 60.0, 1e-3);
+  const Vec3 forward = at9.rotation * -Vec3::UnitZ();
+  const Vec3 to_character = (Vec3(0, 1.6, 0) - at9.position).normalized();
+  EXPECT_LT(RadToDeg(AngleBetween(forward, to_character)), 0.01);
+}
+
+TEST(GltfViewer, RejectsMissingNodesAndAnimations) {
+  ViewerSource source;
+  source.path = testing::SourcePath("examples/camera_orbit.gltf");
+  EXPECT_NE(ErrorOf(ReadViewer(source).status()).find("needs --viewer-node"), std::string::npos);
+  source.node = "Nope";
+  EXPECT_NE(ErrorOf(ReadViewer(source).status()).find("no node named 'Nope'"), std::string::npos);
+  source.node = "ViewerCamera";
+  source.animation = "spin";
+  EXPECT_NE(ErrorOf(ReadViewer(source).status()).find("no animation named 'spin'"),
+            std::string::npos);
+  ViewerSource csv;
+  csv.path = testing::SourcePath("examples/still_viewer.csv");
+  csv.node = "ViewerCamera";
+  EXPECT_NE(ErrorOf(ReadViewer(csv).status()).find("--viewer-node applies to .glb/.gltf"),
+            std::string::npos);
+  ViewerSource unity;
+  unity.path = kCorbillon + "/user1_euler.txt";
+  unity.convention = ViewerConvention::kUnity;
+  EXPECT_NE(ErrorOf(ReadViewer(unity).status()).find("Unity convention applies to .csv and .json"),
+            std::string::npos);
 }
 
 }  // namespace

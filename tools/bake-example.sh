@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The main job on the bundled example: install what is missing, build, and bake
-# a gaze track for a viewer walking around the character.
+# gaze for a viewer walking around the bundled demo character, into a copy of
+# the character (GLB) and into a neutral track (JSON).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
 tools/build.sh build --target gazebake
 mkdir -p out
-./build/baker/gazebake bake --viewer examples/walkaround.json --seed 1 --out out/walkaround_track.json
+./build/baker/gazebake bake --character examples/character/demo_head.glb \
+  --viewer examples/walkaround.json --seed 1 --out out/demo_head_gaze.glb
+./build/baker/gazebake bake --character examples/character/demo_head.glb \
+  --viewer examples/walkaround.json --seed 1 --out out/demo_head_gaze_track.json

@@ -108,10 +108,12 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (SameFile(options.out_path, options.viewer_path)) {
     return Status::Error(options.out_path + ": the output would overwrite the viewer file");
   }
-  if (Status s = CheckViewerExtension(options.viewer_path); !s.ok()) return s;
+  ViewerSource viewer_source = options.viewer;
+  viewer_source.path = options.viewer_path;
+  if (Status s = CheckViewerSource(viewer_source); !s.ok()) return s;
   Result<std::string> viewer_text = ReadTextFile(options.viewer_path);
   if (!viewer_text.ok()) return viewer_text.status();
-  Result<RawTrajectory> raw = ParseViewerText(viewer_text.value(), options.viewer_path);
+  Result<RawTrajectory> raw = ParseViewerBytes(viewer_text.value(), viewer_source);
   if (!raw.ok()) return raw.status();
   Result<GazeModel> model = LoadModel(options.model);
   if (!model.ok()) return model.status();

@@ -28,8 +28,25 @@ int main(int argc, char** argv) {
   double start_s = 0.0;
   double duration_s = 0.0;
   CLI::App* bake_command = app.add_subcommand("bake", "Bake a gaze track for a viewer trajectory");
-  bake_command->add_option("--viewer", bake.viewer_path, "Viewer trajectory (.csv or .json)")
+  bake_command
+      ->add_option("--viewer", bake.viewer_path,
+                   "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene")
       ->required();
+  std::string viewer_convention = "gazebake";
+  std::vector<double> viewer_position;
+  bake_command
+      ->add_option("--viewer-convention", viewer_convention,
+                   "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
+      ->check(CLI::IsMember({"gazebake", "unity"}))
+      ->capture_default_str();
+  bake_command
+      ->add_option("--viewer-position", viewer_position,
+                   "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
+      ->expected(3);
+  bake_command->add_option("--viewer-node", bake.viewer.node,
+                           "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
+  bake_command->add_option("--viewer-animation", bake.viewer.animation,
+                           "For a .glb/.gltf viewer: the animation (default: the first moving it)");
   bake_command
       ->add_option("--model", bake.model,
                    "Model preset (paper, simple, face-tracking, random) or model file")
@@ -76,6 +93,12 @@ int main(int argc, char** argv) {
 
   if (bake_command->parsed()) {
     if (*start_option) bake.start_s = start_s;
+    if (viewer_convention == "unity")
+      bake.viewer.convention = gazebake::io::ViewerConvention::kUnity;
+    if (viewer_position.size() == 3) {
+      bake.viewer.position =
+          gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);
+    }
     if (*duration_option) bake.duration_s = duration_s;
     const auto summary = gazebake::io::RunBakeJob(bake);
     if (!summary.ok()) return Fail(summary.status().message());

@@ -1,9 +1,13 @@
 #include "gazebake_io/viewer_io.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <string_view>
+#include <vector>
 
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/json_fields.h"
@@ -135,26 +139,136 @@ Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string
   return raw;
 }
 
-Status CheckViewerExtension(const std::string& path) {
-  const std::string extension = Lower(std::filesystem::path(path).extension().string());
-  if (extension == ".csv" || extension == ".json") return Status::Ok();
-  return Status::Error(path + ": unknown viewer format '" + extension +
-                       "' (use .csv or .json; see docs/viewer-formats.md)");
+namespace {
+
+std::string ExtensionOf(const std::string& path) {
+  return Lower(std::filesystem::path(path).extension().string());
 }
 
-Result<RawTrajectory> ParseViewerText(const std::string& text, const std::string& path) {
-  if (Status s = CheckViewerExtension(path); !s.ok()) return s;
-  if (Lower(std::filesystem::path(path).extension().string()) == ".csv") {
-    return ParseViewerCsv(text, path);
+// Unity is left-handed (+Z forward); mirroring in Z maps it to gazebake's frame,
+// where the viewer looks along -Z: p -> (x, y, -z), q -> (-x, -y, z, w).
+void MirrorUnity(RawTrajectory& raw) {
+  for (ViewerKeyframe& key : raw.keyframes) {
+    key.position.z() = -key.position.z();
+    key.rotation = Quat(key.rotation.w(), -key.rotation.x(), -key.rotation.y(), key.rotation.z());
   }
-  return ParseViewerJson(text, path);
 }
 
-Result<RawTrajectory> ReadViewerFile(const std::string& path) {
-  if (Status s = CheckViewerExtension(path); !s.ok()) return s;
-  Result<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  return ParseViewerText(text.value(), path);
+// Corbillon et al.'s quaternions are head-to-world rotations in a frame with +X
+// forward, +Y left, +Z up (identity: looking along +X). gazebake's viewer looks
+// along -Z with +Y up and +X right, so forward -> -Z, left -> -X, up -> +Y:
+// the same rotation in gazebake's frame is (w, -y, z, -x).
+Quat FromCorbillonQuaternion(double w, double x, double y, double z) {
+  return Quat(w, -y, z, -x).normalized();
+}
+
+// The trace's euler file holds the same rotations: its angles (a, b, c) satisfy
+// (-x, -y, z, w) = Rx(a) Rz(b) Ry(c) for the quaternion file's (w, x, y, z)
+// (checked on the recording to 1e-15).
+Quat FromCorbillonEuler(double a, double b, double c) {
+  const Quat mirrored = Quat(Eigen::AngleAxisd(a, Vec3::UnitX())) *
+                        Quat(Eigen::AngleAxisd(b, Vec3::UnitZ())) *
+                        Quat(Eigen::AngleAxisd(c, Vec3::UnitY()));
+  return FromCorbillonQuaternion(mirrored.w(), -mirrored.x(), -mirrored.y(), mirrored.z());
+}
+
+}  // namespace
+
+Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::string& source,
+                                          const Vec3& position) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) return Status::Error(source + ": empty file");
+  std::istringstream header_stream(line);
+  std::vector<std::string> header;
+  for (std::string word; header_stream >> word;) header.push_back(word);
+  const bool euler =
+      header == std::vector<std::string>{"timestamp", "viewpoint", "yaw", "pitch", "roll"};
+  const bool quaternion =
+      header == std::vector<std::string>{"timestamp", "viewpoint", "w", "x", "y", "z"};
+  if (!euler && !quaternion) {
+    return Status::Error(source +
+                         ":1: expected the header 'timestamp viewpoint yaw pitch roll' or "
+                         "'timestamp viewpoint w x y z'");
+  }
+  const size_t columns = header.size();
+  RawTrajectory raw;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string where = source + ":" + std::to_string(line_number);
+    std::istringstream fields(line);
+    std::vector<std::string> words;
+    for (std::string word; fields >> word;) words.push_back(word);
+    if (words.empty()) continue;
+    if (words.size() != columns) {
+      return Status::Error(where + ": expected " + std::to_string(columns) + " values, got " +
+                           std::to_string(words.size()));
+    }
+    std::vector<double> values(columns);
+    for (size_t i = 0; i < columns; ++i) {
+      if (!ParseDouble(words[i], values[i])) {
+        return Status::Error(where + ": column " + header[i] + ": '" + words[i] +
+                             "' is not a number");
+      }
+    }
+    ViewerKeyframe key;
+    key.t = values[0];
+    key.position = position;
+    if (euler) {
+      key.rotation = FromCorbillonEuler(values[2], values[3], values[4]);
+    } else {
+      if (Quat(values[2], values[3], values[4], values[5]).norm() < 1e-6) {
+        return Status::Error(where + ": rotation is a zero quaternion");
+      }
+      key.rotation = FromCorbillonQuaternion(values[2], values[3], values[4], values[5]);
+    }
+    raw.keyframes.push_back(key);
+    raw.source_lines.push_back(where);
+  }
+  if (raw.keyframes.empty()) return Status::Error(source + ": no samples after the header");
+  if (Status s = ValidateTrajectory(raw); !s.ok()) return s;
+  return raw;
+}
+
+Status CheckViewerSource(const ViewerSource& source) {
+  const std::string extension = ExtensionOf(source.path);
+  const bool text = extension == ".csv" || extension == ".json";
+  const bool gltf = extension == ".glb" || extension == ".gltf";
+  if (!text && !gltf && extension != ".txt") {
+    return Status::Error(source.path + ": unknown viewer format '" + extension +
+                         "' (use .csv, .json, .txt or .glb/.gltf; see docs/viewer-formats.md)");
+  }
+  if (source.convention == ViewerConvention::kUnity && !text) {
+    return Status::Error(source.path + ": the Unity convention applies to .csv and .json viewers");
+  }
+  if (gltf && source.node.empty()) {
+    return Status::Error(source.path + ": a glTF viewer needs --viewer-node (the node to follow)");
+  }
+  if (!gltf && !source.node.empty()) {
+    return Status::Error(source.path + ": --viewer-node applies to .glb/.gltf viewers only");
+  }
+  return Status::Ok();
+}
+
+Result<RawTrajectory> ParseViewerBytes(const std::string& bytes, const ViewerSource& source) {
+  if (Status s = CheckViewerSource(source); !s.ok()) return s;
+  const std::string extension = ExtensionOf(source.path);
+  if (extension == ".txt") return ParseCorbillonTrace(bytes, source.path, source.position);
+  if (extension == ".glb" || extension == ".gltf") return ParseGltfViewer(bytes, source);
+  Result<RawTrajectory> raw = extension == ".csv" ? ParseViewerCsv(bytes, source.path)
+                                                  : ParseViewerJson(bytes, source.path);
+  if (!raw.ok() || source.convention != ViewerConvention::kUnity) return raw;
+  RawTrajectory mirrored = std::move(raw).value();
+  MirrorUnity(mirrored);
+  return mirrored;
+}
+
+Result<RawTrajectory> ReadViewer(const ViewerSource& source) {
+  if (Status s = CheckViewerSource(source); !s.ok()) return s;
+  Result<std::string> bytes = ReadTextFile(source.path);
+  if (!bytes.ok()) return bytes.status();
+  return ParseViewerBytes(bytes.value(), source);
 }
 
 }  // namespace gazebake::io

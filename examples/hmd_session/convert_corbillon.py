@@ -1,17 +1,16 @@
 #!/usr/bin/env python3
 """Convert a Corbillon et al. (MMSys'18) navigation trace into a gazebake viewer CSV.
 
-Input: the trace's euler file, `timestamp viewpoint x y z`, Unity eulerAngles in
-radians (the file's header says "yaw pitch roll", but the columns are Unity's
-eulerAngles x (pitch), y (heading), z (roll): the heading is the second angle).
-Unity is left-handed (+Z forward); gazebake is right-handed with the viewer
-looking along its -Z, so each rotation is mirrored in Z:
-    q_unity = Ry(y) Rx(x) Rz(z)   ->   q = Ry(-y) Rx(-x) Rz(z).
-The trace is orientation only: the head stays at --position. The heading is
-re-centred on its circular mean so the viewer faces the character on average
-(the recording watched a 360-degree video, not our character).
+Input: the trace's quaternion file, `timestamp viewpoint w x y z`: head-to-world
+rotations in a frame with +X forward, +Y left, +Z up. gazebake's viewer looks
+along -Z with +Y up and +X right, so the same rotation there is (w, -y, z, -x)
+(gazebake reads these files directly too; see docs/viewer-formats.md).
+The trace is orientation only: the head stays at --position. Unlike gazebake's
+reader, this script re-centres the heading on its circular mean, so that the
+viewer faces the character on average (the recording watched a 360-degree
+video, not our character).
 
-Usage: convert_corbillon.py user1_euler.txt > session.csv
+Usage: convert_corbillon.py user1_quaternion.txt > user1_session.csv
 """
 import argparse
 import math
@@ -27,40 +26,47 @@ def quat_mul(a, b):
             aw * bw - ax * bx - ay * by - az * bz)
 
 
-def axis_angle(axis, angle):
-    s = math.sin(angle / 2)
-    return (axis[0] * s, axis[1] * s, axis[2] * s, math.cos(angle / 2))
+def rotate(q, v):
+    x, y, z, w = q
+    p = quat_mul(quat_mul(q, (v[0], v[1], v[2], 0.0)), (-x, -y, -z, w))
+    return p[:3]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("euler_file")
+    parser.add_argument("quaternion_file")
     parser.add_argument("--position", type=float, nargs=3, default=(0.0, 1.65, 1.0))
     args = parser.parse_args()
     rows = []
-    with open(args.euler_file) as f:
+    with open(args.quaternion_file) as f:
         header = f.readline().split()
-        if header[:2] != ["timestamp", "viewpoint"]:
-            sys.exit(f"{args.euler_file}:1: unexpected header {header}")
+        if header != ["timestamp", "viewpoint", "w", "x", "y", "z"]:
+            sys.exit(f"{args.quaternion_file}:1: unexpected header {header}")
         for number, line in enumerate(f, start=2):
             fields = line.split()
             if not fields:
                 continue
-            if len(fields) != 5:
-                sys.exit(f"{args.euler_file}:{number}: expected 5 fields")
-            t, _, x, y, z = (float(v) for v in fields)
-            rows.append((t, x, y, z))
-    mean_heading = math.atan2(sum(math.sin(r[2]) for r in rows), sum(math.cos(r[2]) for r in rows))
+            if len(fields) != 6:
+                sys.exit(f"{args.quaternion_file}:{number}: expected 6 fields")
+            t, _, w, x, y, z = (float(v) for v in fields)
+            norm = math.sqrt(w * w + x * x + y * y + z * z)
+            rows.append((t, (-y / norm, z / norm, -x / norm, w / norm)))  # (x, y, z, w)
+    # Heading of the view direction (-Z) about +Y, averaged on the circle.
+    headings = []
+    for _, q in rows:
+        d = rotate(q, (0.0, 0.0, -1.0))
+        headings.append(math.atan2(-d[0], -d[2]))
+    mean = math.atan2(sum(math.sin(h) for h in headings), sum(math.cos(h) for h in headings))
+    recentre = (0.0, math.sin(-mean / 2), 0.0, math.cos(-mean / 2))
     out = sys.stdout
     out.write("t,px,py,pz,qx,qy,qz,qw\n")
     px, py, pz = args.position
     previous_t = None
-    for t, x, y, z in rows:
+    for t, q in rows:
         if previous_t is not None and t <= previous_t:
             sys.exit(f"time {t} does not increase")
         previous_t = t
-        q = quat_mul(axis_angle((0, 1, 0), -(y - mean_heading)),
-                     quat_mul(axis_angle((1, 0, 0), -x), axis_angle((0, 0, 1), z)))
+        q = quat_mul(recentre, q)
         out.write(f"{t:.6f},{px:g},{py:g},{pz:g},{q[0]:.7f},{q[1]:.7f},{q[2]:.7f},{q[3]:.7f}\n")
 
 

@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "gazebake/status.h"
+#include "gazebake_io/viewer_io.h"
 
 namespace gazebake::io {
 
 struct BakeOptions {
   std::string viewer_path;
+  ViewerSource viewer;           // how to read it (its path is viewer_path)
   std::string model = "paper";   // preset name or model file
   std::string face_layout_path;  // empty: the default layout
   uint64_t seed = 0;

@@ -1,0 +1,278 @@
+// A node of a glTF scene as the viewer: its world pose over an animation.
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "gazebake_io/viewer_io.h"
+
+namespace gazebake::io {
+namespace {
+
+bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                        const unsigned char*, int, void*) {
+  return true;
+}
+
+// Reads accessor `index` as floats (normalised integers are converted), or an error.
+Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
+                                        const std::string& where) {
+  if (index < 0 || size_t(index) >= model.accessors.size()) {
+    return Status::Error(where + ": accessor " + std::to_string(index) + " out of range");
+  }
+  const tinygltf::Accessor& accessor = model.accessors[size_t(index)];
+  const int components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
+  const int component_size = tinygltf::GetComponentSizeInBytes(uint32_t(accessor.componentType));
+  if (accessor.bufferView < 0 || components <= 0 || component_size <= 0) {
+    return Status::Error(where + ": accessor " + std::to_string(index) + " has no usable data");
+  }
+  const tinygltf::BufferView& view = model.bufferViews[size_t(accessor.bufferView)];
+  const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
+  const size_t element = size_t(components) * size_t(component_size);
+  const size_t stride = view.byteStride > 0 ? view.byteStride : element;
+  const size_t begin = view.byteOffset + accessor.byteOffset;
+  if (accessor.count > 0 && begin + stride * (accessor.count - 1) + element > buffer.data.size()) {
+    return Status::Error(where + ": accessor " + std::to_string(index) + " runs past its buffer");
+  }
+  std::vector<float> values(accessor.count * size_t(components));
+  for (size_t i = 0; i < accessor.count; ++i) {
+    const unsigned char* p = buffer.data.data() + begin + i * stride;
+    for (int c = 0; c < components; ++c) {
+      const unsigned char* q = p + size_t(c) * size_t(component_size);
+      float value = 0.0f;
+      switch (accessor.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+          std::memcpy(&value, q, 4);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+          value = std::max(float(int8_t(*q)) / 127.0f, -1.0f);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          value = float(*q) / 255.0f;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t v;
+          std::memcpy(&v, q, 2);
+          value = std::max(float(v) / 32767.0f, -1.0f);
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t v;
+          std::memcpy(&v, q, 2);
+          value = float(v) / 65535.0f;
+          break;
+        }
+        default:
+          return Status::Error(where + ": accessor " + std::to_string(index) +
+                               " has a component type animations cannot use");
+      }
+      values[i * size_t(components) + size_t(c)] = value;
+    }
+  }
+  return values;
+}
+
+struct Channel {
+  int node = -1;
+  std::string path;  // translation, rotation, scale
+  std::string interpolation;
+  std::vector<float> times;
+  std::vector<float> values;
+  int width = 3;  // components per element
+};
+
+// Value of a channel at time t (clamped to its keys), as a 4-vector for rotations.
+Eigen::Vector4d Evaluate(const Channel& channel, double t) {
+  const auto& times = channel.times;
+  const int w = channel.width;
+  const bool cubic = channel.interpolation == "CUBICSPLINE";
+  // CUBICSPLINE stores (in-tangent, value, out-tangent) per key.
+  auto value_at = [&](size_t key, int part) {
+    Eigen::Vector4d v(0, 0, 0, 1);
+    const size_t base = cubic ? (key * 3 + size_t(part)) * size_t(w) : key * size_t(w);
+    for (int c = 0; c < w; ++c) v[c] = channel.values[base + size_t(c)];
+    return v;
+  };
+  if (t <= times.front()) return value_at(0, 1);
+  if (t >= times.back()) return value_at(times.size() - 1, 1);
+  const size_t k =
+      size_t(std::upper_bound(times.begin(), times.end(), float(t)) - times.begin()) - 1;
+  const double t0 = times[k];
+  const double t1 = times[k + 1];
+  const double u = (t - t0) / (t1 - t0);
+  if (channel.interpolation == "STEP") return value_at(k, 1);
+  if (cubic) {
+    const double d = t1 - t0;
+    const double u2 = u * u, u3 = u2 * u;
+    Eigen::Vector4d v =
+        (2 * u3 - 3 * u2 + 1) * value_at(k, 1) + d * (u3 - 2 * u2 + u) * value_at(k, 2) +
+        (-2 * u3 + 3 * u2) * value_at(k + 1, 1) + d * (u3 - u2) * value_at(k + 1, 0);
+    if (w == 4) v.normalize();
+    return v;
+  }
+  const Eigen::Vector4d a = value_at(k, 1);
+  const Eigen::Vector4d b = value_at(k + 1, 1);
+  if (w == 4) {
+    const Quat qa(a[3], a[0], a[1], a[2]);
+    const Quat qb(b[3], b[0], b[1], b[2]);
+    const Quat q = qa.normalized().slerp(u, qb.normalized());
+    return Eigen::Vector4d(q.x(), q.y(), q.z(), q.w());
+  }
+  return a + u * (b - a);
+}
+
+}  // namespace
+
+Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSource& source) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(KeepImageUndecoded, nullptr);
+  tinygltf::Model model;
+  std::string error, warning;
+  const std::string base_dir = std::filesystem::path(source.path).parent_path().string();
+  const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  const bool loaded =
+      glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
+                                        reinterpret_cast<const unsigned char*>(bytes.data()),
+                                        static_cast<unsigned int>(bytes.size()), base_dir)
+          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
+                                       static_cast<unsigned int>(bytes.size()), base_dir);
+  if (!loaded) {
+    return Status::Error(source.path +
+                         ": not a valid glTF file: " + error.substr(0, error.find('\n')));
+  }
+  int node = -1;
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    if (model.nodes[i].name == source.node) node = static_cast<int>(i);
+  }
+  if (node < 0) return Status::Error(source.path + ": no node named '" + source.node + "'");
+  std::vector<int> parent(model.nodes.size(), -1);
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    for (int child : model.nodes[i].children) {
+      if (child >= 0 && size_t(child) < parent.size()) parent[size_t(child)] = static_cast<int>(i);
+    }
+  }
+  std::vector<int> chain;  // the node and its ancestors, root last
+  for (int n = node; n >= 0 && chain.size() <= model.nodes.size(); n = parent[size_t(n)]) {
+    chain.push_back(n);
+  }
+  if (chain.size() > model.nodes.size()) {
+    return Status::Error(source.path + ": the node hierarchy has a cycle");
+  }
+
+  // The animation: the one named, or the first that moves the node or an ancestor.
+  int chosen = -1;
+  for (size_t a = 0; a < model.animations.size() && chosen < 0; ++a) {
+    const tinygltf::Animation& animation = model.animations[a];
+    if (!source.animation.empty()) {
+      if (animation.name == source.animation) chosen = static_cast<int>(a);
+      continue;
+    }
+    for (const tinygltf::AnimationChannel& channel : animation.channels) {
+      if (std::find(chain.begin(), chain.end(), channel.target_node) != chain.end()) {
+        chosen = static_cast<int>(a);
+      }
+    }
+  }
+  if (chosen < 0) {
+    return Status::Error(source.path + ": " +
+                         (source.animation.empty()
+                              ? "no animation moves node '" + source.node + "'"
+                              : "no animation named '" + source.animation + "'"));
+  }
+  const tinygltf::Animation& animation = model.animations[size_t(chosen)];
+  std::vector<Channel> channels;
+  double start = std::numeric_limits<double>::infinity();
+  double end = -std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < animation.channels.size(); ++c) {
+    const tinygltf::AnimationChannel& target = animation.channels[c];
+    const std::string where = source.path + ": animations[" + std::to_string(chosen) +
+                              "].channels[" + std::to_string(c) + "]";
+    if (target.sampler < 0 || size_t(target.sampler) >= animation.samplers.size()) {
+      return Status::Error(where + ": sampler out of range");
+    }
+    const tinygltf::AnimationSampler& sampler = animation.samplers[size_t(target.sampler)];
+    Result<std::vector<float>> times = ReadAccessor(model, sampler.input, where);
+    if (!times.ok()) return times.status();
+    if (times.value().empty()) return Status::Error(where + ": no keys");
+    start = std::min(start, double(times.value().front()));
+    end = std::max(end, double(times.value().back()));
+    if (std::find(chain.begin(), chain.end(), target.target_node) == chain.end()) continue;
+    if (target.target_path == "weights") continue;
+    Channel channel;
+    channel.node = target.target_node;
+    channel.path = target.target_path;
+    channel.interpolation = sampler.interpolation.empty() ? "LINEAR" : sampler.interpolation;
+    channel.width = channel.path == "rotation" ? 4 : 3;
+    channel.times = std::move(times).value();
+    Result<std::vector<float>> values = ReadAccessor(model, sampler.output, where);
+    if (!values.ok()) return values.status();
+    channel.values = std::move(values).value();
+    const size_t per_key = size_t(channel.width) * (channel.interpolation == "CUBICSPLINE" ? 3 : 1);
+    if (channel.values.size() != channel.times.size() * per_key) {
+      return Status::Error(where + ": output has " + std::to_string(channel.values.size()) +
+                           " values for " + std::to_string(channel.times.size()) + " keys");
+    }
+    for (size_t k = 1; k < channel.times.size(); ++k) {
+      if (!(channel.times[k] > channel.times[k - 1])) {
+        return Status::Error(where + ": key times do not increase at key " + std::to_string(k));
+      }
+    }
+    channels.push_back(std::move(channel));
+  }
+  if (!(end > start)) return Status::Error(source.path + ": the animation has no duration");
+
+  RawTrajectory raw;
+  const long long samples =
+      static_cast<long long>(std::floor((end - start) * source.sample_rate_hz));
+  for (long long k = 0; k <= samples + 1; ++k) {
+    const double t = k <= samples ? start + double(k) / source.sample_rate_hz : end;
+    if (k == samples + 1 && !(t > raw.keyframes.back().t)) break;
+    Eigen::Affine3d world = Eigen::Affine3d::Identity();
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const tinygltf::Node& n = model.nodes[size_t(*it)];
+      Eigen::Affine3d local = Eigen::Affine3d::Identity();
+      if (n.matrix.size() == 16) {
+        Eigen::Matrix4d m;
+        for (int r = 0; r < 4; ++r) {
+          for (int c = 0; c < 4; ++c) m(r, c) = n.matrix[size_t(c * 4 + r)];
+        }
+        local.matrix() = m;
+      } else {
+        Vec3 translation = n.translation.size() == 3
+                               ? Vec3(n.translation[0], n.translation[1], n.translation[2])
+                               : Vec3::Zero();
+        Quat rotation = n.rotation.size() == 4
+                            ? Quat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])
+                            : Quat::Identity();
+        Vec3 scale = n.scale.size() == 3 ? Vec3(n.scale[0], n.scale[1], n.scale[2]) : Vec3::Ones();
+        for (const Channel& channel : channels) {
+          if (channel.node != *it) continue;
+          const Eigen::Vector4d v = Evaluate(channel, t);
+          if (channel.path == "translation") translation = v.head<3>();
+          if (channel.path == "rotation") rotation = Quat(v[3], v[0], v[1], v[2]);
+          if (channel.path == "scale") scale = v.head<3>();
+        }
+        local.translate(translation);
+        local.rotate(rotation.normalized());
+        local.scale(scale);
+      }
+      world = world * local;
+    }
+    ViewerKeyframe key;
+    key.t = t;
+    key.position = world.translation();
+    key.rotation = Quat(world.rotation());
+    raw.keyframes.push_back(key);
+  }
+  if (Status s = ValidateTrajectory(raw); !s.ok())
+    return Status::Error(source.path + ": " + s.message());
+  return raw;
+}
+
+}  // namespace gazebake::io
