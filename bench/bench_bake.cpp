@@ -61,12 +61,12 @@ void BM_CoreCirclingViewer10Min(benchmark::State& state) {
 }
 BENCHMARK(BM_CoreCirclingViewer10Min)->Unit(benchmark::kMillisecond);
 
-// The whole `gazebake bake` job on a 10-minute, 60 Hz CSV: parse, simulate, write JSON.
-void BM_WholeBake10MinCsv(benchmark::State& state) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "gazebake-bench";
-  std::filesystem::create_directories(dir);
-  const std::string viewer_path = (dir / "viewer.csv").string();
-  {
+// A 10-minute, 60 Hz CSV viewer circling the character, written once.
+const std::string& TenMinuteCsv() {
+  static const std::string path = [] {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "gazebake-bench";
+    std::filesystem::create_directories(dir);
+    const std::string viewer_path = (dir / "viewer.csv").string();
     std::ofstream out(viewer_path);
     out << "t,px,py,pz,qx,qy,qz,qw\n";
     char line[256];
@@ -76,17 +76,37 @@ void BM_WholeBake10MinCsv(benchmark::State& state) {
                     k.rotation.z(), k.rotation.w());
       out << line;
     }
-  }
-  io::BakeOptions options;
-  options.viewer_path = viewer_path;
-  options.out_path = (dir / "track.json").string();
+    return viewer_path;
+  }();
+  return path;
+}
+
+void RunJob(benchmark::State& state, const io::BakeOptions& options) {
   for (auto _ : state) {
     const auto summary = io::RunBakeJob(options);
     if (!summary.ok()) state.SkipWithError(summary.status().message().c_str());
   }
-  std::filesystem::remove_all(dir);
+}
+
+// The whole `gazebake bake` job: parse the CSV, simulate, write the track JSON.
+void BM_WholeBake10MinCsv(benchmark::State& state) {
+  io::BakeOptions options;
+  options.viewer_path = TenMinuteCsv();
+  options.out_path =
+      (std::filesystem::temp_directory_path() / "gazebake-bench/track.json").string();
+  RunJob(state, options);
 }
 BENCHMARK(BM_WholeBake10MinCsv)->Unit(benchmark::kMillisecond);
+
+// The same into the demo character: load the GLB, detect the rig, simulate, write the GLB.
+void BM_WholeBake10MinIntoGlb(benchmark::State& state) {
+  io::BakeOptions options;
+  options.viewer_path = TenMinuteCsv();
+  options.character_path = GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb";
+  options.out_path = (std::filesystem::temp_directory_path() / "gazebake-bench/demo.glb").string();
+  RunJob(state, options);
+}
+BENCHMARK(BM_WholeBake10MinIntoGlb)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
