@@ -4,6 +4,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_library(gazebake_io
   src/bake_job.cpp
+  src/batch_job.cpp
   src/gltf_character.cpp
   src/gltf_viewer.cpp
   src/tinygltf_impl.cpp
@@ -15,7 +16,8 @@ add_library(gazebake_io
   src/viewer_io.cpp
 )
 target_include_directories(gazebake_io PUBLIC include)
-target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(gazebake_io PUBLIC GAZEBAKE_VERSION="${PROJECT_VERSION}")
 
 add_executable(gazebake src/main.cpp)

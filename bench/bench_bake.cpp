@@ -9,6 +9,7 @@
 
 #include "gazebake/simulation.h"
 #include "gazebake_io/bake_job.h"
+#include "gazebake_io/batch_job.h"
 
 namespace {
 
@@ -107,6 +108,37 @@ void BM_WholeBake10MinIntoGlb(benchmark::State& state) {
   RunJob(state, options);
 }
 BENCHMARK(BM_WholeBake10MinIntoGlb)->Unit(benchmark::kMillisecond);
+
+// A batch of 1,000 variants of a 60-second bake at 60 fps, to tracks or GLBs,
+// on 1 or 2 threads. Args: {threads, 0 tracks / 1 GLBs}.
+void BM_Batch1000Variants60s(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "gazebake-bench/batch";
+  std::filesystem::create_directories(dir);
+  io::BatchOptions options;
+  options.bake.viewer_path = TenMinuteCsv();
+  options.bake.fps = 60;
+  options.bake.duration_s = 60;
+  const bool glb = state.range(1) == 1;
+  if (glb) options.bake.character_path = GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb";
+  options.bake.out_path = (dir / (glb ? "v_{seed}.glb" : "v_{seed}.json")).string();
+  options.seeds = "0-999";
+  options.jobs = static_cast<unsigned>(state.range(0));
+  for (auto _ : state) {
+    const auto summary = io::RunBatchJob(options, nullptr);
+    if (!summary.ok()) state.SkipWithError(summary.status().message().c_str());
+  }
+  state.counters["variants_per_s"] =
+      benchmark::Counter(1000.0 * double(state.iterations()), benchmark::Counter::kIsRate);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_Batch1000Variants60s)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -11,6 +11,7 @@ add_library(gazebake_core
   src/regions.cpp
   src/simulation.cpp
   src/trajectory.cpp
+  src/variation.cpp
 )
 target_include_directories(gazebake_core PUBLIC include)
 target_link_libraries(gazebake_core PUBLIC Eigen3::Eigen)

@@ -1,7 +1,10 @@
 find_package(GTest REQUIRED)
+# Another build's gazebake (e.g. by Clang) to compare outputs with; empty: skipped.
+set(GAZEBAKE_REFERENCE_CLI "" CACHE FILEPATH "gazebake built by another compiler")
 include(GoogleTest)
 
 add_executable(gazebake_tests
+  batch_test.cpp
   blink_test.cpp
   fixation_sequence_test.cpp
   cli_test.cpp
@@ -19,6 +22,7 @@ add_executable(gazebake_tests
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
 target_compile_definitions(gazebake_tests PRIVATE
   GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GAZEBAKE_CLI="$<TARGET_FILE:gazebake>")
+  GAZEBAKE_CLI="$<TARGET_FILE:gazebake>"
+  GAZEBAKE_REFERENCE_CLI="${GAZEBAKE_REFERENCE_CLI}")
 add_dependencies(gazebake_tests gazebake)
 gtest_discover_tests(gazebake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -5,7 +5,7 @@
 set -euo pipefail
 with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
-packages=(cmake ninja-build g++ clang-format
+packages=(cmake ninja-build g++ clang clang-format
           libeigen3-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev
           libgtest-dev libbenchmark-dev)
 if [ $with_tests -eq 1 ]; then

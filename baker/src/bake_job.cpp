@@ -83,15 +83,17 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
 
 }  // namespace
 
-Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
-  const std::string extension = Lower(std::filesystem::path(options.out_path).extension().string());
-  std::optional<GltfCharacter> character;
+std::string OutputExtension(const std::string& path) {
+  return Lower(std::filesystem::path(path).extension().string());
+}
+
+Result<PreparedBake> PrepareBake(const BakeOptions& options) {
+  const std::string extension = OutputExtension(options.out_path);
   if (!options.character_path.empty()) {
     if (SameFile(options.out_path, options.character_path)) {
       return Status::Error(options.out_path + ": the output may not be the input character");
     }
-    const std::string input_extension =
-        Lower(std::filesystem::path(options.character_path).extension().string());
+    const std::string input_extension = OutputExtension(options.character_path);
     if (IsCharacterExtension(extension) && (extension == ".gltf") != (input_extension == ".gltf")) {
       return Status::Error(
           options.out_path + ": write a " +
@@ -111,39 +113,43 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   ViewerSource viewer_source = options.viewer;
   viewer_source.path = options.viewer_path;
   if (Status s = CheckViewerSource(viewer_source); !s.ok()) return s;
-  Result<std::string> viewer_text = ReadTextFile(options.viewer_path);
-  if (!viewer_text.ok()) return viewer_text.status();
-  Result<RawTrajectory> raw = ParseViewerBytes(viewer_text.value(), viewer_source);
+  Result<std::string> viewer_bytes = ReadTextFile(options.viewer_path);
+  if (!viewer_bytes.ok()) return viewer_bytes.status();
+  Result<RawTrajectory> raw = ParseViewerBytes(viewer_bytes.value(), viewer_source);
   if (!raw.ok()) return raw.status();
   Result<GazeModel> model = LoadModel(options.model);
   if (!model.ok()) return model.status();
 
-  BakeSpec spec;
+  PreparedBake prepared;
+  BakeSpec& spec = prepared.spec;
   spec.model = model.value();
   if (!options.face_layout_path.empty()) {
     Result<FaceLayout> layout = LoadFaceLayout(options.face_layout_path);
     if (!layout.ok()) return layout.status();
     spec.layout = layout.value();
   }
-  std::optional<Rig> rig;
   if (!options.character_path.empty()) {
     Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path);
     if (!loaded.ok()) return loaded.status();
-    character = std::move(loaded).value();
-    Result<Rig> found = CharacterRig(*character, options.rig_path);
+    prepared.character = std::move(loaded).value();
+    Result<Rig> found = CharacterRig(*prepared.character, options.rig_path);
     if (!found.ok()) return found.status();
-    rig = found.value();
-    spec.character = CharacterHeadFromRig(*character, *rig);
-    if (IsCharacterExtension(extension)) {
-      for (const std::string& name : character->animation_names) {
-        if (name == options.animation_name && !options.replace) {
+    prepared.rig = found.value();
+    spec.character = CharacterHeadFromRig(*prepared.character, *prepared.rig);
+    if (IsCharacterExtension(extension) && !options.replace) {
+      for (const std::string& name : prepared.character->animation_names) {
+        if (name == options.animation_name) {
           return Status::Error(options.character_path + ": already has an animation named '" +
                                name + "' (use --replace to replace it, or --animation-name)");
         }
       }
     }
+    Result<std::string> character_bytes = ReadTextFile(options.character_path);
+    if (!character_bytes.ok()) return character_bytes.status();
+    prepared.character_hash = Fnv1aHex(character_bytes.value());
   }
-  const ViewerTrajectory viewer(raw.value());
+  prepared.viewer = std::make_unique<ViewerTrajectory>(raw.value());
+  const ViewerTrajectory& viewer = *prepared.viewer;
   BakeSettings& settings = spec.settings;
   settings.seed = options.seed;
   settings.fps = options.fps;
@@ -152,54 +158,68 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (Status s = ValidateBake(spec, viewer); !s.ok()) {
     return Status::Error(options.viewer_path + ": " + s.message());
   }
-
-  const GazeTrack track = RunBake(spec, viewer);
-
-  TrackHeader header;
+  TrackHeader& header = prepared.header;
   header.seed = settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
-  header.viewer_hash = Fnv1aHex(viewer_text.value());
+  header.viewer_hash = Fnv1aHex(viewer_bytes.value());
   header.fps = settings.fps;
   header.start_s = settings.start_s;
   header.duration_s = settings.duration_s;
   header.simulation_rate_hz = settings.simulation_rate_hz;
-  BakeSummary summary;
-  std::string output;
-  if (extension == ".json") {
-    output = TrackToJson(track, header);
-  } else {
-    GazeAnimationOptions animation;
-    animation.name = options.animation_name;
-    animation.replace = options.replace;
-    animation.start_s = settings.start_s;
-    animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
-                            {"seed", header.seed},
-                            {"model", header.model_name},
-                            {"model_hash", header.model_hash},
-                            {"viewer_hash", header.viewer_hash},
-                            {"start_s", header.start_s},
-                            {"duration_s", header.duration_s},
-                            {"fps", header.fps}};
-    Result<std::string> baked = BakeGazeAnimation(*character, *rig, track.frames, animation);
-    if (!baked.ok()) return baked.status();
-    output = std::move(baked).value();
-    if (extension == ".gltf") {
-      if (Status s = CopyExternalResources(*character, options.out_path, summary.warnings);
-          !s.ok()) {
-        return s;
-      }
-    }
-  }
-  if (Status s = WriteFileAtomically(options.out_path, output); !s.ok()) return s;
+  return prepared;
+}
 
+Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
+                               const GazeTrack& track, const BakeOptions& options,
+                               const std::string& out_path) {
+  TrackHeader header = prepared.header;
+  header.seed = spec.settings.seed;
+  header.model_name = spec.model.name;
+  header.model_hash = ModelHash(spec.model);
+  if (OutputExtension(out_path) == ".json") return TrackToJson(track, header);
+  GazeAnimationOptions animation;
+  animation.name = options.animation_name;
+  animation.replace = options.replace;
+  animation.start_s = spec.settings.start_s;
+  animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
+                          {"seed", header.seed},
+                          {"model", header.model_name},
+                          {"model_hash", header.model_hash},
+                          {"viewer_hash", header.viewer_hash},
+                          {"start_s", header.start_s},
+                          {"duration_s", header.duration_s},
+                          {"fps", header.fps}};
+  return BakeGazeAnimation(*prepared.character, *prepared.rig, track.frames, animation);
+}
+
+BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
+  BakeSummary summary;
   summary.frames = track.frames.size();
-  summary.duration_s = settings.duration_s;
+  summary.duration_s = duration_s;
   for (const GazeEvent& event : track.events) {
     summary.fixations += event.type == EventType::kFixation;
     summary.blinks += event.type == EventType::kBlink;
     summary.head_shifts += event.type == EventType::kHeadShift;
   }
+  return summary;
+}
+
+Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
+  Result<PreparedBake> prepared = PrepareBake(options);
+  if (!prepared.ok()) return prepared.status();
+  const PreparedBake& bake = prepared.value();
+  const GazeTrack track = RunBake(bake.spec, *bake.viewer);
+  Result<std::string> output = RenderBake(bake, bake.spec, track, options, options.out_path);
+  if (!output.ok()) return output.status();
+  BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
+  if (OutputExtension(options.out_path) == ".gltf") {
+    if (Status s = CopyExternalResources(*bake.character, options.out_path, summary.warnings);
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (Status s = WriteFileAtomically(options.out_path, output.value()); !s.ok()) return s;
   return summary;
 }
 

@@ -729,13 +729,41 @@ struct AnimatedNode {
 
 }  // namespace
 
-Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,
-                                      const TrackFrames& frames,
-                                      const GazeAnimationOptions& options) {
-  ordered_json document = character.json;
+struct GazeAnimationWriter::State {
+  explicit State(const GltfCharacter& c)
+      : character(c),
+        document(c.json),
+        names(c.animation_names),
+        append_to_bin(c.is_glb && c.has_bin_chunk),
+        data(append_to_bin ? c.bin.size() : 0) {
+    // Buffer: the GLB's BIN chunk grows; otherwise a new buffer with a data URI.
+    if (!document.contains("buffers")) document["buffers"] = ordered_json::array();
+    if (!document.contains("bufferViews")) document["bufferViews"] = ordered_json::array();
+    if (!document.contains("accessors")) document["accessors"] = ordered_json::array();
+    buffer = append_to_bin ? 0 : static_cast<int>(document["buffers"].size());
+  }
+  const GltfCharacter& character;
+  ordered_json document;
+  std::vector<std::string> names;
+  bool append_to_bin;
+  int buffer = 0;
+  AnimationData data;
+};
+
+GazeAnimationWriter::GazeAnimationWriter(const GltfCharacter& character)
+    : state_(std::make_unique<State>(character)) {}
+GazeAnimationWriter::~GazeAnimationWriter() = default;
+
+Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
+                                const GazeAnimationOptions& options) {
+  const GltfCharacter& character = state_->character;
+  ordered_json& document = state_->document;
+  std::vector<std::string>& names = state_->names;
+  AnimationData& data = state_->data;
+  const int buffer = state_->buffer;
   int replace_index = -1;
-  for (size_t i = 0; i < character.animation_names.size(); ++i) {
-    if (character.animation_names[i] != options.name) continue;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] != options.name) continue;
     if (!options.replace) {
       return Status::Error(character.path + ": already has an animation named '" + options.name +
                            "' (use --replace to replace it, or --animation-name)");
@@ -810,14 +838,6 @@ Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig&
     }
   }
 
-  // Buffer: the GLB's BIN chunk grows; otherwise a new buffer with a data URI.
-  if (!document.contains("buffers")) document["buffers"] = ordered_json::array();
-  if (!document.contains("bufferViews")) document["bufferViews"] = ordered_json::array();
-  if (!document.contains("accessors")) document["accessors"] = ordered_json::array();
-  const bool append_to_bin = character.is_glb && character.has_bin_chunk;
-  const int buffer = append_to_bin ? 0 : static_cast<int>(document["buffers"].size());
-  AnimationData data(append_to_bin ? character.bin.size() : 0);
-
   std::vector<float> times(n);
   for (size_t i = 0; i < n; ++i) times[i] = static_cast<float>(frames.t[i] - options.start_s);
   const int time_accessor = data.AddFloats(document, buffer, times, "SCALAR", 1, true);
@@ -878,8 +898,16 @@ Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig&
   } else {
     if (!document.contains("animations")) document["animations"] = ordered_json::array();
     document["animations"].push_back(animation);
+    names.push_back(options.name);
   }
+  return Status::Ok();
+}
 
+std::string GazeAnimationWriter::Serialise() const {
+  const GltfCharacter& character = state_->character;
+  ordered_json document = state_->document;
+  const AnimationData& data = state_->data;
+  const bool append_to_bin = state_->append_to_bin;
   if (append_to_bin) {
     document["buffers"][0]["byteLength"] = data.end();
   } else {
@@ -917,6 +945,14 @@ Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig&
     out += bin_chunk;
   }
   return out;
+}
+
+Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,
+                                      const TrackFrames& frames,
+                                      const GazeAnimationOptions& options) {
+  GazeAnimationWriter writer(character);
+  if (Status s = writer.Add(rig, frames, options); !s.ok()) return s;
+  return writer.Serialise();
 }
 
 }  // namespace gazebake::io

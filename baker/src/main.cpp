@@ -1,10 +1,14 @@
 // gazebake: the command line. Exit status 0 on success, 2 on bad input or usage.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "gazebake/model.h"
 #include "gazebake_io/bake_job.h"
+#include "gazebake_io/batch_job.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
 
@@ -17,6 +21,67 @@ int Fail(const std::string& message) {
   return kExitBadInput;
 }
 
+// The options `bake` and `batch` share, as the command line gives them.
+struct BakeFlags {
+  gazebake::io::BakeOptions bake;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  std::string viewer_convention = "gazebake";
+  std::vector<double> viewer_position;
+  CLI::Option* start_option = nullptr;
+  CLI::Option* duration_option = nullptr;
+
+  void Register(CLI::App* command, const std::string& out_help, bool out_required) {
+    command
+        ->add_option("--viewer", bake.viewer_path,
+                     "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene")
+        ->required();
+    command
+        ->add_option("--viewer-convention", viewer_convention,
+                     "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
+        ->check(CLI::IsMember({"gazebake", "unity"}))
+        ->capture_default_str();
+    command
+        ->add_option("--viewer-position", viewer_position,
+                     "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
+        ->expected(3);
+    command->add_option("--viewer-node", bake.viewer.node,
+                        "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
+    command->add_option("--viewer-animation", bake.viewer.animation,
+                        "For a .glb/.gltf viewer: the animation (default: the first moving it)");
+    command
+        ->add_option("--model", bake.model,
+                     "Model preset (paper, simple, face-tracking, random) or model file")
+        ->capture_default_str();
+    command->add_option("--fps", bake.fps, "Output frames per second")->capture_default_str();
+    start_option = command->add_option("--start", start_s, "Start time in the trajectory (s)");
+    duration_option =
+        command->add_option("--duration", duration_s, "Duration (s); default: to the end");
+    command->add_option("--face-layout", bake.face_layout_path,
+                        "Face-layout file (viewer calibration)");
+    command->add_option("--character", bake.character_path,
+                        "Character to bake into (.glb, .vrm, .gltf)");
+    command->add_option("--rig", bake.rig_path, "Rig mapping file (default: detect)");
+    command->add_option("--animation-name", bake.animation_name, "Name of the new animation")
+        ->capture_default_str();
+    command->add_flag("--replace", bake.replace, "Replace an animation of the same name");
+    CLI::Option* out = command->add_option("--out", bake.out_path, out_help);
+    if (out_required) out->required();
+  }
+
+  // After parsing: the values only the command line knew how to read.
+  void Apply() {
+    if (*start_option) bake.start_s = start_s;
+    if (*duration_option) bake.duration_s = duration_s;
+    if (viewer_convention == "unity")
+      bake.viewer.convention = gazebake::io::ViewerConvention::kUnity;
+    if (viewer_position.size() == 3) {
+      bake.viewer.position =
+          gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);
+    }
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -24,51 +89,43 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gazebake " GAZEBAKE_VERSION);
   app.require_subcommand(1);
 
-  gazebake::io::BakeOptions bake;
-  double start_s = 0.0;
-  double duration_s = 0.0;
-  CLI::App* bake_command = app.add_subcommand("bake", "Bake a gaze track for a viewer trajectory");
-  bake_command
-      ->add_option("--viewer", bake.viewer_path,
-                   "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene")
-      ->required();
-  std::string viewer_convention = "gazebake";
-  std::vector<double> viewer_position;
-  bake_command
-      ->add_option("--viewer-convention", viewer_convention,
-                   "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
-      ->check(CLI::IsMember({"gazebake", "unity"}))
+  BakeFlags bake_flags;
+  CLI::App* bake_command = app.add_subcommand("bake", "Bake gaze for a viewer trajectory");
+  bake_flags.Register(
+      bake_command, "Output: a track (.json) or, with --character, a character (.glb, .vrm, .gltf)",
+      true);
+  bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed")->capture_default_str();
+
+  BakeFlags batch_flags;
+  gazebake::io::BatchOptions batch;
+  batch.jobs = std::max(1u, std::thread::hardware_concurrency());
+  std::string rerun_manifest;
+  CLI::App* batch_command =
+      app.add_subcommand("batch", "Bake many seeded variants (docs/batch.md)");
+  batch_flags.Register(batch_command,
+                       "Output pattern containing {seed} (.json tracks or characters)", false);
+  batch_command->add_option("--seeds", batch.seeds, "Seeds: A-B (inclusive) or a,b,c");
+  batch_command->add_option("--manifest", batch.manifest_path, "Manifest to write (JSON)");
+  batch_command->add_option("--single-file", batch.single_file,
+                            "All variants as named animations of one .glb");
+  batch_command->add_option("--jobs", batch.jobs, "Threads (default: the machine's cores)");
+  batch_command->add_option("--shard", batch.shard, "K/N: bake every N-th variant from the K-th")
       ->capture_default_str();
-  bake_command
-      ->add_option("--viewer-position", viewer_position,
-                   "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
-      ->expected(3);
-  bake_command->add_option("--viewer-node", bake.viewer.node,
-                           "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
-  bake_command->add_option("--viewer-animation", bake.viewer.animation,
-                           "For a .glb/.gltf viewer: the animation (default: the first moving it)");
-  bake_command
-      ->add_option("--model", bake.model,
-                   "Model preset (paper, simple, face-tracking, random) or model file")
-      ->capture_default_str();
-  bake_command->add_option("--seed", bake.seed, "Random seed")->capture_default_str();
-  bake_command->add_option("--fps", bake.fps, "Output frames per second")->capture_default_str();
-  CLI::Option* start_option =
-      bake_command->add_option("--start", start_s, "Start time in the trajectory (s)");
-  CLI::Option* duration_option =
-      bake_command->add_option("--duration", duration_s, "Duration (s); default: to the end");
-  bake_command->add_option("--face-layout", bake.face_layout_path,
-                           "Face-layout file (viewer calibration)");
-  bake_command->add_option("--character", bake.character_path,
-                           "Character to bake into (.glb, .vrm, .gltf)");
-  bake_command->add_option("--rig", bake.rig_path, "Rig mapping file (default: detect)");
-  bake_command->add_option("--animation-name", bake.animation_name, "Name of the new animation")
-      ->capture_default_str();
-  bake_command->add_flag("--replace", bake.replace, "Replace an animation of the same name");
-  bake_command
-      ->add_option("--out", bake.out_path,
-                   "Output: a track (.json) or, with --character, a character (.glb, .vrm, .gltf)")
-      ->required();
+  batch_command->add_flag("--vary", batch.vary,
+                          "Vary durations, blink rate and eye/mouth preference per variant");
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  CLI::App* rerun_command = app.add_subcommand(
+      "rerun", "Bake variants of a batch again from its manifest (all, or --seeds)");
+  rerun_command->add_option("manifest", rerun_manifest, "Batch manifest")->required();
+  std::string rerun_seeds;
+  std::string rerun_out;
+  rerun_command->add_option("--seeds", rerun_seeds, "Only these seeds: A-B or a,b,c");
+  rerun_command->add_option("--out", rerun_out, "Another output pattern (default: the manifest's)");
+  CLI::App* merge_command =
+      app.add_subcommand("merge-manifests", "Combine the manifests of a batch's shards");
+  merge_command->add_option("manifests", merge_inputs, "Shard manifests")->required();
+  merge_command->add_option("--out", merge_out, "Manifest of the whole batch")->required();
 
   std::string inspect_path;
   CLI::App* inspect_command =
@@ -92,22 +149,59 @@ int main(int argc, char** argv) {
   }
 
   if (bake_command->parsed()) {
-    if (*start_option) bake.start_s = start_s;
-    if (viewer_convention == "unity")
-      bake.viewer.convention = gazebake::io::ViewerConvention::kUnity;
-    if (viewer_position.size() == 3) {
-      bake.viewer.position =
-          gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);
-    }
-    if (*duration_option) bake.duration_s = duration_s;
-    const auto summary = gazebake::io::RunBakeJob(bake);
+    bake_flags.Apply();
+    const auto summary = gazebake::io::RunBakeJob(bake_flags.bake);
     if (!summary.ok()) return Fail(summary.status().message());
     const auto& s = summary.value();
-    for (const std::string& warning : s.warnings)
+    for (const std::string& warning : s.warnings) {
       std::cerr << "gazebake: warning: " << warning << "\n";
+    }
     std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
-                bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
+                bake_flags.bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
                 s.head_shifts);
+    return 0;
+  }
+  if (batch_command->parsed() || rerun_command->parsed()) {
+    if (batch_command->parsed()) {
+      batch_flags.Apply();
+      batch.bake = batch_flags.bake;
+      if (batch.seeds.empty()) return Fail("--seeds is required");
+    } else {
+      const unsigned jobs = batch.jobs;
+      auto from_manifest = gazebake::io::BatchOptionsFromManifest(rerun_manifest);
+      if (!from_manifest.ok()) return Fail(from_manifest.status().message());
+      batch = from_manifest.value();
+      batch.jobs = jobs;
+      if (!rerun_seeds.empty()) batch.seeds = rerun_seeds;
+      if (!rerun_out.empty()) {
+        if (!batch.single_file.empty())
+          batch.single_file = rerun_out;
+        else
+          batch.bake.out_path = rerun_out;
+      }
+    }
+    const bool terminal = ::isatty(2) != 0;
+    auto progress = [terminal](size_t done, size_t total) {
+      if (!terminal) return;
+      const int width = 30;
+      const int filled = total ? int(width * done / total) : width;
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(size_t(filled), '#').c_str(),
+                   std::string(size_t(width - filled), ' ').c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    const auto summary = gazebake::io::RunBatchJob(batch, progress);
+    if (!summary.ok()) return Fail(summary.status().message());
+    std::printf("wrote %zu variants", summary.value().variants);
+    if (!batch.single_file.empty()) std::printf(" into %s", batch.single_file.c_str());
+    if (!batch.manifest_path.empty()) std::printf("; manifest %s", batch.manifest_path.c_str());
+    std::printf("\n");
+    return 0;
+  }
+  if (merge_command->parsed()) {
+    if (auto s = gazebake::io::MergeManifests(merge_inputs, merge_out); !s.ok()) {
+      return Fail(s.message());
+    }
+    std::printf("wrote %s\n", merge_out.c_str());
     return 0;
   }
   if (inspect_command->parsed()) {

@@ -1,12 +1,16 @@
 #pragma once
 // The `gazebake bake` job: read inputs, validate once, run the model, write the
-// track atomically. Shared by the CLI and the tests.
+// output atomically. Shared by the CLI, the batch job and the tests.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "gazebake/simulation.h"
 #include "gazebake/status.h"
+#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 
 namespace gazebake::io {
@@ -37,6 +41,30 @@ struct BakeSummary {
   double duration_s = 0.0;
   std::vector<std::string> warnings;  // for the user; the bake succeeded
 };
+
+// Everything a bake reads, read and checked once; a batch bakes many seeds from one.
+struct PreparedBake {
+  BakeSpec spec;  // settings.seed is the options' seed
+  std::unique_ptr<ViewerTrajectory> viewer;
+  std::optional<GltfCharacter> character;
+  std::optional<Rig> rig;
+  TrackHeader header;          // seed and model fields describe spec
+  std::string character_hash;  // of the character file's bytes, when there is one
+};
+
+// The output kind an --out path names: ".json" or a character extension, lower case.
+std::string OutputExtension(const std::string& path);
+
+// Reads and validates every input. `out_path` is checked for kind and clashes only.
+Result<PreparedBake> PrepareBake(const BakeOptions& options);
+
+// The output file's bytes for one bake of `spec` (which may differ from the
+// prepared one in seed and model), as `out_path`'s kind says.
+Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
+                               const GazeTrack& track, const BakeOptions& options,
+                               const std::string& out_path);
+
+BakeSummary SummariseTrack(const GazeTrack& track, double duration_s);
 
 // On error nothing is written and an existing output is unchanged.
 Result<BakeSummary> RunBakeJob(const BakeOptions& options);

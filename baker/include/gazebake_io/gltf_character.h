@@ -101,6 +101,21 @@ struct GazeAnimationOptions {
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
 };
 
+// Adds gaze animations to a copy of a character, then gives the file's bytes.
+class GazeAnimationWriter {
+ public:
+  explicit GazeAnimationWriter(const GltfCharacter& character);
+  ~GazeAnimationWriter();
+  // Errors: an animation of that name exists (in the file or added) and !replace.
+  Status Add(const Rig& rig, const TrackFrames& frames, const GazeAnimationOptions& options);
+  // GLB or glTF JSON, as the input was.
+  std::string Serialise() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 // The character's file bytes with the gaze animation added: GLB or glTF JSON,
 // as the input was. Errors: an animation of that name exists and !replace.
 Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,

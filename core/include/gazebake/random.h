@@ -14,6 +14,7 @@ enum class RandomStream : uint64_t {
   kDuration = 2,      // how long each fixation lasts
   kBlink = 3,         // spontaneous blink intervals
   kRandomTarget = 4,  // the comparison model "random": jump targets and intervals
+  kVariation = 5,     // batch variants' model variation
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

@@ -1,0 +1,53 @@
+#pragma once
+// `gazebake batch`: many seeded variants of one bake, on threads, optionally
+// sharded over machines, with a manifest that records how to make each again
+// (docs/batch.md).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gazebake/status.h"
+#include "gazebake_io/bake_job.h"
+
+namespace gazebake::io {
+
+struct Shard {
+  int index = 1;  // 1-based
+  int count = 1;
+};
+
+// "A-B" (inclusive, A <= B) or "a,b,c" (distinct). Errors name the text.
+Result<std::vector<uint64_t>> ParseSeeds(const std::string& text);
+// "K/N" with 1 <= K <= N.
+Result<Shard> ParseShard(const std::string& text);
+// The path for one seed: every "{seed}" replaced.
+std::string OutputPathForSeed(const std::string& pattern, uint64_t seed);
+
+struct BatchOptions {
+  BakeOptions bake;   // bake.out_path is the pattern; bake.seed is unused
+  std::string seeds;  // as given on the command line
+  std::string manifest_path;
+  std::string single_file;  // all variants as animations of one GLB (then no pattern)
+  std::string shard = "1/1";
+  bool vary = false;  // per-variant model variation (variation.h)
+  unsigned jobs = 1;
+};
+
+struct BatchSummary {
+  size_t variants = 0;
+  std::vector<std::string> outputs;
+};
+
+// Called with (variants done, variants in this run) from worker threads, serialised.
+using BatchProgress = std::function<void(size_t, size_t)>;
+
+// On error nothing is left behind: outputs written by this run are removed.
+Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgress& progress);
+
+// The options recorded in a manifest, to bake its variants again.
+Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path);
+// Manifests of the shards of one batch, combined into the manifest of the whole.
+Status MergeManifests(const std::vector<std::string>& shard_manifests, const std::string& out_path);
+
+}  // namespace gazebake::io

@@ -1,0 +1,46 @@
+#include "gazebake/variation.h"
+
+#include <cmath>
+
+#include "gazebake/random.h"
+
+namespace gazebake {
+
+ModelVariation DrawVariation(uint64_t seed, const VariationSpread& spread) {
+  Rng rng(seed, RandomStream::kVariation);
+  ModelVariation variation;
+  // Drawn in a fixed order: part of the reproducibility promise.
+  variation.duration_scale = std::exp(spread.duration * rng.StandardNormal());
+  variation.blink_interval_scale = std::exp(spread.blink_interval * rng.StandardNormal());
+  variation.eye_preference = std::exp(spread.eye_preference * rng.StandardNormal());
+  variation.mouth_preference = std::exp(spread.mouth_preference * rng.StandardNormal());
+  return variation;
+}
+
+GazeModel ApplyVariation(const GazeModel& model, const ModelVariation& variation) {
+  GazeModel varied = model;
+  SequenceModel& sequence = varied.sequence;
+  for (DurationModel& duration : sequence.durations) {
+    duration.mean_s *= variation.duration_scale;
+    duration.sd_s *= variation.duration_scale;
+    duration.floor_s *= variation.duration_scale;
+  }
+  for (CycleStep& step : sequence.cycle) step.duration_s *= variation.duration_scale;
+  sequence.random_interval_min_s *= variation.duration_scale;
+  sequence.random_interval_max_s *= variation.duration_scale;
+  for (auto& row : sequence.transitions) {
+    row[RegionIndex(Region::kPLE)] *= variation.eye_preference;
+    row[RegionIndex(Region::kPRE)] *= variation.eye_preference;
+    row[RegionIndex(Region::kPM)] *= variation.mouth_preference;
+    double sum = 0.0;
+    for (double p : row) sum += p;
+    if (sum > 0.0) {
+      for (double& p : row) p /= sum;
+    }
+  }
+  varied.blinks.interval_mean_s *= variation.blink_interval_scale;
+  varied.blinks.interval_sd_s *= variation.blink_interval_scale;
+  return varied;
+}
+
+}  // namespace gazebake
