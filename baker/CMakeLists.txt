@@ -9,15 +9,19 @@ add_library(gazebake_io
   src/gltf_viewer.cpp
   src/tinygltf_impl.cpp
   src/face_layout_io.cpp
+  src/face_regions.cpp
   src/file_io.cpp
   src/json_fields.cpp
   src/model_io.cpp
+  src/pictures.cpp
   src/track_io.cpp
   src/viewer_io.cpp
 )
 target_include_directories(gazebake_io PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::CAIRO)
 target_compile_definitions(gazebake_io PUBLIC GAZEBAKE_VERSION="${PROJECT_VERSION}")
 
 add_executable(gazebake src/main.cpp)

@@ -7,7 +7,7 @@ with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
 packages=(cmake ninja-build g++ clang clang-format
           libeigen3-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev
-          libgtest-dev libbenchmark-dev)
+          libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
   packages+=(blender python3-numpy)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)

@@ -11,6 +11,7 @@
 #include "gazebake_io/batch_job.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
+#include "gazebake_io/pictures.h"
 
 namespace {
 
@@ -127,6 +128,17 @@ int main(int argc, char** argv) {
   merge_command->add_option("manifests", merge_inputs, "Shard manifests")->required();
   merge_command->add_option("--out", merge_out, "Manifest of the whole batch")->required();
 
+  std::string picture_track, picture_out, regions_path;
+  CLI::App* preview_command =
+      app.add_subcommand("preview", "Draw a track's eyes, head and blinks over time (.svg, .png)");
+  preview_command->add_option("track", picture_track, "Track (.json)")->required();
+  preview_command->add_option("-o,--out", picture_out, "Picture (.svg or .png)")->required();
+  CLI::App* heatmap_command = app.add_subcommand(
+      "heatmap", "Draw where a track's gaze lands on the viewer's face (.png, .svg)");
+  heatmap_command->add_option("track", picture_track, "Track (.json)")->required();
+  heatmap_command->add_option("-o,--out", picture_out, "Picture (.png or .svg)")->required();
+  heatmap_command->add_option("--regions", regions_path, "Face-region rectangles (JSON)");
+
   std::string inspect_path;
   CLI::App* inspect_command =
       app.add_subcommand("inspect", "Show what gazebake finds in a character file");
@@ -202,6 +214,22 @@ int main(int argc, char** argv) {
       return Fail(s.message());
     }
     std::printf("wrote %s\n", merge_out.c_str());
+    return 0;
+  }
+  if (preview_command->parsed() || heatmap_command->parsed()) {
+    const auto track = gazebake::io::LoadTrack(picture_track);
+    if (!track.ok()) return Fail(track.status().message());
+    gazebake::io::FaceRegions regions = gazebake::io::DefaultFaceRegions();
+    if (!regions_path.empty()) {
+      auto loaded = gazebake::io::LoadFaceRegions(regions_path);
+      if (!loaded.ok()) return Fail(loaded.status().message());
+      regions = loaded.value();
+    }
+    const auto status = preview_command->parsed()
+                            ? gazebake::io::WritePreview(track.value(), picture_out)
+                            : gazebake::io::WriteHeatmap(track.value(), regions, picture_out);
+    if (!status.ok()) return Fail(status.message());
+    std::printf("wrote %s\n", picture_out.c_str());
     return 0;
   }
   if (inspect_command->parsed()) {

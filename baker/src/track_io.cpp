@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/json_fields.h"
 
 namespace gazebake::io {
 namespace {
@@ -10,6 +14,7 @@ constexpr int kTimeDecimals = 6;
 constexpr int kAngleDecimals = 4;
 constexpr int kBlinkDecimals = 4;
 constexpr int kQuaternionDecimals = 7;
+constexpr int kFaceDecimals = 5;  // 10 micrometres
 
 std::string Quoted(std::string_view text) { return "\"" + std::string(text) + "\""; }
 
@@ -130,12 +135,97 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header) {
   AppendNumbers(out, "head_yaw_deg", frames.head_yaw_deg, kAngleDecimals);
   AppendNumbers(out, "head_pitch_deg", frames.head_pitch_deg, kAngleDecimals);
   AppendNumbers(out, "blink", frames.blink, kBlinkDecimals);
+  AppendNumbers(out, "gaze_face_x", frames.gaze_face_x, kFaceDecimals);
+  AppendNumbers(out, "gaze_face_y", frames.gaze_face_y, kFaceDecimals);
   AppendQuaternions(out, "left_eye_rotation", frames.left_eye_rotation);
   AppendQuaternions(out, "right_eye_rotation", frames.right_eye_rotation);
   AppendQuaternions(out, "head_rotation", frames.head_rotation, true);
   out += "  }\n";
   out += "}\n";
   return out;
+}
+
+Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source) {
+  Result<nlohmann::json> parsed = ParseJsonText(text, source);
+  if (!parsed.ok()) return parsed.status();
+  const nlohmann::json& document = parsed.value();
+  if (!document.is_object() || document.value("format", "") != "gazebake-track") {
+    return Status::Error(source + ": format: expected \"gazebake-track\"");
+  }
+  if (document.value("version", 0) != 1) {
+    return Status::Error(source + ": version: this gazebake reads tracks of version 1");
+  }
+  LoadedTrack loaded;
+  try {
+    TrackHeader& header = loaded.header;
+    header.seed = document.at("seed").get<uint64_t>();
+    header.model_name = document.at("model").get<std::string>();
+    header.fps = document.at("fps").get<double>();
+    header.start_s = document.at("start_s").get<double>();
+    header.duration_s = document.at("duration_s").get<double>();
+    for (size_t i = 0; i < document.at("events").size(); ++i) {
+      const nlohmann::json& e = document["events"][i];
+      GazeEvent event;
+      const std::string type = e.at("type").get<std::string>();
+      event.t0 = e.at("t0").get<double>();
+      event.t1 = e.at("t1").get<double>();
+      event.truncated = e.value("truncated", false);
+      auto region = [&](const char* key) -> std::optional<Region> {
+        if (!e.contains(key) || e[key].is_null()) return std::nullopt;
+        const auto r = RegionFromCode(e[key].get<std::string>());
+        if (!r) {
+          throw std::runtime_error("events[" + std::to_string(i) + "]." + key +
+                                   ": unknown region code");
+        }
+        return r;
+      };
+      if (type == "fixation") {
+        event.type = EventType::kFixation;
+        event.region = region("region");
+      } else if (type == "saccade") {
+        event.type = EventType::kSaccade;
+        event.from = region("from");
+        event.to = region("to");
+      } else if (type == "blink") {
+        event.type = EventType::kBlink;
+        event.cause = e.value("cause", "") == "gaze_shift" ? BlinkCause::kGazeShift
+                                                           : BlinkCause::kSpontaneous;
+      } else if (type == "head_shift") {
+        event.type = EventType::kHeadShift;
+      } else {
+        throw std::runtime_error("events[" + std::to_string(i) + "].type: unknown '" + type + "'");
+      }
+      loaded.track.events.push_back(event);
+    }
+    const nlohmann::json& frames = document.at("frames");
+    TrackFrames& f = loaded.track.frames;
+    const std::pair<const char*, std::vector<double>*> arrays[] = {
+        {"t", &f.t},
+        {"eye_yaw_deg", &f.eye_yaw_deg},
+        {"eye_pitch_deg", &f.eye_pitch_deg},
+        {"head_yaw_deg", &f.head_yaw_deg},
+        {"head_pitch_deg", &f.head_pitch_deg},
+        {"blink", &f.blink},
+        {"gaze_face_x", &f.gaze_face_x},
+        {"gaze_face_y", &f.gaze_face_y}};
+    for (const auto& [name, values] : arrays) {
+      *values = frames.at(name).get<std::vector<double>>();
+      if (values->size() != f.t.size()) {
+        throw std::runtime_error(std::string("frames.") + name + ": not as long as frames.t");
+      }
+    }
+  } catch (const nlohmann::json::exception& error) {
+    return Status::Error(source + ": " + error.what());
+  } catch (const std::runtime_error& error) {
+    return Status::Error(source + ": " + error.what());
+  }
+  return loaded;
+}
+
+Result<LoadedTrack> LoadTrack(const std::string& path) {
+  Result<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return ParseTrackJson(text.value(), path);
 }
 
 }  // namespace gazebake::io

@@ -331,6 +331,11 @@ void Simulator::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
   frames.head_yaw_deg.push_back(RadToDeg(head.yaw));
   frames.head_pitch_deg.push_back(RadToDeg(head.pitch));
   frames.blink.push_back(BlinkAt(t));
+  const ViewerPose viewer = viewer_.Sample(t);
+  const Vec3 face_origin = viewer.position + viewer.rotation * spec_.layout.tracked_to_origin;
+  const Vec3 on_face = viewer.rotation.conjugate() * (gaze_point - face_origin);
+  frames.gaze_face_x.push_back(on_face.x());
+  frames.gaze_face_y.push_back(on_face.y());
   frames.left_eye_rotation.push_back(
       YawPitchRotation(DirectionYawPitch(eye_direction(pose.left_eye))));
   frames.right_eye_rotation.push_back(
@@ -405,7 +410,8 @@ GazeTrack Simulator::Run() {
   TrackFrames& frames = track_.frames;
   const size_t frame_capacity = static_cast<size_t>(frame_count_);
   for (auto* v : {&frames.t, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
-                  &frames.head_pitch_deg, &frames.blink}) {
+                  &frames.head_pitch_deg, &frames.blink, &frames.gaze_face_x,
+                  &frames.gaze_face_y}) {
     v->reserve(frame_capacity);
   }
   for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {

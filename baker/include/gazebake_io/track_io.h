@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "gazebake/status.h"
 #include "gazebake/track.h"
 
 namespace gazebake::io {
@@ -21,6 +22,14 @@ struct TrackHeader {
 // Deterministic text: fixed key order and fixed decimals (times 1e-6 s, angles
 // 1e-4 degrees, quaternions 1e-7), so equal tracks give equal bytes.
 std::string TrackToJson(const GazeTrack& track, const TrackHeader& header);
+
+struct LoadedTrack {
+  TrackHeader header;
+  GazeTrack track;
+};
+// Reads a track file back (events and the frame arrays); errors name the field.
+Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);
+Result<LoadedTrack> LoadTrack(const std::string& path);
 
 // Fixed-decimal formatting without a negative zero; trailing zeros removed.
 std::string FormatFixed(double value, int decimals);

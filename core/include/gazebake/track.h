@@ -36,6 +36,10 @@ struct TrackFrames {
   std::vector<double> head_yaw_deg;  // head relative to the body's forward
   std::vector<double> head_pitch_deg;
   std::vector<double> blink;            // 0 open, 1 closed
+  // Where the gaze lands on the viewer's face: the gaze point in the face
+  // layout's frame (metres; +X the viewer's right, +Y up, origin between the eyes).
+  std::vector<double> gaze_face_x;
+  std::vector<double> gaze_face_y;
   std::vector<Quat> left_eye_rotation;  // local to the head, rest looking along +Z
   std::vector<Quat> right_eye_rotation;
   std::vector<Quat> head_rotation;  // local to the body
