@@ -11,9 +11,11 @@ add_library(gazebake_io
   src/face_layout_io.cpp
   src/face_regions.cpp
   src/file_io.cpp
+  src/fit.cpp
   src/json_fields.cpp
   src/model_io.cpp
   src/pictures.cpp
+  src/text_fields.cpp
   src/track_io.cpp
   src/viewer_io.cpp
 )

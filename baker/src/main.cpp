@@ -9,9 +9,12 @@
 #include "gazebake/model.h"
 #include "gazebake_io/bake_job.h"
 #include "gazebake_io/batch_job.h"
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/fit.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
+#include "gazebake_io/track_io.h"
 
 namespace {
 
@@ -83,6 +86,57 @@ struct BakeFlags {
   }
 };
 
+gazebake::Status RunFit(const std::string& input, const std::string& out,
+                        const std::string& regions_path, const gazebake::io::FitOptions& options,
+                        const gazebake::io::FixationDetection& detection) {
+  namespace io = gazebake::io;
+  if (io::OutputExtension(out) != ".json") {
+    return gazebake::Status::Error(out + ": the model file must end in .json");
+  }
+  std::vector<io::Session> sessions;
+  if (io::OutputExtension(input) == ".json") {
+    const auto track = io::LoadTrack(input);
+    if (!track.ok()) return track.status();
+    io::Session session{input, {}};
+    for (const gazebake::GazeEvent& e : track.value().track.events) {
+      if (e.type == gazebake::EventType::kFixation && e.region && !e.truncated) {
+        session.fixations.push_back({e.t0, e.t1, *e.region});
+      }
+    }
+    sessions.push_back(session);
+  } else {
+    const auto text = io::ReadTextFile(input);
+    if (!text.ok()) return text.status();
+    const std::string first_line = text.value().substr(0, text.value().find('\n'));
+    if (first_line.rfind("session,t,", 0) == 0) {
+      io::FaceRegions regions = io::DefaultFaceRegions();
+      if (!regions_path.empty()) {
+        const auto loaded = io::LoadFaceRegions(regions_path);
+        if (!loaded.ok()) return loaded.status();
+        regions = loaded.value();
+      }
+      const auto raw = io::ParseGazeSampleCsv(text.value(), input);
+      if (!raw.ok()) return raw.status();
+      const auto detected = io::DetectFixations(raw.value(), regions, detection);
+      if (!detected.ok())
+        return gazebake::Status::Error(input + ": " + detected.status().message());
+      sessions = detected.value().sessions;
+      std::printf("detected fixations in %zu sessions; %zu fell outside every region\n",
+                  sessions.size(), detected.value().dropped_outside_regions);
+    } else {
+      const auto parsed = io::ParseFixationCsv(text.value(), input);
+      if (!parsed.ok()) return parsed.status();
+      sessions = parsed.value();
+    }
+  }
+  const auto result = io::FitModel(sessions, options);
+  if (!result.ok()) return gazebake::Status::Error(input + ": " + result.status().message());
+  if (auto s = io::WriteFileAtomically(out, io::ModelToJson(result.value().model)); !s.ok())
+    return s;
+  std::cout << io::FitReport(result.value(), options) << "wrote " << out << "\n";
+  return gazebake::Status::Ok();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,6 +192,34 @@ int main(int argc, char** argv) {
   heatmap_command->add_option("track", picture_track, "Track (.json)")->required();
   heatmap_command->add_option("-o,--out", picture_out, "Picture (.png or .svg)")->required();
   heatmap_command->add_option("--regions", regions_path, "Face-region rectangles (JSON)");
+
+  std::string fit_input, fit_out, fit_regions;
+  gazebake::io::FitOptions fit;
+  gazebake::io::FixationDetection detection;
+  CLI::App* fit_command = app.add_subcommand(
+      "fit", "Fit a model from fixation sequences, raw gaze samples or a track (docs/fitting.md)");
+  fit_command
+      ->add_option("input", fit_input,
+                   "session,t0,t1,region CSV; session,t,x,y CSV (with --regions); or a track .json")
+      ->required();
+  fit_command->add_option("-o,--out", fit_out, "Model file to write (.json)")->required();
+  fit_command->add_option("--regions", fit_regions,
+                          "Face-region rectangles for raw samples (default: gazebake's)");
+  fit_command->add_option("--smoothing", fit.smoothing, "Additive smoothing per transition")
+      ->capture_default_str();
+  fit_command->add_option("--bootstrap", fit.bootstrap, "Bootstrap resamples for 95% intervals")
+      ->capture_default_str();
+  fit_command->add_option("--seed", fit.seed, "Seed of the bootstrap")->capture_default_str();
+  fit_command->add_option("--name", fit.name, "Name of the fitted model")->capture_default_str();
+  fit_command
+      ->add_option("--dispersion", detection.max_dispersion,
+                   "Raw samples: largest dispersion of a fixation (m)")
+      ->capture_default_str();
+  fit_command
+      ->add_option("--min-fixation", detection.min_duration_s, "Raw samples: shortest fixation (s)")
+      ->capture_default_str();
+  fit_command->add_flag("--allow-sparse", fit.allow_sparse,
+                        "Regions seen fewer than twice take Table 1's durations");
 
   std::string inspect_path;
   CLI::App* inspect_command =
@@ -232,11 +314,15 @@ int main(int argc, char** argv) {
     std::printf("wrote %s\n", picture_out.c_str());
     return 0;
   }
+  if (fit_command->parsed()) {
+    const auto status = RunFit(fit_input, fit_out, fit_regions, fit, detection);
+    return status.ok() ? 0 : Fail(status.message());
+  }
   if (inspect_command->parsed()) {
     const auto character = gazebake::io::LoadGltfCharacter(inspect_path);
     if (!character.ok()) return Fail(character.status().message());
-    const auto detection = gazebake::io::DetectRig(character.value());
-    std::cout << gazebake::io::InspectReport(character.value(), detection);
+    const auto rig = gazebake::io::DetectRig(character.value());
+    std::cout << gazebake::io::InspectReport(character.value(), rig);
     return 0;
   }
   if (model_show->parsed()) {

@@ -11,6 +11,7 @@
 
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/json_fields.h"
+#include "gazebake_io/text_fields.h"
 
 namespace gazebake::io {
 namespace {
@@ -18,21 +19,9 @@ namespace {
 constexpr std::array<std::string_view, 8> kCsvColumns = {"t",  "px", "py", "pz",
                                                          "qx", "qy", "qz", "qw"};
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+std::string_view Trim(std::string_view s) { return TrimField(s); }
 
-// Parses a decimal number, locale-independent; the whole field must be used.
-bool ParseDouble(std::string_view text, double& out) {
-  text = Trim(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
-  if (text.empty()) return false;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), out);
-  return result.ec == std::errc() && result.ptr == text.data() + text.size();
-}
+bool ParseDouble(std::string_view text, double& out) { return ParseDecimal(text, out); }
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

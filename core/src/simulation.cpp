@@ -409,9 +409,9 @@ GazeTrack Simulator::Run() {
   frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
   TrackFrames& frames = track_.frames;
   const size_t frame_capacity = static_cast<size_t>(frame_count_);
-  for (auto* v : {&frames.t, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
-                  &frames.head_pitch_deg, &frames.blink, &frames.gaze_face_x,
-                  &frames.gaze_face_y}) {
+  for (auto* v :
+       {&frames.t, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
+        &frames.head_pitch_deg, &frames.blink, &frames.gaze_face_x, &frames.gaze_face_y}) {
     v->reserve(frame_capacity);
   }
   for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {

@@ -15,6 +15,7 @@ enum class RandomStream : uint64_t {
   kBlink = 3,         // spontaneous blink intervals
   kRandomTarget = 4,  // the comparison model "random": jump targets and intervals
   kVariation = 5,     // batch variants' model variation
+  kBootstrap = 6,     // gazebake fit's bootstrap resamples
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

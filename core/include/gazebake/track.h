@@ -35,7 +35,7 @@ struct TrackFrames {
   std::vector<double> eye_pitch_deg;
   std::vector<double> head_yaw_deg;  // head relative to the body's forward
   std::vector<double> head_pitch_deg;
-  std::vector<double> blink;            // 0 open, 1 closed
+  std::vector<double> blink;  // 0 open, 1 closed
   // Where the gaze lands on the viewer's face: the gaze point in the face
   // layout's frame (metres; +X the viewer's right, +Y up, origin between the eyes).
   std::vector<double> gaze_face_x;

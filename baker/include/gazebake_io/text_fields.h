@@ -1,0 +1,13 @@
+#pragma once
+// Small helpers for the text formats: trimming a field, reading a decimal number.
+#include <string_view>
+
+namespace gazebake::io {
+
+// Without surrounding spaces, tabs and a trailing carriage return.
+std::string_view TrimField(std::string_view field);
+// The whole trimmed field as a decimal number (locale-independent; "nan" and
+// "inf" are read as such, for the caller to reject with its own message).
+bool ParseDecimal(std::string_view field, double& out);
+
+}  // namespace gazebake::io
