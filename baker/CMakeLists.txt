@@ -7,7 +7,7 @@ add_library(gazebake_io
   src/batch_job.cpp
   src/gltf_character.cpp
   src/gltf_viewer.cpp
-  src/tinygltf_impl.cpp
+  src/tinygltf_support.cpp
   src/face_layout_io.cpp
   src/face_regions.cpp
   src/file_io.cpp

@@ -187,22 +187,12 @@ TEST_P(BatchBadInput, ExitsWithTwoSaysWhyAndLeavesNothing) {
   std::filesystem::create_directories(dir.Path("s0"));
   std::filesystem::create_directory_symlink("/sys/kernel",
                                             dir.Path("s1"));  // not writable, even for root
-  std::vector<std::string> args;
-  for (std::string arg : GetParam().args) {
-    const size_t at = arg.find("{dir}");
-    if (at != std::string::npos) arg.replace(at, 5, dir.Path(""));
-    args.push_back(arg);
-  }
+  const std::vector<std::string> args = testing::InDir(GetParam().args, dir);
   const auto result = RunCli(args);
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find(GetParam().expected), std::string::npos)
       << "stderr: " << result.err << "\nwanted: " << GetParam().expected;
-  size_t files = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(
-           dir.Path(""), std::filesystem::directory_options::none)) {
-    files += entry.is_regular_file();
-  }
-  EXPECT_EQ(files, 0u) << "a failed batch left files behind";
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 0u) << "a failed batch left files behind";
 }
 
 const std::vector<std::string> kBase = {"batch", "--viewer", kWalk, "--duration", "3"};

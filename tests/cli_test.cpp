@@ -106,24 +106,15 @@ TEST_P(CliBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
   dir.Write("bad_row.json",
             io::ModelToJson(PaperModel())
                 .replace(io::ModelToJson(PaperModel()).find("\"PUP\": 0.1,"), 11, "\"PUP\": 0.5,"));
-  std::vector<std::string> args;
-  for (std::string arg : GetParam().args) {
-    const size_t at = arg.find("{dir}");
-    if (at != std::string::npos) arg.replace(at, 5, dir.Path(""));
-    args.push_back(arg);
-  }
-  size_t files_before = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
-    ++files_before;
+  const std::vector<std::string> args = testing::InDir(GetParam().args, dir);
+  const size_t files_before = testing::CountFiles(dir.Path(""));
 
   const auto result = RunCli(args);
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find(GetParam().expected), std::string::npos)
       << "stderr: " << result.err << "\nwanted: " << GetParam().expected;
   EXPECT_FALSE(std::filesystem::exists(dir.Path("out.json")));
-  size_t files_after = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
-    ++files_after;
+  const size_t files_after = testing::CountFiles(dir.Path(""));
   EXPECT_EQ(files_after, files_before) << "a failed run left a file behind";
 }
 

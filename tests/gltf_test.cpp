@@ -373,22 +373,13 @@ TEST_P(GltfBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
   dir.Write(
       "no_mesh.json",
       R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},"right_eye":{"node":"RightEye"},"head":{"node":"Head"},"blink":[{"node":"Neck","target":0}]})");
-  std::vector<std::string> args;
-  for (std::string arg : GetParam().args) {
-    const size_t at = arg.find("{dir}");
-    if (at != std::string::npos) arg.replace(at, 5, dir.Path(""));
-    args.push_back(arg);
-  }
-  size_t files_before = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
-    ++files_before;
+  const std::vector<std::string> args = testing::InDir(GetParam().args, dir);
+  const size_t files_before = testing::CountFiles(dir.Path(""));
   const auto result = RunCli(args);
   EXPECT_EQ(result.exit_code, 2) << result.err;
   EXPECT_NE(result.err.find(GetParam().expected), std::string::npos)
       << "stderr: " << result.err << "\nwanted: " << GetParam().expected;
-  size_t files_after = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.Path("")))
-    ++files_after;
+  const size_t files_after = testing::CountFiles(dir.Path(""));
   EXPECT_EQ(files_after, files_before) << "a failed run left a file behind";
   EXPECT_EQ(ReadFile(dir.Path("demo.glb")), demo) << "the input changed";
 }

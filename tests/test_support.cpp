@@ -71,6 +71,25 @@ std::string ReadFile(const std::string& path) {
   return content.str();
 }
 
+std::vector<std::string> InDir(const std::vector<std::string>& args, const TempDir& dir) {
+  std::vector<std::string> out;
+  for (std::string arg : args) {
+    for (size_t at = arg.find("{dir}"); at != std::string::npos; at = arg.find("{dir}")) {
+      arg.replace(at, 5, dir.Path(""));
+    }
+    out.push_back(arg);
+  }
+  return out;
+}
+
+size_t CountFiles(const std::string& folder) {
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    files += entry.is_regular_file();
+  }
+  return files;
+}
+
 CliResult RunCli(const std::vector<std::string>& args) {
   const TempDir capture;
   const std::string out_path = capture.Path("stdout");

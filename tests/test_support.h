@@ -41,4 +41,9 @@ CliResult RunCli(const std::vector<std::string>& args);
 
 std::string ReadFile(const std::string& path);
 
+// `args` with each "{dir}" replaced by the folder's path (for parameterised runs).
+std::vector<std::string> InDir(const std::vector<std::string>& args, const TempDir& dir);
+// Regular files in `folder` and below.
+size_t CountFiles(const std::string& folder);
+
 }  // namespace gazebake::testing

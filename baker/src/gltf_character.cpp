@@ -1,9 +1,6 @@
 #include "gazebake_io/gltf_character.h"
 
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "tinygltf_support.h"
 
 #include <algorithm>
 #include <cctype>
@@ -51,51 +48,6 @@ std::string NormalisedName(const std::string& name) {
     }
   }
   return out;
-}
-
-// No image decoding: images are kept as bytes in the file, untouched.
-bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                        const unsigned char*, int, void*) {
-  return true;
-}
-
-Quat LocalRotation(const tinygltf::Node& node) {
-  if (node.matrix.size() == 16) {
-    Eigen::Matrix3d linear;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) linear(r, c) = node.matrix[size_t(c * 4 + r)];
-    }
-    Eigen::Affine3d affine(Eigen::Affine3d::Identity());
-    affine.linear() = linear;
-    return Quat(affine.rotation());
-  }
-  if (node.rotation.size() == 4) {
-    return Quat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])
-        .normalized();
-  }
-  return Quat::Identity();
-}
-
-Eigen::Affine3d LocalTransform(const tinygltf::Node& node) {
-  Eigen::Affine3d transform = Eigen::Affine3d::Identity();
-  if (node.matrix.size() == 16) {
-    Eigen::Matrix4d m;
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) m(r, c) = node.matrix[size_t(c * 4 + r)];
-    }
-    transform.matrix() = m;
-    return transform;
-  }
-  Vec3 translation = Vec3::Zero();
-  Vec3 scale = Vec3::Ones();
-  if (node.translation.size() == 3) {
-    translation = Vec3(node.translation[0], node.translation[1], node.translation[2]);
-  }
-  if (node.scale.size() == 3) scale = Vec3(node.scale[0], node.scale[1], node.scale[2]);
-  transform.translate(translation);
-  transform.rotate(LocalRotation(node));
-  transform.scale(scale);
-  return transform;
 }
 
 // Orthonormal frame with +Z along `forward` and +Y toward `up`.
@@ -179,29 +131,14 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
   }
 
   // tinygltf checks the rest: structure, indices, buffers present and long enough.
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(KeepImageUndecoded, nullptr);
-  tinygltf::Model model;
-  std::string error;
-  std::string warning;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
-  const bool loaded =
-      character.is_glb
-          ? loader.LoadBinaryFromMemory(&model, &error, &warning,
-                                        reinterpret_cast<const unsigned char*>(data.data()),
-                                        static_cast<unsigned int>(data.size()), base_dir)
-          : loader.LoadASCIIFromString(&model, &error, &warning, data.data(),
-                                       static_cast<unsigned int>(data.size()), base_dir);
-  if (!loaded) {
-    std::string first_line = error.substr(0, error.find('\n'));
-    return Status::Error(path + ": not a valid glTF file: " + first_line);
-  }
+  Result<tinygltf::Model> loaded = LoadTinyGltf(data, path);
+  if (!loaded.ok()) return loaded.status();
+  const tinygltf::Model& model = loaded.value();
 
   character.nodes.resize(model.nodes.size());
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     character.nodes[i].name = model.nodes[i].name;
     character.nodes[i].mesh = model.nodes[i].mesh;
-    character.nodes[i].local_rotation = LocalRotation(model.nodes[i]);
     for (int child : model.nodes[i].children) {
       if (child < 0 || size_t(child) >= model.nodes.size()) {
         return Status::Error(path + ": nodes[" + std::to_string(i) + "].children: index " +
@@ -226,7 +163,7 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
       if (!resolve(parent)) return false;
       parent_world = world[size_t(parent)];
     }
-    world[size_t(i)] = parent_world * LocalTransform(model.nodes[size_t(i)]);
+    world[size_t(i)] = parent_world * NodeLocalTransform(model.nodes[size_t(i)]);
     state[size_t(i)] = 2;
     return true;
   };

@@ -1,8 +1,5 @@
 // A node of a glTF scene as the viewer: its world pose over an animation.
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "tinygltf_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,11 +11,6 @@
 
 namespace gazebake::io {
 namespace {
-
-bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                        const unsigned char*, int, void*) {
-  return true;
-}
 
 // Reads accessor `index` as floats (normalised integers are converted), or an error.
 Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
@@ -130,22 +122,9 @@ Eigen::Vector4d Evaluate(const Channel& channel, double t) {
 }  // namespace
 
 Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSource& source) {
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(KeepImageUndecoded, nullptr);
-  tinygltf::Model model;
-  std::string error, warning;
-  const std::string base_dir = std::filesystem::path(source.path).parent_path().string();
-  const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  const bool loaded =
-      glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
-                                        reinterpret_cast<const unsigned char*>(bytes.data()),
-                                        static_cast<unsigned int>(bytes.size()), base_dir)
-          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
-                                       static_cast<unsigned int>(bytes.size()), base_dir);
-  if (!loaded) {
-    return Status::Error(source.path +
-                         ": not a valid glTF file: " + error.substr(0, error.find('\n')));
-  }
+  Result<tinygltf::Model> loaded = LoadTinyGltf(bytes, source.path);
+  if (!loaded.ok()) return loaded.status();
+  const tinygltf::Model& model = loaded.value();
   int node = -1;
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     if (model.nodes[i].name == source.node) node = static_cast<int>(i);
@@ -236,32 +215,16 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
     Eigen::Affine3d world = Eigen::Affine3d::Identity();
     for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
       const tinygltf::Node& n = model.nodes[size_t(*it)];
-      Eigen::Affine3d local = Eigen::Affine3d::Identity();
-      if (n.matrix.size() == 16) {
-        Eigen::Matrix4d m;
-        for (int r = 0; r < 4; ++r) {
-          for (int c = 0; c < 4; ++c) m(r, c) = n.matrix[size_t(c * 4 + r)];
-        }
-        local.matrix() = m;
-      } else {
-        Vec3 translation = n.translation.size() == 3
-                               ? Vec3(n.translation[0], n.translation[1], n.translation[2])
-                               : Vec3::Zero();
-        Quat rotation = n.rotation.size() == 4
-                            ? Quat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])
-                            : Quat::Identity();
-        Vec3 scale = n.scale.size() == 3 ? Vec3(n.scale[0], n.scale[1], n.scale[2]) : Vec3::Ones();
-        for (const Channel& channel : channels) {
-          if (channel.node != *it) continue;
-          const Eigen::Vector4d v = Evaluate(channel, t);
-          if (channel.path == "translation") translation = v.head<3>();
-          if (channel.path == "rotation") rotation = Quat(v[3], v[0], v[1], v[2]);
-          if (channel.path == "scale") scale = v.head<3>();
-        }
-        local.translate(translation);
-        local.rotate(rotation.normalized());
-        local.scale(scale);
+      // Animated channels override the node's own translation, rotation and scale.
+      NodeTrs trs = NodeRestTrs(n);
+      for (const Channel& channel : channels) {
+        if (channel.node != *it) continue;
+        const Eigen::Vector4d v = Evaluate(channel, t);
+        if (channel.path == "translation") trs.translation = v.head<3>();
+        if (channel.path == "rotation") trs.rotation = Quat(v[3], v[0], v[1], v[2]);
+        if (channel.path == "scale") trs.scale = v.head<3>();
       }
+      const Eigen::Affine3d local = NodeLocalTransform(n, &trs);
       world = world * local;
     }
     ViewerKeyframe key;

@@ -73,6 +73,9 @@ class Simulator {
   void EmitFrames(const StepSample& a, const StepSample& b, bool final_step);
   void EmitFrame(double t, YawPitch head, const Vec3& gaze_point);
   void Finish(double t_end);
+  // The current fixation (or saccade) as an event ending at t1.
+  void EmitFixation(double t1, bool truncated);
+  void EmitSaccade(double t1, bool truncated);
   double BlinkAt(double t);
 
   const BakeSpec& spec_;
@@ -264,30 +267,14 @@ void Simulator::AdvanceEyes(double t_end, const ViewerPose& viewer, const HeadPo
   for (;;) {
     if (phase_ == Phase::kFixation) {
       if (fixation_end_ > t_end) break;
-      GazeEvent fixation;
-      fixation.type = EventType::kFixation;
-      fixation.t0 = fixation_start_;
-      fixation.t1 = fixation_end_;
-      if (target_.is_region)
-        fixation.region = target_.region;
-      else
-        fixation.eye_rotation = target_.head_direction;
-      track_.events.push_back(fixation);
+      EmitFixation(fixation_end_, false);
       previous_target_ = target_;
       target_ = sequence_.Next();
       StartSaccade(fixation_end_, pose);
       continue;
     }
     if (saccade_end_ > t_end) break;
-    if (saccade_end_ > saccade_start_) {
-      GazeEvent event;
-      event.type = EventType::kSaccade;
-      event.t0 = saccade_start_;
-      event.t1 = saccade_end_;
-      if (previous_target_.is_region) event.from = previous_target_.region;
-      if (target_.is_region) event.to = target_.region;
-      track_.events.push_back(event);
-    }
+    if (saccade_end_ > saccade_start_) EmitSaccade(saccade_end_, false);
     phase_ = Phase::kFixation;
     fixation_start_ = saccade_end_;
     fixation_end_ = saccade_end_ + target_.duration_s;
@@ -358,27 +345,36 @@ void Simulator::EmitFrames(const StepSample& a, const StepSample& b, bool final_
   }
 }
 
+void Simulator::EmitFixation(double t1, bool truncated) {
+  GazeEvent fixation;
+  fixation.type = EventType::kFixation;
+  fixation.t0 = fixation_start_;
+  fixation.t1 = t1;
+  fixation.truncated = truncated;
+  if (target_.is_region) {
+    fixation.region = target_.region;
+  } else {
+    fixation.eye_rotation = target_.head_direction;
+  }
+  track_.events.push_back(fixation);
+}
+
+void Simulator::EmitSaccade(double t1, bool truncated) {
+  GazeEvent event;
+  event.type = EventType::kSaccade;
+  event.t0 = saccade_start_;
+  event.t1 = t1;
+  event.truncated = truncated;
+  if (previous_target_.is_region) event.from = previous_target_.region;
+  if (target_.is_region) event.to = target_.region;
+  track_.events.push_back(event);
+}
+
 void Simulator::Finish(double t_end) {
   if (phase_ == Phase::kFixation) {
-    GazeEvent fixation;
-    fixation.type = EventType::kFixation;
-    fixation.t0 = fixation_start_;
-    fixation.t1 = t_end;
-    fixation.truncated = true;
-    if (target_.is_region)
-      fixation.region = target_.region;
-    else
-      fixation.eye_rotation = target_.head_direction;
-    track_.events.push_back(fixation);
+    EmitFixation(t_end, true);
   } else if (t_end > saccade_start_) {
-    GazeEvent event;
-    event.type = EventType::kSaccade;
-    event.t0 = saccade_start_;
-    event.t1 = t_end;
-    event.truncated = true;
-    if (previous_target_.is_region) event.from = previous_target_.region;
-    if (target_.is_region) event.to = target_.region;
-    track_.events.push_back(event);
+    EmitSaccade(t_end, true);
   }
   if (head_shift_active_) {
     GazeEvent event;

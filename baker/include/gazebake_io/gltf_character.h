@@ -25,9 +25,8 @@ struct GltfNodeInfo {
   std::string name;
   int parent = -1;
   int mesh = -1;
-  Vec3 rest_position;   // world
-  Quat rest_rotation;   // world, rotation part
-  Quat local_rotation;  // as authored
+  Vec3 rest_position;  // world
+  Quat rest_rotation;  // world, rotation part
 };
 
 struct GltfMeshInfo {

@@ -1,0 +1,30 @@
+#pragma once
+// tinygltf as gazebake uses it (private to baker/): loading from memory without
+// decoding images, and a node's local transform.
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+#include <string>
+
+#include "gazebake/gaze_math.h"
+#include "gazebake/status.h"
+
+namespace gazebake::io {
+
+// A .gltf (JSON) or GLB file's bytes; `path` names it in errors and places its
+// external buffers. Images are kept as bytes, never decoded.
+Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path);
+
+// A node's translation, rotation and scale (identity where absent).
+struct NodeTrs {
+  Vec3 translation = Vec3::Zero();
+  Quat rotation = Quat::Identity();
+  Vec3 scale = Vec3::Ones();
+};
+// The node's local transform: its matrix, or its TRS (`trs` overrides it when given).
+Eigen::Affine3d NodeLocalTransform(const tinygltf::Node& node, const NodeTrs* trs = nullptr);
+NodeTrs NodeRestTrs(const tinygltf::Node& node);
+
+}  // namespace gazebake::io
