@@ -43,18 +43,7 @@ std::vector<float> ReadFloats(const GltfCharacter& file, int accessor_index) {
   return values;
 }
 
-// The glTF validator (npm gltf-validator, installed by tools/install-deps.sh).
-std::string Validate(const std::string& path) {
-  const std::string script = SourcePath("tools/validator/validate.js");
-  const std::string command = "node '" + script + "' '" + path + "' 2>&1";
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return "cannot run node";
-  char buffer[512];
-  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  return (status == 0 ? "" : "FAILED ") + output;
-}
+using testing::Validate;
 
 ordered_json WithoutGazeAnimation(ordered_json document, const ordered_json& input) {
   // Remove what the bake appended: the last animation, accessors, buffer views and
@@ -130,6 +119,7 @@ TEST(GltfBake, EyesInTheFilePointAtTheFixatedRegion) {
         RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--seed", "8", "--out", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
+  EXPECT_EQ(Validate(glb), "errors=0 warnings=0 infos=0 hints=0\n");
   const GltfCharacter file = Load(glb);
   const auto track = nlohmann::json::parse(ReadFile(track_path));
   const ViewerTrajectory viewer(io::ReadViewerFile(kWalk).value());
@@ -256,6 +246,37 @@ TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
   EXPECT_EQ(stripped, input.json);
 }
 
+// VRM 0.x: humanoid bones as a list, the blink as a blend-shape group binding
+// meshes (weights 0-100), and characters facing -Z.
+TEST(GltfBake, Vrm0IsDetected) {
+  GltfCharacter demo = Load(kDemo);
+  ordered_json document = demo.json;
+  document["extensionsUsed"] = {"VRM"};
+  document["extensions"]["VRM"] = {
+      {"humanoid",
+       {{"humanBones",
+         {{{"bone", "head"}, {"node", 3}},
+          {{"bone", "neck"}, {"node", 2}},
+          {{"bone", "leftEye"}, {"node", 4}},
+          {{"bone", "rightEye"}, {"node", 5}}}}}},
+      {"blendShapeMaster",
+       {{"blendShapeGroups",
+         {{{"presetName", "joy"}, {"binds", ordered_json::array()}},
+          {{"presetName", "blink"}, {"binds", {{{"mesh", 2}, {"index", 0}, {"weight", 80}}}}}}}}}};
+  demo.json = document;
+  const io::RigDetection detection = io::DetectRig(demo);
+  EXPECT_EQ(detection.rig.source, "VRM 0.x (VRM)");
+  EXPECT_TRUE(detection.missing.empty());
+  EXPECT_EQ(detection.rig.head.node, 3);
+  EXPECT_EQ(detection.rig.left_eye.node, 4);
+  ASSERT_TRUE(detection.rig.neck.has_value());
+  EXPECT_EQ(detection.rig.neck->node, 2);
+  EXPECT_EQ(detection.rig.body_forward, -Vec3::UnitZ());
+  ASSERT_EQ(detection.rig.blinks.size(), 1u);
+  EXPECT_EQ(detection.rig.blinks[0].node, 6);  // the node using mesh 2
+  EXPECT_DOUBLE_EQ(detection.rig.blinks[0].weight, 0.8);
+}
+
 TEST(GltfBake, ReplaceSwapsTheAnimationInPlace) {
   const TempDir dir;
   const std::string first = dir.Path("first.glb");
@@ -324,6 +345,7 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   const auto result = RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--duration", "6",
                               "--fps", "24", "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(Validate(out), "errors=0 warnings=0 infos=0 hints=0\n");
   nlohmann::json expect;
   expect["animation"] = "gaze";
   expect["nodes"] = {"LeftEye", "RightEye", "Head", "Neck"};

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -80,6 +81,18 @@ std::vector<std::string> InDir(const std::vector<std::string>& args, const TempD
     out.push_back(arg);
   }
   return out;
+}
+
+std::string Validate(const std::string& path) {
+  const std::string script = SourcePath("tools/validator/validate.js");
+  const std::string command = "node '" + script + "' '" + path + "' 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return "cannot run node";
+  char buffer[512];
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  return (status == 0 ? "" : "FAILED ") + output;
 }
 
 size_t CountFiles(const std::string& folder) {

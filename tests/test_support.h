@@ -41,6 +41,11 @@ CliResult RunCli(const std::vector<std::string>& args);
 
 std::string ReadFile(const std::string& path);
 
+// The Khronos glTF-Validator's verdict on a file (npm gltf-validator, installed
+// by tools/install-deps.sh --test): its counts line, prefixed by "FAILED " and
+// followed by its messages unless there are no errors and no warnings.
+std::string Validate(const std::string& path);
+
 // `args` with each "{dir}" replaced by the folder's path (for parameterised runs).
 std::vector<std::string> InDir(const std::vector<std::string>& args, const TempDir& dir);
 // Regular files in `folder` and below.
