@@ -4,6 +4,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_library(gazebake_io
   src/bake_job.cpp
+  src/character_head_io.cpp
   src/batch_job.cpp
   src/gltf_character.cpp
   src/gltf_viewer.cpp

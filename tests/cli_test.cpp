@@ -63,6 +63,27 @@ TEST(Cli, MatchesTheGoldenTrack) {
       << "the track differs from tests/golden/walkaround_seed7_10s_24fps.json";
 }
 
+// A head file describing the default character bakes the golden track exactly.
+TEST(Cli, AHeadFileDescribesTheCharacter) {
+  const TempDir dir;
+  dir.Write("head.json",
+            R"({"format":"gazebake-head","version":1,"head_pivot":[0,1.52,0],)"
+            R"("left_eye":[0.032,1.6,0.07],"right_eye":[-0.032,1.6,0.07],"body_forward":[0,0,1]})");
+  const auto result = RunCli({"bake", "--viewer", kWalk, "--head", dir.Path("head.json"), "--seed",
+                              "7", "--duration", "10", "--fps", "24", "--out", dir.Path("t.json")});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(ReadFile(dir.Path("t.json")) ==
+              ReadFile(SourcePath("tests/golden/walkaround_seed7_10s_24fps.json")));
+  dir.Write("bad.json", R"({"format":"gazebake-head","version":1,"head_pivot":[0,1.52,0],)"
+                        R"("left_eye":[0,1.6,0.07],"right_eye":[0,1.6,0.07]})");
+  const auto bad = RunCli(
+      {"bake", "--viewer", kWalk, "--head", dir.Path("bad.json"), "--out", dir.Path("u.json")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.json: right_eye: at the same place as left_eye"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("u.json")));
+}
+
 TEST(Cli, ModelShowPrintsAnEditableModelFile) {
   for (const std::string& name : PresetNames()) {
     const auto result = RunCli({"model", "show", name});

@@ -365,6 +365,25 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   EXPECT_NE(output.find("PASS"), std::string::npos) << output;
 }
 
+// The Blender add-on, headless inside Blender (tests/blender/test_addon.py):
+// registration, a bake onto an armature, the eyes' aim, the blink keys, equality
+// with the CLI, and every error path leaving the scene unchanged.
+TEST(BlenderAddon, BakesIntoAnActionInsideBlender) {
+  const TempDir dir;
+  const std::string command = "blender -b --factory-startup --python '" +
+                              SourcePath("tests/blender/test_addon.py") + "' -- '" +
+                              SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" +
+                              dir.Path("") + "' 2>&1";
+  std::string output;
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[512];
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("PASS"), std::string::npos) << output;
+}
+
 struct BadCharacterRun {
   std::string name;
   std::vector<std::string> args;  // {dir} is the test folder

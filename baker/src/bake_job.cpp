@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "gazebake/simulation.h"
+#include "gazebake_io/character_head_io.h"
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/gltf_character.h"
@@ -127,6 +128,14 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     Result<FaceLayout> layout = LoadFaceLayout(options.face_layout_path);
     if (!layout.ok()) return layout.status();
     spec.layout = layout.value();
+  }
+  if (!options.head_path.empty()) {
+    if (!options.character_path.empty()) {
+      return Status::Error("--head and --character both describe the character: give one");
+    }
+    Result<CharacterHead> head = LoadCharacterHead(options.head_path);
+    if (!head.ok()) return head.status();
+    spec.character = head.value();
   }
   if (!options.character_path.empty()) {
     Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path);

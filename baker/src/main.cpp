@@ -66,6 +66,8 @@ struct BakeFlags {
     command->add_option("--character", bake.character_path,
                         "Character to bake into (.glb, .vrm, .gltf)");
     command->add_option("--rig", bake.rig_path, "Rig mapping file (default: detect)");
+    command->add_option("--head", bake.head_path,
+                        "The character's head as a gazebake-head file (instead of --character)");
     command->add_option("--animation-name", bake.animation_name, "Name of the new animation")
         ->capture_default_str();
     command->add_flag("--replace", bake.replace, "Replace an animation of the same name");

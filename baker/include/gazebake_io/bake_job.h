@@ -28,6 +28,7 @@ struct BakeOptions {
   // an --out of the same kind gets the gaze animation.
   std::string character_path;
   std::string rig_path;  // empty: detect the rig
+  std::string head_path;  // a "gazebake-head" file instead of a character file
   std::string animation_name = "gaze";
   bool replace = false;
   std::string out_path;  // .json: a track; .glb/.vrm/.gltf: the character with the animation

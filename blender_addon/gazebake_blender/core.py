@@ -1,0 +1,229 @@
+"""The add-on's bpy-free core: frames, requests to the baker, its answer.
+
+Blender is Z-up with characters facing -Y; gazebake is Y-up with characters
+facing +Z. A Blender vector (x, y, z) is (x, z, -y) in gazebake's frame (C, a
+rotation of -90 degrees about X). A rotation acting in the world, R, becomes
+C R C^-1, which for a quaternion maps its vector part the same way. An object's
+orientation (its local frame to the world) becomes C R: Blender cameras and
+gazebake's viewer both look along their own -Z with +Y up, so the local frame
+itself needs no change.
+"""
+import json
+import math
+import os
+import subprocess
+import tempfile
+
+# Blender -> gazebake basis change (a proper rotation: -90 degrees about X).
+C = ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, -1.0, 0.0))
+
+
+class BakeError(Exception):
+    """A bake that cannot be done; the message is for the user."""
+
+
+# Quaternions are (w, x, y, z) tuples.
+def q_mul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)
+
+
+def q_conj(q):
+    return (q[0], -q[1], -q[2], -q[3])
+
+
+def q_normalized(q):
+    n = math.sqrt(sum(c * c for c in q))
+    return tuple(c / n for c in q)
+
+
+def q_slerp(a, b, t):
+    dot = sum(x * y for x, y in zip(a, b))
+    if dot < 0.0:
+        b, dot = tuple(-c for c in b), -dot
+    if dot > 0.9995:
+        return q_normalized(tuple(x + t * (y - x) for x, y in zip(a, b)))
+    theta = math.acos(dot)
+    s = math.sin(theta)
+    wa, wb = math.sin((1 - t) * theta) / s, math.sin(t * theta) / s
+    return tuple(wa * x + wb * y for x, y in zip(a, b))
+
+
+def q_from_matrix(m):
+    """Unit quaternion of a 3x3 rotation matrix (rows)."""
+    trace = m[0][0] + m[1][1] + m[2][2]
+    if trace > 0:
+        s = 0.5 / math.sqrt(trace + 1.0)
+        q = (0.25 / s, (m[2][1] - m[1][2]) * s, (m[0][2] - m[2][0]) * s, (m[1][0] - m[0][1]) * s)
+    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
+        s = 2.0 * math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2])
+        q = ((m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s)
+    elif m[1][1] > m[2][2]:
+        s = 2.0 * math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2])
+        q = ((m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1])
+        q = ((m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s)
+    return q_normalized(q)
+
+
+def to_gazebake_vector(v):
+    return (v[0], v[2], -v[1])
+
+
+def to_gazebake_quaternion(q):
+    w, x, y, z = q
+    return (w, x, z, -y)
+
+
+# The quaternion of C: -90 degrees about X.
+C_QUATERNION = (math.sqrt(0.5), -math.sqrt(0.5), 0.0, 0.0)
+
+
+def orientation_to_gazebake(q):
+    """An object's orientation (local to world) from Blender's world to gazebake's."""
+    return q_normalized(q_mul(C_QUATERNION, q))
+
+
+def from_gazebake_quaternion(q):
+    w, x, y, z = q
+    return (w, x, -z, y)
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def normalized(v):
+    n = math.sqrt(sum(c * c for c in v))
+    return tuple(c / n for c in v)
+
+
+def body_rotation(forward):
+    """gazebake's body frame: +Z along the (horizontal) forward, +Y up."""
+    z = normalized((forward[0], 0.0, forward[2]))
+    x = normalized(cross((0.0, 1.0, 0.0), z))
+    y = cross(z, x)
+    return q_from_matrix(((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2])))
+
+
+def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3):
+    """A gazebake-head document from Blender world positions and forward."""
+    doc = {"format": "gazebake-head", "version": 1,
+           "head_pivot": list(to_gazebake_vector(head)),
+           "left_eye": list(to_gazebake_vector(left_eye)),
+           "right_eye": list(to_gazebake_vector(right_eye)),
+           "body_forward": list(to_gazebake_vector(forward))}
+    if neck is not None:
+        doc["neck_pivot"] = list(to_gazebake_vector(neck))
+        doc["neck_share"] = neck_share
+    return doc
+
+
+def viewer_request(samples):
+    """Viewer keyframes from (t, Blender position, Blender (w, x, y, z) rotation)."""
+    keyframes = []
+    for t, position, rotation in samples:
+        w, x, y, z = orientation_to_gazebake(q_normalized(rotation))
+        keyframes.append({"t": round(t, 9), "position": list(to_gazebake_vector(position)),
+                          "rotation": [x, y, z, w]})
+    return {"description": "sampled by the gazebake Blender add-on", "keyframes": keyframes}
+
+
+def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=600):
+    """Writes the request files to `folder`, runs the baker, returns the track dict."""
+    if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
+        raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
+    head_path = os.path.join(folder, "head.json")
+    viewer_path = os.path.join(folder, "viewer.json")
+    track_path = os.path.join(folder, "track.json")
+    with open(head_path, "w") as f:
+        json.dump(head, f)
+    with open(viewer_path, "w") as f:
+        json.dump(viewer, f)
+    command = [baker, "bake", "--viewer", viewer_path, "--head", head_path, "--model", model,
+               "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
+               "--duration", repr(float(duration)), "--out", track_path]
+    try:
+        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=False)
+    except (OSError, subprocess.TimeoutExpired) as error:
+        raise BakeError("could not run the baker: %s" % error)
+    if done.returncode != 0:
+        message = done.stderr.strip().splitlines()
+        raise BakeError(message[-1] if message else "the baker failed (status %d)" % done.returncode)
+    with open(track_path) as f:
+        return json.load(f)
+
+
+def world_deltas(track, body_forward, neck_share):
+    """Per frame, the world rotation (Blender frame, (w, x, y, z)) that turns the
+    rest pose of the neck, head and each eye into the baked pose."""
+    body = body_rotation(to_gazebake_vector(body_forward))
+    body_inv = q_conj(body)
+    frames = track["frames"]
+    deltas = {"neck": [], "head": [], "left_eye": [], "right_eye": []}
+
+    def as_wxyz(q):
+        return (q[3], q[0], q[1], q[2])
+
+    for k in range(len(frames["t"])):
+        h = as_wxyz(frames["head_rotation"][k])
+        head = q_mul(q_mul(body, h), body_inv)
+        neck = q_mul(q_mul(body, q_slerp((1.0, 0.0, 0.0, 0.0), h, neck_share)), body_inv)
+        left = q_mul(q_mul(q_mul(body, h), as_wxyz(frames["left_eye_rotation"][k])), body_inv)
+        right = q_mul(q_mul(q_mul(body, h), as_wxyz(frames["right_eye_rotation"][k])), body_inv)
+        for name, q in (("neck", neck), ("head", head), ("left_eye", left), ("right_eye", right)):
+            deltas[name].append(from_gazebake_quaternion(q_normalized(q)))
+    return deltas
+
+
+def pose_rotation(rest, delta, parent_delta, armature):
+    """The pose bone's rotation_quaternion for a world delta.
+
+    rest: the bone's rest rotation in armature space; armature: the armature
+    object's world rotation; deltas in world space. In armature space the
+    bone's pose is D_parent R_rest Q = D R_rest, so Q = R_rest^-1 D_parent^-1 D R_rest.
+    """
+    to_arm = q_conj(armature)
+    d = q_mul(q_mul(to_arm, delta), armature)
+    p = q_mul(q_mul(to_arm, parent_delta), armature)
+    return q_normalized(q_mul(q_mul(q_mul(q_conj(rest), q_conj(p)), d), rest))
+
+
+def same_hemisphere(quaternions):
+    out = []
+    for q in quaternions:
+        if out and sum(a * b for a, b in zip(q, out[-1])) < 0.0:
+            q = tuple(-c for c in q)
+        out.append(q)
+    return out
+
+
+def new_request_folder():
+    return tempfile.mkdtemp(prefix="gazebake-")
+
+
+def guess_bones(names):
+    """Likely left eye, right eye, head and neck bones among `names` (or "")."""
+    def norm(name):
+        return "".join(c for c in name.split(":")[-1].lower() if c.isalnum())
+
+    table = {
+        "left_eye": {"lefteye", "eyel", "leye", "eyeleft", "eyeball", "lefteyeball", "eyeballl"},
+        "right_eye": {"righteye", "eyer", "reye", "eyeright", "righteyeball", "eyeballr"},
+        "head": {"head"},
+        "neck": {"neck"},
+    }
+    found = {}
+    for key, wanted in table.items():
+        found[key] = next((n for n in names if norm(n) in wanted), "")
+    return found
+
+
+def guess_blink_shape(names):
+    wanted = {"blink", "eyeblink", "eyesclosed", "eyeclose", "fcleyeclose", "blinkboth"}
+    return next((n for n in names if "".join(c for c in n.lower() if c.isalnum()) in wanted), "")

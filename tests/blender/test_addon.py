@@ -1,0 +1,205 @@
+"""Run inside Blender: the gazebake add-on, headless, end to end.
+
+    blender -b --factory-startup --python test_addon.py -- ADDON_DIR BAKER WORK_DIR
+
+Builds a scene (an armature with neck, head and eye bones, a mesh with a Blink
+shape key, a camera flying around the character), bakes, and checks: the
+Action and its curves, that the evaluated eyes point at the camera's face region
+at fixation frames, the blink keys, that other actions are untouched, that the
+add-on's bake equals the CLI's, and that each error path reports and changes
+nothing. Prints PASS and exits 0 when all holds.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+import bpy
+import mathutils
+
+args = sys.argv[sys.argv.index("--") + 1:]
+ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
+sys.path.insert(0, ADDON_DIR)
+os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+
+import gazebake_blender  # noqa: E402
+
+FAILURES = []
+
+
+def check(condition, message):
+    if not condition:
+        FAILURES.append(message)
+        print("FAIL: " + message)
+
+
+def build_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 120
+    scene.render.fps = 24
+    data = bpy.data.armatures.new("RigData")
+    rig = bpy.data.objects.new("Rig", data)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+
+    def bone(name, head, tail, parent=None):
+        b = data.edit_bones.new(name)
+        b.head, b.tail = head, tail
+        if parent:
+            b.parent = data.edit_bones[parent]
+        return b
+
+    bone("Root", (0, 0, 0), (0, 0, 1.0))
+    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Root")
+    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
+    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # the character faces -Y
+    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    mesh = bpy.data.meshes.new("FaceMesh")
+    mesh.from_pydata([(-0.1, -0.05, 1.5), (0.1, -0.05, 1.5), (0.1, -0.05, 1.7), (-0.1, -0.05, 1.7)], [],
+                     [(0, 1, 2, 3)])
+    face = bpy.data.objects.new("Face", mesh)
+    scene.collection.objects.link(face)
+    face.shape_key_add(name="Basis")
+    face.shape_key_add(name="Blink")
+    target = bpy.data.objects.new("LookTarget", None)
+    target.location = (0, 0, 1.6)
+    scene.collection.objects.link(target)
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    for frame, location in ((1, (0, -1.2, 1.65)), (40, (0.9, -0.8, 1.7)), (80, (-0.7, -1.0, 1.6)),
+                            (120, (0, -1.3, 1.65))):
+        camera.location = location
+        camera.keyframe_insert("location", frame=frame)
+    constraint = camera.constraints.new("TRACK_TO")
+    constraint.target = target
+    constraint.track_axis = "TRACK_NEGATIVE_Z"
+    constraint.up_axis = "UP_Y"
+    prop = bpy.data.objects.new("Prop", None)
+    scene.collection.objects.link(prop)
+    prop.location = (1, 2, 3)
+    prop.keyframe_insert("location", frame=1)
+    prop.animation_data.action.name = "UserAction"
+    return scene, rig, face, camera
+
+
+def user_action_state():
+    action = bpy.data.actions["UserAction"]
+    return [(c.data_path, c.array_index, [tuple(k.co) for k in c.keyframe_points]) for c in action.fcurves]
+
+
+def main():
+    gazebake_blender.register()
+    scene, rig, face, camera = build_scene()
+    s = scene.gazebake
+    s.armature = rig
+    check((s.left_eye, s.right_eye, s.head, s.neck) == ("Eye.L", "Eye.R", "Head", "Neck"),
+          "guessed bones: %s" % [s.left_eye, s.right_eye, s.head, s.neck])
+    s.blink_mesh = face
+    check(s.blink_shape == "Blink", "guessed shape key: %s" % s.blink_shape)
+    s.viewer = camera
+    s.seed = 5
+    before = user_action_state()
+
+    kept = os.path.join(WORK, "kept")
+    result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
+    check(result == {"FINISHED"}, "bake returned %s" % result)
+    action = bpy.data.actions.get("gaze")
+    check(action is not None, "no action 'gaze'")
+    frames = scene.frame_end - scene.frame_start + 1
+    for bone in ("Eye.L", "Eye.R", "Head", "Neck"):
+        curves = [c for c in action.fcurves if c.data_path == 'pose.bones["%s"].rotation_quaternion' % bone]
+        check(len(curves) == 4, "%s: %d rotation curves" % (bone, len(curves)))
+        check(all(len(c.keyframe_points) == frames for c in curves), "%s: not a key per frame" % bone)
+    blink = bpy.data.actions.get("gaze_blink")
+    check(blink is not None and blink.fcurves[0].data_path == 'key_blocks["Blink"].value', "no blink curve")
+    check(face.data.shape_keys.animation_data.action == blink, "blink action not on the shape keys")
+    check(user_action_state() == before, "the user's other action changed")
+
+    # The evaluated eyes point at the camera's face region at fixation frames.
+    with open(os.path.join(kept, "track.json")) as f:
+        track = json.load(f)
+    layout = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
+              "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02), "PFR": (0.06, -0.04, 0.02)}
+    fps = scene.render.fps
+    worst, checked = 0.0, 0
+    for event in track["events"]:
+        if event["type"] != "fixation" or event.get("truncated"):
+            continue
+        first = math.ceil(event["t0"] * fps - 1e-9)
+        last = math.floor(event["t1"] * fps + 1e-9)
+        for k in range(first, last + 1):
+            scene.frame_set(scene.frame_start + k)
+            cam = camera.matrix_world
+            target = cam @ mathutils.Vector(layout[event["region"]])
+            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+            # The head's forward now: its rest forward (-Y) turned by the head's delta.
+            head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
+            # Targets near or past the eye range (from between the eyes, or from
+            # either eye) are not reachable by the eyes alone.
+            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+            if math.degrees(head_forward.angle(target - between)) > 19.5:
+                continue
+            for eye in ("Eye.L", "Eye.R"):
+                m = rig.matrix_world @ rig.pose.bones[eye].matrix
+                centre = m.translation
+                wanted = (target - centre).normalized()
+                if math.degrees(head_forward.angle(wanted)) > 19.5:
+                    continue
+                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
+                error = math.degrees(direction.angle(wanted))
+                worst = max(worst, error)
+                checked += 1
+    print("aim: %d eye frames checked, worst %.4f degrees" % (checked, worst))
+    check(checked > 100, "too few fixation frames checked: %d" % checked)
+    check(worst < 0.2, "eyes miss the fixated region by up to %.4f degrees" % worst)
+
+    # The same request through the CLI gives the same answer, byte for byte.
+    cli_track = os.path.join(WORK, "cli_track.json")
+    subprocess.run([BAKER, "bake", "--viewer", os.path.join(kept, "viewer.json"), "--head",
+                    os.path.join(kept, "head.json"), "--seed", "5", "--fps", "24.0", "--start", "0",
+                    "--duration", repr((frames - 1) / 24.0), "--out", cli_track], check=True,
+                   capture_output=True)
+    with open(cli_track) as a, open(os.path.join(kept, "track.json")) as b:
+        check(a.read() == b.read(), "the add-on's track differs from the CLI's")
+
+    # Error paths: each reports and changes nothing.
+    def unchanged_after(setup, undo, label):
+        names = sorted(a.name for a in bpy.data.actions)
+        curves = len(bpy.data.actions["gaze"].fcurves)
+        setup()
+        try:
+            outcome = bpy.ops.gazebake.bake_gaze()
+        except RuntimeError as error:  # reports of type ERROR raise in background mode
+            outcome = {"CANCELLED"}
+            print("reported: %s" % error)
+        undo()
+        check(outcome == {"CANCELLED"}, "%s: bake returned %s" % (label, outcome))
+        check(sorted(a.name for a in bpy.data.actions) == names, "%s: actions changed" % label)
+        check(len(bpy.data.actions["gaze"].fcurves) == curves, "%s: the action changed" % label)
+
+    unchanged_after(lambda: None, lambda: None, "existing action without overwrite")
+    s.action_name = "gaze_two"
+    unchanged_after(lambda: setattr(s, "left_eye", "Nope"), lambda: setattr(s, "left_eye", "Eye.L"), "missing bone")
+    unchanged_after(lambda: setattr(s, "viewer", None), lambda: setattr(s, "viewer", camera), "no viewer")
+    path = os.environ["PATH"]
+    unchanged_after(lambda: os.environ.__setitem__("PATH", WORK), lambda: os.environ.__setitem__("PATH", path),
+                    "no baker")
+    s.model = "no-such-model"
+    unchanged_after(lambda: None, lambda: None, "the baker's own error")
+    s.model = "paper"
+
+    gazebake_blender.unregister()
+    check(not hasattr(bpy.types.Scene, "gazebake"), "unregister left the settings")
+    gazebake_blender.register()
+    gazebake_blender.unregister()
+    print("FAILED" if FAILURES else "PASS")
+    sys.stdout.flush()
+    sys.exit(1 if FAILURES else 0)
+
+
+main()
