@@ -27,7 +27,7 @@ struct BakeOptions {
   // A character (.glb, .gltf, .vrm): its rest pose places the head and eyes, and
   // an --out of the same kind gets the gaze animation.
   std::string character_path;
-  std::string rig_path;  // empty: detect the rig
+  std::string rig_path;   // empty: detect the rig
   std::string head_path;  // a "gazebake-head" file instead of a character file
   std::string animation_name = "gaze";
   bool replace = false;
