@@ -352,17 +352,11 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   expect["shape_key"] = "Blink";
   for (int i = 0; i <= 6 * 24; ++i) expect["times"].push_back(i / 24.0);
   dir.Write("expect.json", expect.dump());
-  const std::string command = "blender -b --factory-startup --python '" +
-                              SourcePath("tests/blender/check_gltf_import.py") + "' -- '" + out +
-                              "' '" + dir.Path("expect.json") + "' 2>&1";
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buffer[512];
-  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  EXPECT_EQ(status, 0) << output;
-  EXPECT_NE(output.find("PASS"), std::string::npos) << output;
+  const auto blender = testing::RunShell("blender -b --factory-startup --python '" +
+                                         SourcePath("tests/blender/check_gltf_import.py") +
+                                         "' -- '" + out + "' '" + dir.Path("expect.json") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }
 
 // The Blender add-on, headless inside Blender (tests/blender/test_addon.py):
@@ -370,18 +364,11 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
 // with the CLI, and every error path leaving the scene unchanged.
 TEST(BlenderAddon, BakesIntoAnActionInsideBlender) {
   const TempDir dir;
-  const std::string command = "blender -b --factory-startup --python '" +
-                              SourcePath("tests/blender/test_addon.py") + "' -- '" +
-                              SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" +
-                              dir.Path("") + "' 2>&1";
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  char buffer[512];
-  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  EXPECT_EQ(status, 0) << output;
-  EXPECT_NE(output.find("PASS"), std::string::npos) << output;
+  const auto blender = testing::RunShell(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_addon.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }
 
 struct BadCharacterRun {

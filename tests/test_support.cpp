@@ -83,16 +83,21 @@ std::vector<std::string> InDir(const std::vector<std::string>& args, const TempD
   return out;
 }
 
-std::string Validate(const std::string& path) {
-  const std::string script = SourcePath("tools/validator/validate.js");
-  const std::string command = "node '" + script + "' '" + path + "' 2>&1";
-  std::string output;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return "cannot run node";
+CliResult RunShell(const std::string& command) {
+  CliResult result;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
   char buffer[512];
-  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  while (fgets(buffer, sizeof(buffer), pipe) != nullptr) result.out += buffer;
   const int status = pclose(pipe);
-  return (status == 0 ? "" : "FAILED ") + output;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string Validate(const std::string& path) {
+  const CliResult result =
+      RunShell("node '" + SourcePath("tools/validator/validate.js") + "' '" + path + "'");
+  return (result.exit_code == 0 ? "" : "FAILED ") + result.out;
 }
 
 size_t CountFiles(const std::string& folder) {

@@ -41,6 +41,9 @@ CliResult RunCli(const std::vector<std::string>& args);
 
 std::string ReadFile(const std::string& path);
 
+// Runs a shell command line, with stderr joined to stdout.
+CliResult RunShell(const std::string& command);
+
 // The Khronos glTF-Validator's verdict on a file (npm gltf-validator, installed
 // by tools/install-deps.sh --test): its counts line, prefixed by "FAILED " and
 // followed by its messages unless there are no errors and no warnings.
