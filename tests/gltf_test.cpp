@@ -371,6 +371,18 @@ TEST(BlenderAddon, BakesIntoAnActionInsideBlender) {
   EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }
 
+// One undo step undoes a bake: this needs Blender with a window, so it runs
+// under Xvfb (tools/install-deps.sh --test installs it).
+TEST(BlenderAddon, OneUndoStepUndoesTheBake) {
+  const TempDir dir;
+  const auto blender = testing::RunShell(
+      "timeout 120 xvfb-run -a -s '-screen 0 1280x720x24' blender --factory-startup --python '" +
+      SourcePath("tests/blender/test_addon_undo.py") + "' -- '" + SourcePath("") + "' '" +
+      GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("UNDO_OK"), std::string::npos) << blender.out;
+}
+
 struct BadCharacterRun {
   std::string name;
   std::vector<std::string> args;  // {dir} is the test folder
