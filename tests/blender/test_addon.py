@@ -192,6 +192,11 @@ def main():
     s.model = "no-such-model"
     unchanged_after(lambda: None, lambda: None, "the baker's own error")
     s.model = "paper"
+    s.use_scene_range, s.frame_start, s.frame_end = False, 50, 20
+    unchanged_after(lambda: None, lambda: None, "a frame range outside what can be baked")
+    s.use_scene_range = True
+    unchanged_after(lambda: setattr(s, "viewer", rig), lambda: setattr(s, "viewer", camera),
+                    "the character's own armature as the viewer")
 
     gazebake_blender.unregister()
     check(not hasattr(bpy.types.Scene, "gazebake"), "unregister left the settings")
