@@ -9,18 +9,12 @@
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
+#include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 
 namespace gazebake::io {
-namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 namespace {
 
@@ -85,7 +79,7 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
 }  // namespace
 
 std::string OutputExtension(const std::string& path) {
-  return Lower(std::filesystem::path(path).extension().string());
+  return LowerAscii(std::filesystem::path(path).extension().string());
 }
 
 Result<PreparedBake> PrepareBake(const BakeOptions& options) {
@@ -153,9 +147,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
         }
       }
     }
-    Result<std::string> character_bytes = ReadTextFile(options.character_path);
-    if (!character_bytes.ok()) return character_bytes.status();
-    prepared.character_hash = Fnv1aHex(character_bytes.value());
+    prepared.character_hash = prepared.character->file_hash;
   }
   prepared.viewer = std::make_unique<ViewerTrajectory>(raw.value());
   const ViewerTrajectory& viewer = *prepared.viewer;

@@ -14,6 +14,8 @@
 
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/json_fields.h"
+#include "gazebake_io/model_io.h"
+#include "gazebake_io/text_fields.h"
 
 namespace gazebake::io {
 namespace {
@@ -30,11 +32,6 @@ uint32_t ReadU32(const uint8_t* p) {
 
 void AppendU32(std::string& out, uint32_t value) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 // Lower case, letters and digits only, after any "prefix:" (e.g. mixamorig:).
@@ -75,7 +72,7 @@ std::string NodeLabel(const GltfCharacter& character, int node) {
 }  // namespace
 
 Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
-  const std::string extension = Lower(std::filesystem::path(path).extension().string());
+  const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
   if (extension != ".glb" && extension != ".vrm" && extension != ".gltf") {
     return Status::Error(path + ": unknown character format '" + extension +
                          "' (use .glb, .vrm or .gltf)");
@@ -86,6 +83,7 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
 
   GltfCharacter character;
   character.path = path;
+  character.file_hash = Fnv1aHex(data);
   character.is_glb = extension != ".gltf";
   std::string json_text;
   if (character.is_glb) {

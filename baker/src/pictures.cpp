@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "gazebake_io/file_io.h"
+#include "gazebake_io/text_fields.h"
 
 namespace gazebake::io {
 namespace {
@@ -32,15 +33,10 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
   return CAIRO_STATUS_SUCCESS;
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // Draws with `draw` on a surface of the kind `out_path` names, then writes it atomically.
 template <typename Draw>
 Status RenderTo(const std::string& out_path, int width, int height, Draw draw) {
-  const std::string extension = Lower(std::filesystem::path(out_path).extension().string());
+  const std::string extension = LowerAscii(std::filesystem::path(out_path).extension().string());
   if (extension != ".svg" && extension != ".png") {
     return Status::Error(out_path + ": the picture must be .svg or .png");
   }

@@ -1,5 +1,6 @@
 #include "gazebake_io/text_fields.h"
 
+#include <cctype>
 #include <charconv>
 
 namespace gazebake::io {
@@ -17,6 +18,11 @@ bool ParseDecimal(std::string_view text, double& out) {
   if (text.empty()) return false;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), out);
   return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+std::string LowerAscii(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
 }
 
 }  // namespace gazebake::io

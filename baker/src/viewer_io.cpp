@@ -23,11 +23,6 @@ std::string_view Trim(std::string_view s) { return TrimField(s); }
 
 bool ParseDouble(std::string_view text, double& out) { return ParseDecimal(text, out); }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 }  // namespace
 
 Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string& source) {
@@ -131,7 +126,7 @@ Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string
 namespace {
 
 std::string ExtensionOf(const std::string& path) {
-  return Lower(std::filesystem::path(path).extension().string());
+  return LowerAscii(std::filesystem::path(path).extension().string());
 }
 
 // Unity is left-handed (+Z forward); mirroring in Z maps it to gazebake's frame,

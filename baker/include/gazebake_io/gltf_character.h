@@ -39,6 +39,7 @@ struct GltfMeshInfo {
 // A loaded character file.
 struct GltfCharacter {
   std::string path;
+  std::string file_hash;  // FNV-1a 64 of the file's bytes
   bool is_glb = false;
   nlohmann::ordered_json json;  // the document as read
   std::vector<uint8_t> bin;     // the GLB BIN chunk, whole (empty for .gltf)

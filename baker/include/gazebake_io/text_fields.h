@@ -1,5 +1,6 @@
 #pragma once
 // Small helpers for the text formats: trimming a field, reading a decimal number.
+#include <string>
 #include <string_view>
 
 namespace gazebake::io {
@@ -9,5 +10,7 @@ std::string_view TrimField(std::string_view field);
 // The whole trimmed field as a decimal number (locale-independent; "nan" and
 // "inf" are read as such, for the caller to reject with its own message).
 bool ParseDecimal(std::string_view field, double& out);
+// ASCII lower case (file extensions, names).
+std::string LowerAscii(std::string text);
 
 }  // namespace gazebake::io
