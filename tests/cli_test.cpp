@@ -176,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRun{
             "BadFps", {"bake", "--viewer", kWalk, "--fps", "0", "--out", "{dir}/out.json"}, "fps"},
         BadRun{"MissingOut", {"bake", "--viewer", kWalk}, "--out is required"},
-        BadRun{"NoSubcommand", {}, "A subcommand is required"},
+        BadRun{"NoSubcommand", {}, "no command given"},
         BadRun{"NotANumber",
                {"bake", "--viewer", kWalk, "--seed", "abc", "--out", "{dir}/out.json"},
                "--seed"}),
@@ -198,7 +198,7 @@ TEST(Cli, RefusesToOverwriteTheViewerFile) {
   const auto result =
       RunCli({"bake", "--viewer", dir.Path("walk.json"), "--out", dir.Path("walk.json")});
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.err.find("would overwrite the viewer file"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("is an input of this run"), std::string::npos) << result.err;
   EXPECT_EQ(ReadFile(dir.Path("walk.json")), viewer);
 }
 

@@ -458,7 +458,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCharacterRun{
             "OutputIsInput",
             {"bake", "--character", "{dir}/demo.glb", "--viewer", kWalk, "--out", "{dir}/demo.glb"},
-            "the output may not be the input character"},
+            "is an input of this run"},
         BadCharacterRun{
             "ContainerMismatch",
             {"bake", "--character", "{dir}/demo.glb", "--viewer", kWalk, "--out", "{dir}/out.gltf"},

@@ -1,8 +1,11 @@
 #include "gazebake_io/bake_job.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
+#include "gazebake/limits.h"
 #include "gazebake/simulation.h"
 #include "gazebake_io/character_head_io.h"
 #include "gazebake_io/face_layout_io.h"
@@ -14,9 +17,13 @@
 #include "gazebake_io/viewer_io.h"
 
 namespace gazebake::io {
-namespace {}  // namespace
-
 namespace {
+
+std::string FormatSetting(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 bool IsCharacterExtension(const std::string& extension) {
   return extension == ".glb" || extension == ".vrm" || extension == ".gltf";
@@ -26,6 +33,7 @@ bool IsCharacterExtension(const std::string& extension) {
 Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_path) {
   if (!rig_path.empty()) return LoadRig(rig_path, character);
   const RigDetection detection = DetectRig(character);
+  if (!detection.problems.empty()) return Status::Error(detection.problems.front());
   if (!detection.missing.empty()) {
     std::string missing;
     for (const std::string& part : detection.missing)
@@ -41,7 +49,7 @@ Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_
 
 // A .gltf written elsewhere needs the input's external files beside it.
 Status CopyExternalResources(const GltfCharacter& character, const std::string& out_path,
-                             std::vector<std::string>& warnings) {
+                             std::vector<std::string>& warnings, StagedOutputs& staged) {
   namespace fs = std::filesystem;
   const fs::path from_dir = fs::absolute(character.path).parent_path();
   const fs::path to_dir = fs::absolute(out_path).parent_path();
@@ -70,8 +78,11 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
       return Status::Error(target.string() + ": exists and differs from " +
                            (from_dir / uri).string() + "; not overwritten");
     }
-    if (fs::path(uri).has_parent_path()) fs::create_directories(target.parent_path(), error);
-    if (Status s = WriteFileAtomically(target.string(), bytes.value()); !s.ok()) return s;
+    if (fs::path(uri).has_parent_path() && !fs::is_directory(target.parent_path(), error)) {
+      return Status::Error(target.string() + ": the folder " + target.parent_path().string() +
+                           " does not exist; create it, or write the output next to the input");
+    }
+    if (Status s = staged.Add(target.string(), bytes.value()); !s.ok()) return s;
   }
   return Status::Ok();
 }
@@ -82,12 +93,61 @@ std::string OutputExtension(const std::string& path) {
   return LowerAscii(std::filesystem::path(path).extension().string());
 }
 
+std::vector<std::string> BakeInputs(const BakeOptions& options) {
+  std::vector<std::string> inputs = {options.viewer_path, options.face_layout_path,
+                                     options.character_path, options.rig_path, options.head_path};
+  if (IsModelFile(options.model)) inputs.push_back(options.model);
+  return inputs;
+}
+
+namespace {
+
+// ValidateBake's messages start with the setting they are about; say where it came from.
+Status LocateBakeError(const Status& error, const BakeOptions& options) {
+  const std::string& message = error.message();
+  auto starts = [&](const char* prefix) { return message.rfind(prefix, 0) == 0; };
+  if (starts("fps:")) return Status::Error("--" + message);
+  if (starts("duration: ") && message.find("trajectory") == std::string::npos) {
+    return Status::Error("--" + message);
+  }
+  if (starts("model: ")) return Status::Error(options.model + ": " + message.substr(7));
+  if (starts("face layout: ") && !options.face_layout_path.empty()) {
+    return Status::Error(options.face_layout_path + ": " + message.substr(13));
+  }
+  if (starts("character: ") || starts("neck share:")) {
+    const std::string& file = !options.rig_path.empty()         ? options.rig_path
+                              : !options.character_path.empty() ? options.character_path
+                                                                : options.head_path;
+    if (!file.empty()) return Status::Error(file + ": " + message);
+  }
+  return Status::Error(options.viewer_path + ": " + message);
+}
+
+Status CheckBakeSettings(const BakeOptions& options) {
+  if (!std::isfinite(options.fps) || options.fps < 1.0 || options.fps > 1000.0) {
+    return Status::Error("--fps: " + FormatSetting(options.fps) + " is outside [1, 1000]");
+  }
+  if (options.start_s && (!std::isfinite(*options.start_s) ||
+                          std::fabs(*options.start_s) > kMaxAbsoluteTimeS)) {
+    return Status::Error("--start: " + FormatSetting(*options.start_s) +
+                         " is outside [-1e6, 1e6] s");
+  }
+  if (options.duration_s &&
+      (!std::isfinite(*options.duration_s) || *options.duration_s <= 0.0 ||
+       *options.duration_s > kMaxBakeDurationS)) {
+    return Status::Error("--duration: " + FormatSetting(*options.duration_s) +
+                         " is outside (0, 86400] s");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<PreparedBake> PrepareBake(const BakeOptions& options) {
+  if (Status s = CheckBakeSettings(options); !s.ok()) return s;
   const std::string extension = OutputExtension(options.out_path);
+  if (Status s = CheckOutputIsNotAnInput(options.out_path, BakeInputs(options)); !s.ok()) return s;
   if (!options.character_path.empty()) {
-    if (SameFile(options.out_path, options.character_path)) {
-      return Status::Error(options.out_path + ": the output may not be the input character");
-    }
     const std::string input_extension = OutputExtension(options.character_path);
     if (IsCharacterExtension(extension) && (extension == ".gltf") != (input_extension == ".gltf")) {
       return Status::Error(
@@ -102,8 +162,8 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     return Status::Error(options.out_path +
                          ": the output must be a track (.json) or a character (.glb, .vrm, .gltf)");
   }
-  if (SameFile(options.out_path, options.viewer_path)) {
-    return Status::Error(options.out_path + ": the output would overwrite the viewer file");
+  if (!options.out_path.empty() && options.out_path.find("{seed}") == std::string::npos) {
+    if (Status s = CheckOutputPath(options.out_path); !s.ok()) return s;
   }
   ViewerSource viewer_source = options.viewer;
   viewer_source.path = options.viewer_path;
@@ -156,9 +216,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   settings.fps = options.fps;
   settings.start_s = options.start_s.value_or(viewer.StartTime());
   settings.duration_s = options.duration_s.value_or(viewer.EndTime() - settings.start_s);
-  if (Status s = ValidateBake(spec, viewer); !s.ok()) {
-    return Status::Error(options.viewer_path + ": " + s.message());
-  }
+  if (Status s = ValidateBake(spec, viewer); !s.ok()) return LocateBakeError(s, options);
   TrackHeader& header = prepared.header;
   header.seed = settings.seed;
   header.model_name = spec.model.name;
@@ -214,13 +272,17 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   Result<std::string> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
+  // The output and the files a .gltf needs beside it appear together or not at all.
+  StagedOutputs staged;
   if (OutputExtension(options.out_path) == ".gltf") {
-    if (Status s = CopyExternalResources(*bake.character, options.out_path, summary.warnings);
+    if (Status s =
+            CopyExternalResources(*bake.character, options.out_path, summary.warnings, staged);
         !s.ok()) {
       return s;
     }
   }
-  if (Status s = WriteFileAtomically(options.out_path, output.value()); !s.ok()) return s;
+  if (Status s = staged.Add(options.out_path, output.value()); !s.ok()) return s;
+  if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;
 }
 

@@ -95,26 +95,14 @@ ordered_json VariantJson(const VariantResult& result, bool vary) {
   return json;
 }
 
-Status CheckWritableDirectory(const std::string& path) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path directory =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::error_code error;
-  if (!std::filesystem::is_directory(directory, error)) {
-    return Status::Error(path + ": the directory " + directory.string() + " does not exist");
-  }
-  if (::access(directory.c_str(), W_OK) != 0) {
-    return Status::Error(path + ": the directory " + directory.string() + " is not writable");
-  }
-  return Status::Ok();
-}
-
 }  // namespace
 
 Result<std::vector<uint64_t>> ParseSeeds(const std::string& text) {
   std::vector<uint64_t> seeds;
   const auto bad = [&](const std::string& why) {
-    return Status::Error("--seeds '" + text + "': " + why);
+    std::string message = "--seeds '";
+    message.append(text).append("': ").append(why);
+    return Status::Error(message);
   };
   if (text.empty()) return bad("empty (use A-B or a,b,c)");
   const size_t dash = text.find('-');
@@ -122,10 +110,12 @@ Result<std::vector<uint64_t>> ParseSeeds(const std::string& text) {
     uint64_t first = 0, last = 0;
     if (!ParseU64(std::string_view(text).substr(0, dash), first) ||
         !ParseU64(std::string_view(text).substr(dash + 1), last)) {
-      return bad("expected A-B with whole numbers");
+      return bad("expected A-B with whole numbers from 0 to 18446744073709551615");
     }
     if (last < first) return bad("the range is reversed");
-    if (last - first >= 10'000'000) return bad("more than 10,000,000 seeds");
+    if (last - first >= kMaxBatchVariants) {
+      return bad("more than " + std::to_string(kMaxBatchVariants) + " seeds");
+    }
     for (uint64_t seed = first;; ++seed) {
       seeds.push_back(seed);
       if (seed == last) break;
@@ -139,8 +129,16 @@ Result<std::vector<uint64_t>> ParseSeeds(const std::string& text) {
     const std::string_view part = std::string_view(text).substr(
         start, comma == std::string::npos ? std::string::npos : comma - start);
     uint64_t seed = 0;
-    if (!ParseU64(part, seed)) return bad("'" + std::string(part) + "' is not a whole number");
+    if (!ParseU64(part, seed)) {
+      std::string what = "'";
+      what.append(part);
+      what.append("' is not a whole number from 0 to 18446744073709551615");
+      return bad(what);
+    }
     if (!seen.insert(seed).second) return bad("seed " + std::to_string(seed) + " is listed twice");
+    if (seeds.size() >= kMaxBatchVariants) {
+      return bad("more than " + std::to_string(kMaxBatchVariants) + " seeds");
+    }
     seeds.push_back(seed);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -188,7 +186,10 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
       OutputExtension(options.single_file) != ".vrm") {
     return Status::Error(options.single_file + ": --single-file writes a .glb or .vrm");
   }
-  if (options.jobs == 0) return Status::Error("--jobs must be at least 1");
+  if (options.jobs == 0 || options.jobs > kMaxBatchJobs) {
+    return Status::Error("--jobs: " + std::to_string(options.jobs) + " is outside [1, " +
+                         std::to_string(kMaxBatchJobs) + "]");
+  }
 
   // This shard's variants: every N-th of the list, starting at the K-th.
   std::vector<uint64_t> seeds;
@@ -205,23 +206,32 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   if (!prepared_result.ok()) return prepared_result.status();
   const PreparedBake& prepared = prepared_result.value();
 
+  std::vector<std::string> inputs = BakeInputs(bake);
+  inputs.insert(inputs.end(), options.input_paths.begin(), options.input_paths.end());
   std::vector<std::string> outputs;
   std::set<std::string> distinct;
   for (uint64_t seed : seeds) {
     const std::string path = single ? options.single_file : OutputPathForSeed(pattern, seed);
-    if (!single) {
+    if (!single || outputs.empty()) {
       if (!distinct.insert(path).second)
         return Status::Error(path + ": two variants would write it");
-      if (SameFile(path, bake.viewer_path) ||
-          (!bake.character_path.empty() && SameFile(path, bake.character_path))) {
-        return Status::Error(path + ": would overwrite an input");
-      }
+      if (Status s = CheckOutputIsNotAnInput(path, inputs); !s.ok()) return s;
+      if (Status s = CheckOutputPath(path); !s.ok()) return s;
     }
-    if (Status s = CheckWritableDirectory(path); !s.ok()) return s;
     outputs.push_back(path);
   }
   if (!options.manifest_path.empty()) {
-    if (Status s = CheckWritableDirectory(options.manifest_path); !s.ok()) return s;
+    if (distinct.contains(options.manifest_path)) {
+      return Status::Error(options.manifest_path + ": the manifest would overwrite a variant");
+    }
+    if (Status s = CheckOutputIsNotAnInput(options.manifest_path, inputs); !s.ok()) return s;
+    if (Status s = CheckOutputPath(options.manifest_path); !s.ok()) return s;
+  }
+  if (single && seeds.size() * prepared.spec.settings.duration_s * prepared.spec.settings.fps >
+                    double(kMaxSingleFileFrames)) {
+    return Status::Error(options.single_file + ": " + std::to_string(seeds.size()) +
+                         " variants are more frames than one file holds (at most " +
+                         std::to_string(kMaxSingleFileFrames) + " in all)");
   }
 
   // Workers take variants in order; results land at their index, so the
@@ -229,9 +239,9 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   std::vector<VariantResult> results(seeds.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
-  std::mutex mutex;  // guards: first_error, written, done
+  std::mutex mutex;  // guards: first_error, staged, done
   Status first_error = Status::Ok();
-  std::vector<std::string> written;
+  StagedOutputs staged;
   size_t done = 0;
   auto work = [&] {
     for (;;) {
@@ -257,15 +267,13 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.model = spec.model;
       } else {
         Result<std::string> bytes = RenderBake(prepared, spec, track, bake, outputs[i]);
-        Status status =
-            bytes.ok() ? WriteFileAtomically(outputs[i], bytes.value()) : bytes.status();
         std::lock_guard<std::mutex> lock(mutex);
+        Status status = bytes.ok() ? staged.Add(outputs[i], bytes.value()) : bytes.status();
         if (!status.ok()) {
           if (first_error.ok()) first_error = status;
           failed = true;
           return;
         }
-        written.push_back(outputs[i]);
         result.output = outputs[i];
         result.output_hash = Fnv1aHex(bytes.value());
       }
@@ -280,11 +288,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   for (unsigned t = 0; t < thread_count; ++t) threads.emplace_back(work);
   for (std::thread& thread : threads) thread.join();
 
-  auto clean_up = [&](const Status& error) -> Status {
-    for (const std::string& path : written) std::remove(path.c_str());
-    return error;
-  };
-  if (!first_error.ok()) return clean_up(first_error);
+  if (!first_error.ok()) return first_error;  // `staged` removes what was written
 
   if (single) {
     GazeAnimationWriter writer(*prepared.character);
@@ -304,12 +308,15 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
       if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
       result.frames = TrackFrames{};
     }
-    const std::string bytes = writer.Serialise();
-    if (Status s = WriteFileAtomically(options.single_file, bytes); !s.ok()) return s;
-    written.push_back(options.single_file);
+    Result<std::string> bytes = writer.Serialise();
+    if (!bytes.ok()) return bytes.status();
+    if (Status s = staged.Add(options.single_file, bytes.value()); !s.ok()) return s;
+    // One hash of the file for every variant: hashing it per variant made
+    // single-file batches quadratic in the number of variants.
+    const std::string hash = Fnv1aHex(bytes.value());
     for (VariantResult& result : results) {
       result.output = options.single_file;
-      result.output_hash = Fnv1aHex(bytes);
+      result.output_hash = hash;
     }
   }
 
@@ -325,59 +332,95 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
     manifest["variants"] = ordered_json::array();
     for (const VariantResult& result : results)
       manifest["variants"].push_back(VariantJson(result, options.vary));
-    if (Status s = WriteFileAtomically(options.manifest_path, manifest.dump(2) + "\n"); !s.ok()) {
-      return clean_up(s);
-    }
+    if (Status s = staged.Add(options.manifest_path, manifest.dump(2) + "\n"); !s.ok()) return s;
   }
+  if (Status s = staged.Commit(); !s.ok()) return s;
   BatchSummary summary;
   summary.variants = seeds.size();
   summary.outputs = single ? std::vector<std::string>{options.single_file} : outputs;
   return summary;
 }
 
+namespace {
+
+// The manifest's options, read field by field; hashes are checked by the caller.
+struct ManifestOptions {
+  BatchOptions options;
+  std::string viewer_hash;
+  std::string model_hash;
+  std::string character_hash;
+};
+
+Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
+                                             const std::string& source) {
+  if (Status s = ExpectObject(manifest, source, ""); !s.ok()) return s;
+  const JsonObject root(manifest, source, "");
+  std::string format;
+  if (Status s = root.String("format", format, true); !s.ok()) return s;
+  if (format != "gazebake-batch-manifest") {
+    return root.Error("format", "expected \"gazebake-batch-manifest\"");
+  }
+  int64_t version = 0;
+  if (Status s = root.Integer("version", version, kManifestVersion, kManifestVersion, true);
+      !s.ok()) {
+    return root.Error("version", "this gazebake reads manifests of version 1");
+  }
+  const nlohmann::json* options_json = nullptr;
+  if (Status s = root.Object("options", options_json, true); !s.ok()) return s;
+  const JsonObject o(*options_json, source, "options");
+  ManifestOptions result;
+  BatchOptions& options = result.options;
+  BakeOptions& bake = options.bake;
+  std::string convention;
+  double start_s = 0.0, duration_s = 0.0;
+  for (const auto& [key, out] :
+       {std::pair<const char*, std::string*>{"viewer", &bake.viewer_path},
+        {"viewer_convention", &convention},
+        {"viewer_node", &bake.viewer.node},
+        {"viewer_animation", &bake.viewer.animation},
+        {"viewer_hash", &result.viewer_hash},
+        {"model", &bake.model},
+        {"model_hash", &result.model_hash},
+        {"face_layout", &bake.face_layout_path},
+        {"character", &bake.character_path},
+        {"character_hash", &result.character_hash},
+        {"rig", &bake.rig_path},
+        {"animation_name", &bake.animation_name},
+        {"out", &bake.out_path},
+        {"seeds", &options.seeds},
+        {"single_file", &options.single_file}}) {
+    if (Status s = o.String(key, *out, true); !s.ok()) return s;
+  }
+  if (convention != "gazebake" && convention != "unity") {
+    return o.Error("viewer_convention", "expected \"gazebake\" or \"unity\"");
+  }
+  bake.viewer.convention =
+      convention == "unity" ? ViewerConvention::kUnity : ViewerConvention::kGazebake;
+  if (Status s = o.Vector3("viewer_position", bake.viewer.position, true); !s.ok()) return s;
+  if (Status s = o.Boolean("replace", bake.replace, true); !s.ok()) return s;
+  if (Status s = o.Boolean("vary", options.vary, true); !s.ok()) return s;
+  if (Status s = o.Number("fps", bake.fps, true); !s.ok()) return s;
+  if (Status s = o.Number("start_s", start_s, true); !s.ok()) return s;
+  if (Status s = o.Number("duration_s", duration_s, true); !s.ok()) return s;
+  bake.start_s = start_s;
+  bake.duration_s = duration_s;
+  if (Result<std::vector<uint64_t>> seeds = ParseSeeds(options.seeds); !seeds.ok()) {
+    return o.Error("seeds", seeds.status().message());
+  }
+  return result;
+}
+
+}  // namespace
+
 Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) {
   Result<std::string> text = ReadTextFile(manifest_path);
   if (!text.ok()) return text.status();
   Result<nlohmann::json> parsed = ParseJsonText(text.value(), manifest_path);
   if (!parsed.ok()) return parsed.status();
-  const nlohmann::json& manifest = parsed.value();
-  if (!manifest.is_object() || manifest.value("format", "") != "gazebake-batch-manifest") {
-    return Status::Error(manifest_path + ": format: expected \"gazebake-batch-manifest\"");
-  }
-  if (manifest.value("version", 0) != kManifestVersion) {
-    return Status::Error(manifest_path + ": version: this gazebake reads manifests of version 1");
-  }
-  if (!manifest.contains("options") || !manifest["options"].is_object()) {
-    return Status::Error(manifest_path + ": options: missing");
-  }
-  const nlohmann::json& o = manifest["options"];
-  BatchOptions options;
-  try {
-    BakeOptions& bake = options.bake;
-    bake.viewer_path = o.at("viewer").get<std::string>();
-    bake.viewer.convention = o.at("viewer_convention") == "unity" ? ViewerConvention::kUnity
-                                                                  : ViewerConvention::kGazebake;
-    bake.viewer.position =
-        Vec3(o.at("viewer_position")[0].get<double>(), o.at("viewer_position")[1].get<double>(),
-             o.at("viewer_position")[2].get<double>());
-    bake.viewer.node = o.at("viewer_node").get<std::string>();
-    bake.viewer.animation = o.at("viewer_animation").get<std::string>();
-    bake.model = o.at("model").get<std::string>();
-    bake.face_layout_path = o.at("face_layout").get<std::string>();
-    bake.character_path = o.at("character").get<std::string>();
-    bake.rig_path = o.at("rig").get<std::string>();
-    bake.animation_name = o.at("animation_name").get<std::string>();
-    bake.replace = o.at("replace").get<bool>();
-    bake.fps = o.at("fps").get<double>();
-    bake.start_s = o.at("start_s").get<double>();
-    bake.duration_s = o.at("duration_s").get<double>();
-    bake.out_path = o.at("out").get<std::string>();
-    options.seeds = o.at("seeds").get<std::string>();
-    options.single_file = o.at("single_file").get<std::string>();
-    options.vary = o.at("vary").get<bool>();
-  } catch (const nlohmann::json::exception& error) {
-    return Status::Error(manifest_path + ": options: " + error.what());
-  }
+  Result<ManifestOptions> read = ParseManifestOptions(parsed.value(), manifest_path);
+  if (!read.ok()) return read.status();
+  const ManifestOptions& manifest = read.value();
+  const BatchOptions& options = manifest.options;
   // The inputs must still be the ones the manifest was made from.
   Result<PreparedBake> prepared = PrepareBake([&] {
     BakeOptions check = options.bake;
@@ -385,47 +428,79 @@ Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) 
     check.out_path = OutputPathForSeed(check.out_path, 0);
     return check;
   }());
-  if (!prepared.ok()) return prepared.status();
-  if (prepared.value().header.viewer_hash != o.value("viewer_hash", "")) {
+  if (!prepared.ok()) return Status::Error(manifest_path + ": " + prepared.status().message());
+  if (prepared.value().header.viewer_hash != manifest.viewer_hash) {
     return Status::Error(manifest_path + ": the viewer " + options.bake.viewer_path +
                          " has changed since the manifest was written");
   }
-  if (prepared.value().header.model_hash != o.value("model_hash", "")) {
+  if (prepared.value().header.model_hash != manifest.model_hash) {
     return Status::Error(manifest_path + ": the model " + options.bake.model + " has changed");
   }
-  if (prepared.value().character_hash != o.value("character_hash", "")) {
+  if (prepared.value().character_hash != manifest.character_hash) {
     return Status::Error(manifest_path + ": the character " + options.bake.character_path +
                          " has changed");
   }
   return options;
 }
 
+Result<ParsedManifest> ParseManifestJson(const std::string& text, const std::string& source) {
+  Result<nlohmann::json> parsed = ParseJsonText(text, source);
+  if (!parsed.ok()) return parsed.status();
+  Result<ManifestOptions> read = ParseManifestOptions(parsed.value(), source);
+  if (!read.ok()) return read.status();
+  ParsedManifest manifest;
+  manifest.options = read.value().options;
+  const JsonObject root(parsed.value(), source, "");
+  const nlohmann::json* shard = nullptr;
+  if (Status s = root.Object("shard", shard, false); !s.ok()) return s;
+  if (shard != nullptr) {
+    const JsonObject shard_object(*shard, source, "shard");
+    int64_t index = 0, count = 0;
+    if (Status s = shard_object.Integer("count", count, 1, 100000, true); !s.ok()) return s;
+    if (Status s = shard_object.Integer("index", index, 1, count, true); !s.ok()) return s;
+    manifest.shard = Shard{int(index), int(count)};
+  }
+  const nlohmann::json* variants = nullptr;
+  if (Status s = root.Array("variants", variants, true); !s.ok()) return s;
+  for (size_t i = 0; i < variants->size(); ++i) {
+    const std::string path = "variants[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*variants)[i], source, path); !s.ok()) return s;
+    uint64_t seed = 0;
+    if (Status s = JsonObject((*variants)[i], source, path).Unsigned("seed", seed, true); !s.ok())
+      return s;
+    manifest.variant_seeds.push_back(seed);
+  }
+  return manifest;
+}
+
 Status MergeManifests(const std::vector<std::string>& shard_manifests,
                       const std::string& out_path) {
+  if (shard_manifests.empty()) return Status::Error("no manifests to merge");
+  if (Status s = CheckOutputIsNotAnInput(out_path, shard_manifests); !s.ok()) return s;
+  if (Status s = CheckOutputPath(out_path); !s.ok()) return s;
   std::vector<ordered_json> parts;
+  std::vector<ParsedManifest> parsed;
   for (const std::string& path : shard_manifests) {
     Result<std::string> text = ReadTextFile(path);
     if (!text.ok()) return text.status();
-    try {
-      parts.push_back(ordered_json::parse(text.value()));
-    } catch (const nlohmann::json::exception&) {
-      return Status::Error(path + ": invalid JSON");
-    }
-    if (parts.back().value("format", "") != "gazebake-batch-manifest" ||
-        !parts.back().contains("shard")) {
-      return Status::Error(path + ": not the manifest of a shard");
-    }
+    Result<ParsedManifest> manifest = ParseManifestJson(text.value(), path);
+    if (!manifest.ok()) return manifest.status();
+    if (!manifest.value().shard) return Status::Error(path + ": shard: missing (not a shard's manifest)");
+    Result<ordered_json> ordered = ParseOrderedJsonText(text.value(), path);
+    if (!ordered.ok()) return ordered.status();
+    parts.push_back(std::move(ordered).value());
+    parsed.push_back(std::move(manifest).value());
   }
-  if (parts.empty()) return Status::Error("no manifests to merge");
-  const int count = parts[0]["shard"]["count"].get<int>();
-  std::map<int, const ordered_json*> by_index;
+  const int count = parsed[0].shard->count;
+  std::map<int, size_t> by_index;
   for (size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i]["options"] != parts[0]["options"] || parts[i]["shard"]["count"] != count) {
+    if (parts[i]["options"] != parts[0]["options"] || parsed[i].shard->count != count) {
       return Status::Error(shard_manifests[i] + ": from a different batch than " +
                            shard_manifests[0]);
     }
-    if (!by_index.emplace(parts[i]["shard"]["index"].get<int>(), &parts[i]).second) {
-      return Status::Error(shard_manifests[i] + ": shard given twice");
+    if (!by_index.emplace(parsed[i].shard->index, i).second) {
+      return Status::Error(shard_manifests[i] + ": shard " +
+                           std::to_string(parsed[i].shard->index) + " given twice");
     }
   }
   if (int(by_index.size()) != count) {
@@ -433,17 +508,20 @@ Status MergeManifests(const std::vector<std::string>& shard_manifests,
                          std::to_string(count) + " given");
   }
   // Variant i of the whole batch is variant i / N of shard (i mod N) + 1.
-  Result<std::vector<uint64_t>> seeds = ParseSeeds(parts[0]["options"]["seeds"].get<std::string>());
-  if (!seeds.ok()) return seeds.status();
+  Result<std::vector<uint64_t>> seeds = ParseSeeds(parsed[0].options.seeds);
+  if (!seeds.ok()) return Status::Error(shard_manifests[0] + ": options.seeds: " + seeds.status().message());
   ordered_json merged = parts[0];
   merged.erase("shard");
   merged["variants"] = ordered_json::array();
   for (size_t i = 0; i < seeds.value().size(); ++i) {
-    const ordered_json& shard = *by_index.at(int(i % size_t(count)) + 1);
+    const size_t part = by_index.at(int(i % size_t(count)) + 1);
     const size_t position = i / size_t(count);
-    if (position >= shard["variants"].size())
-      return Status::Error("a shard's manifest lacks variants");
-    merged["variants"].push_back(shard["variants"][position]);
+    if (position >= parsed[part].variant_seeds.size() ||
+        parsed[part].variant_seeds[position] != seeds.value()[i]) {
+      return Status::Error(shard_manifests[part] + ": variants: seed " +
+                           std::to_string(seeds.value()[i]) + " missing or out of order");
+    }
+    merged["variants"].push_back(parts[part]["variants"][position]);
   }
   return WriteFileAtomically(out_path, merged.dump(2) + "\n");
 }

@@ -4,51 +4,39 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <vector>
 
 namespace gazebake::io {
+namespace {
 
-Result<std::string> ReadTextFile(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    return Status::Error(path + ": is a directory, not a file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open (" + std::strerror(errno) + ")");
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) return Status::Error(path + ": read error");
-  return content.str();
+std::string Reason() { return std::strerror(errno); }
+
+std::filesystem::path DirectoryOf(const std::string& path) {
+  const std::filesystem::path target(path);
+  return target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
 }
 
-Status WriteFileAtomically(const std::string& path, const std::string& content) {
+// Creates a temporary file beside `path` holding `content`; returns its name.
+Result<std::string> WriteTemporary(const std::string& path, const std::string& content) {
+  if (Status s = CheckOutputPath(path); !s.ok()) return s;
   const std::filesystem::path target(path);
-  std::error_code error;
-  if (std::filesystem::is_directory(target, error)) {
-    return Status::Error(path + ": is a directory");
-  }
-  const std::filesystem::path directory =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(directory, error)) {
-    return Status::Error(path + ": the directory " + directory.string() + " does not exist");
-  }
-  std::string pattern = (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  const std::filesystem::path directory = DirectoryOf(path);
+  const std::string pattern =
+      (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());
   if (fd < 0) {
     return Status::Error(path + ": cannot create a file in " + directory.string() + " (" +
-                         std::strerror(errno) + ")");
+                         Reason() + ")");
   }
   const std::string temporary(name.data());
   auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
+    const std::string reason = Reason();
     ::close(fd);
     std::remove(temporary.c_str());
     return Status::Error(path + ": " + what + " (" + reason + ")");
@@ -66,14 +54,110 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
   if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions");
   if (::fsync(fd) != 0) return fail("cannot flush to disk");
   if (::close(fd) != 0) {
-    const std::string reason = std::strerror(errno);
+    const std::string reason = Reason();
     std::remove(temporary.c_str());
     return Status::Error(path + ": close failed (" + reason + ")");
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    return Status::Error(path + ": cannot rename the finished file into place (" + reason + ")");
+  return temporary;
+}
+
+}  // namespace
+
+Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return Status::Error(path + ": cannot open (" + Reason() + ")");
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) {
+    const std::string reason = Reason();
+    ::close(fd);
+    return Status::Error(path + ": cannot read (" + reason + ")");
+  }
+  if (!S_ISREG(info.st_mode)) {
+    ::close(fd);
+    return Status::Error(path + (S_ISDIR(info.st_mode) ? ": is a directory, not a file"
+                                                       : ": is not a regular file"));
+  }
+  if (static_cast<unsigned long long>(info.st_size) > max_bytes) {
+    ::close(fd);
+    return Status::Error(path + ": " + std::to_string(info.st_size) +
+                         " bytes is larger than gazebake reads (" + std::to_string(max_bytes) +
+                         " bytes)");
+  }
+  std::string content;
+  content.resize(static_cast<size_t>(info.st_size));
+  size_t got = 0;
+  for (;;) {
+    if (got == content.size()) {
+      // The file may have grown since fstat; read on, within the limit.
+      if (content.size() >= max_bytes + 1) break;
+      content.resize(std::min(max_bytes + 1, content.size() + 65536));
+    }
+    const ssize_t n = ::read(fd, content.data() + got, content.size() - got);
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      const std::string reason = Reason();
+      ::close(fd);
+      return Status::Error(path + ": read error (" + reason + ")");
+    }
+    if (n == 0) break;
+    got += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  if (got > max_bytes) {
+    return Status::Error(path + ": larger than gazebake reads (" + std::to_string(max_bytes) +
+                         " bytes)");
+  }
+  content.resize(got);
+  return content;
+}
+
+Status CheckOutputPath(const std::string& path) {
+  if (path.empty()) return Status::Error("an output path is empty");
+  std::error_code error;
+  const std::filesystem::path target(path);
+  if (std::filesystem::is_directory(target, error)) return Status::Error(path + ": is a directory");
+  const std::filesystem::file_status status = std::filesystem::status(target, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    return Status::Error(path + ": exists and is not a regular file");
+  }
+  const std::filesystem::path directory = DirectoryOf(path);
+  if (!std::filesystem::is_directory(directory, error)) {
+    return Status::Error(path + ": the directory " + directory.string() + " does not exist");
+  }
+  if (::access(directory.c_str(), W_OK) != 0) {
+    return Status::Error(path + ": the directory " + directory.string() + " is not writable");
+  }
+  return Status::Ok();
+}
+
+Status WriteFileAtomically(const std::string& path, const std::string& content) {
+  StagedOutputs outputs;
+  if (Status s = outputs.Add(path, content); !s.ok()) return s;
+  return outputs.Commit();
+}
+
+StagedOutputs::~StagedOutputs() {
+  if (committed_) return;
+  for (const Staged& staged : staged_) std::remove(staged.temporary.c_str());
+}
+
+Status StagedOutputs::Add(const std::string& path, const std::string& content) {
+  Result<std::string> temporary = WriteTemporary(path, content);
+  if (!temporary.ok()) return temporary.status();
+  staged_.push_back({temporary.value(), path});
+  return Status::Ok();
+}
+
+Status StagedOutputs::Commit() {
+  committed_ = true;
+  for (size_t i = 0; i < staged_.size(); ++i) {
+    if (std::rename(staged_[i].temporary.c_str(), staged_[i].path.c_str()) != 0) {
+      const std::string reason = Reason();
+      for (size_t j = i; j < staged_.size(); ++j) std::remove(staged_[j].temporary.c_str());
+      return Status::Error(staged_[i].path + ": cannot rename the finished file into place (" +
+                           reason + ")");
+    }
   }
   return Status::Ok();
 }
@@ -81,6 +165,23 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
 bool SameFile(const std::string& a, const std::string& b) {
   std::error_code error;
   return std::filesystem::equivalent(a, b, error) && !error;
+}
+
+Status CheckOutputIsNotAnInput(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code error;
+  const std::filesystem::path resolved_output = std::filesystem::weakly_canonical(output, error);
+  for (const std::string& input : inputs) {
+    if (input.empty()) continue;
+    bool same = SameFile(output, input);
+    if (!same) {
+      std::error_code input_error;
+      const std::filesystem::path resolved_input =
+          std::filesystem::weakly_canonical(input, input_error);
+      same = !error && !input_error && resolved_output == resolved_input;
+    }
+    if (same) return Status::Error(output + ": is an input of this run (" + input + ")");
+  }
+  return Status::Ok();
 }
 
 }  // namespace gazebake::io

@@ -31,6 +31,7 @@ Status ForEachCsvRow(const std::string& text, const std::string& source,
   while (std::getline(in, line)) {
     ++number;
     const std::string where = source + ":" + std::to_string(number);
+    if (number > 10'000'000) return Status::Error(where + ": more than 10,000,000 lines");
     std::string_view trimmed = Trim(line);
     if (trimmed.empty()) continue;
     std::vector<std::string_view> fields;
@@ -145,9 +146,21 @@ Result<std::vector<RawSession>> ParseGazeSampleCsv(const std::string& text,
   return sessions;
 }
 
+namespace {
+constexpr size_t kMaxSamplesPerWindow = 1000;
+constexpr int kMaxBootstrap = 100000;
+constexpr double kMaxBootstrapDraws = 2e8;
+}  // namespace
+
 Result<DetectionResult> DetectFixations(const std::vector<RawSession>& sessions,
                                         const FaceRegions& regions,
                                         const FixationDetection& detection) {
+  if (!(detection.max_dispersion > 0.0 && detection.max_dispersion <= 10.0)) {
+    return Status::Error("--dispersion: must be within (0, 10] m");
+  }
+  if (!(detection.min_duration_s >= 0.01 && detection.min_duration_s <= 2.0)) {
+    return Status::Error("--min-fixation: must be within [0.01, 2] s");
+  }
   DetectionResult result;
   for (const RawSession& raw : sessions) {
     Session session{raw.name, {}};
@@ -157,6 +170,13 @@ Result<DetectionResult> DetectFixations(const std::vector<RawSession>& sessions,
       // Grow a window to the minimum duration, then while dispersion allows.
       size_t end = start;
       while (end + 1 < s.size() && s[end].t - s[start].t < detection.min_duration_s) ++end;
+      // The window is scanned once per start sample: bound it so the work is too.
+      if (end - start > kMaxSamplesPerWindow) {
+        return Status::Error("session '" + raw.name + "': more than " +
+                             std::to_string(kMaxSamplesPerWindow) +
+                             " samples within --min-fixation at t = " + std::to_string(s[start].t) +
+                             " s (are the times in seconds?)");
+      }
       if (s[end].t - s[start].t < detection.min_duration_s) break;
       double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
       for (size_t i = start; i <= end; ++i) {
@@ -195,8 +215,19 @@ Result<DetectionResult> DetectFixations(const std::vector<RawSession>& sessions,
 
 Result<FitResult> FitModel(const std::vector<Session>& sessions, const FitOptions& options) {
   if (sessions.empty()) return Status::Error("no sessions to fit");
-  if (!(options.smoothing >= 0.0) || !std::isfinite(options.smoothing)) {
-    return Status::Error("--smoothing must be zero or more");
+  if (!(options.smoothing >= 0.0) || !std::isfinite(options.smoothing) ||
+      options.smoothing > 1e6) {
+    return Status::Error("--smoothing: must be within [0, 1e6]");
+  }
+  if (options.bootstrap < 0 || options.bootstrap > kMaxBootstrap) {
+    return Status::Error("--bootstrap: must be within [0, " + std::to_string(kMaxBootstrap) + "]");
+  }
+  size_t fixation_count = 0;
+  for (const Session& session : sessions) fixation_count += session.fixations.size();
+  if (double(options.bootstrap) * double(fixation_count) > kMaxBootstrapDraws) {
+    return Status::Error("--bootstrap: " + std::to_string(options.bootstrap) + " resamples of " +
+                         std::to_string(fixation_count) +
+                         " fixations is more work than gazebake does (at most 2e8 draws)");
   }
   FitResult result;
   std::array<std::vector<double>, kRegionCount> durations;

@@ -79,7 +79,11 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
   }
   Result<std::string> bytes = ReadTextFile(path);
   if (!bytes.ok()) return bytes.status();
-  const std::string& data = bytes.value();
+  return ParseGltfCharacter(bytes.value(), path);
+}
+
+Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::string& path) {
+  const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
 
   GltfCharacter character;
   character.path = path;
@@ -121,12 +125,10 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
   } else {
     json_text = data;
   }
-  try {
-    character.json = ordered_json::parse(json_text);
-  } catch (const nlohmann::json::parse_error&) {
-    Result<nlohmann::json> located = ParseJsonText(json_text, path);
-    return located.ok() ? Status::Error(path + ": invalid JSON") : located.status();
-  }
+  Result<ordered_json> document = ParseOrderedJsonText(json_text, path);
+  if (!document.ok()) return document.status();
+  character.json = std::move(document).value();
+  if (!character.json.is_object()) return Status::Error(path + ": the glTF JSON is not an object");
 
   // tinygltf checks the rest: structure, indices, buffers present and long enough.
   Result<tinygltf::Model> loaded = LoadTinyGltf(data, path);
@@ -137,6 +139,7 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     character.nodes[i].name = model.nodes[i].name;
     character.nodes[i].mesh = model.nodes[i].mesh;
+    character.nodes[i].weights = model.nodes[i].weights;
     for (int child : model.nodes[i].children) {
       if (child < 0 || size_t(child) >= model.nodes.size()) {
         return Status::Error(path + ": nodes[" + std::to_string(i) + "].children: index " +
@@ -184,6 +187,12 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
     }
     if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray()) {
       const tinygltf::Value& names = mesh.extras.Get("targetNames");
+      if (names.ArrayLen() > size_t(info.target_count)) {
+        return Status::Error(path + ": meshes[" + std::to_string(character.meshes.size()) +
+                             "].extras.targetNames: " + std::to_string(names.ArrayLen()) +
+                             " names for " + std::to_string(info.target_count) +
+                             " morph targets");
+      }
       for (size_t i = 0; i < names.ArrayLen(); ++i) {
         info.target_names.push_back(
             names.Get(int(i)).IsString() ? names.Get(int(i)).Get<std::string>() : "");
@@ -234,6 +243,32 @@ int JsonNodeIndex(const ordered_json& value, const GltfCharacter& character) {
   return index >= 0 && size_t(index) < character.nodes.size() ? index : -1;
 }
 
+// A JSON integer within [0, 65536), else false.
+bool SmallIndex(const ordered_json& value) {
+  return value.is_number_integer() && value.get<int64_t>() >= 0 && value.get<int64_t>() < 65536;
+}
+
+// A blink bound to a morph target that exists, with a usable weight.
+Status CheckBlinkBind(const GltfCharacter& character, int node, int target, double weight,
+                      const std::string& field) {
+  const int mesh = character.nodes[size_t(node)].mesh;
+  if (mesh < 0) {
+    return Status::Error(character.path + ": " + field + ": " + NodeLabel(character, node) +
+                         " has no mesh");
+  }
+  const int count = character.meshes[size_t(mesh)].target_count;
+  if (target < 0 || target >= count) {
+    return Status::Error(character.path + ": " + field + ": morph target " +
+                         std::to_string(target) + " is out of range (the mesh of " +
+                         NodeLabel(character, node) + " has " + std::to_string(count) + ")");
+  }
+  // Real VRM files carry negative weights too (a morph that opens rather than closes).
+  if (!std::isfinite(weight) || std::fabs(weight) > 10.0) {
+    return Status::Error(character.path + ": " + field + ": weight outside [-10, 10]");
+  }
+  return Status::Ok();
+}
+
 bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
   const auto extensions = character.json.find("extensions");
   if (extensions == character.json.end() || !extensions->contains("VRMC_vrm")) return false;
@@ -263,7 +298,15 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
         const double weight = bind.contains("weight") && bind["weight"].is_number()
                                   ? bind["weight"].get<double>()
                                   : 1.0;
-        rig.blinks.push_back({node, bind["index"].get<int>(), weight});
+        const int index = SmallIndex(bind["index"])
+                              ? bind["index"].get<int>()
+                              : -1;
+        const std::string field = "extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds";
+        if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
+          detection.problems.push_back(s.message());
+          continue;
+        }
+        rig.blinks.push_back({node, index, weight});
       }
     }
   }
@@ -300,10 +343,25 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
         const double weight = bind.contains("weight") && bind["weight"].is_number()
                                   ? bind["weight"].get<double>() / 100.0
                                   : 1.0;
+        const int mesh = SmallIndex(bind["mesh"])
+                             ? bind["mesh"].get<int>()
+                             : -1;
+        const int index = SmallIndex(bind["index"])
+                              ? bind["index"].get<int>()
+                              : -1;
+        const std::string field = "extensions.VRM.blendShapeMaster.blendShapeGroups (blink)";
+        if (mesh < 0 || size_t(mesh) >= character.meshes.size()) {
+          detection.problems.push_back(character.path + ": " + field + ": mesh " +
+                                       bind["mesh"].dump() + " is out of range");
+          continue;
+        }
         for (size_t n = 0; n < character.nodes.size(); ++n) {
-          if (character.nodes[n].mesh == bind["mesh"].get<int>()) {
-            rig.blinks.push_back({static_cast<int>(n), bind["index"].get<int>(), weight});
+          if (character.nodes[n].mesh != mesh) continue;
+          if (Status s = CheckBlinkBind(character, int(n), index, weight, field); !s.ok()) {
+            detection.problems.push_back(s.message());
+            continue;
           }
+          rig.blinks.push_back({static_cast<int>(n), index, weight});
         }
       }
     }
@@ -808,13 +866,10 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   for (const BlinkBind& bind : rig.blinks) binds_by_node[bind.node].push_back(&bind);
   for (const auto& [node, binds] : binds_by_node) {
     const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(node)].mesh)];
-    std::vector<double> defaults = mesh.default_weights;
-    const auto& node_json = document["nodes"][size_t(node)];
-    if (node_json.contains("weights") && node_json["weights"].is_array()) {
-      for (size_t k = 0; k < defaults.size() && k < node_json["weights"].size(); ++k) {
-        defaults[k] = node_json["weights"][k].get<double>();
-      }
-    }
+    // The node's own weights override the mesh's (both checked against the
+    // target count when the file was loaded).
+    const std::vector<double>& node_weights = character.nodes[size_t(node)].weights;
+    const std::vector<double> defaults = node_weights.empty() ? mesh.default_weights : node_weights;
     std::vector<float> values;
     values.reserve(n * defaults.size());
     for (size_t i = 0; i < n; ++i) {
@@ -838,7 +893,7 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   return Status::Ok();
 }
 
-std::string GazeAnimationWriter::Serialise() const {
+Result<std::string> GazeAnimationWriter::Serialise() const {
   const GltfCharacter& character = state_->character;
   ordered_json document = state_->document;
   const AnimationData& data = state_->data;
@@ -868,6 +923,10 @@ std::string GazeAnimationWriter::Serialise() const {
   const bool write_bin = append_to_bin || character.has_bin_chunk;
   std::string out;
   const size_t total = 12 + 8 + json_chunk.size() + (write_bin ? 8 + bin_chunk.size() : 0);
+  if (total > 0xFFFFFFFFull) {
+    return Status::Error(character.path + ": the output would be " + std::to_string(total) +
+                         " bytes, more than a GLB can hold (4 GiB)");
+  }
   AppendU32(out, kGlbMagic);
   AppendU32(out, 2);
   AppendU32(out, static_cast<uint32_t>(total));

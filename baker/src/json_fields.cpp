@@ -2,21 +2,79 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace gazebake::io {
 
-Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source) {
+namespace {
+
+std::string FormatNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", value);
+  return text;
+}
+
+// 1-based line and column of byte `offset` in `text`.
+std::string LineColumn(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+  const size_t line_start = offset == 0 ? std::string_view::npos : text.rfind('\n', offset - 1);
+  const size_t column = line_start == std::string_view::npos ? offset + 1 : offset - line_start;
+  return std::to_string(line) + ":" + std::to_string(column);
+}
+
+template <typename Json>
+Result<Json> ParseJsonAs(const std::string& text, const std::string& source) {
+  if (Status s = CheckJsonDepth(text, source); !s.ok()) return s;
   try {
-    return nlohmann::json::parse(text);
+    return Json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
-    const size_t byte = std::min(error.byte == 0 ? 0 : error.byte - 1, text.size());
-    const size_t line =
-        1 + static_cast<size_t>(std::count(text.begin(), text.begin() + byte, '\n'));
-    const size_t line_start = text.rfind('\n', byte == 0 ? 0 : byte - 1);
-    const size_t column = line_start == std::string::npos ? byte + 1 : byte - line_start;
-    return Status::Error(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": invalid JSON");
+    const size_t byte = error.byte == 0 ? 0 : error.byte - 1;
+    return Status::Error(source + ":" + LineColumn(text, byte) + ": invalid JSON");
+  } catch (const nlohmann::json::out_of_range&) {
+    // nlohmann reports numbers beyond double's range (1e400) without a position.
+    return Status::Error(source + ": a number is out of range (beyond ±1.8e308)");
+  } catch (const nlohmann::json::exception&) {
+    return Status::Error(source + ": invalid JSON");
   }
+}
+
+}  // namespace
+
+Status CheckJsonDepth(std::string_view text, const std::string& source, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) {
+        return Status::Error(source + ":" + LineColumn(text, i) + ": JSON nested deeper than " +
+                             std::to_string(max_depth) + " levels");
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return Status::Ok();
+}
+
+Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source) {
+  return ParseJsonAs<nlohmann::json>(text, source);
+}
+
+Result<nlohmann::ordered_json> ParseOrderedJsonText(const std::string& text,
+                                                    const std::string& source) {
+  return ParseJsonAs<nlohmann::ordered_json>(text, source);
 }
 
 JsonObject::JsonObject(const nlohmann::json& value, std::string source, std::string path)
@@ -44,6 +102,78 @@ Status JsonObject::Number(const std::string& key, double& out, bool required) co
   const double value = it->get<double>();
   if (!std::isfinite(value)) return Error(key, "not a finite number");
   out = value;
+  return Status::Ok();
+}
+
+Status JsonObject::NumberIn(const std::string& key, double& out, double low, double high,
+                            bool required) const {
+  double value = out;
+  if (Status s = Number(key, value, required); !s.ok()) return s;
+  if (!Has(key)) return Status::Ok();
+  if (value < low || value > high) {
+    return Error(key, FormatNumber(value) + " is outside [" + FormatNumber(low) + ", " +
+                          FormatNumber(high) + "]");
+  }
+  out = value;
+  return Status::Ok();
+}
+
+Status JsonObject::Integer(const std::string& key, int64_t& out, int64_t low, int64_t high,
+                           bool required) const {
+  const auto it = value_.find(key);
+  if (it == value_.end()) return required ? Error(key, "missing") : Status::Ok();
+  int64_t value = 0;
+  if (it->is_number_integer()) {
+    if (it->is_number_unsigned() && it->get<uint64_t>() > uint64_t(INT64_MAX)) {
+      return Error(key, "is outside [" + std::to_string(low) + ", " + std::to_string(high) + "]");
+    }
+    value = it->get<int64_t>();
+  } else if (it->is_number_float()) {
+    const double d = it->get<double>();
+    if (!std::isfinite(d) || d != std::floor(d) || std::fabs(d) > 9.0e15) {
+      return Error(key, "expected a whole number");
+    }
+    value = static_cast<int64_t>(d);
+  } else {
+    return Error(key, "expected a whole number");
+  }
+  if (value < low || value > high) {
+    return Error(key, std::to_string(value) + " is outside [" + std::to_string(low) + ", " +
+                          std::to_string(high) + "]");
+  }
+  out = value;
+  return Status::Ok();
+}
+
+Status JsonObject::Unsigned(const std::string& key, uint64_t& out, bool required) const {
+  const auto it = value_.find(key);
+  if (it == value_.end()) return required ? Error(key, "missing") : Status::Ok();
+  if (it->is_number_unsigned()) {
+    out = it->get<uint64_t>();
+    return Status::Ok();
+  }
+  if (it->is_number_integer()) return Error(key, "must not be negative");
+  return Error(key, "expected a whole number from 0 to 18446744073709551615");
+}
+
+Status JsonObject::NumberArray(const std::string& key, std::vector<double>& out, size_t max_count,
+                               bool required) const {
+  const nlohmann::json* array = nullptr;
+  if (Status s = Array(key, array, required); !s.ok()) return s;
+  if (array == nullptr) return Status::Ok();
+  if (array->size() > max_count) {
+    return Error(key, "more than " + std::to_string(max_count) + " values");
+  }
+  std::vector<double> values;
+  values.reserve(array->size());
+  for (size_t i = 0; i < array->size(); ++i) {
+    const nlohmann::json& element = (*array)[i];
+    if (!element.is_number() || !std::isfinite(element.get<double>())) {
+      return Error(key + "[" + std::to_string(i) + "]", "expected a finite number");
+    }
+    values.push_back(element.get<double>());
+  }
+  out = std::move(values);
   return Status::Ok();
 }
 

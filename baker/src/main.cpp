@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -14,16 +16,58 @@
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
+#include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 
 namespace {
 
 constexpr int kExitBadInput = 2;
 
+// One line: newlines in a message (e.g. from a library) become "; ".
+std::string OneLine(std::string message) {
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
+    message.pop_back();
+  for (size_t at = message.find('\n'); at != std::string::npos; at = message.find('\n', at)) {
+    message.replace(at, 1, "; ");
+  }
+  return message;
+}
+
 int Fail(const std::string& message) {
-  std::cerr << "gazebake: error: " << message << "\n";
+  std::cerr << "gazebake: error: " << OneLine(message) << "\n";
   return kExitBadInput;
 }
+
+// Strict number checks, run by CLI11 on the text before it converts it, so
+// "--fps abc", "--seed 1.5", "--seed -1" and out-of-range values are one-line
+// errors that name the option ("--fps: 'abc' is not a number").
+const CLI::Validator kDecimal(
+    [](std::string& text) -> std::string {
+      double value = 0.0;
+      if (!gazebake::io::ParseDecimal(text, value)) return "'" + text + "' is not a number";
+      return "";
+    },
+    "NUMBER");
+
+CLI::Validator WholeNumber(uint64_t low, uint64_t high) {
+  return CLI::Validator(
+      [low, high](std::string& text) -> std::string {
+        uint64_t value = 0;
+        const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool digits = !text.empty() && result.ptr == text.data() + text.size();
+        if (!digits || result.ec == std::errc::invalid_argument) {
+          return "'" + text + "' is not a whole number from " + std::to_string(low) + " to " +
+                 std::to_string(high);
+        }
+        if (result.ec == std::errc::result_out_of_range || value < low || value > high) {
+          return "'" + text + "' is outside [" + std::to_string(low) + ", " +
+                 std::to_string(high) + "]";
+        }
+        return "";
+      },
+      "INTEGER");
+}
+const CLI::Validator kSeed = WholeNumber(0, UINT64_MAX);
 
 // The options `bake` and `batch` share, as the command line gives them.
 struct BakeFlags {
@@ -48,7 +92,8 @@ struct BakeFlags {
     command
         ->add_option("--viewer-position", viewer_position,
                      "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
-        ->expected(3);
+        ->expected(3)
+        ->check(kDecimal);
     command->add_option("--viewer-node", bake.viewer.node,
                         "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
     command->add_option("--viewer-animation", bake.viewer.animation,
@@ -57,10 +102,14 @@ struct BakeFlags {
         ->add_option("--model", bake.model,
                      "Model preset (paper, simple, face-tracking, random) or model file")
         ->capture_default_str();
-    command->add_option("--fps", bake.fps, "Output frames per second")->capture_default_str();
-    start_option = command->add_option("--start", start_s, "Start time in the trajectory (s)");
+    command->add_option("--fps", bake.fps, "Output frames per second (1 to 1000)")
+        ->capture_default_str()
+        ->check(kDecimal);
+    start_option = command->add_option("--start", start_s, "Start time in the trajectory (s)")
+                       ->check(kDecimal);
     duration_option =
-        command->add_option("--duration", duration_s, "Duration (s); default: to the end");
+        command->add_option("--duration", duration_s, "Duration (s); default: to the end")
+            ->check(kDecimal);
     command->add_option("--face-layout", bake.face_layout_path,
                         "Face-layout file (viewer calibration)");
     command->add_option("--character", bake.character_path,
@@ -95,6 +144,8 @@ gazebake::Status RunFit(const std::string& input, const std::string& out,
   if (io::OutputExtension(out) != ".json") {
     return gazebake::Status::Error(out + ": the model file must end in .json");
   }
+  if (auto s = io::CheckOutputIsNotAnInput(out, {input, regions_path}); !s.ok()) return s;
+  if (auto s = io::CheckOutputPath(out); !s.ok()) return s;
   std::vector<io::Session> sessions;
   if (io::OutputExtension(input) == ".json") {
     const auto track = io::LoadTrack(input);
@@ -141,7 +192,7 @@ gazebake::Status RunFit(const std::string& input, const std::string& out,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   CLI::App app{"gazebake: bakes natural, reproducible gaze (eyes, head, blinks) from a seed"};
   app.set_version_flag("--version", "gazebake " GAZEBAKE_VERSION);
   app.require_subcommand(1);
@@ -151,7 +202,9 @@ int main(int argc, char** argv) {
   bake_flags.Register(
       bake_command, "Output: a track (.json) or, with --character, a character (.glb, .vrm, .gltf)",
       true);
-  bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed")->capture_default_str();
+  bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed (0 to 2^64-1)")
+      ->capture_default_str()
+      ->check(kSeed);
 
   BakeFlags batch_flags;
   gazebake::io::BatchOptions batch;
@@ -165,7 +218,9 @@ int main(int argc, char** argv) {
   batch_command->add_option("--manifest", batch.manifest_path, "Manifest to write (JSON)");
   batch_command->add_option("--single-file", batch.single_file,
                             "All variants as named animations of one .glb");
-  batch_command->add_option("--jobs", batch.jobs, "Threads (default: the machine's cores)");
+  batch_command
+      ->add_option("--jobs", batch.jobs, "Threads (default: the machine's cores, at most 256)")
+      ->check(WholeNumber(1, gazebake::io::kMaxBatchJobs));
   batch_command->add_option("--shard", batch.shard, "K/N: bake every N-th variant from the K-th")
       ->capture_default_str();
   batch_command->add_flag("--vary", batch.vary,
@@ -208,18 +263,24 @@ int main(int argc, char** argv) {
   fit_command->add_option("--regions", fit_regions,
                           "Face-region rectangles for raw samples (default: gazebake's)");
   fit_command->add_option("--smoothing", fit.smoothing, "Additive smoothing per transition")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kDecimal);
   fit_command->add_option("--bootstrap", fit.bootstrap, "Bootstrap resamples for 95% intervals")
-      ->capture_default_str();
-  fit_command->add_option("--seed", fit.seed, "Seed of the bootstrap")->capture_default_str();
+      ->capture_default_str()
+      ->check(WholeNumber(0, 100000));
+  fit_command->add_option("--seed", fit.seed, "Seed of the bootstrap")
+      ->capture_default_str()
+      ->check(kSeed);
   fit_command->add_option("--name", fit.name, "Name of the fitted model")->capture_default_str();
   fit_command
       ->add_option("--dispersion", detection.max_dispersion,
                    "Raw samples: largest dispersion of a fixation (m)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kDecimal);
   fit_command
       ->add_option("--min-fixation", detection.min_duration_s, "Raw samples: shortest fixation (s)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kDecimal);
   fit_command->add_flag("--allow-sparse", fit.allow_sparse,
                         "Regions seen fewer than twice take Table 1's durations");
 
@@ -235,13 +296,13 @@ int main(int argc, char** argv) {
   model_show->add_option("name", model_name, "Preset name")->required();
   model_command->add_subcommand("list", "List the presets");
 
+  if (argc <= 1) return Fail("no command given (bake, batch, rerun, ...); see gazebake --help");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& success) {
     return app.exit(success);
   } catch (const CLI::ParseError& error) {
-    app.exit(error);
-    return kExitBadInput;
+    return Fail(std::string(error.what()) + " (see gazebake --help)");
   }
 
   if (bake_command->parsed()) {
@@ -268,6 +329,7 @@ int main(int argc, char** argv) {
       if (!from_manifest.ok()) return Fail(from_manifest.status().message());
       batch = from_manifest.value();
       batch.jobs = jobs;
+      batch.input_paths.push_back(rerun_manifest);
       if (!rerun_seeds.empty()) batch.seeds = rerun_seeds;
       if (!rerun_out.empty()) {
         if (!batch.single_file.empty())
@@ -301,6 +363,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (preview_command->parsed() || heatmap_command->parsed()) {
+    if (auto s = gazebake::io::CheckOutputIsNotAnInput(picture_out, {picture_track, regions_path});
+        !s.ok()) {
+      return Fail(s.message());
+    }
     const auto track = gazebake::io::LoadTrack(picture_track);
     if (!track.ok()) return Fail(track.status().message());
     gazebake::io::FaceRegions regions = gazebake::io::DefaultFaceRegions();
@@ -324,6 +390,7 @@ int main(int argc, char** argv) {
     const auto character = gazebake::io::LoadGltfCharacter(inspect_path);
     if (!character.ok()) return Fail(character.status().message());
     const auto rig = gazebake::io::DetectRig(character.value());
+    if (!rig.problems.empty()) return Fail(rig.problems.front());
     std::cout << gazebake::io::InspectReport(character.value(), rig);
     return 0;
   }
@@ -338,4 +405,16 @@ int main(int argc, char** argv) {
     std::cout << name << "\t" << model.value().description << "\n";
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  // Every bad input is reported through Status; an exception reaching here is a
+  // defect, reported on one line all the same (and never as an abort).
+  try {
+    return Run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return Fail("out of memory");
+  } catch (const std::exception& error) {
+    return Fail(std::string("internal error: ") + error.what());
+  }
 }

@@ -355,10 +355,15 @@ std::string ModelToJson(const GazeModel& model) {
   return document.dump(2) + "\n";
 }
 
-Result<GazeModel> LoadModel(const std::string& name_or_path) {
+bool IsModelFile(const std::string& name_or_path) {
   for (const std::string& preset : PresetNames()) {
-    if (preset == name_or_path) return PresetModel(preset);
+    if (preset == name_or_path) return false;
   }
+  return true;
+}
+
+Result<GazeModel> LoadModel(const std::string& name_or_path) {
+  if (!IsModelFile(name_or_path)) return PresetModel(name_or_path);
   std::error_code error;
   if (!std::filesystem::exists(name_or_path, error)) {
     return Status::Error("unknown model '" + name_or_path +

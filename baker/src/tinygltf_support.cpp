@@ -3,7 +3,13 @@
 #define TINYGLTF_IMPLEMENTATION
 #include "tinygltf_support.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <string_view>
+
+#include "gazebake/limits.h"
+#include "gazebake_io/json_depth.h"
 
 namespace gazebake::io {
 namespace {
@@ -13,7 +19,371 @@ bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*,
   return true;
 }
 
+// "accessors[3].bufferView" and friends, for messages.
+std::string Field(const char* array, size_t index, const std::string& member) {
+  return std::string(array) + "[" + std::to_string(index) + "]" +
+         (member.empty() ? "" : "." + member);
+}
+
+// Checks every index, count and size that gazebake or tinygltf's users may
+// follow, so that no reader can run past an array or a buffer: tinygltf leaves
+// most of them unchecked.
+class ModelChecker {
+ public:
+  ModelChecker(const tinygltf::Model& model, const std::string& path)
+      : model_(model), path_(path) {}
+
+  Status Run() {
+    if (Status s = Buffers(); !s.ok()) return s;
+    if (Status s = BufferViews(); !s.ok()) return s;
+    if (Status s = Accessors(); !s.ok()) return s;
+    if (Status s = Meshes(); !s.ok()) return s;
+    if (Status s = Nodes(); !s.ok()) return s;
+    if (Status s = Skins(); !s.ok()) return s;
+    if (Status s = Animations(); !s.ok()) return s;
+    if (Status s = Scenes(); !s.ok()) return s;
+    return Textures();
+  }
+
+ private:
+  Status Error(const std::string& field, const std::string& what) const {
+    return Status::Error(path_ + ": " + field + ": " + what);
+  }
+  // `index` must name one of `count` items (or be absent, -1, when optional).
+  Status Index(const std::string& field, int index, size_t count, bool optional) const {
+    if (optional && index == -1) return Status::Ok();
+    if (index < 0 || size_t(index) >= count) {
+      return Error(field, std::to_string(index) + " is out of range (the file has " +
+                              std::to_string(count) + ")");
+    }
+    return Status::Ok();
+  }
+
+  Status Buffers() const {
+    for (size_t i = 0; i < model_.buffers.size(); ++i) {
+      if (model_.buffers[i].data.empty()) {
+        return Error(Field("buffers", i, "byteLength"), "the buffer is empty (minimum 1 byte)");
+      }
+    }
+    return Status::Ok();
+  }
+
+  Status BufferViews() const {
+    for (size_t i = 0; i < model_.bufferViews.size(); ++i) {
+      const tinygltf::BufferView& view = model_.bufferViews[i];
+      if (Status s = Index(Field("bufferViews", i, "buffer"), view.buffer, model_.buffers.size(),
+                           false);
+          !s.ok())
+        return s;
+      const size_t size = model_.buffers[size_t(view.buffer)].data.size();
+      if (view.byteLength == 0) return Error(Field("bufferViews", i, "byteLength"), "is 0");
+      if (view.byteOffset > size || view.byteLength > size - view.byteOffset) {
+        return Error(Field("bufferViews", i, "byteLength"),
+                     "runs past the end of buffer " + std::to_string(view.buffer) + " (" +
+                         std::to_string(size) + " bytes)");
+      }
+      if (view.byteStride != 0 &&
+          (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
+        return Error(Field("bufferViews", i, "byteStride"), "must be 4 to 252, a multiple of 4");
+      }
+    }
+    return Status::Ok();
+  }
+
+  // `count` elements of `element` bytes each, `stride` apart, from `offset` in view `v`.
+  Status Fits(const std::string& field, int v, size_t offset, size_t count, size_t element,
+              size_t stride) const {
+    const tinygltf::BufferView& view = model_.bufferViews[size_t(v)];
+    if (count == 0) return Status::Ok();
+    // Overflow-free: (count - 1) * stride + element <= byteLength - offset.
+    if (offset > view.byteLength || element > view.byteLength - offset ||
+        (count - 1) > (view.byteLength - offset - element) / std::max<size_t>(stride, 1)) {
+      return Error(field, "runs past the end of bufferView " + std::to_string(v) + " (" +
+                              std::to_string(view.byteLength) + " bytes)");
+    }
+    return Status::Ok();
+  }
+
+  Status Accessors() const {
+    for (size_t i = 0; i < model_.accessors.size(); ++i) {
+      const tinygltf::Accessor& accessor = model_.accessors[i];
+      const int components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
+      const int component_size =
+          tinygltf::GetComponentSizeInBytes(uint32_t(accessor.componentType));
+      if (components <= 0) return Error(Field("accessors", i, "type"), "unknown type");
+      if (component_size <= 0) {
+        return Error(Field("accessors", i, "componentType"), "unknown component type");
+      }
+      if (accessor.count == 0) return Error(Field("accessors", i, "count"), "is 0");
+      if (Status s = Index(Field("accessors", i, "bufferView"), accessor.bufferView,
+                           model_.bufferViews.size(), true);
+          !s.ok())
+        return s;
+      const size_t element = size_t(components) * size_t(component_size);
+      if (accessor.bufferView >= 0) {
+        const tinygltf::BufferView& view = model_.bufferViews[size_t(accessor.bufferView)];
+        const size_t stride = view.byteStride != 0 ? view.byteStride : element;
+        if (Status s = Fits(Field("accessors", i, "count"), accessor.bufferView,
+                            accessor.byteOffset, accessor.count, element, stride);
+            !s.ok())
+          return s;
+      }
+      if (accessor.sparse.isSparse) {
+        const auto& sparse = accessor.sparse;
+        const std::string field = Field("accessors", i, "sparse");
+        if (sparse.count <= 0 || size_t(sparse.count) > accessor.count) {
+          return Error(field + ".count", "must be 1 to the accessor's count");
+        }
+        if (Status s = Index(field + ".indices.bufferView", sparse.indices.bufferView,
+                             model_.bufferViews.size(), false);
+            !s.ok())
+          return s;
+        if (Status s = Index(field + ".values.bufferView", sparse.values.bufferView,
+                             model_.bufferViews.size(), false);
+            !s.ok())
+          return s;
+        const int index_size =
+            tinygltf::GetComponentSizeInBytes(uint32_t(sparse.indices.componentType));
+        if (index_size <= 0 || sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
+          return Error(field + ".indices", "bad component type or offset");
+        }
+        if (Status s = Fits(field + ".indices", sparse.indices.bufferView,
+                            size_t(sparse.indices.byteOffset), size_t(sparse.count),
+                            size_t(index_size), size_t(index_size));
+            !s.ok())
+          return s;
+        if (Status s = Fits(field + ".values", sparse.values.bufferView,
+                            size_t(sparse.values.byteOffset), size_t(sparse.count), element,
+                            element);
+            !s.ok())
+          return s;
+      }
+    }
+    return Status::Ok();
+  }
+
+  Status Meshes() const {
+    for (size_t m = 0; m < model_.meshes.size(); ++m) {
+      const tinygltf::Mesh& mesh = model_.meshes[m];
+      size_t targets = 0;
+      for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+        const tinygltf::Primitive& primitive = mesh.primitives[p];
+        const std::string field =
+            Field("meshes", m, "") + "." + Field("primitives", p, "");
+        for (const auto& [name, accessor] : primitive.attributes) {
+          if (Status s = Index(field + ".attributes." + name, accessor, model_.accessors.size(),
+                               false);
+              !s.ok())
+            return s;
+        }
+        if (Status s = Index(field + ".indices", primitive.indices, model_.accessors.size(), true);
+            !s.ok())
+          return s;
+        if (Status s =
+                Index(field + ".material", primitive.material, model_.materials.size(), true);
+            !s.ok())
+          return s;
+        for (size_t t = 0; t < primitive.targets.size(); ++t) {
+          for (const auto& [name, accessor] : primitive.targets[t]) {
+            if (Status s = Index(field + "." + Field("targets", t, name), accessor,
+                                 model_.accessors.size(), false);
+                !s.ok())
+              return s;
+          }
+        }
+        if (p > 0 && primitive.targets.size() != targets) {
+          return Error(field + ".targets", "primitives of one mesh differ in morph target count");
+        }
+        targets = primitive.targets.size();
+      }
+      if (!mesh.weights.empty() && mesh.weights.size() != targets) {
+        return Error(Field("meshes", m, "weights"),
+                     std::to_string(mesh.weights.size()) + " weights for " +
+                         std::to_string(targets) + " morph targets");
+      }
+      for (double w : mesh.weights) {
+        if (!std::isfinite(w)) return Error(Field("meshes", m, "weights"), "not finite");
+      }
+    }
+    return Status::Ok();
+  }
+
+  Status Nodes() const {
+    for (size_t n = 0; n < model_.nodes.size(); ++n) {
+      const tinygltf::Node& node = model_.nodes[n];
+      if (Status s = Index(Field("nodes", n, "mesh"), node.mesh, model_.meshes.size(), true);
+          !s.ok())
+        return s;
+      if (Status s = Index(Field("nodes", n, "skin"), node.skin, model_.skins.size(), true);
+          !s.ok())
+        return s;
+      if (Status s = Index(Field("nodes", n, "camera"), node.camera, model_.cameras.size(), true);
+          !s.ok())
+        return s;
+      for (size_t c = 0; c < node.children.size(); ++c) {
+        if (Status s = Index(Field("nodes", n, "children[" + std::to_string(c) + "]"),
+                             node.children[c], model_.nodes.size(), false);
+            !s.ok())
+          return s;
+      }
+      auto finite = [](const std::vector<double>& values) {
+        return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+      };
+      if (!finite(node.matrix) || !finite(node.translation) || !finite(node.rotation) ||
+          !finite(node.scale) || !finite(node.weights)) {
+        return Error(Field("nodes", n, ""), "a transform or weight is not a finite number");
+      }
+      if (!node.matrix.empty() && node.matrix.size() != 16) {
+        return Error(Field("nodes", n, "matrix"), "expected 16 numbers");
+      }
+      if (!node.translation.empty() && node.translation.size() != 3) {
+        return Error(Field("nodes", n, "translation"), "expected 3 numbers");
+      }
+      if (!node.scale.empty() && node.scale.size() != 3) {
+        return Error(Field("nodes", n, "scale"), "expected 3 numbers");
+      }
+      if (!node.rotation.empty()) {
+        if (node.rotation.size() != 4) {
+          return Error(Field("nodes", n, "rotation"), "expected 4 numbers [x, y, z, w]");
+        }
+        const double norm = std::sqrt(node.rotation[0] * node.rotation[0] +
+                                      node.rotation[1] * node.rotation[1] +
+                                      node.rotation[2] * node.rotation[2] +
+                                      node.rotation[3] * node.rotation[3]);
+        if (std::fabs(norm - 1.0) > 1e-3) {
+          return Error(Field("nodes", n, "rotation"),
+                       "not a unit quaternion (length " + std::to_string(norm) + ")");
+        }
+      }
+      for (double v : node.translation) {
+        if (std::fabs(v) > kMaxCoordinateM) {
+          return Error(Field("nodes", n, "translation"), "farther than 10 km from the origin");
+        }
+      }
+      if (!node.weights.empty() && node.mesh >= 0) {
+        const tinygltf::Mesh& mesh = model_.meshes[size_t(node.mesh)];
+        const size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+        if (node.weights.size() != targets) {
+          return Error(Field("nodes", n, "weights"),
+                       std::to_string(node.weights.size()) + " weights for " +
+                           std::to_string(targets) + " morph targets");
+        }
+      }
+    }
+    return Status::Ok();
+  }
+
+  Status Skins() const {
+    for (size_t k = 0; k < model_.skins.size(); ++k) {
+      const tinygltf::Skin& skin = model_.skins[k];
+      for (size_t j = 0; j < skin.joints.size(); ++j) {
+        if (Status s = Index(Field("skins", k, "joints[" + std::to_string(j) + "]"),
+                             skin.joints[j], model_.nodes.size(), false);
+            !s.ok())
+          return s;
+      }
+      if (Status s = Index(Field("skins", k, "skeleton"), skin.skeleton, model_.nodes.size(), true);
+          !s.ok())
+        return s;
+      if (Status s = Index(Field("skins", k, "inverseBindMatrices"), skin.inverseBindMatrices,
+                           model_.accessors.size(), true);
+          !s.ok())
+        return s;
+    }
+    return Status::Ok();
+  }
+
+  Status Animations() const {
+    for (size_t a = 0; a < model_.animations.size(); ++a) {
+      const tinygltf::Animation& animation = model_.animations[a];
+      const std::string field = Field("animations", a, "");
+      for (size_t c = 0; c < animation.channels.size(); ++c) {
+        const tinygltf::AnimationChannel& channel = animation.channels[c];
+        if (Status s = Index(field + "." + Field("channels", c, "sampler"), channel.sampler,
+                             animation.samplers.size(), false);
+            !s.ok())
+          return s;
+        // A channel without a node is allowed when an extension targets something else.
+        if (Status s = Index(field + "." + Field("channels", c, "target.node"),
+                             channel.target_node, model_.nodes.size(), true);
+            !s.ok())
+          return s;
+      }
+      for (size_t k = 0; k < animation.samplers.size(); ++k) {
+        const tinygltf::AnimationSampler& sampler = animation.samplers[k];
+        if (Status s = Index(field + "." + Field("samplers", k, "input"), sampler.input,
+                             model_.accessors.size(), false);
+            !s.ok())
+          return s;
+        if (Status s = Index(field + "." + Field("samplers", k, "output"), sampler.output,
+                             model_.accessors.size(), false);
+            !s.ok())
+          return s;
+        const std::string& interpolation = sampler.interpolation;
+        if (!interpolation.empty() && interpolation != "LINEAR" && interpolation != "STEP" &&
+            interpolation != "CUBICSPLINE") {
+          return Error(field + "." + Field("samplers", k, "interpolation"),
+                       "unknown interpolation '" + interpolation + "'");
+        }
+      }
+    }
+    return Status::Ok();
+  }
+
+  Status Scenes() const {
+    for (size_t i = 0; i < model_.scenes.size(); ++i) {
+      for (size_t n = 0; n < model_.scenes[i].nodes.size(); ++n) {
+        if (Status s = Index(Field("scenes", i, "nodes[" + std::to_string(n) + "]"),
+                             model_.scenes[i].nodes[n], model_.nodes.size(), false);
+            !s.ok())
+          return s;
+      }
+    }
+    if (model_.defaultScene != -1) {
+      return Index("scene", model_.defaultScene, model_.scenes.size(), false);
+    }
+    return Status::Ok();
+  }
+
+  Status Textures() const {
+    for (size_t i = 0; i < model_.textures.size(); ++i) {
+      if (Status s = Index(Field("textures", i, "source"), model_.textures[i].source,
+                           model_.images.size(), true);
+          !s.ok())
+        return s;
+      if (Status s = Index(Field("textures", i, "sampler"), model_.textures[i].sampler,
+                           model_.samplers.size(), true);
+          !s.ok())
+        return s;
+    }
+    for (size_t i = 0; i < model_.images.size(); ++i) {
+      if (Status s = Index(Field("images", i, "bufferView"), model_.images[i].bufferView,
+                           model_.bufferViews.size(), true);
+          !s.ok())
+        return s;
+    }
+    return Status::Ok();
+  }
+
+  const tinygltf::Model& model_;
+  const std::string& path_;
+};
+
+// The JSON text of a .gltf file or of a GLB's first chunk (empty if there is none).
+std::string_view GltfJsonText(const std::string& bytes, bool glb) {
+  if (!glb) return bytes;
+  if (bytes.size() < 20) return {};
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  const size_t length = size_t(p[12]) | (size_t(p[13]) << 8) | (size_t(p[14]) << 16) |
+                        (size_t(p[15]) << 24);
+  return std::string_view(bytes).substr(20, length);
+}
+
 }  // namespace
+
+Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path) {
+  return ModelChecker(model, path).Run();
+}
 
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path) {
   tinygltf::TinyGLTF loader;
@@ -23,6 +393,9 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   std::string warning;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   const bool glb = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  // tinygltf converts extras and extensions recursively: bound the nesting first.
+  if (Status s = CheckJsonDepth(GltfJsonText(bytes, glb), path); !s.ok()) return s;
+  if (bytes.size() > 0xFFFFFFFFull) return Status::Error(path + ": larger than 4 GiB");
   const bool loaded =
       glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
                                         reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -32,6 +405,7 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   if (!loaded) {
     return Status::Error(path + ": not a valid glTF file: " + error.substr(0, error.find('\n')));
   }
+  if (Status s = ValidateTinyGltf(model, path); !s.ok()) return s;
   return model;
 }
 

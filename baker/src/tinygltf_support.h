@@ -17,6 +17,10 @@ namespace gazebake::io {
 // external buffers. Images are kept as bytes, never decoded.
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path);
 
+// Every index, count and size in `model` is in range (messages name the field).
+// LoadTinyGltf runs it; readers may then follow indices without checks.
+Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path);
+
 // A node's translation, rotation and scale (identity where absent).
 struct NodeTrs {
   Vec3 translation = Vec3::Zero();

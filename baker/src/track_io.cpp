@@ -1,5 +1,7 @@
 #include "gazebake_io/track_io.h"
 
+#include "gazebake/limits.h"
+
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -145,79 +147,134 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header) {
   return out;
 }
 
+namespace {
+
+Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
+                       const std::string& path, GazeEvent& event) {
+  if (Status s = ExpectObject(value, source, path); !s.ok()) return s;
+  const JsonObject e(value, source, path);
+  std::string type;
+  if (Status s = e.String("type", type, true); !s.ok()) return s;
+  if (Status s = e.NumberIn("t0", event.t0, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true); !s.ok())
+    return s;
+  if (Status s = e.NumberIn("t1", event.t1, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true); !s.ok())
+    return s;
+  if (event.t1 < event.t0) return e.Error("t1", "is before t0");
+  if (Status s = e.Boolean("truncated", event.truncated, false); !s.ok()) return s;
+  auto region = [&](const char* key, std::optional<Region>& out) -> Status {
+    if (!e.Has(key) || value[key].is_null()) return Status::Ok();
+    std::string code;
+    if (Status s = e.String(key, code, true); !s.ok()) return s;
+    out = RegionFromCode(code);
+    if (!out) return e.Error(key, "unknown region code '" + code + "'");
+    return Status::Ok();
+  };
+  if (type == "fixation") {
+    event.type = EventType::kFixation;
+    return region("region", event.region);
+  }
+  if (type == "saccade") {
+    event.type = EventType::kSaccade;
+    if (Status s = region("from", event.from); !s.ok()) return s;
+    return region("to", event.to);
+  }
+  if (type == "blink") {
+    event.type = EventType::kBlink;
+    std::string cause = "spontaneous";
+    if (Status s = e.String("cause", cause, false); !s.ok()) return s;
+    if (cause != "spontaneous" && cause != "gaze_shift") {
+      return e.Error("cause", "expected \"spontaneous\" or \"gaze_shift\"");
+    }
+    event.cause = cause == "gaze_shift" ? BlinkCause::kGazeShift : BlinkCause::kSpontaneous;
+    return Status::Ok();
+  }
+  if (type == "head_shift") {
+    event.type = EventType::kHeadShift;
+    return Status::Ok();
+  }
+  return e.Error("type", "unknown event type '" + type + "'");
+}
+
+}  // namespace
+
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source) {
   Result<nlohmann::json> parsed = ParseJsonText(text, source);
   if (!parsed.ok()) return parsed.status();
   const nlohmann::json& document = parsed.value();
-  if (!document.is_object() || document.value("format", "") != "gazebake-track") {
-    return Status::Error(source + ": format: expected \"gazebake-track\"");
-  }
-  if (document.value("version", 0) != 1) {
-    return Status::Error(source + ": version: this gazebake reads tracks of version 1");
+  if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
+  const JsonObject root(document, source, "");
+  std::string format;
+  if (Status s = root.String("format", format, true); !s.ok()) return s;
+  if (format != "gazebake-track") return root.Error("format", "expected \"gazebake-track\"");
+  int64_t version = 0;
+  if (Status s = root.Integer("version", version, 1, 1, true); !s.ok()) {
+    return root.Error("version", "this gazebake reads tracks of version 1");
   }
   LoadedTrack loaded;
-  try {
-    TrackHeader& header = loaded.header;
-    header.seed = document.at("seed").get<uint64_t>();
-    header.model_name = document.at("model").get<std::string>();
-    header.fps = document.at("fps").get<double>();
-    header.start_s = document.at("start_s").get<double>();
-    header.duration_s = document.at("duration_s").get<double>();
-    for (size_t i = 0; i < document.at("events").size(); ++i) {
-      const nlohmann::json& e = document["events"][i];
-      GazeEvent event;
-      const std::string type = e.at("type").get<std::string>();
-      event.t0 = e.at("t0").get<double>();
-      event.t1 = e.at("t1").get<double>();
-      event.truncated = e.value("truncated", false);
-      auto region = [&](const char* key) -> std::optional<Region> {
-        if (!e.contains(key) || e[key].is_null()) return std::nullopt;
-        const auto r = RegionFromCode(e[key].get<std::string>());
-        if (!r) {
-          throw std::runtime_error("events[" + std::to_string(i) + "]." + key +
-                                   ": unknown region code");
-        }
-        return r;
-      };
-      if (type == "fixation") {
-        event.type = EventType::kFixation;
-        event.region = region("region");
-      } else if (type == "saccade") {
-        event.type = EventType::kSaccade;
-        event.from = region("from");
-        event.to = region("to");
-      } else if (type == "blink") {
-        event.type = EventType::kBlink;
-        event.cause = e.value("cause", "") == "gaze_shift" ? BlinkCause::kGazeShift
-                                                           : BlinkCause::kSpontaneous;
-      } else if (type == "head_shift") {
-        event.type = EventType::kHeadShift;
-      } else {
-        throw std::runtime_error("events[" + std::to_string(i) + "].type: unknown '" + type + "'");
-      }
-      loaded.track.events.push_back(event);
+  TrackHeader& header = loaded.header;
+  if (Status s = root.Unsigned("seed", header.seed, true); !s.ok()) return s;
+  if (Status s = root.String("model", header.model_name, true); !s.ok()) return s;
+  if (Status s = root.String("model_hash", header.model_hash, false); !s.ok()) return s;
+  if (Status s = root.String("viewer_hash", header.viewer_hash, false); !s.ok()) return s;
+  if (Status s = root.NumberIn("fps", header.fps, 1.0, 1000.0, true); !s.ok()) return s;
+  if (Status s = root.NumberIn("start_s", header.start_s, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS,
+                               true);
+      !s.ok())
+    return s;
+  if (Status s = root.NumberIn("duration_s", header.duration_s, 0.0, kMaxBakeDurationS, true);
+      !s.ok())
+    return s;
+  const double end_s = header.start_s + header.duration_s;
+  const nlohmann::json* events = nullptr;
+  if (Status s = root.Array("events", events, true); !s.ok()) return s;
+  if (events->size() > kMaxBakeFrames) return root.Error("events", "too many events");
+  for (size_t i = 0; i < events->size(); ++i) {
+    const std::string path = "events[" + std::to_string(i) + "]";
+    GazeEvent event;
+    if (Status s = ParseTrackEvent((*events)[i], source, path, event); !s.ok()) return s;
+    // Events lie within the bake (a millisecond of slack for rounding).
+    if (event.t0 < header.start_s - 1e-3 || event.t1 > end_s + 1e-3) {
+      return Status::Error(source + ": " + path + ": outside the track's time span");
     }
-    const nlohmann::json& frames = document.at("frames");
-    TrackFrames& f = loaded.track.frames;
-    const std::pair<const char*, std::vector<double>*> arrays[] = {
-        {"t", &f.t},
-        {"eye_yaw_deg", &f.eye_yaw_deg},
-        {"eye_pitch_deg", &f.eye_pitch_deg},
-        {"head_yaw_deg", &f.head_yaw_deg},
-        {"head_pitch_deg", &f.head_pitch_deg},
-        {"blink", &f.blink},
-        {"gaze_face_x", &f.gaze_face_x},
-        {"gaze_face_y", &f.gaze_face_y}};
+    loaded.track.events.push_back(event);
+  }
+  const nlohmann::json* frames_json = nullptr;
+  if (Status s = root.Object("frames", frames_json, true); !s.ok()) return s;
+  const JsonObject frames(*frames_json, source, "frames");
+  TrackFrames& f = loaded.track.frames;
+  const std::pair<const char*, std::vector<double>*> arrays[] = {
+      {"t", &f.t},
+      {"eye_yaw_deg", &f.eye_yaw_deg},
+      {"eye_pitch_deg", &f.eye_pitch_deg},
+      {"head_yaw_deg", &f.head_yaw_deg},
+      {"head_pitch_deg", &f.head_pitch_deg},
+      {"blink", &f.blink},
+      {"gaze_face_x", &f.gaze_face_x},
+      {"gaze_face_y", &f.gaze_face_y}};
+  for (const auto& [name, values] : arrays) {
+    if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
+    if (values->size() != f.t.size()) {
+      return frames.Error(name, "not as long as frames.t");
+    }
+  }
+  for (size_t i = 0; i < f.t.size(); ++i) {
+    const std::string at = "frames.t[" + std::to_string(i) + "]";
+    if (f.t[i] < header.start_s - 1e-3 || f.t[i] > end_s + 1e-3) {
+      return Status::Error(source + ": " + at + ": outside the track's time span");
+    }
+    if (i > 0 && !(f.t[i] > f.t[i - 1])) {
+      return Status::Error(source + ": " + at + ": times do not increase");
+    }
+    if (!(f.blink[i] >= 0.0 && f.blink[i] <= 1.0)) {
+      return Status::Error(source + ": frames.blink[" + std::to_string(i) +
+                           "]: outside [0, 1]");
+    }
     for (const auto& [name, values] : arrays) {
-      *values = frames.at(name).get<std::vector<double>>();
-      if (values->size() != f.t.size()) {
-        throw std::runtime_error(std::string("frames.") + name + ": not as long as frames.t");
+      if (std::fabs((*values)[i]) > kMaxAbsoluteTimeS) {
+        return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
+                             "]: out of range");
       }
     }
-  } catch (const nlohmann::json::exception& error) {
-    return Status::Error(source + ": " + error.what());
-  } catch (const std::runtime_error& error) {
-    return Status::Error(source + ": " + error.what());
   }
   return loaded;
 }

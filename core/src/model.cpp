@@ -1,5 +1,6 @@
 #include "gazebake/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -7,6 +8,7 @@ namespace gazebake {
 namespace {
 
 constexpr double kRowSumTolerance = 1e-6;
+constexpr double kMinMeanFixationS = 0.01;
 
 std::string Code(Region region) { return std::string(RegionCode(region)); }
 
@@ -21,7 +23,10 @@ Status CheckRange(const std::string& field, double value, double low, double hig
 }
 
 Status ValidateDuration(const std::string& field, const DurationModel& duration) {
-  if (Status s = CheckRange(field + ".mean_s", duration.mean_s, 1e-6, 60.0); !s.ok()) return s;
+  // Fixations shorter than 10 ms on average are not eye movements, and would make
+  // a bake's work grow without bound.
+  if (Status s = CheckRange(field + ".mean_s", duration.mean_s, kMinMeanFixationS, 60.0); !s.ok())
+    return s;
   if (Status s = CheckRange(field + ".sd_s", duration.sd_s, 0.0, 60.0); !s.ok()) return s;
   if (Status s = CheckRange(field + ".floor_s", duration.floor_s, 0.0, 60.0); !s.ok()) return s;
   if (duration.distribution == DurationDistribution::kUniform &&
@@ -63,7 +68,8 @@ Status ValidateSequence(const SequenceModel& sequence) {
       if (sequence.cycle.empty()) return Status::Error("sequence.steps: the cycle is empty");
       for (size_t i = 0; i < sequence.cycle.size(); ++i) {
         const std::string field = "sequence.steps[" + std::to_string(i) + "].duration_s";
-        if (Status s = CheckRange(field, sequence.cycle[i].duration_s, 1e-6, 3600.0); !s.ok()) {
+        if (Status s = CheckRange(field, sequence.cycle[i].duration_s, kMinMeanFixationS, 3600.0);
+            !s.ok()) {
           return s;
         }
       }
@@ -81,7 +87,8 @@ Status ValidateSequence(const SequenceModel& sequence) {
         return s;
       }
       if (Status s = CheckRange("sequence.interval_max_s", sequence.random_interval_max_s,
-                                sequence.random_interval_min_s, 3600.0);
+                                std::max(sequence.random_interval_min_s, kMinMeanFixationS),
+                                3600.0);
           !s.ok()) {
         return s;
       }

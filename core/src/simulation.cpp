@@ -1,5 +1,7 @@
 #include "gazebake/simulation.h"
 
+#include "gazebake/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -468,8 +470,40 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
                          Seconds(settings.start_s + settings.duration_s) +
                          ", after the viewer trajectory ends (" + Seconds(viewer.EndTime()) + ")");
   }
+  if (settings.duration_s > kMaxBakeDurationS) {
+    return Status::Error("duration: " + Seconds(settings.duration_s) +
+                         " is longer than one bake may be (" + Seconds(kMaxBakeDurationS) + ")");
+  }
+  const double frames = std::floor(settings.duration_s * settings.fps) + 1.0;
+  if (frames > double(kMaxBakeFrames)) {
+    return Status::Error("duration: " + Seconds(settings.duration_s) + " at " +
+                         std::to_string(settings.fps) + " fps is " + std::to_string(frames) +
+                         " frames, more than one bake may have (" +
+                         std::to_string(kMaxBakeFrames) + "; split it with --start/--duration)");
+  }
   if (settings.duration_s * settings.simulation_rate_hz > 1e9) {
     return Status::Error("duration: too long to simulate (more than 1e9 steps)");
+  }
+  // The viewer must stay clear of the character's eyes: from inside the head
+  // every direction is as good as any other.
+  const Vec3 eyes = character.head_pivot +
+                    character.body_rotation *
+                        (0.5 * (character.left_eye_offset + character.right_eye_offset));
+  const double end_s = settings.start_s + settings.duration_s;
+  auto too_close = [&](double t) {
+    return (viewer.Sample(t).position - eyes).norm() < kMinViewerDistanceM;
+  };
+  std::vector<double> times = {settings.start_s, end_s};
+  for (const ViewerKeyframe& key : viewer.keyframes()) {
+    if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
+  }
+  for (double t : times) {
+    if (too_close(t)) {
+      return Status::Error("viewer: at t = " + Seconds(t) + " the viewer is " +
+                           std::to_string((viewer.Sample(t).position - eyes).norm()) +
+                           " m from the character's eyes (closer than " +
+                           std::to_string(kMinViewerDistanceM) + " m)");
+    }
   }
   return Status::Ok();
 }

@@ -1,5 +1,7 @@
 #include "gazebake/trajectory.h"
 
+#include "gazebake/limits.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +28,15 @@ Status ValidateTrajectory(const RawTrajectory& raw) {
     if (!std::isfinite(key.position.x()) || !std::isfinite(key.position.y()) ||
         !std::isfinite(key.position.z())) {
       return Status::Error(Where(raw, i) + ": position is not finite");
+    }
+    if (std::fabs(key.t) > kMaxAbsoluteTimeS) {
+      return Status::Error(Where(raw, i) + ": time " + std::to_string(key.t) +
+                           " s is outside [-1e6, 1e6] s");
+    }
+    if (key.position.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+      return Status::Error(Where(raw, i) + ": position is farther than " +
+                           std::to_string(int(kMaxCoordinateM)) +
+                           " m from the origin (metres expected)");
     }
     if (!IsFinite(key.rotation)) return Status::Error(Where(raw, i) + ": rotation is not finite");
     if (key.rotation.norm() < 1e-6) {

@@ -56,6 +56,9 @@ struct PreparedBake {
 // The output kind an --out path names: ".json" or a character extension, lower case.
 std::string OutputExtension(const std::string& path);
 
+// The files a bake reads (a preset name for the model is not one of them).
+std::vector<std::string> BakeInputs(const BakeOptions& options);
+
 // Reads and validates every input. `out_path` is checked for kind and clashes only.
 Result<PreparedBake> PrepareBake(const BakeOptions& options);
 

@@ -4,6 +4,7 @@
 // (docs/batch.md).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,14 @@ struct Shard {
   int count = 1;
 };
 
-// "A-B" (inclusive, A <= B) or "a,b,c" (distinct). Errors name the text.
+// The most variants one batch (or shard) bakes, and the most threads it starts.
+constexpr size_t kMaxBatchVariants = 1'000'000;
+constexpr unsigned kMaxBatchJobs = 256;
+// The most frames, over all variants, that --single-file gathers in one GLB.
+constexpr size_t kMaxSingleFileFrames = 20'000'000;
+
+// "A-B" (inclusive, A <= B) or "a,b,c" (distinct); at most kMaxBatchVariants
+// seeds. Errors name the text.
 Result<std::vector<uint64_t>> ParseSeeds(const std::string& text);
 // "K/N" with 1 <= K <= N.
 Result<Shard> ParseShard(const std::string& text);
@@ -32,6 +40,8 @@ struct BatchOptions {
   std::string shard = "1/1";
   bool vary = false;  // per-variant model variation (variation.h)
   unsigned jobs = 1;
+  // Further files this run reads (e.g. the manifest of a rerun): never outputs.
+  std::vector<std::string> input_paths;
 };
 
 struct BatchSummary {
@@ -42,11 +52,20 @@ struct BatchSummary {
 // Called with (variants done, variants in this run) from worker threads, serialised.
 using BatchProgress = std::function<void(size_t, size_t)>;
 
-// On error nothing is left behind: outputs written by this run are removed.
+// Every output is staged beside its path and renamed into place only when the
+// whole batch (and its manifest) succeeded: on error nothing is left behind and
+// no file that existed before the run is changed.
 Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgress& progress);
 
 // The options recorded in a manifest, to bake its variants again.
 Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path);
+// A manifest read without touching the files it names (for merging and fuzzing).
+struct ParsedManifest {
+  BatchOptions options;
+  std::optional<Shard> shard;
+  std::vector<uint64_t> variant_seeds;
+};
+Result<ParsedManifest> ParseManifestJson(const std::string& text, const std::string& source);
 // Manifests of the shards of one batch, combined into the manifest of the whole.
 Status MergeManifests(const std::vector<std::string>& shard_manifests, const std::string& out_path);
 

@@ -27,6 +27,7 @@ struct GltfNodeInfo {
   int mesh = -1;
   Vec3 rest_position;  // world
   Quat rest_rotation;  // world, rotation part
+  std::vector<double> weights;  // the node's own morph weights (empty: the mesh's)
 };
 
 struct GltfMeshInfo {
@@ -50,6 +51,9 @@ struct GltfCharacter {
 };
 
 Result<GltfCharacter> LoadGltfCharacter(const std::string& path);
+// The same from the file's bytes; `path` names it in messages and places a
+// .gltf's external buffers. Every index and size is checked (ValidateTinyGltf).
+Result<GltfCharacter> ParseGltfCharacter(const std::string& bytes, const std::string& path);
 
 // One animated node of the rig: its local forward and up axes (in its own space)
 // default to the body's forward and up at rest.
@@ -81,6 +85,9 @@ struct RigDetection {
   Rig rig;
   std::vector<std::string> missing;  // e.g. "left eye"; empty when the rig is complete
   std::vector<std::string> notes;
+  // Parts of the file that say something impossible (e.g. a VRM blink bound to
+  // a morph target the mesh does not have): the rig cannot be used.
+  std::vector<std::string> problems;
 };
 
 RigDetection DetectRig(const GltfCharacter& character);
@@ -108,8 +115,9 @@ class GazeAnimationWriter {
   ~GazeAnimationWriter();
   // Errors: an animation of that name exists (in the file or added) and !replace.
   Status Add(const Rig& rig, const TrackFrames& frames, const GazeAnimationOptions& options);
-  // GLB or glTF JSON, as the input was.
-  std::string Serialise() const;
+  // GLB or glTF JSON, as the input was. Errors: a GLB over 4 GiB (its 32-bit
+  // length cannot describe it).
+  Result<std::string> Serialise() const;
 
  private:
   struct State;

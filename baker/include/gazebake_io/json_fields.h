@@ -1,18 +1,25 @@
 #pragma once
 // Reading JSON objects field by field, with errors that name the field's path
 // (e.g. "walk.json: keyframes[3].rotation") and unknown fields rejected.
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gazebake/gaze_math.h"
 #include "gazebake/status.h"
+#include "gazebake_io/json_depth.h"
 
 namespace gazebake::io {
 
-// Parses text as JSON; a syntax error names the source, line and column.
+// Parses text as JSON; a syntax error, a number out of range (1e400) or nesting
+// deeper than kMaxJsonDepth names the source, line and column. Never throws.
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source);
+// The same, keeping the order of object members (for files gazebake rewrites).
+Result<nlohmann::ordered_json> ParseOrderedJsonText(const std::string& text,
+                                                    const std::string& source);
 
 class JsonObject {
  public:
@@ -22,6 +29,16 @@ class JsonObject {
   // Each getter fails when the field has the wrong type; `optional` getters leave
   // `out` unchanged when the field is absent.
   Status Number(const std::string& key, double& out, bool required) const;
+  // A finite number within [low, high].
+  Status NumberIn(const std::string& key, double& out, double low, double high,
+                  bool required) const;
+  // A whole number within [low, high] (1e3 counts; 1.5 and "3" do not).
+  Status Integer(const std::string& key, int64_t& out, int64_t low, int64_t high,
+                 bool required) const;
+  Status Unsigned(const std::string& key, uint64_t& out, bool required) const;
+  // An array of at most `max_count` finite numbers.
+  Status NumberArray(const std::string& key, std::vector<double>& out, size_t max_count,
+                     bool required) const;
   Status Boolean(const std::string& key, bool& out, bool required) const;
   Status String(const std::string& key, std::string& out, bool required) const;
   Status Vector3(const std::string& key, Vec3& out, bool required) const;
