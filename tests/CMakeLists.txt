@@ -11,6 +11,7 @@ add_executable(gazebake_tests
   fit_test.cpp
   gaze_math_test.cpp
   gltf_test.cpp
+  hostile_input_test.cpp
   head_motion_test.cpp
   io_test.cpp
   model_test.cpp

@@ -5,11 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "gazebake_io/viewer_io.h"
 
@@ -108,7 +111,7 @@ size_t CountFiles(const std::string& folder) {
   return files;
 }
 
-CliResult RunCli(const std::vector<std::string>& args) {
+TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double timeout_s) {
   const TempDir capture;
   const std::string out_path = capture.Path("stdout");
   const std::string err_path = capture.Path("stderr");
@@ -124,18 +127,37 @@ CliResult RunCli(const std::vector<std::string>& args) {
   for (std::string& arg : argv_storage) argv.push_back(arg.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  CliResult result;
+  TimedCliResult result;
+  const auto start = std::chrono::steady_clock::now();
   if (posix_spawn(&pid, GAZEBAKE_CLI, &actions, nullptr, argv.data(), environ) != 0) {
     posix_spawn_file_actions_destroy(&actions);
     throw std::runtime_error("cannot start " GAZEBAKE_CLI);
   }
   posix_spawn_file_actions_destroy(&actions);
   int status = 0;
-  waitpid(pid, &status, 0);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  for (;;) {
+    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > timeout_s) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      result.timed_out = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  result.elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.exit_code = !result.timed_out && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = ReadFile(out_path);
   result.err = ReadFile(err_path);
   return result;
+}
+
+CliResult RunCli(const std::vector<std::string>& args) {
+  // A day: tests that bake for real may take long under the sanitizers.
+  return RunCliWithTimeout(args, 86400.0);
 }
 
 }  // namespace gazebake::testing

@@ -38,6 +38,13 @@ struct CliResult {
 };
 // Runs the gazebake binary with `args` (no shell quoting needed: each is passed as is).
 CliResult RunCli(const std::vector<std::string>& args);
+// The same, killing the run after `timeout_s` (then exit_code is -1 and
+// timed_out is set); `elapsed_s` is the wall time it took.
+struct TimedCliResult : CliResult {
+  bool timed_out = false;
+  double elapsed_s = 0.0;
+};
+TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double timeout_s);
 
 std::string ReadFile(const std::string& path);
 

@@ -15,7 +15,7 @@ targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   for f in tests/fuzz/fuzz_*.cpp; do t="${f#tests/fuzz/fuzz_}"; targets+=("${t%.cpp}"); done
 fi
-export LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt"
+export LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt:print_suppressions=0"
 run_one() {
   local target="$1" seconds="$2"
   local work="out/fuzz/$target"

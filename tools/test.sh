@@ -15,5 +15,5 @@ tools/build.sh build -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 echo "== build and test with sanitizers"
 tools/build.sh build-sanitize -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
-LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt" \
+LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt:print_suppressions=0" \
   ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"

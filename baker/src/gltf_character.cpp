@@ -69,6 +69,41 @@ std::string NodeLabel(const GltfCharacter& character, int node) {
   return "node " + std::to_string(node) + (name.empty() ? "" : " '" + name + "'");
 }
 
+// The node fields gazebake reads and writes back, typed as the glTF schema says:
+// tinygltf skips a field of the wrong type, and the output would keep it.
+Status CheckNodeJson(const ordered_json& document, const std::string& path) {
+  const auto nodes = document.find("nodes");
+  if (nodes == document.end()) return Status::Ok();
+  if (!nodes->is_array()) return Status::Error(path + ": nodes: expected an array");
+  for (size_t i = 0; i < nodes->size(); ++i) {
+    const ordered_json& node = (*nodes)[i];
+    const std::string field = path + ": nodes[" + std::to_string(i) + "]";
+    if (!node.is_object()) return Status::Error(field + ": expected a JSON object");
+    for (const char* key : {"translation", "rotation", "scale", "matrix", "weights"}) {
+      const auto it = node.find(key);
+      if (it == node.end()) continue;
+      if (!it->is_array() ||
+          !std::all_of(it->begin(), it->end(), [](const ordered_json& v) { return v.is_number(); })) {
+        return Status::Error(field + "." + key + ": expected an array of numbers");
+      }
+    }
+    for (const char* key : {"mesh", "skin", "camera"}) {
+      const auto it = node.find(key);
+      if (it != node.end() && !it->is_number_integer()) {
+        return Status::Error(field + "." + key + ": expected an index");
+      }
+    }
+    const auto children = node.find("children");
+    if (children != node.end() &&
+        (!children->is_array() ||
+         !std::all_of(children->begin(), children->end(),
+                      [](const ordered_json& v) { return v.is_number_integer(); }))) {
+      return Status::Error(field + ".children: expected an array of indices");
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
@@ -129,6 +164,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   if (!document.ok()) return document.status();
   character.json = std::move(document).value();
   if (!character.json.is_object()) return Status::Error(path + ": the glTF JSON is not an object");
+  if (Status s = CheckNodeJson(character.json, path); !s.ok()) return s;
 
   // tinygltf checks the rest: structure, indices, buffers present and long enough.
   Result<tinygltf::Model> loaded = LoadTinyGltf(data, path);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "gazebake/limits.h"
 #include "gazebake_io/viewer_io.h"
 
 namespace gazebake::io {
@@ -205,6 +206,12 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
     channels.push_back(std::move(channel));
   }
   if (!(end > start)) return Status::Error(source.path + ": the animation has no duration");
+  // Sampled at source.sample_rate_hz: bound the work before it starts.
+  if (start < -kMaxAbsoluteTimeS || end > kMaxAbsoluteTimeS || end - start > kMaxBakeDurationS) {
+    return Status::Error(source.path + ": animations[" + std::to_string(chosen) +
+                         "]: its keys span " + std::to_string(start) + " to " +
+                         std::to_string(end) + " s, longer than a viewer may be (86400 s)");
+  }
 
   RawTrajectory raw;
   const long long samples =

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gazebake/limits.h"
+
 namespace gazebake::io {
 
 namespace {
@@ -204,6 +206,11 @@ Status JsonObject::Vector3(const std::string& key, Vec3& out, bool required) con
       return Error(key, "expected an array of 3 finite numbers");
     }
     value[i] = element.get<double>();
+  }
+  // Positions are in metres and directions are normalised: nothing in gazebake
+  // is 10 km away, and numbers like 1e300 would overflow the geometry.
+  if (value.cwiseAbs().maxCoeff() > kMaxCoordinateM) {
+    return Error(key, "a component is beyond ±10000 (metres expected)");
   }
   out = value;
   return Status::Ok();

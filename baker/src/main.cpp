@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -44,7 +45,9 @@ int Fail(const std::string& message) {
 const CLI::Validator kDecimal(
     [](std::string& text) -> std::string {
       double value = 0.0;
-      if (!gazebake::io::ParseDecimal(text, value)) return "'" + text + "' is not a number";
+      if (!gazebake::io::ParseDecimal(text, value) || !std::isfinite(value)) {
+        return "'" + text + "' is not a finite number";
+      }
       return "";
     },
     "NUMBER");
@@ -297,6 +300,15 @@ int Run(int argc, char** argv) {
   model_command->add_subcommand("list", "List the presets");
 
   if (argc <= 1) return Fail("no command given (bake, batch, rerun, ...); see gazebake --help");
+  if (argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
+    if (!known) {
+      return Fail(std::string("unknown command '") + argv[1] +
+                  "' (bake, batch, rerun, merge-manifests, preview, heatmap, fit, inspect, "
+                  "model); see gazebake --help");
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& success) {

@@ -396,12 +396,18 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   // tinygltf converts extras and extensions recursively: bound the nesting first.
   if (Status s = CheckJsonDepth(GltfJsonText(bytes, glb), path); !s.ok()) return s;
   if (bytes.size() > 0xFFFFFFFFull) return Status::Error(path + ": larger than 4 GiB");
-  const bool loaded =
-      glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
-                                        reinterpret_cast<const unsigned char*>(bytes.data()),
-                                        static_cast<unsigned int>(bytes.size()), base_dir)
-          : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
-                                       static_cast<unsigned int>(bytes.size()), base_dir);
+  bool loaded = false;
+  try {
+    loaded = glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
+                                               reinterpret_cast<const unsigned char*>(bytes.data()),
+                                               static_cast<unsigned int>(bytes.size()), base_dir)
+                 : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
+                                              static_cast<unsigned int>(bytes.size()), base_dir);
+  } catch (const std::exception& exception) {
+    // tinygltf indexes some arrays with at() (e.g. an empty buffer's data).
+    error = exception.what();
+    loaded = false;
+  }
   if (!loaded) {
     return Status::Error(path + ": not a valid glTF file: " + error.substr(0, error.find('\n')));
   }

@@ -1,0 +1,887 @@
+// Hostile input, as a careful user would try it, across every subcommand and
+// format: each case must exit with 2, print one line that names the file and
+// the field or line (or the option), create no file, leave every file that was
+// there byte-identical, and finish within 10 seconds (sanitizer builds too).
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using nlohmann::json;
+using testing::ReadFile;
+using testing::SourcePath;
+using testing::TempDir;
+
+constexpr double kCaseTimeLimitS = 10.0;
+
+struct Hostile {
+  Hostile(std::string name_, std::vector<std::string> args_, std::string expected_,
+          std::vector<std::pair<std::string, std::string>> files_ = {},
+          std::vector<std::string> directories_ = {}, std::vector<std::string> fifos_ = {})
+      : name(std::move(name_)),
+        args(std::move(args_)),
+        expected(std::move(expected_)),
+        files(std::move(files_)),
+        directories(std::move(directories_)),
+        fifos(std::move(fifos_)) {}
+  std::string name;
+  std::vector<std::string> args;  // "{dir}" is the case's folder
+  std::string expected;           // in the message; "{dir}" replaced
+  std::vector<std::pair<std::string, std::string>> files;  // written for this case
+  std::vector<std::string> directories;                     // created for this case
+  std::vector<std::string> fifos;                           // named pipes
+};
+
+void PrintTo(const Hostile& c, std::ostream* os) { *os << c.name; }
+
+std::string ReplaceDir(std::string text, const std::string& dir) {
+  for (size_t at = text.find("{dir}"); at != std::string::npos; at = text.find("{dir}", at)) {
+    text.replace(at, 5, dir);
+    at += dir.size();
+  }
+  return text;
+}
+
+// ---- Fixtures: the bundled examples and files derived from them. ----
+
+struct Glb {
+  json document;
+  std::string bin;
+};
+
+Glb ReadGlb(const std::string& bytes) {
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  const uint32_t json_length = u32(12);
+  Glb glb;
+  glb.document = json::parse(bytes.substr(20, json_length));
+  const size_t bin_at = 20 + json_length;
+  if (bin_at + 8 <= bytes.size()) glb.bin = bytes.substr(bin_at + 8, u32(bin_at));
+  return glb;
+}
+
+std::string WriteGlbText(std::string text, const std::string& bin) {
+  while (text.size() % 4 != 0) text.push_back(' ');
+  std::string padded = bin;
+  while (padded.size() % 4 != 0) padded.push_back('\0');
+  std::string out;
+  auto u32 = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(0x46546C67);
+  u32(2);
+  u32(uint32_t(12 + 8 + text.size() + 8 + padded.size()));
+  u32(uint32_t(text.size()));
+  u32(0x4E4F534A);
+  out += text;
+  u32(uint32_t(padded.size()));
+  u32(0x004E4942);
+  out += padded;
+  return out;
+}
+
+std::string WriteGlb(const json& document, const std::string& bin) {
+  return WriteGlbText(document.dump(), bin);
+}
+
+const Glb& Demo() {
+  static const Glb demo = ReadGlb(ReadFile(SourcePath("examples/character/demo_head.glb")));
+  return demo;
+}
+
+// The demo character with its JSON changed by `patch`.
+std::string DemoWith(const std::function<void(json&)>& patch) {
+  json document = Demo().document;
+  patch(document);
+  return WriteGlb(document, Demo().bin);
+}
+
+const json& Camera() {
+  static const json camera = json::parse(ReadFile(SourcePath("examples/camera_orbit.gltf")));
+  return camera;
+}
+
+std::string CameraWith(const std::function<void(json&)>& patch) {
+  json document = Camera();
+  patch(document);
+  return document.dump();
+}
+
+std::string Nested(size_t depth, const std::string& open, const std::string& close) {
+  std::string text;
+  for (size_t i = 0; i < depth; ++i) text += open;
+  for (size_t i = 0; i < depth; ++i) text += close;
+  return text;
+}
+
+const std::string& GoodTrack() {
+  static const std::string track = [] {
+    const TempDir dir;
+    const auto result = testing::RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                         "--duration", "2", "--fps", "10", "--out",
+                                         dir.Path("t.json")});
+    if (result.exit_code != 0) throw std::runtime_error("cannot bake the track fixture");
+    return ReadFile(dir.Path("t.json"));
+  }();
+  return track;
+}
+
+std::string TrackWith(const std::function<void(json&)>& patch) {
+  json document = json::parse(GoodTrack());
+  patch(document);
+  return document.dump();
+}
+
+const std::string kStill =
+    "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n600,0,1.65,1.2,0,0,0,1\n";
+
+// A shard manifest of a batch over {dir}/still.csv (written by the CLI once, then
+// pointed at each case's folder).
+const json& GoodManifest() {
+  static const json manifest = [] {
+    const TempDir dir;
+    dir.Write("still.csv", kStill);
+    const auto result = testing::RunCli(
+        {"batch", "--viewer", dir.Path("still.csv"), "--duration", "1", "--seeds", "1-4",
+         "--shard", "1/2", "--out", dir.Path("t_{seed}.json"), "--manifest", dir.Path("m.json")});
+    if (result.exit_code != 0) throw std::runtime_error("cannot make the manifest fixture");
+    std::string text = ReadFile(dir.Path("m.json"));
+    for (size_t at = text.find(dir.Path("")); at != std::string::npos;
+         at = text.find(dir.Path(""))) {
+      text.replace(at, dir.Path("").size(), "{dir}");
+    }
+    return json::parse(text);
+  }();
+  return manifest;
+}
+
+std::string ManifestWith(const std::function<void(json&)>& patch) {
+  json document = GoodManifest();
+  patch(document);
+  return document.dump(1);
+}
+
+std::string ModelWith(const std::string& from, const std::string& to) {
+  static const std::string paper = testing::RunCli({"model", "show", "paper"}).out;
+  std::string text = paper;
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("model fixture: no '" + from + "'");
+  return text.replace(at, from.size(), to);
+}
+
+const std::string kRig =
+    R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},)"
+    R"("right_eye":{"node":"RightEye"},"head":{"node":"Head"}})";
+
+std::string RigWith(const std::string& from, const std::string& to) {
+  std::string text = kRig;
+  return text.replace(text.find(from), from.size(), to);
+}
+
+// Files every case finds in its folder.
+void WriteCommonFiles(const TempDir& dir) {
+  dir.Write("walk.json", ReadFile(SourcePath("examples/walkaround.json")));
+  dir.Write("still.csv", kStill);
+  dir.Write("demo.glb", ReadFile(SourcePath("examples/character/demo_head.glb")));
+  dir.Write("cam.gltf", Camera().dump());
+  dir.Write("rig.json", kRig);
+  dir.Write("track.json", GoodTrack());
+  dir.Write("keep.json", "an existing output that must survive\n");
+  dir.Write("keep.glb", "an existing character output that must survive\n");
+  dir.Write("fix.csv", "session,t0,t1,region\na,0,0.3,PLE\na,0.4,0.7,PRE\na,0.8,1,PLE\n");
+}
+
+// ---- The cases. ----
+
+std::vector<Hostile> CommandLineCases() {
+  const std::vector<std::string> bake = {"bake", "--viewer", "{dir}/still.csv", "--out",
+                                         "{dir}/out.json"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = bake;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const std::vector<std::string> batch = {"batch", "--viewer", "{dir}/still.csv", "--duration",
+                                          "1",     "--out",    "{dir}/t_{seed}.json"};
+  auto batch_with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = batch;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  return {
+      {"NoArguments", {}, "no command given"},
+      {"UnknownSubcommand", {"frobnicate"}, "unknown command 'frobnicate'"},
+      {"UnknownOption", with({"--colour", "red"}), "--colour"},
+      {"FpsNotANumber", with({"--fps", "abc"}), "--fps: 'abc' is not a finite number"},
+      {"FpsNan", with({"--fps", "nan"}), "--fps: 'nan' is not a finite number"},
+      {"FpsZero", with({"--fps", "0"}), "--fps: 0 is outside [1, 1000]"},
+      {"FpsHuge", with({"--fps", "1e9"}), "--fps: 1e+09 is outside [1, 1000]"},
+      {"SeedFraction", with({"--seed", "1.5"}), "--seed: '1.5' is not a whole number"},
+      {"SeedNegative", with({"--seed", "-1"}), "--seed: '-1' is not a whole number"},
+      {"SeedTooLarge", with({"--seed", "18446744073709551616"}),
+       "--seed: '18446744073709551616' is outside [0, 18446744073709551615]"},
+      {"DurationNegative", with({"--duration", "-1"}), "--duration: -1 is outside (0, 86400] s"},
+      {"DurationOverflow", with({"--duration", "1e400"}), "--duration: '1e400' is not"},
+      {"DurationUnbounded", with({"--fps", "1000", "--duration", "100000"}),
+       "--duration: 100000 is outside (0, 86400] s"},
+      {"StartNotANumber", with({"--start", "soon"}), "--start: 'soon' is not a finite number"},
+      {"StartFarAway", with({"--start", "1e300"}), "--start: 1e+300 is outside"},
+      {"TooManyFrames",
+       {"bake", "--viewer", "{dir}/day.csv", "--fps", "1000", "--duration", "80000", "--out",
+        "{dir}/out.json"},
+       "--duration: 80000",
+       {{"day.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n86400,0,1.65,1.2,0,0,0,1\n"}}},
+      {"ViewerPositionTwoNumbers",
+       {"bake", "--viewer", "{dir}/u.txt", "--viewer-position", "1", "2", "--out",
+        "{dir}/out.json"},
+       "--viewer-position"},
+      {"ViewerPositionNotANumber",
+       {"bake", "--viewer", "{dir}/u.txt", "--viewer-position", "1", "2", "x", "--out",
+        "{dir}/out.json"},
+       "--viewer-position: 'x' is not a finite number"},
+      {"UnknownConvention", with({"--viewer-convention", "lefty"}), "--viewer-convention"},
+      {"MissingOut", {"bake", "--viewer", "{dir}/still.csv"}, "--out is required"},
+      {"MissingViewerOption", {"bake", "--out", "{dir}/out.json"}, "--viewer is required"},
+      {"UnknownModel", with({"--model", "wise"}), "unknown model 'wise'"},
+      {"UnknownPreset", {"model", "show", "wise"}, "wise"},
+      {"SeedsMissing", batch, "--seeds is required"},
+      {"SeedsUnbounded", batch_with({"--seeds", "0-9999999"}), "more than 1000000 seeds"},
+      {"SeedsReversed", batch_with({"--seeds", "5-1"}), "--seeds '5-1': the range is reversed"},
+      {"SeedsTwice", batch_with({"--seeds", "1,1"}), "seed 1 is listed twice"},
+      {"SeedsNotNumbers", batch_with({"--seeds", "a,b"}), "--seeds 'a,b': 'a' is not"},
+      {"SeedsOverflow", batch_with({"--seeds", "18446744073709551616"}), "is not a whole number"},
+      {"JobsUnbounded", batch_with({"--seeds", "1-2", "--jobs", "40000"}),
+       "--jobs: '40000' is outside [1, 256]"},
+      {"JobsZero", batch_with({"--seeds", "1-2", "--jobs", "0"}), "--jobs: '0' is outside"},
+      {"ShardPastCount", batch_with({"--seeds", "1-2", "--shard", "3/2"}), "--shard '3/2'"},
+      {"PatternWithoutSeed",
+       {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1-2", "--out",
+        "{dir}/t.json"},
+       "several variants need {seed}"},
+      {"SingleFileNotGlb",
+       {"batch", "--viewer", "{dir}/still.csv", "--character", "{dir}/demo.glb", "--duration", "1",
+        "--seeds", "1-2", "--single-file", "{dir}/all.json"},
+       "--single-file writes a .glb or .vrm"},
+      {"FitBootstrapNegative", {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--bootstrap", "-3"},
+       "--bootstrap: '-3' is not a whole number"},
+      {"FitBootstrapUnbounded",
+       {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--bootstrap", "100000000"},
+       "--bootstrap: '100000000' is outside [0, 100000]"},
+      {"FitSmoothingNotANumber",
+       {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--smoothing", "lots"},
+       "--smoothing: 'lots' is not a finite number"},
+      {"FitMinFixationUnbounded",
+       {"fit", "{dir}/samples.csv", "-o", "{dir}/m.json", "--min-fixation", "100"},
+       "--min-fixation: must be within [0.01, 2] s",
+       {{"samples.csv", "session,t,x,y\na,0,0,0\na,0.1,0,0\n"}}},
+  };
+}
+
+std::vector<Hostile> ViewerCases() {
+  auto bake = [](const std::string& viewer) {
+    return std::vector<std::string>{"bake", "--viewer", viewer, "--out", "{dir}/out.json"};
+  };
+  const std::string header = "t,px,py,pz,qx,qy,qz,qw\n";
+  const std::string row0 = "0,0,1.65,1.2,0,0,0,1\n";
+  std::vector<Hostile> cases = {
+      {"ViewerMissing", bake("{dir}/none.csv"), "{dir}/none.csv: cannot open"},
+      {"ViewerIsADirectory", bake("{dir}/folder.csv"), "folder.csv: is a directory", {}, {"folder.csv"}},
+      {"ViewerIsAFifo", bake("{dir}/pipe.csv"), "pipe.csv: is not a regular file", {}, {}, {"pipe.csv"}},
+      {"ViewerUnknownExtension", bake("{dir}/v.xyz"), "v.xyz", {{"v.xyz", "hello"}}},
+      {"CsvEmpty", bake("{dir}/v.csv"), "v.csv: empty file", {{"v.csv", ""}}},
+      {"CsvBadHeader", bake("{dir}/v.csv"), "v.csv:1: expected the header", {{"v.csv", "time,x\n0,0\n"}}},
+      {"CsvHeaderOnly", bake("{dir}/v.csv"), "v.csv: no keyframes after the header", {{"v.csv", header}}},
+      {"CsvShortRow", bake("{dir}/v.csv"), "v.csv:3: expected 8 comma-separated values, got 3",
+       {{"v.csv", header + row0 + "1,2,3\n"}}},
+      {"CsvNotANumber", bake("{dir}/v.csv"), "v.csv:3: column py: 'high' is not a number",
+       {{"v.csv", header + row0 + "1,0,high,1.2,0,0,0,1\n"}}},
+      {"CsvNanTime", bake("{dir}/v.csv"), "v.csv:3: time is not finite",
+       {{"v.csv", header + row0 + "nan,0,1.65,1.2,0,0,0,1\n"}}},
+      {"CsvTimeBackwards", bake("{dir}/v.csv"), "v.csv:3: time -1",
+       {{"v.csv", header + row0 + "-1,0,1.65,1.2,0,0,0,1\n"}}},
+      {"CsvZeroRotation", bake("{dir}/v.csv"), "v.csv:3: rotation is a zero quaternion",
+       {{"v.csv", header + row0 + "1,0,1.65,1.2,0,0,0,0\n"}}},
+      {"CsvFarPosition", bake("{dir}/v.csv"), "v.csv:3: position is farther than 10000 m",
+       {{"v.csv", header + row0 + "1,1e300,1.65,1.2,0,0,0,1\n"}}},
+      {"CsvTimeFarAway", bake("{dir}/v.csv"), "v.csv:3: time 1",
+       {{"v.csv", header + row0 + "1e300,0,1.65,1.2,0,0,0,1\n"}}},
+      {"CsvViewerInsideTheHead", bake("{dir}/v.csv"), "from the character's eyes",
+       {{"v.csv", header + "0,0,1.6,0.07,0,0,0,1\n1,0,1.6,0.08,0,0,0,1\n"}}},
+      {"CsvBinaryGarbage", bake("{dir}/v.csv"), "v.csv:1: expected the header",
+       {{"v.csv", std::string("\x00\xff\xfe garbage\x01\n", 14)}}},
+      {"JsonSyntax", bake("{dir}/v.json"), "v.json:1:", {{"v.json", R"({"keyframes": [)"}}},
+      {"JsonNumberOverflow", bake("{dir}/v.json"), "v.json: a number is out of range",
+       {{"v.json", R"({"keyframes":[{"t":1e400,"position":[0,1.65,1.2],"rotation":[0,0,0,1]}]})"}}},
+      {"JsonDeeplyNested", bake("{dir}/v.json"), "v.json:1:101: JSON nested deeper than 100",
+       {{"v.json", Nested(100000, "[", "]")}}},
+      {"JsonNotAnObject", bake("{dir}/v.json"), "v.json: the document: expected a JSON object",
+       {{"v.json", "[1, 2, 3]"}}},
+      {"JsonNoKeyframes", bake("{dir}/v.json"), "v.json: keyframes: missing", {{"v.json", "{}"}}},
+      {"JsonEmptyKeyframes", bake("{dir}/v.json"), "v.json: keyframes: the array is empty",
+       {{"v.json", R"({"keyframes":[]})"}}},
+      {"JsonTimeAsString", bake("{dir}/v.json"), "v.json: keyframes[0].t: expected a number",
+       {{"v.json", R"({"keyframes":[{"t":"0","position":[0,1.65,1.2],"rotation":[0,0,0,1]}]})"}}},
+      {"JsonRotationThreeNumbers", bake("{dir}/v.json"), "v.json: keyframes[0].rotation",
+       {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1.65,1.2],"rotation":[0,0,1]}]})"}}},
+      {"JsonRotationString", bake("{dir}/v.json"), "v.json: keyframes[0].rotation",
+       {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1.65,1.2],"rotation":[0,0,"a",1]}]})"}}},
+      {"JsonPositionOneNumber", bake("{dir}/v.json"), "v.json: keyframes[0].position",
+       {{"v.json", R"({"keyframes":[{"t":0,"position":[1],"rotation":[0,0,0,1]}]})"}}},
+      {"JsonUnknownField", bake("{dir}/v.json"), "v.json: speed: unknown field",
+       {{"v.json", R"({"keyframes":[],"speed":3})"}}},
+      {"JsonFarPosition", bake("{dir}/v.json"), "v.json: keyframes[0].position: a component is beyond ±10000",
+       {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1e300,0],"rotation":[0,0,0,1]}]})"}}},
+      {"CorbillonBadHeader", bake("{dir}/u.txt"), "u.txt", {{"u.txt", "when where\n0 0\n"}}},
+      {"CorbillonNotANumber", bake("{dir}/u.txt"), "u.txt:2",
+       {{"u.txt", "timestamp viewpoint w x y z\n0 0 one 0 0 0\n"}}},
+      {"CorbillonZeroRotation", bake("{dir}/u.txt"), "u.txt:3: rotation",
+       {{"u.txt", "timestamp viewpoint w x y z\n0 0 1 0 0 0\n1 0 0 0 0 0\n"}}},
+      {"CorbillonBackwards", bake("{dir}/u.txt"), "u.txt:3: time",
+       {{"u.txt", "timestamp viewpoint w x y z\n1 0 1 0 0 0\n0 0 1 0 0 0\n"}}},
+      {"CorbillonFarPosition",
+       {"bake", "--viewer", "{dir}/u.txt", "--viewer-position", "0", "1e300", "0", "--out",
+        "{dir}/out.json"},
+       "u.txt:2: position is farther than 10000 m",
+       {{"u.txt", "timestamp viewpoint w x y z\n0 0 1 0 0 0\n1 0 1 0 0 0\n"}}},
+  };
+  return cases;
+}
+
+std::vector<Hostile> GltfViewerCases() {
+  auto bake = [](const std::string& viewer, const std::string& node = "ViewerCamera") {
+    return std::vector<std::string>{"bake",          "--viewer", viewer, "--viewer-node", node,
+                                    "--out", "{dir}/out.json"};
+  };
+  return {
+      {"GltfViewerNoSuchNode", bake("{dir}/cam.gltf", "Nobody"), "cam.gltf: no node named 'Nobody'"},
+      {"GltfViewerNoSuchAnimation",
+       {"bake", "--viewer", "{dir}/cam.gltf", "--viewer-node", "ViewerCamera", "--viewer-animation",
+        "dance", "--out", "{dir}/out.json"},
+       "cam.gltf: no animation named 'dance'"},
+      {"GltfViewerSyntax", bake("{dir}/v.gltf"), "v.gltf", {{"v.gltf", R"({"asset":)"}}},
+      {"GltfViewerAccessorViewOutOfRange", bake("{dir}/v.gltf"),
+       "v.gltf: accessors[1].bufferView: 42 is out of range (the file has 3)",
+       {{"v.gltf", CameraWith([](json& d) { d["accessors"][1]["bufferView"] = 42; })}}},
+      {"GltfViewerAccessorPastItsView", bake("{dir}/v.gltf"),
+       "v.gltf: accessors[0].count: runs past the end of bufferView 0",
+       {{"v.gltf", CameraWith([](json& d) { d["accessors"][0]["count"] = 4000000000u; })}}},
+      {"GltfViewerViewBufferOutOfRange", bake("{dir}/v.gltf"), "v.gltf: bufferViews[2].buffer",
+       {{"v.gltf", CameraWith([](json& d) { d["bufferViews"][2]["buffer"] = 7; })}}},
+      {"GltfViewerViewPastItsBuffer", bake("{dir}/v.gltf"),
+       "v.gltf: bufferViews[2].byteLength: runs past the end of buffer 0",
+       {{"v.gltf", CameraWith([](json& d) { d["bufferViews"][2]["byteOffset"] = 1000; })}}},
+      {"GltfViewerSamplerInputOutOfRange", bake("{dir}/v.gltf"),
+       "v.gltf: animations[0].samplers[1].input: 9 is out of range",
+       {{"v.gltf", CameraWith([](json& d) { d["animations"][0]["samplers"][1]["input"] = 9; })}}},
+      {"GltfViewerChannelSamplerOutOfRange", bake("{dir}/v.gltf"),
+       "v.gltf: animations[0].channels[0].sampler: 5 is out of range",
+       {{"v.gltf", CameraWith([](json& d) { d["animations"][0]["channels"][0]["sampler"] = 5; })}}},
+      {"GltfViewerUnknownInterpolation", bake("{dir}/v.gltf"), "unknown interpolation 'BOUNCY'",
+       {{"v.gltf",
+         CameraWith([](json& d) { d["animations"][0]["samplers"][0]["interpolation"] = "BOUNCY"; })}}},
+      {"GltfViewerZeroRotation", bake("{dir}/v.gltf"),
+       "v.gltf: nodes[0].rotation: not a unit quaternion",
+       {{"v.gltf", CameraWith([](json& d) {
+           d["nodes"][0]["rotation"] = {0, 0, 0, 0};
+           d["animations"][0]["channels"].erase(1);
+         })}}},
+      {"GltfViewerChildOutOfRange", bake("{dir}/v.gltf"), "v.gltf: nodes[0].children[0]: 3",
+       {{"v.gltf", CameraWith([](json& d) { d["nodes"][0]["children"] = {3}; })}}},
+      {"GltfViewerDeeplyNestedExtras", bake("{dir}/v.gltf"), "v.gltf:1:",
+       {{"v.gltf", CameraWith([](json& d) { d["extras"] = json::array(); }).insert(1, "\"x\":" + Nested(50000, "[", "]") + ",")}}},
+      {"GltfViewerAbsurdlyLong", bake("{dir}/v.glb"), "longer than a viewer may be",
+       {{"v.glb", [] {
+           // One channel, keys at 0 and 1e9 s: sampled at 60 Hz it would never end.
+           json d = Camera();
+           const float times[2] = {0.0f, 1.0e9f};
+           const float moves[6] = {0, 1.7f, 1.3f, 0, 1.7f, 1.4f};
+           std::string bin(reinterpret_cast<const char*>(times), 8);
+           bin.append(reinterpret_cast<const char*>(moves), 24);
+           d["buffers"] = {{{"byteLength", 32}}};
+           d["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}},
+                               {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 24}}};
+           d["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2},
+                              {"type", "SCALAR"}, {"min", {0.0}}, {"max", {1.0e9}}},
+                             {{"bufferView", 1}, {"componentType", 5126}, {"count", 2},
+                              {"type", "VEC3"}}};
+           d["animations"] = {{{"samplers", {{{"input", 0}, {"output", 1}}}},
+                               {"channels", {{{"sampler", 0},
+                                              {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
+           return WriteGlb(d, bin);
+         }()}}},
+  };
+}
+
+std::vector<Hostile> CharacterCases() {
+  auto bake = [](const std::string& character, const std::string& out = "{dir}/out.glb") {
+    return std::vector<std::string>{"bake",        "--viewer", "{dir}/walk.json", "--character",
+                                    character,     "--out",    out};
+  };
+  const std::string demo = "{dir}/demo.glb";
+  return {
+      {"CharacterMissing", bake("{dir}/none.glb"), "none.glb: cannot open"},
+      {"CharacterUnknownFormat", bake("{dir}/c.fbx"), "c.fbx: unknown character format '.fbx'",
+       {{"c.fbx", "FBX"}}},
+      {"CharacterNotAGlb", bake("{dir}/c.glb"), "c.glb: not a GLB file", {{"c.glb", "hello world, not glTF"}}},
+      {"CharacterTruncatedGlb", bake("{dir}/c.glb"), "c.glb: truncated",
+       {{"c.glb", ReadFile(SourcePath("examples/character/demo_head.glb")).substr(0, 2000)}}},
+      {"CharacterGlbVersion1", bake("{dir}/c.glb"), "c.glb: GLB version is not 2",
+       {{"c.glb", [] {
+           std::string glb = ReadFile(SourcePath("examples/character/demo_head.glb"));
+           glb[4] = 1;
+           return glb;
+         }()}}},
+      {"CharacterNodeMeshOutOfRange", bake("{dir}/c.glb"),
+       "c.glb: nodes[6].mesh: 99 is out of range (the file has 4)",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["mesh"] = 99; })}}},
+      {"CharacterChildOutOfRange", bake("{dir}/c.glb"), "c.glb: nodes[3].children",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][3]["children"][0] = 40; })}}},
+      {"CharacterTwoParents", bake("{dir}/c.glb"), "c.glb: node 4 has two parents",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][2]["children"] = {3, 4}; })}}},
+      {"CharacterAccessorViewOutOfRange", bake("{dir}/c.glb"),
+       "c.glb: accessors[0].bufferView: 42 is out of range",
+       {{"c.glb", DemoWith([](json& d) { d["accessors"][0]["bufferView"] = 42; })}}},
+      {"CharacterAccessorPastItsView", bake("{dir}/c.glb"), "c.glb: accessors[0].count: runs past",
+       {{"c.glb", DemoWith([](json& d) { d["accessors"][0]["count"] = 100000000; })}}},
+      {"CharacterViewBufferOutOfRange", bake("{dir}/c.glb"), "c.glb: bufferViews[0].buffer: 3",
+       {{"c.glb", DemoWith([](json& d) { d["bufferViews"][0]["buffer"] = 3; })}}},
+      {"CharacterViewPastItsBuffer", bake("{dir}/c.glb"), "c.glb: bufferViews[0].byteLength",
+       {{"c.glb", DemoWith([](json& d) { d["bufferViews"][0]["byteLength"] = 1 << 30; })}}},
+      {"CharacterBufferLengthZero", bake("{dir}/c.glb"), "c.glb: not a valid glTF file",
+       {{"c.glb", DemoWith([](json& d) { d["buffers"][0]["byteLength"] = 0; })}}},
+      {"CharacterWeightsAsString", bake("{dir}/c.glb"), "c.glb: nodes[6].weights: expected an array of numbers",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["weights"] = "closed"; })}}},
+      {"CharacterWeightsTooMany", bake("{dir}/c.glb"), "c.glb: nodes[6].weights: 3 weights for 1",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["weights"] = {0, 0, 0}; })}}},
+      {"CharacterZeroRotation", bake("{dir}/c.glb"), "c.glb: nodes[3].rotation: not a unit quaternion",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][3]["rotation"] = {0, 0, 0, 0}; })}}},
+      {"CharacterMatrixNotFinite", bake("{dir}/c.glb"), "c.glb",
+       {{"c.glb", [] {
+           json d = Demo().document;
+           d["nodes"][2].erase("translation");
+           d["nodes"][2]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 12345, 0, 1};
+           std::string text = d.dump();
+           return WriteGlbText(text.replace(text.find("12345"), 5, "1e400"), Demo().bin);
+         }()}}},
+      {"CharacterTargetNamesTooMany", bake("{dir}/c.glb"),
+       "c.glb: meshes[2].extras.targetNames: 3 names for 1 morph targets",
+       {{"c.glb",
+         DemoWith([](json& d) { d["meshes"][2]["extras"]["targetNames"] = {"Blink", "A", "B"}; })}}},
+      {"CharacterDeeplyNestedExtras", bake("{dir}/c.glb"), "c.glb:1:",
+       {{"c.glb", [] {
+           std::string text = Demo().document.dump();
+           text.insert(1, "\"extras\":" + Nested(100000, "[", "]") + ",");
+           return WriteGlbText(text, Demo().bin);
+         }()}}},
+      {"CharacterVrmBlinkNodeWithoutMesh", bake("{dir}/c.vrm", "{dir}/out.vrm"),
+       "c.vrm: extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds: node 2 'Neck' has no mesh",
+       {{"c.vrm", DemoWith([](json& d) {
+           d["extensionsUsed"] = {"VRMC_vrm"};
+           d["extensions"]["VRMC_vrm"] = {
+               {"specVersion", "1.0"},
+               {"humanoid", {{"humanBones", {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
+               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 2}, {"index", 0}, {"weight", 1}}}}}}}}}}};
+         })}}},
+      {"CharacterVrmBlinkIndexPastTargets", bake("{dir}/c.vrm", "{dir}/out.vrm"),
+       "morph target 7 is out of range (the mesh of node 6 'Eyelids' has 1)",
+       {{"c.vrm", DemoWith([](json& d) {
+           d["extensionsUsed"] = {"VRMC_vrm"};
+           d["extensions"]["VRMC_vrm"] = {
+               {"specVersion", "1.0"},
+               {"humanoid", {{"humanBones", {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
+               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}, {"weight", 1}}}}}}}}}}};
+         })}}},
+      {"CharacterVrm0BindMeshOutOfRange", bake("{dir}/c.vrm", "{dir}/out.vrm"),
+       "c.vrm: extensions.VRM.blendShapeMaster.blendShapeGroups (blink): mesh 12 is out of range",
+       {{"c.vrm", DemoWith([](json& d) {
+           d["extensionsUsed"] = {"VRM"};
+           d["extensions"]["VRM"] = {
+               {"humanoid", {{"humanBones", {{{"bone", "head"}, {"node", 3}}, {{"bone", "leftEye"}, {"node", 4}}, {{"bone", "rightEye"}, {"node", 5}}}}}},
+               {"blendShapeMaster", {{"blendShapeGroups", {{{"presetName", "blink"}, {"binds", {{{"mesh", 12}, {"index", 0}, {"weight", 100}}}}}}}}}};
+         })}}},
+      {"CharacterNoEyes", bake("{dir}/c.glb"), "c.glb: found no left eye, right eye",
+       {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][4]["name"] = "A";
+           d["nodes"][5]["name"] = "B";
+         })}}},
+      {"CharacterAnimationExists",
+       {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/baked.glb", "--duration", "1",
+        "--out", "{dir}/out.glb"},
+       "baked.glb: already has an animation named 'gaze'",
+       {{"baked.glb", DemoWith([](json& d) {
+           d["animations"] = {{{"name", "gaze"}, {"channels", json::array()}, {"samplers", json::array()}}};
+         })}}},
+      {"CharacterOutputIsTheCharacter", bake(demo, demo), "demo.glb: is an input of this run"},
+      {"CharacterOutputIsADirectory", bake(demo, "{dir}/outdir.glb"), "outdir.glb: is a directory", {},
+       {"outdir.glb"}},
+      {"CharacterOutputDirectoryMissing", bake(demo, "{dir}/no/such/out.glb"), "does not exist"},
+      {"CharacterContainerMismatch", bake(demo, "{dir}/out.gltf"), "out.gltf: write a .glb or .vrm"},
+      {"CharacterOutWithoutCharacter",
+       {"bake", "--viewer", "{dir}/walk.json", "--out", "{dir}/out.glb"},
+       "out.glb: baking into a character needs --character"},
+      {"CharacterOverExistingOutputFails",
+       {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.glb", "--out",
+        "{dir}/keep.glb"},
+       "c.glb: nodes[6].mesh",
+       {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["mesh"] = -7; })}}},
+      {"InspectMissing", {"inspect", "{dir}/none.glb"}, "none.glb: cannot open"},
+      {"InspectGarbage", {"inspect", "{dir}/c.glb"}, "c.glb: not a GLB file", {{"c.glb", "garbage!"}}},
+      {"InspectDeepExtras", {"inspect", "{dir}/c.gltf"}, "c.gltf:1:",
+       {{"c.gltf", "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + Nested(200000, "[", "]") + "}"}}},
+      {"InspectBadVrmBind", {"inspect", "{dir}/c.vrm"}, "morph target 7 is out of range",
+       {{"c.vrm", DemoWith([](json& d) {
+           d["extensionsUsed"] = {"VRMC_vrm"};
+           d["extensions"]["VRMC_vrm"] = {
+               {"specVersion", "1.0"},
+               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}}}}}}}}}}};
+         })}}},
+  };
+}
+
+std::vector<Hostile> RigCases() {
+  auto bake = [](const std::string& rig, const std::string& out = "{dir}/out.glb") {
+    return std::vector<std::string>{"bake",  "--viewer", "{dir}/walk.json", "--character",
+                                    "{dir}/demo.glb", "--rig", rig, "--out", out};
+  };
+  return {
+      {"RigMissing", bake("{dir}/none.json"), "none.json: cannot open"},
+      {"RigSyntax", bake("{dir}/r.json"), "r.json:1:", {{"r.json", "{\"format\":"}}},
+      {"RigWrongFormat", bake("{dir}/r.json"), "r.json: format: expected \"gazebake-rig\"",
+       {{"r.json", RigWith("gazebake-rig", "gazebake-head")}}},
+      {"RigNodeIndexOutOfRange", bake("{dir}/r.json"), "r.json: head.node: node index 70 is out of range",
+       {{"r.json", RigWith(R"("node":"Head")", R"("node":70)")}}},
+      {"RigNodeNameUnknown", bake("{dir}/r.json"), "r.json: head.node: no node named 'Skull'",
+       {{"r.json", RigWith(R"("node":"Head")", R"("node":"Skull")")}}},
+      {"RigZeroForward", bake("{dir}/r.json"), "r.json: head.forward: a zero vector has no direction",
+       {{"r.json", RigWith(R"("node":"Head")", R"("node":"Head","forward":[0,0,0])")}}},
+      {"RigShareOutOfRange", bake("{dir}/r.json"), "r.json: neck.share: must be within [0, 1]",
+       {{"r.json", RigWith(R"("head":)", R"("neck":{"node":"Neck","share":2},"head":)")}}},
+      {"RigBlinkTargetPastTheList", bake("{dir}/r.json"), "r.json: blink[0].target: morph target 5 is out of range",
+       {{"r.json", RigWith(R"("head":)", R"("blink":[{"node":"Eyelids","target":5}],"head":)")}}},
+      {"RigBlinkOnMeshlessNode", bake("{dir}/r.json"), "r.json: blink[0].node: node 2 'Neck' has no mesh",
+       {{"r.json", RigWith(R"("head":)", R"("blink":[{"node":"Neck","target":0}],"head":)")}}},
+      {"RigSameEyes", bake("{dir}/r.json"), "r.json: character: the eyes are at the same place",
+       {{"r.json", RigWith(R"("node":"RightEye")", R"("node":"LeftEye")")}}},
+      {"RigOutputIsTheRig", bake("{dir}/rig.json", "{dir}/rig.json"), "rig.json: is an input of this run"},
+      {"RigDeeplyNested", bake("{dir}/r.json"), "r.json:1:", {{"r.json", Nested(5000, "[", "]")}}},
+  };
+}
+
+std::vector<Hostile> ModelAndLayoutCases() {
+  auto bake = [](const std::string& option, const std::string& file) {
+    return std::vector<std::string>{"bake", "--viewer", "{dir}/still.csv", option, file,
+                                    "--out", "{dir}/out.json"};
+  };
+  const std::string layout =
+      R"({"format":"gazebake-face-layout","version":1,"tracked_to_origin":[0,0,0.05],"regions":{)"
+      R"("PUP":[0,0.06,0],"PLE":[-0.03,0,0],"PRE":[0.03,0,0],"PFL":[-0.06,-0.04,0],)"
+      R"("PFR":[0.06,-0.04,0],"PN":[0,-0.04,-0.02],"PM":[0,-0.07,0],"PDN":[0,-0.11,0]}})";
+  auto layout_with = [&](const std::string& from, const std::string& to) {
+    std::string text = layout;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  const std::string head =
+      R"({"format":"gazebake-head","version":1,"head_pivot":[0,1.52,0],)"
+      R"("left_eye":[0.032,1.6,0.07],"right_eye":[-0.032,1.6,0.07],"body_forward":[0,0,1]})";
+  auto head_with = [&](const std::string& from, const std::string& to) {
+    std::string text = head;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  return {
+      {"ModelRowSum", bake("--model", "{dir}/m.json"), "m.json: sequence.transitions.PUP: row sums to",
+       {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 0.5,")}}},
+      {"ModelTinyFixations", bake("--model", "{dir}/m.json"), "m.json: sequence.durations.PUP.mean_s",
+       {{"m.json", [] {
+           json d = json::parse(testing::RunCli({"model", "show", "paper"}).out);
+           d["sequence"]["durations"]["PUP"]["mean_s"] = 1e-6;
+           return d.dump();
+         }()}}},
+      {"ModelSyntax", bake("--model", "{dir}/m.json"), "m.json:1:", {{"m.json", "{\"name\""}}},
+      {"ModelNumberOverflow", bake("--model", "{dir}/m.json"), "m.json: a number is out of range",
+       {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 1e400,")}}},
+      {"ModelNotAnObject", bake("--model", "{dir}/m.json"), "m.json", {{"m.json", "\"paper\""}}},
+      {"ModelDeeplyNested", bake("--model", "{dir}/m.json"), "m.json:1:",
+       {{"m.json", Nested(100000, "{\"a\":", "}")}}},
+      {"ModelRandomZeroInterval", bake("--model", "{dir}/m.json"), "m.json: sequence.interval_max_s",
+       {{"m.json", [] {
+           std::string text = testing::RunCli({"model", "show", "random"}).out;
+           json d = json::parse(text);
+           d["sequence"]["interval_min_s"] = 0;
+           d["sequence"]["interval_max_s"] = 0;
+           return d.dump();
+         }()}}},
+      {"ModelIsADirectory", bake("--model", "{dir}/mdir"), "mdir: is a directory", {}, {"mdir"}},
+      {"LayoutMissingRegion", bake("--face-layout", "{dir}/l.json"), "l.json: regions",
+       {{"l.json", layout_with(R"(,"PDN":[0,-0.11,0])", "")}}},
+      {"LayoutNotFinite", bake("--face-layout", "{dir}/l.json"), "l.json: a number is out of range",
+       {{"l.json", layout_with("[0,0,0.05]", "[0,0,1e999]")}}},
+      {"LayoutWrongFormat", bake("--face-layout", "{dir}/l.json"), "l.json: format",
+       {{"l.json", layout_with("gazebake-face-layout", "layout")}}},
+      {"LayoutSyntax", bake("--face-layout", "{dir}/l.json"), "l.json:1:", {{"l.json", "{"}}},
+      {"HeadSameEyes", bake("--head", "{dir}/h.json"), "h.json: right_eye: at the same place",
+       {{"h.json", head_with("-0.032,1.6", "0.032,1.6")}}},
+      {"HeadMissingField", bake("--head", "{dir}/h.json"), "h.json: head_pivot: missing",
+       {{"h.json", head_with(R"("head_pivot":[0,1.52,0],)", "")}}},
+      {"HeadFarAway", bake("--head", "{dir}/h.json"), "h.json: head_pivot: a component is beyond ±10000",
+       {{"h.json", head_with("[0,1.52,0]", "[0,1e300,0]")}}},
+      {"HeadViewerInside",
+       {"bake", "--viewer", "{dir}/v.csv", "--head", "{dir}/h.json", "--out", "{dir}/out.json"},
+       "from the character's eyes",
+       {{"h.json", head},
+        {"v.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.6,0.1,0,0,0,1\n1,0,1.6,0.1,0,0,0,1\n"}}},
+  };
+}
+
+std::vector<Hostile> TrackCases() {
+  auto preview = [](const std::string& track, const std::string& out = "{dir}/p.svg") {
+    return std::vector<std::string>{"preview", track, "-o", out};
+  };
+  auto heatmap = [](const std::string& track, const std::string& out = "{dir}/h.png") {
+    return std::vector<std::string>{"heatmap", track, "-o", out};
+  };
+  return {
+      {"PreviewMissing", preview("{dir}/none.json"), "none.json: cannot open"},
+      {"PreviewSyntax", preview("{dir}/t.json"), "t.json:1:", {{"t.json", "{\"format\""}}},
+      {"PreviewWrongFormat", preview("{dir}/t.json"), "t.json: format: expected \"gazebake-track\"",
+       {{"t.json", TrackWith([](json& d) { d["format"] = "gazebake-model"; })}}},
+      {"PreviewVersion2", preview("{dir}/t.json"), "t.json: version: this gazebake reads tracks of version 1",
+       {{"t.json", TrackWith([](json& d) { d["version"] = 2; })}}},
+      {"PreviewFpsZero", preview("{dir}/t.json"), "t.json: fps: 0 is outside [1, 1000]",
+       {{"t.json", TrackWith([](json& d) { d["fps"] = 0; })}}},
+      {"PreviewSeedNegative", preview("{dir}/t.json"), "t.json: seed: must not be negative",
+       {{"t.json", TrackWith([](json& d) { d["seed"] = -1; })}}},
+      {"PreviewFpsAsString", preview("{dir}/t.json"), "t.json: fps: expected a number",
+       {{"t.json", TrackWith([](json& d) { d["fps"] = "30"; })}}},
+      {"PreviewHugeTime", preview("{dir}/t.json"), "t.json: frames.t[3]",
+       {{"t.json", TrackWith([](json& d) { d["frames"]["t"][3] = 1e16; })}}},
+      {"PreviewHugeDuration", preview("{dir}/t.json"), "t.json: duration_s: 1e+16 is outside",
+       {{"t.json", TrackWith([](json& d) { d["duration_s"] = 1e16; })}}},
+      {"PreviewShortArray", preview("{dir}/t.json"), "t.json: frames.blink: not as long as frames.t",
+       {{"t.json", TrackWith([](json& d) { d["frames"]["blink"].erase(0); })}}},
+      {"PreviewBlinkOutOfRange", preview("{dir}/t.json"), "t.json: frames.blink[2]: outside [0, 1]",
+       {{"t.json", TrackWith([](json& d) { d["frames"]["blink"][2] = 7; })}}},
+      {"PreviewFrameValueNotANumber", preview("{dir}/t.json"), "t.json: frames.eye_yaw_deg[1]: expected a finite number",
+       {{"t.json", TrackWith([](json& d) { d["frames"]["eye_yaw_deg"][1] = "left"; })}}},
+      {"PreviewUnknownEvent", preview("{dir}/t.json"), "t.json: events[0].type: unknown event type 'wink'",
+       {{"t.json", TrackWith([](json& d) { d["events"][0]["type"] = "wink"; })}}},
+      {"PreviewUnknownRegion", preview("{dir}/t.json"), "t.json: events[0].region: unknown region code 'EAR'",
+       {{"t.json", TrackWith([](json& d) { d["events"][0]["region"] = "EAR"; })}}},
+      {"PreviewEventBackwards", preview("{dir}/t.json"), "t.json: events[0].t1: is before t0",
+       {{"t.json", TrackWith([](json& d) { d["events"][0]["t1"] = -5; })}}},
+      {"PreviewEventsNotAnArray", preview("{dir}/t.json"), "t.json: events: expected an array",
+       {{"t.json", TrackWith([](json& d) { d["events"] = 3; })}}},
+      {"PreviewOutputIsTheTrack", preview("{dir}/track.json", "{dir}/track.json"), "track.json: is an input of this run"},
+      {"PreviewUnknownPictureKind", preview("{dir}/track.json", "{dir}/p.bmp"), "p.bmp"},
+      {"PreviewOutputIsADirectory", preview("{dir}/track.json", "{dir}/pdir.svg"), "pdir.svg: is a directory", {}, {"pdir.svg"}},
+      {"HeatmapBadRegions", {"heatmap", "{dir}/track.json", "-o", "{dir}/h.png", "--regions", "{dir}/r.json"},
+       "r.json:1:", {{"r.json", "[[["}}},
+      {"HeatmapOutputIsTheRegions", {"heatmap", "{dir}/track.json", "-o", "{dir}/r.json", "--regions", "{dir}/r.json"},
+       "r.json: is an input of this run", {{"r.json", "{}"}}},
+      {"HeatmapDeeplyNested", heatmap("{dir}/t.json"), "t.json:1:", {{"t.json", Nested(100000, "[", "]")}}},
+  };
+}
+
+std::vector<Hostile> ManifestCases() {
+  auto rerun = [](const std::string& manifest) {
+    return std::vector<std::string>{"rerun", manifest};
+  };
+  auto merge = [](std::vector<std::string> args) {
+    args.insert(args.begin(), "merge-manifests");
+    return args;
+  };
+  const std::string good = ManifestWith([](json&) {});
+  auto shard2 = ManifestWith([](json& d) {
+    d["shard"]["index"] = 2;
+    d["variants"][0]["seed"] = 2;
+    d["variants"][1]["seed"] = 4;
+  });
+  return {
+      {"RerunMissing", rerun("{dir}/none.json"), "none.json: cannot open"},
+      {"RerunSyntax", rerun("{dir}/m.json"), "m.json:1:", {{"m.json", "{\"format\":"}}},
+      {"RerunWrongFormat", rerun("{dir}/m.json"), "m.json: format: expected \"gazebake-batch-manifest\"",
+       {{"m.json", ManifestWith([](json& d) { d["format"] = "x"; })}}},
+      {"RerunNoOptions", rerun("{dir}/m.json"), "m.json: options: missing",
+       {{"m.json", ManifestWith([](json& d) { d.erase("options"); })}}},
+      {"RerunViewerPositionOneNumber", rerun("{dir}/m.json"),
+       "m.json: options.viewer_position: expected an array of 3 numbers",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["viewer_position"] = {1}; })}}},
+      {"RerunFpsAsString", rerun("{dir}/m.json"), "m.json: options.fps: expected a number",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["fps"] = "30"; })}}},
+      {"RerunBadSeeds", rerun("{dir}/m.json"), "m.json: options.seeds:",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["seeds"] = "9-1"; })}}},
+      {"RerunReplaceAsNumber", rerun("{dir}/m.json"), "m.json: options.replace: expected true or false",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["replace"] = 1; })}}},
+      {"RerunViewerChanged", rerun("{dir}/m.json"), "still.csv has changed since the manifest was written",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["viewer_hash"] = "0000000000000000"; })}}},
+      {"RerunOutIsTheManifest", {"rerun", "{dir}/m.json", "--out", "{dir}/m.json"},
+       "m.json: is an input of this run", {{"m.json", ManifestWith([](json& d) { d["options"]["seeds"] = "1"; })}}},
+      {"RerunDeeplyNested", rerun("{dir}/m.json"), "m.json:1:", {{"m.json", Nested(100000, "[", "]")}}},
+      {"MergeOutIsAnInput", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/a.json"}),
+       "a.json: is an input of this run", {{"a.json", good}, {"b.json", shard2}}},
+      {"MergeNotAShard", merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
+       "a.json: shard: missing", {{"a.json", ManifestWith([](json& d) { d.erase("shard"); })}}},
+      {"MergeShardTwice", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+       "b.json: shard 1 given twice", {{"a.json", good}, {"b.json", good}}},
+      {"MergeShardMissing", merge({"{dir}/a.json", "--out", "{dir}/out.json"}), "shards missing: 1 of 2",
+       {{"a.json", good}}},
+      {"MergeDifferentBatches", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+       "b.json: from a different batch", {{"a.json", good}, {"b.json", ManifestWith([](json& d) {
+         d["shard"]["index"] = 2;
+         d["options"]["fps"] = 24;
+       })}}},
+      {"MergeShardIndexAsString", merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
+       "a.json: shard.index: expected a whole number",
+       {{"a.json", ManifestWith([](json& d) { d["shard"]["index"] = "1"; })}}},
+      {"MergeVariantsWrong", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+       "b.json: variants: seed 2 missing or out of order",
+       {{"a.json", good}, {"b.json", ManifestWith([](json& d) { d["shard"]["index"] = 2; })}}},
+  };
+}
+
+std::vector<Hostile> OutputSafetyCases() {
+  return {
+      {"BakeOutputIsTheViewer",
+       {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/still.csv"},
+       "still.csv: is an input of this run"},
+      {"BakeOutputIsTheViewerByAnotherName",
+       {"bake", "--viewer", "{dir}/walk.json", "--out", "{dir}/./sub/../walk.json"},
+       "is an input of this run", {}, {"sub"}},
+      {"BakeOutputIsTheModel",
+       {"bake", "--viewer", "{dir}/still.csv", "--model", "{dir}/m.json", "--out", "{dir}/m.json"},
+       "m.json: is an input of this run",
+       {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 0.1,")}}},
+      {"BakeOutputIsADirectory", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/d.json"},
+       "d.json: is a directory", {}, {"d.json"}},
+      {"BakeOutputIsAFifo", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/p.json"},
+       "p.json: exists and is not a regular file", {}, {}, {"p.json"}},
+      {"BakeWrongOutputKind", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/out.txt"},
+       "the output must be a track (.json)"},
+      {"BakeFailsOverAnExistingOutput",
+       {"bake", "--viewer", "{dir}/still.csv", "--fps", "0", "--out", "{dir}/keep.json"}, "--fps: 0"},
+      {"GltfOutputIntoADirectory",
+       {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--duration", "1",
+        "--out", "{dir}/elsewhere/out.gltf"},
+       "c.gltf",
+       {{"c.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"uri":"../escape.bin","byteLength":4}]})"},
+        {"escape.bin", "abcd"}},
+       {"elsewhere"}},
+      {"BatchLateVariantIsADirectory",
+       {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1-3", "--out",
+        "{dir}/take_{seed}.json"},
+       "take_3.json: is a directory", {{"take_1.json", "an older take that must survive\n"}},
+       {"take_3.json"}},
+      {"BatchManifestIsADirectory",
+       {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1-2", "--out",
+        "{dir}/take_{seed}.json", "--manifest", "{dir}/mdir"},
+       "mdir: is a directory", {}, {"mdir"}},
+      {"BatchOutputIsTheViewer",
+       {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1", "--out",
+        "{dir}/still.csv"},
+       "still.csv: is an input of this run"},
+      {"BatchManifestIsTheViewer",
+       {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1", "--out",
+        "{dir}/t_{seed}.json", "--manifest", "{dir}/still.csv"},
+       "still.csv: is an input of this run"},
+      {"FitOutputIsTheInput", {"fit", "{dir}/fix.csv", "-o", "{dir}/fix.csv"}, "fix.csv"},
+      {"FitOutputNotJson", {"fit", "{dir}/fix.csv", "-o", "{dir}/m.txt"}, "m.txt: the model file must end in .json"},
+      {"FitOutputIsTheInputJson", {"fit", "{dir}/track.json", "-o", "{dir}/track.json"},
+       "track.json: is an input of this run"},
+      {"FitBadHeader", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:1: expected the header",
+       {{"f.csv", "who,when\n"}}},
+      {"FitBackwardsFixation", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:2: t1 is before t0",
+       {{"f.csv", "session,t0,t1,region\na,1,0.5,PLE\n"}}},
+      {"FitUnknownRegion", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:2: column region: unknown region code 'EAR'",
+       {{"f.csv", "session,t0,t1,region\na,0,0.5,EAR\n"}}},
+      {"FitSamplesBackwards", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"}, "s.csv:3: time does not increase",
+       {{"s.csv", "session,t,x,y\na,1,0,0\na,0.5,0,0\n"}}},
+      {"FitSamplesTooDense", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"}, "more than 1000 samples within --min-fixation",
+       {{"s.csv", [] {
+           std::string text = "session,t,x,y\n";
+           for (int i = 0; i < 3000; ++i) text += "a," + std::to_string(i * 1e-5) + ",0,0\n";
+           return text;
+         }()}}},
+      {"FitBootstrapTooMuchWork", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json", "--bootstrap", "100000", "--smoothing", "1"},
+       "--bootstrap: 100000 resamples of 3000 fixations",
+       {{"f.csv", [] {
+           std::string text = "session,t0,t1,region\n";
+           for (int i = 0; i < 3000; ++i)
+             text += "a," + std::to_string(i) + "," + std::to_string(i + 0.5) + (i % 2 ? ",PLE\n" : ",PRE\n");
+           return text;
+         }()}}},
+      {"FitDeeplyNestedRegions", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json", "--regions", "{dir}/r.json"},
+       "r.json:1:", {{"s.csv", "session,t,x,y\na,0,0,0\n"}, {"r.json", Nested(100000, "[", "]")}}},
+  };
+}
+
+std::vector<Hostile> AllCases() {
+  std::vector<Hostile> all;
+  for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
+                     RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
+                     OutputSafetyCases()}) {
+    all.insert(all.end(), group.begin(), group.end());
+  }
+  return all;
+}
+
+// Every regular file under `root`, relative path to bytes; and every directory.
+std::map<std::string, std::string> Snapshot(const std::string& root) {
+  std::map<std::string, std::string> entries;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    const std::string relative = std::filesystem::relative(entry.path(), root).string();
+    if (entry.is_regular_file()) {
+      entries[relative] = ReadFile(entry.path().string());
+    } else {
+      entries[relative] = entry.is_directory() ? "<directory>" : "<special>";
+    }
+  }
+  return entries;
+}
+
+class HostileInput : public ::testing::TestWithParam<Hostile> {};
+
+TEST_P(HostileInput, ExitsWithTwoOneLineNamingTheProblemAndChangesNoFile) {
+  const Hostile& c = GetParam();
+  const TempDir dir;
+  const std::string root = dir.Path("");
+  WriteCommonFiles(dir);
+  for (const std::string& folder : c.directories) std::filesystem::create_directories(dir.Path(folder));
+  for (const std::string& fifo : c.fifos) ASSERT_EQ(mkfifo(dir.Path(fifo).c_str(), 0644), 0);
+  for (const auto& [name, content] : c.files) dir.Write(name, ReplaceDir(content, root));
+  const auto before = Snapshot(root);
+
+  std::vector<std::string> args;
+  for (const std::string& arg : c.args) args.push_back(ReplaceDir(arg, root));
+  const auto result = testing::RunCliWithTimeout(args, 60.0);
+
+  EXPECT_FALSE(result.timed_out) << "no answer within 60 s";
+  EXPECT_LT(result.elapsed_s, kCaseTimeLimitS);
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  const std::string expected = ReplaceDir(c.expected, root);
+  EXPECT_NE(result.err.find(expected), std::string::npos)
+      << "stderr: " << result.err << "\nwanted: " << expected;
+  EXPECT_EQ(result.err.rfind("gazebake: error: ", 0), 0u) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_TRUE(result.out.empty()) << result.out;
+  EXPECT_TRUE(Snapshot(root) == before) << "a file was created, removed or changed";
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, HostileInput, ::testing::ValuesIn(AllCases()),
+                         [](const ::testing::TestParamInfo<Hostile>& param_info) {
+                           return param_info.param.name;
+                         });
+
+TEST(HostileInput, CoversAtLeast120Cases) { EXPECT_GE(AllCases().size(), 120u); }
+
+}  // namespace
+}  // namespace gazebake
