@@ -35,11 +35,11 @@ struct Hostile {
         directories(std::move(directories_)),
         fifos(std::move(fifos_)) {}
   std::string name;
-  std::vector<std::string> args;  // "{dir}" is the case's folder
-  std::string expected;           // in the message; "{dir}" replaced
+  std::vector<std::string> args;                           // "{dir}" is the case's folder
+  std::string expected;                                    // in the message; "{dir}" replaced
   std::vector<std::pair<std::string, std::string>> files;  // written for this case
-  std::vector<std::string> directories;                     // created for this case
-  std::vector<std::string> fifos;                           // named pipes
+  std::vector<std::string> directories;                    // created for this case
+  std::vector<std::string> fifos;                          // named pipes
 };
 
 void PrintTo(const Hostile& c, std::ostream* os) { *os << c.name; }
@@ -128,9 +128,9 @@ std::string Nested(size_t depth, const std::string& open, const std::string& clo
 const std::string& GoodTrack() {
   static const std::string track = [] {
     const TempDir dir;
-    const auto result = testing::RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
-                                         "--duration", "2", "--fps", "10", "--out",
-                                         dir.Path("t.json")});
+    const auto result =
+        testing::RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"), "--duration",
+                         "2", "--fps", "10", "--out", dir.Path("t.json")});
     if (result.exit_code != 0) throw std::runtime_error("cannot bake the track fixture");
     return ReadFile(dir.Path("t.json"));
   }();
@@ -143,8 +143,7 @@ std::string TrackWith(const std::function<void(json&)>& patch) {
   return document.dump();
 }
 
-const std::string kStill =
-    "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n600,0,1.65,1.2,0,0,0,1\n";
+const std::string kStill = "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n600,0,1.65,1.2,0,0,0,1\n";
 
 // A shard manifest of a batch over {dir}/still.csv (written by the CLI once, then
 // pointed at each case's folder).
@@ -153,8 +152,8 @@ const json& GoodManifest() {
     const TempDir dir;
     dir.Write("still.csv", kStill);
     const auto result = testing::RunCli(
-        {"batch", "--viewer", dir.Path("still.csv"), "--duration", "1", "--seeds", "1-4",
-         "--shard", "1/2", "--out", dir.Path("t_{seed}.json"), "--manifest", dir.Path("m.json")});
+        {"batch", "--viewer", dir.Path("still.csv"), "--duration", "1", "--seeds", "1-4", "--shard",
+         "1/2", "--out", dir.Path("t_{seed}.json"), "--manifest", dir.Path("m.json")});
     if (result.exit_code != 0) throw std::runtime_error("cannot make the manifest fixture");
     std::string text = ReadFile(dir.Path("m.json"));
     for (size_t at = text.find(dir.Path("")); at != std::string::npos;
@@ -180,9 +179,8 @@ std::string ModelWith(const std::string& from, const std::string& to) {
   return text.replace(at, from.size(), to);
 }
 
-const std::string kRig =
-    R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},)"
-    R"("right_eye":{"node":"RightEye"},"head":{"node":"Head"}})";
+const std::string kRig = R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},)"
+                         R"("right_eye":{"node":"RightEye"},"head":{"node":"Head"}})";
 
 std::string RigWith(const std::string& from, const std::string& to) {
   std::string text = kRig;
@@ -212,7 +210,7 @@ std::vector<Hostile> CommandLineCases() {
     args.insert(args.end(), extra.begin(), extra.end());
     return args;
   };
-  const std::vector<std::string> batch = {"batch", "--viewer", "{dir}/still.csv", "--duration",
+  const std::vector<std::string> batch = {"batch", "--viewer", "{dir}/still.csv",    "--duration",
                                           "1",     "--out",    "{dir}/t_{seed}.json"};
   auto batch_with = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = batch;
@@ -273,7 +271,8 @@ std::vector<Hostile> CommandLineCases() {
        {"batch", "--viewer", "{dir}/still.csv", "--character", "{dir}/demo.glb", "--duration", "1",
         "--seeds", "1-2", "--single-file", "{dir}/all.json"},
        "--single-file writes a .glb or .vrm"},
-      {"FitBootstrapNegative", {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--bootstrap", "-3"},
+      {"FitBootstrapNegative",
+       {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--bootstrap", "-3"},
        "--bootstrap: '-3' is not a whole number"},
       {"FitBootstrapUnbounded",
        {"fit", "{dir}/fix.csv", "-o", "{dir}/m.json", "--bootstrap", "100000000"},
@@ -296,58 +295,117 @@ std::vector<Hostile> ViewerCases() {
   const std::string row0 = "0,0,1.65,1.2,0,0,0,1\n";
   std::vector<Hostile> cases = {
       {"ViewerMissing", bake("{dir}/none.csv"), "{dir}/none.csv: cannot open"},
-      {"ViewerIsADirectory", bake("{dir}/folder.csv"), "folder.csv: is a directory", {}, {"folder.csv"}},
-      {"ViewerIsAFifo", bake("{dir}/pipe.csv"), "pipe.csv: is not a regular file", {}, {}, {"pipe.csv"}},
+      {"ViewerIsADirectory",
+       bake("{dir}/folder.csv"),
+       "folder.csv: is a directory",
+       {},
+       {"folder.csv"}},
+      {"ViewerIsAFifo",
+       bake("{dir}/pipe.csv"),
+       "pipe.csv: is not a regular file",
+       {},
+       {},
+       {"pipe.csv"}},
       {"ViewerUnknownExtension", bake("{dir}/v.xyz"), "v.xyz", {{"v.xyz", "hello"}}},
       {"CsvEmpty", bake("{dir}/v.csv"), "v.csv: empty file", {{"v.csv", ""}}},
-      {"CsvBadHeader", bake("{dir}/v.csv"), "v.csv:1: expected the header", {{"v.csv", "time,x\n0,0\n"}}},
-      {"CsvHeaderOnly", bake("{dir}/v.csv"), "v.csv: no keyframes after the header", {{"v.csv", header}}},
-      {"CsvShortRow", bake("{dir}/v.csv"), "v.csv:3: expected 8 comma-separated values, got 3",
+      {"CsvBadHeader",
+       bake("{dir}/v.csv"),
+       "v.csv:1: expected the header",
+       {{"v.csv", "time,x\n0,0\n"}}},
+      {"CsvHeaderOnly",
+       bake("{dir}/v.csv"),
+       "v.csv: no keyframes after the header",
+       {{"v.csv", header}}},
+      {"CsvShortRow",
+       bake("{dir}/v.csv"),
+       "v.csv:3: expected 8 comma-separated values, got 3",
        {{"v.csv", header + row0 + "1,2,3\n"}}},
-      {"CsvNotANumber", bake("{dir}/v.csv"), "v.csv:3: column py: 'high' is not a number",
+      {"CsvNotANumber",
+       bake("{dir}/v.csv"),
+       "v.csv:3: column py: 'high' is not a number",
        {{"v.csv", header + row0 + "1,0,high,1.2,0,0,0,1\n"}}},
-      {"CsvNanTime", bake("{dir}/v.csv"), "v.csv:3: time is not finite",
+      {"CsvNanTime",
+       bake("{dir}/v.csv"),
+       "v.csv:3: time is not finite",
        {{"v.csv", header + row0 + "nan,0,1.65,1.2,0,0,0,1\n"}}},
-      {"CsvTimeBackwards", bake("{dir}/v.csv"), "v.csv:3: time -1",
+      {"CsvTimeBackwards",
+       bake("{dir}/v.csv"),
+       "v.csv:3: time -1",
        {{"v.csv", header + row0 + "-1,0,1.65,1.2,0,0,0,1\n"}}},
-      {"CsvZeroRotation", bake("{dir}/v.csv"), "v.csv:3: rotation is a zero quaternion",
+      {"CsvZeroRotation",
+       bake("{dir}/v.csv"),
+       "v.csv:3: rotation is a zero quaternion",
        {{"v.csv", header + row0 + "1,0,1.65,1.2,0,0,0,0\n"}}},
-      {"CsvFarPosition", bake("{dir}/v.csv"), "v.csv:3: position is farther than 10000 m",
+      {"CsvFarPosition",
+       bake("{dir}/v.csv"),
+       "v.csv:3: position is farther than 10000 m",
        {{"v.csv", header + row0 + "1,1e300,1.65,1.2,0,0,0,1\n"}}},
-      {"CsvTimeFarAway", bake("{dir}/v.csv"), "v.csv:3: time 1",
+      {"CsvTimeFarAway",
+       bake("{dir}/v.csv"),
+       "v.csv:3: time 1",
        {{"v.csv", header + row0 + "1e300,0,1.65,1.2,0,0,0,1\n"}}},
-      {"CsvViewerInsideTheHead", bake("{dir}/v.csv"), "from the character's eyes",
+      {"CsvViewerInsideTheHead",
+       bake("{dir}/v.csv"),
+       "from the character's eyes",
        {{"v.csv", header + "0,0,1.6,0.07,0,0,0,1\n1,0,1.6,0.08,0,0,0,1\n"}}},
-      {"CsvBinaryGarbage", bake("{dir}/v.csv"), "v.csv:1: expected the header",
+      {"CsvBinaryGarbage",
+       bake("{dir}/v.csv"),
+       "v.csv:1: expected the header",
        {{"v.csv", std::string("\x00\xff\xfe garbage\x01\n", 14)}}},
       {"JsonSyntax", bake("{dir}/v.json"), "v.json:1:", {{"v.json", R"({"keyframes": [)"}}},
-      {"JsonNumberOverflow", bake("{dir}/v.json"), "v.json: a number is out of range",
+      {"JsonNumberOverflow",
+       bake("{dir}/v.json"),
+       "v.json: a number is out of range",
        {{"v.json", R"({"keyframes":[{"t":1e400,"position":[0,1.65,1.2],"rotation":[0,0,0,1]}]})"}}},
-      {"JsonDeeplyNested", bake("{dir}/v.json"), "v.json:1:101: JSON nested deeper than 100",
+      {"JsonDeeplyNested",
+       bake("{dir}/v.json"),
+       "v.json:1:101: JSON nested deeper than 100",
        {{"v.json", Nested(100000, "[", "]")}}},
-      {"JsonNotAnObject", bake("{dir}/v.json"), "v.json: the document: expected a JSON object",
+      {"JsonNotAnObject",
+       bake("{dir}/v.json"),
+       "v.json: the document: expected a JSON object",
        {{"v.json", "[1, 2, 3]"}}},
       {"JsonNoKeyframes", bake("{dir}/v.json"), "v.json: keyframes: missing", {{"v.json", "{}"}}},
-      {"JsonEmptyKeyframes", bake("{dir}/v.json"), "v.json: keyframes: the array is empty",
+      {"JsonEmptyKeyframes",
+       bake("{dir}/v.json"),
+       "v.json: keyframes: the array is empty",
        {{"v.json", R"({"keyframes":[]})"}}},
-      {"JsonTimeAsString", bake("{dir}/v.json"), "v.json: keyframes[0].t: expected a number",
+      {"JsonTimeAsString",
+       bake("{dir}/v.json"),
+       "v.json: keyframes[0].t: expected a number",
        {{"v.json", R"({"keyframes":[{"t":"0","position":[0,1.65,1.2],"rotation":[0,0,0,1]}]})"}}},
-      {"JsonRotationThreeNumbers", bake("{dir}/v.json"), "v.json: keyframes[0].rotation",
+      {"JsonRotationThreeNumbers",
+       bake("{dir}/v.json"),
+       "v.json: keyframes[0].rotation",
        {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1.65,1.2],"rotation":[0,0,1]}]})"}}},
-      {"JsonRotationString", bake("{dir}/v.json"), "v.json: keyframes[0].rotation",
+      {"JsonRotationString",
+       bake("{dir}/v.json"),
+       "v.json: keyframes[0].rotation",
        {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1.65,1.2],"rotation":[0,0,"a",1]}]})"}}},
-      {"JsonPositionOneNumber", bake("{dir}/v.json"), "v.json: keyframes[0].position",
+      {"JsonPositionOneNumber",
+       bake("{dir}/v.json"),
+       "v.json: keyframes[0].position",
        {{"v.json", R"({"keyframes":[{"t":0,"position":[1],"rotation":[0,0,0,1]}]})"}}},
-      {"JsonUnknownField", bake("{dir}/v.json"), "v.json: speed: unknown field",
+      {"JsonUnknownField",
+       bake("{dir}/v.json"),
+       "v.json: speed: unknown field",
        {{"v.json", R"({"keyframes":[],"speed":3})"}}},
-      {"JsonFarPosition", bake("{dir}/v.json"), "v.json: keyframes[0].position: a component is beyond ±10000",
+      {"JsonFarPosition",
+       bake("{dir}/v.json"),
+       "v.json: keyframes[0].position: a component is beyond ±10000",
        {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1e300,0],"rotation":[0,0,0,1]}]})"}}},
       {"CorbillonBadHeader", bake("{dir}/u.txt"), "u.txt", {{"u.txt", "when where\n0 0\n"}}},
-      {"CorbillonNotANumber", bake("{dir}/u.txt"), "u.txt:2",
+      {"CorbillonNotANumber",
+       bake("{dir}/u.txt"),
+       "u.txt:2",
        {{"u.txt", "timestamp viewpoint w x y z\n0 0 one 0 0 0\n"}}},
-      {"CorbillonZeroRotation", bake("{dir}/u.txt"), "u.txt:3: rotation",
+      {"CorbillonZeroRotation",
+       bake("{dir}/u.txt"),
+       "u.txt:3: rotation",
        {{"u.txt", "timestamp viewpoint w x y z\n0 0 1 0 0 0\n1 0 0 0 0 0\n"}}},
-      {"CorbillonBackwards", bake("{dir}/u.txt"), "u.txt:3: time",
+      {"CorbillonBackwards",
+       bake("{dir}/u.txt"),
+       "u.txt:3: time",
        {{"u.txt", "timestamp viewpoint w x y z\n1 0 1 0 0 0\n0 0 1 0 0 0\n"}}},
       {"CorbillonFarPosition",
        {"bake", "--viewer", "{dir}/u.txt", "--viewer-position", "0", "1e300", "0", "--out",
@@ -360,48 +418,69 @@ std::vector<Hostile> ViewerCases() {
 
 std::vector<Hostile> GltfViewerCases() {
   auto bake = [](const std::string& viewer, const std::string& node = "ViewerCamera") {
-    return std::vector<std::string>{"bake",          "--viewer", viewer, "--viewer-node", node,
-                                    "--out", "{dir}/out.json"};
+    return std::vector<std::string>{"bake", "--viewer", viewer,          "--viewer-node",
+                                    node,   "--out",    "{dir}/out.json"};
   };
   return {
-      {"GltfViewerNoSuchNode", bake("{dir}/cam.gltf", "Nobody"), "cam.gltf: no node named 'Nobody'"},
+      {"GltfViewerNoSuchNode", bake("{dir}/cam.gltf", "Nobody"),
+       "cam.gltf: no node named 'Nobody'"},
       {"GltfViewerNoSuchAnimation",
        {"bake", "--viewer", "{dir}/cam.gltf", "--viewer-node", "ViewerCamera", "--viewer-animation",
         "dance", "--out", "{dir}/out.json"},
        "cam.gltf: no animation named 'dance'"},
       {"GltfViewerSyntax", bake("{dir}/v.gltf"), "v.gltf", {{"v.gltf", R"({"asset":)"}}},
-      {"GltfViewerAccessorViewOutOfRange", bake("{dir}/v.gltf"),
+      {"GltfViewerAccessorViewOutOfRange",
+       bake("{dir}/v.gltf"),
        "v.gltf: accessors[1].bufferView: 42 is out of range (the file has 3)",
        {{"v.gltf", CameraWith([](json& d) { d["accessors"][1]["bufferView"] = 42; })}}},
-      {"GltfViewerAccessorPastItsView", bake("{dir}/v.gltf"),
+      {"GltfViewerAccessorPastItsView",
+       bake("{dir}/v.gltf"),
        "v.gltf: accessors[0].count: runs past the end of bufferView 0",
        {{"v.gltf", CameraWith([](json& d) { d["accessors"][0]["count"] = 4000000000u; })}}},
-      {"GltfViewerViewBufferOutOfRange", bake("{dir}/v.gltf"), "v.gltf: bufferViews[2].buffer",
+      {"GltfViewerViewBufferOutOfRange",
+       bake("{dir}/v.gltf"),
+       "v.gltf: bufferViews[2].buffer",
        {{"v.gltf", CameraWith([](json& d) { d["bufferViews"][2]["buffer"] = 7; })}}},
-      {"GltfViewerViewPastItsBuffer", bake("{dir}/v.gltf"),
+      {"GltfViewerViewPastItsBuffer",
+       bake("{dir}/v.gltf"),
        "v.gltf: bufferViews[2].byteLength: runs past the end of buffer 0",
        {{"v.gltf", CameraWith([](json& d) { d["bufferViews"][2]["byteOffset"] = 1000; })}}},
-      {"GltfViewerSamplerInputOutOfRange", bake("{dir}/v.gltf"),
+      {"GltfViewerSamplerInputOutOfRange",
+       bake("{dir}/v.gltf"),
        "v.gltf: animations[0].samplers[1].input: 9 is out of range",
        {{"v.gltf", CameraWith([](json& d) { d["animations"][0]["samplers"][1]["input"] = 9; })}}},
-      {"GltfViewerChannelSamplerOutOfRange", bake("{dir}/v.gltf"),
+      {"GltfViewerChannelSamplerOutOfRange",
+       bake("{dir}/v.gltf"),
        "v.gltf: animations[0].channels[0].sampler: 5 is out of range",
        {{"v.gltf", CameraWith([](json& d) { d["animations"][0]["channels"][0]["sampler"] = 5; })}}},
-      {"GltfViewerUnknownInterpolation", bake("{dir}/v.gltf"), "unknown interpolation 'BOUNCY'",
-       {{"v.gltf",
-         CameraWith([](json& d) { d["animations"][0]["samplers"][0]["interpolation"] = "BOUNCY"; })}}},
-      {"GltfViewerZeroRotation", bake("{dir}/v.gltf"),
+      {"GltfViewerUnknownInterpolation",
+       bake("{dir}/v.gltf"),
+       "unknown interpolation 'BOUNCY'",
+       {{"v.gltf", CameraWith([](json& d) {
+           d["animations"][0]["samplers"][0]["interpolation"] = "BOUNCY";
+         })}}},
+      {"GltfViewerZeroRotation",
+       bake("{dir}/v.gltf"),
        "v.gltf: nodes[0].rotation: not a unit quaternion",
        {{"v.gltf", CameraWith([](json& d) {
            d["nodes"][0]["rotation"] = {0, 0, 0, 0};
            d["animations"][0]["channels"].erase(1);
          })}}},
-      {"GltfViewerChildOutOfRange", bake("{dir}/v.gltf"), "v.gltf: nodes[0].children[0]: 3",
+      {"GltfViewerChildOutOfRange",
+       bake("{dir}/v.gltf"),
+       "v.gltf: nodes[0].children[0]: 3",
        {{"v.gltf", CameraWith([](json& d) { d["nodes"][0]["children"] = {3}; })}}},
-      {"GltfViewerDeeplyNestedExtras", bake("{dir}/v.gltf"), "v.gltf:1:",
-       {{"v.gltf", CameraWith([](json& d) { d["extras"] = json::array(); }).insert(1, "\"x\":" + Nested(50000, "[", "]") + ",")}}},
-      {"GltfViewerAbsurdlyLong", bake("{dir}/v.glb"), "longer than a viewer may be",
-       {{"v.glb", [] {
+      {"GltfViewerDeeplyNestedExtras",
+       bake("{dir}/v.gltf"),
+       "v.gltf:1:",
+       {{"v.gltf", CameraWith([](json& d) {
+                     d["extras"] = json::array();
+                   }).insert(1, "\"x\":" + Nested(50000, "[", "]") + ",")}}},
+      {"GltfViewerAbsurdlyLong",
+       bake("{dir}/v.glb"),
+       "longer than a viewer may be",
+       {{"v.glb",
+         [] {
            // One channel, keys at 0 and 1e9 s: sampled at 60 Hz it would never end.
            json d = Camera();
            const float times[2] = {0.0f, 1.0e9f};
@@ -411,13 +490,18 @@ std::vector<Hostile> GltfViewerCases() {
            d["buffers"] = {{{"byteLength", 32}}};
            d["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}},
                                {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 24}}};
-           d["accessors"] = {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2},
-                              {"type", "SCALAR"}, {"min", {0.0}}, {"max", {1.0e9}}},
-                             {{"bufferView", 1}, {"componentType", 5126}, {"count", 2},
-                              {"type", "VEC3"}}};
-           d["animations"] = {{{"samplers", {{{"input", 0}, {"output", 1}}}},
-                               {"channels", {{{"sampler", 0},
-                                              {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
+           d["accessors"] = {
+               {{"bufferView", 0},
+                {"componentType", 5126},
+                {"count", 2},
+                {"type", "SCALAR"},
+                {"min", {0.0}},
+                {"max", {1.0e9}}},
+               {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}}};
+           d["animations"] = {
+               {{"samplers", {{{"input", 0}, {"output", 1}}}},
+                {"channels",
+                 {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}};
            return WriteGlb(d, bin);
          }()}}},
   };
@@ -425,92 +509,163 @@ std::vector<Hostile> GltfViewerCases() {
 
 std::vector<Hostile> CharacterCases() {
   auto bake = [](const std::string& character, const std::string& out = "{dir}/out.glb") {
-    return std::vector<std::string>{"bake",        "--viewer", "{dir}/walk.json", "--character",
-                                    character,     "--out",    out};
+    return std::vector<std::string>{
+        "bake", "--viewer", "{dir}/walk.json", "--character", character, "--out", out};
   };
   const std::string demo = "{dir}/demo.glb";
   return {
       {"CharacterMissing", bake("{dir}/none.glb"), "none.glb: cannot open"},
-      {"CharacterUnknownFormat", bake("{dir}/c.fbx"), "c.fbx: unknown character format '.fbx'",
+      {"CharacterUnknownFormat",
+       bake("{dir}/c.fbx"),
+       "c.fbx: unknown character format '.fbx'",
        {{"c.fbx", "FBX"}}},
-      {"CharacterNotAGlb", bake("{dir}/c.glb"), "c.glb: not a GLB file", {{"c.glb", "hello world, not glTF"}}},
-      {"CharacterTruncatedGlb", bake("{dir}/c.glb"), "c.glb: truncated",
+      {"CharacterNotAGlb",
+       bake("{dir}/c.glb"),
+       "c.glb: not a GLB file",
+       {{"c.glb", "hello world, not glTF"}}},
+      {"CharacterTruncatedGlb",
+       bake("{dir}/c.glb"),
+       "c.glb: truncated",
        {{"c.glb", ReadFile(SourcePath("examples/character/demo_head.glb")).substr(0, 2000)}}},
-      {"CharacterGlbVersion1", bake("{dir}/c.glb"), "c.glb: GLB version is not 2",
-       {{"c.glb", [] {
+      {"CharacterGlbVersion1",
+       bake("{dir}/c.glb"),
+       "c.glb: GLB version is not 2",
+       {{"c.glb",
+         [] {
            std::string glb = ReadFile(SourcePath("examples/character/demo_head.glb"));
            glb[4] = 1;
            return glb;
          }()}}},
-      {"CharacterNodeMeshOutOfRange", bake("{dir}/c.glb"),
+      {"CharacterNodeMeshOutOfRange",
+       bake("{dir}/c.glb"),
        "c.glb: nodes[6].mesh: 99 is out of range (the file has 4)",
        {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["mesh"] = 99; })}}},
-      {"CharacterChildOutOfRange", bake("{dir}/c.glb"), "c.glb: nodes[3].children",
+      {"CharacterChildOutOfRange",
+       bake("{dir}/c.glb"),
+       "c.glb: nodes[3].children",
        {{"c.glb", DemoWith([](json& d) { d["nodes"][3]["children"][0] = 40; })}}},
-      {"CharacterTwoParents", bake("{dir}/c.glb"), "c.glb: node 4 has two parents",
-       {{"c.glb", DemoWith([](json& d) { d["nodes"][2]["children"] = {3, 4}; })}}},
-      {"CharacterAccessorViewOutOfRange", bake("{dir}/c.glb"),
+      {"CharacterTwoParents",
+       bake("{dir}/c.glb"),
+       "c.glb: node 4 has two parents",
+       {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][2]["children"] = {3, 4};
+         })}}},
+      {"CharacterAccessorViewOutOfRange",
+       bake("{dir}/c.glb"),
        "c.glb: accessors[0].bufferView: 42 is out of range",
        {{"c.glb", DemoWith([](json& d) { d["accessors"][0]["bufferView"] = 42; })}}},
-      {"CharacterAccessorPastItsView", bake("{dir}/c.glb"), "c.glb: accessors[0].count: runs past",
+      {"CharacterAccessorPastItsView",
+       bake("{dir}/c.glb"),
+       "c.glb: accessors[0].count: runs past",
        {{"c.glb", DemoWith([](json& d) { d["accessors"][0]["count"] = 100000000; })}}},
-      {"CharacterViewBufferOutOfRange", bake("{dir}/c.glb"), "c.glb: bufferViews[0].buffer: 3",
+      {"CharacterViewBufferOutOfRange",
+       bake("{dir}/c.glb"),
+       "c.glb: bufferViews[0].buffer: 3",
        {{"c.glb", DemoWith([](json& d) { d["bufferViews"][0]["buffer"] = 3; })}}},
-      {"CharacterViewPastItsBuffer", bake("{dir}/c.glb"), "c.glb: bufferViews[0].byteLength",
+      {"CharacterViewPastItsBuffer",
+       bake("{dir}/c.glb"),
+       "c.glb: bufferViews[0].byteLength",
        {{"c.glb", DemoWith([](json& d) { d["bufferViews"][0]["byteLength"] = 1 << 30; })}}},
-      {"CharacterBufferLengthZero", bake("{dir}/c.glb"), "c.glb: not a valid glTF file",
+      {"CharacterBufferLengthZero",
+       bake("{dir}/c.glb"),
+       "c.glb: not a valid glTF file",
        {{"c.glb", DemoWith([](json& d) { d["buffers"][0]["byteLength"] = 0; })}}},
-      {"CharacterWeightsAsString", bake("{dir}/c.glb"), "c.glb: nodes[6].weights: expected an array of numbers",
+      {"CharacterWeightsAsString",
+       bake("{dir}/c.glb"),
+       "c.glb: nodes[6].weights: expected an array of numbers",
        {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["weights"] = "closed"; })}}},
-      {"CharacterWeightsTooMany", bake("{dir}/c.glb"), "c.glb: nodes[6].weights: 3 weights for 1",
-       {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["weights"] = {0, 0, 0}; })}}},
-      {"CharacterZeroRotation", bake("{dir}/c.glb"), "c.glb: nodes[3].rotation: not a unit quaternion",
-       {{"c.glb", DemoWith([](json& d) { d["nodes"][3]["rotation"] = {0, 0, 0, 0}; })}}},
-      {"CharacterMatrixNotFinite", bake("{dir}/c.glb"), "c.glb",
-       {{"c.glb", [] {
+      {"CharacterWeightsTooMany",
+       bake("{dir}/c.glb"),
+       "c.glb: nodes[6].weights: 3 weights for 1",
+       {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][6]["weights"] = {0, 0, 0};
+         })}}},
+      {"CharacterZeroRotation",
+       bake("{dir}/c.glb"),
+       "c.glb: nodes[3].rotation: not a unit quaternion",
+       {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][3]["rotation"] = {0, 0, 0, 0};
+         })}}},
+      {"CharacterMatrixNotFinite",
+       bake("{dir}/c.glb"),
+       "c.glb",
+       {{"c.glb",
+         [] {
            json d = Demo().document;
            d["nodes"][2].erase("translation");
            d["nodes"][2]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 12345, 0, 1};
            std::string text = d.dump();
            return WriteGlbText(text.replace(text.find("12345"), 5, "1e400"), Demo().bin);
          }()}}},
-      {"CharacterTargetNamesTooMany", bake("{dir}/c.glb"),
+      {"CharacterTargetNamesTooMany",
+       bake("{dir}/c.glb"),
        "c.glb: meshes[2].extras.targetNames: 3 names for 1 morph targets",
+       {{"c.glb", DemoWith([](json& d) {
+           d["meshes"][2]["extras"]["targetNames"] = {"Blink", "A", "B"};
+         })}}},
+      {"CharacterDeeplyNestedExtras",
+       bake("{dir}/c.glb"),
+       "c.glb:1:",
        {{"c.glb",
-         DemoWith([](json& d) { d["meshes"][2]["extras"]["targetNames"] = {"Blink", "A", "B"}; })}}},
-      {"CharacterDeeplyNestedExtras", bake("{dir}/c.glb"), "c.glb:1:",
-       {{"c.glb", [] {
+         [] {
            std::string text = Demo().document.dump();
            text.insert(1, "\"extras\":" + Nested(100000, "[", "]") + ",");
            return WriteGlbText(text, Demo().bin);
          }()}}},
-      {"CharacterVrmBlinkNodeWithoutMesh", bake("{dir}/c.vrm", "{dir}/out.vrm"),
-       "c.vrm: extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds: node 2 'Neck' has no mesh",
+      {"CharacterVrmBlinkNodeWithoutMesh",
+       bake("{dir}/c.vrm", "{dir}/out.vrm"),
+       "c.vrm: extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds: node 2 'Neck' has no "
+       "mesh",
        {{"c.vrm", DemoWith([](json& d) {
            d["extensionsUsed"] = {"VRMC_vrm"};
            d["extensions"]["VRMC_vrm"] = {
                {"specVersion", "1.0"},
-               {"humanoid", {{"humanBones", {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
-               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 2}, {"index", 0}, {"weight", 1}}}}}}}}}}};
+               {"humanoid",
+                {{"humanBones",
+                  {{"head", {{"node", 3}}},
+                   {"leftEye", {{"node", 4}}},
+                   {"rightEye", {{"node", 5}}}}}}},
+               {"expressions",
+                {{"preset",
+                  {{"blink",
+                    {{"morphTargetBinds", {{{"node", 2}, {"index", 0}, {"weight", 1}}}}}}}}}}};
          })}}},
-      {"CharacterVrmBlinkIndexPastTargets", bake("{dir}/c.vrm", "{dir}/out.vrm"),
+      {"CharacterVrmBlinkIndexPastTargets",
+       bake("{dir}/c.vrm", "{dir}/out.vrm"),
        "morph target 7 is out of range (the mesh of node 6 'Eyelids' has 1)",
        {{"c.vrm", DemoWith([](json& d) {
            d["extensionsUsed"] = {"VRMC_vrm"};
            d["extensions"]["VRMC_vrm"] = {
                {"specVersion", "1.0"},
-               {"humanoid", {{"humanBones", {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
-               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}, {"weight", 1}}}}}}}}}}};
+               {"humanoid",
+                {{"humanBones",
+                  {{"head", {{"node", 3}}},
+                   {"leftEye", {{"node", 4}}},
+                   {"rightEye", {{"node", 5}}}}}}},
+               {"expressions",
+                {{"preset",
+                  {{"blink",
+                    {{"morphTargetBinds", {{{"node", 6}, {"index", 7}, {"weight", 1}}}}}}}}}}};
          })}}},
-      {"CharacterVrm0BindMeshOutOfRange", bake("{dir}/c.vrm", "{dir}/out.vrm"),
+      {"CharacterVrm0BindMeshOutOfRange",
+       bake("{dir}/c.vrm", "{dir}/out.vrm"),
        "c.vrm: extensions.VRM.blendShapeMaster.blendShapeGroups (blink): mesh 12 is out of range",
        {{"c.vrm", DemoWith([](json& d) {
            d["extensionsUsed"] = {"VRM"};
            d["extensions"]["VRM"] = {
-               {"humanoid", {{"humanBones", {{{"bone", "head"}, {"node", 3}}, {{"bone", "leftEye"}, {"node", 4}}, {{"bone", "rightEye"}, {"node", 5}}}}}},
-               {"blendShapeMaster", {{"blendShapeGroups", {{{"presetName", "blink"}, {"binds", {{{"mesh", 12}, {"index", 0}, {"weight", 100}}}}}}}}}};
+               {"humanoid",
+                {{"humanBones",
+                  {{{"bone", "head"}, {"node", 3}},
+                   {{"bone", "leftEye"}, {"node", 4}},
+                   {{"bone", "rightEye"}, {"node", 5}}}}}},
+               {"blendShapeMaster",
+                {{"blendShapeGroups",
+                  {{{"presetName", "blink"},
+                    {"binds", {{{"mesh", 12}, {"index", 0}, {"weight", 100}}}}}}}}}};
          })}}},
-      {"CharacterNoEyes", bake("{dir}/c.glb"), "c.glb: found no left eye, right eye",
+      {"CharacterNoEyes",
+       bake("{dir}/c.glb"),
+       "c.glb: found no left eye, right eye",
        {{"c.glb", DemoWith([](json& d) {
            d["nodes"][4]["name"] = "A";
            d["nodes"][5]["name"] = "B";
@@ -520,13 +675,18 @@ std::vector<Hostile> CharacterCases() {
         "--out", "{dir}/out.glb"},
        "baked.glb: already has an animation named 'gaze'",
        {{"baked.glb", DemoWith([](json& d) {
-           d["animations"] = {{{"name", "gaze"}, {"channels", json::array()}, {"samplers", json::array()}}};
+           d["animations"] = {
+               {{"name", "gaze"}, {"channels", json::array()}, {"samplers", json::array()}}};
          })}}},
       {"CharacterOutputIsTheCharacter", bake(demo, demo), "demo.glb: is an input of this run"},
-      {"CharacterOutputIsADirectory", bake(demo, "{dir}/outdir.glb"), "outdir.glb: is a directory", {},
+      {"CharacterOutputIsADirectory",
+       bake(demo, "{dir}/outdir.glb"),
+       "outdir.glb: is a directory",
+       {},
        {"outdir.glb"}},
       {"CharacterOutputDirectoryMissing", bake(demo, "{dir}/no/such/out.glb"), "does not exist"},
-      {"CharacterContainerMismatch", bake(demo, "{dir}/out.gltf"), "out.gltf: write a .glb or .vrm"},
+      {"CharacterContainerMismatch", bake(demo, "{dir}/out.gltf"),
+       "out.gltf: write a .glb or .vrm"},
       {"CharacterOutWithoutCharacter",
        {"bake", "--viewer", "{dir}/walk.json", "--out", "{dir}/out.glb"},
        "out.glb: baking into a character needs --character"},
@@ -536,52 +696,79 @@ std::vector<Hostile> CharacterCases() {
        "c.glb: nodes[6].mesh",
        {{"c.glb", DemoWith([](json& d) { d["nodes"][6]["mesh"] = -7; })}}},
       {"InspectMissing", {"inspect", "{dir}/none.glb"}, "none.glb: cannot open"},
-      {"InspectGarbage", {"inspect", "{dir}/c.glb"}, "c.glb: not a GLB file", {{"c.glb", "garbage!"}}},
-      {"InspectDeepExtras", {"inspect", "{dir}/c.gltf"}, "c.gltf:1:",
-       {{"c.gltf", "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + Nested(200000, "[", "]") + "}"}}},
-      {"InspectBadVrmBind", {"inspect", "{dir}/c.vrm"}, "morph target 7 is out of range",
+      {"InspectGarbage",
+       {"inspect", "{dir}/c.glb"},
+       "c.glb: not a GLB file",
+       {{"c.glb", "garbage!"}}},
+      {"InspectDeepExtras",
+       {"inspect", "{dir}/c.gltf"},
+       "c.gltf:1:",
+       {{"c.gltf",
+         "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + Nested(200000, "[", "]") + "}"}}},
+      {"InspectBadVrmBind",
+       {"inspect", "{dir}/c.vrm"},
+       "morph target 7 is out of range",
        {{"c.vrm", DemoWith([](json& d) {
            d["extensionsUsed"] = {"VRMC_vrm"};
            d["extensions"]["VRMC_vrm"] = {
                {"specVersion", "1.0"},
-               {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}}}}}}}}}}};
+               {"expressions",
+                {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}}}}}}}}}}};
          })}}},
   };
 }
 
 std::vector<Hostile> RigCases() {
   auto bake = [](const std::string& rig, const std::string& out = "{dir}/out.glb") {
-    return std::vector<std::string>{"bake",  "--viewer", "{dir}/walk.json", "--character",
-                                    "{dir}/demo.glb", "--rig", rig, "--out", out};
+    return std::vector<std::string>{"bake",        "--viewer",       "{dir}/walk.json",
+                                    "--character", "{dir}/demo.glb", "--rig",
+                                    rig,           "--out",          out};
   };
   return {
       {"RigMissing", bake("{dir}/none.json"), "none.json: cannot open"},
       {"RigSyntax", bake("{dir}/r.json"), "r.json:1:", {{"r.json", "{\"format\":"}}},
-      {"RigWrongFormat", bake("{dir}/r.json"), "r.json: format: expected \"gazebake-rig\"",
+      {"RigWrongFormat",
+       bake("{dir}/r.json"),
+       "r.json: format: expected \"gazebake-rig\"",
        {{"r.json", RigWith("gazebake-rig", "gazebake-head")}}},
-      {"RigNodeIndexOutOfRange", bake("{dir}/r.json"), "r.json: head.node: node index 70 is out of range",
+      {"RigNodeIndexOutOfRange",
+       bake("{dir}/r.json"),
+       "r.json: head.node: node index 70 is out of range",
        {{"r.json", RigWith(R"("node":"Head")", R"("node":70)")}}},
-      {"RigNodeNameUnknown", bake("{dir}/r.json"), "r.json: head.node: no node named 'Skull'",
+      {"RigNodeNameUnknown",
+       bake("{dir}/r.json"),
+       "r.json: head.node: no node named 'Skull'",
        {{"r.json", RigWith(R"("node":"Head")", R"("node":"Skull")")}}},
-      {"RigZeroForward", bake("{dir}/r.json"), "r.json: head.forward: a zero vector has no direction",
+      {"RigZeroForward",
+       bake("{dir}/r.json"),
+       "r.json: head.forward: a zero vector has no direction",
        {{"r.json", RigWith(R"("node":"Head")", R"("node":"Head","forward":[0,0,0])")}}},
-      {"RigShareOutOfRange", bake("{dir}/r.json"), "r.json: neck.share: must be within [0, 1]",
+      {"RigShareOutOfRange",
+       bake("{dir}/r.json"),
+       "r.json: neck.share: must be within [0, 1]",
        {{"r.json", RigWith(R"("head":)", R"("neck":{"node":"Neck","share":2},"head":)")}}},
-      {"RigBlinkTargetPastTheList", bake("{dir}/r.json"), "r.json: blink[0].target: morph target 5 is out of range",
+      {"RigBlinkTargetPastTheList",
+       bake("{dir}/r.json"),
+       "r.json: blink[0].target: morph target 5 is out of range",
        {{"r.json", RigWith(R"("head":)", R"("blink":[{"node":"Eyelids","target":5}],"head":)")}}},
-      {"RigBlinkOnMeshlessNode", bake("{dir}/r.json"), "r.json: blink[0].node: node 2 'Neck' has no mesh",
+      {"RigBlinkOnMeshlessNode",
+       bake("{dir}/r.json"),
+       "r.json: blink[0].node: node 2 'Neck' has no mesh",
        {{"r.json", RigWith(R"("head":)", R"("blink":[{"node":"Neck","target":0}],"head":)")}}},
-      {"RigSameEyes", bake("{dir}/r.json"), "r.json: character: the eyes are at the same place",
+      {"RigSameEyes",
+       bake("{dir}/r.json"),
+       "r.json: character: the eyes are at the same place",
        {{"r.json", RigWith(R"("node":"RightEye")", R"("node":"LeftEye")")}}},
-      {"RigOutputIsTheRig", bake("{dir}/rig.json", "{dir}/rig.json"), "rig.json: is an input of this run"},
+      {"RigOutputIsTheRig", bake("{dir}/rig.json", "{dir}/rig.json"),
+       "rig.json: is an input of this run"},
       {"RigDeeplyNested", bake("{dir}/r.json"), "r.json:1:", {{"r.json", Nested(5000, "[", "]")}}},
   };
 }
 
 std::vector<Hostile> ModelAndLayoutCases() {
   auto bake = [](const std::string& option, const std::string& file) {
-    return std::vector<std::string>{"bake", "--viewer", "{dir}/still.csv", option, file,
-                                    "--out", "{dir}/out.json"};
+    return std::vector<std::string>{"bake", "--viewer", "{dir}/still.csv", option,
+                                    file,   "--out",    "{dir}/out.json"};
   };
   const std::string layout =
       R"({"format":"gazebake-face-layout","version":1,"tracked_to_origin":[0,0,0.05],"regions":{)"
@@ -599,22 +786,34 @@ std::vector<Hostile> ModelAndLayoutCases() {
     return text.replace(text.find(from), from.size(), to);
   };
   return {
-      {"ModelRowSum", bake("--model", "{dir}/m.json"), "m.json: sequence.transitions.PUP: row sums to",
+      {"ModelRowSum",
+       bake("--model", "{dir}/m.json"),
+       "m.json: sequence.transitions.PUP: row sums to",
        {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 0.5,")}}},
-      {"ModelTinyFixations", bake("--model", "{dir}/m.json"), "m.json: sequence.durations.PUP.mean_s",
-       {{"m.json", [] {
+      {"ModelTinyFixations",
+       bake("--model", "{dir}/m.json"),
+       "m.json: sequence.durations.PUP.mean_s",
+       {{"m.json",
+         [] {
            json d = json::parse(testing::RunCli({"model", "show", "paper"}).out);
            d["sequence"]["durations"]["PUP"]["mean_s"] = 1e-6;
            return d.dump();
          }()}}},
       {"ModelSyntax", bake("--model", "{dir}/m.json"), "m.json:1:", {{"m.json", "{\"name\""}}},
-      {"ModelNumberOverflow", bake("--model", "{dir}/m.json"), "m.json: a number is out of range",
+      {"ModelNumberOverflow",
+       bake("--model", "{dir}/m.json"),
+       "m.json: a number is out of range",
        {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 1e400,")}}},
       {"ModelNotAnObject", bake("--model", "{dir}/m.json"), "m.json", {{"m.json", "\"paper\""}}},
-      {"ModelDeeplyNested", bake("--model", "{dir}/m.json"), "m.json:1:",
+      {"ModelDeeplyNested",
+       bake("--model", "{dir}/m.json"),
+       "m.json:1:",
        {{"m.json", Nested(100000, "{\"a\":", "}")}}},
-      {"ModelRandomZeroInterval", bake("--model", "{dir}/m.json"), "m.json: sequence.interval_max_s",
-       {{"m.json", [] {
+      {"ModelRandomZeroInterval",
+       bake("--model", "{dir}/m.json"),
+       "m.json: sequence.interval_max_s",
+       {{"m.json",
+         [] {
            std::string text = testing::RunCli({"model", "show", "random"}).out;
            json d = json::parse(text);
            d["sequence"]["interval_min_s"] = 0;
@@ -622,18 +821,30 @@ std::vector<Hostile> ModelAndLayoutCases() {
            return d.dump();
          }()}}},
       {"ModelIsADirectory", bake("--model", "{dir}/mdir"), "mdir: is a directory", {}, {"mdir"}},
-      {"LayoutMissingRegion", bake("--face-layout", "{dir}/l.json"), "l.json: regions",
+      {"LayoutMissingRegion",
+       bake("--face-layout", "{dir}/l.json"),
+       "l.json: regions",
        {{"l.json", layout_with(R"(,"PDN":[0,-0.11,0])", "")}}},
-      {"LayoutNotFinite", bake("--face-layout", "{dir}/l.json"), "l.json: a number is out of range",
+      {"LayoutNotFinite",
+       bake("--face-layout", "{dir}/l.json"),
+       "l.json: a number is out of range",
        {{"l.json", layout_with("[0,0,0.05]", "[0,0,1e999]")}}},
-      {"LayoutWrongFormat", bake("--face-layout", "{dir}/l.json"), "l.json: format",
+      {"LayoutWrongFormat",
+       bake("--face-layout", "{dir}/l.json"),
+       "l.json: format",
        {{"l.json", layout_with("gazebake-face-layout", "layout")}}},
       {"LayoutSyntax", bake("--face-layout", "{dir}/l.json"), "l.json:1:", {{"l.json", "{"}}},
-      {"HeadSameEyes", bake("--head", "{dir}/h.json"), "h.json: right_eye: at the same place",
+      {"HeadSameEyes",
+       bake("--head", "{dir}/h.json"),
+       "h.json: right_eye: at the same place",
        {{"h.json", head_with("-0.032,1.6", "0.032,1.6")}}},
-      {"HeadMissingField", bake("--head", "{dir}/h.json"), "h.json: head_pivot: missing",
+      {"HeadMissingField",
+       bake("--head", "{dir}/h.json"),
+       "h.json: head_pivot: missing",
        {{"h.json", head_with(R"("head_pivot":[0,1.52,0],)", "")}}},
-      {"HeadFarAway", bake("--head", "{dir}/h.json"), "h.json: head_pivot: a component is beyond ±10000",
+      {"HeadFarAway",
+       bake("--head", "{dir}/h.json"),
+       "h.json: head_pivot: a component is beyond ±10000",
        {{"h.json", head_with("[0,1.52,0]", "[0,1e300,0]")}}},
       {"HeadViewerInside",
        {"bake", "--viewer", "{dir}/v.csv", "--head", "{dir}/h.json", "--out", "{dir}/out.json"},
@@ -653,42 +864,82 @@ std::vector<Hostile> TrackCases() {
   return {
       {"PreviewMissing", preview("{dir}/none.json"), "none.json: cannot open"},
       {"PreviewSyntax", preview("{dir}/t.json"), "t.json:1:", {{"t.json", "{\"format\""}}},
-      {"PreviewWrongFormat", preview("{dir}/t.json"), "t.json: format: expected \"gazebake-track\"",
+      {"PreviewWrongFormat",
+       preview("{dir}/t.json"),
+       "t.json: format: expected \"gazebake-track\"",
        {{"t.json", TrackWith([](json& d) { d["format"] = "gazebake-model"; })}}},
-      {"PreviewVersion2", preview("{dir}/t.json"), "t.json: version: this gazebake reads tracks of version 1",
+      {"PreviewVersion2",
+       preview("{dir}/t.json"),
+       "t.json: version: this gazebake reads tracks of version 1",
        {{"t.json", TrackWith([](json& d) { d["version"] = 2; })}}},
-      {"PreviewFpsZero", preview("{dir}/t.json"), "t.json: fps: 0 is outside [1, 1000]",
+      {"PreviewFpsZero",
+       preview("{dir}/t.json"),
+       "t.json: fps: 0 is outside [1, 1000]",
        {{"t.json", TrackWith([](json& d) { d["fps"] = 0; })}}},
-      {"PreviewSeedNegative", preview("{dir}/t.json"), "t.json: seed: must not be negative",
+      {"PreviewSeedNegative",
+       preview("{dir}/t.json"),
+       "t.json: seed: must not be negative",
        {{"t.json", TrackWith([](json& d) { d["seed"] = -1; })}}},
-      {"PreviewFpsAsString", preview("{dir}/t.json"), "t.json: fps: expected a number",
+      {"PreviewFpsAsString",
+       preview("{dir}/t.json"),
+       "t.json: fps: expected a number",
        {{"t.json", TrackWith([](json& d) { d["fps"] = "30"; })}}},
-      {"PreviewHugeTime", preview("{dir}/t.json"), "t.json: frames.t[3]",
+      {"PreviewHugeTime",
+       preview("{dir}/t.json"),
+       "t.json: frames.t[3]",
        {{"t.json", TrackWith([](json& d) { d["frames"]["t"][3] = 1e16; })}}},
-      {"PreviewHugeDuration", preview("{dir}/t.json"), "t.json: duration_s: 1e+16 is outside",
+      {"PreviewHugeDuration",
+       preview("{dir}/t.json"),
+       "t.json: duration_s: 1e+16 is outside",
        {{"t.json", TrackWith([](json& d) { d["duration_s"] = 1e16; })}}},
-      {"PreviewShortArray", preview("{dir}/t.json"), "t.json: frames.blink: not as long as frames.t",
+      {"PreviewShortArray",
+       preview("{dir}/t.json"),
+       "t.json: frames.blink: not as long as frames.t",
        {{"t.json", TrackWith([](json& d) { d["frames"]["blink"].erase(0); })}}},
-      {"PreviewBlinkOutOfRange", preview("{dir}/t.json"), "t.json: frames.blink[2]: outside [0, 1]",
+      {"PreviewBlinkOutOfRange",
+       preview("{dir}/t.json"),
+       "t.json: frames.blink[2]: outside [0, 1]",
        {{"t.json", TrackWith([](json& d) { d["frames"]["blink"][2] = 7; })}}},
-      {"PreviewFrameValueNotANumber", preview("{dir}/t.json"), "t.json: frames.eye_yaw_deg[1]: expected a finite number",
+      {"PreviewFrameValueNotANumber",
+       preview("{dir}/t.json"),
+       "t.json: frames.eye_yaw_deg[1]: expected a finite number",
        {{"t.json", TrackWith([](json& d) { d["frames"]["eye_yaw_deg"][1] = "left"; })}}},
-      {"PreviewUnknownEvent", preview("{dir}/t.json"), "t.json: events[0].type: unknown event type 'wink'",
+      {"PreviewUnknownEvent",
+       preview("{dir}/t.json"),
+       "t.json: events[0].type: unknown event type 'wink'",
        {{"t.json", TrackWith([](json& d) { d["events"][0]["type"] = "wink"; })}}},
-      {"PreviewUnknownRegion", preview("{dir}/t.json"), "t.json: events[0].region: unknown region code 'EAR'",
+      {"PreviewUnknownRegion",
+       preview("{dir}/t.json"),
+       "t.json: events[0].region: unknown region code 'EAR'",
        {{"t.json", TrackWith([](json& d) { d["events"][0]["region"] = "EAR"; })}}},
-      {"PreviewEventBackwards", preview("{dir}/t.json"), "t.json: events[0].t1: is before t0",
+      {"PreviewEventBackwards",
+       preview("{dir}/t.json"),
+       "t.json: events[0].t1: is before t0",
        {{"t.json", TrackWith([](json& d) { d["events"][0]["t1"] = -5; })}}},
-      {"PreviewEventsNotAnArray", preview("{dir}/t.json"), "t.json: events: expected an array",
+      {"PreviewEventsNotAnArray",
+       preview("{dir}/t.json"),
+       "t.json: events: expected an array",
        {{"t.json", TrackWith([](json& d) { d["events"] = 3; })}}},
-      {"PreviewOutputIsTheTrack", preview("{dir}/track.json", "{dir}/track.json"), "track.json: is an input of this run"},
+      {"PreviewOutputIsTheTrack", preview("{dir}/track.json", "{dir}/track.json"),
+       "track.json: is an input of this run"},
       {"PreviewUnknownPictureKind", preview("{dir}/track.json", "{dir}/p.bmp"), "p.bmp"},
-      {"PreviewOutputIsADirectory", preview("{dir}/track.json", "{dir}/pdir.svg"), "pdir.svg: is a directory", {}, {"pdir.svg"}},
-      {"HeatmapBadRegions", {"heatmap", "{dir}/track.json", "-o", "{dir}/h.png", "--regions", "{dir}/r.json"},
-       "r.json:1:", {{"r.json", "[[["}}},
-      {"HeatmapOutputIsTheRegions", {"heatmap", "{dir}/track.json", "-o", "{dir}/r.json", "--regions", "{dir}/r.json"},
-       "r.json: is an input of this run", {{"r.json", "{}"}}},
-      {"HeatmapDeeplyNested", heatmap("{dir}/t.json"), "t.json:1:", {{"t.json", Nested(100000, "[", "]")}}},
+      {"PreviewOutputIsADirectory",
+       preview("{dir}/track.json", "{dir}/pdir.svg"),
+       "pdir.svg: is a directory",
+       {},
+       {"pdir.svg"}},
+      {"HeatmapBadRegions",
+       {"heatmap", "{dir}/track.json", "-o", "{dir}/h.png", "--regions", "{dir}/r.json"},
+       "r.json:1:",
+       {{"r.json", "[[["}}},
+      {"HeatmapOutputIsTheRegions",
+       {"heatmap", "{dir}/track.json", "-o", "{dir}/r.json", "--regions", "{dir}/r.json"},
+       "r.json: is an input of this run",
+       {{"r.json", "{}"}}},
+      {"HeatmapDeeplyNested",
+       heatmap("{dir}/t.json"),
+       "t.json:1:",
+       {{"t.json", Nested(100000, "[", "]")}}},
   };
 }
 
@@ -709,41 +960,72 @@ std::vector<Hostile> ManifestCases() {
   return {
       {"RerunMissing", rerun("{dir}/none.json"), "none.json: cannot open"},
       {"RerunSyntax", rerun("{dir}/m.json"), "m.json:1:", {{"m.json", "{\"format\":"}}},
-      {"RerunWrongFormat", rerun("{dir}/m.json"), "m.json: format: expected \"gazebake-batch-manifest\"",
+      {"RerunWrongFormat",
+       rerun("{dir}/m.json"),
+       "m.json: format: expected \"gazebake-batch-manifest\"",
        {{"m.json", ManifestWith([](json& d) { d["format"] = "x"; })}}},
-      {"RerunNoOptions", rerun("{dir}/m.json"), "m.json: options: missing",
+      {"RerunNoOptions",
+       rerun("{dir}/m.json"),
+       "m.json: options: missing",
        {{"m.json", ManifestWith([](json& d) { d.erase("options"); })}}},
-      {"RerunViewerPositionOneNumber", rerun("{dir}/m.json"),
+      {"RerunViewerPositionOneNumber",
+       rerun("{dir}/m.json"),
        "m.json: options.viewer_position: expected an array of 3 numbers",
        {{"m.json", ManifestWith([](json& d) { d["options"]["viewer_position"] = {1}; })}}},
-      {"RerunFpsAsString", rerun("{dir}/m.json"), "m.json: options.fps: expected a number",
+      {"RerunFpsAsString",
+       rerun("{dir}/m.json"),
+       "m.json: options.fps: expected a number",
        {{"m.json", ManifestWith([](json& d) { d["options"]["fps"] = "30"; })}}},
-      {"RerunBadSeeds", rerun("{dir}/m.json"), "m.json: options.seeds:",
+      {"RerunBadSeeds",
+       rerun("{dir}/m.json"),
+       "m.json: options.seeds:",
        {{"m.json", ManifestWith([](json& d) { d["options"]["seeds"] = "9-1"; })}}},
-      {"RerunReplaceAsNumber", rerun("{dir}/m.json"), "m.json: options.replace: expected true or false",
+      {"RerunReplaceAsNumber",
+       rerun("{dir}/m.json"),
+       "m.json: options.replace: expected true or false",
        {{"m.json", ManifestWith([](json& d) { d["options"]["replace"] = 1; })}}},
-      {"RerunViewerChanged", rerun("{dir}/m.json"), "still.csv has changed since the manifest was written",
-       {{"m.json", ManifestWith([](json& d) { d["options"]["viewer_hash"] = "0000000000000000"; })}}},
-      {"RerunOutIsTheManifest", {"rerun", "{dir}/m.json", "--out", "{dir}/m.json"},
-       "m.json: is an input of this run", {{"m.json", ManifestWith([](json& d) { d["options"]["seeds"] = "1"; })}}},
-      {"RerunDeeplyNested", rerun("{dir}/m.json"), "m.json:1:", {{"m.json", Nested(100000, "[", "]")}}},
-      {"MergeOutIsAnInput", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/a.json"}),
-       "a.json: is an input of this run", {{"a.json", good}, {"b.json", shard2}}},
-      {"MergeNotAShard", merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
-       "a.json: shard: missing", {{"a.json", ManifestWith([](json& d) { d.erase("shard"); })}}},
-      {"MergeShardTwice", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
-       "b.json: shard 1 given twice", {{"a.json", good}, {"b.json", good}}},
-      {"MergeShardMissing", merge({"{dir}/a.json", "--out", "{dir}/out.json"}), "shards missing: 1 of 2",
+      {"RerunViewerChanged",
+       rerun("{dir}/m.json"),
+       "still.csv has changed since the manifest was written",
+       {{"m.json",
+         ManifestWith([](json& d) { d["options"]["viewer_hash"] = "0000000000000000"; })}}},
+      {"RerunOutIsTheManifest",
+       {"rerun", "{dir}/m.json", "--out", "{dir}/m.json"},
+       "m.json: is an input of this run",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["seeds"] = "1"; })}}},
+      {"RerunDeeplyNested",
+       rerun("{dir}/m.json"),
+       "m.json:1:",
+       {{"m.json", Nested(100000, "[", "]")}}},
+      {"MergeOutIsAnInput",
+       merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/a.json"}),
+       "a.json: is an input of this run",
+       {{"a.json", good}, {"b.json", shard2}}},
+      {"MergeNotAShard",
+       merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
+       "a.json: shard: missing",
+       {{"a.json", ManifestWith([](json& d) { d.erase("shard"); })}}},
+      {"MergeShardTwice",
+       merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+       "b.json: shard 1 given twice",
+       {{"a.json", good}, {"b.json", good}}},
+      {"MergeShardMissing",
+       merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
+       "shards missing: 1 of 2",
        {{"a.json", good}}},
-      {"MergeDifferentBatches", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
-       "b.json: from a different batch", {{"a.json", good}, {"b.json", ManifestWith([](json& d) {
-         d["shard"]["index"] = 2;
-         d["options"]["fps"] = 24;
-       })}}},
-      {"MergeShardIndexAsString", merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
+      {"MergeDifferentBatches",
+       merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+       "b.json: from a different batch",
+       {{"a.json", good}, {"b.json", ManifestWith([](json& d) {
+                             d["shard"]["index"] = 2;
+                             d["options"]["fps"] = 24;
+                           })}}},
+      {"MergeShardIndexAsString",
+       merge({"{dir}/a.json", "--out", "{dir}/out.json"}),
        "a.json: shard.index: expected a whole number",
        {{"a.json", ManifestWith([](json& d) { d["shard"]["index"] = "1"; })}}},
-      {"MergeVariantsWrong", merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
+      {"MergeVariantsWrong",
+       merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/out.json"}),
        "b.json: variants: seed 2 missing or out of order",
        {{"a.json", good}, {"b.json", ManifestWith([](json& d) { d["shard"]["index"] = 2; })}}},
   };
@@ -756,35 +1038,50 @@ std::vector<Hostile> OutputSafetyCases() {
        "still.csv: is an input of this run"},
       {"BakeOutputIsTheViewerByAnotherName",
        {"bake", "--viewer", "{dir}/walk.json", "--out", "{dir}/./sub/../walk.json"},
-       "is an input of this run", {}, {"sub"}},
+       "is an input of this run",
+       {},
+       {"sub"}},
       {"BakeOutputIsTheModel",
        {"bake", "--viewer", "{dir}/still.csv", "--model", "{dir}/m.json", "--out", "{dir}/m.json"},
        "m.json: is an input of this run",
        {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 0.1,")}}},
-      {"BakeOutputIsADirectory", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/d.json"},
-       "d.json: is a directory", {}, {"d.json"}},
-      {"BakeOutputIsAFifo", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/p.json"},
-       "p.json: exists and is not a regular file", {}, {}, {"p.json"}},
-      {"BakeWrongOutputKind", {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/out.txt"},
+      {"BakeOutputIsADirectory",
+       {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/d.json"},
+       "d.json: is a directory",
+       {},
+       {"d.json"}},
+      {"BakeOutputIsAFifo",
+       {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/p.json"},
+       "p.json: exists and is not a regular file",
+       {},
+       {},
+       {"p.json"}},
+      {"BakeWrongOutputKind",
+       {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/out.txt"},
        "the output must be a track (.json)"},
       {"BakeFailsOverAnExistingOutput",
-       {"bake", "--viewer", "{dir}/still.csv", "--fps", "0", "--out", "{dir}/keep.json"}, "--fps: 0"},
+       {"bake", "--viewer", "{dir}/still.csv", "--fps", "0", "--out", "{dir}/keep.json"},
+       "--fps: 0"},
       {"GltfOutputIntoADirectory",
        {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--duration", "1",
         "--out", "{dir}/elsewhere/out.gltf"},
        "c.gltf",
-       {{"c.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"uri":"../escape.bin","byteLength":4}]})"},
+       {{"c.gltf",
+         R"({"asset":{"version":"2.0"},"buffers":[{"uri":"../escape.bin","byteLength":4}]})"},
         {"escape.bin", "abcd"}},
        {"elsewhere"}},
       {"BatchLateVariantIsADirectory",
        {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1-3", "--out",
         "{dir}/take_{seed}.json"},
-       "take_3.json: is a directory", {{"take_1.json", "an older take that must survive\n"}},
+       "take_3.json: is a directory",
+       {{"take_1.json", "an older take that must survive\n"}},
        {"take_3.json"}},
       {"BatchManifestIsADirectory",
        {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1-2", "--out",
         "{dir}/take_{seed}.json", "--manifest", "{dir}/mdir"},
-       "mdir: is a directory", {}, {"mdir"}},
+       "mdir: is a directory",
+       {},
+       {"mdir"}},
       {"BatchOutputIsTheViewer",
        {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1", "--out",
         "{dir}/still.csv"},
@@ -794,41 +1091,60 @@ std::vector<Hostile> OutputSafetyCases() {
         "{dir}/t_{seed}.json", "--manifest", "{dir}/still.csv"},
        "still.csv: is an input of this run"},
       {"FitOutputIsTheInput", {"fit", "{dir}/fix.csv", "-o", "{dir}/fix.csv"}, "fix.csv"},
-      {"FitOutputNotJson", {"fit", "{dir}/fix.csv", "-o", "{dir}/m.txt"}, "m.txt: the model file must end in .json"},
-      {"FitOutputIsTheInputJson", {"fit", "{dir}/track.json", "-o", "{dir}/track.json"},
+      {"FitOutputNotJson",
+       {"fit", "{dir}/fix.csv", "-o", "{dir}/m.txt"},
+       "m.txt: the model file must end in .json"},
+      {"FitOutputIsTheInputJson",
+       {"fit", "{dir}/track.json", "-o", "{dir}/track.json"},
        "track.json: is an input of this run"},
-      {"FitBadHeader", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:1: expected the header",
+      {"FitBadHeader",
+       {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"},
+       "f.csv:1: expected the header",
        {{"f.csv", "who,when\n"}}},
-      {"FitBackwardsFixation", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:2: t1 is before t0",
+      {"FitBackwardsFixation",
+       {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"},
+       "f.csv:2: t1 is before t0",
        {{"f.csv", "session,t0,t1,region\na,1,0.5,PLE\n"}}},
-      {"FitUnknownRegion", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:2: column region: unknown region code 'EAR'",
+      {"FitUnknownRegion",
+       {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"},
+       "f.csv:2: column region: unknown region code 'EAR'",
        {{"f.csv", "session,t0,t1,region\na,0,0.5,EAR\n"}}},
-      {"FitSamplesBackwards", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"}, "s.csv:3: time does not increase",
+      {"FitSamplesBackwards",
+       {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"},
+       "s.csv:3: time does not increase",
        {{"s.csv", "session,t,x,y\na,1,0,0\na,0.5,0,0\n"}}},
-      {"FitSamplesTooDense", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"}, "more than 1000 samples within --min-fixation",
-       {{"s.csv", [] {
+      {"FitSamplesTooDense",
+       {"fit", "{dir}/s.csv", "-o", "{dir}/m.json"},
+       "more than 1000 samples within --min-fixation",
+       {{"s.csv",
+         [] {
            std::string text = "session,t,x,y\n";
            for (int i = 0; i < 3000; ++i) text += "a," + std::to_string(i * 1e-5) + ",0,0\n";
            return text;
          }()}}},
-      {"FitBootstrapTooMuchWork", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json", "--bootstrap", "100000", "--smoothing", "1"},
+      {"FitBootstrapTooMuchWork",
+       {"fit", "{dir}/f.csv", "-o", "{dir}/m.json", "--bootstrap", "100000", "--smoothing", "1"},
        "--bootstrap: 100000 resamples of 3000 fixations",
-       {{"f.csv", [] {
+       {{"f.csv",
+         [] {
            std::string text = "session,t0,t1,region\n";
            for (int i = 0; i < 3000; ++i)
-             text += "a," + std::to_string(i) + "," + std::to_string(i + 0.5) + (i % 2 ? ",PLE\n" : ",PRE\n");
+             text += "a," + std::to_string(i) + "," + std::to_string(i + 0.5) +
+                     (i % 2 ? ",PLE\n" : ",PRE\n");
            return text;
          }()}}},
-      {"FitDeeplyNestedRegions", {"fit", "{dir}/s.csv", "-o", "{dir}/m.json", "--regions", "{dir}/r.json"},
-       "r.json:1:", {{"s.csv", "session,t,x,y\na,0,0,0\n"}, {"r.json", Nested(100000, "[", "]")}}},
+      {"FitDeeplyNestedRegions",
+       {"fit", "{dir}/s.csv", "-o", "{dir}/m.json", "--regions", "{dir}/r.json"},
+       "r.json:1:",
+       {{"s.csv", "session,t,x,y\na,0,0,0\n"}, {"r.json", Nested(100000, "[", "]")}}},
   };
 }
 
 std::vector<Hostile> AllCases() {
   std::vector<Hostile> all;
-  for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
-                     RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
-                     OutputSafetyCases()}) {
+  for (auto group :
+       {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(), RigCases(),
+        ModelAndLayoutCases(), TrackCases(), ManifestCases(), OutputSafetyCases()}) {
     all.insert(all.end(), group.begin(), group.end());
   }
   return all;
@@ -855,7 +1171,8 @@ TEST_P(HostileInput, ExitsWithTwoOneLineNamingTheProblemAndChangesNoFile) {
   const TempDir dir;
   const std::string root = dir.Path("");
   WriteCommonFiles(dir);
-  for (const std::string& folder : c.directories) std::filesystem::create_directories(dir.Path(folder));
+  for (const std::string& folder : c.directories)
+    std::filesystem::create_directories(dir.Path(folder));
   for (const std::string& fifo : c.fifos) ASSERT_EQ(mkfifo(dir.Path(fifo).c_str(), 0644), 0);
   for (const auto& [name, content] : c.files) dir.Write(name, ReplaceDir(content, root));
   const auto before = Snapshot(root);

@@ -1,19 +1,36 @@
 #!/usr/bin/env bash
-# All tests: install what is missing, check formatting, build with Clang (whose
-# outputs the tests compare with GCC's), build with GCC and run ctest, then again
-# under AddressSanitizer and UndefinedBehaviorSanitizer.
+# All tests, as CI runs them (.ci/run): install what is missing; check formatting;
+# build gazebake as users do (Release and Debug, GCC and Clang); build with GCC
+# and run ctest (with the Clang build's outputs compared byte for byte); run
+# clang-tidy; build and run ctest again under AddressSanitizer and
+# UndefinedBehaviorSanitizer; then run every fuzz target for a bounded time.
+# Warnings are errors in every build here (GAZEBAKE_WERROR), never for users.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh --test
+export LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt:print_suppressions=0"
+werror=-DGAZEBAKE_WERROR=ON
+only_cli=(--target gazebake -DGAZEBAKE_BUILD_TESTS=OFF -DGAZEBAKE_BUILD_BENCHMARKS=OFF)
+
 echo "== clang-format"
 git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
-echo "== build gazebake with Clang, to compare its outputs with GCC's"
-CXX=clang++ tools/build.sh build-clang --target gazebake \
-  -DGAZEBAKE_BUILD_TESTS=OFF -DGAZEBAKE_BUILD_BENCHMARKS=OFF
-echo "== build (GCC) and test"
-tools/build.sh build -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake"
+
+echo "== build gazebake as users do: Release and Debug, Clang and GCC"
+CXX=clang++ tools/build.sh build-clang "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
+CXX=clang++ tools/build.sh build-clang-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
+CXX=g++ tools/build.sh build-gcc-release "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
+CXX=g++ tools/build.sh build-gcc-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
+
+echo "== build (GCC, RelWithDebInfo) and test"
+CXX=g++ tools/build.sh build $werror -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+
+echo "== clang-tidy"
+tools/tidy.sh build
+
 echo "== build and test with sanitizers"
-tools/build.sh build-sanitize -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
-LSAN_OPTIONS="suppressions=$PWD/tools/lsan-suppressions.txt:print_suppressions=0" \
-  ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+CXX=g++ tools/build.sh build-sanitize $werror -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+
+echo "== fuzz every reader (Clang, libFuzzer, ASan + UBSan)"
+tools/fuzz.sh "${GAZEBAKE_FUZZ_SECONDS:-15}"

@@ -57,7 +57,7 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
   if (fs::equivalent(from_dir, to_dir, error)) return Status::Ok();
   for (const std::string& uri : ExternalResourceUris(character)) {
     if (uri.find("..") != std::string::npos || (!uri.empty() && uri[0] == '/') ||
-        uri.find("%") != std::string::npos) {
+        uri.find('%') != std::string::npos) {
       return Status::Error(character.path + ": cannot copy the resource '" + uri +
                            "' beside the output; write the output next to the input");
     }
@@ -127,14 +127,13 @@ Status CheckBakeSettings(const BakeOptions& options) {
   if (!std::isfinite(options.fps) || options.fps < 1.0 || options.fps > 1000.0) {
     return Status::Error("--fps: " + FormatSetting(options.fps) + " is outside [1, 1000]");
   }
-  if (options.start_s && (!std::isfinite(*options.start_s) ||
-                          std::fabs(*options.start_s) > kMaxAbsoluteTimeS)) {
+  if (options.start_s &&
+      (!std::isfinite(*options.start_s) || std::fabs(*options.start_s) > kMaxAbsoluteTimeS)) {
     return Status::Error("--start: " + FormatSetting(*options.start_s) +
                          " is outside [-1e6, 1e6] s");
   }
-  if (options.duration_s &&
-      (!std::isfinite(*options.duration_s) || *options.duration_s <= 0.0 ||
-       *options.duration_s > kMaxBakeDurationS)) {
+  if (options.duration_s && (!std::isfinite(*options.duration_s) || *options.duration_s <= 0.0 ||
+                             *options.duration_s > kMaxBakeDurationS)) {
     return Status::Error("--duration: " + FormatSetting(*options.duration_s) +
                          " is outside (0, 86400] s");
   }

@@ -373,22 +373,21 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   BakeOptions& bake = options.bake;
   std::string convention;
   double start_s = 0.0, duration_s = 0.0;
-  for (const auto& [key, out] :
-       {std::pair<const char*, std::string*>{"viewer", &bake.viewer_path},
-        {"viewer_convention", &convention},
-        {"viewer_node", &bake.viewer.node},
-        {"viewer_animation", &bake.viewer.animation},
-        {"viewer_hash", &result.viewer_hash},
-        {"model", &bake.model},
-        {"model_hash", &result.model_hash},
-        {"face_layout", &bake.face_layout_path},
-        {"character", &bake.character_path},
-        {"character_hash", &result.character_hash},
-        {"rig", &bake.rig_path},
-        {"animation_name", &bake.animation_name},
-        {"out", &bake.out_path},
-        {"seeds", &options.seeds},
-        {"single_file", &options.single_file}}) {
+  for (const auto& [key, out] : {std::pair<const char*, std::string*>{"viewer", &bake.viewer_path},
+                                 {"viewer_convention", &convention},
+                                 {"viewer_node", &bake.viewer.node},
+                                 {"viewer_animation", &bake.viewer.animation},
+                                 {"viewer_hash", &result.viewer_hash},
+                                 {"model", &bake.model},
+                                 {"model_hash", &result.model_hash},
+                                 {"face_layout", &bake.face_layout_path},
+                                 {"character", &bake.character_path},
+                                 {"character_hash", &result.character_hash},
+                                 {"rig", &bake.rig_path},
+                                 {"animation_name", &bake.animation_name},
+                                 {"out", &bake.out_path},
+                                 {"seeds", &options.seeds},
+                                 {"single_file", &options.single_file}}) {
     if (Status s = o.String(key, *out, true); !s.ok()) return s;
   }
   if (convention != "gazebake" && convention != "unity") {
@@ -485,7 +484,8 @@ Status MergeManifests(const std::vector<std::string>& shard_manifests,
     if (!text.ok()) return text.status();
     Result<ParsedManifest> manifest = ParseManifestJson(text.value(), path);
     if (!manifest.ok()) return manifest.status();
-    if (!manifest.value().shard) return Status::Error(path + ": shard: missing (not a shard's manifest)");
+    if (!manifest.value().shard)
+      return Status::Error(path + ": shard: missing (not a shard's manifest)");
     Result<ordered_json> ordered = ParseOrderedJsonText(text.value(), path);
     if (!ordered.ok()) return ordered.status();
     parts.push_back(std::move(ordered).value());
@@ -509,7 +509,8 @@ Status MergeManifests(const std::vector<std::string>& shard_manifests,
   }
   // Variant i of the whole batch is variant i / N of shard (i mod N) + 1.
   Result<std::vector<uint64_t>> seeds = ParseSeeds(parsed[0].options.seeds);
-  if (!seeds.ok()) return Status::Error(shard_manifests[0] + ": options.seeds: " + seeds.status().message());
+  if (!seeds.ok())
+    return Status::Error(shard_manifests[0] + ": options.seeds: " + seeds.status().message());
   ordered_json merged = parts[0];
   merged.erase("shard");
   merged["variants"] = ordered_json::array();

@@ -128,9 +128,9 @@ Result<std::vector<RawSession>> ParseGazeSampleCsv(const std::string& text,
                       const char* names[] = {"t", "x", "y"};
                       double* targets[] = {&sample.t, &sample.x, &sample.y};
                       for (int i = 0; i < 3; ++i) {
-                        if (!ParseNumber(f[size_t(i + 1)], *targets[i])) {
+                        if (!ParseNumber(f[size_t(i) + 1], *targets[i])) {
                           return Status::Error(where + ": column " + names[i] + ": '" +
-                                               std::string(f[size_t(i + 1)]) + "' is not a number");
+                                               std::string(f[size_t(i) + 1]) + "' is not a number");
                         }
                       }
                       RawSession& session = SessionNamed(sessions, index, std::string(f[0]));
@@ -215,8 +215,7 @@ Result<DetectionResult> DetectFixations(const std::vector<RawSession>& sessions,
 
 Result<FitResult> FitModel(const std::vector<Session>& sessions, const FitOptions& options) {
   if (sessions.empty()) return Status::Error("no sessions to fit");
-  if (!(options.smoothing >= 0.0) || !std::isfinite(options.smoothing) ||
-      options.smoothing > 1e6) {
+  if (!(options.smoothing >= 0.0) || !std::isfinite(options.smoothing) || options.smoothing > 1e6) {
     return Status::Error("--smoothing: must be within [0, 1e6]");
   }
   if (options.bootstrap < 0 || options.bootstrap > kMaxBootstrap) {

@@ -82,8 +82,8 @@ Status CheckNodeJson(const ordered_json& document, const std::string& path) {
     for (const char* key : {"translation", "rotation", "scale", "matrix", "weights"}) {
       const auto it = node.find(key);
       if (it == node.end()) continue;
-      if (!it->is_array() ||
-          !std::all_of(it->begin(), it->end(), [](const ordered_json& v) { return v.is_number(); })) {
+      if (!it->is_array() || !std::all_of(it->begin(), it->end(),
+                                          [](const ordered_json& v) { return v.is_number(); })) {
         return Status::Error(field + "." + key + ": expected an array of numbers");
       }
     }
@@ -226,8 +226,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
       if (names.ArrayLen() > size_t(info.target_count)) {
         return Status::Error(path + ": meshes[" + std::to_string(character.meshes.size()) +
                              "].extras.targetNames: " + std::to_string(names.ArrayLen()) +
-                             " names for " + std::to_string(info.target_count) +
-                             " morph targets");
+                             " names for " + std::to_string(info.target_count) + " morph targets");
       }
       for (size_t i = 0; i < names.ArrayLen(); ++i) {
         info.target_names.push_back(
@@ -334,9 +333,7 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
         const double weight = bind.contains("weight") && bind["weight"].is_number()
                                   ? bind["weight"].get<double>()
                                   : 1.0;
-        const int index = SmallIndex(bind["index"])
-                              ? bind["index"].get<int>()
-                              : -1;
+        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
         const std::string field = "extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds";
         if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
           detection.problems.push_back(s.message());
@@ -379,12 +376,8 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
         const double weight = bind.contains("weight") && bind["weight"].is_number()
                                   ? bind["weight"].get<double>() / 100.0
                                   : 1.0;
-        const int mesh = SmallIndex(bind["mesh"])
-                             ? bind["mesh"].get<int>()
-                             : -1;
-        const int index = SmallIndex(bind["index"])
-                              ? bind["index"].get<int>()
-                              : -1;
+        const int mesh = SmallIndex(bind["mesh"]) ? bind["mesh"].get<int>() : -1;
+        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
         const std::string field = "extensions.VRM.blendShapeMaster.blendShapeGroups (blink)";
         if (mesh < 0 || size_t(mesh) >= character.meshes.size()) {
           detection.problems.push_back(character.path + ": " + field + ": mesh " +

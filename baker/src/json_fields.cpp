@@ -19,7 +19,8 @@ std::string FormatNumber(double value) {
 // 1-based line and column of byte `offset` in `text`.
 std::string LineColumn(std::string_view text, size_t offset) {
   offset = std::min(offset, text.size());
-  const size_t line = 1 + static_cast<size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+  const size_t line =
+      1 + static_cast<size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
   const size_t line_start = offset == 0 ? std::string_view::npos : text.rfind('\n', offset - 1);
   const size_t column = line_start == std::string_view::npos ? offset + 1 : offset - line_start;
   return std::to_string(line) + ":" + std::to_string(column);

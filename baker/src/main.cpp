@@ -26,8 +26,7 @@ constexpr int kExitBadInput = 2;
 
 // One line: newlines in a message (e.g. from a library) become "; ".
 std::string OneLine(std::string message) {
-  while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
-    message.pop_back();
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
   for (size_t at = message.find('\n'); at != std::string::npos; at = message.find('\n', at)) {
     message.replace(at, 1, "; ");
   }
@@ -63,8 +62,8 @@ CLI::Validator WholeNumber(uint64_t low, uint64_t high) {
                  std::to_string(high);
         }
         if (result.ec == std::errc::result_out_of_range || value < low || value > high) {
-          return "'" + text + "' is outside [" + std::to_string(low) + ", " +
-                 std::to_string(high) + "]";
+          return "'" + text + "' is outside [" + std::to_string(low) + ", " + std::to_string(high) +
+                 "]";
         }
         return "";
       },

@@ -263,7 +263,7 @@ Status WritePreview(const LoadedTrack& loaded, const std::string& out_path) {
 
 HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded) {
   HeatmapGrid grid;
-  grid.seconds.assign(size_t(grid.width * grid.height), 0.0);
+  grid.seconds.assign(size_t(grid.width) * size_t(grid.height), 0.0);
   const TrackFrames& f = loaded.track.frames;
   const double dt = 1.0 / loaded.header.fps;
   for (size_t i = 0; i < f.size(); ++i) {
@@ -271,7 +271,7 @@ HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded) {
     const int cx = int(std::floor((f.gaze_face_x[i] - grid.x0) / grid.cell));
     const int cy = int(std::floor((f.gaze_face_y[i] - grid.y0) / grid.cell));
     if (cx < 0 || cy < 0 || cx >= grid.width || cy >= grid.height) continue;
-    grid.seconds[size_t(cy * grid.width + cx)] += dt;
+    grid.seconds[size_t(cy) * size_t(grid.width) + size_t(cx)] += dt;
   }
   return grid;
 }
@@ -309,9 +309,10 @@ Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
           const int sx = horizontal ? x + k : x;
           const int sy = horizontal ? y : y + k;
           if (sx < 0 || sy < 0 || sx >= grid.width || sy >= grid.height) continue;
-          sum += kernel[size_t(k + radius)] * in[size_t(sy * grid.width + sx)];
+          sum +=
+              kernel[size_t(k) + size_t(radius)] * in[size_t(sy) * size_t(grid.width) + size_t(sx)];
         }
-        out[size_t(y * grid.width + x)] = sum;
+        out[size_t(y) * size_t(grid.width) + size_t(x)] = sum;
       }
     }
     return out;
@@ -349,7 +350,7 @@ Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
     // Heat: colour from transparent blue through yellow to red.
     for (int y = 0; y < grid.height; ++y) {
       for (int x = 0; x < grid.width; ++x) {
-        const double v = smooth[size_t(y * grid.width + x)] / peak;
+        const double v = smooth[size_t(y) * size_t(grid.width) + size_t(x)] / peak;
         if (v < 0.01) continue;
         const double r = std::clamp(2.0 * v, 0.0, 1.0);
         const double g = std::clamp(v < 0.5 ? 2.0 * v : 2.0 - 2.0 * v, 0.0, 1.0);

@@ -71,16 +71,16 @@ class ModelChecker {
   Status BufferViews() const {
     for (size_t i = 0; i < model_.bufferViews.size(); ++i) {
       const tinygltf::BufferView& view = model_.bufferViews[i];
-      if (Status s = Index(Field("bufferViews", i, "buffer"), view.buffer, model_.buffers.size(),
-                           false);
+      if (Status s =
+              Index(Field("bufferViews", i, "buffer"), view.buffer, model_.buffers.size(), false);
           !s.ok())
         return s;
       const size_t size = model_.buffers[size_t(view.buffer)].data.size();
       if (view.byteLength == 0) return Error(Field("bufferViews", i, "byteLength"), "is 0");
       if (view.byteOffset > size || view.byteLength > size - view.byteOffset) {
-        return Error(Field("bufferViews", i, "byteLength"),
-                     "runs past the end of buffer " + std::to_string(view.buffer) + " (" +
-                         std::to_string(size) + " bytes)");
+        return Error(Field("bufferViews", i, "byteLength"), "runs past the end of buffer " +
+                                                                std::to_string(view.buffer) + " (" +
+                                                                std::to_string(size) + " bytes)");
       }
       if (view.byteStride != 0 &&
           (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
@@ -152,9 +152,9 @@ class ModelChecker {
                             size_t(index_size), size_t(index_size));
             !s.ok())
           return s;
-        if (Status s = Fits(field + ".values", sparse.values.bufferView,
-                            size_t(sparse.values.byteOffset), size_t(sparse.count), element,
-                            element);
+        if (Status s =
+                Fits(field + ".values", sparse.values.bufferView, size_t(sparse.values.byteOffset),
+                     size_t(sparse.count), element, element);
             !s.ok())
           return s;
       }
@@ -168,11 +168,10 @@ class ModelChecker {
       size_t targets = 0;
       for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         const tinygltf::Primitive& primitive = mesh.primitives[p];
-        const std::string field =
-            Field("meshes", m, "") + "." + Field("primitives", p, "");
+        const std::string field = Field("meshes", m, "") + "." + Field("primitives", p, "");
         for (const auto& [name, accessor] : primitive.attributes) {
-          if (Status s = Index(field + ".attributes." + name, accessor, model_.accessors.size(),
-                               false);
+          if (Status s =
+                  Index(field + ".attributes." + name, accessor, model_.accessors.size(), false);
               !s.ok())
             return s;
         }
@@ -197,9 +196,9 @@ class ModelChecker {
         targets = primitive.targets.size();
       }
       if (!mesh.weights.empty() && mesh.weights.size() != targets) {
-        return Error(Field("meshes", m, "weights"),
-                     std::to_string(mesh.weights.size()) + " weights for " +
-                         std::to_string(targets) + " morph targets");
+        return Error(Field("meshes", m, "weights"), std::to_string(mesh.weights.size()) +
+                                                        " weights for " + std::to_string(targets) +
+                                                        " morph targets");
       }
       for (double w : mesh.weights) {
         if (!std::isfinite(w)) return Error(Field("meshes", m, "weights"), "not finite");
@@ -246,10 +245,9 @@ class ModelChecker {
         if (node.rotation.size() != 4) {
           return Error(Field("nodes", n, "rotation"), "expected 4 numbers [x, y, z, w]");
         }
-        const double norm = std::sqrt(node.rotation[0] * node.rotation[0] +
-                                      node.rotation[1] * node.rotation[1] +
-                                      node.rotation[2] * node.rotation[2] +
-                                      node.rotation[3] * node.rotation[3]);
+        const double norm =
+            std::sqrt(node.rotation[0] * node.rotation[0] + node.rotation[1] * node.rotation[1] +
+                      node.rotation[2] * node.rotation[2] + node.rotation[3] * node.rotation[3]);
         if (std::fabs(norm - 1.0) > 1e-3) {
           return Error(Field("nodes", n, "rotation"),
                        "not a unit quaternion (length " + std::to_string(norm) + ")");
@@ -264,9 +262,9 @@ class ModelChecker {
         const tinygltf::Mesh& mesh = model_.meshes[size_t(node.mesh)];
         const size_t targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
         if (node.weights.size() != targets) {
-          return Error(Field("nodes", n, "weights"),
-                       std::to_string(node.weights.size()) + " weights for " +
-                           std::to_string(targets) + " morph targets");
+          return Error(Field("nodes", n, "weights"), std::to_string(node.weights.size()) +
+                                                         " weights for " + std::to_string(targets) +
+                                                         " morph targets");
         }
       }
     }
@@ -277,8 +275,8 @@ class ModelChecker {
     for (size_t k = 0; k < model_.skins.size(); ++k) {
       const tinygltf::Skin& skin = model_.skins[k];
       for (size_t j = 0; j < skin.joints.size(); ++j) {
-        if (Status s = Index(Field("skins", k, "joints[" + std::to_string(j) + "]"),
-                             skin.joints[j], model_.nodes.size(), false);
+        if (Status s = Index(Field("skins", k, "joints[" + std::to_string(j) + "]"), skin.joints[j],
+                             model_.nodes.size(), false);
             !s.ok())
           return s;
       }
@@ -304,8 +302,8 @@ class ModelChecker {
             !s.ok())
           return s;
         // A channel without a node is allowed when an extension targets something else.
-        if (Status s = Index(field + "." + Field("channels", c, "target.node"),
-                             channel.target_node, model_.nodes.size(), true);
+        if (Status s = Index(field + "." + Field("channels", c, "target.node"), channel.target_node,
+                             model_.nodes.size(), true);
             !s.ok())
           return s;
       }
@@ -374,8 +372,8 @@ std::string_view GltfJsonText(const std::string& bytes, bool glb) {
   if (!glb) return bytes;
   if (bytes.size() < 20) return {};
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
-  const size_t length = size_t(p[12]) | (size_t(p[13]) << 8) | (size_t(p[14]) << 16) |
-                        (size_t(p[15]) << 24);
+  const size_t length =
+      size_t(p[12]) | (size_t(p[13]) << 8) | (size_t(p[14]) << 16) | (size_t(p[15]) << 24);
   return std::string_view(bytes).substr(20, length);
 }
 
@@ -433,7 +431,7 @@ Eigen::Affine3d NodeLocalTransform(const tinygltf::Node& node, const NodeTrs* tr
   if (node.matrix.size() == 16) {
     Eigen::Matrix4d m;
     for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) m(r, c) = node.matrix[size_t(c * 4 + r)];
+      for (int c = 0; c < 4; ++c) m(r, c) = node.matrix[size_t(c) * 4 + size_t(r)];
     }
     transform.matrix() = m;
     return transform;

@@ -217,8 +217,8 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
   if (Status s = root.String("model_hash", header.model_hash, false); !s.ok()) return s;
   if (Status s = root.String("viewer_hash", header.viewer_hash, false); !s.ok()) return s;
   if (Status s = root.NumberIn("fps", header.fps, 1.0, 1000.0, true); !s.ok()) return s;
-  if (Status s = root.NumberIn("start_s", header.start_s, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS,
-                               true);
+  if (Status s =
+          root.NumberIn("start_s", header.start_s, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
       !s.ok())
     return s;
   if (Status s = root.NumberIn("duration_s", header.duration_s, 0.0, kMaxBakeDurationS, true);
@@ -266,8 +266,7 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
       return Status::Error(source + ": " + at + ": times do not increase");
     }
     if (!(f.blink[i] >= 0.0 && f.blink[i] <= 1.0)) {
-      return Status::Error(source + ": frames.blink[" + std::to_string(i) +
-                           "]: outside [0, 1]");
+      return Status::Error(source + ": frames.blink[" + std::to_string(i) + "]: outside [0, 1]");
     }
     for (const auto& [name, values] : arrays) {
       if (std::fabs((*values)[i]) > kMaxAbsoluteTimeS) {

@@ -86,9 +86,9 @@ Status ValidateSequence(const SequenceModel& sequence) {
           !s.ok()) {
         return s;
       }
-      if (Status s = CheckRange("sequence.interval_max_s", sequence.random_interval_max_s,
-                                std::max(sequence.random_interval_min_s, kMinMeanFixationS),
-                                3600.0);
+      if (Status s =
+              CheckRange("sequence.interval_max_s", sequence.random_interval_max_s,
+                         std::max(sequence.random_interval_min_s, kMinMeanFixationS), 3600.0);
           !s.ok()) {
         return s;
       }

@@ -478,17 +478,17 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   if (frames > double(kMaxBakeFrames)) {
     return Status::Error("duration: " + Seconds(settings.duration_s) + " at " +
                          std::to_string(settings.fps) + " fps is " + std::to_string(frames) +
-                         " frames, more than one bake may have (" +
-                         std::to_string(kMaxBakeFrames) + "; split it with --start/--duration)");
+                         " frames, more than one bake may have (" + std::to_string(kMaxBakeFrames) +
+                         "; split it with --start/--duration)");
   }
   if (settings.duration_s * settings.simulation_rate_hz > 1e9) {
     return Status::Error("duration: too long to simulate (more than 1e9 steps)");
   }
   // The viewer must stay clear of the character's eyes: from inside the head
   // every direction is as good as any other.
-  const Vec3 eyes = character.head_pivot +
-                    character.body_rotation *
-                        (0.5 * (character.left_eye_offset + character.right_eye_offset));
+  const Vec3 eyes =
+      character.head_pivot +
+      character.body_rotation * (0.5 * (character.left_eye_offset + character.right_eye_offset));
   const double end_s = settings.start_s + settings.duration_s;
   auto too_close = [&](double t) {
     return (viewer.Sample(t).position - eyes).norm() < kMinViewerDistanceM;

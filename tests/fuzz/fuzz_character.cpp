@@ -27,8 +27,8 @@ gazebake::TrackFrames ShortFrames() {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   const bool glb = bytes.rfind("glTF", 0) == 0;
-  const auto character =
-      gazebake::io::ParseGltfCharacter(bytes, glb ? "/nonexistent/fuzz.glb" : "/nonexistent/fuzz.gltf");
+  const auto character = gazebake::io::ParseGltfCharacter(
+      bytes, glb ? "/nonexistent/fuzz.glb" : "/nonexistent/fuzz.gltf");
   if (!character.ok()) return 0;
   const gazebake::io::RigDetection detection = gazebake::io::DetectRig(character.value());
   if (!detection.problems.empty()) return 0;

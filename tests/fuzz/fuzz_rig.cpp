@@ -11,7 +11,8 @@ namespace {
 
 const gazebake::io::GltfCharacter& DemoCharacter() {
   static const gazebake::io::GltfCharacter character = [] {
-    auto loaded = gazebake::io::LoadGltfCharacter(GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb");
+    auto loaded =
+        gazebake::io::LoadGltfCharacter(GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb");
     if (!loaded.ok()) std::abort();  // the fuzzer's own fixture is missing: a setup error
     return std::move(loaded).value();
   }();
@@ -27,8 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gazebake::TrackFrames frames;
   frames.t = {0.0, 0.5};
   frames.blink = {0.0, 1.0};
-  frames.left_eye_rotation = frames.right_eye_rotation = frames.head_rotation = {
-      gazebake::Quat::Identity(), gazebake::Quat::Identity()};
+  frames.left_eye_rotation = frames.right_eye_rotation =
+      frames.head_rotation = {gazebake::Quat::Identity(), gazebake::Quat::Identity()};
   (void)gazebake::io::CharacterHeadFromRig(DemoCharacter(), rig.value());
   (void)gazebake::io::BakeGazeAnimation(DemoCharacter(), rig.value(), frames, {});
   return 0;

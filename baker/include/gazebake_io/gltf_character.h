@@ -25,8 +25,8 @@ struct GltfNodeInfo {
   std::string name;
   int parent = -1;
   int mesh = -1;
-  Vec3 rest_position;  // world
-  Quat rest_rotation;  // world, rotation part
+  Vec3 rest_position;           // world
+  Quat rest_rotation;           // world, rotation part
   std::vector<double> weights;  // the node's own morph weights (empty: the mesh's)
 };
 

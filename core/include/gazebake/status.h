@@ -7,7 +7,7 @@
 
 namespace gazebake {
 
-class Status {
+class [[nodiscard]] Status {
  public:
   static Status Ok() { return Status(); }
   static Status Error(std::string message) { return Status(std::move(message)); }
@@ -26,7 +26,7 @@ class Status {
 };
 
 template <typename T>
-class Result {
+class [[nodiscard]] Result {
  public:
   Result(T value)
       : value_(std::move(value)), status_(Status::Ok()) {}  // NOLINT: implicit by design
