@@ -140,6 +140,41 @@ BENCHMARK(BM_Batch1000Variants60s)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
+// The same variants into the demo character, as separate GLBs or as named
+// animations of one GLB (--single-file), on 2 threads, for 100, 1,000 and 3,000
+// variants: the single file must cost no more than the separate files, and both
+// must grow linearly. Args: {variants, 0 separate / 1 single file}.
+void BM_BatchSingleFileVsSeparate(benchmark::State& state) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "gazebake-bench/single";
+  std::filesystem::create_directories(dir);
+  const int64_t variants = state.range(0);
+  io::BatchOptions options;
+  options.bake.viewer_path = TenMinuteCsv();
+  options.bake.fps = 60;
+  options.bake.duration_s = 60;
+  options.bake.character_path = GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb";
+  if (state.range(1) == 1) {
+    options.single_file = (dir / "all.glb").string();
+  } else {
+    options.bake.out_path = (dir / "v_{seed}.glb").string();
+  }
+  options.seeds = "0-" + std::to_string(variants - 1);
+  options.jobs = 2;
+  for (auto _ : state) {
+    const auto summary = io::RunBatchJob(options, nullptr);
+    if (!summary.ok()) state.SkipWithError(summary.status().message().c_str());
+  }
+  state.counters["variants_per_s"] = benchmark::Counter(
+      double(variants) * double(state.iterations()), benchmark::Counter::kIsRate);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_BatchSingleFileVsSeparate)
+    ->ArgsProduct({{100, 1000, 3000}, {0, 1}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

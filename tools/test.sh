@@ -15,9 +15,10 @@ only_cli=(--target gazebake -DGAZEBAKE_BUILD_TESTS=OFF -DGAZEBAKE_BUILD_BENCHMAR
 echo "== clang-format"
 git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
 
-echo "== build gazebake as users do: Release and Debug, Clang and GCC"
+echo "== build gazebake as users do: Release, Debug and RelWithDebInfo, Clang and GCC"
 CXX=clang++ tools/build.sh build-clang "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
 CXX=clang++ tools/build.sh build-clang-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
+CXX=clang++ tools/build.sh build-clang-relwithdebinfo "${only_cli[@]}" $werror
 CXX=g++ tools/build.sh build-gcc-release "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
 CXX=g++ tools/build.sh build-gcc-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
 
