@@ -1,10 +1,15 @@
 find_package(GTest REQUIRED)
 # Another build's gazebake (e.g. by Clang) to compare outputs with; empty: skipped.
 set(GAZEBAKE_REFERENCE_CLI "" CACHE FILEPATH "gazebake built by another compiler")
+# Chroots with newer Blenders (tools/blender-chroots.sh), ';'-separated; empty:
+# the add-on is tested in this machine's Blender only.
+set(GAZEBAKE_BLENDER_CHROOTS "" CACHE STRING "Chroots with other Blenders for the add-on tests")
+string(REPLACE ";" ":" GAZEBAKE_BLENDER_CHROOT_PATHS "${GAZEBAKE_BLENDER_CHROOTS}")
 include(GoogleTest)
 
 add_executable(gazebake_tests
   batch_test.cpp
+  blender_addon_test.cpp
   blink_test.cpp
   fixation_sequence_test.cpp
   cli_test.cpp
@@ -25,6 +30,7 @@ target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
 target_compile_definitions(gazebake_tests PRIVATE
   GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAZEBAKE_CLI="$<TARGET_FILE:gazebake>"
-  GAZEBAKE_REFERENCE_CLI="${GAZEBAKE_REFERENCE_CLI}")
+  GAZEBAKE_REFERENCE_CLI="${GAZEBAKE_REFERENCE_CLI}"
+  GAZEBAKE_BLENDER_CHROOTS="${GAZEBAKE_BLENDER_CHROOT_PATHS}")
 add_dependencies(gazebake_tests gazebake)
 gtest_discover_tests(gazebake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -359,30 +359,6 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }
 
-// The Blender add-on, headless inside Blender (tests/blender/test_addon.py):
-// registration, a bake onto an armature, the eyes' aim, the blink keys, equality
-// with the CLI, and every error path leaving the scene unchanged.
-TEST(BlenderAddon, BakesIntoAnActionInsideBlender) {
-  const TempDir dir;
-  const auto blender = testing::RunShell(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_addon.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
-}
-
-// One undo step undoes a bake: this needs Blender with a window, so it runs
-// under Xvfb (tools/install-deps.sh --test installs it).
-TEST(BlenderAddon, OneUndoStepUndoesTheBake) {
-  const TempDir dir;
-  const auto blender = testing::RunShell(
-      "timeout 120 xvfb-run -a -s '-screen 0 1280x720x24' blender --factory-startup --python '" +
-      SourcePath("tests/blender/test_addon_undo.py") + "' -- '" + SourcePath("") + "' '" +
-      GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("UNDO_OK"), std::string::npos) << blender.out;
-}
-
 struct BadCharacterRun {
   std::string name;
   std::vector<std::string> args;  // {dir} is the test folder

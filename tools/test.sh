@@ -4,6 +4,8 @@
 # and run ctest (with the Clang build's outputs compared byte for byte); run
 # clang-tidy; build and run ctest again under AddressSanitizer and
 # UndefinedBehaviorSanitizer; then run every fuzz target for a bounded time.
+# The add-on's tests run in Debian 12's Blender 3.4 and, in chroots made by
+# tools/blender-chroots.sh, in Blender 4.3 (trixie) and 5.x (sid).
 # Warnings are errors in every build here (GAZEBAKE_WERROR), never for users.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,8 +24,12 @@ CXX=clang++ tools/build.sh build-clang-relwithdebinfo "${only_cli[@]}" $werror
 CXX=g++ tools/build.sh build-gcc-release "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
 CXX=g++ tools/build.sh build-gcc-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
 
+echo "== Blender 4.3 and 5.x in chroots (made once, outside the clone)"
+chroots="$(tools/blender-chroots.sh | paste -sd ';' -)"
+
 echo "== build (GCC, RelWithDebInfo) and test"
-CXX=g++ tools/build.sh build $werror -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake"
+CXX=g++ tools/build.sh build $werror -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake" \
+  -DGAZEBAKE_BLENDER_CHROOTS="$chroots"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
 echo "== clang-tidy"

@@ -29,15 +29,67 @@ def new_fcurve(action, datablock, data_path, index):
     return action.fcurves.new(data_path, index=index)
 
 
-def fcurves(action):
-    """All F-curves of an action (its first slot's on slotted actions)."""
+def fcurves(action, datablock=None):
+    """The F-curves of an action: on slotted actions those of the slot
+    `datablock` uses (or of every slot without one)."""
     if hasattr(action, "fcurves") and not has_slotted_actions():
         return list(action.fcurves)
+    slot = None
+    if datablock is not None and datablock.animation_data is not None:
+        if datablock.animation_data.action == action:
+            slot = datablock.animation_data.action_slot
     curves = []
     for layer in getattr(action, "layers", []):
         for strip in layer.strips:
             for bag in strip.channelbags:
-                curves.extend(bag.fcurves)
+                if slot is None or bag.slot == slot:
+                    curves.extend(bag.fcurves)
     if not curves and hasattr(action, "fcurves"):
         curves = list(action.fcurves)
     return curves
+
+
+def active_slot(datablock):
+    """The slot of the datablock's active action (None before Blender 4.4)."""
+    if not has_slotted_actions() or datablock.animation_data is None:
+        return None
+    return datablock.animation_data.action_slot
+
+
+def slot_for(action, datablock):
+    """The action's slot for this kind of datablock (None before Blender 4.4)."""
+    if not has_slotted_actions():
+        return None
+    for slot in action.slots:
+        if slot.target_id_type in (datablock.id_type, "UNSPECIFIED"):
+            return slot
+    return None
+
+
+def set_strip_slot(strip, slot):
+    if slot is not None and hasattr(strip, "action_slot"):
+        strip.action_slot = slot
+
+
+class keying:
+    """Makes `action` the datablock's active action while F-curves are made
+    (slotted actions make curves for the datablock using them), then gives the
+    datablock back the action and slot it had."""
+
+    def __init__(self, datablock, action):
+        self.datablock, self.action = datablock, action
+
+    def __enter__(self):
+        if self.datablock.animation_data is None:
+            self.datablock.animation_data_create()
+        self.previous = self.datablock.animation_data.action
+        self.previous_slot = active_slot(self.datablock)
+        assign_action(self.datablock, self.action)
+        return self
+
+    def __exit__(self, *exception):
+        data = self.datablock.animation_data
+        data.action = self.previous
+        if self.previous is not None and self.previous_slot is not None:
+            data.action_slot = self.previous_slot
+        return False

@@ -8,13 +8,26 @@ import mathutils
 from . import compat, core
 
 
+def _executable(path):
+    """True when `path` can be run; Blender's Install... unpacks zips without
+    the executable bit, so the bundled baker gets it back here when it can."""
+    if not os.path.isfile(path):
+        return False
+    if not os.access(path, os.X_OK):
+        try:
+            os.chmod(path, os.stat(path).st_mode | 0o755)
+        except OSError:
+            return False
+    return os.access(path, os.X_OK)
+
+
 def baker_path(context):
     prefs = context.preferences.addons.get(__package__)
     configured = prefs.preferences.baker_path if prefs else ""
     if configured:
         return bpy.path.abspath(configured)
     beside = os.path.join(os.path.dirname(__file__), "bin", "gazebake")
-    if os.path.isfile(beside):
+    if _executable(beside):
         return beside
     return shutil.which("gazebake") or ""
 
@@ -130,32 +143,95 @@ def write_actions(plan, track):
             parent = parent.parent
         return deltas[animated[parent.name]][k] if parent is not None else (1.0, 0.0, 0.0, 0.0)
 
-    old = bpy.data.actions.get(plan.action_name)
-    if old is not None:
-        bpy.data.actions.remove(old)
-    action = bpy.data.actions.new(plan.action_name)
-    compat.assign_action(plan.armature, action)
-    for key, name in plan.bones.items():
-        bone = bones[name]
-        rest = _wxyz(bone.matrix_local.to_quaternion())
-        rotations = core.same_hemisphere(
-            [core.pose_rotation(rest, deltas[key][k], parent_delta(bone, k), armature_rotation)
-             for k in range(len(frames))])
-        plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
-        path = 'pose.bones["%s"].rotation_quaternion' % name
-        for index in range(4):
-            curve = compat.new_fcurve(action, plan.armature, path, index)
-            _set_keys(curve, frames, [q[index] for q in rotations])
+    action = _fresh_action(plan.action_name)
+    bone_paths = ['pose.bones["%s"]' % name for name in plan.bones.values()]
+    with compat.keying(plan.armature, action):
+        for key, name in plan.bones.items():
+            bone = bones[name]
+            rest = _wxyz(bone.matrix_local.to_quaternion())
+            rotations = core.same_hemisphere(
+                [core.pose_rotation(rest, deltas[key][k], parent_delta(bone, k), armature_rotation)
+                 for k in range(len(frames))])
+            plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
+            path = 'pose.bones["%s"].rotation_quaternion' % name
+            for index in range(4):
+                curve = compat.new_fcurve(action, plan.armature, path, index)
+                _set_keys(curve, frames, [q[index] for q in rotations])
+    place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.shape:
         keys, shape = plan.shape
-        old = bpy.data.actions.get(plan.action_name + "_blink")
-        if old is not None:
-            bpy.data.actions.remove(old)
-        blink_action = bpy.data.actions.new(plan.action_name + "_blink")
-        compat.assign_action(keys, blink_action)
-        curve = compat.new_fcurve(blink_action, keys, 'key_blocks["%s"].value' % shape, 0)
-        _set_keys(curve, frames, track["frames"]["blink"])
+        blink_action = _fresh_action(plan.action_name + "_blink")
+        path = 'key_blocks["%s"].value' % shape
+        with compat.keying(keys, blink_action):
+            curve = compat.new_fcurve(blink_action, keys, path, 0)
+            _set_keys(curve, frames, track["frames"]["blink"])
+        place_on_gaze_track(keys, blink_action, frames[0], [path])
     return action
+
+
+GAZE_TRACK = "gazebake"
+
+
+def _fresh_action(name):
+    """A new, empty action called `name`; a previous gaze action of that name
+    is removed (the bake replaces it, and only it)."""
+    old = bpy.data.actions.get(name)
+    if old is not None:
+        for datablock in _users_of(old):
+            _forget_gaze(datablock, old)
+        bpy.data.actions.remove(old)
+    return bpy.data.actions.new(name)
+
+
+def _users_of(action):
+    found = []
+    for collection in (bpy.data.objects, bpy.data.shape_keys):
+        for datablock in collection:
+            data = datablock.animation_data
+            if data is None:
+                continue
+            if data.action == action or any(strip.action == action
+                                            for track in data.nla_tracks for strip in track.strips):
+                found.append(datablock)
+    return found
+
+
+def _forget_gaze(datablock, action):
+    data = datablock.animation_data
+    if data.action == action:
+        data.action = None
+    for track in list(data.nla_tracks):
+        if track.name == GAZE_TRACK or any(strip.action == action for strip in track.strips):
+            data.nla_tracks.remove(track)
+
+
+def place_on_gaze_track(datablock, action, first_frame, driven_paths):
+    """Puts the gaze `action` on its own NLA track, above everything the user
+    has. The user's active action stays active unless it animates what the gaze
+    drives; then it is pushed down into a strip of its own (as Blender's Push
+    Down does), so the rig plays both and the gaze wins where they overlap."""
+    data = datablock.animation_data or datablock.animation_data_create()
+    user_action = data.action
+    for track in list(data.nla_tracks):
+        if track.name == GAZE_TRACK:
+            data.nla_tracks.remove(track)
+    if user_action is not None and user_action != action:
+        touched = any(curve.data_path.startswith(tuple(driven_paths))
+                      for curve in compat.fcurves(user_action, datablock))
+        if touched:
+            slot = compat.active_slot(datablock)
+            down = data.nla_tracks.new()
+            down.name = user_action.name
+            strip = down.strips.new(user_action.name, int(user_action.frame_range[0]), user_action)
+            compat.set_strip_slot(strip, slot)
+            data.action = None
+            user_action = None
+    track = data.nla_tracks.new()
+    track.name = GAZE_TRACK
+    strip = track.strips.new(action.name, int(first_frame), action)
+    compat.set_strip_slot(strip, compat.slot_for(action, datablock))
+    strip.blend_type = "REPLACE"
+    strip.extrapolation = "NOTHING"
 
 
 class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):

@@ -24,6 +24,7 @@ sys.path.insert(0, ADDON_DIR)
 os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
 
 import gazebake_blender  # noqa: E402
+from gazebake_blender import compat  # noqa: E402
 
 FAILURES = []
 
@@ -57,7 +58,15 @@ def build_scene():
     bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
     bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # the character faces -Y
     bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
+    bone("Arm.L", (0.2, 0, 1.4), (0.5, 0, 1.4), "Root")
     bpy.ops.object.mode_set(mode="OBJECT")
+    # The rig's own animation: an arm that waves (off the head's chain).
+    arm = rig.pose.bones["Arm.L"]
+    arm.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (30, 0.8), (60, -0.4), (120, 0.3)):
+        arm.rotation_euler = (0.0, angle, 0.0)
+        arm.keyframe_insert("rotation_euler", frame=frame)
+    rig.animation_data.action.name = "RigAction"
     mesh = bpy.data.meshes.new("FaceMesh")
     mesh.from_pydata([(-0.1, -0.05, 1.5), (0.1, -0.05, 1.5), (0.1, -0.05, 1.7), (-0.1, -0.05, 1.7)], [],
                      [(0, 1, 2, 3)])
@@ -86,9 +95,32 @@ def build_scene():
     return scene, rig, face, camera
 
 
+def action_state(name):
+    action = bpy.data.actions[name]
+    return [(c.data_path, c.array_index, [tuple(k.co) for k in c.keyframe_points])
+            for c in compat.fcurves(action)]
+
+
 def user_action_state():
-    action = bpy.data.actions["UserAction"]
-    return [(c.data_path, c.array_index, [tuple(k.co) for k in c.keyframe_points]) for c in action.fcurves]
+    return action_state("UserAction") + action_state("RigAction")
+
+
+SAMPLED_FRAMES = (1, 17, 45, 77, 120)
+
+
+def undriven_pose(scene, rig):
+    """World matrices of the bones the bake does not drive, at sampled frames."""
+    pose = []
+    for frame in SAMPLED_FRAMES:
+        scene.frame_set(frame)
+        for name in ("Root", "Arm.L"):
+            m = rig.matrix_world @ rig.pose.bones[name].matrix
+            pose.append([m[i][j] for i in range(4) for j in range(4)])
+    return pose
+
+
+def same_pose(a, b):
+    return len(a) == len(b) and all(abs(x - y) < 1e-6 for p, q in zip(a, b) for x, y in zip(p, q))
 
 
 def main():
@@ -103,6 +135,7 @@ def main():
     s.viewer = camera
     s.seed = 5
     before = user_action_state()
+    pose_before = undriven_pose(scene, rig)
 
     kept = os.path.join(WORK, "kept")
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
@@ -111,13 +144,23 @@ def main():
     check(action is not None, "no action 'gaze'")
     frames = scene.frame_end - scene.frame_start + 1
     for bone in ("Eye.L", "Eye.R", "Head", "Neck"):
-        curves = [c for c in action.fcurves if c.data_path == 'pose.bones["%s"].rotation_quaternion' % bone]
+        curves = [c for c in compat.fcurves(action)
+                  if c.data_path == 'pose.bones["%s"].rotation_quaternion' % bone]
         check(len(curves) == 4, "%s: %d rotation curves" % (bone, len(curves)))
         check(all(len(c.keyframe_points) == frames for c in curves), "%s: not a key per frame" % bone)
     blink = bpy.data.actions.get("gaze_blink")
-    check(blink is not None and blink.fcurves[0].data_path == 'key_blocks["Blink"].value', "no blink curve")
-    check(face.data.shape_keys.animation_data.action == blink, "blink action not on the shape keys")
-    check(user_action_state() == before, "the user's other action changed")
+    check(blink is not None and compat.fcurves(blink)[0].data_path == 'key_blocks["Blink"].value',
+          "no blink curve")
+    keys_data = face.data.shape_keys.animation_data
+    check(keys_data is not None and "gazebake" in keys_data.nla_tracks and
+          keys_data.nla_tracks["gazebake"].strips[0].action == blink, "blink action not on the shape keys' gaze track")
+    check(user_action_state() == before, "the user's other actions changed")
+    # Nothing is lost: the rig's own action is still its active action, and the
+    # gaze plays from its own NLA track above it.
+    check(rig.animation_data.action == bpy.data.actions["RigAction"], "the rig's own action is no longer active")
+    check("gazebake" in rig.animation_data.nla_tracks and
+          rig.animation_data.nla_tracks["gazebake"].strips[0].action == action, "no gaze NLA track on the rig")
+    check(same_pose(undriven_pose(scene, rig), pose_before), "bones the bake does not drive moved")
 
     # The evaluated eyes point at the camera's face region at fixation frames.
     with open(os.path.join(kept, "track.json")) as f:
@@ -170,7 +213,7 @@ def main():
     # Error paths: each reports and changes nothing.
     def unchanged_after(setup, undo, label):
         names = sorted(a.name for a in bpy.data.actions)
-        curves = len(bpy.data.actions["gaze"].fcurves)
+        curves = len(compat.fcurves(bpy.data.actions["gaze"]))
         setup()
         try:
             outcome = bpy.ops.gazebake.bake_gaze()
@@ -180,7 +223,7 @@ def main():
         undo()
         check(outcome == {"CANCELLED"}, "%s: bake returned %s" % (label, outcome))
         check(sorted(a.name for a in bpy.data.actions) == names, "%s: actions changed" % label)
-        check(len(bpy.data.actions["gaze"].fcurves) == curves, "%s: the action changed" % label)
+        check(len(compat.fcurves(bpy.data.actions["gaze"])) == curves, "%s: the action changed" % label)
 
     unchanged_after(lambda: None, lambda: None, "existing action without overwrite")
     s.action_name = "gaze_two"
@@ -197,6 +240,34 @@ def main():
     s.use_scene_range = True
     unchanged_after(lambda: setattr(s, "viewer", rig), lambda: setattr(s, "viewer", camera),
                     "the character's own armature as the viewer")
+
+    # Rebaking replaces only the previous gaze: one gaze track, the rig's action kept.
+    s.action_name, s.overwrite = "gaze", True
+    check(bpy.ops.gazebake.bake_gaze() == {"FINISHED"}, "the rebake failed")
+    tracks = [t.name for t in rig.animation_data.nla_tracks]
+    check(tracks == ["gazebake"], "NLA tracks after a rebake: %s" % tracks)
+    check(rig.animation_data.action == bpy.data.actions["RigAction"], "a rebake lost the rig's action")
+    check(same_pose(undriven_pose(scene, rig), pose_before), "a rebake moved bones it does not drive")
+
+    # A user action that animates a driven bone is pushed down, not lost.
+    head = rig.pose.bones["Head"]
+    head.rotation_mode = "XYZ"
+    head.keyframe_insert("rotation_euler", frame=1)  # into RigAction
+    check(bpy.ops.gazebake.bake_gaze() == {"FINISHED"}, "the bake over a head action failed")
+    tracks = [(t.name, [st.action.name for st in t.strips]) for t in rig.animation_data.nla_tracks]
+    check(tracks == [("RigAction", ["RigAction"]), ("gazebake", ["gaze"])], "NLA tracks: %s" % tracks)
+    check(rig.animation_data.action is None, "the pushed-down action is still active")
+    check(same_pose(undriven_pose(scene, rig), pose_before), "the push-down moved bones the bake does not drive")
+
+    # Save and reopen: every action is still there, with its users.
+    saved = os.path.join(WORK, "saved.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=saved)
+    bpy.ops.wm.open_mainfile(filepath=saved)
+    for name in ("RigAction", "UserAction", "gaze", "gaze_blink"):
+        reopened = bpy.data.actions.get(name)
+        check(reopened is not None and reopened.users >= 1, "after save and reopen: action %s lost" % name)
+    check(same_pose(undriven_pose(bpy.context.scene, bpy.data.objects["Rig"]), pose_before),
+          "after save and reopen the undriven bones moved")
 
     gazebake_blender.unregister()
     check(not hasattr(bpy.types.Scene, "gazebake"), "unregister left the settings")

@@ -1,0 +1,102 @@
+// The Blender add-on inside every Blender gazebake supports: Debian 12's own
+// (3.4) and, when CMake is given GAZEBAKE_BLENDER_CHROOTS (tools/test.sh makes
+// them with tools/blender-chroots.sh), the Blenders of Debian 13 "trixie" (4.3)
+// and "sid" (5.x) in chroots that see this machine's /tmp and this repository.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using testing::RunShell;
+using testing::SourcePath;
+using testing::TempDir;
+
+struct Blender {
+  std::string name;    // for the test's name
+  std::string prefix;  // what runs a command with it ("" or "chroot DIR ")
+};
+void PrintTo(const Blender& blender, std::ostream* os) { *os << blender.name; }
+
+std::vector<Blender> Blenders() {
+  std::vector<Blender> all = {{"Debian12", ""}};
+  std::istringstream chroots(GAZEBAKE_BLENDER_CHROOTS);
+  std::string dir;
+  while (std::getline(chroots, dir, ':')) {  // CMake's list, ':'-joined
+    if (dir.empty()) continue;
+    std::string name = dir.substr(dir.find_last_of('/') + 1);
+    name[0] = char(std::toupper(static_cast<unsigned char>(name[0])));
+    all.push_back({name, "chroot '" + dir + "' "});
+  }
+  return all;
+}
+
+class BlenderAddon : public ::testing::TestWithParam<Blender> {
+ protected:
+  // `blender ARGS` in this Blender, with PATH reduced to the system's own folders.
+  testing::CliResult Run(const std::string& args, const std::string& env = "") const {
+    return RunShell(GetParam().prefix + "env PATH=/usr/bin:/bin " + env + " " + args);
+  }
+  std::string Version() const { return Run("blender --version").out; }
+};
+
+// Headless (tests/blender/test_addon.py): curves on the chosen bones, the eyes'
+// aim, blinks, nothing of the user's animation lost (NLA track, push-down, save
+// and reopen), the add-on's track equal to the CLI's, the error paths.
+TEST_P(BlenderAddon, BakesWithoutLosingAnimation) {
+  const TempDir dir;
+  const auto blender = Run(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_addon.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
+// One undo step undoes a bake: this needs a window, so it runs under Xvfb.
+TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
+  const TempDir dir;
+  const auto blender =
+      Run("timeout 150 xvfb-run -a -s '-screen 0 1280x720x24' blender "
+          "--factory-startup --python '" +
+          SourcePath("tests/blender/test_addon_undo.py") + "' -- '" + SourcePath("") + "' '" +
+          GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("UNDO_OK"), std::string::npos) << blender.out;
+}
+
+// The packages installed as users install them, into a fresh user config, then
+// a bake with the bundled baker and no gazebake on PATH.
+TEST_P(BlenderAddon, InstallsFromTheZipsAndBakes) {
+  const TempDir dir;
+  const auto packaged = RunShell("'" + SourcePath("tools/package-addon.sh") + "' '" + dir.Path("") +
+                                 "' '" + GAZEBAKE_CLI + "'");
+  ASSERT_EQ(packaged.exit_code, 0) << packaged.out;
+  const std::string version = Version();
+  const bool extensions = version.find("Blender 3.") == std::string::npos &&
+                          version.find("Blender 4.0") == std::string::npos &&
+                          version.find("Blender 4.1") == std::string::npos;
+  std::vector<std::string> kinds = {"addon"};
+  if (extensions) kinds.push_back("extension");
+  for (const std::string& kind : kinds) {
+    const std::string user = dir.Path("user-" + kind);
+    const auto blender =
+        Run("blender -b --factory-startup --python '" +
+                SourcePath("tests/blender/test_install.py") + "' -- '" +
+                dir.Path("gazebake_blender_" + kind + ".zip") + "' " + kind + " '" + user + "'",
+            "BLENDER_USER_CONFIG='" + user + "/config' BLENDER_USER_SCRIPTS='" + user +
+                "/scripts' BLENDER_USER_EXTENSIONS='" + user + "/extensions'");
+    EXPECT_EQ(blender.exit_code, 0) << kind << ": " << blender.out;
+    EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << kind << ": " << blender.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Blenders, BlenderAddon, ::testing::ValuesIn(Blenders()),
+                         [](const ::testing::TestParamInfo<Blender>& param_info) {
+                           return param_info.param.name;
+                         });
+
+}  // namespace
+}  // namespace gazebake

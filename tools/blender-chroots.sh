@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Creates (once) and reuses Debian chroots with newer Blenders, for the add-on's
+# tests on every Blender gazebake supports: trixie (Blender 4.3) and sid
+# (Blender 5.x), beside Debian 12's own Blender 3.4. They live outside the clone,
+# in $GAZEBAKE_CHROOTS (default /work/chroots, else ~/.cache/gazebake/chroots):
+#   tools/blender-chroots.sh [trixie] [sid]      # default: both
+# Each chroot also gets the runtime libraries the gazebake binary needs, so a
+# binary built here runs inside it, and sees this machine's /proc, /dev, /tmp
+# and this repository at the same paths (bind mounts, made again after a
+# reboot). Prints each chroot's path on stdout; progress goes to stderr.
+set -euo pipefail
+root="${GAZEBAKE_CHROOTS:-}"
+if [ -z "$root" ]; then
+  if [ -d /work ] && [ -w /work ]; then root=/work/chroots; else root="$HOME/.cache/gazebake/chroots"; fi
+fi
+suites=("$@")
+[ ${#suites[@]} -gt 0 ] || suites=(trixie sid)
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+command -v debootstrap >/dev/null || $sudo apt-get install -y -qq debootstrap >/dev/null
+mkdir -p "$root"
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+# The chroot sees what the tests pass it by path: temporary folders, the build.
+mount_into() {
+  local dir="$1"
+  for shared in /proc /dev /tmp "$repo"; do
+    mkdir -p "$dir$shared"
+    if ! mountpoint -q "$dir$shared"; then
+      if [ "$shared" = /proc ]; then
+        $sudo mount -t proc proc "$dir/proc"
+      else
+        $sudo mount --bind "$shared" "$dir$shared"
+      fi
+    fi
+  done
+}
+echo "Blender chroots in $root (first run: a few minutes each)" >&2
+for suite in "${suites[@]}"; do
+  dir="$root/$suite"
+  if [ -x "$dir/usr/bin/blender" ] && [ -f "$dir/.gazebake-ready" ]; then
+    echo "$suite: $dir ($(cat "$dir/.gazebake-ready"))" >&2
+    mount_into "$dir"
+    echo "$dir"
+    continue
+  fi
+  if [ ! -x "$dir/usr/bin/apt-get" ]; then
+    $sudo debootstrap --variant=minbase "$suite" "$dir" http://deb.debian.org/debian >"$root/$suite.log" 2>&1
+  fi
+  $sudo chroot "$dir" apt-get -o Acquire::Check-Valid-Until=false update -qq >>"$root/$suite.log" 2>&1
+  DEBIAN_FRONTEND=noninteractive $sudo chroot "$dir" apt-get install -y -qq --no-install-recommends \
+    blender python3-numpy libcairo2 libstdc++6 xvfb xauth >>"$root/$suite.log" 2>&1
+  version="$($sudo chroot "$dir" blender --version 2>/dev/null | head -n 1)"
+  echo "$version" | $sudo tee "$dir/.gazebake-ready" >/dev/null
+  echo "$suite: $dir ($version)" >&2
+  mount_into "$dir"
+  echo "$dir"
+done
