@@ -12,6 +12,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "gazebake/model.h"
+#include "gazebake_io/batch_job.h"
+#include "gazebake_io/model_io.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -127,11 +130,14 @@ std::string Nested(size_t depth, const std::string& open, const std::string& clo
 
 const std::string& GoodTrack() {
   static const std::string track = [] {
+    // In process, not through the CLI: the cases are built in every test process.
     const TempDir dir;
-    const auto result =
-        testing::RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"), "--duration",
-                         "2", "--fps", "10", "--out", dir.Path("t.json")});
-    if (result.exit_code != 0) throw std::runtime_error("cannot bake the track fixture");
+    io::BakeOptions options;
+    options.viewer_path = SourcePath("examples/walkaround.json");
+    options.duration_s = 2.0;
+    options.fps = 10.0;
+    options.out_path = dir.Path("t.json");
+    if (!io::RunBakeJob(options).ok()) throw std::runtime_error("cannot bake the track fixture");
     return ReadFile(dir.Path("t.json"));
   }();
   return track;
@@ -151,10 +157,16 @@ const json& GoodManifest() {
   static const json manifest = [] {
     const TempDir dir;
     dir.Write("still.csv", kStill);
-    const auto result = testing::RunCli(
-        {"batch", "--viewer", dir.Path("still.csv"), "--duration", "1", "--seeds", "1-4", "--shard",
-         "1/2", "--out", dir.Path("t_{seed}.json"), "--manifest", dir.Path("m.json")});
-    if (result.exit_code != 0) throw std::runtime_error("cannot make the manifest fixture");
+    io::BatchOptions options;
+    options.bake.viewer_path = dir.Path("still.csv");
+    options.bake.duration_s = 1.0;
+    options.bake.out_path = dir.Path("t_{seed}.json");
+    options.seeds = "1-4";
+    options.shard = "1/2";
+    options.manifest_path = dir.Path("m.json");
+    if (!io::RunBatchJob(options, nullptr).ok()) {
+      throw std::runtime_error("cannot make the manifest fixture");
+    }
     std::string text = ReadFile(dir.Path("m.json"));
     for (size_t at = text.find(dir.Path("")); at != std::string::npos;
          at = text.find(dir.Path(""))) {
@@ -172,7 +184,7 @@ std::string ManifestWith(const std::function<void(json&)>& patch) {
 }
 
 std::string ModelWith(const std::string& from, const std::string& to) {
-  static const std::string paper = testing::RunCli({"model", "show", "paper"}).out;
+  static const std::string paper = io::ModelToJson(PresetModel("paper").value());
   std::string text = paper;
   const size_t at = text.find(from);
   if (at == std::string::npos) throw std::runtime_error("model fixture: no '" + from + "'");
@@ -795,7 +807,7 @@ std::vector<Hostile> ModelAndLayoutCases() {
        "m.json: sequence.durations.PUP.mean_s",
        {{"m.json",
          [] {
-           json d = json::parse(testing::RunCli({"model", "show", "paper"}).out);
+           json d = json::parse(io::ModelToJson(PresetModel("paper").value()));
            d["sequence"]["durations"]["PUP"]["mean_s"] = 1e-6;
            return d.dump();
          }()}}},
@@ -814,7 +826,7 @@ std::vector<Hostile> ModelAndLayoutCases() {
        "m.json: sequence.interval_max_s",
        {{"m.json",
          [] {
-           std::string text = testing::RunCli({"model", "show", "random"}).out;
+           std::string text = io::ModelToJson(PresetModel("random").value());
            json d = json::parse(text);
            d["sequence"]["interval_min_s"] = 0;
            d["sequence"]["interval_max_s"] = 0;
