@@ -6,6 +6,7 @@
 
 #include "gazebake/variation.h"
 #include "gazebake_io/batch_job.h"
+#include "gazebake_io/model_io.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -172,6 +173,13 @@ TEST(Batch, SingleFileHoldsEveryVariantAsANamedAnimation) {
   ASSERT_TRUE(character.ok()) << character.status().message();
   EXPECT_EQ(character.value().animation_names,
             (std::vector<std::string>{"gaze_1", "gaze_4", "gaze_9"}));
+  // Every variant names the one file and its hash (computed once for all).
+  const auto manifest = nlohmann::json::parse(ReadFile(dir.Path("m.json")));
+  ASSERT_EQ(manifest["variants"].size(), 3u);
+  for (const auto& variant : manifest["variants"]) {
+    EXPECT_EQ(variant["output"], dir.Path("takes.glb"));
+    EXPECT_EQ(variant["output_hash"], io::Fnv1aHex(ReadFile(dir.Path("takes.glb"))));
+  }
 }
 
 struct BadBatch {

@@ -490,7 +490,7 @@ std::vector<Hostile> GltfViewerCases() {
                    }).insert(1, "\"x\":" + Nested(50000, "[", "]") + ",")}}},
       {"GltfViewerAbsurdlyLong",
        bake("{dir}/v.glb"),
-       "longer than a viewer may be",
+       "longer than a glTF viewer animation may be (14400 s)",
        {{"v.glb",
          [] {
            // One channel, keys at 0 and 1e9 s: sampled at 60 Hz it would never end.

@@ -28,9 +28,11 @@ run_one() {
       echo "FAIL $target: a regression input crashes (see $work/regressions.log)"; return 1
     fi
   fi
-  # -timeout: one input taking over 10 s is a hang; -rss_limit_mb: bounded memory.
+  # -timeout: one input taking over 30 s is a hang (the largest inputs gazebake
+  # accepts, e.g. a day-long glTF viewer, take about 20 s under ASan and 2 s
+  # without); -rss_limit_mb: bounded memory.
   if build-fuzz/tests/fuzz/fuzz_"$target" "$work/corpus" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=4096 -max_len=262144 -artifact_prefix="$work/" \
+      -timeout=30 -rss_limit_mb=4096 -max_len=262144 -artifact_prefix="$work/" \
       -print_final_stats=1 >"$work/fuzz.log" 2>&1; then
     echo "ok   $target: $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$work/fuzz.log" | grep -o '[0-9]*$') executions in ${seconds} s, corpus $(ls "$work/corpus" | wc -l)"
   else

@@ -13,6 +13,12 @@
 namespace gazebake::io {
 namespace {
 
+// A glTF animation as the viewer is sampled at 60 Hz: bound its span, and the
+// samples times (chain nodes + channels) it costs (4 hours of a camera under a
+// few parents is about 5e6).
+constexpr double kMaxGltfViewerSpanS = 14400.0;
+constexpr double kMaxViewerSamplingWork = 6.0e6;
+
 // Reads accessor `index` as floats (normalised integers are converted), or an error.
 Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
                                         const std::string& where) {
@@ -207,15 +213,26 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
   }
   if (!(end > start)) return Status::Error(source.path + ": the animation has no duration");
   // Sampled at source.sample_rate_hz: bound the work before it starts.
-  if (start < -kMaxAbsoluteTimeS || end > kMaxAbsoluteTimeS || end - start > kMaxBakeDurationS) {
+  if (start < -kMaxAbsoluteTimeS || end > kMaxAbsoluteTimeS || end - start > kMaxGltfViewerSpanS) {
     return Status::Error(source.path + ": animations[" + std::to_string(chosen) +
                          "]: its keys span " + std::to_string(start) + " to " +
-                         std::to_string(end) + " s, longer than a viewer may be (86400 s)");
+                         std::to_string(end) +
+                         " s, longer than a glTF viewer animation may be (14400 s)");
   }
 
   RawTrajectory raw;
   const long long samples =
       static_cast<long long>(std::floor((end - start) * source.sample_rate_hz));
+  // Each sample walks the node's chain and its channels: bound that work too
+  // (a day at 60 Hz for a camera under a few parents is about 2.6e7).
+  const double work = double(samples) * double(chain.size() + channels.size());
+  if (work > kMaxViewerSamplingWork) {
+    return Status::Error(source.path + ": sampling node '" + source.node + "' (" +
+                         std::to_string(chain.size()) + " nodes deep, " +
+                         std::to_string(channels.size()) + " channels) " + std::to_string(samples) +
+                         " times is more work than gazebake does; "
+                         "shorten the animation or flatten the hierarchy");
+  }
   for (long long k = 0; k <= samples + 1; ++k) {
     const double t = k <= samples ? start + double(k) / source.sample_rate_hz : end;
     if (k == samples + 1 && !(t > raw.keyframes.back().t)) break;
@@ -237,6 +254,11 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
     ViewerKeyframe key;
     key.t = t;
     key.position = world.translation();
+    if (!world.matrix().allFinite()) {
+      // Stop at the first bad sample rather than after sampling everything.
+      return Status::Error(source.path + ": node '" + source.node +
+                           "' at t = " + std::to_string(t) + " s: its transform is not finite");
+    }
     key.rotation = Quat(world.rotation());
     raw.keyframes.push_back(key);
   }
