@@ -25,8 +25,10 @@ Result<std::string> WriteTemporary(const std::string& path, const std::string& c
   if (Status s = CheckOutputPath(path); !s.ok()) return s;
   const std::filesystem::path target(path);
   const std::filesystem::path directory = DirectoryOf(path);
-  const std::string pattern =
-      (directory / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
+  // Appended rather than "." + name: GCC 12 -O3 warns falsely (-Wrestrict) on that.
+  std::string hidden_name = ".";
+  hidden_name.append(target.filename().string()).append(".tmp-XXXXXX");
+  const std::string pattern = (directory / hidden_name).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());

@@ -100,11 +100,14 @@ Eigen::Vector4d Evaluate(const Channel& channel, double t) {
   };
   if (t <= times.front()) return value_at(0, 1);
   if (t >= times.back()) return value_at(times.size() - 1, 1);
-  const size_t k =
-      size_t(std::upper_bound(times.begin(), times.end(), float(t)) - times.begin()) - 1;
+  // Keys are float32: t rounded to float may fall on or past either end key, so
+  // the segment is clamped to the keys there are (found by the fuzzer).
+  const size_t after =
+      size_t(std::upper_bound(times.begin(), times.end(), float(t)) - times.begin());
+  const size_t k = std::min(std::max<size_t>(after, 1), times.size() - 1) - 1;
   const double t0 = times[k];
   const double t1 = times[k + 1];
-  const double u = (t - t0) / (t1 - t0);
+  const double u = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
   if (channel.interpolation == "STEP") return value_at(k, 1);
   if (cubic) {
     const double d = t1 - t0;

@@ -18,7 +18,13 @@ constexpr int kBlinkDecimals = 4;
 constexpr int kQuaternionDecimals = 7;
 constexpr int kFaceDecimals = 5;  // 10 micrometres
 
-std::string Quoted(std::string_view text) { return "\"" + std::string(text) + "\""; }
+// Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on "\"" + text.
+std::string Quoted(std::string_view text) {
+  std::string out = "\"";
+  out.append(text);
+  out.push_back('"');
+  return out;
+}
 
 std::string EventTypeName(EventType type) {
   switch (type) {
@@ -87,9 +93,15 @@ void AppendQuaternions(std::string& out, const char* name, const std::vector<Qua
   for (size_t i = 0; i < values.size(); ++i) {
     if (i > 0) out += ",";
     const Quat& q = values[i];
-    out += "[" + FormatFixed(q.x(), kQuaternionDecimals) + "," +
-           FormatFixed(q.y(), kQuaternionDecimals) + "," + FormatFixed(q.z(), kQuaternionDecimals) +
-           "," + FormatFixed(q.w(), kQuaternionDecimals) + "]";
+    out += '[';
+    out += FormatFixed(q.x(), kQuaternionDecimals);
+    out += ',';
+    out += FormatFixed(q.y(), kQuaternionDecimals);
+    out += ',';
+    out += FormatFixed(q.z(), kQuaternionDecimals);
+    out += ',';
+    out += FormatFixed(q.w(), kQuaternionDecimals);
+    out += ']';
   }
   out += last ? "]\n" : "],\n";
 }
