@@ -2,6 +2,8 @@
 // (3.4) and, when CMake is given GAZEBAKE_BLENDER_CHROOTS (tools/test.sh makes
 // them with tools/blender-chroots.sh), the Blenders of Debian 13 "trixie" (4.3)
 // and "sid" (5.x) in chroots that see this machine's /tmp and this repository.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -29,7 +31,8 @@ std::vector<Blender> Blenders() {
     if (dir.empty()) continue;
     std::string name = dir.substr(dir.find_last_of('/') + 1);
     name[0] = char(std::toupper(static_cast<unsigned char>(name[0])));
-    all.push_back({name, "chroot '" + dir + "' "});
+    // chroot needs root: through sudo when the tests run as another user.
+    all.push_back({name, std::string(geteuid() == 0 ? "" : "sudo -n ") + "chroot '" + dir + "' "});
   }
   return all;
 }
