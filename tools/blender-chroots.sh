@@ -23,7 +23,11 @@ repo="$(cd "$(dirname "$0")/.." && pwd)"
 # The chroot sees what the tests pass it by path: temporary folders, the build.
 mount_into() {
   local dir="$1"
-  for shared in /proc /dev /tmp "$repo"; do
+  local shares=(/proc /dev /tmp)
+  # A repository under /tmp is already visible; binding it again would pin it
+  # (its folder could no longer be removed while the chroot exists).
+  case "$repo/" in /tmp/*) ;; *) shares+=("$repo") ;; esac
+  for shared in "${shares[@]}"; do
     mkdir -p "$dir$shared"
     if ! mountpoint -q "$dir$shared"; then
       if [ "$shared" = /proc ]; then
