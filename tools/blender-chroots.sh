@@ -4,6 +4,7 @@
 # (Blender 5.x), beside Debian 12's own Blender 3.4. They live outside the clone,
 # in $GAZEBAKE_CHROOTS (default /work/chroots, else ~/.cache/gazebake/chroots):
 #   tools/blender-chroots.sh [trixie] [sid]      # default: both
+#   tools/blender-chroots.sh --unmount           # undo the bind mounts
 # Each chroot also gets the runtime libraries the gazebake binary needs, so a
 # binary built here runs inside it, and sees this machine's /proc, /dev, /tmp
 # and this repository at the same paths (bind mounts, made again after a
@@ -13,10 +14,19 @@ root="${GAZEBAKE_CHROOTS:-}"
 if [ -z "$root" ]; then
   if [ -d /work ] && [ -w /work ]; then root=/work/chroots; else root="$HOME/.cache/gazebake/chroots"; fi
 fi
-suites=("$@")
-[ ${#suites[@]} -gt 0 ] || suites=(trixie sid)
 sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
+if [ "${1:-}" = "--unmount" ]; then
+  # Deepest first, so nothing stays pinned (a bound folder cannot be removed).
+  if [ -d "$root" ]; then
+    findmnt -rn -o TARGET | grep "^$root/" | sort -r | while read -r target; do
+      $sudo umount "$target" || $sudo umount -l "$target"
+    done
+  fi
+  exit 0
+fi
+suites=("$@")
+[ ${#suites[@]} -gt 0 ] || suites=(trixie sid)
 command -v debootstrap >/dev/null || $sudo apt-get install -y -qq debootstrap >/dev/null
 mkdir -p "$root"
 repo="$(cd "$(dirname "$0")/.." && pwd)"

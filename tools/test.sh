@@ -25,6 +25,7 @@ CXX=g++ tools/build.sh build-gcc-release "${only_cli[@]}" $werror -DCMAKE_BUILD_
 CXX=g++ tools/build.sh build-gcc-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
 
 echo "== Blender 4.3 and 5.x in chroots (made once, outside the clone)"
+trap 'tools/blender-chroots.sh --unmount' EXIT
 chroots="$(tools/blender-chroots.sh | paste -sd ';' -)"
 
 echo "== build (GCC, RelWithDebInfo) and test"
