@@ -63,9 +63,15 @@ Result<std::string> WriteTemporary(const std::string& path, const std::string& c
   return temporary;
 }
 
+// True when both paths name the same existing file (same device and inode).
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code error;
+  return std::filesystem::equivalent(a, b, error) && !error;
+}
+
 }  // namespace
 
-Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes) {
+Result<std::string> ReadTextFile(const std::string& path) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return Status::Error(path + ": cannot open (" + Reason() + ")");
@@ -80,10 +86,10 @@ Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes) {
     return Status::Error(path + (S_ISDIR(info.st_mode) ? ": is a directory, not a file"
                                                        : ": is not a regular file"));
   }
-  if (static_cast<unsigned long long>(info.st_size) > max_bytes) {
+  if (static_cast<unsigned long long>(info.st_size) > kMaxInputBytes) {
     ::close(fd);
     return Status::Error(path + ": " + std::to_string(info.st_size) +
-                         " bytes is larger than gazebake reads (" + std::to_string(max_bytes) +
+                         " bytes is larger than gazebake reads (" + std::to_string(kMaxInputBytes) +
                          " bytes)");
   }
   std::string content;
@@ -92,8 +98,8 @@ Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes) {
   for (;;) {
     if (got == content.size()) {
       // The file may have grown since fstat; read on, within the limit.
-      if (content.size() >= max_bytes + 1) break;
-      content.resize(std::min(max_bytes + 1, content.size() + 65536));
+      if (content.size() >= kMaxInputBytes + 1) break;
+      content.resize(std::min(kMaxInputBytes + 1, content.size() + 65536));
     }
     const ssize_t n = ::read(fd, content.data() + got, content.size() - got);
     if (n < 0) {
@@ -106,8 +112,8 @@ Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes) {
     got += static_cast<size_t>(n);
   }
   ::close(fd);
-  if (got > max_bytes) {
-    return Status::Error(path + ": larger than gazebake reads (" + std::to_string(max_bytes) +
+  if (got > kMaxInputBytes) {
+    return Status::Error(path + ": larger than gazebake reads (" + std::to_string(kMaxInputBytes) +
                          " bytes)");
   }
   content.resize(got);
@@ -162,11 +168,6 @@ Status StagedOutputs::Commit() {
     }
   }
   return Status::Ok();
-}
-
-bool SameFile(const std::string& a, const std::string& b) {
-  std::error_code error;
-  return std::filesystem::equivalent(a, b, error) && !error;
 }
 
 Status CheckOutputIsNotAnInput(const std::string& output, const std::vector<std::string>& inputs) {

@@ -13,8 +13,8 @@ namespace gazebake::io {
 constexpr size_t kMaxInputBytes = size_t(2) << 30;
 
 // Reads a regular file whole. Directories, FIFOs, devices and sockets are refused
-// without blocking, and so are files over `max_bytes`.
-Result<std::string> ReadTextFile(const std::string& path, size_t max_bytes = kMaxInputBytes);
+// without blocking, and so are files over kMaxInputBytes.
+Result<std::string> ReadTextFile(const std::string& path);
 
 // Writes `content` to a temporary file beside `path`, then renames it over `path`.
 // On any failure nothing is left behind and an existing `path` is unchanged.
@@ -37,7 +37,6 @@ class StagedOutputs {
   // Renames every staged file into place, in the order added. If a rename fails,
   // the files already renamed stay (they are complete) and the rest are removed.
   [[nodiscard]] Status Commit();
-  size_t size() const { return staged_.size(); }
 
  private:
   struct Staged {
@@ -51,9 +50,6 @@ class StagedOutputs {
 // Checks that `path` can be created or replaced: its directory exists and is
 // writable, and it is not itself a directory. Creates nothing.
 Status CheckOutputPath(const std::string& path);
-
-// True when both paths name the same existing file (same device and inode).
-bool SameFile(const std::string& a, const std::string& b);
 
 // An error when `output` is, or would replace, any of `inputs` (compared by device
 // and inode when both exist, else by their resolved absolute paths).
