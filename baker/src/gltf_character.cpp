@@ -171,42 +171,31 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   if (!loaded.ok()) return loaded.status();
   const tinygltf::Model& model = loaded.value();
 
+  // LoadTinyGltf checked the hierarchy: every index in range, one parent at
+  // most, no cycles.
+  const std::vector<int> parents = NodeParents(model);
   character.nodes.resize(model.nodes.size());
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     character.nodes[i].name = model.nodes[i].name;
     character.nodes[i].mesh = model.nodes[i].mesh;
     character.nodes[i].weights = model.nodes[i].weights;
-    for (int child : model.nodes[i].children) {
-      if (child < 0 || size_t(child) >= model.nodes.size()) {
-        return Status::Error(path + ": nodes[" + std::to_string(i) + "].children: index " +
-                             std::to_string(child) + " out of range");
-      }
-      if (character.nodes[size_t(child)].parent != -1) {
-        return Status::Error(path + ": node " + std::to_string(child) + " has two parents");
-      }
-      character.nodes[size_t(child)].parent = static_cast<int>(i);
-    }
+    character.nodes[i].parent = parents[i];
   }
-  // World rest transforms, parents first (guarding against cycles).
+  // World rest transforms, parents first; iterative, so any depth is fine.
   std::vector<Eigen::Affine3d> world(model.nodes.size(), Eigen::Affine3d::Identity());
-  std::vector<int> state(model.nodes.size(), 0);  // 0 new, 1 in progress, 2 done
-  std::function<bool(int)> resolve = [&](int i) {
-    if (state[size_t(i)] == 2) return true;
-    if (state[size_t(i)] == 1) return false;
-    state[size_t(i)] = 1;
-    const int parent = character.nodes[size_t(i)].parent;
-    Eigen::Affine3d parent_world = Eigen::Affine3d::Identity();
-    if (parent >= 0) {
-      if (!resolve(parent)) return false;
-      parent_world = world[size_t(parent)];
-    }
-    world[size_t(i)] = parent_world * NodeLocalTransform(model.nodes[size_t(i)]);
-    state[size_t(i)] = 2;
-    return true;
-  };
+  std::vector<char> resolved(model.nodes.size(), 0);
+  std::vector<int> pending;
   for (size_t i = 0; i < model.nodes.size(); ++i) {
-    if (!resolve(static_cast<int>(i))) {
-      return Status::Error(path + ": the node hierarchy has a cycle at node " + std::to_string(i));
+    for (int n = static_cast<int>(i); n >= 0 && !resolved[size_t(n)]; n = parents[size_t(n)]) {
+      pending.push_back(n);
+    }
+    for (; !pending.empty(); pending.pop_back()) {
+      const int n = pending.back();
+      const int parent = parents[size_t(n)];
+      const Eigen::Affine3d parent_world =
+          parent >= 0 ? world[size_t(parent)] : Eigen::Affine3d::Identity();
+      world[size_t(n)] = parent_world * NodeLocalTransform(model.nodes[size_t(n)]);
+      resolved[size_t(n)] = 1;
     }
     character.nodes[i].rest_position = world[i].translation();
     character.nodes[i].rest_rotation = Quat(world[i].rotation());

@@ -2,6 +2,7 @@
 #include "tinygltf_support.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -22,9 +23,8 @@ constexpr double kMaxViewerSamplingWork = 6.0e6;
 // Reads accessor `index` as floats (normalised integers are converted), or an error.
 Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
                                         const std::string& where) {
-  if (index < 0 || size_t(index) >= model.accessors.size()) {
-    return Status::Error(where + ": accessor " + std::to_string(index) + " out of range");
-  }
+  // LoadTinyGltf checked the index and that the accessor lies within its buffer.
+  assert(index >= 0 && size_t(index) < model.accessors.size());
   const tinygltf::Accessor& accessor = model.accessors[size_t(index)];
   const int components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
   const int component_size = tinygltf::GetComponentSizeInBytes(uint32_t(accessor.componentType));
@@ -36,9 +36,6 @@ Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
   const size_t element = size_t(components) * size_t(component_size);
   const size_t stride = view.byteStride > 0 ? view.byteStride : element;
   const size_t begin = view.byteOffset + accessor.byteOffset;
-  if (accessor.count > 0 && begin + stride * (accessor.count - 1) + element > buffer.data.size()) {
-    return Status::Error(where + ": accessor " + std::to_string(index) + " runs past its buffer");
-  }
   std::vector<float> values(accessor.count * size_t(components));
   for (size_t i = 0; i < accessor.count; ++i) {
     const unsigned char* p = buffer.data.data() + begin + i * stride;
@@ -140,19 +137,10 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
     if (model.nodes[i].name == source.node) node = static_cast<int>(i);
   }
   if (node < 0) return Status::Error(source.path + ": no node named '" + source.node + "'");
-  std::vector<int> parent(model.nodes.size(), -1);
-  for (size_t i = 0; i < model.nodes.size(); ++i) {
-    for (int child : model.nodes[i].children) {
-      if (child >= 0 && size_t(child) < parent.size()) parent[size_t(child)] = static_cast<int>(i);
-    }
-  }
+  // LoadTinyGltf checked the hierarchy is a forest: the walk up ends.
+  const std::vector<int> parent = NodeParents(model);
   std::vector<int> chain;  // the node and its ancestors, root last
-  for (int n = node; n >= 0 && chain.size() <= model.nodes.size(); n = parent[size_t(n)]) {
-    chain.push_back(n);
-  }
-  if (chain.size() > model.nodes.size()) {
-    return Status::Error(source.path + ": the node hierarchy has a cycle");
-  }
+  for (int n = node; n >= 0; n = parent[size_t(n)]) chain.push_back(n);
 
   // The animation: the one named, or the first that moves the node or an ancestor.
   int chosen = -1;

@@ -39,6 +39,7 @@ class ModelChecker {
     if (Status s = Accessors(); !s.ok()) return s;
     if (Status s = Meshes(); !s.ok()) return s;
     if (Status s = Nodes(); !s.ok()) return s;
+    if (Status s = Hierarchy(); !s.ok()) return s;
     if (Status s = Skins(); !s.ok()) return s;
     if (Status s = Animations(); !s.ok()) return s;
     if (Status s = Scenes(); !s.ok()) return s;
@@ -271,6 +272,39 @@ class ModelChecker {
     return Status::Ok();
   }
 
+  // Every node has at most one parent and no node is its own ancestor, so
+  // readers may walk parents (NodeParents) without guards.
+  Status Hierarchy() const {
+    std::vector<int> parent(model_.nodes.size(), -1);
+    for (size_t n = 0; n < model_.nodes.size(); ++n) {
+      for (int child : model_.nodes[n].children) {
+        if (parent[size_t(child)] != -1) {
+          return Status::Error(path_ + ": node " + std::to_string(child) + " has two parents");
+        }
+        parent[size_t(child)] = static_cast<int>(n);
+      }
+    }
+    // Walk up from each node, marking the walk; meeting the walk again is a cycle.
+    // Each node is walked once (done), so the check is linear, however deep.
+    std::vector<char> state(model_.nodes.size(), 0);  // 0 new, 1 on this walk, 2 done
+    std::vector<int> walk;
+    for (size_t start = 0; start < model_.nodes.size(); ++start) {
+      walk.clear();
+      int n = static_cast<int>(start);
+      while (n >= 0 && state[size_t(n)] == 0) {
+        state[size_t(n)] = 1;
+        walk.push_back(n);
+        n = parent[size_t(n)];
+      }
+      if (n >= 0 && state[size_t(n)] == 1) {
+        return Status::Error(path_ + ": the node hierarchy has a cycle at node " +
+                             std::to_string(start));
+      }
+      for (int w : walk) state[size_t(w)] = 2;
+    }
+    return Status::Ok();
+  }
+
   Status Skins() const {
     for (size_t k = 0; k < model_.skins.size(); ++k) {
       const tinygltf::Skin& skin = model_.skins[k];
@@ -381,6 +415,14 @@ std::string_view GltfJsonText(const std::string& bytes, bool glb) {
 
 Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path) {
   return ModelChecker(model, path).Run();
+}
+
+std::vector<int> NodeParents(const tinygltf::Model& model) {
+  std::vector<int> parent(model.nodes.size(), -1);
+  for (size_t n = 0; n < model.nodes.size(); ++n) {
+    for (int child : model.nodes[n].children) parent[size_t(child)] = static_cast<int>(n);
+  }
+  return parent;
 }
 
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path) {

@@ -7,6 +7,7 @@
 #include <tiny_gltf.h>
 
 #include <string>
+#include <vector>
 
 #include "gazebake/gaze_math.h"
 #include "gazebake/status.h"
@@ -19,7 +20,10 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
 
 // Every index, count and size in `model` is in range (messages name the field).
 // LoadTinyGltf runs it; readers may then follow indices without checks.
+// The hierarchy is a forest (one parent at most, no cycles).
 Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path);
+// Each node's parent, -1 for roots. Precondition: ValidateTinyGltf passed.
+std::vector<int> NodeParents(const tinygltf::Model& model);
 
 // A node's translation, rotation and scale (identity where absent).
 struct NodeTrs {
