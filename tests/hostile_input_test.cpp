@@ -110,6 +110,20 @@ std::string DemoWith(const std::function<void(json&)>& patch) {
   return WriteGlb(document, Demo().bin);
 }
 
+// The demo character as a VRM 1.0 avatar (humanoid head and eyes) whose blink
+// expression binds `bind`.
+std::string DemoVrm1WithBlinkBind(const json& bind) {
+  return DemoWith([&](json& d) {
+    d["extensionsUsed"] = {"VRMC_vrm"};
+    d["extensions"]["VRMC_vrm"] = {
+        {"specVersion", "1.0"},
+        {"humanoid",
+         {{"humanBones",
+           {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
+        {"expressions", {{"preset", {{"blink", {{"morphTargetBinds", json::array({bind})}}}}}}}};
+  });
+}
+
 const json& Camera() {
   static const json camera = json::parse(ReadFile(SourcePath("examples/camera_orbit.gltf")));
   return camera;
@@ -478,6 +492,20 @@ std::vector<Hostile> GltfViewerCases() {
            d["nodes"][0]["rotation"] = {0, 0, 0, 0};
            d["animations"][0]["channels"].erase(1);
          })}}},
+      {"GltfViewerTwoParents",
+       bake("{dir}/v.gltf"),
+       "v.gltf: node 0 has two parents",
+       {{"v.gltf", CameraWith([](json& d) {
+           d["nodes"].push_back({{"name", "A"}, {"children", {0}}});
+           d["nodes"].push_back({{"name", "B"}, {"children", {0}}});
+         })}}},
+      {"GltfViewerCycle",
+       bake("{dir}/v.gltf"),
+       "v.gltf: the node hierarchy has a cycle at node 0",
+       {{"v.gltf", CameraWith([](json& d) {
+           d["nodes"][0]["children"] = {1};
+           d["nodes"].push_back({{"name", "A"}, {"children", {0}}});
+         })}}},
       {"GltfViewerChildOutOfRange",
        bake("{dir}/v.gltf"),
        "v.gltf: nodes[0].children[0]: 3",
@@ -628,37 +656,11 @@ std::vector<Hostile> CharacterCases() {
        bake("{dir}/c.vrm", "{dir}/out.vrm"),
        "c.vrm: extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds: node 2 'Neck' has no "
        "mesh",
-       {{"c.vrm", DemoWith([](json& d) {
-           d["extensionsUsed"] = {"VRMC_vrm"};
-           d["extensions"]["VRMC_vrm"] = {
-               {"specVersion", "1.0"},
-               {"humanoid",
-                {{"humanBones",
-                  {{"head", {{"node", 3}}},
-                   {"leftEye", {{"node", 4}}},
-                   {"rightEye", {{"node", 5}}}}}}},
-               {"expressions",
-                {{"preset",
-                  {{"blink",
-                    {{"morphTargetBinds", {{{"node", 2}, {"index", 0}, {"weight", 1}}}}}}}}}}};
-         })}}},
+       {{"c.vrm", DemoVrm1WithBlinkBind({{"node", 2}, {"index", 0}, {"weight", 1}})}}},
       {"CharacterVrmBlinkIndexPastTargets",
        bake("{dir}/c.vrm", "{dir}/out.vrm"),
        "morph target 7 is out of range (the mesh of node 6 'Eyelids' has 1)",
-       {{"c.vrm", DemoWith([](json& d) {
-           d["extensionsUsed"] = {"VRMC_vrm"};
-           d["extensions"]["VRMC_vrm"] = {
-               {"specVersion", "1.0"},
-               {"humanoid",
-                {{"humanBones",
-                  {{"head", {{"node", 3}}},
-                   {"leftEye", {{"node", 4}}},
-                   {"rightEye", {{"node", 5}}}}}}},
-               {"expressions",
-                {{"preset",
-                  {{"blink",
-                    {{"morphTargetBinds", {{{"node", 6}, {"index", 7}, {"weight", 1}}}}}}}}}}};
-         })}}},
+       {{"c.vrm", DemoVrm1WithBlinkBind({{"node", 6}, {"index", 7}, {"weight", 1}})}}},
       {"CharacterVrm0BindMeshOutOfRange",
        bake("{dir}/c.vrm", "{dir}/out.vrm"),
        "c.vrm: extensions.VRM.blendShapeMaster.blendShapeGroups (blink): mesh 12 is out of range",
@@ -720,13 +722,7 @@ std::vector<Hostile> CharacterCases() {
       {"InspectBadVrmBind",
        {"inspect", "{dir}/c.vrm"},
        "morph target 7 is out of range",
-       {{"c.vrm", DemoWith([](json& d) {
-           d["extensionsUsed"] = {"VRMC_vrm"};
-           d["extensions"]["VRMC_vrm"] = {
-               {"specVersion", "1.0"},
-               {"expressions",
-                {{"preset", {{"blink", {{"morphTargetBinds", {{{"node", 6}, {"index", 7}}}}}}}}}}};
-         })}}},
+       {{"c.vrm", DemoVrm1WithBlinkBind({{"node", 6}, {"index", 7}})}}},
   };
 }
 
