@@ -3,30 +3,38 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 add_library(gazebake_io
-  src/bake_job.cpp
-  src/character_head_io.cpp
-  src/batch_job.cpp
-  src/gltf_character.cpp
-  src/gltf_viewer.cpp
-  src/tinygltf_support.cpp
-  src/face_layout_io.cpp
-  src/face_regions.cpp
-  src/file_io.cpp
-  src/fit.cpp
-  src/json_fields.cpp
-  src/model_io.cpp
-  src/pictures.cpp
-  src/text_fields.cpp
-  src/track_io.cpp
-  src/viewer_io.cpp
+  src/formats/character_head_io.cpp
+  src/formats/face_layout_io.cpp
+  src/formats/face_regions.cpp
+  src/formats/model_io.cpp
+  src/formats/track_io.cpp
+  src/formats/viewer_io.cpp
+  src/gltf/character_support.cpp
+  src/gltf/glb_container.cpp
+  src/gltf/gltf_animation_writer.cpp
+  src/gltf/gltf_character.cpp
+  src/gltf/gltf_viewer.cpp
+  src/gltf/inspect_report.cpp
+  src/gltf/rig_detection.cpp
+  src/gltf/rig_file.cpp
+  src/jobs/bake_job.cpp
+  src/jobs/batch_job.cpp
+  src/jobs/fit.cpp
+  src/pictures/pictures.cpp
+  src/support/file_io.cpp
+  src/support/json_fields.cpp
+  src/support/text_fields.cpp
+  src/support/tinygltf_support.cpp
 )
-target_include_directories(gazebake_io PUBLIC include)
+# Public: the headers the CLI, the tests and the benchmarks use. Private: src/
+# (support/, gltf/ helpers), reached as "support/json_fields.h" and the like.
+target_include_directories(gazebake_io PUBLIC include PRIVATE src)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::CAIRO)
 target_compile_definitions(gazebake_io PUBLIC GAZEBAKE_VERSION="${PROJECT_VERSION}")
 
-add_executable(gazebake src/main.cpp)
+add_executable(gazebake src/cli/main.cpp)
 target_include_directories(gazebake PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(gazebake PRIVATE gazebake_io nlohmann_json::nlohmann_json)

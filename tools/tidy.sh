@@ -5,4 +5,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
-git ls-files 'core/src/*.cpp' 'baker/src/*.cpp' | xargs -P "$(nproc)" -n 4 clang-tidy -p "$build" --quiet
+git ls-files 'core/src/*.cpp' 'baker/src/*.cpp' 'baker/src/*/*.cpp' | xargs -P "$(nproc)" -n 4 clang-tidy -p "$build" --quiet

@@ -9,7 +9,7 @@
 
 #include "gazebake/simulation.h"
 #include "gazebake/status.h"
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
 #include "gazebake_io/text_fields.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 namespace {

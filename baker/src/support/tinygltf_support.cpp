@@ -1,7 +1,7 @@
 // The one translation unit that compiles tinygltf. Images are never decoded
 // (gazebake does not touch them), so stb_image is left out.
 #define TINYGLTF_IMPLEMENTATION
-#include "tinygltf_support.h"
+#include "support/tinygltf_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "gazebake/limits.h"
-#include "gazebake_io/json_depth.h"
+#include "support/json_depth.h"
 
 namespace gazebake::io {
 namespace {

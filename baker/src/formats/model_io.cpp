@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "gazebake/gaze_math.h"
 #include "gazebake/status.h"
-#include "gazebake_io/json_depth.h"
+#include "support/json_depth.h"
 
 namespace gazebake::io {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 

@@ -1,7 +1,7 @@
 #include "gazebake_io/character_head_io.h"
 
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 

@@ -15,8 +15,8 @@
 
 #include "gazebake/variation.h"
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
 #include "gazebake_io/model_io.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 namespace {

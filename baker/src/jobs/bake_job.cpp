@@ -10,7 +10,7 @@
 #include "gazebake_io/character_head_io.h"
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"

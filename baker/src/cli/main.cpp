@@ -14,7 +14,7 @@
 #include "gazebake_io/batch_job.h"
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/fit.h"
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/text_fields.h"

@@ -1,4 +1,4 @@
-#include "gazebake_io/json_fields.h"
+#include "support/json_fields.h"
 
 #include <algorithm>
 #include <cmath>

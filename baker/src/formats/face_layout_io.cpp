@@ -1,7 +1,7 @@
 #include "gazebake_io/face_layout_io.h"
 
 #include "gazebake_io/file_io.h"
-#include "gazebake_io/json_fields.h"
+#include "support/json_fields.h"
 
 namespace gazebake::io {
 

@@ -1,5 +1,5 @@
 // A node of a glTF scene as the viewer: its world pose over an animation.
-#include "tinygltf_support.h"
+#include "support/tinygltf_support.h"
 
 #include <algorithm>
 #include <cassert>

@@ -1,0 +1,60 @@
+#pragma once
+// The rig of a glTF character: which nodes are the eyes, head and neck, and
+// which morph targets blink; detected (VRM, node names) or from a rig file.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gazebake/character.h"
+#include "gazebake/status.h"
+#include "gazebake_io/gltf_character.h"
+
+namespace gazebake::io {
+
+// One animated node of the rig: its local forward and up axes (in its own space)
+// default to the body's forward and up at rest.
+struct RigNode {
+  int node = -1;
+  std::optional<Vec3> forward;
+  std::optional<Vec3> up;
+};
+
+struct BlinkBind {
+  int node = -1;    // a node with a mesh
+  int target = -1;  // morph target index
+  double weight = 1.0;
+};
+
+struct Rig {
+  std::string source;  // how it was found: "VRM 1.0", "VRM 0.x", "node names", or the rig file
+  RigNode left_eye;
+  RigNode right_eye;
+  RigNode head;
+  std::optional<RigNode> neck;
+  double neck_share = 0.0;  // of the head's rotation
+  std::vector<BlinkBind> blinks;
+  Vec3 body_forward = Vec3::UnitZ();  // world; up is +Y
+};
+
+// What detection found, and what it could not; for `gazebake inspect`.
+struct RigDetection {
+  Rig rig;
+  std::vector<std::string> missing;  // e.g. "left eye"; empty when the rig is complete
+  std::vector<std::string> notes;
+  // Parts of the file that say something impossible (e.g. a VRM blink bound to
+  // a morph target the mesh does not have): the rig cannot be used.
+  std::vector<std::string> problems;
+};
+
+RigDetection DetectRig(const GltfCharacter& character);
+// The rig file format "gazebake-rig" (docs/characters.md).
+Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
+                         const GltfCharacter& character);
+Result<Rig> LoadRig(const std::string& path, const GltfCharacter& character);
+// A human-readable report of the file and its rig.
+std::string InspectReport(const GltfCharacter& character, const RigDetection& detection);
+
+// The character's head for the simulation, from the rest pose.
+CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& rig);
+
+}  // namespace gazebake::io

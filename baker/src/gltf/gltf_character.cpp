@@ -1,0 +1,188 @@
+#include "gazebake_io/gltf_character.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/model_io.h"
+#include "gazebake_io/rig.h"
+#include "gazebake_io/text_fields.h"
+#include "gltf/character_support.h"
+#include "gltf/glb_container.h"
+#include "support/json_fields.h"
+#include "support/tinygltf_support.h"
+
+namespace gazebake::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+// The node fields gazebake reads and writes back, typed as the glTF schema says:
+// tinygltf skips a field of the wrong type, and the output would keep it.
+Status CheckNodeJson(const ordered_json& document, const std::string& path) {
+  const auto nodes = document.find("nodes");
+  if (nodes == document.end()) return Status::Ok();
+  if (!nodes->is_array()) return Status::Error(path + ": nodes: expected an array");
+  for (size_t i = 0; i < nodes->size(); ++i) {
+    const ordered_json& node = (*nodes)[i];
+    const std::string field = path + ": nodes[" + std::to_string(i) + "]";
+    if (!node.is_object()) return Status::Error(field + ": expected a JSON object");
+    for (const char* key : {"translation", "rotation", "scale", "matrix", "weights"}) {
+      const auto it = node.find(key);
+      if (it == node.end()) continue;
+      if (!it->is_array() || !std::all_of(it->begin(), it->end(),
+                                          [](const ordered_json& v) { return v.is_number(); })) {
+        return Status::Error(field + "." + key + ": expected an array of numbers");
+      }
+    }
+    for (const char* key : {"mesh", "skin", "camera"}) {
+      const auto it = node.find(key);
+      if (it != node.end() && !it->is_number_integer()) {
+        return Status::Error(field + "." + key + ": expected an index");
+      }
+    }
+    const auto children = node.find("children");
+    if (children != node.end() &&
+        (!children->is_array() ||
+         !std::all_of(children->begin(), children->end(),
+                      [](const ordered_json& v) { return v.is_number_integer(); }))) {
+      return Status::Error(field + ".children: expected an array of indices");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
+  const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
+  if (extension != ".glb" && extension != ".vrm" && extension != ".gltf") {
+    return Status::Error(path + ": unknown character format '" + extension +
+                         "' (use .glb, .vrm or .gltf)");
+  }
+  Result<std::string> bytes = ReadTextFile(path);
+  if (!bytes.ok()) return bytes.status();
+  return ParseGltfCharacter(bytes.value(), path);
+}
+
+Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::string& path) {
+  const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
+
+  GltfCharacter character;
+  character.path = path;
+  character.file_hash = Fnv1aHex(data);
+  character.is_glb = extension != ".gltf";
+  std::string json_text;
+  if (character.is_glb) {
+    Result<GlbChunks> chunks = ReadGlb(data, path);
+    if (!chunks.ok()) return chunks.status();
+    json_text = std::move(chunks.value().json);
+    if (chunks.value().bin) {
+      character.bin.assign(chunks.value().bin->begin(), chunks.value().bin->end());
+      character.has_bin_chunk = true;
+    }
+  } else {
+    json_text = data;
+  }
+  Result<ordered_json> document = ParseOrderedJsonText(json_text, path);
+  if (!document.ok()) return document.status();
+  character.json = std::move(document).value();
+  if (!character.json.is_object()) return Status::Error(path + ": the glTF JSON is not an object");
+  if (Status s = CheckNodeJson(character.json, path); !s.ok()) return s;
+
+  // tinygltf checks the rest: structure, indices, buffers present and long enough.
+  Result<tinygltf::Model> loaded = LoadTinyGltf(data, path);
+  if (!loaded.ok()) return loaded.status();
+  const tinygltf::Model& model = loaded.value();
+
+  // LoadTinyGltf checked the hierarchy: every index in range, one parent at
+  // most, no cycles.
+  const std::vector<int> parents = NodeParents(model);
+  character.nodes.resize(model.nodes.size());
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    character.nodes[i].name = model.nodes[i].name;
+    character.nodes[i].mesh = model.nodes[i].mesh;
+    character.nodes[i].weights = model.nodes[i].weights;
+    character.nodes[i].parent = parents[i];
+  }
+  // World rest transforms, parents first; iterative, so any depth is fine.
+  std::vector<Eigen::Affine3d> world(model.nodes.size(), Eigen::Affine3d::Identity());
+  std::vector<char> resolved(model.nodes.size(), 0);
+  std::vector<int> pending;
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    for (int n = static_cast<int>(i); n >= 0 && !resolved[size_t(n)]; n = parents[size_t(n)]) {
+      pending.push_back(n);
+    }
+    for (; !pending.empty(); pending.pop_back()) {
+      const int n = pending.back();
+      const int parent = parents[size_t(n)];
+      const Eigen::Affine3d parent_world =
+          parent >= 0 ? world[size_t(parent)] : Eigen::Affine3d::Identity();
+      world[size_t(n)] = parent_world * NodeLocalTransform(model.nodes[size_t(n)]);
+      resolved[size_t(n)] = 1;
+    }
+    character.nodes[i].rest_position = world[i].translation();
+    character.nodes[i].rest_rotation = Quat(world[i].rotation());
+  }
+  for (const tinygltf::Mesh& mesh : model.meshes) {
+    GltfMeshInfo info;
+    info.name = mesh.name;
+    for (const tinygltf::Primitive& primitive : mesh.primitives) {
+      info.target_count = std::max(info.target_count, static_cast<int>(primitive.targets.size()));
+    }
+    info.default_weights.assign(size_t(info.target_count), 0.0);
+    for (size_t i = 0; i < mesh.weights.size() && i < info.default_weights.size(); ++i) {
+      info.default_weights[i] = mesh.weights[i];
+    }
+    if (mesh.extras.Has("targetNames") && mesh.extras.Get("targetNames").IsArray()) {
+      const tinygltf::Value& names = mesh.extras.Get("targetNames");
+      if (names.ArrayLen() > size_t(info.target_count)) {
+        return Status::Error(path + ": meshes[" + std::to_string(character.meshes.size()) +
+                             "].extras.targetNames: " + std::to_string(names.ArrayLen()) +
+                             " names for " + std::to_string(info.target_count) + " morph targets");
+      }
+      for (size_t i = 0; i < names.ArrayLen(); ++i) {
+        info.target_names.push_back(
+            names.Get(int(i)).IsString() ? names.Get(int(i)).Get<std::string>() : "");
+      }
+    }
+    character.meshes.push_back(info);
+  }
+  for (const tinygltf::Animation& animation : model.animations) {
+    character.animation_names.push_back(animation.name);
+  }
+  return character;
+}
+
+CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& rig) {
+  CharacterHead head;
+  head.body_rotation = BodyRotation(rig.body_forward);
+  const Quat to_body = head.body_rotation.conjugate();
+  head.head_pivot = character.nodes[size_t(rig.head.node)].rest_position;
+  head.left_eye_offset =
+      to_body * (character.nodes[size_t(rig.left_eye.node)].rest_position - head.head_pivot);
+  head.right_eye_offset =
+      to_body * (character.nodes[size_t(rig.right_eye.node)].rest_position - head.head_pivot);
+  if (rig.neck) {
+    head.neck_pivot = character.nodes[size_t(rig.neck->node)].rest_position;
+    head.neck_share = rig.neck_share;
+  }
+  return head;
+}
+
+std::vector<std::string> ExternalResourceUris(const GltfCharacter& character) {
+  std::vector<std::string> uris;
+  for (const char* array : {"buffers", "images"}) {
+    const auto it = character.json.find(array);
+    if (it == character.json.end() || !it->is_array()) continue;
+    for (const ordered_json& item : *it) {
+      if (!item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      uris.push_back(uri);
+    }
+  }
+  return uris;
+}
+
+}  // namespace gazebake::io

@@ -1,0 +1,54 @@
+#include <sstream>
+
+#include "gazebake_io/rig.h"
+#include "gltf/character_support.h"
+
+namespace gazebake::io {
+
+std::string InspectReport(const GltfCharacter& character, const RigDetection& detection) {
+  std::ostringstream out;
+  const Rig& rig = detection.rig;
+  out << character.path << ": " << (character.is_glb ? "GLB" : "glTF") << ", "
+      << character.nodes.size() << " nodes, " << character.meshes.size() << " meshes, "
+      << character.animation_names.size() << " animations\n";
+  for (const std::string& name : character.animation_names) out << "  animation: " << name << "\n";
+  out << "rig found from: " << rig.source << "\n";
+  auto describe = [&](const char* what, int node) {
+    out << "  " << what << ": ";
+    if (node < 0) {
+      out << "MISSING\n";
+      return;
+    }
+    const Vec3& p = character.nodes[size_t(node)].rest_position;
+    out << NodeLabel(character, node) << " at (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ")\n";
+  };
+  describe("left eye", rig.left_eye.node);
+  describe("right eye", rig.right_eye.node);
+  describe("head", rig.head.node);
+  if (rig.neck) {
+    describe("neck", rig.neck->node);
+    out << "    takes " << rig.neck_share << " of the head's rotation\n";
+  }
+  out << "  body forward: (" << rig.body_forward.x() << ", " << rig.body_forward.y() << ", "
+      << rig.body_forward.z() << ")\n";
+  for (const BlinkBind& bind : rig.blinks) {
+    const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(bind.node)].mesh)];
+    const std::string target_name = size_t(bind.target) < mesh.target_names.size()
+                                        ? " '" + mesh.target_names[size_t(bind.target)] + "'"
+                                        : "";
+    out << "  blink: " << NodeLabel(character, bind.node) << " morph target " << bind.target
+        << target_name << " weight " << bind.weight << "\n";
+  }
+  for (const std::string& note : detection.notes) out << "note: " << note << "\n";
+  if (!detection.missing.empty()) {
+    out << "missing: ";
+    for (size_t i = 0; i < detection.missing.size(); ++i) {
+      out << (i ? ", " : "") << detection.missing[i];
+    }
+    out << ". Map them in a rig file (--rig; see docs/characters.md).\n";
+  }
+  return out.str();
+}
+
+}  // namespace gazebake::io

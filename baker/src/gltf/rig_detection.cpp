@@ -1,0 +1,219 @@
+#include <cmath>
+#include <set>
+
+#include "gazebake_io/rig.h"
+#include "gltf/character_support.h"
+
+namespace gazebake::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+// Nodes with a mesh whose morph target `name` (normalised) matches.
+struct MorphMatch {
+  int node;
+  int target;
+};
+
+std::vector<MorphMatch> FindMorphs(const GltfCharacter& character,
+                                   const std::set<std::string>& names) {
+  std::vector<MorphMatch> matches;
+  for (size_t n = 0; n < character.nodes.size(); ++n) {
+    const int mesh = character.nodes[n].mesh;
+    if (mesh < 0) continue;
+    const GltfMeshInfo& info = character.meshes[size_t(mesh)];
+    for (size_t t = 0; t < info.target_names.size(); ++t) {
+      if (names.contains(NormalisedName(info.target_names[t]))) {
+        matches.push_back({static_cast<int>(n), static_cast<int>(t)});
+      }
+    }
+  }
+  return matches;
+}
+
+int FindNodeByNames(const GltfCharacter& character, const std::set<std::string>& names) {
+  for (size_t n = 0; n < character.nodes.size(); ++n) {
+    if (names.contains(NormalisedName(character.nodes[n].name))) return static_cast<int>(n);
+  }
+  return -1;
+}
+
+int JsonNodeIndex(const ordered_json& value, const GltfCharacter& character) {
+  if (!value.is_number_integer()) return -1;
+  const int index = value.get<int>();
+  return index >= 0 && size_t(index) < character.nodes.size() ? index : -1;
+}
+
+// A JSON integer within [0, 65536), else false.
+bool SmallIndex(const ordered_json& value) {
+  return value.is_number_integer() && value.get<int64_t>() >= 0 && value.get<int64_t>() < 65536;
+}
+
+// A blink bound to a morph target that exists, with a usable weight.
+Status CheckBlinkBind(const GltfCharacter& character, int node, int target, double weight,
+                      const std::string& field) {
+  const int mesh = character.nodes[size_t(node)].mesh;
+  if (mesh < 0) {
+    return Status::Error(character.path + ": " + field + ": " + NodeLabel(character, node) +
+                         " has no mesh");
+  }
+  const int count = character.meshes[size_t(mesh)].target_count;
+  if (target < 0 || target >= count) {
+    return Status::Error(character.path + ": " + field + ": morph target " +
+                         std::to_string(target) + " is out of range (the mesh of " +
+                         NodeLabel(character, node) + " has " + std::to_string(count) + ")");
+  }
+  // Real VRM files carry negative weights too (a morph that opens rather than closes).
+  if (!std::isfinite(weight) || std::fabs(weight) > 10.0) {
+    return Status::Error(character.path + ": " + field + ": weight outside [-10, 10]");
+  }
+  return Status::Ok();
+}
+
+bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
+  const auto extensions = character.json.find("extensions");
+  if (extensions == character.json.end() || !extensions->contains("VRMC_vrm")) return false;
+  const ordered_json& vrm = (*extensions)["VRMC_vrm"];
+  Rig& rig = detection.rig;
+  rig.source = "VRM 1.0 (VRMC_vrm)";
+  rig.body_forward = Vec3::UnitZ();  // VRM 1.0 characters face +Z
+  auto bone = [&](const char* name) -> int {
+    const ordered_json* bones = nullptr;
+    if (vrm.contains("humanoid") && vrm["humanoid"].contains("humanBones")) {
+      bones = &vrm["humanoid"]["humanBones"];
+    }
+    if (bones == nullptr || !bones->contains(name) || !(*bones)[name].contains("node")) return -1;
+    return JsonNodeIndex((*bones)[name]["node"], character);
+  };
+  rig.left_eye.node = bone("leftEye");
+  rig.right_eye.node = bone("rightEye");
+  rig.head.node = bone("head");
+  if (const int neck = bone("neck"); neck >= 0) rig.neck = RigNode{neck, {}, {}};
+  if (vrm.contains("expressions") && vrm["expressions"].contains("preset") &&
+      vrm["expressions"]["preset"].contains("blink")) {
+    const ordered_json& blink = vrm["expressions"]["preset"]["blink"];
+    if (blink.contains("morphTargetBinds") && blink["morphTargetBinds"].is_array()) {
+      for (const ordered_json& bind : blink["morphTargetBinds"]) {
+        const int node = bind.contains("node") ? JsonNodeIndex(bind["node"], character) : -1;
+        if (node < 0 || !bind.contains("index") || !bind["index"].is_number_integer()) continue;
+        const double weight = bind.contains("weight") && bind["weight"].is_number()
+                                  ? bind["weight"].get<double>()
+                                  : 1.0;
+        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
+        const std::string field = "extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds";
+        if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
+          detection.problems.push_back(s.message());
+          continue;
+        }
+        rig.blinks.push_back({node, index, weight});
+      }
+    }
+  }
+  return true;
+}
+
+bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
+  const auto extensions = character.json.find("extensions");
+  if (extensions == character.json.end() || !extensions->contains("VRM")) return false;
+  const ordered_json& vrm = (*extensions)["VRM"];
+  Rig& rig = detection.rig;
+  rig.source = "VRM 0.x (VRM)";
+  rig.body_forward = -Vec3::UnitZ();  // VRM 0.x characters face -Z
+  if (vrm.contains("humanoid") && vrm["humanoid"].contains("humanBones") &&
+      vrm["humanoid"]["humanBones"].is_array()) {
+    for (const ordered_json& bone : vrm["humanoid"]["humanBones"]) {
+      if (!bone.contains("bone") || !bone["bone"].is_string() || !bone.contains("node")) continue;
+      const std::string name = bone["bone"].get<std::string>();
+      const int node = JsonNodeIndex(bone["node"], character);
+      if (name == "leftEye") rig.left_eye.node = node;
+      if (name == "rightEye") rig.right_eye.node = node;
+      if (name == "head") rig.head.node = node;
+      if (name == "neck" && node >= 0) rig.neck = RigNode{node, {}, {}};
+    }
+  }
+  if (vrm.contains("blendShapeMaster") && vrm["blendShapeMaster"].contains("blendShapeGroups")) {
+    for (const ordered_json& group : vrm["blendShapeMaster"]["blendShapeGroups"]) {
+      if (!group.contains("presetName") || group["presetName"] != "blink") continue;
+      if (!group.contains("binds") || !group["binds"].is_array()) continue;
+      for (const ordered_json& bind : group["binds"]) {
+        if (!bind.contains("mesh") || !bind.contains("index")) continue;
+        if (!bind["mesh"].is_number_integer() || !bind["index"].is_number_integer()) continue;
+        // VRM 0.x weights are 0-100 and bind meshes, not nodes: every node using the mesh.
+        const double weight = bind.contains("weight") && bind["weight"].is_number()
+                                  ? bind["weight"].get<double>() / 100.0
+                                  : 1.0;
+        const int mesh = SmallIndex(bind["mesh"]) ? bind["mesh"].get<int>() : -1;
+        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
+        const std::string field = "extensions.VRM.blendShapeMaster.blendShapeGroups (blink)";
+        if (mesh < 0 || size_t(mesh) >= character.meshes.size()) {
+          detection.problems.push_back(character.path + ": " + field + ": mesh " +
+                                       bind["mesh"].dump() + " is out of range");
+          continue;
+        }
+        for (size_t n = 0; n < character.nodes.size(); ++n) {
+          if (character.nodes[n].mesh != mesh) continue;
+          if (Status s = CheckBlinkBind(character, int(n), index, weight, field); !s.ok()) {
+            detection.problems.push_back(s.message());
+            continue;
+          }
+          rig.blinks.push_back({static_cast<int>(n), index, weight});
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
+  Rig& rig = detection.rig;
+  if (rig.source.empty()) rig.source = "node and morph target names";
+  if (rig.left_eye.node < 0) {
+    rig.left_eye.node = FindNodeByNames(character, {"lefteye", "eyel", "leye", "eyeleft",
+                                                    "lefteyeball", "eyeballl", "eyeballleft"});
+  }
+  if (rig.right_eye.node < 0) {
+    rig.right_eye.node = FindNodeByNames(character, {"righteye", "eyer", "reye", "eyeright",
+                                                     "righteyeball", "eyeballr", "eyeballright"});
+  }
+  if (rig.head.node < 0) rig.head.node = FindNodeByNames(character, {"head"});
+  if (!rig.neck) {
+    if (const int neck = FindNodeByNames(character, {"neck"}); neck >= 0) {
+      rig.neck = RigNode{neck, {}, {}};
+    }
+  }
+  if (rig.blinks.empty()) {
+    std::vector<MorphMatch> both =
+        FindMorphs(character, {"blink", "eyeblink", "eyesclosed", "eyeclose", "fcleyeclose",
+                               "blinkboth", "eyesblink", "blinkeyes"});
+    if (both.empty()) {
+      both = FindMorphs(character,
+                        {"eyeblinkl", "eyeblinkleft", "blinkl", "blinkleft", "eyeblinkr",
+                         "eyeblinkright", "blinkr", "blinkright", "fcleyeclosel", "fcleyecloser"});
+    }
+    for (const MorphMatch& match : both) rig.blinks.push_back({match.node, match.target, 1.0});
+  }
+}
+
+}  // namespace
+
+RigDetection DetectRig(const GltfCharacter& character) {
+  RigDetection detection;
+  if (!DetectVrm1(character, detection)) DetectVrm0(character, detection);
+  const bool from_vrm = !detection.rig.source.empty();
+  DetectByNames(character, detection);  // fills what VRM left out
+  Rig& rig = detection.rig;
+  if (rig.neck) rig.neck_share = 0.3;
+  if (rig.left_eye.node < 0) detection.missing.push_back("left eye");
+  if (rig.right_eye.node < 0) detection.missing.push_back("right eye");
+  if (rig.head.node < 0) detection.missing.push_back("head");
+  if (rig.blinks.empty()) {
+    detection.notes.push_back("no blink morph target found: the bake will have no blinks");
+  }
+  if (from_vrm) {
+    detection.notes.push_back(
+        "VRM runtimes may drive the eyes (lookAt) and blink expression themselves at run time");
+  }
+  return detection;
+}
+
+}  // namespace gazebake::io
