@@ -17,6 +17,7 @@ add_library(gazebake_io
   src/gltf/inspect_report.cpp
   src/gltf/rig_detection.cpp
   src/gltf/rig_file.cpp
+  src/gltf/vrma_writer.cpp
   src/jobs/bake_job.cpp
   src/jobs/batch_job.cpp
   src/jobs/fit.cpp

@@ -25,6 +25,7 @@ add_executable(gazebake_tests
   simulation_test.cpp
   test_support.cpp
   trajectory_test.cpp
+  vrm_runtime_test.cpp
 )
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
 target_compile_definitions(gazebake_tests PRIVATE

@@ -2,7 +2,7 @@
 # Installs what gazebake builds with, if anything is missing; with --test, also
 # what its tests use (Blender and numpy for Blender's glTF importer and the
 # add-on, Xvfb for the add-on's undo test, Node.js and the Khronos
-# glTF-Validator from npm, clang-tidy, and Clang's libFuzzer runtime).
+# glTF-Validator, three.js and three-vrm from npm, clang-tidy, and Clang's libFuzzer runtime).
 set -euo pipefail
 with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
@@ -30,4 +30,11 @@ validator="$(dirname "$0")/validator"
 if [ $with_tests -eq 1 ] && [ ! -d "$validator/node_modules/gltf-validator" ]; then
   echo "installing: gltf-validator (npm)"
   (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi
+# three.js, three-vrm and three-vrm-animation for the VRM runtime tests, pinned
+# by tests/vrm_runtime/package-lock.json.
+runtime="$(dirname "$0")/../tests/vrm_runtime"
+if [ $with_tests -eq 1 ] && [ ! -d "$runtime/node_modules/@pixiv/three-vrm-animation" ]; then
+  echo "installing: three, @pixiv/three-vrm, @pixiv/three-vrm-animation (npm)"
+  (cd "$runtime" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi

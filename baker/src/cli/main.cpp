@@ -202,7 +202,7 @@ int Run(int argc, char** argv) {
   BakeFlags bake_flags;
   CLI::App* bake_command = app.add_subcommand("bake", "Bake gaze for a viewer trajectory");
   bake_flags.Register(
-      bake_command, "Output: a track (.json) or, with --character, a character (.glb, .vrm, .gltf)",
+      bake_command, "Output: a track (.json), a VRM Animation (.vrma) or, with --character, a character (.glb, .vrm, .gltf)",
       true);
   bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed (0 to 2^64-1)")
       ->capture_default_str()

@@ -15,6 +15,7 @@
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
+#include "gazebake_io/vrma_writer.h"
 
 namespace gazebake::io {
 namespace {
@@ -157,9 +158,10 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   } else if (IsCharacterExtension(extension)) {
     return Status::Error(options.out_path + ": baking into a character needs --character");
   }
-  if (extension != ".json" && !IsCharacterExtension(extension)) {
+  if (extension != ".json" && extension != ".vrma" && !IsCharacterExtension(extension)) {
     return Status::Error(options.out_path +
-                         ": the output must be a track (.json) or a character (.glb, .vrm, .gltf)");
+                         ": the output must be a track (.json), a VRM Animation (.vrma) or a "
+                         "character (.glb, .vrm, .gltf)");
   }
   if (!options.out_path.empty() && options.out_path.find("{seed}") == std::string::npos) {
     if (Status s = CheckOutputPath(options.out_path); !s.ok()) return s;
@@ -236,18 +238,29 @@ Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spe
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
   if (OutputExtension(out_path) == ".json") return TrackToJson(track, header);
+  const nlohmann::ordered_json provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
+                                             {"seed", header.seed},
+                                             {"model", header.model_name},
+                                             {"model_hash", header.model_hash},
+                                             {"viewer_hash", header.viewer_hash},
+                                             {"start_s", header.start_s},
+                                             {"duration_s", header.duration_s},
+                                             {"fps", header.fps}};
+  if (OutputExtension(out_path) == ".vrma") {
+    const VrmaSkeleton skeleton =
+        prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
+                           : VrmaSkeletonFromHead(spec.character);
+    VrmaOptions vrma;
+    vrma.name = options.animation_name;
+    vrma.start_s = spec.settings.start_s;
+    vrma.provenance = provenance;
+    return WriteVrma(skeleton, track, spec.model.blinks, vrma, out_path);
+  }
   GazeAnimationOptions animation;
   animation.name = options.animation_name;
   animation.replace = options.replace;
   animation.start_s = spec.settings.start_s;
-  animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
-                          {"seed", header.seed},
-                          {"model", header.model_name},
-                          {"model_hash", header.model_hash},
-                          {"viewer_hash", header.viewer_hash},
-                          {"start_s", header.start_s},
-                          {"duration_s", header.duration_s},
-                          {"fps", header.fps}};
+  animation.provenance = provenance;
   return BakeGazeAnimation(*prepared.character, *prepared.rig, track.frames, animation);
 }
 

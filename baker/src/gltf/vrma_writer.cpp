@@ -1,0 +1,414 @@
+#include "gazebake_io/vrma_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+
+#include "gltf/animation_data.h"
+#include "gltf/character_support.h"
+#include "gltf/glb_container.h"
+
+namespace gazebake::io {
+namespace {
+
+using nlohmann::ordered_json;
+
+struct HumanBone {
+  const char* name;
+  const char* parent;  // nullptr: a root (hips)
+};
+
+// VRM 1.0 humanoid bones (eyes excluded: VRM Animation drives them through
+// lookAt), parents before children. A missing parent means the nearest
+// present ancestor, as the VRM humanoid defines.
+constexpr HumanBone kHumanBones[] = {
+    {"hips", nullptr},
+    {"spine", "hips"},
+    {"chest", "spine"},
+    {"upperChest", "chest"},
+    {"neck", "upperChest"},
+    {"head", "neck"},
+    {"jaw", "head"},
+    {"leftUpperLeg", "hips"},
+    {"leftLowerLeg", "leftUpperLeg"},
+    {"leftFoot", "leftLowerLeg"},
+    {"leftToes", "leftFoot"},
+    {"rightUpperLeg", "hips"},
+    {"rightLowerLeg", "rightUpperLeg"},
+    {"rightFoot", "rightLowerLeg"},
+    {"rightToes", "rightFoot"},
+    {"leftShoulder", "upperChest"},
+    {"leftUpperArm", "leftShoulder"},
+    {"leftLowerArm", "leftUpperArm"},
+    {"leftHand", "leftLowerArm"},
+    {"rightShoulder", "upperChest"},
+    {"rightUpperArm", "rightShoulder"},
+    {"rightLowerArm", "rightUpperArm"},
+    {"rightHand", "rightLowerArm"},
+    {"leftThumbMetacarpal", "leftHand"},
+    {"leftThumbProximal", "leftThumbMetacarpal"},
+    {"leftThumbDistal", "leftThumbProximal"},
+    {"leftIndexProximal", "leftHand"},
+    {"leftIndexIntermediate", "leftIndexProximal"},
+    {"leftIndexDistal", "leftIndexIntermediate"},
+    {"leftMiddleProximal", "leftHand"},
+    {"leftMiddleIntermediate", "leftMiddleProximal"},
+    {"leftMiddleDistal", "leftMiddleIntermediate"},
+    {"leftRingProximal", "leftHand"},
+    {"leftRingIntermediate", "leftRingProximal"},
+    {"leftRingDistal", "leftRingIntermediate"},
+    {"leftLittleProximal", "leftHand"},
+    {"leftLittleIntermediate", "leftLittleProximal"},
+    {"leftLittleDistal", "leftLittleIntermediate"},
+    {"rightThumbMetacarpal", "rightHand"},
+    {"rightThumbProximal", "rightThumbMetacarpal"},
+    {"rightThumbDistal", "rightThumbProximal"},
+    {"rightIndexProximal", "rightHand"},
+    {"rightIndexIntermediate", "rightIndexProximal"},
+    {"rightIndexDistal", "rightIndexIntermediate"},
+    {"rightMiddleProximal", "rightHand"},
+    {"rightMiddleIntermediate", "rightMiddleProximal"},
+    {"rightMiddleDistal", "rightMiddleIntermediate"},
+    {"rightRingProximal", "rightHand"},
+    {"rightRingIntermediate", "rightRingProximal"},
+    {"rightRingDistal", "rightRingIntermediate"},
+    {"rightLittleProximal", "rightHand"},
+    {"rightLittleIntermediate", "rightLittleProximal"},
+    {"rightLittleDistal", "rightLittleIntermediate"},
+};
+
+// The bones VRMC_vrm requires, so a .vrma must have them too.
+constexpr const char* kRequiredBones[] = {
+    "hips",         "spine",         "head",          "leftUpperLeg",  "leftLowerLeg",
+    "leftFoot",     "rightUpperLeg", "rightLowerLeg", "rightFoot",     "leftUpperArm",
+    "leftLowerArm", "leftHand",      "rightUpperArm", "rightLowerArm", "rightHand"};
+
+// A default humanoid for a head pivot 1.52 m up (DefaultCharacterHead), the
+// character's left at +X.
+constexpr struct {
+  const char* name;
+  double x, y, z;
+} kDefaultBones[] = {
+    {"hips", 0, 0.95, 0},
+    {"spine", 0, 1.05, 0},
+    {"chest", 0, 1.20, 0},
+    {"upperChest", 0, 1.32, 0},
+    {"neck", 0, 1.45, 0},
+    {"head", 0, 1.52, 0},
+    {"leftUpperLeg", 0.09, 0.90, 0},
+    {"leftLowerLeg", 0.09, 0.50, 0},
+    {"leftFoot", 0.09, 0.08, 0},
+    {"rightUpperLeg", -0.09, 0.90, 0},
+    {"rightLowerLeg", -0.09, 0.50, 0},
+    {"rightFoot", -0.09, 0.08, 0},
+    {"leftShoulder", 0.05, 1.40, 0},
+    {"leftUpperArm", 0.17, 1.40, 0},
+    {"leftLowerArm", 0.45, 1.40, 0},
+    {"leftHand", 0.70, 1.40, 0},
+    {"rightShoulder", -0.05, 1.40, 0},
+    {"rightUpperArm", -0.17, 1.40, 0},
+    {"rightLowerArm", -0.45, 1.40, 0},
+    {"rightHand", -0.70, 1.40, 0},
+};
+constexpr double kDefaultHeadHeight = 1.52;
+
+// Default bones under a head pivot and an optional neck pivot (body frame).
+std::vector<std::pair<std::string, Vec3>> DefaultBones(const Vec3& head_pivot,
+                                                       const std::optional<Vec3>& neck_pivot) {
+  // Scaled to the head's height; a head near the ground keeps the default size.
+  const double scale = head_pivot.y() > 0.2 ? head_pivot.y() / kDefaultHeadHeight : 1.0;
+  std::vector<std::pair<std::string, Vec3>> bones;
+  for (const auto& bone : kDefaultBones) {
+    Vec3 position = head_pivot + scale * Vec3(bone.x, bone.y - kDefaultHeadHeight, bone.z);
+    if (neck_pivot && std::string(bone.name) == "neck") position = *neck_pivot;
+    bones.emplace_back(bone.name, position);
+  }
+  return bones;
+}
+
+// VRM 0.x names the thumb bones one step further out than VRM 1.0.
+std::string Vrm1BoneName(const std::string& vrm0_name) {
+  for (const char* side : {"left", "right"}) {
+    const std::string prefix = std::string(side) + "Thumb";
+    if (vrm0_name == prefix + "Proximal") return prefix + "Metacarpal";
+    if (vrm0_name == prefix + "Intermediate") return prefix + "Proximal";
+  }
+  return vrm0_name;
+}
+
+// The character's VRM humanoid bones (name to node), VRM 1.0 names.
+std::map<std::string, int> VrmHumanBones(const GltfCharacter& character) {
+  std::map<std::string, int> bones;
+  const auto extensions = character.json.find("extensions");
+  if (extensions == character.json.end() || !extensions->is_object()) return bones;
+  auto valid = [&](const ordered_json& node) {
+    return node.is_number_integer() && node.get<int64_t>() >= 0 &&
+           size_t(node.get<int64_t>()) < character.nodes.size();
+  };
+  if (const auto vrm = extensions->find("VRMC_vrm"); vrm != extensions->end()) {
+    const ordered_json* human_bones = nullptr;
+    if (vrm->is_object() && vrm->contains("humanoid") && (*vrm)["humanoid"].is_object() &&
+        (*vrm)["humanoid"].contains("humanBones")) {
+      human_bones = &(*vrm)["humanoid"]["humanBones"];
+    }
+    if (human_bones != nullptr && human_bones->is_object()) {
+      for (const auto& [name, bone] : human_bones->items()) {
+        if (bone.is_object() && bone.contains("node") && valid(bone["node"])) {
+          bones[name] = bone["node"].get<int>();
+        }
+      }
+    }
+  } else if (const auto vrm0 = extensions->find("VRM"); vrm0 != extensions->end()) {
+    const ordered_json* human_bones = nullptr;
+    if (vrm0->is_object() && vrm0->contains("humanoid") && (*vrm0)["humanoid"].is_object() &&
+        (*vrm0)["humanoid"].contains("humanBones")) {
+      human_bones = &(*vrm0)["humanoid"]["humanBones"];
+    }
+    if (human_bones != nullptr && human_bones->is_array()) {
+      for (const ordered_json& bone : *human_bones) {
+        if (bone.is_object() && bone.contains("bone") && bone["bone"].is_string() &&
+            bone.contains("node") && valid(bone["node"])) {
+          bones[Vrm1BoneName(bone["bone"].get<std::string>())] = bone["node"].get<int>();
+        }
+      }
+    }
+  }
+  return bones;
+}
+
+// The skeleton's bones in kHumanBones order, with each one's nearest present ancestor.
+struct PlacedBone {
+  std::string name;
+  Vec3 position;    // body frame
+  int parent = -1;  // index into the placed bones
+};
+
+std::vector<PlacedBone> PlaceBones(const VrmaSkeleton& skeleton) {
+  std::map<std::string, Vec3> given(skeleton.bones.begin(), skeleton.bones.end());
+  std::map<std::string, const char*> parent_of;
+  for (const HumanBone& bone : kHumanBones) parent_of[bone.name] = bone.parent;
+  std::vector<PlacedBone> placed;
+  std::map<std::string, int> index;
+  for (const HumanBone& bone : kHumanBones) {
+    const auto it = given.find(bone.name);
+    if (it == given.end()) continue;
+    PlacedBone out{bone.name, it->second, -1};
+    for (const char* parent = bone.parent; parent != nullptr; parent = parent_of[parent]) {
+      if (const auto found = index.find(parent); found != index.end()) {
+        out.parent = found->second;
+        break;
+      }
+    }
+    index[bone.name] = static_cast<int>(placed.size());
+    placed.push_back(out);
+  }
+  return placed;
+}
+
+ordered_json Vec3Json(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+
+// float32 quaternion keys, renormalised, in one hemisphere throughout.
+std::vector<float> QuaternionKeys(const std::vector<Quat>& rotations) {
+  std::vector<float> values;
+  values.reserve(rotations.size() * 4);
+  Quat previous = Quat::Identity();
+  for (const Quat& rotation : rotations) {
+    Quat q = rotation.normalized();
+    if (q.dot(previous) < 0.0) q.coeffs() = -q.coeffs();
+    previous = q;
+    Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
+    v.normalize();
+    values.insert(values.end(), {v[0], v[1], v[2], v[3]});
+  }
+  return values;
+}
+
+struct BlinkKeys {
+  std::vector<double> t;
+  std::vector<double> weight;
+};
+
+// The frames' blink values, and 1 at the start and end of each blink's closed
+// phase: without them a frame rate whose frames straddle the closed phase
+// (30 ms by default) would never show the lids fully closed.
+BlinkKeys BlinkKeysOf(const GazeTrack& track, const BlinkModel& model) {
+  const TrackFrames& frames = track.frames;
+  std::vector<double> closed;
+  for (const GazeEvent& event : track.events) {
+    if (event.type != EventType::kBlink) continue;
+    for (double t : {event.t0 + model.close_s, event.t0 + model.close_s + model.closed_s}) {
+      if (frames.size() > 0 && t > frames.t.front() && t < frames.t.back()) closed.push_back(t);
+    }
+  }
+  std::sort(closed.begin(), closed.end());
+  BlinkKeys keys;
+  size_t next = 0;
+  constexpr double kSameKey = 1e-6;  // s: a frame this close already is the key
+  for (size_t i = 0; i < frames.size(); ++i) {
+    for (; next < closed.size() && closed[next] <= frames.t[i] + kSameKey; ++next) {
+      if (closed[next] < frames.t[i] - kSameKey &&
+          (keys.t.empty() || closed[next] > keys.t.back() + kSameKey)) {
+        keys.t.push_back(closed[next]);
+        keys.weight.push_back(1.0);
+      }
+    }
+    keys.t.push_back(frames.t[i]);
+    keys.weight.push_back(frames.blink[i]);
+  }
+  return keys;
+}
+
+}  // namespace
+
+VrmaSkeleton VrmaSkeletonFromHead(const CharacterHead& head) {
+  const Quat to_body = head.body_rotation.conjugate();
+  VrmaSkeleton skeleton;
+  const Vec3 pivot = to_body * head.head_pivot;
+  std::optional<Vec3> neck;
+  if (head.neck_share > 0.0) neck = to_body * head.neck_pivot;
+  skeleton.bones = DefaultBones(pivot, neck);
+  skeleton.look_at_offset = 0.5 * (head.left_eye_offset + head.right_eye_offset);
+  skeleton.neck_share = head.neck_share;
+  return skeleton;
+}
+
+VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig& rig) {
+  const CharacterHead head = CharacterHeadFromRig(character, rig);
+  VrmaSkeleton skeleton = VrmaSkeletonFromHead(head);
+  const std::map<std::string, int> vrm_bones = VrmHumanBones(character);
+  bool complete = true;
+  for (const char* required : kRequiredBones) complete &= vrm_bones.contains(required);
+  if (!complete) return skeleton;
+  // The avatar's own proportions: its humanoid bones' rest positions.
+  const Quat to_body = head.body_rotation.conjugate();
+  skeleton.bones.clear();
+  for (const HumanBone& bone : kHumanBones) {
+    const auto it = vrm_bones.find(bone.name);
+    if (it == vrm_bones.end()) continue;
+    skeleton.bones.emplace_back(bone.name,
+                                to_body * character.nodes[size_t(it->second)].rest_position);
+  }
+  // The neck bone takes the rig's share when the rig's neck is the VRM neck.
+  const auto neck = vrm_bones.find("neck");
+  skeleton.neck_share =
+      rig.neck && neck != vrm_bones.end() && rig.neck->node == neck->second ? rig.neck_share : 0.0;
+  // The head bone is the rig's head for a VRM (DetectRig reads the same humanoid).
+  return skeleton;
+}
+
+Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& track,
+                              const BlinkModel& blink_model, const VrmaOptions& options,
+                              const std::string& out_path) {
+  const TrackFrames& frames = track.frames;
+  const std::vector<PlacedBone> bones = PlaceBones(skeleton);
+  int head_bone = -1;
+  int neck_bone = -1;
+  for (size_t i = 0; i < bones.size(); ++i) {
+    if (bones[i].name == "head") head_bone = static_cast<int>(i);
+    if (bones[i].name == "neck") neck_bone = static_cast<int>(i);
+  }
+  // Skeletons come from VrmaSkeletonFrom*, which always have a head.
+  if (head_bone < 0) return Status::Error(out_path + ": the skeleton has no head bone");
+
+  ordered_json document;
+  document["asset"] = {{"version", "2.0"}, {"generator", "gazebake " GAZEBAKE_VERSION}};
+  document["extensionsUsed"] = ordered_json::array({"VRMC_vrm_animation"});
+  // Nodes: the humanoid bones (in the VRM T-pose: no rotations, no scales),
+  // then the lookAt node under the head, then the blink expression node.
+  ordered_json nodes = ordered_json::array();
+  ordered_json human_bones = ordered_json::object();
+  std::vector<std::vector<int>> children(bones.size());
+  for (size_t i = 0; i < bones.size(); ++i) {
+    if (bones[i].parent >= 0) children[size_t(bones[i].parent)].push_back(static_cast<int>(i));
+  }
+  const int look_at_node = static_cast<int>(bones.size());
+  const int blink_node = look_at_node + 1;
+  children[size_t(head_bone)].push_back(look_at_node);
+  std::vector<int> roots;
+  for (size_t i = 0; i < bones.size(); ++i) {
+    const PlacedBone& bone = bones[i];
+    const Vec3 local = bone.parent >= 0 ? Vec3(bone.position - bones[size_t(bone.parent)].position)
+                                        : bone.position;
+    ordered_json node = {{"name", bone.name}, {"translation", Vec3Json(local)}};
+    if (!children[i].empty()) node["children"] = children[i];
+    nodes.push_back(node);
+    human_bones[bone.name] = {{"node", i}};
+    if (bone.parent < 0) roots.push_back(static_cast<int>(i));
+  }
+  nodes.push_back({{"name", "lookAt"}, {"translation", Vec3Json(skeleton.look_at_offset)}});
+  nodes.push_back({{"name", "blink"}});
+  roots.push_back(blink_node);
+  document["scene"] = 0;
+  document["scenes"] = ordered_json::array({{{"nodes", roots}}});
+  document["nodes"] = nodes;
+  document["extensions"]["VRMC_vrm_animation"] = {
+      {"specVersion", "1.0"},
+      {"humanoid", {{"humanBones", human_bones}}},
+      {"expressions", {{"preset", {{"blink", {{"node", blink_node}}}}}}},
+      {"lookAt",
+       {{"node", look_at_node}, {"offsetFromHeadBone", Vec3Json(skeleton.look_at_offset)}}}};
+  document["buffers"] = ordered_json::array();
+  document["bufferViews"] = ordered_json::array();
+  document["accessors"] = ordered_json::array();
+
+  const size_t n = frames.size();
+  AnimationData data(0);
+  std::vector<float> times(n);
+  for (size_t i = 0; i < n; ++i) times[i] = static_cast<float>(frames.t[i] - options.start_s);
+  const int time_accessor = data.AddFloats(document, 0, times, "SCALAR", 1, true);
+
+  ordered_json animation = {{"name", options.name},
+                            {"channels", ordered_json::array()},
+                            {"samplers", ordered_json::array()}};
+  auto add_channel = [&](int node, const char* path, int output) {
+    animation["samplers"].push_back(
+        {{"input", time_accessor}, {"interpolation", "LINEAR"}, {"output", output}});
+    animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
+                                     {"target", {{"node", node}, {"path", path}}}});
+  };
+  // The humanoid's rest rotations are all identity, so a bone's local rotation
+  // is its rotation relative to its parent in the body frame.
+  const bool neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
+  std::vector<Quat> neck(n, Quat::Identity());
+  std::vector<Quat> head(n);
+  std::vector<Quat> look(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (neck_turns) neck[i] = Quat::Identity().slerp(skeleton.neck_share, frames.head_rotation[i]);
+    head[i] = neck[i].conjugate() * frames.head_rotation[i];
+    // The cyclopean gaze relative to the head: VRM reads it as yaw (about +Y)
+    // and pitch (about +X, positive down), extrinsic Z-X-Y.
+    look[i] =
+        YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
+  }
+  if (neck_turns) {
+    add_channel(neck_bone, "rotation",
+                data.AddFloats(document, 0, QuaternionKeys(neck), "VEC4", 4, false));
+  }
+  add_channel(head_bone, "rotation",
+              data.AddFloats(document, 0, QuaternionKeys(head), "VEC4", 4, false));
+  add_channel(look_at_node, "rotation",
+              data.AddFloats(document, 0, QuaternionKeys(look), "VEC4", 4, false));
+  const BlinkKeys blink = BlinkKeysOf(track, blink_model);
+  std::vector<float> blink_times;
+  std::vector<float> blink_values;
+  for (size_t i = 0; i < blink.t.size(); ++i) {
+    blink_times.push_back(static_cast<float>(blink.t[i] - options.start_s));
+    blink_values.insert(blink_values.end(), {float(blink.weight[i]), 0.0f, 0.0f});
+  }
+  const int blink_time_accessor = blink.t.size() == n
+                                      ? time_accessor
+                                      : data.AddFloats(document, 0, blink_times, "SCALAR", 1, true);
+  animation["samplers"].push_back(
+      {{"input", blink_time_accessor},
+       {"interpolation", "LINEAR"},
+       {"output", data.AddFloats(document, 0, blink_values, "VEC3", 3, false)}});
+  animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
+                                   {"target", {{"node", blink_node}, {"path", "translation"}}}});
+  if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
+  document["animations"] = ordered_json::array({animation});
+  document["buffers"].push_back({{"byteLength", data.end()}});
+  return WriteGlb(document.dump(), data.bytes(), out_path);
+}
+
+}  // namespace gazebake::io

@@ -1,0 +1,187 @@
+// Plays a gazebake bake in three-vrm, in Node, the way pixiv's examples do,
+// and reports what the avatar does at the times a checks file asks about.
+//
+//   node play.mjs --vrm AVATAR(.vrm|.glb|.gltf) [--vrma TAKE.vrma] --checks CHECKS.json
+//
+// With --vrma the take is loaded by @pixiv/three-vrm-animation
+// (VRMAnimationLoaderPlugin, createVRMAnimationClip); without it the avatar's
+// own animation named by the checks file ("clip") is played. Each step is
+// three-vrm's default loop: mixer.update(dt), then vrm.update(dt).
+//
+// CHECKS.json: {"times": [t, ...]}; the report (stdout, JSON) gives, for each
+// time, the world position and forward of each eye and of the head, the
+// lookAt origin and direction (vrm.lookAt), and the blink expression's value.
+// The caller (tests/vrm_runtime_test.cpp) decides what is right.
+import fs from 'node:fs';
+import path from 'node:path';
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { VRMLoaderPlugin } from '@pixiv/three-vrm';
+import { VRMAnimationLoaderPlugin, createVRMAnimationClip, VRMLookAtQuaternionProxy } from '@pixiv/three-vrm-animation';
+
+// three's FileLoader reports progress with the browser's ProgressEvent (data: URIs too).
+globalThis.ProgressEvent ??= class ProgressEvent extends Event {
+  constructor(type, init = {}) {
+    super(type);
+    Object.assign(this, init);
+  }
+};
+
+function fail(message) {
+  process.stderr.write(`play.mjs: ${message}\n`);
+  process.exit(2);
+}
+
+function argument(name, required) {
+  const index = process.argv.indexOf(name);
+  if (index < 0 || index + 1 >= process.argv.length) {
+    if (required) fail(`missing ${name}`);
+    return null;
+  }
+  return process.argv[index + 1];
+}
+
+// Node has no image decoder: textures are dropped (the motion is what is
+// measured), from the JSON and from every material and extension that names one.
+function dropTextures(value) {
+  if (Array.isArray(value)) {
+    value.forEach(dropTextures);
+  } else if (value && typeof value === 'object') {
+    for (const key of Object.keys(value)) {
+      if (/Texture$/.test(key)) delete value[key];
+      else dropTextures(value[key]);
+    }
+  }
+}
+
+// The loader gets one GLB or glTF JSON with every buffer inlined: GLTFLoader
+// fetches external files, and Node's fetch has no file: URLs.
+function readForLoader(file) {
+  const bytes = fs.readFileSync(file);
+  let json;
+  let bin = null;
+  if (bytes.readUInt32LE(0) === 0x46546c67) {
+    const jsonLength = bytes.readUInt32LE(12);
+    json = JSON.parse(bytes.subarray(20, 20 + jsonLength).toString('utf8'));
+    const binStart = 20 + jsonLength;
+    if (binStart + 8 <= bytes.length) {
+      bin = bytes.subarray(binStart + 8, binStart + 8 + bytes.readUInt32LE(binStart));
+    }
+  } else {
+    json = JSON.parse(bytes.toString('utf8'));
+  }
+  (json.buffers ?? []).forEach((buffer, index) => {
+    let data = null;
+    if (buffer.uri === undefined && index === 0 && bin) data = bin;
+    else if (buffer.uri && !buffer.uri.startsWith('data:')) {
+      data = fs.readFileSync(path.join(path.dirname(file), decodeURIComponent(buffer.uri)));
+    }
+    if (data) buffer.uri = `data:application/octet-stream;base64,${data.toString('base64')}`;
+  });
+  delete json.images;
+  delete json.textures;
+  delete json.samplers;
+  dropTextures(json.materials ?? []);
+  dropTextures(json.extensions ?? {});
+  return JSON.stringify(json);
+}
+
+function load(file, plugin) {
+  const loader = new GLTFLoader();
+  loader.register(plugin);
+  return new Promise((resolve, reject) => loader.parse(readForLoader(file), '', resolve, reject));
+}
+
+const messages = [];
+for (const level of ['warn', 'error']) {
+  const original = console[level];
+  console[level] = (...items) => {
+    messages.push(`${level}: ${items.map(String).join(' ')}`);
+    original.call(console, ...items);
+  };
+}
+
+const vrmPath = argument('--vrm', true);
+const vrmaPath = argument('--vrma', false);
+const checks = JSON.parse(fs.readFileSync(argument('--checks', true), 'utf8'));
+
+const avatar = await load(vrmPath, (parser) => new VRMLoaderPlugin(parser));
+const vrm = avatar.userData.vrm;
+if (!vrm) fail(`${vrmPath}: three-vrm found no VRM in it`);
+vrm.scene.updateMatrixWorld(true);
+
+// Rest world rotations: a bone's forward now is its rest forward (+Z, the
+// VRM 1.0 model's forward) turned by its rotation since rest.
+const restRotation = new Map();
+for (const bone of ['head', 'leftEye', 'rightEye']) {
+  const node = vrm.humanoid.getRawBoneNode(bone);
+  if (!node) fail(`${vrmPath}: the avatar has no ${bone} bone`);
+  restRotation.set(bone, node.getWorldQuaternion(new THREE.Quaternion()));
+}
+
+let clip;
+if (vrmaPath) {
+  const take = await load(vrmaPath, (parser) => new VRMAnimationLoaderPlugin(parser));
+  const animations = take.userData.vrmAnimations;
+  if (!animations || animations.length === 0) fail(`${vrmaPath}: no VRM Animation in it`);
+  const proxy = new VRMLookAtQuaternionProxy(vrm.lookAt);
+  proxy.name = 'lookAtQuaternionProxy';
+  vrm.scene.add(proxy);
+  clip = createVRMAnimationClip(animations[0], vrm);
+} else {
+  clip = avatar.animations.find((item) => item.name === checks.clip);
+  if (!clip) fail(`${vrmPath}: no animation named ${checks.clip}`);
+}
+
+// A take plays once and holds its last pose (a cutscene), rather than wrapping
+// to its first frame at the end.
+const mixer = new THREE.AnimationMixer(vrm.scene);
+const action = mixer.clipAction(clip);
+action.setLoop(THREE.LoopOnce);
+action.clampWhenFinished = true;
+action.play();
+
+const vector = (v) => [v.x, v.y, v.z];
+function sinceRest(bone) {
+  const rotation = vrm.humanoid.getRawBoneNode(bone).getWorldQuaternion(new THREE.Quaternion());
+  return rotation.multiply(restRotation.get(bone).clone().invert());
+}
+
+function boneState(bone) {
+  const node = vrm.humanoid.getRawBoneNode(bone);
+  return {
+    position: vector(node.getWorldPosition(new THREE.Vector3())),
+    forward: vector(new THREE.Vector3(0, 0, 1).applyQuaternion(sinceRest(bone))),
+  };
+}
+
+const samples = [];
+let now = 0;
+for (const t of [...checks.times].sort((a, b) => a - b)) {
+  const dt = t - now;
+  mixer.update(dt);
+  vrm.update(dt);
+  now = t;
+  vrm.scene.updateMatrixWorld(true);
+  samples.push({
+    t,
+    head: boneState('head'),
+    left_eye: boneState('leftEye'),
+    right_eye: boneState('rightEye'),
+    look_at_origin: vector(vrm.lookAt.getLookAtWorldPosition(new THREE.Vector3())),
+    // The lookAt's yaw and pitch are relative to the head (VRM's lookAt space):
+    // the direction is the head's rotation since rest applied to them. (three-vrm's
+    // getLookAtWorldDirection applies the angles in world axes, which is not
+    // where its own bone applier turns the eyes once the head has turned.)
+    look_at_direction: vector(
+      new THREE.Vector3(0, 0, 1)
+        .applyEuler(new THREE.Euler(vrm.lookAt.pitch * THREE.MathUtils.DEG2RAD, vrm.lookAt.yaw * THREE.MathUtils.DEG2RAD, 0, 'YXZ'))
+        .applyQuaternion(sinceRest('head')),
+    ),
+    look_at_yaw: vrm.lookAt.yaw,
+    look_at_pitch: vrm.lookAt.pitch,
+    blink: vrm.expressionManager ? vrm.expressionManager.getValue('blink') : null,
+  });
+}
+
+process.stdout.write(`${JSON.stringify({ duration: clip.duration, messages, samples })}\n`);
