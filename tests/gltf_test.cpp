@@ -7,7 +7,7 @@
 
 #include "gazebake/face_layout.h"
 #include "gazebake_io/bake_job.h"
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/viewer_io.h"
 #include "test_support.h"
 

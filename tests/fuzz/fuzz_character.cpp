@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "gazebake_io/gltf_character.h"
+#include "gazebake_io/gltf_animation_writer.h"
 
 namespace {
 
