@@ -15,6 +15,7 @@ add_executable(gazebake_tests
   cli_test.cpp
   fit_test.cpp
   gaze_math_test.cpp
+  gltf_container_test.cpp
   gltf_test.cpp
   hostile_input_test.cpp
   head_motion_test.cpp

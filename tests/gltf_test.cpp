@@ -389,6 +389,20 @@ TEST_P(GltfBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
   dir.Write(
       "no_mesh.json",
       R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},"right_eye":{"node":"RightEye"},"head":{"node":"Head"},"blink":[{"node":"Neck","target":0}]})");
+  {
+    // The demo head with its left eye's TRS as a sheared matrix, as a .gltf.
+    GltfCharacter sheared = Load(kDemo);
+    ordered_json& eye = sheared.json["nodes"][4];
+    const ordered_json translation = eye.value("translation", ordered_json::array({0, 0, 0}));
+    eye.erase("translation");
+    eye.erase("rotation");
+    eye.erase("scale");
+    eye["matrix"] = {
+        1, 0, 0, 0, 0.3, 1, 0, 0, 0, 0, 1, 0, translation[0], translation[1], translation[2], 1};
+    sheared.json["buffers"][0]["uri"] = "sheared.bin";
+    dir.Write("sheared.bin", std::string(sheared.bin.begin(), sheared.bin.end()));
+    dir.Write("sheared.gltf", sheared.json.dump());
+  }
   const std::vector<std::string> args = testing::InDir(GetParam().args, dir);
   const size_t files_before = testing::CountFiles(dir.Path(""));
   const auto result = RunCli(args);
@@ -436,9 +450,13 @@ INSTANTIATE_TEST_SUITE_P(
             {"bake", "--character", "{dir}/demo.glb", "--viewer", kWalk, "--out", "{dir}/demo.glb"},
             "is an input of this run"},
         BadCharacterRun{
-            "ContainerMismatch",
-            {"bake", "--character", "{dir}/demo.glb", "--viewer", kWalk, "--out", "{dir}/out.gltf"},
-            "write a .glb or .vrm for a .glb character"},
+            "VrmFromAPlainGlb",
+            {"bake", "--character", "{dir}/demo.glb", "--viewer", kWalk, "--out", "{dir}/out.vrm"},
+            "is not a VRM (no VRMC_vrm or VRM extension); write a .glb"},
+        BadCharacterRun{"ShearedEyeMatrix",
+                        {"bake", "--character", "{dir}/sheared.gltf", "--viewer", kWalk, "--out",
+                         "{dir}/out.glb"},
+                        "sheared.gltf: nodes[4] 'LeftEye'.matrix: it has shear"},
         BadCharacterRun{"CharacterOutWithoutCharacter",
                         {"bake", "--viewer", kWalk, "--out", "{dir}/out.glb"},
                         "needs --character"},

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what gazebake builds with, if anything is missing; with --test, also
 # what its tests use (Blender and numpy for Blender's glTF importer and the
-# add-on, Xvfb for the add-on's undo test, Node.js and the Khronos
-# glTF-Validator, three.js and three-vrm from npm, clang-tidy, and Clang's libFuzzer runtime).
+# add-on, Xvfb for the add-on's undo test, glTF models from assimp-testmodels,
+# Node.js and the Khronos glTF-Validator, three.js and three-vrm from npm,
+# clang-tidy, and Clang's libFuzzer runtime).
 set -euo pipefail
 with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
@@ -10,7 +11,8 @@ packages=(cmake ninja-build g++ clang clang-format
           libeigen3-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev
           libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
-  packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev)
+  packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev
+             assimp-testmodels)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gazebake/simulation.h"
@@ -56,17 +57,33 @@ struct PreparedBake {
 // The output kind an --out path names: ".json" or a character extension, lower case.
 std::string OutputExtension(const std::string& path);
 
+// How a character is written to `out_path`: its container from the extension;
+// a GLB made from a .gltf embeds the external images it can read (a missing
+// one stays a reference, with a warning in `warnings`); a .gltf made from a
+// GLB gets its binary data beside it as OUT.bin.
+Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
+                                             const std::string& out_path,
+                                             std::vector<std::string>& warnings);
+
 // The files a bake reads (a preset name for the model is not one of them).
 std::vector<std::string> BakeInputs(const BakeOptions& options);
 
 // Reads and validates every input. `out_path` is checked for kind and clashes only.
 Result<PreparedBake> PrepareBake(const BakeOptions& options);
 
-// The output file's bytes for one bake of `spec` (which may differ from the
-// prepared one in seed and model), as `out_path`'s kind says.
-Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
-                               const GazeTrack& track, const BakeOptions& options,
-                               const std::string& out_path);
+// What one bake writes: the output file, and files beside it (a .gltf made
+// from a GLB gets its binary data as a .bin).
+struct RenderedOutput {
+  std::string bytes;
+  std::vector<std::pair<std::string, std::string>> beside;  // full path, bytes
+  std::vector<std::string> warnings;
+};
+
+// The output for one bake of `spec` (which may differ from the prepared one
+// in seed and model), as `out_path`'s kind says.
+Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
+                                  const GazeTrack& track, const BakeOptions& options,
+                                  const std::string& out_path);
 
 BakeSummary SummariseTrack(const GazeTrack& track, double duration_s);
 

@@ -5,6 +5,7 @@
 // views and data) appended, so everything else (other animations, images,
 // extensions such as VRMC_vrm, extras, node order) is preserved exactly, and
 // the input's binary bytes are kept as they were.
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,6 +17,21 @@
 
 namespace gazebake::io {
 
+// A node's `matrix` as glTF's translation, rotation and scale (animation
+// channels cannot target a node with a matrix, so the writer swaps them in).
+struct NodeTrs {
+  Vec3 translation;
+  Quat rotation;
+  Vec3 scale;
+};
+// Errors (naming the node): the matrix has shear, or a last row other than
+// (0, 0, 0, 1), so no translation/rotation/scale gives it.
+Result<NodeTrs> DecomposeNodeMatrix(const GltfCharacter& character, int node);
+
+// The nodes the rig animates can carry a rotation channel (a matrix, if any,
+// decomposes). Checked before a bake runs.
+Status CheckAnimatedNodes(const GltfCharacter& character, const Rig& rig);
+
 struct GazeAnimationOptions {
   std::string name = "gaze";
   bool replace = false;
@@ -23,16 +39,37 @@ struct GazeAnimationOptions {
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
 };
 
+// The container of the written file, which may differ from the input's:
+//  - GLB (.glb, .vrm) from a .gltf: buffer 0's bytes become the BIN chunk,
+//    other external buffers become data: URIs, and the external images given
+//    in `images` are embedded (buffer views in the BIN chunk), so the file
+//    stands alone;
+//  - .gltf from a GLB: the BIN chunk becomes the file `bin_uri` beside it.
+// Images and buffer bytes are carried over byte for byte.
+struct GltfOutputOptions {
+  bool glb = true;
+  std::string bin_uri;                        // .gltf from a GLB only
+  std::map<std::string, std::string> images;  // GLB from a .gltf: image bytes by uri
+};
+GltfOutputOptions SameContainer(const GltfCharacter& character);
+
+struct GltfFiles {
+  std::string main;
+  std::vector<std::pair<std::string, std::string>> beside;  // relative uri, bytes
+};
+
 // Adds gaze animations to a copy of a character, then gives the file's bytes.
 class GazeAnimationWriter {
  public:
   explicit GazeAnimationWriter(const GltfCharacter& character);
+  GazeAnimationWriter(const GltfCharacter& character, GltfOutputOptions output);
   ~GazeAnimationWriter();
   // Errors: an animation of that name exists (in the file or added) and !replace.
   Status Add(const Rig& rig, const TrackFrames& frames, const GazeAnimationOptions& options);
-  // GLB or glTF JSON, as the input was. Errors: a GLB over 4 GiB (its 32-bit
-  // length cannot describe it).
-  Result<std::string> Serialise() const;
+  // GLB or glTF JSON, as the output options say, and any files beside it.
+  // Errors: a GLB over 4 GiB (its 32-bit length cannot describe it), an image
+  // of unknown type to embed.
+  Result<GltfFiles> Serialise() const;
 
  private:
   struct State;

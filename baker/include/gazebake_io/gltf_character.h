@@ -28,6 +28,7 @@ struct GltfNodeInfo {
   Vec3 rest_position;           // world
   Quat rest_rotation;           // world, rotation part
   std::vector<double> weights;  // the node's own morph weights (empty: the mesh's)
+  std::vector<double> matrix;   // the node's `matrix` (16, column-major), empty when it has TRS
 };
 
 struct GltfMeshInfo {
@@ -48,6 +49,9 @@ struct GltfCharacter {
   std::vector<GltfNodeInfo> nodes;
   std::vector<GltfMeshInfo> meshes;
   std::vector<std::string> animation_names;
+  // The bytes of each buffer that has a `uri` (external file or data:), as
+  // loaded; empty for the GLB's BIN-chunk buffer (that is `bin`).
+  std::vector<std::string> buffer_bytes;
 };
 
 Result<GltfCharacter> LoadGltfCharacter(const std::string& path);

@@ -201,9 +201,10 @@ int Run(int argc, char** argv) {
 
   BakeFlags bake_flags;
   CLI::App* bake_command = app.add_subcommand("bake", "Bake gaze for a viewer trajectory");
-  bake_flags.Register(
-      bake_command, "Output: a track (.json), a VRM Animation (.vrma) or, with --character, a character (.glb, .vrm, .gltf)",
-      true);
+  bake_flags.Register(bake_command,
+                      "Output: a track (.json), a VRM Animation (.vrma) or, with --character, a "
+                      "character (.glb, .vrm, .gltf)",
+                      true);
   bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed (0 to 2^64-1)")
       ->capture_default_str()
       ->check(kSeed);
@@ -290,6 +291,9 @@ int Run(int argc, char** argv) {
   CLI::App* inspect_command =
       app.add_subcommand("inspect", "Show what gazebake finds in a character file");
   inspect_command->add_option("file", inspect_path, "Character (.glb, .vrm, .gltf)")->required();
+  std::string inspect_rig;
+  inspect_command->add_option("--rig", inspect_rig,
+                              "Rig mapping file to check against the character (default: detect)");
 
   std::string model_name;
   CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
@@ -400,8 +404,15 @@ int Run(int argc, char** argv) {
   if (inspect_command->parsed()) {
     const auto character = gazebake::io::LoadGltfCharacter(inspect_path);
     if (!character.ok()) return Fail(character.status().message());
-    const auto rig = gazebake::io::DetectRig(character.value());
-    if (!rig.problems.empty()) return Fail(rig.problems.front());
+    gazebake::io::RigDetection rig;
+    if (inspect_rig.empty()) {
+      rig = gazebake::io::DetectRig(character.value());
+      if (!rig.problems.empty()) return Fail(rig.problems.front());
+    } else {
+      auto loaded = gazebake::io::LoadRig(inspect_rig, character.value());
+      if (!loaded.ok()) return Fail(loaded.status().message());
+      rig.rig = loaded.value();
+    }
     std::cout << gazebake::io::InspectReport(character.value(), rig);
     return 0;
   }

@@ -1,9 +1,12 @@
 #include "gazebake_io/gltf_animation_writer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 
+#include "gazebake_io/text_fields.h"
 #include "gltf/animation_data.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
@@ -13,6 +16,12 @@ namespace {
 
 using nlohmann::ordered_json;
 
+std::vector<int> RigNodes(const Rig& rig) {
+  std::vector<int> nodes = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
+  if (rig.neck && rig.neck_share > 0.0) nodes.push_back(rig.neck->node);
+  return nodes;
+}
+
 struct AnimatedNode {
   int node;
   // World rotation wanted at frame i, for the node's forward and up axes.
@@ -21,29 +30,159 @@ struct AnimatedNode {
 
 }  // namespace
 
+Result<NodeTrs> DecomposeNodeMatrix(const GltfCharacter& character, int node) {
+  const std::vector<double>& m = character.nodes[size_t(node)].matrix;
+  const std::string where = character.path + ": nodes[" + std::to_string(node) + "]" +
+                            (character.nodes[size_t(node)].name.empty()
+                                 ? ""
+                                 : " '" + character.nodes[size_t(node)].name + "'");
+  if (m.size() != 16) return Status::Error(where + ".matrix: expected 16 numbers");
+  constexpr double kTolerance = 1e-5;  // relative; float32 matrices are good to ~1e-7
+  if (std::fabs(m[3]) > kTolerance || std::fabs(m[7]) > kTolerance ||
+      std::fabs(m[11]) > kTolerance || std::fabs(m[15] - 1.0) > kTolerance) {
+    return Status::Error(where +
+                         ".matrix: its last row is not (0, 0, 0, 1), so it is not a "
+                         "translation, rotation and scale; the node cannot be animated");
+  }
+  Eigen::Matrix3d linear;
+  for (int column = 0; column < 3; ++column) {
+    for (int row = 0; row < 3; ++row) linear(row, column) = m[size_t(column * 4 + row)];
+  }
+  NodeTrs trs;
+  trs.translation = Vec3(m[12], m[13], m[14]);
+  trs.scale = Vec3(linear.col(0).norm(), linear.col(1).norm(), linear.col(2).norm());
+  if (trs.scale.minCoeff() < 1e-12) {
+    return Status::Error(where +
+                         ".matrix: a zero scale has no rotation; the node cannot be animated");
+  }
+  // A reflection is a negative scale on x.
+  if (linear.determinant() < 0.0) trs.scale.x() = -trs.scale.x();
+  const Eigen::Matrix3d rotation = linear * trs.scale.cwiseInverse().asDiagonal();
+  if ((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() >
+      kTolerance) {
+    return Status::Error(where +
+                         ".matrix: it has shear, which translation, rotation and scale cannot "
+                         "express; the node cannot be animated (bake a copy without the shear)");
+  }
+  trs.rotation = Quat(rotation).normalized();
+  return trs;
+}
+
+Status CheckAnimatedNodes(const GltfCharacter& character, const Rig& rig) {
+  for (int node : RigNodes(rig)) {
+    if (character.nodes[size_t(node)].matrix.empty()) continue;
+    if (Result<NodeTrs> trs = DecomposeNodeMatrix(character, node); !trs.ok()) return trs.status();
+  }
+  return Status::Ok();
+}
+
+GltfOutputOptions SameContainer(const GltfCharacter& character) {
+  GltfOutputOptions output;
+  output.glb = character.is_glb;
+  return output;
+}
+
+namespace {
+
+std::string PaddedToFour(std::string bytes) {
+  while (bytes.size() % 4 != 0) bytes.push_back('\0');
+  return bytes;
+}
+
+// What the output container starts from: the BIN chunk's first bytes, which
+// buffer the animation data goes to, and the document's buffers adjusted.
+struct ContainerStart {
+  std::optional<std::string> bin;  // GLB output with a BIN chunk
+  bool append_to_bin = false;      // the animation data follows `bin` in buffer 0
+};
+
+ContainerStart StartContainer(const GltfCharacter& character, const GltfOutputOptions& output,
+                              ordered_json& document) {
+  ContainerStart start;
+  ordered_json& buffers = document["buffers"];
+  if (output.glb && character.is_glb) {
+    if (character.has_bin_chunk) {
+      start.bin.emplace(character.bin.begin(), character.bin.end());
+      start.append_to_bin = true;
+    }
+  } else if (output.glb) {
+    // From a .gltf: every buffer's bytes go into the BIN chunk, one after the
+    // other, and the buffer views follow them (the validator warns of URIs in
+    // a GLB, data: ones included), so the GLB needs nothing beside it.
+    std::string merged;
+    std::vector<size_t> offsets;
+    for (size_t i = 0; i < buffers.size(); ++i) {
+      merged = PaddedToFour(std::move(merged));
+      offsets.push_back(merged.size());
+      merged.append(character.buffer_bytes[i]);
+    }
+    auto repoint = [&](ordered_json& holder) {
+      const auto buffer = holder.find("buffer");
+      if (buffer == holder.end() || !buffer->is_number_unsigned()) return;
+      const size_t index = buffer->get<size_t>();
+      if (index >= offsets.size()) return;
+      holder["buffer"] = 0;
+      holder["byteOffset"] = holder.value("byteOffset", size_t{0}) + offsets[index];
+    };
+    for (ordered_json& view : document["bufferViews"]) {
+      repoint(view);
+      // EXT_meshopt_compression keeps its compressed bytes in a buffer of its own.
+      if (view.contains("extensions") && view["extensions"].contains("EXT_meshopt_compression")) {
+        repoint(view["extensions"]["EXT_meshopt_compression"]);
+      }
+    }
+    ordered_json first = buffers.empty() ? ordered_json::object() : buffers[0];
+    first.erase("uri");
+    buffers = ordered_json::array({first});
+    start.bin = std::move(merged);
+    start.append_to_bin = true;
+  } else if (character.is_glb && character.has_bin_chunk && !buffers.empty()) {
+    // A .gltf from a GLB: the BIN chunk is written beside it.
+    buffers[0]["uri"] = output.bin_uri;
+  }
+  return start;
+}
+
+std::optional<std::string> ImageMimeType(const std::string& uri) {
+  const std::string lower = LowerAscii(uri);
+  auto ends = [&](const char* suffix) {
+    const std::string tail(suffix);
+    return lower.size() >= tail.size() &&
+           lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends(".png")) return "image/png";
+  if (ends(".jpg") || ends(".jpeg")) return "image/jpeg";
+  if (ends(".webp")) return "image/webp";
+  if (ends(".ktx2")) return "image/ktx2";
+  return std::nullopt;
+}
+
+}  // namespace
+
 struct GazeAnimationWriter::State {
-  explicit State(const GltfCharacter& c)
-      : character(c),
-        document(c.json),
-        names(c.animation_names),
-        append_to_bin(c.is_glb && c.has_bin_chunk),
-        data(append_to_bin ? c.bin.size() : 0) {
-    // Buffer: the GLB's BIN chunk grows; otherwise a new buffer with a data URI.
+  State(const GltfCharacter& c, GltfOutputOptions o)
+      : character(c), output(std::move(o)), document(c.json), names(c.animation_names) {
     if (!document.contains("buffers")) document["buffers"] = ordered_json::array();
     if (!document.contains("bufferViews")) document["bufferViews"] = ordered_json::array();
     if (!document.contains("accessors")) document["accessors"] = ordered_json::array();
-    buffer = append_to_bin ? 0 : static_cast<int>(document["buffers"].size());
+    start = StartContainer(character, output, document);
+    // Buffer: the BIN chunk grows; otherwise a new buffer with a data URI.
+    buffer = start.append_to_bin ? 0 : static_cast<int>(document["buffers"].size());
+    data = AnimationData(start.append_to_bin ? start.bin->size() : 0);
   }
   const GltfCharacter& character;
+  GltfOutputOptions output;
   ordered_json document;
   std::vector<std::string> names;
-  bool append_to_bin;
+  ContainerStart start;
   int buffer = 0;
-  AnimationData data;
+  AnimationData data{0};
 };
 
 GazeAnimationWriter::GazeAnimationWriter(const GltfCharacter& character)
-    : state_(std::make_unique<State>(character)) {}
+    : GazeAnimationWriter(character, SameContainer(character)) {}
+GazeAnimationWriter::GazeAnimationWriter(const GltfCharacter& character, GltfOutputOptions output)
+    : state_(std::make_unique<State>(character, std::move(output))) {}
 GazeAnimationWriter::~GazeAnimationWriter() = default;
 
 Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
@@ -130,6 +269,23 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     }
   }
 
+  // Channels cannot target a node with a matrix: it becomes translation,
+  // rotation and scale (the same transform).
+  for (const auto& [node, rotations] : local_rotations) {
+    if (character.nodes[size_t(node)].matrix.empty()) continue;
+    Result<NodeTrs> trs = DecomposeNodeMatrix(character, node);
+    if (!trs.ok()) return trs.status();
+    ordered_json& json_node = document["nodes"][size_t(node)];
+    if (!json_node.contains("matrix")) continue;  // already swapped by an earlier Add
+    json_node.erase("matrix");
+    const Vec3& t = trs.value().translation;
+    const Quat& q = trs.value().rotation;
+    const Vec3& scale = trs.value().scale;
+    json_node["translation"] = {t.x(), t.y(), t.z()};
+    json_node["rotation"] = {q.x(), q.y(), q.z(), q.w()};
+    json_node["scale"] = {scale.x(), scale.y(), scale.z()};
+  }
+
   std::vector<float> times(n);
   for (size_t i = 0; i < n; ++i) times[i] = static_cast<float>(frames.t[i] - options.start_s);
   const int time_accessor = data.AddFloats(document, buffer, times, "SCALAR", 1, true);
@@ -192,28 +348,63 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   return Status::Ok();
 }
 
-Result<std::string> GazeAnimationWriter::Serialise() const {
+Result<GltfFiles> GazeAnimationWriter::Serialise() const {
   const GltfCharacter& character = state_->character;
+  const GltfOutputOptions& output = state_->output;
   ordered_json document = state_->document;
   const AnimationData& data = state_->data;
-  const bool append_to_bin = state_->append_to_bin;
-  if (append_to_bin) {
-    document["buffers"][0]["byteLength"] = data.end();
+  const ContainerStart& start = state_->start;
+  GltfFiles files;
+  std::optional<std::string> bin = start.bin;
+  if (start.append_to_bin) {
+    bin->append(data.bytes());
   } else {
     ordered_json new_buffer;
     new_buffer["byteLength"] = data.bytes().size();
     new_buffer["uri"] = "data:application/octet-stream;base64," + Base64(data.bytes());
     document["buffers"].push_back(new_buffer);
   }
-
-  if (!character.is_glb) return document.dump(2) + "\n";
-
-  std::optional<std::string> bin;
-  if (append_to_bin || character.has_bin_chunk) {
-    bin.emplace(character.bin.begin(), character.bin.end());
-    if (append_to_bin) bin->append(data.bytes());
+  if (output.glb && !character.is_glb && document.contains("images")) {
+    // Embedded images: buffer views at the end of the BIN chunk.
+    for (size_t i = 0; i < document["images"].size(); ++i) {
+      ordered_json& image = document["images"][i];
+      if (!image.contains("uri") || !image["uri"].is_string()) continue;
+      const std::string uri = image["uri"].get<std::string>();
+      const auto bytes = output.images.find(uri);
+      if (bytes == output.images.end()) continue;  // kept as a reference (the job warned)
+      const std::optional<std::string> mime = ImageMimeType(uri);
+      if (!mime) {
+        return Status::Error(character.path + ": images[" + std::to_string(i) +
+                             "]: cannot embed '" + uri +
+                             "' in a GLB (not .png, .jpg, .webp or .ktx2); write a .gltf");
+      }
+      *bin = PaddedToFour(std::move(*bin));
+      document["bufferViews"].push_back(
+          {{"buffer", 0}, {"byteOffset", bin->size()}, {"byteLength", bytes->second.size()}});
+      bin->append(bytes->second);
+      image.erase("uri");
+      image["bufferView"] = document["bufferViews"].size() - 1;
+      image["mimeType"] = *mime;
+    }
   }
-  return WriteGlb(document.dump(), bin, character.path);
+  if (start.append_to_bin || (output.glb && bin))
+    document["buffers"][0]["byteLength"] = bin->size();
+  if (!output.glb) {
+    if (character.is_glb && character.has_bin_chunk) {
+      // The buffer's bytes, without the chunk's padding (a .bin must be byteLength long).
+      const size_t length = std::min(
+          character.bin.size(), document["buffers"][0].value("byteLength", character.bin.size()));
+      files.beside.emplace_back(
+          output.bin_uri,
+          std::string(character.bin.begin(), character.bin.begin() + ptrdiff_t(length)));
+    }
+    files.main = document.dump(2) + "\n";
+    return files;
+  }
+  Result<std::string> glb = WriteGlb(document.dump(), bin, character.path);
+  if (!glb.ok()) return glb.status();
+  files.main = std::move(glb).value();
+  return files;
 }
 
 Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,
@@ -221,7 +412,9 @@ Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig&
                                       const GazeAnimationOptions& options) {
   GazeAnimationWriter writer(character);
   if (Status s = writer.Add(rig, frames, options); !s.ok()) return s;
-  return writer.Serialise();
+  Result<GltfFiles> files = writer.Serialise();
+  if (!files.ok()) return files.status();
+  return std::move(files).value().main;
 }
 
 }  // namespace gazebake::io

@@ -103,6 +103,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
     character.nodes[i].name = model.nodes[i].name;
     character.nodes[i].mesh = model.nodes[i].mesh;
     character.nodes[i].weights = model.nodes[i].weights;
+    character.nodes[i].matrix = model.nodes[i].matrix;
     character.nodes[i].parent = parents[i];
   }
   // World rest transforms, parents first; iterative, so any depth is fine.
@@ -150,6 +151,12 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   }
   for (const tinygltf::Animation& animation : model.animations) {
     character.animation_names.push_back(animation.name);
+  }
+  character.buffer_bytes.resize(model.buffers.size());
+  for (size_t i = 0; i < model.buffers.size(); ++i) {
+    if (!model.buffers[i].uri.empty()) {
+      character.buffer_bytes[i].assign(model.buffers[i].data.begin(), model.buffers[i].data.end());
+    }
   }
   return character;
 }

@@ -1,5 +1,6 @@
 #include <sstream>
 
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/rig.h"
 #include "gltf/character_support.h"
 
@@ -11,7 +12,11 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
   out << character.path << ": " << (character.is_glb ? "GLB" : "glTF") << ", "
       << character.nodes.size() << " nodes, " << character.meshes.size() << " meshes, "
       << character.animation_names.size() << " animations\n";
-  for (const std::string& name : character.animation_names) out << "  animation: " << name << "\n";
+  for (size_t i = 0; i < character.animation_names.size(); ++i) {
+    const std::string& name = character.animation_names[i];
+    out << "  animation: " << (name.empty() ? "(unnamed #" + std::to_string(i) + ")" : name)
+        << "\n";
+  }
   out << "rig found from: " << rig.source << "\n";
   auto describe = [&](const char* what, int node) {
     out << "  " << what << ": ";
@@ -41,6 +46,18 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
         << target_name << " weight " << bind.weight << "\n";
   }
   for (const std::string& note : detection.notes) out << "note: " << note << "\n";
+  std::vector<int> driven = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
+  if (rig.neck) driven.push_back(rig.neck->node);
+  for (int node : driven) {
+    if (node < 0 || character.nodes[size_t(node)].matrix.empty()) continue;
+    const Result<NodeTrs> trs = DecomposeNodeMatrix(character, node);
+    if (trs.ok()) {
+      out << "note: " << NodeLabel(character, node)
+          << " has a matrix: a bake writes it as translation, rotation and scale\n";
+    } else {
+      out << "problem: " << trs.status().message() << "\n";
+    }
+  }
   if (!detection.missing.empty()) {
     out << "missing: ";
     for (size_t i = 0; i < detection.missing.size(); ++i) {

@@ -88,10 +88,51 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
   return Status::Ok();
 }
 
+bool IsVrm(const GltfCharacter& character) {
+  const auto extensions = character.json.find("extensions");
+  return extensions != character.json.end() && extensions->is_object() &&
+         (extensions->contains("VRMC_vrm") || extensions->contains("VRM"));
+}
+
 }  // namespace
 
 std::string OutputExtension(const std::string& path) {
   return LowerAscii(std::filesystem::path(path).extension().string());
+}
+
+// How the output container is written: a GLB from a .gltf embeds the images
+// it can read (a missing one stays a reference, with a warning); a .gltf from
+// a GLB gets its binary data beside it as OUT.bin.
+Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
+                                             const std::string& out_path,
+                                             std::vector<std::string>& warnings) {
+  namespace fs = std::filesystem;
+  GltfOutputOptions output;
+  output.glb = OutputExtension(out_path) != ".gltf";
+  if (!output.glb && character.is_glb) {
+    output.bin_uri = fs::path(out_path).stem().string() + ".bin";
+  }
+  if (output.glb && !character.is_glb) {
+    const fs::path from_dir = fs::absolute(character.path).parent_path();
+    const auto images = character.json.find("images");
+    if (images != character.json.end() && images->is_array()) {
+      for (const nlohmann::ordered_json& image : *images) {
+        if (!image.contains("uri") || !image["uri"].is_string()) continue;
+        const std::string uri = image["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) == 0 || output.images.contains(uri)) continue;
+        const fs::path source = from_dir / uri;
+        if (!fs::exists(source)) {
+          warnings.push_back(source.string() +
+                             " is missing; the GLB refers to it as the input does");
+          continue;
+        }
+        Result<std::string> bytes = ReadTextFile(source.string());
+        if (!bytes.ok()) return bytes.status();
+        output.images[uri] = std::move(bytes).value();
+      }
+    }
+  }
+  return output;
 }
 
 std::vector<std::string> BakeInputs(const BakeOptions& options) {
@@ -147,15 +188,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   if (Status s = CheckBakeSettings(options); !s.ok()) return s;
   const std::string extension = OutputExtension(options.out_path);
   if (Status s = CheckOutputIsNotAnInput(options.out_path, BakeInputs(options)); !s.ok()) return s;
-  if (!options.character_path.empty()) {
-    const std::string input_extension = OutputExtension(options.character_path);
-    if (IsCharacterExtension(extension) && (extension == ".gltf") != (input_extension == ".gltf")) {
-      return Status::Error(
-          options.out_path + ": write a " +
-          (input_extension == ".gltf" ? std::string(".gltf") : std::string(".glb or .vrm")) +
-          " for a " + input_extension + " character");
-    }
-  } else if (IsCharacterExtension(extension)) {
+  if (options.character_path.empty() && IsCharacterExtension(extension)) {
     return Status::Error(options.out_path + ": baking into a character needs --character");
   }
   if (extension != ".json" && extension != ".vrma" && !IsCharacterExtension(extension)) {
@@ -199,6 +232,13 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     Result<Rig> found = CharacterRig(*prepared.character, options.rig_path);
     if (!found.ok()) return found.status();
     prepared.rig = found.value();
+    if (IsCharacterExtension(extension)) {
+      if (Status s = CheckAnimatedNodes(*prepared.character, *prepared.rig); !s.ok()) return s;
+      if (extension == ".vrm" && !IsVrm(*prepared.character)) {
+        return Status::Error(options.out_path + ": " + options.character_path +
+                             " is not a VRM (no VRMC_vrm or VRM extension); write a .glb");
+      }
+    }
     spec.character = CharacterHeadFromRig(*prepared.character, *prepared.rig);
     if (IsCharacterExtension(extension) && !options.replace) {
       for (const std::string& name : prepared.character->animation_names) {
@@ -230,14 +270,18 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   return prepared;
 }
 
-Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
-                               const GazeTrack& track, const BakeOptions& options,
-                               const std::string& out_path) {
+Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
+                                  const GazeTrack& track, const BakeOptions& options,
+                                  const std::string& out_path) {
+  RenderedOutput rendered;
   TrackHeader header = prepared.header;
   header.seed = spec.settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
-  if (OutputExtension(out_path) == ".json") return TrackToJson(track, header);
+  if (OutputExtension(out_path) == ".json") {
+    rendered.bytes = TrackToJson(track, header);
+    return rendered;
+  }
   const nlohmann::ordered_json provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
                                              {"seed", header.seed},
                                              {"model", header.model_name},
@@ -254,14 +298,29 @@ Result<std::string> RenderBake(const PreparedBake& prepared, const BakeSpec& spe
     vrma.name = options.animation_name;
     vrma.start_s = spec.settings.start_s;
     vrma.provenance = provenance;
-    return WriteVrma(skeleton, track, spec.model.blinks, vrma, out_path);
+    Result<std::string> bytes = WriteVrma(skeleton, track, spec.model.blinks, vrma, out_path);
+    if (!bytes.ok()) return bytes.status();
+    rendered.bytes = std::move(bytes).value();
+    return rendered;
   }
   GazeAnimationOptions animation;
   animation.name = options.animation_name;
   animation.replace = options.replace;
   animation.start_s = spec.settings.start_s;
   animation.provenance = provenance;
-  return BakeGazeAnimation(*prepared.character, *prepared.rig, track.frames, animation);
+  Result<GltfOutputOptions> output =
+      OutputContainerFor(*prepared.character, out_path, rendered.warnings);
+  if (!output.ok()) return output.status();
+  GazeAnimationWriter writer(*prepared.character, output.value());
+  if (Status s = writer.Add(*prepared.rig, track.frames, animation); !s.ok()) return s;
+  Result<GltfFiles> files = writer.Serialise();
+  if (!files.ok()) return files.status();
+  rendered.bytes = std::move(files.value().main);
+  const std::filesystem::path folder = std::filesystem::path(out_path).parent_path();
+  for (auto& [uri, bytes] : files.value().beside) {
+    rendered.beside.emplace_back((folder / uri).string(), std::move(bytes));
+  }
+  return rendered;
 }
 
 BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
@@ -281,19 +340,24 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (!prepared.ok()) return prepared.status();
   const PreparedBake& bake = prepared.value();
   const GazeTrack track = RunBake(bake.spec, *bake.viewer);
-  Result<std::string> output = RenderBake(bake, bake.spec, track, options, options.out_path);
+  Result<RenderedOutput> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
+  summary.warnings = output.value().warnings;
   // The output and the files a .gltf needs beside it appear together or not at all.
   StagedOutputs staged;
-  if (OutputExtension(options.out_path) == ".gltf") {
+  if (OutputExtension(options.out_path) == ".gltf" && !bake.character->is_glb) {
     if (Status s =
             CopyExternalResources(*bake.character, options.out_path, summary.warnings, staged);
         !s.ok()) {
       return s;
     }
   }
-  if (Status s = staged.Add(options.out_path, output.value()); !s.ok()) return s;
+  for (const auto& [path, bytes] : output.value().beside) {
+    if (Status s = CheckOutputIsNotAnInput(path, BakeInputs(options)); !s.ok()) return s;
+    if (Status s = staged.Add(path, bytes); !s.ok()) return s;
+  }
+  if (Status s = staged.Add(options.out_path, output.value().bytes); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;
 }

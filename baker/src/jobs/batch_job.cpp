@@ -266,16 +266,22 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.frames = track.frames;
         result.model = spec.model;
       } else {
-        Result<std::string> bytes = RenderBake(prepared, spec, track, bake, outputs[i]);
+        Result<RenderedOutput> rendered = RenderBake(prepared, spec, track, bake, outputs[i]);
         std::lock_guard<std::mutex> lock(mutex);
-        Status status = bytes.ok() ? staged.Add(outputs[i], bytes.value()) : bytes.status();
+        Status status =
+            rendered.ok() ? staged.Add(outputs[i], rendered.value().bytes) : rendered.status();
+        if (status.ok()) {
+          for (const auto& [path, bytes] : rendered.value().beside) {
+            if (status.ok()) status = staged.Add(path, bytes);
+          }
+        }
         if (!status.ok()) {
           if (first_error.ok()) first_error = status;
           failed = true;
           return;
         }
         result.output = outputs[i];
-        result.output_hash = Fnv1aHex(bytes.value());
+        result.output_hash = Fnv1aHex(rendered.value().bytes);
       }
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
@@ -291,7 +297,11 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   if (!first_error.ok()) return first_error;  // `staged` removes what was written
 
   if (single) {
-    GazeAnimationWriter writer(*prepared.character);
+    std::vector<std::string> warnings;  // a missing image stays a reference, as in the input
+    Result<GltfOutputOptions> container =
+        OutputContainerFor(*prepared.character, options.single_file, warnings);
+    if (!container.ok()) return container.status();
+    GazeAnimationWriter writer(*prepared.character, container.value());
     for (VariantResult& result : results) {
       GazeAnimationOptions animation;
       animation.name = options.bake.animation_name + "_" + std::to_string(result.seed);
@@ -308,12 +318,13 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
       if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
       result.frames = TrackFrames{};
     }
-    Result<std::string> bytes = writer.Serialise();
-    if (!bytes.ok()) return bytes.status();
-    if (Status s = staged.Add(options.single_file, bytes.value()); !s.ok()) return s;
+    Result<GltfFiles> files = writer.Serialise();
+    if (!files.ok()) return files.status();
+    const std::string& bytes = files.value().main;
+    if (Status s = staged.Add(options.single_file, bytes); !s.ok()) return s;
     // One hash of the file for every variant: hashing it per variant made
     // single-file batches quadratic in the number of variants.
-    const std::string hash = Fnv1aHex(bytes.value());
+    const std::string hash = Fnv1aHex(bytes);
     for (VariantResult& result : results) {
       result.output = options.single_file;
       result.output_hash = hash;

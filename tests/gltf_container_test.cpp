@@ -1,0 +1,228 @@
+// Any container in, any container out (.gltf, .glb, .vrm), nodes with a
+// `matrix`, and what `inspect` says about them: validated by the Khronos
+// glTF-Validator, and the output's JSON compared with the input's.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gazebake_io/gltf_character.h"
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using io::GltfCharacter;
+using nlohmann::ordered_json;
+using testing::ReadFile;
+using testing::RunCli;
+using testing::SourcePath;
+using testing::TempDir;
+
+const std::string kDemo = SourcePath("examples/character/demo_head.glb");
+const std::string kWalk = SourcePath("examples/walkaround.json");
+const std::string kCubeDir = SourcePath("../shared/data/three-vrm-cube");
+// Debian's assimp-testmodels: a model we did not write, every node a matrix.
+const std::string kEngine =
+    "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+
+GltfCharacter Load(const std::string& path) {
+  auto loaded = io::LoadGltfCharacter(path);
+  if (!loaded.ok()) throw std::runtime_error(loaded.status().message());
+  return std::move(loaded).value();
+}
+
+// The cube with a real PNG for its thumbnail (the shared copy has none).
+std::string CopyCube(const TempDir& dir) {
+  for (const char* name :
+       {"cube.gltf", "cube_mesh.bin", "cube_mesh_morph_x.bin", "cube_mesh_morph_y.bin"}) {
+    dir.Write(name, ReadFile(kCubeDir + "/" + name));
+  }
+  const unsigned char png[] = {
+      0x89, 0x50, 0x4E, 0x47, 0x0D, 0x0A, 0x1A, 0x0A, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x48,
+      0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00,
+      0x00, 0x1F, 0x15, 0xC4, 0x89, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x44, 0x41, 0x54, 0x78,
+      0x9C, 0x63, 0xF8, 0xCF, 0xC0, 0xF0, 0x1F, 0x00, 0x05, 0x00, 0x01, 0xFF, 0x89, 0x99,
+      0x3D, 0x1D, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
+  dir.Write("thumbnail.png", std::string(reinterpret_cast<const char*>(png), sizeof(png)));
+  return dir.Path("cube.gltf");
+}
+
+void ExpectValid(const std::string& path) {
+  const std::string report = testing::Validate(path);
+  EXPECT_EQ(report.rfind("errors=0 warnings=0", 0), 0u) << path << ":\n" << report;
+}
+
+// The bytes a buffer view covers: from the GLB's BIN chunk or the buffer's file.
+std::string ViewBytes(const GltfCharacter& file, size_t view_index) {
+  const ordered_json& view = file.json["bufferViews"][view_index];
+  const size_t buffer = view["buffer"].get<size_t>();
+  const size_t offset = view.value("byteOffset", size_t{0});
+  const size_t length = view["byteLength"].get<size_t>();
+  const std::string data = file.buffer_bytes[buffer].empty()
+                               ? std::string(file.bin.begin(), file.bin.end())
+                               : file.buffer_bytes[buffer];
+  return data.substr(offset, length);
+}
+
+// The image's bytes, wherever the file keeps them.
+std::string ImageBytes(const GltfCharacter& file, size_t image_index) {
+  const ordered_json& image = file.json["images"][image_index];
+  if (image.contains("bufferView")) return ViewBytes(file, image["bufferView"].get<size_t>());
+  return ReadFile(
+      (std::filesystem::path(file.path).parent_path() / image["uri"].get<std::string>()).string());
+}
+
+// Input and output agree outside what a bake and a container change may
+// touch: the appended animation, accessors and buffer views; where buffers
+// live (buffers, views' buffer and byteOffset, images' uri/bufferView/mimeType).
+// Every original buffer view and image has the same bytes.
+void ExpectSameOutsideTheBake(const GltfCharacter& input, const GltfCharacter& output) {
+  ordered_json in = input.json;
+  ordered_json out = output.json;
+  ASSERT_EQ(out["animations"].size(), in.value("animations", ordered_json::array()).size() + 1);
+  for (size_t i = 0; i < in["bufferViews"].size(); ++i) {
+    EXPECT_EQ(ViewBytes(input, i), ViewBytes(output, i)) << "bufferViews[" << i << "]";
+  }
+  if (in.contains("images")) {
+    for (size_t i = 0; i < in["images"].size(); ++i) {
+      EXPECT_EQ(ImageBytes(input, i), ImageBytes(output, i)) << "images[" << i << "]";
+    }
+  }
+  out["animations"].erase(out["animations"].size() - 1);
+  if (out["animations"].empty() && !in.contains("animations")) out.erase("animations");
+  out["accessors"].erase(out["accessors"].begin() + ptrdiff_t(in["accessors"].size()),
+                         out["accessors"].end());
+  out["bufferViews"].erase(out["bufferViews"].begin() + ptrdiff_t(in["bufferViews"].size()),
+                           out["bufferViews"].end());
+  for (ordered_json* document : {&in, &out}) {
+    document->erase("buffers");
+    for (ordered_json& view : (*document)["bufferViews"]) {
+      view.erase("buffer");
+      view.erase("byteOffset");
+    }
+    if (document->contains("images")) {
+      for (ordered_json& image : (*document)["images"]) {
+        for (const char* key : {"uri", "bufferView", "mimeType"}) image.erase(key);
+      }
+    }
+  }
+  EXPECT_EQ(out, in);
+}
+
+std::string Bake(const std::string& character, const std::string& out,
+                 const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args = {"bake",       "--character", character, "--viewer", kWalk,
+                                   "--duration", "5",           "--out",   out};
+  args.insert(args.end(), more.begin(), more.end());
+  const testing::CliResult run = RunCli(args);
+  return run.exit_code == 0 ? "" : run.err;
+}
+
+TEST(GltfContainers, GltfToGlbAndVrmStandAlone) {
+  const TempDir in_dir;
+  const TempDir out_dir;
+  const std::string cube = CopyCube(in_dir);
+  for (const char* name : {"cube.glb", "cube.vrm"}) {
+    const std::string out = out_dir.Path(name);
+    ASSERT_EQ(Bake(cube, out), "");
+    ExpectValid(out);
+    const GltfCharacter output = Load(out);
+    EXPECT_TRUE(output.is_glb);
+    // One buffer, the BIN chunk; images inside it: nothing beside the file.
+    ASSERT_EQ(output.json["buffers"].size(), 1u);
+    EXPECT_FALSE(output.json["buffers"][0].contains("uri"));
+    EXPECT_TRUE(output.json["images"][0].contains("bufferView"));
+    EXPECT_EQ(output.json["images"][0]["mimeType"], "image/png");
+    ExpectSameOutsideTheBake(Load(cube), output);
+  }
+  EXPECT_EQ(testing::CountFiles(out_dir.Path("")), 2u) << "a GLB needs nothing beside it";
+}
+
+TEST(GltfContainers, GlbToGltfWritesItsBinaryBeside) {
+  const TempDir dir;
+  const std::string out = dir.Path("demo.gltf");
+  ASSERT_EQ(Bake(kDemo, out), "");
+  ExpectValid(out);
+  const GltfCharacter input = Load(kDemo);
+  const GltfCharacter output = Load(out);
+  EXPECT_FALSE(output.is_glb);
+  EXPECT_EQ(output.json["buffers"][0]["uri"], "demo.bin");
+  EXPECT_EQ(ReadFile(dir.Path("demo.bin")), std::string(input.bin.begin(), input.bin.end()));
+  ExpectSameOutsideTheBake(input, output);
+  // And back: the .gltf (external .bin, data: buffer) into a GLB again.
+  const std::string glb = dir.Path("again.glb");
+  ASSERT_EQ(Bake(out, glb, {"--animation-name", "second"}), "");
+  ExpectValid(glb);
+  ExpectSameOutsideTheBake(output, Load(glb));
+}
+
+TEST(GltfContainers, VrmToGltfKeepsTheVrmExtension) {
+  const TempDir in_dir;
+  const TempDir out_dir;
+  const std::string vrm = out_dir.Path("cube.vrm");
+  ASSERT_EQ(Bake(CopyCube(in_dir), vrm), "");
+  const std::string gltf = out_dir.Path("cube_again.gltf");
+  ASSERT_EQ(Bake(vrm, gltf, {"--animation-name", "second"}), "");
+  ExpectValid(gltf);
+  const GltfCharacter output = Load(gltf);
+  EXPECT_EQ(output.json["extensions"]["VRMC_vrm"], Load(vrm).json["extensions"]["VRMC_vrm"]);
+  ExpectSameOutsideTheBake(Load(vrm), output);
+}
+
+// 2CylinderEngine: every node has a `matrix`; a rig file maps three of them.
+TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
+  ASSERT_TRUE(std::filesystem::exists(kEngine)) << "install assimp-testmodels";
+  const TempDir dir;
+  dir.Write("rig.json",
+            R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": 2},
+                "right_eye": {"node": 5}, "head": {"node": 1}})");
+  const auto inspect = RunCli({"inspect", kEngine, "--rig", dir.Path("rig.json")});
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("rig found from: " + dir.Path("rig.json")), std::string::npos);
+  EXPECT_NE(inspect.out.find("note: node 2 has a matrix: a bake writes it as translation, "
+                             "rotation and scale"),
+            std::string::npos)
+      << inspect.out;
+
+  const std::string out = dir.Path("engine.glb");
+  ASSERT_EQ(Bake(kEngine, out, {"--rig", dir.Path("rig.json")}), "");
+  ExpectValid(out);
+  const GltfCharacter input = Load(kEngine);
+  const GltfCharacter output = Load(out);
+  for (int node : {1, 2, 5}) {
+    const ordered_json& written = output.json["nodes"][size_t(node)];
+    EXPECT_FALSE(written.contains("matrix")) << node;
+    // The same transform: T * R * S is the input's matrix.
+    const ordered_json& t = written["translation"];
+    const ordered_json& r = written["rotation"];
+    const ordered_json& s = written["scale"];
+    Eigen::Affine3d trs =
+        Eigen::Translation3d(t[0], t[1], t[2]) * Quat(r[3].get<double>(), r[0], r[1], r[2]) *
+        Eigen::Scaling(s[0].get<double>(), s[1].get<double>(), s[2].get<double>());
+    const std::vector<double>& m = input.nodes[size_t(node)].matrix;
+    for (int column = 0; column < 4; ++column) {
+      for (int row = 0; row < 3; ++row) {
+        EXPECT_NEAR(trs.matrix()(row, column), m[size_t(column * 4 + row)], 1e-9)
+            << "node " << node << " (" << row << ", " << column << ")";
+      }
+    }
+  }
+  // Nodes the bake does not drive keep their matrices.
+  EXPECT_TRUE(output.json["nodes"][3].contains("matrix"));
+}
+
+TEST(GltfContainers, InspectNamesUnnamedAnimations) {
+  const TempDir dir;
+  ASSERT_EQ(Bake(kDemo, dir.Path("baked.gltf")), "");
+  ordered_json document = Load(dir.Path("baked.gltf")).json;
+  document["animations"][0].erase("name");
+  dir.Write("unnamed.gltf", document.dump());
+  const auto inspect = RunCli({"inspect", dir.Path("unnamed.gltf")});
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("animation: (unnamed #0)"), std::string::npos) << inspect.out;
+}
+
+}  // namespace
+}  // namespace gazebake
