@@ -22,6 +22,8 @@ add_library(gazebake_io
   src/jobs/batch_job.cpp
   src/jobs/fit.cpp
   src/pictures/pictures.cpp
+  src/pictures/view_page.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
   src/support/file_io.cpp
   src/support/json_fields.cpp
   src/support/text_fields.cpp
@@ -30,6 +32,16 @@ add_library(gazebake_io
 # Public: the headers the CLI, the tests and the benchmarks use. Private: src/
 # (support/, gltf/ helpers), reached as "support/json_fields.h" and the like.
 target_include_directories(gazebake_io PUBLIC include PRIVATE src)
+# The preview page's script (three.js and viewer.js, bundled by
+# baker/preview/build.sh and committed) compiled in as bytes.
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/preview/preview_bundle.js
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/preview/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/preview/preview_bundle.js
+          ${CMAKE_CURRENT_SOURCE_DIR}/preview/embed.cmake
+  COMMENT "Embedding the preview page's script")
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -21,6 +21,7 @@ add_executable(gazebake_tests
   head_motion_test.cpp
   io_test.cpp
   model_test.cpp
+  preview_page_test.cpp
   random_test.cpp
   simulation_statistics_test.cpp
   simulation_test.cpp

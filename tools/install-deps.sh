@@ -2,6 +2,7 @@
 # Installs what gazebake builds with, if anything is missing; with --test, also
 # what its tests use (Blender and numpy for Blender's glTF importer and the
 # add-on, Xvfb for the add-on's undo test, glTF models from assimp-testmodels,
+# Chromium and playwright-core for the preview page,
 # Node.js and the Khronos glTF-Validator, three.js and three-vrm from npm,
 # clang-tidy, and Clang's libFuzzer runtime).
 set -euo pipefail
@@ -12,7 +13,7 @@ packages=(cmake ninja-build g++ clang clang-format
           libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
   packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev
-             assimp-testmodels)
+             assimp-testmodels chromium)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
@@ -39,4 +40,18 @@ runtime="$(dirname "$0")/../tests/vrm_runtime"
 if [ $with_tests -eq 1 ] && [ ! -d "$runtime/node_modules/@pixiv/three-vrm-animation" ]; then
   echo "installing: three, @pixiv/three-vrm, @pixiv/three-vrm-animation (npm)"
   (cd "$runtime" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi
+# playwright-core (drives Debian's Chromium over the preview page), pinned by
+# tests/browser/package-lock.json; it downloads no browser of its own.
+browser="$(dirname "$0")/../tests/browser"
+if [ $with_tests -eq 1 ] && [ ! -d "$browser/node_modules/playwright-core" ]; then
+  echo "installing: playwright-core (npm)"
+  (cd "$browser" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi
+# esbuild and three.js for checking that baker/preview/preview_bundle.js is what
+# baker/preview/build.sh makes, pinned by baker/preview/package-lock.json.
+preview="$(dirname "$0")/../baker/preview"
+if [ $with_tests -eq 1 ] && [ ! -x "$preview/node_modules/.bin/esbuild" ]; then
+  echo "installing: esbuild, three (npm, for the preview bundle check)"
+  (cd "$preview" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi

@@ -29,5 +29,8 @@ std::array<double, kRegionCount> RegionShares(const LoadedTrack& track, const Fa
 
 Status WriteHeatmap(const LoadedTrack& track, const FaceRegions& regions,
                     const std::string& out_path);
+// The heat map's bytes, of the kind `name`'s extension says (.svg, .png).
+Result<std::string> RenderHeatmap(const LoadedTrack& track, const FaceRegions& regions,
+                                  const std::string& name);
 
 }  // namespace gazebake::io

@@ -19,6 +19,7 @@
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
+#include "gazebake_io/view_page.h"
 
 namespace {
 
@@ -295,6 +296,40 @@ int Run(int argc, char** argv) {
   inspect_command->add_option("--rig", inspect_rig,
                               "Rig mapping file to check against the character (default: detect)");
 
+  gazebake::io::ViewOptions view;
+  std::string view_convention = "gazebake";
+  std::vector<double> view_viewer_position;
+  CLI::App* view_command = app.add_subcommand(
+      "view",
+      "Write a self-contained HTML page that plays a bake in the browser (docs/pictures.md)");
+  view_command
+      ->add_option("input", view.input_path, "A track (.json) or a baked character (.glb, .vrm)")
+      ->required();
+  view_command->add_option("-o,--out", view.out_path, "Page (.html)")->required();
+  view_command->add_option("--track", view.track_path,
+                           "For a character: the same bake's track (events, heat map)");
+  view_command->add_option("--animation", view.animation, "For a character: the gaze animation")
+      ->capture_default_str();
+  view_command->add_option("--rig", view.rig_path,
+                           "For a character: its rig file (default: detect)");
+  view_command->add_option("--viewer", view.viewer_path, "The bake's viewer, shown on its path");
+  view_command
+      ->add_option("--viewer-convention", view_convention,
+                   "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
+      ->check(CLI::IsMember({"gazebake", "unity"}))
+      ->capture_default_str();
+  view_command
+      ->add_option("--viewer-position", view_viewer_position,
+                   "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
+      ->expected(3)
+      ->check(kDecimal);
+  view_command->add_option("--viewer-node", view.viewer.node,
+                           "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
+  view_command->add_option("--viewer-animation", view.viewer.animation,
+                           "For a .glb/.gltf viewer: the animation (default: the first moving it)");
+  view_command->add_option("--face-layout", view.face_layout_path,
+                           "Face-layout file (viewer calibration)");
+
   std::string model_name;
   CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
   model_command->require_subcommand(1);
@@ -308,8 +343,8 @@ int Run(int argc, char** argv) {
     for (const CLI::App* command : app.get_subcommands({})) known |= command->get_name() == argv[1];
     if (!known) {
       return Fail(std::string("unknown command '") + argv[1] +
-                  "' (bake, batch, rerun, merge-manifests, preview, heatmap, fit, inspect, "
-                  "model); see gazebake --help");
+                  "' (bake, batch, rerun, merge-manifests, preview, heatmap, view, fit, "
+                  "inspect, model); see gazebake --help");
     }
   }
   try {
@@ -400,6 +435,17 @@ int Run(int argc, char** argv) {
   if (fit_command->parsed()) {
     const auto status = RunFit(fit_input, fit_out, fit_regions, fit, detection);
     return status.ok() ? 0 : Fail(status.message());
+  }
+  if (view_command->parsed()) {
+    if (view_convention == "unity") view.viewer.convention = gazebake::io::ViewerConvention::kUnity;
+    if (view_viewer_position.size() == 3) {
+      view.viewer.position = {view_viewer_position[0], view_viewer_position[1],
+                              view_viewer_position[2]};
+    }
+    const auto status = gazebake::io::RunViewJob(view);
+    if (!status.ok()) return Fail(status.message());
+    std::printf("wrote %s\n", view.out_path.c_str());
+    return 0;
   }
   if (inspect_command->parsed()) {
     const auto character = gazebake::io::LoadGltfCharacter(inspect_path);

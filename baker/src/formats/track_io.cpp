@@ -2,6 +2,7 @@
 
 #include "gazebake/limits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -267,6 +268,31 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
     if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
     if (values->size() != f.t.size()) {
       return frames.Error(name, "not as long as frames.t");
+    }
+  }
+  // The quaternions (optional: the angles above are the contract's core).
+  for (const auto& [name, values] :
+       {std::pair<const char*, std::vector<Quat>*>{"left_eye_rotation", &f.left_eye_rotation},
+        {"right_eye_rotation", &f.right_eye_rotation},
+        {"head_rotation", &f.head_rotation}}) {
+    const nlohmann::json* list = nullptr;
+    if (Status s = frames.Array(name, list, false); !s.ok()) return s;
+    if (list == nullptr) continue;
+    if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
+    values->reserve(list->size());
+    for (size_t i = 0; i < list->size(); ++i) {
+      const nlohmann::json& q = (*list)[i];
+      const std::string at = source + ": frames." + name + "[" + std::to_string(i) + "]";
+      if (!q.is_array() || q.size() != 4 ||
+          !std::all_of(q.begin(), q.end(), [](const nlohmann::json& v) { return v.is_number(); })) {
+        return Status::Error(at + ": expected [x, y, z, w]");
+      }
+      const Quat rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                          q[2].get<double>());
+      if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
+        return Status::Error(at + ": not a unit quaternion");
+      }
+      values->push_back(rotation.normalized());
     }
   }
   for (size_t i = 0; i < f.t.size(); ++i) {

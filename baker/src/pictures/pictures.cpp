@@ -33,9 +33,10 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
   return CAIRO_STATUS_SUCCESS;
 }
 
-// Draws with `draw` on a surface of the kind `out_path` names, then writes it atomically.
+// Draws with `draw` on a surface of the kind `out_path` names (.svg or .png):
+// the picture's bytes.
 template <typename Draw>
-Status RenderTo(const std::string& out_path, int width, int height, Draw draw) {
+Result<std::string> RenderBytes(const std::string& out_path, int width, int height, Draw draw) {
   const std::string extension = LowerAscii(std::filesystem::path(out_path).extension().string());
   if (extension != ".svg" && extension != ".png") {
     return Status::Error(out_path + ": the picture must be .svg or .png");
@@ -57,7 +58,15 @@ Status RenderTo(const std::string& out_path, int width, int height, Draw draw) {
   if (status != CAIRO_STATUS_SUCCESS) {
     return Status::Error(out_path + ": drawing failed (" + cairo_status_to_string(status) + ")");
   }
-  return WriteFileAtomically(out_path, bytes);
+  return bytes;
+}
+
+// The same, written atomically to `out_path`.
+template <typename Draw>
+Status RenderTo(const std::string& out_path, int width, int height, Draw draw) {
+  Result<std::string> bytes = RenderBytes(out_path, width, height, draw);
+  if (!bytes.ok()) return bytes.status();
+  return WriteFileAtomically(out_path, bytes.value());
 }
 
 void Text(cairo_t* cr, double x, double y, const std::string& text, double size,
@@ -290,8 +299,8 @@ std::array<double, kRegionCount> RegionShares(const LoadedTrack& loaded,
   return shares;
 }
 
-Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
-                    const std::string& out_path) {
+Result<std::string> RenderHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
+                                  const std::string& out_path) {
   if (loaded.track.frames.size() == 0) return Status::Error(out_path + ": the track has no frames");
   HeatmapGrid grid = AccumulateHeatmap(loaded);
   // Blurred for the picture (Gaussian, sigma 3 mm); the shares use the raw points.
@@ -326,7 +335,7 @@ Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
   // Drawn as the character sees the viewer: the viewer's right (+X) on the left.
   auto px = [&](double x) { return width / 2.0 - x * scale; };
   auto py = [&](double y) { return 490 - y * scale; };
-  return RenderTo(out_path, width, height, [&](cairo_t* cr) {
+  return RenderBytes(out_path, width, height, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
     Text(cr, 20, 30,
          "gazebake heat map: model " + loaded.header.model_name + ", seed " +
@@ -383,6 +392,13 @@ Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
              Format(100 * std::max(0.0, outside), "%.0f") + "%",
          12);
   });
+}
+
+Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
+                    const std::string& out_path) {
+  Result<std::string> bytes = RenderHeatmap(loaded, regions, out_path);
+  if (!bytes.ok()) return bytes.status();
+  return WriteFileAtomically(out_path, bytes.value());
 }
 
 }  // namespace gazebake::io
