@@ -1,10 +1,12 @@
 // libFuzzer target: a glTF/GLB/VRM character: loading, rig detection, the
-// inspect report, and (when a rig is found) baking a short animation into it.
+// inspect report, and (when a rig is found) baking a short animation into it,
+// in its own container and the other one, and as a VRM Animation.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "gazebake_io/gltf_animation_writer.h"
+#include "gazebake_io/vrma_writer.h"
 
 namespace {
 
@@ -18,6 +20,8 @@ gazebake::TrackFrames ShortFrames() {
     frames.left_eye_rotation.push_back(turn);
     frames.right_eye_rotation.push_back(turn);
     frames.head_rotation.push_back(turn.conjugate());
+    frames.eye_yaw_deg.push_back(5.7 * i);
+    frames.eye_pitch_deg.push_back(0.0);
   }
   return frames;
 }
@@ -36,5 +40,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!detection.missing.empty()) return 0;
   (void)gazebake::io::CharacterHeadFromRig(character.value(), detection.rig);
   (void)gazebake::io::BakeGazeAnimation(character.value(), detection.rig, ShortFrames(), {});
+  // The other container (a .gltf as GLB, a GLB as .gltf), and a VRM Animation.
+  if (gazebake::io::CheckAnimatedNodes(character.value(), detection.rig).ok()) {
+    gazebake::io::GltfOutputOptions other;
+    other.glb = !character.value().is_glb;
+    other.bin_uri = "fuzz.bin";
+    gazebake::io::GazeAnimationWriter writer(character.value(), other);
+    if (writer.Add(detection.rig, ShortFrames(), {}).ok()) (void)writer.Serialise();
+  }
+  gazebake::GazeTrack track;
+  track.frames = ShortFrames();
+  (void)gazebake::io::WriteVrma(
+      gazebake::io::VrmaSkeletonFromCharacter(character.value(), detection.rig), track,
+      gazebake::BlinkModel{}, {}, "/nonexistent/fuzz.vrma");
   return 0;
 }
