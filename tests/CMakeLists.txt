@@ -10,6 +10,7 @@ include(GoogleTest)
 add_executable(gazebake_tests
   batch_test.cpp
   blender_addon_test.cpp
+  body_motion_test.cpp
   blink_test.cpp
   fixation_sequence_test.cpp
   cli_test.cpp

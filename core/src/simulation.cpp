@@ -49,6 +49,9 @@ class Simulator {
         model_(spec.model),
         viewer_(viewer),
         cursor_(viewer),
+        motion_(spec.body_motion
+                    ? std::optional<ViewerTrajectory>(ViewerTrajectory(spec.body_motion->poses))
+                    : std::nullopt),
         sequence_(spec.model.sequence, spec.settings.seed),
         blink_rng_(spec.settings.seed, RandomStream::kBlink),
         eye_range_(DegToRad(spec.model.eye_range_deg)),
@@ -83,7 +86,13 @@ class Simulator {
   const BakeSpec& spec_;
   const GazeModel& model_;
   const ViewerTrajectory& viewer_;
-  TrajectoryCursor cursor_;  // for the steps, whose times only increase
+  TrajectoryCursor cursor_;                       // for the steps, whose times only increase
+  const std::optional<ViewerTrajectory> motion_;  // the body's, when it moves
+  // The viewer in the body's frame at t: by binary search, or (for the steps,
+  // whose times only increase) by the cursors.
+  ViewerPose ViewerAt(double t) const;
+  ViewerPose StepViewerAt(double t);
+  std::optional<TrajectoryCursor> motion_cursor_;
   FixationSequence sequence_;
   Rng blink_rng_;
   const Cone eye_range_;
@@ -254,7 +263,7 @@ void Simulator::StartSaccade(double t, const HeadPose& pose) {
   // that offset shrinks as remaining(t) = remaining(0) * exp(-rate * t). Measured
   // against the target, not the world, the rule holds exactly while the viewer
   // and the head move, so the saccade's end is known when it starts.
-  const AimGoal goal = Aim(TargetPoint(target_, viewer_.Sample(t), pose), pose);
+  const AimGoal goal = Aim(TargetPoint(target_, ViewerAt(t), pose), pose);
   saccade_start_ = t;
   saccade_offset_ = Quat::FromTwoVectors(goal.direction, gaze_direction_);
   saccade_distance_offset_ = gaze_distance_ - goal.distance;
@@ -297,6 +306,17 @@ void Simulator::AdvanceEyes(double t_end, const ViewerPose& viewer, const HeadPo
   gaze_distance_ = goal.distance + saccade_distance_offset_ * left;
 }
 
+ViewerPose Simulator::ViewerAt(double t) const {
+  if (!motion_) return viewer_.Sample(t);
+  return InBodyFrame(viewer_.Sample(t), motion_->Sample(t), spec_.body_motion->rest);
+}
+
+ViewerPose Simulator::StepViewerAt(double t) {
+  if (!motion_) return cursor_.Sample(t);
+  if (!motion_cursor_) motion_cursor_.emplace(*motion_);
+  return InBodyFrame(cursor_.Sample(t), motion_cursor_->Sample(t), spec_.body_motion->rest);
+}
+
 double Simulator::BlinkAt(double t) {
   // Blinks never overlap (the refractory time is >= 0), so the latest one started decides.
   while (blink_cursor_ + 1 < blink_starts_.size() && blink_starts_[blink_cursor_ + 1] <= t) {
@@ -320,7 +340,7 @@ void Simulator::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
   frames.head_yaw_deg.push_back(RadToDeg(head.yaw));
   frames.head_pitch_deg.push_back(RadToDeg(head.pitch));
   frames.blink.push_back(BlinkAt(t));
-  const ViewerPose viewer = viewer_.Sample(t);
+  const ViewerPose viewer = ViewerAt(t);
   const Vec3 face_origin = viewer.position + viewer.rotation * spec_.layout.tracked_to_origin;
   const Vec3 on_face = viewer.rotation.conjugate() * (gaze_point - face_origin);
   frames.gaze_face_x.push_back(on_face.x());
@@ -416,13 +436,13 @@ GazeTrack Simulator::Run() {
     v->reserve(frame_capacity);
   }
 
-  Initialise(t_start, cursor_.Sample(t_start));
+  Initialise(t_start, StepViewerAt(t_start));
   StepSample previous{t_start, head_.angles, pose_.cyclopean + gaze_direction_ * gaze_distance_};
   EmitFrames(previous, previous, false);
   for (long long k = 1; k <= steps; ++k) {
     // Times from the step index, not accumulated, so rounding does not drift.
     const double t = k == steps ? t_end : t_start + static_cast<double>(k) * dt;
-    const ViewerPose viewer = cursor_.Sample(t);
+    const ViewerPose viewer = StepViewerAt(t);
     SpontaneousBlinks(t);
     UpdateHead(t, t - previous.t, viewer);
     AdvanceEyes(t, viewer, pose_);
@@ -435,6 +455,13 @@ GazeTrack Simulator::Run() {
 }
 
 }  // namespace
+
+ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest) {
+  // rest * body^-1 * viewer, as rigid transforms.
+  const Quat back = rest.rotation * body.rotation.conjugate();
+  return {rest.position + back * (viewer.position - body.position),
+          (back * viewer.rotation).normalized()};
+}
 
 Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   if (Status s = ValidateModel(spec.model); !s.ok()) return Status::Error("model: " + s.message());
@@ -484,23 +511,42 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   if (settings.duration_s * settings.simulation_rate_hz > 1e9) {
     return Status::Error("duration: too long to simulate (more than 1e9 steps)");
   }
+  std::optional<ViewerTrajectory> motion;
+  if (spec.body_motion) {
+    if (Status s = ValidateTrajectory(spec.body_motion->poses); !s.ok()) {
+      return Status::Error("character motion: " + s.message());
+    }
+    const ViewerPose& rest = spec.body_motion->rest;
+    if (!rest.position.allFinite() || !rest.rotation.coeffs().allFinite() ||
+        std::fabs(rest.rotation.norm() - 1.0) > 1e-6) {
+      return Status::Error("character motion: the rest pose is not a rigid transform");
+    }
+    motion.emplace(spec.body_motion->poses);
+  }
   // The viewer must stay clear of the character's eyes: from inside the head
   // every direction is as good as any other.
   const Vec3 eyes =
       character.head_pivot +
       character.body_rotation * (0.5 * (character.left_eye_offset + character.right_eye_offset));
   const double end_s = settings.start_s + settings.duration_s;
-  auto too_close = [&](double t) {
-    return (viewer.Sample(t).position - eyes).norm() < kMinViewerDistanceM;
+  auto seen = [&](double t) {
+    return motion ? InBodyFrame(viewer.Sample(t), motion->Sample(t), spec.body_motion->rest)
+                  : viewer.Sample(t);
   };
+  auto too_close = [&](double t) { return (seen(t).position - eyes).norm() < kMinViewerDistanceM; };
   std::vector<double> times = {settings.start_s, end_s};
   for (const ViewerKeyframe& key : viewer.keyframes()) {
     if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
   }
+  if (motion) {
+    for (const ViewerKeyframe& key : motion->keyframes()) {
+      if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
+    }
+  }
   for (double t : times) {
     if (too_close(t)) {
       return Status::Error("viewer: at t = " + Seconds(t) + " the viewer is " +
-                           std::to_string((viewer.Sample(t).position - eyes).norm()) +
+                           std::to_string((seen(t).position - eyes).norm()) +
                            " m from the character's eyes (closer than " +
                            std::to_string(kMinViewerDistanceM) + " m)");
     }

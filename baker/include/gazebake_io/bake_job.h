@@ -30,6 +30,12 @@ struct BakeOptions {
   std::string character_path;
   std::string rig_path;   // empty: detect the rig
   std::string head_path;  // a "gazebake-head" file instead of a character file
+  // The body's motion (docs/characters.md, "Animated bodies"): a file of the
+  // neck base's world pose over time (read as a viewer file is: .json, .csv,
+  // with `character_motion_convention`), or a glTF character's own animation.
+  std::string character_motion_path;
+  ViewerConvention character_motion_convention = ViewerConvention::kGazebake;
+  std::string body_animation;
   std::string animation_name = "gaze";
   bool replace = false;
   std::string out_path;  // .json: a track; .glb/.vrm/.gltf: the character with the animation

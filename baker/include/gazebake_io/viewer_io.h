@@ -24,6 +24,7 @@ struct ViewerSource {
   ViewerConvention convention = ViewerConvention::kGazebake;  // .csv and .json
   Vec3 position = Vec3(0.0, 1.65, 1.2);  // .txt: orientation-only recordings stand here
   std::string node;                      // .glb/.gltf: the node that is the viewer's head
+  int node_index = -1;                   // .glb/.gltf: the node by index instead (>= 0)
   std::string animation;                 // .glb/.gltf: default the first moving the node
   double sample_rate_hz = 60.0;          // .glb/.gltf: how often the node is sampled
 };

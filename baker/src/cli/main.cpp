@@ -79,6 +79,7 @@ struct BakeFlags {
   double duration_s = 0.0;
   std::string viewer_convention = "gazebake";
   std::vector<double> viewer_position;
+  std::string motion_convention = "gazebake";
   CLI::Option* start_option = nullptr;
   CLI::Option* duration_option = nullptr;
 
@@ -120,6 +121,15 @@ struct BakeFlags {
     command->add_option("--rig", bake.rig_path, "Rig mapping file (default: detect)");
     command->add_option("--head", bake.head_path,
                         "The character's head as a gazebake-head file (instead of --character)");
+    command->add_option("--character-motion", bake.character_motion_path,
+                        "The body's motion: the neck base's world pose over time (.json, .csv)");
+    command
+        ->add_option("--character-motion-convention", motion_convention,
+                     "Frame of the --character-motion file: gazebake or unity")
+        ->check(CLI::IsMember({"gazebake", "unity"}))
+        ->capture_default_str();
+    command->add_option("--body-animation", bake.body_animation,
+                        "The body's motion from the character's own animation of this name");
     command->add_option("--animation-name", bake.animation_name, "Name of the new animation")
         ->capture_default_str();
     command->add_flag("--replace", bake.replace, "Replace an animation of the same name");
@@ -133,6 +143,8 @@ struct BakeFlags {
     if (*duration_option) bake.duration_s = duration_s;
     if (viewer_convention == "unity")
       bake.viewer.convention = gazebake::io::ViewerConvention::kUnity;
+    if (motion_convention == "unity")
+      bake.character_motion_convention = gazebake::io::ViewerConvention::kUnity;
     if (viewer_position.size() == 3) {
       bake.viewer.position =
           gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);

@@ -133,7 +133,14 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
   if (!loaded.ok()) return loaded.status();
   const tinygltf::Model& model = loaded.value();
   int node = -1;
-  for (size_t i = 0; i < model.nodes.size(); ++i) {
+  if (source.node_index >= 0) {
+    if (size_t(source.node_index) >= model.nodes.size()) {
+      return Status::Error(source.path + ": node " + std::to_string(source.node_index) +
+                           " is out of range");
+    }
+    node = source.node_index;
+  }
+  for (size_t i = 0; i < model.nodes.size() && node < 0; ++i) {
     if (model.nodes[i].name == source.node) node = static_cast<int>(i);
   }
   if (node < 0) return Status::Error(source.path + ": no node named '" + source.node + "'");

@@ -16,6 +16,7 @@
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 #include "gazebake_io/vrma_writer.h"
+#include "gltf/character_support.h"
 
 namespace gazebake::io {
 namespace {
@@ -136,8 +137,9 @@ Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
 }
 
 std::vector<std::string> BakeInputs(const BakeOptions& options) {
-  std::vector<std::string> inputs = {options.viewer_path, options.face_layout_path,
-                                     options.character_path, options.rig_path, options.head_path};
+  std::vector<std::string> inputs = {options.viewer_path,    options.face_layout_path,
+                                     options.character_path, options.rig_path,
+                                     options.head_path,      options.character_motion_path};
   if (IsModelFile(options.model)) inputs.push_back(options.model);
   return inputs;
 }
@@ -153,6 +155,11 @@ Status LocateBakeError(const Status& error, const BakeOptions& options) {
     return Status::Error("--" + message);
   }
   if (starts("model: ")) return Status::Error(options.model + ": " + message.substr(7));
+  if (starts("character motion: ")) {
+    const std::string& file = !options.character_motion_path.empty() ? options.character_motion_path
+                                                                     : options.character_path;
+    return Status::Error(file + ": " + message);
+  }
   if (starts("face layout: ") && !options.face_layout_path.empty()) {
     return Status::Error(options.face_layout_path + ": " + message.substr(13));
   }
@@ -163,6 +170,67 @@ Status LocateBakeError(const Status& error, const BakeOptions& options) {
     if (!file.empty()) return Status::Error(file + ": " + message);
   }
   return Status::Error(options.viewer_path + ": " + message);
+}
+
+// The node the head hangs from: the neck's parent, or the head's.
+Result<int> NeckBase(const GltfCharacter& character, const Rig& rig) {
+  const int top = rig.neck ? rig.neck->node : rig.head.node;
+  const int base = character.nodes[size_t(top)].parent;
+  if (base < 0) {
+    return Status::Error(character.path + ": " + NodeLabel(character, top) +
+                         " has no parent whose motion could carry the head");
+  }
+  return base;
+}
+
+// The body's motion, from --character-motion or --body-animation.
+Status PrepareBodyMotion(const BakeOptions& options, PreparedBake& prepared) {
+  const bool from_file = !options.character_motion_path.empty();
+  const bool from_animation = !options.body_animation.empty();
+  if (!from_file && !from_animation) return Status::Ok();
+  if (from_file && from_animation) {
+    return Status::Error(
+        "--character-motion and --body-animation both give the body's motion: give one");
+  }
+  BodyMotion motion;
+  motion.rest = {Vec3::Zero(), Quat::Identity()};
+  int base = -1;
+  if (prepared.character) {
+    Result<int> found = NeckBase(*prepared.character, *prepared.rig);
+    if (!found.ok()) return found.status();
+    base = found.value();
+    const GltfNodeInfo& info = prepared.character->nodes[size_t(base)];
+    motion.rest = {info.rest_position, info.rest_rotation};
+  }
+  if (from_file) {
+    ViewerSource source;
+    source.path = options.character_motion_path;
+    source.convention = options.character_motion_convention;
+    const std::string extension = OutputExtension(source.path);
+    if (extension != ".json" && extension != ".csv") {
+      return Status::Error(source.path +
+                           ": a character motion is a .json or .csv file (the viewer formats)");
+    }
+    Result<std::string> bytes = ReadTextFile(source.path);
+    if (!bytes.ok()) return bytes.status();
+    Result<RawTrajectory> poses = ParseViewerBytes(bytes.value(), source);
+    if (!poses.ok()) return poses.status();
+    motion.poses = std::move(poses).value();
+  } else {
+    if (!prepared.character) return Status::Error("--body-animation: needs --character");
+    ViewerSource source;
+    source.path = options.character_path;
+    source.node_index = base;
+    source.animation = options.body_animation;
+    source.sample_rate_hz = 120.0;
+    Result<std::string> bytes = ReadTextFile(options.character_path);
+    if (!bytes.ok()) return bytes.status();
+    Result<RawTrajectory> poses = ParseGltfViewer(bytes.value(), source);
+    if (!poses.ok()) return poses.status();
+    motion.poses = std::move(poses).value();
+  }
+  prepared.spec.body_motion = std::move(motion);
+  return Status::Ok();
 }
 
 Status CheckBakeSettings(const BakeOptions& options) {
@@ -250,6 +318,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     }
     prepared.character_hash = prepared.character->file_hash;
   }
+  if (Status s = PrepareBodyMotion(options, prepared); !s.ok()) return s;
   prepared.viewer = std::make_unique<ViewerTrajectory>(raw.value());
   const ViewerTrajectory& viewer = *prepared.viewer;
   BakeSettings& settings = spec.settings;

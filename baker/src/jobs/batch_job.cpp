@@ -61,6 +61,11 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
   json["character"] = bake.character_path;
   json["character_hash"] = prepared.character_hash;
   json["rig"] = bake.rig_path;
+  json["head"] = bake.head_path;
+  json["character_motion"] = bake.character_motion_path;
+  json["character_motion_convention"] =
+      bake.character_motion_convention == ViewerConvention::kUnity ? "unity" : "gazebake";
+  json["body_animation"] = bake.body_animation;
   json["animation_name"] = bake.animation_name;
   json["replace"] = bake.replace;
   json["fps"] = bake.fps;
@@ -404,6 +409,19 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   if (convention != "gazebake" && convention != "unity") {
     return o.Error("viewer_convention", "expected \"gazebake\" or \"unity\"");
   }
+  // Optional: manifests from before these options had none of them.
+  std::string motion_convention = "gazebake";
+  for (const auto& [key, out] : {std::pair<const char*, std::string*>{"head", &bake.head_path},
+                                 {"character_motion", &bake.character_motion_path},
+                                 {"character_motion_convention", &motion_convention},
+                                 {"body_animation", &bake.body_animation}}) {
+    if (Status s = o.String(key, *out, false); !s.ok()) return s;
+  }
+  if (motion_convention != "gazebake" && motion_convention != "unity") {
+    return o.Error("character_motion_convention", "expected \"gazebake\" or \"unity\"");
+  }
+  bake.character_motion_convention =
+      motion_convention == "unity" ? ViewerConvention::kUnity : ViewerConvention::kGazebake;
   bake.viewer.convention =
       convention == "unity" ? ViewerConvention::kUnity : ViewerConvention::kGazebake;
   if (Status s = o.Vector3("viewer_position", bake.viewer.position, true); !s.ok()) return s;

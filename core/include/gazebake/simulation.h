@@ -6,6 +6,7 @@
 // where the rule allows it (fixation ends exactly, saccade ends by the exact
 // exponential), and output frames interpolate between internal steps.
 #include <cstdint>
+#include <optional>
 
 #include "gazebake/character.h"
 #include "gazebake/face_layout.h"
@@ -24,12 +25,28 @@ struct BakeSettings {
   double simulation_rate_hz = 1000.0;
 };
 
+// The character's body in motion: the world pose over time of the node its
+// head hangs from (the neck base), and that node's pose in the rest pose the
+// CharacterHead describes. The model runs in the body's frame, so the viewer
+// is seen from where the head really is; the track's rotations stay local
+// (head to body, eyes to head) and play on the moving rig as they are.
+// Before the first and after the last key the body holds its pose.
+struct BodyMotion {
+  RawTrajectory poses;
+  ViewerPose rest;
+};
+
 struct BakeSpec {
   GazeModel model;
   FaceLayout layout = DefaultFaceLayout();
   CharacterHead character = DefaultCharacterHead();
   BakeSettings settings;
+  std::optional<BodyMotion> body_motion;
 };
+
+// The viewer as the moving body sees it: its pose carried from the body's
+// pose `body` back to the body's rest pose.
+ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest);
 
 // Everything RunBake needs to hold, checked once. Messages name the setting or field.
 Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
