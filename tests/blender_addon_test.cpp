@@ -58,6 +58,17 @@ TEST_P(BlenderAddon, BakesWithoutLosingAnimation) {
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }
 
+// A chest that twists and an armature that walks (tests/blender/test_body_motion.py):
+// the eyes aim from where the head really is.
+TEST_P(BlenderAddon, AimsFromTheMovingBody) {
+  const TempDir dir;
+  const auto blender =
+      Run("blender -b --factory-startup --python '" + SourcePath("tests/blender/test_body_motion.py") +
+          "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 // One undo step undoes a bake: this needs a window, so it runs under Xvfb.
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   const TempDir dir;

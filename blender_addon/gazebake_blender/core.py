@@ -134,7 +134,20 @@ def viewer_request(samples):
     return {"description": "sampled by the gazebake Blender add-on", "keyframes": keyframes}
 
 
-def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=600):
+def motion_request(samples):
+    """The body's motion as --character-motion keyframes, from (t, Blender
+    translation, Blender (w, x, y, z) rotation) of the neck base's world
+    transform relative to its rest pose: the same transform in gazebake's axes."""
+    keyframes = []
+    for t, position, rotation in samples:
+        w, x, y, z = to_gazebake_quaternion(q_normalized(rotation))
+        keyframes.append({"t": round(t, 9), "position": list(to_gazebake_vector(position)),
+                          "rotation": [x, y, z, w]})
+    return {"description": "the body's motion, sampled by the gazebake Blender add-on",
+            "keyframes": keyframes}
+
+
+def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=600, motion=None):
     """Writes the request files to `folder`, runs the baker, returns the track dict."""
     if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
         raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
@@ -148,6 +161,11 @@ def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=6
     command = [baker, "bake", "--viewer", viewer_path, "--head", head_path, "--model", model,
                "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
                "--duration", repr(float(duration)), "--out", track_path]
+    if motion is not None:
+        motion_path = os.path.join(folder, "motion.json")
+        with open(motion_path, "w") as f:
+            json.dump(motion, f)
+        command += ["--character-motion", motion_path]
     try:
         done = subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=False)
     except (OSError, subprocess.TimeoutExpired) as error:

@@ -87,6 +87,11 @@ class Plan:
             raise core.BakeError("an action named '%s_blink' exists (tick Overwrite to replace it)" % s.action_name)
         self.model = s.model or "paper"
         self.seed = s.seed
+        # The neck base: the bone the head's chain hangs from (None: the
+        # armature object itself). Its evaluated motion is the body's.
+        top = bones[self.bones.get("neck", self.bones["head"])]
+        self.base_bone = top.parent.name if top.parent is not None else None
+        self.rest_world = self.armature.matrix_world.copy()
 
     def head_request(self):
         world = self.armature.matrix_world
@@ -100,22 +105,39 @@ class Plan:
         return core.head_request(position("head"), position("left_eye"), position("right_eye"), self.forward,
                                  position("neck") if "neck" in self.bones else None, self.neck_share)
 
-    def viewer_samples(self, progress):
+    def _base_world(self):
+        """The neck base's evaluated world matrix at the current frame."""
+        if self.base_bone is None:
+            return self.armature.matrix_world.copy()
+        return self.armature.matrix_world @ self.armature.pose.bones[self.base_bone].matrix
+
+    def samples(self, progress):
+        """Per frame: the viewer's world pose, and the body's motion (the neck
+        base's world transform relative to its rest pose at bake time)."""
         scene = self.scene
         original = scene.frame_current
-        samples = []
+        if self.base_bone is None:
+            rest = self.rest_world
+        else:
+            rest = self.rest_world @ self.armature.data.bones[self.base_bone].matrix_local
+        rest_inverse = rest.inverted()
+        viewer, body = [], []
         try:
             for frame in range(self.start, self.end + 1):
                 scene.frame_set(frame)
+                t = (frame - self.start) / self.fps
                 matrix = self.viewer.matrix_world
                 if self.viewer_bone:
                     matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
                 location, rotation, _ = matrix.decompose()
-                samples.append(((frame - self.start) / self.fps, tuple(location), _wxyz(rotation)))
+                viewer.append((t, tuple(location), _wxyz(rotation)))
+                moved = self._base_world() @ rest_inverse
+                location, rotation, _ = moved.decompose()
+                body.append((t, tuple(location), _wxyz(rotation)))
                 progress(0.5 * (frame - self.start) / (self.end - self.start))
         finally:
             scene.frame_set(original)
-        return samples
+        return viewer, body
 
 
 def _set_keys(curve, frames, values):
@@ -253,10 +275,12 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
             plan = Plan(context, context.scene.gazebake)
             baker = baker_path(context)
             head = plan.head_request()
-            viewer = core.viewer_request(plan.viewer_samples(lambda f: wm.progress_update(100 * f)))
+            viewer_samples, body_samples = plan.samples(lambda f: wm.progress_update(100 * f))
+            viewer = core.viewer_request(viewer_samples)
+            motion = core.motion_request(body_samples)
             os.makedirs(folder, exist_ok=True)
             track = core.run_baker(baker, folder, head, viewer, plan.model, plan.seed, plan.fps,
-                                   (plan.end - plan.start) / plan.fps)
+                                   (plan.end - plan.start) / plan.fps, motion=motion)
             wm.progress_update(75)
             action = write_actions(plan, track)
         except core.BakeError as error:

@@ -204,7 +204,8 @@ def main():
     # The same request through the CLI gives the same answer, byte for byte.
     cli_track = os.path.join(WORK, "cli_track.json")
     subprocess.run([BAKER, "bake", "--viewer", os.path.join(kept, "viewer.json"), "--head",
-                    os.path.join(kept, "head.json"), "--seed", "5", "--fps", "24.0", "--start", "0",
+                    os.path.join(kept, "head.json"), "--character-motion", os.path.join(kept, "motion.json"),
+                    "--seed", "5", "--fps", "24.0", "--start", "0",
                     "--duration", repr((frames - 1) / 24.0), "--out", cli_track], check=True,
                    capture_output=True)
     with open(cli_track) as a, open(os.path.join(kept, "track.json")) as b:

@@ -1,0 +1,152 @@
+"""Run inside Blender: a character whose chest twists 20 degrees and whose
+armature object walks, baked by the gazebake add-on.
+
+    blender -b --factory-startup --python test_body_motion.py -- ADDON_DIR BAKER WORK_DIR
+
+The add-on samples the evaluated neck base (the chest bone) per frame and the
+baker aims from where the head really is: at fixation frames each eye's
+evaluated axis is within 0.5 degrees of the fixated face region. Prints PASS
+and exits 0 when all holds.
+"""
+import json
+import math
+import os
+import sys
+
+import bpy
+import mathutils
+
+args = sys.argv[sys.argv.index("--") + 1:]
+ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
+sys.path.insert(0, ADDON_DIR)
+os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+
+import gazebake_blender  # noqa: E402
+
+FAILURES = []
+
+# gazebake's default face layout (metres, the viewer's head frame: +X right, +Y up, -Z ahead).
+LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
+          "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02),
+          "PFR": (0.06, -0.04, 0.02)}
+
+
+def check(condition, message):
+    if not condition:
+        FAILURES.append(message)
+        print("FAIL: " + message)
+
+
+def build_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 120
+    scene.render.fps = 24
+    data = bpy.data.armatures.new("WalkerData")
+    rig = bpy.data.objects.new("Walker", data)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+
+    def bone(name, head, tail, parent=None):
+        b = data.edit_bones.new(name)
+        b.head, b.tail = head, tail
+        if parent:
+            b.parent = data.edit_bones[parent]
+
+    bone("Root", (0, 0, 0), (0, 0, 1.0))
+    bone("Chest", (0, 0, 1.1), (0, 0, 1.45), "Root")
+    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Chest")
+    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
+    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # faces -Y
+    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    # The user's animation: the chest twists 20 degrees about its own axis
+    # (the bone's Y, pointing up), and the whole armature walks along +X.
+    chest = rig.pose.bones["Chest"]
+    chest.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (60, math.radians(20.0)), (120, math.radians(-10.0))):
+        chest.rotation_euler = (0.0, angle, 0.0)
+        chest.keyframe_insert("rotation_euler", frame=frame)
+    for frame, x in ((1, 0.0), (120, 0.6)):
+        rig.location = (x, 0.0, 0.0)
+        rig.keyframe_insert("location", frame=frame)
+    target = bpy.data.objects.new("LookTarget", None)
+    target.location = (0.3, 0, 1.6)
+    scene.collection.objects.link(target)
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    for frame, location in ((1, (0, -1.2, 1.65)), (40, (0.9, -0.9, 1.7)), (80, (-0.4, -1.1, 1.6)),
+                            (120, (0.6, -1.3, 1.65))):
+        camera.location = location
+        camera.keyframe_insert("location", frame=frame)
+    constraint = camera.constraints.new("TRACK_TO")
+    constraint.target = target
+    constraint.track_axis = "TRACK_NEGATIVE_Z"
+    constraint.up_axis = "UP_Y"
+    return scene, rig, camera
+
+
+def worst_aim(scene, rig, camera, track):
+    fps = scene.render.fps
+    worst, checked = 0.0, 0
+    for event in track["events"]:
+        if event["type"] != "fixation" or event.get("truncated"):
+            continue
+        first = math.ceil(event["t0"] * fps - 1e-9)
+        last = math.floor(event["t1"] * fps + 1e-9)
+        for k in range(first, last + 1):
+            scene.frame_set(scene.frame_start + k)
+            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
+            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+            head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ \
+                (rig.matrix_world.to_quaternion() @ mathutils.Vector((0, -1, 0)))
+            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+            if math.degrees(head_forward.angle(target - between)) > 19.5:
+                continue
+            for eye in ("Eye.L", "Eye.R"):
+                m = rig.matrix_world @ rig.pose.bones[eye].matrix
+                wanted = (target - m.translation).normalized()
+                if math.degrees(head_forward.angle(wanted)) > 19.5:
+                    continue
+                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
+                worst = max(worst, math.degrees(direction.angle(wanted)))
+                checked += 1
+    return worst, checked
+
+
+def main():
+    gazebake_blender.register()
+    scene, rig, camera = build_scene()
+    scene.frame_set(1)
+    s = scene.gazebake
+    s.armature = rig
+    check((s.left_eye, s.right_eye, s.head, s.neck) == ("Eye.L", "Eye.R", "Head", "Neck"),
+          "guessed bones: %s" % [s.left_eye, s.right_eye, s.head, s.neck])
+    s.viewer = camera
+    s.seed = 3
+    kept = os.path.join(WORK, "kept")
+    result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
+    check(result == {"FINISHED"}, "bake returned %s" % result)
+    with open(os.path.join(kept, "track.json")) as f:
+        track = json.load(f)
+    motion_path = os.path.join(kept, "motion.json")
+    if os.path.exists(motion_path):
+        with open(motion_path) as f:
+            keyframes = json.load(f)["keyframes"]
+        check(len(keyframes) == 120, "motion: %d keyframes" % len(keyframes))
+    else:
+        check(False, "the add-on gave the baker no motion")
+    worst, checked = worst_aim(scene, rig, camera, track)
+    print("aim on a moving body: %d eye frames, worst %.4f degrees" % (checked, worst))
+    check(checked > 100, "too few fixation frames checked: %d" % checked)
+    check(worst < 0.5, "eyes miss the fixated region by up to %.4f degrees" % worst)
+
+
+main()
+if FAILURES:
+    print("FAILED: %d" % len(FAILURES))
+    sys.exit(1)
+print("PASS")
+sys.exit(0)
