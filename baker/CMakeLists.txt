@@ -17,6 +17,7 @@ add_library(gazebake_io
   src/gltf/inspect_report.cpp
   src/gltf/rig_detection.cpp
   src/gltf/rig_file.cpp
+  src/gltf/rig_names.cpp
   src/gltf/vrma_writer.cpp
   src/jobs/bake_job.cpp
   src/jobs/batch_job.cpp
@@ -24,6 +25,7 @@ add_library(gazebake_io
   src/pictures/pictures.cpp
   src/pictures/view_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/rig_names.cpp
   src/support/file_io.cpp
   src/support/json_fields.cpp
   src/support/text_fields.cpp
@@ -37,11 +39,20 @@ target_include_directories(gazebake_io PUBLIC include PRIVATE src)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
   COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/preview/preview_bundle.js
-          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/preview/embed.cmake
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp -DNAME=PreviewBundle
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/preview/preview_bundle.js
-          ${CMAKE_CURRENT_SOURCE_DIR}/preview/embed.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding the preview page's script")
+# The rig-name table the Blender add-on reads too: one table for both.
+set(GAZEBAKE_RIG_NAMES ${PROJECT_SOURCE_DIR}/blender_addon/gazebake_blender/rig_names.json)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/rig_names.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${GAZEBAKE_RIG_NAMES}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/rig_names.cpp -DNAME=RigNames
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${GAZEBAKE_RIG_NAMES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the rig-name table")
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

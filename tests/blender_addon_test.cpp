@@ -62,9 +62,21 @@ TEST_P(BlenderAddon, BakesWithoutLosingAnimation) {
 // the eyes aim from where the head really is.
 TEST_P(BlenderAddon, AimsFromTheMovingBody) {
   const TempDir dir;
-  const auto blender =
-      Run("blender -b --factory-startup --python '" + SourcePath("tests/blender/test_body_motion.py") +
-          "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  const auto blender = Run(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_body_motion.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
+// Blender's own Rigify human (tests/blender/test_rigify.py): the metarig and a
+// rig generated from it, every field found, the eyes on the region through the
+// rig's own constraints, the head turning toward a viewer behind.
+TEST_P(BlenderAddon, DrivesRigifyMetarigAndGeneratedRig) {
+  const TempDir dir;
+  const auto blender = Run(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_rigify.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
   EXPECT_EQ(blender.exit_code, 0) << blender.out;
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }

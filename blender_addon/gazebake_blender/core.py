@@ -225,23 +225,56 @@ def new_request_folder():
     return tempfile.mkdtemp(prefix="gazebake-")
 
 
-def guess_bones(names):
-    """Likely left eye, right eye, head and neck bones among `names` (or "")."""
-    def norm(name):
-        return "".join(c for c in name.split(":")[-1].lower() if c.isalnum())
+RIG_NAMES_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rig_names.json")
 
-    table = {
-        "left_eye": {"lefteye", "eyel", "leye", "eyeleft", "eyeball", "lefteyeball", "eyeballl"},
-        "right_eye": {"righteye", "eyer", "reye", "eyeright", "righteyeball", "eyeballr"},
-        "head": {"head"},
-        "neck": {"neck"},
-    }
-    found = {}
-    for key, wanted in table.items():
-        found[key] = next((n for n in names if norm(n) in wanted), "")
+
+def rig_names():
+    """The rig-name table the C++ detector compiles in (rig_names.json)."""
+    with open(RIG_NAMES_PATH) as f:
+        return json.load(f)
+
+
+def normalised_name(name):
+    """Lower case, letters and digits only, after any "prefix:" (as the C++ detector)."""
+    return "".join(c for c in name.split(":")[-1].lower() if c.isalnum())
+
+
+def detect_rig(names, table=None):
+    """What the table finds among bone `names`: a dict with the bones (or ""),
+    the rig's name ("" for generic names), its mode ("rotation" or "aim") and a
+    note for the panel."""
+    table = table or rig_names()
+    present = set(names)
+    found = {"left_eye": "", "right_eye": "", "head": "", "neck": "", "rig": "", "mode": "rotation",
+             "note": "", "eye_bones": []}
+    for profile in table["profiles"]:
+        if all(name in present for name in profile["when"]):
+            found["rig"] = profile["name"]
+            found["mode"] = profile["mode"]
+            found["note"] = profile.get("note", "")
+            found["eye_bones"] = [b for b in profile.get("eye_bones", []) if b in present]
+            for key in ("left_eye", "right_eye", "head", "neck"):
+                candidates = [profile.get(key, "")] + (profile.get("neck_alternatives", []) if key == "neck" else [])
+                found[key] = next((c for c in candidates if c and c in present), "")
+            break
+    generic = table["generic"]
+    for key in ("left_eye", "right_eye", "head", "neck"):
+        if not found[key]:
+            wanted = set(generic[key])
+            found[key] = next((n for n in names if normalised_name(n) in wanted), "")
     return found
 
 
+def guess_bones(names):
+    """Likely left eye, right eye, head and neck bones among `names` (or "")."""
+    found = detect_rig(names)
+    return {key: found[key] for key in ("left_eye", "right_eye", "head", "neck")}
+
+
 def guess_blink_shape(names):
-    wanted = {"blink", "eyeblink", "eyesclosed", "eyeclose", "fcleyeclose", "blinkboth"}
-    return next((n for n in names if "".join(c for c in n.lower() if c.isalnum()) in wanted), "")
+    generic = rig_names()["generic"]
+    for wanted in (set(generic["blink"]), set(generic["blink_pair"])):
+        match = next((n for n in names if normalised_name(n) in wanted), "")
+        if match:
+            return match
+    return ""

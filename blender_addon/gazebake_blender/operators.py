@@ -57,6 +57,17 @@ class Plan:
                 raise core.BakeError("the armature %s has no neck bone '%s'" % (self.armature.name, s.neck))
             self.bones["neck"] = s.neck
         self.neck_share = s.neck_share if s.neck else 0.0
+        self.aim = s.mode == "AIM"
+        self.pivots = {}
+        if self.aim:
+            for key, label in (("left_eye", "left eye pivot"), ("right_eye", "right eye pivot")):
+                name = getattr(s, key + "_pivot")
+                if not name or name not in bones:
+                    raise core.BakeError("aim targets need the %s: the armature %s has no bone '%s'"
+                                         % (label, self.armature.name, name))
+                if name == self.bones[key]:
+                    raise core.BakeError("the %s is the target itself: choose the eye bone it turns" % label)
+                self.pivots[key] = name
         self.shape = None
         if s.blink_mesh is not None:
             keys = s.blink_mesh.data.shape_keys
@@ -98,7 +109,9 @@ class Plan:
         bones = self.armature.data.bones
 
         def position(key):
-            return tuple(world @ bones[self.bones[key]].head_local)
+            # With aim targets, the eye centres are the pivots' heads, not the targets'.
+            name = self.pivots.get(key, self.bones[key])
+            return tuple(world @ bones[name].head_local)
 
         forward = world.to_quaternion() @ mathutils.Vector((0.0, -1.0, 0.0))
         self.forward = tuple(forward)
@@ -151,13 +164,38 @@ def _set_keys(curve, frames, values):
     curve.update()
 
 
-def write_actions(plan, track):
+def _replace_keys(curve, frames, values):
+    coordinates = [0.0] * (2 * len(frames))
+    coordinates[0::2] = frames
+    coordinates[1::2] = values
+    curve.keyframe_points.foreach_set("co", coordinates)
+    curve.update()
+
+
+def _rest_to_pose(bones, name):
+    """A bone's rest offset from its parent (armature space): parent_rest^-1 @ rest."""
+    bone = bones[name]
+    if bone.parent is None:
+        return bone.matrix_local.copy()
+    return bone.parent.matrix_local.inverted() @ bone.matrix_local
+
+
+def _parent_pose(armature, name):
+    """The bone's parent's evaluated pose matrix (armature space), or identity."""
+    parent = armature.data.bones[name].parent
+    return armature.pose.bones[parent.name].matrix.copy() if parent is not None else mathutils.Matrix.Identity(4)
+
+
+def write_actions(plan, track, viewer_samples=None):
     """Writes the bake into the scene: the only step that changes it."""
     deltas = core.world_deltas(track, plan.forward, plan.neck_share)
     frames = [plan.start + k for k in range(len(track["frames"]["t"]))]
     armature_rotation = _wxyz(plan.armature.matrix_world.to_quaternion())
     bones = plan.armature.data.bones
-    animated = {name: key for key, name in plan.bones.items()}
+    # Rotation keys: every chosen bone, but aim targets, which get locations.
+    rotated = {key: name for key, name in plan.bones.items()
+               if not (plan.aim and key in ("left_eye", "right_eye"))}
+    animated = {name: key for key, name in rotated.items()}
 
     def parent_delta(bone, k):
         parent = bone.parent
@@ -167,8 +205,9 @@ def write_actions(plan, track):
 
     action = _fresh_action(plan.action_name)
     bone_paths = ['pose.bones["%s"]' % name for name in plan.bones.values()]
+    curves = {}
     with compat.keying(plan.armature, action):
-        for key, name in plan.bones.items():
+        for key, name in rotated.items():
             bone = bones[name]
             rest = _wxyz(bone.matrix_local.to_quaternion())
             rotations = core.same_hemisphere(
@@ -176,10 +215,22 @@ def write_actions(plan, track):
                  for k in range(len(frames))])
             plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
             path = 'pose.bones["%s"].rotation_quaternion' % name
+            curves[key] = []
             for index in range(4):
                 curve = compat.new_fcurve(action, plan.armature, path, index)
                 _set_keys(curve, frames, [q[index] for q in rotations])
+                curves[key].append(curve)
+        if plan.aim:
+            for key in ("left_eye", "right_eye"):
+                path = 'pose.bones["%s"].location' % plan.bones[key]
+                curves[key] = []
+                for index in range(3):
+                    curve = compat.new_fcurve(action, plan.armature, path, index)
+                    _set_keys(curve, frames, [0.0] * len(frames))
+                    curves[key].append(curve)
     place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
+    if plan.aim:
+        _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples)
     if plan.shape:
         keys, shape = plan.shape
         blink_action = _fresh_action(plan.action_name + "_blink")
@@ -189,6 +240,68 @@ def write_actions(plan, track):
             _set_keys(curve, frames, track["frames"]["blink"])
         place_on_gaze_track(keys, blink_action, frames[0], [path])
     return action
+
+
+def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples):
+    """Aim-target rigs (Rigify, Auto-Rig Pro): the head is corrected for the
+    parent it really has (Rigify's head follows its own MCH chain, not the
+    neck), then each eye target is placed on the eye's gaze line at the
+    viewer's distance, through the evaluated rig, frame by frame."""
+    scene, armature = plan.scene, plan.armature
+    bones = armature.data.bones
+    to_armature = mathutils.Quaternion(armature_rotation).inverted()
+
+    def in_armature(delta):
+        return to_armature @ mathutils.Quaternion(delta) @ mathutils.Quaternion(armature_rotation)
+
+    head = plan.bones["head"]
+    neck = plan.bones.get("neck")
+    original = scene.frame_current
+    try:
+        # The head as if it hung from the neck: rotate it from its real parent.
+        if neck is not None and bones[head].parent is not None and bones[head].parent.name != neck:
+            values = [[], [], [], []]
+            previous = None
+            for frame in frames:
+                scene.frame_set(frame)
+                k = frame - frames[0]
+                wanted = (in_armature(deltas["head"][k]) @ bones[head].matrix_local.to_quaternion())
+                parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
+                basis = (parent.to_quaternion().inverted() @ wanted).normalized()
+                if previous is not None and basis.dot(previous) < 0.0:
+                    basis = -basis
+                previous = basis
+                for index in range(4):
+                    values[index].append(basis[index])
+            for index in range(4):
+                _replace_keys(curves["head"][index], frames, values[index])
+        # The eye targets on the gaze lines.
+        values = {key: [[], [], []] for key in ("left_eye", "right_eye")}
+        world_inverse = armature.matrix_world.inverted()
+        for frame in frames:
+            scene.frame_set(frame)
+            k = frame - frames[0]
+            head_now = armature.pose.bones[head].matrix.to_quaternion()
+            head_rest = bones[head].matrix_local.to_quaternion()
+            # The head as evaluated, over what the bake asked of it.
+            residual = head_now @ head_rest.inverted() @ in_armature(deltas["head"][k]).inverted()
+            viewer = world_inverse @ mathutils.Vector(viewer_samples[k][1])
+            for key in ("left_eye", "right_eye"):
+                pivot = plan.pivots[key]
+                eye = residual @ in_armature(deltas[key][k]) @ bones[pivot].matrix_local.to_quaternion()
+                forward = (eye @ mathutils.Vector((0.0, 1.0, 0.0))).normalized()
+                centre = armature.pose.bones[pivot].matrix.translation
+                target = centre + forward * max(0.05, (viewer - centre).length)
+                target_bone = plan.bones[key]
+                frame_of_target = _parent_pose(armature, target_bone) @ _rest_to_pose(bones, target_bone)
+                location = frame_of_target.inverted() @ target
+                for index in range(3):
+                    values[key][index].append(location[index])
+        for key in ("left_eye", "right_eye"):
+            for index in range(3):
+                _replace_keys(curves[key][index], frames, values[key][index])
+    finally:
+        scene.frame_set(original)
 
 
 GAZE_TRACK = "gazebake"
@@ -282,7 +395,7 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
             track = core.run_baker(baker, folder, head, viewer, plan.model, plan.seed, plan.fps,
                                    (plan.end - plan.start) / plan.fps, motion=motion)
             wm.progress_update(75)
-            action = write_actions(plan, track)
+            action = write_actions(plan, track, viewer_samples)
         except core.BakeError as error:
             self.report({"ERROR"}, "Bake Gaze: %s" % error)
             return {"CANCELLED"}

@@ -14,11 +14,21 @@ def _is_mesh(_self, obj):
 
 def _guess_bones(self, _context):
     if self.armature is None:
+        self.detected_rig = ""
         return
-    guess = core.guess_bones([b.name for b in self.armature.data.bones])
-    for key, name in guess.items():
-        if name and not getattr(self, key):
-            setattr(self, key, name)
+    found = core.detect_rig([b.name for b in self.armature.data.bones])
+    for key in ("left_eye", "right_eye", "head", "neck"):
+        if found[key] and not getattr(self, key):
+            setattr(self, key, found[key])
+    if found["mode"] == "aim":
+        self.mode = "AIM"
+        if len(found["eye_bones"]) == 2:
+            if not self.left_eye_pivot:
+                self.left_eye_pivot = found["eye_bones"][0]
+            if not self.right_eye_pivot:
+                self.right_eye_pivot = found["eye_bones"][1]
+    self.detected_rig = found["rig"] or ("bone names" if any(found[k] for k in ("left_eye", "head")) else "")
+    self.detected_note = found["note"]
 
 
 def _guess_shape(self, _context):
@@ -31,8 +41,19 @@ def _guess_shape(self, _context):
 class GazebakeSettings(bpy.types.PropertyGroup):
     armature: bpy.props.PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
                                         update=_guess_bones)
-    left_eye: bpy.props.StringProperty(name="Left Eye")
-    right_eye: bpy.props.StringProperty(name="Right Eye")
+    mode: bpy.props.EnumProperty(
+        name="Eyes", default="ROTATION",
+        items=(("ROTATION", "Rotate Eye Bones", "Rotation keys on the eye bones"),
+               ("AIM", "Place Aim Targets", "Location keys on the eye targets the rig's eyes aim at "
+                "(Rigify's eye.L/eye.R, Auto-Rig Pro's c_eye_target), placed at the gaze point")))
+    left_eye: bpy.props.StringProperty(name="Left Eye", description="The left eye bone, or its aim target")
+    right_eye: bpy.props.StringProperty(name="Right Eye", description="The right eye bone, or its aim target")
+    left_eye_pivot: bpy.props.StringProperty(
+        name="Left Eye Pivot", description="Aim targets: the bone the left target turns (its head is the eye centre)")
+    right_eye_pivot: bpy.props.StringProperty(
+        name="Right Eye Pivot", description="Aim targets: the bone the right target turns (its head is the eye centre)")
+    detected_rig: bpy.props.StringProperty(name="Detected Rig", default="")
+    detected_note: bpy.props.StringProperty(name="Detected Note", default="")
     head: bpy.props.StringProperty(name="Head")
     neck: bpy.props.StringProperty(name="Neck", description="Optional")
     neck_share: bpy.props.FloatProperty(name="Neck Share", default=0.3, min=0.0, max=1.0,

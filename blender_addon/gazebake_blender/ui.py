@@ -25,7 +25,21 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
         layout.prop(s, "armature")
         if s.armature is not None:
             bones = s.armature.data
-            for key in ("left_eye", "right_eye", "head", "neck"):
+            if s.detected_rig:
+                layout.label(text="Found: %s" % s.detected_rig, icon="ARMATURE_DATA")
+            if s.detected_note:
+                layout.label(text=s.detected_note)
+            layout.prop(s, "mode")
+            for key in ("left_eye", "right_eye"):
+                layout.prop_search(s, key, bones, "bones")
+            if s.mode == "AIM":
+                layout.label(text="Aim: the targets get location keys at the gaze point;")
+                layout.label(text="the pivots are the eye bones the targets turn.")
+                for key in ("left_eye_pivot", "right_eye_pivot"):
+                    layout.prop_search(s, key, bones, "bones")
+            else:
+                layout.label(text="Rotate: the eye bones get rotation keys.")
+            for key in ("head", "neck"):
                 layout.prop_search(s, key, bones, "bones")
             if s.neck:
                 layout.prop(s, "neck_share")

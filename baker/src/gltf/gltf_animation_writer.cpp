@@ -46,7 +46,7 @@ Result<NodeTrs> DecomposeNodeMatrix(const GltfCharacter& character, int node) {
   }
   Eigen::Matrix3d linear;
   for (int column = 0; column < 3; ++column) {
-    for (int row = 0; row < 3; ++row) linear(row, column) = m[size_t(column * 4 + row)];
+    for (int row = 0; row < 3; ++row) linear(row, column) = m[size_t(column) * 4 + size_t(row)];
   }
   NodeTrs trs;
   trs.translation = Vec3(m[12], m[13], m[14]);

@@ -76,9 +76,10 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   if (character.is_glb) {
     Result<GlbChunks> chunks = ReadGlb(data, path);
     if (!chunks.ok()) return chunks.status();
-    json_text = std::move(chunks.value().json);
-    if (chunks.value().bin) {
-      character.bin.assign(chunks.value().bin->begin(), chunks.value().bin->end());
+    GlbChunks glb = std::move(chunks).value();
+    json_text = std::move(glb.json);
+    if (glb.bin) {
+      character.bin.assign(glb.bin->begin(), glb.bin->end());
       character.has_bin_chunk = true;
     }
   } else {

@@ -3,6 +3,7 @@
 
 #include "gazebake_io/rig.h"
 #include "gltf/character_support.h"
+#include "gltf/rig_names.h"
 
 namespace gazebake::io {
 namespace {
@@ -164,32 +165,79 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
   return true;
 }
 
+int FindNodeExactly(const GltfCharacter& character, const std::string& name) {
+  if (name.empty()) return -1;
+  for (size_t n = 0; n < character.nodes.size(); ++n) {
+    if (character.nodes[n].name == name) return static_cast<int>(n);
+  }
+  return -1;
+}
+
+// A known rig whose signature nodes are all in the file, or nullptr.
+const RigProfile* MatchProfile(const GltfCharacter& character, const RigNames& names) {
+  for (const RigProfile& profile : names.profiles) {
+    bool all = !profile.when.empty();
+    for (const std::string& name : profile.when) all &= FindNodeExactly(character, name) >= 0;
+    if (all) return &profile;
+  }
+  return nullptr;
+}
+
 void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
   Rig& rig = detection.rig;
-  if (rig.source.empty()) rig.source = "node and morph target names";
-  if (rig.left_eye.node < 0) {
-    rig.left_eye.node = FindNodeByNames(character, {"lefteye", "eyel", "leye", "eyeleft",
-                                                    "lefteyeball", "eyeballl", "eyeballleft"});
+  const RigNames names = KnownRigNames();
+  const RigProfile* profile = MatchProfile(character, names);
+  if (profile != nullptr && profile->aim) {
+    // glTF has no constraints: keying the aim targets would move nothing, so
+    // the eyes are the bones the targets turn in the rig.
+    detection.notes.push_back("the node names are those of " + profile->name +
+                              ", whose eyes follow aim targets through constraints that glTF does "
+                              "not carry: the eyes are taken as " +
+                              (profile->eye_bones.size() == 2
+                                   ? profile->eye_bones[0] + " and " + profile->eye_bones[1]
+                                   : std::string("unknown")) +
+                              "; check them, or map the rig in a rig file (--rig)");
+    if (profile->eye_bones.size() == 2) {
+      if (rig.left_eye.node < 0)
+        rig.left_eye.node = FindNodeExactly(character, profile->eye_bones[0]);
+      if (rig.right_eye.node < 0) {
+        rig.right_eye.node = FindNodeExactly(character, profile->eye_bones[1]);
+      }
+    }
   }
-  if (rig.right_eye.node < 0) {
-    rig.right_eye.node = FindNodeByNames(character, {"righteye", "eyer", "reye", "eyeright",
-                                                     "righteyeball", "eyeballr", "eyeballright"});
+  if (rig.source.empty()) {
+    rig.source =
+        profile != nullptr ? "node names (" + profile->name + ")" : "node and morph target names";
   }
-  if (rig.head.node < 0) rig.head.node = FindNodeByNames(character, {"head"});
+  if (profile != nullptr) {
+    if (rig.left_eye.node < 0) rig.left_eye.node = FindNodeExactly(character, profile->left_eye);
+    if (rig.right_eye.node < 0) rig.right_eye.node = FindNodeExactly(character, profile->right_eye);
+    if (rig.head.node < 0) rig.head.node = FindNodeExactly(character, profile->head);
+    if (!rig.neck) {
+      int neck = FindNodeExactly(character, profile->neck);
+      for (size_t i = 0; neck < 0 && i < profile->neck_alternatives.size(); ++i) {
+        neck = FindNodeExactly(character, profile->neck_alternatives[i]);
+      }
+      if (neck >= 0) rig.neck = RigNode{neck, {}, {}};
+    }
+  }
+  if (rig.left_eye.node < 0) rig.left_eye.node = FindNodeByNames(character, names.left_eye);
+  if (rig.right_eye.node < 0) rig.right_eye.node = FindNodeByNames(character, names.right_eye);
+  if (rig.head.node < 0) rig.head.node = FindNodeByNames(character, names.head);
   if (!rig.neck) {
-    if (const int neck = FindNodeByNames(character, {"neck"}); neck >= 0) {
+    if (const int neck = FindNodeByNames(character, names.neck); neck >= 0) {
       rig.neck = RigNode{neck, {}, {}};
     }
   }
   if (rig.blinks.empty()) {
-    std::vector<MorphMatch> both =
-        FindMorphs(character, {"blink", "eyeblink", "eyesclosed", "eyeclose", "fcleyeclose",
-                               "blinkboth", "eyesblink", "blinkeyes"});
-    if (both.empty()) {
-      both = FindMorphs(character,
-                        {"eyeblinkl", "eyeblinkleft", "blinkl", "blinkleft", "eyeblinkr",
-                         "eyeblinkright", "blinkr", "blinkright", "fcleyeclosel", "fcleyecloser"});
+    std::vector<MorphMatch> both;
+    if (profile != nullptr && !profile->blink.empty()) {
+      std::set<std::string> exact;
+      for (const std::string& name : profile->blink) exact.insert(NormalisedName(name));
+      both = FindMorphs(character, exact);
     }
+    if (both.empty()) both = FindMorphs(character, names.blink);
+    if (both.empty()) both = FindMorphs(character, names.blink_pair);
     for (const MorphMatch& match : both) rig.blinks.push_back({match.node, match.target, 1.0});
   }
 }

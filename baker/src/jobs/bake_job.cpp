@@ -384,9 +384,10 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
   if (Status s = writer.Add(*prepared.rig, track.frames, animation); !s.ok()) return s;
   Result<GltfFiles> files = writer.Serialise();
   if (!files.ok()) return files.status();
-  rendered.bytes = std::move(files.value().main);
+  GltfFiles written = std::move(files).value();
+  rendered.bytes = std::move(written.main);
   const std::filesystem::path folder = std::filesystem::path(out_path).parent_path();
-  for (auto& [uri, bytes] : files.value().beside) {
+  for (auto& [uri, bytes] : written.beside) {
     rendered.beside.emplace_back((folder / uri).string(), std::move(bytes));
   }
   return rendered;

@@ -1,0 +1,160 @@
+"""Run inside Blender: the add-on on Blender's own Rigify human, the metarig
+and a rig generated from it, with no field filled by hand but the viewer.
+
+    blender -b --factory-startup --python test_rigify.py -- ADDON_DIR BAKER WORK_DIR
+
+Checks that the add-on finds every field (metarig: spine.006/spine.005 and the
+eye bones, rotated; generated rig: the eye.L/eye.R aim targets, the ORG-eye
+pivots, the head and neck controls), that at fixation frames each eye, as the
+rig's own constraints evaluate it, points within 0.5 degrees of the fixated
+face region, and that the head turns toward a viewer who walks behind.
+Prints PASS and exits 0 when all holds.
+"""
+import json
+import math
+import os
+import sys
+
+import addon_utils
+import bpy
+import mathutils
+
+args = sys.argv[sys.argv.index("--") + 1:]
+ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
+sys.path.insert(0, ADDON_DIR)
+os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+
+import gazebake_blender  # noqa: E402
+
+FAILURES = []
+LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
+          "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02),
+          "PFR": (0.06, -0.04, 0.02)}
+
+
+def check(condition, message):
+    if not condition:
+        FAILURES.append(message)
+        print("FAIL: " + message)
+
+
+def build_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("rigify", default_set=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 240
+    scene.render.fps = 24
+    bpy.ops.object.armature_human_metarig_add()
+    metarig = bpy.context.active_object
+    bpy.ops.pose.rigify_generate()
+    rig = next(o for o in bpy.data.objects if o.type == "ARMATURE" and o != metarig)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    head_height = metarig.data.bones["spine.006"].head_local.z + 0.1
+    target = bpy.data.objects.new("LookTarget", None)
+    target.location = (0, 0, head_height)
+    scene.collection.objects.link(target)
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    # In front, to the side, behind (frames 130-170), and back to the front.
+    for frame, angle in ((1, 0), (60, 0), (100, 70), (130, 160), (170, 200), (210, 300), (240, 360)):
+        a = math.radians(angle)
+        camera.location = (1.3 * math.sin(a), -1.3 * math.cos(a), head_height)
+        camera.keyframe_insert("location", frame=frame)
+    constraint = camera.constraints.new("TRACK_TO")
+    constraint.target = target
+    constraint.track_axis = "TRACK_NEGATIVE_Z"
+    constraint.up_axis = "UP_Y"
+    return scene, metarig, rig, camera
+
+
+def aim_and_turn(scene, rig, camera, track, head_bone, eye_bones):
+    """Worst eye error at fixation frames, eye frames checked, and the most the
+    head turned while the viewer was behind."""
+    fps = scene.render.fps
+    worst, checked = 0.0, 0
+    forward_rest = rig.matrix_world.to_quaternion() @ mathutils.Vector((0, -1, 0))
+    head_rest = rig.data.bones[head_bone].matrix_local.to_quaternion()
+    for event in track["events"]:
+        if event["type"] != "fixation" or event.get("truncated"):
+            continue
+        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
+            scene.frame_set(scene.frame_start + k)
+            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
+            head = rig.matrix_world.to_quaternion() @ rig.pose.bones[head_bone].matrix.to_quaternion()
+            head_forward = head @ head_rest.inverted() @ rig.matrix_world.to_quaternion().inverted() @ forward_rest
+            centres = [(rig.matrix_world @ rig.pose.bones[b].matrix).translation for b in eye_bones]
+            between = 0.5 * (centres[0] + centres[1])
+            if math.degrees(head_forward.angle(target - between)) > 19.0:
+                continue
+            for name, centre in zip(eye_bones, centres):
+                wanted = (target - centre).normalized()
+                if math.degrees(head_forward.angle(wanted)) > 19.0:
+                    continue
+                m = rig.matrix_world @ rig.pose.bones[name].matrix
+                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))
+                worst = max(worst, math.degrees(direction.angle(wanted)))
+                checked += 1
+    turned = 0.0
+    for frame in range(140, 161):
+        scene.frame_set(frame)
+        head = rig.pose.bones[head_bone].matrix.to_quaternion() @ head_rest.inverted()
+        turned = max(turned, math.degrees(head.angle))
+    return worst, checked, turned
+
+
+def bake(scene, rig, camera, name):
+    s = scene.gazebake
+    if s.armature != rig:
+        s.armature = rig
+    s.viewer = camera
+    s.seed = 4
+    s.action_name = name
+    kept = os.path.join(WORK, name)
+    result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
+    check(result == {"FINISHED"}, "%s: bake returned %s" % (name, result))
+    with open(os.path.join(kept, "track.json")) as f:
+        return json.load(f)
+
+
+def main():
+    gazebake_blender.register()
+    scene, metarig, rig, camera = build_scene()
+    s = scene.gazebake
+
+    # The metarig: plain bones, rotated.
+    s.armature = metarig
+    check(s.detected_rig == "Rigify (metarig)", "metarig detected as '%s'" % s.detected_rig)
+    check((s.mode, s.left_eye, s.right_eye, s.head, s.neck) == ("ROTATION", "eye.L", "eye.R", "spine.006", "spine.005"),
+          "metarig fields: %s" % [s.mode, s.left_eye, s.right_eye, s.head, s.neck])
+    track = bake(scene, metarig, camera, "gaze_metarig")
+    worst, checked, turned = aim_and_turn(scene, metarig, camera, track, "spine.006", ("eye.L", "eye.R"))
+    print("metarig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind" % (checked, worst, turned))
+    check(checked > 100, "metarig: too few fixation frames checked: %d" % checked)
+    check(worst < 0.5, "metarig: eyes miss the fixated region by up to %.4f degrees" % worst)
+    check(turned > 30.0, "metarig: the head turned only %.1f degrees toward the viewer behind" % turned)
+
+    # The generated rig: aim targets, through the rig's own constraints.
+    s.armature = None
+    for key in ("left_eye", "right_eye", "head", "neck", "left_eye_pivot", "right_eye_pivot"):
+        setattr(s, key, "")
+    s.mode = "ROTATION"
+    s.armature = rig
+    check(s.detected_rig == "Rigify (generated rig)", "generated rig detected as '%s'" % s.detected_rig)
+    check((s.mode, s.left_eye, s.right_eye, s.left_eye_pivot, s.right_eye_pivot, s.head, s.neck) ==
+          ("AIM", "eye.L", "eye.R", "ORG-eye.L", "ORG-eye.R", "head", "neck"),
+          "generated rig fields: %s" % [s.mode, s.left_eye, s.right_eye, s.left_eye_pivot,
+                                        s.right_eye_pivot, s.head, s.neck])
+    track = bake(scene, rig, camera, "gaze_rig")
+    worst, checked, turned = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
+    print("generated rig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind" % (checked, worst, turned))
+    check(checked > 100, "generated rig: too few fixation frames checked: %d" % checked)
+    check(worst < 0.5, "generated rig: eyes miss the fixated region by up to %.4f degrees" % worst)
+    check(turned > 30.0, "generated rig: the head turned only %.1f degrees toward the viewer behind" % turned)
+
+
+main()
+if FAILURES:
+    print("FAILED: %d" % len(FAILURES))
+    sys.exit(1)
+print("PASS")
+sys.exit(0)
