@@ -81,6 +81,18 @@ TEST_P(BlenderAddon, DrivesRigifyMetarigAndGeneratedRig) {
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }
 
+// Keys = Your Action (tests/blender/test_key_into_action.py): keys replaced over
+// the frame range only, no new action or track, saved and reopened.
+TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
+  const TempDir dir;
+  const auto blender =
+      Run("blender -b --factory-startup --python '" +
+          SourcePath("tests/blender/test_key_into_action.py") + "' -- '" +
+          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 // One undo step undoes a bake: this needs a window, so it runs under Xvfb.
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   const TempDir dir;

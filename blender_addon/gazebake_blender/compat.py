@@ -29,6 +29,14 @@ def new_fcurve(action, datablock, data_path, index):
     return action.fcurves.new(data_path, index=index)
 
 
+def ensure_fcurve(action, datablock, data_path, index):
+    """The action's F-curve for (data_path, index), made if it has none.
+    The action must be the datablock's active one on slotted actions."""
+    if has_slotted_actions():
+        return action.fcurve_ensure_for_datablock(datablock, data_path, index=index)
+    return action.fcurves.find(data_path, index=index) or action.fcurves.new(data_path, index=index)
+
+
 def fcurves(action, datablock=None):
     """The F-curves of an action: on slotted actions those of the slot
     `datablock` uses (or of every slot without one)."""

@@ -88,14 +88,17 @@ class Plan:
         if self.end <= self.start:
             raise core.BakeError("the frame range %d-%d is empty" % (self.start, self.end))
         self.fps = scene.render.fps / scene.render.fps_base
+        self.into_action = s.key_into == "ACTION"
         if not s.action_name:
             raise core.BakeError("name the action to write")
         self.action_name = s.action_name
         existing = bpy.data.actions.get(s.action_name)
-        if existing is not None and not s.overwrite:
-            raise core.BakeError("an action named '%s' exists (tick Overwrite to replace it)" % s.action_name)
-        if self.shape and bpy.data.actions.get(s.action_name + "_blink") is not None and not s.overwrite:
-            raise core.BakeError("an action named '%s_blink' exists (tick Overwrite to replace it)" % s.action_name)
+        if not self.into_action:
+            if existing is not None and not s.overwrite:
+                raise core.BakeError("an action named '%s' exists (tick Overwrite to replace it)" % s.action_name)
+            if self.shape and bpy.data.actions.get(s.action_name + "_blink") is not None and not s.overwrite:
+                raise core.BakeError("an action named '%s_blink' exists (tick Overwrite to replace it)"
+                                     % s.action_name)
         self.model = s.model or "paper"
         self.seed = s.seed
         # The neck base: the bone the head's chain hangs from (None: the
@@ -165,10 +168,13 @@ def _set_keys(curve, frames, values):
 
 
 def _replace_keys(curve, frames, values):
-    coordinates = [0.0] * (2 * len(frames))
-    coordinates[0::2] = frames
-    coordinates[1::2] = values
-    curve.keyframe_points.foreach_set("co", coordinates)
+    """New values for the keys at `frames` (which the curve has)."""
+    by_frame = dict(zip(frames, values))
+    for point in curve.keyframe_points:
+        frame = int(round(point.co[0]))
+        if frame in by_frame and abs(point.co[0] - frame) < 1e-6:
+            point.co[1] = by_frame[frame]
+            point.handle_left[1] = point.handle_right[1] = by_frame[frame]
     curve.update()
 
 
@@ -203,7 +209,10 @@ def write_actions(plan, track, viewer_samples=None):
             parent = parent.parent
         return deltas[animated[parent.name]][k] if parent is not None else (1.0, 0.0, 0.0, 0.0)
 
-    action = _fresh_action(plan.action_name)
+    into = plan.into_action
+    action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
+    new_curve = compat.ensure_fcurve if into else compat.new_fcurve
+    set_keys = _merge_keys if into else _set_keys
     bone_paths = ['pose.bones["%s"]' % name for name in plan.bones.values()]
     curves = {}
     with compat.keying(plan.armature, action):
@@ -217,29 +226,53 @@ def write_actions(plan, track, viewer_samples=None):
             path = 'pose.bones["%s"].rotation_quaternion' % name
             curves[key] = []
             for index in range(4):
-                curve = compat.new_fcurve(action, plan.armature, path, index)
-                _set_keys(curve, frames, [q[index] for q in rotations])
+                curve = new_curve(action, plan.armature, path, index)
+                set_keys(curve, frames, [q[index] for q in rotations])
                 curves[key].append(curve)
         if plan.aim:
             for key in ("left_eye", "right_eye"):
                 path = 'pose.bones["%s"].location' % plan.bones[key]
                 curves[key] = []
                 for index in range(3):
-                    curve = compat.new_fcurve(action, plan.armature, path, index)
-                    _set_keys(curve, frames, [0.0] * len(frames))
+                    curve = new_curve(action, plan.armature, path, index)
+                    set_keys(curve, frames, [0.0] * len(frames))
                     curves[key].append(curve)
-    place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
+    if not into:
+        place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
         _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples)
     if plan.shape:
         keys, shape = plan.shape
-        blink_action = _fresh_action(plan.action_name + "_blink")
+        name = plan.action_name + "_blink"
+        blink_action = _user_action(keys, name) if into else _fresh_action(name)
         path = 'key_blocks["%s"].value' % shape
         with compat.keying(keys, blink_action):
-            curve = compat.new_fcurve(blink_action, keys, path, 0)
-            _set_keys(curve, frames, track["frames"]["blink"])
-        place_on_gaze_track(keys, blink_action, frames[0], [path])
+            curve = new_curve(blink_action, keys, path, 0)
+            set_keys(curve, frames, track["frames"]["blink"])
+        if not into:
+            place_on_gaze_track(keys, blink_action, frames[0], [path])
     return action
+
+
+def _user_action(datablock, name):
+    """The datablock's active action, or a new one called `name` made active."""
+    data = datablock.animation_data or datablock.animation_data_create()
+    if data.action is None:
+        compat.assign_action(datablock, bpy.data.actions.new(name))
+    return data.action
+
+
+def _merge_keys(curve, frames, values):
+    """Keys over [frames[0], frames[-1]] replaced by ours (LINEAR); the curve's
+    keys outside the range stay as they were."""
+    first, last = frames[0] - 0.5, frames[-1] + 0.5
+    inside = [point for point in curve.keyframe_points if first <= point.co[0] <= last]
+    for point in reversed(inside):
+        curve.keyframe_points.remove(point, fast=True)
+    for frame, value in zip(frames, values):
+        point = curve.keyframe_points.insert(frame, value, options={"FAST"})
+        point.interpolation = "LINEAR"
+    curve.update()
 
 
 def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples):

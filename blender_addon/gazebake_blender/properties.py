@@ -70,6 +70,11 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     use_scene_range: bpy.props.BoolProperty(name="Scene Frame Range", default=True)
     frame_start: bpy.props.IntProperty(name="Start", default=1)
     frame_end: bpy.props.IntProperty(name="End", default=250)
+    key_into: bpy.props.EnumProperty(
+        name="Keys", default="TRACK",
+        items=(("TRACK", "Own NLA Track", "A new action on the 'gazebake' NLA track, above your animation"),
+               ("ACTION", "Your Action", "Into the active action, over the frame range only (keys outside "
+                "it, and every other channel, are kept)")))
     action_name: bpy.props.StringProperty(name="Action", default="gaze")
     overwrite: bpy.props.BoolProperty(name="Overwrite", default=False,
                                       description="Replace an existing action of that name")

@@ -56,7 +56,9 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
             row = layout.row(align=True)
             row.prop(s, "frame_start")
             row.prop(s, "frame_end")
-        row = layout.row()
-        row.prop(s, "action_name")
-        row.prop(s, "overwrite")
+        layout.prop(s, "key_into")
+        if s.key_into == "TRACK":
+            row = layout.row()
+            row.prop(s, "action_name")
+            row.prop(s, "overwrite")
         layout.operator("gazebake.bake_gaze")

@@ -1,0 +1,162 @@
+"""Run inside Blender: the add-on keying into the user's own action.
+
+    blender -b --factory-startup --python test_key_into_action.py -- ADDON_DIR BAKER WORK_DIR
+
+The rig's action keys the head (frames 1 and 200) and an arm; the bake covers
+frames 30-90 with Keys = Your Action. Checks that no new action or NLA track
+appears, the action stays active, the head's keys outside 30-90 are kept and
+the range has one key per frame, the arm's curve is untouched, the evaluated
+eyes point at the camera's face region, and all of it survives save and
+reopen. Prints PASS and exits 0 when all holds.
+"""
+import json
+import math
+import os
+import sys
+
+import bpy
+import mathutils
+
+args = sys.argv[sys.argv.index("--") + 1:]
+ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
+sys.path.insert(0, ADDON_DIR)
+os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+
+import gazebake_blender  # noqa: E402
+from gazebake_blender import compat  # noqa: E402
+
+FAILURES = []
+LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
+          "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02),
+          "PFR": (0.06, -0.04, 0.02)}
+
+
+def check(condition, message):
+    if not condition:
+        FAILURES.append(message)
+        print("FAIL: " + message)
+
+
+def build_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 200
+    scene.render.fps = 24
+    data = bpy.data.armatures.new("RigData")
+    rig = bpy.data.objects.new("Rig", data)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+
+    def bone(name, head, tail, parent=None):
+        b = data.edit_bones.new(name)
+        b.head, b.tail = head, tail
+        if parent:
+            b.parent = data.edit_bones[parent]
+
+    bone("Root", (0, 0, 0), (0, 0, 1.0))
+    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Root")
+    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
+    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")
+    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
+    bone("Arm.L", (0.2, 0, 1.4), (0.5, 0, 1.4), "Root")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    head = rig.pose.bones["Head"]
+    head.rotation_mode = "QUATERNION"
+    for frame in (1, 200):
+        head.keyframe_insert("rotation_quaternion", frame=frame)
+    arm = rig.pose.bones["Arm.L"]
+    arm.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (60, 0.8), (120, 0.3)):
+        arm.rotation_euler = (0.0, angle, 0.0)
+        arm.keyframe_insert("rotation_euler", frame=frame)
+    rig.animation_data.action.name = "RigAction"
+    target = bpy.data.objects.new("LookTarget", None)
+    target.location = (0, 0, 1.6)
+    scene.collection.objects.link(target)
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    for frame, location in ((1, (0, -1.2, 1.65)), (60, (0.7, -0.9, 1.7)), (120, (-0.6, -1.0, 1.6))):
+        camera.location = location
+        camera.keyframe_insert("location", frame=frame)
+    constraint = camera.constraints.new("TRACK_TO")
+    constraint.target = target
+    constraint.track_axis = "TRACK_NEGATIVE_Z"
+    constraint.up_axis = "UP_Y"
+    return scene, rig, camera
+
+
+def keys(action, rig, path):
+    return [[tuple(k.co) for k in c.keyframe_points] for c in compat.fcurves(action, rig) if c.data_path == path]
+
+
+def main():
+    gazebake_blender.register()
+    scene, rig, camera = build_scene()
+    s = scene.gazebake
+    s.armature = rig
+    s.viewer = camera
+    s.seed = 2
+    s.use_scene_range = False
+    s.frame_start, s.frame_end = 30, 90
+    s.key_into = "ACTION"
+    action = rig.animation_data.action
+    arm_before = keys(action, rig, 'pose.bones["Arm.L"].rotation_euler')
+    actions_before = sorted(a.name for a in bpy.data.actions)
+    kept = os.path.join(WORK, "kept")
+    result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
+    check(result == {"FINISHED"}, "bake returned %s" % result)
+    check(sorted(a.name for a in bpy.data.actions) == actions_before, "actions changed: %s" %
+          sorted(a.name for a in bpy.data.actions))
+    check(rig.animation_data.action == action, "the rig's action is no longer active")
+    check(len(rig.animation_data.nla_tracks) == 0, "an NLA track appeared")
+    check(keys(action, rig, 'pose.bones["Arm.L"].rotation_euler') == arm_before, "the arm's keys changed")
+    for curve_keys in keys(action, rig, 'pose.bones["Head"].rotation_quaternion'):
+        frames = [round(f) for f, _ in curve_keys]
+        check(frames == [1] + list(range(30, 91)) + [200], "head keys at %s" % frames)
+    eye_curves = keys(action, rig, 'pose.bones["Eye.L"].rotation_quaternion')
+    check(len(eye_curves) == 4 and all(len(c) == 61 for c in eye_curves), "eye keys: %s" % [len(c) for c in eye_curves])
+
+    with open(os.path.join(kept, "track.json")) as f:
+        track = json.load(f)
+    worst, checked = 0.0, 0
+    fps = scene.render.fps
+    for event in track["events"]:
+        if event["type"] != "fixation" or event.get("truncated"):
+            continue
+        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
+            scene.frame_set(30 + k)
+            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
+            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+            forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
+            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+            if math.degrees(forward.angle(target - between)) > 19.0:
+                continue  # near the eye range's edge the eyes stop short, by the model
+            for eye in ("Eye.L", "Eye.R"):
+                m = rig.matrix_world @ rig.pose.bones[eye].matrix
+                wanted = (target - m.translation).normalized()
+                if math.degrees(forward.angle(wanted)) > 19.0:
+                    continue
+                worst = max(worst, math.degrees((m.to_3x3() @ mathutils.Vector((0, 1, 0))).angle(wanted)))
+                checked += 1
+    print("aim: %d eye frames, worst %.4f degrees" % (checked, worst))
+    check(checked > 40, "too few fixation frames: %d" % checked)
+    check(worst < 0.2, "eyes miss by %.4f degrees" % worst)
+
+    path = os.path.join(WORK, "keyed.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.open_mainfile(filepath=path)
+    rig = bpy.data.objects["Rig"]
+    check(rig.animation_data.action is not None and rig.animation_data.action.name == "RigAction",
+          "after reopening, the rig's action is gone")
+    check(len(keys(rig.animation_data.action, rig, 'pose.bones["Eye.L"].rotation_quaternion')) == 4,
+          "after reopening, the eye keys are gone")
+
+
+main()
+if FAILURES:
+    print("FAILED: %d" % len(FAILURES))
+    sys.exit(1)
+print("PASS")
+sys.exit(0)
