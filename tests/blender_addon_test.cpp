@@ -105,6 +105,20 @@ TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   EXPECT_NE(blender.out.find("UNDO_OK"), std::string::npos) << blender.out;
 }
 
+// From the panel the bake is modal (progress in the status bar); Esc cancels it
+// and leaves the scene as it was (tests/blender/test_addon_cancel.py, under Xvfb
+// with simulated events).
+TEST_P(BlenderAddon, EscCancelsAModalBakeAndChangesNothing) {
+  const TempDir dir;
+  const auto blender =
+      Run("timeout 150 xvfb-run -a -s '-screen 0 1280x720x24' blender "
+          "--factory-startup --enable-event-simulate --python '" +
+          SourcePath("tests/blender/test_addon_cancel.py") + "' -- '" + SourcePath("") + "' '" +
+          GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("CANCEL_OK"), std::string::npos) << blender.out;
+}
+
 // The packages installed as users install them, into a fresh user config, then
 // a bake with the bundled baker and no gazebake on PATH.
 TEST_P(BlenderAddon, InstallsFromTheZipsAndBakes) {

@@ -147,34 +147,62 @@ def motion_request(samples):
             "keyframes": keyframes}
 
 
+class BakerRun:
+    """The baker, run on the request files written to `folder`: start() it,
+    then poll() until it has an answer, or kill() it (a cancelled bake)."""
+
+    def __init__(self, baker, folder, head, viewer, model, seed, fps, duration, motion=None):
+        if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
+            raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
+        paths = {name: os.path.join(folder, name + ".json") for name in ("head", "viewer", "track", "motion")}
+        for name, document in (("head", head), ("viewer", viewer), ("motion", motion)):
+            if document is not None:
+                with open(paths[name], "w") as f:
+                    json.dump(document, f)
+        self.track_path = paths["track"]
+        self.command = [baker, "bake", "--viewer", paths["viewer"], "--head", paths["head"], "--model", model,
+                        "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
+                        "--duration", repr(float(duration)), "--out", paths["track"]]
+        if motion is not None:
+            self.command += ["--character-motion", paths["motion"]]
+        self.process = None
+
+    def start(self):
+        try:
+            self.process = subprocess.Popen(self.command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        except OSError as error:
+            raise BakeError("could not run the baker: %s" % error)
+
+    def poll(self):
+        """None while the baker runs; then the track (or a BakeError)."""
+        if self.process.poll() is None:
+            return None
+        _, stderr = self.process.communicate()
+        if self.process.returncode != 0:
+            message = stderr.strip().splitlines()
+            raise BakeError(message[-1] if message else "the baker failed (status %d)" % self.process.returncode)
+        with open(self.track_path) as f:
+            return json.load(f)
+
+    def wait(self, timeout=600):
+        try:
+            self.process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.kill()
+            raise BakeError("the baker took longer than %d s" % timeout)
+        return self.poll()
+
+    def kill(self):
+        if self.process is not None and self.process.poll() is None:
+            self.process.kill()
+            self.process.communicate()
+
+
 def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=600, motion=None):
     """Writes the request files to `folder`, runs the baker, returns the track dict."""
-    if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
-        raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
-    head_path = os.path.join(folder, "head.json")
-    viewer_path = os.path.join(folder, "viewer.json")
-    track_path = os.path.join(folder, "track.json")
-    with open(head_path, "w") as f:
-        json.dump(head, f)
-    with open(viewer_path, "w") as f:
-        json.dump(viewer, f)
-    command = [baker, "bake", "--viewer", viewer_path, "--head", head_path, "--model", model,
-               "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
-               "--duration", repr(float(duration)), "--out", track_path]
-    if motion is not None:
-        motion_path = os.path.join(folder, "motion.json")
-        with open(motion_path, "w") as f:
-            json.dump(motion, f)
-        command += ["--character-motion", motion_path]
-    try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=False)
-    except (OSError, subprocess.TimeoutExpired) as error:
-        raise BakeError("could not run the baker: %s" % error)
-    if done.returncode != 0:
-        message = done.stderr.strip().splitlines()
-        raise BakeError(message[-1] if message else "the baker failed (status %d)" % done.returncode)
-    with open(track_path) as f:
-        return json.load(f)
+    run = BakerRun(baker, folder, head, viewer, model, seed, fps, duration, motion)
+    run.start()
+    return run.wait(timeout)
 
 
 def world_deltas(track, body_forward, neck_share):

@@ -1,6 +1,7 @@
 """The Bake Gaze operator: samples the scene, runs the baker, writes Actions."""
 import os
 import shutil
+import time
 
 import bpy
 import mathutils
@@ -127,33 +128,36 @@ class Plan:
             return self.armature.matrix_world.copy()
         return self.armature.matrix_world @ self.armature.pose.bones[self.base_bone].matrix
 
-    def samples(self, progress):
-        """Per frame: the viewer's world pose, and the body's motion (the neck
-        base's world transform relative to its rest pose at bake time)."""
+    def sampling(self):
+        """Samples frame by frame (a generator, so a modal bake can stop
+        between frames): per frame the viewer's world pose, and the body's
+        motion (the neck base's world transform relative to its rest pose at
+        bake time), appended to self.viewer_samples and self.body_samples.
+        Yields the fraction done; the caller restores the current frame."""
         scene = self.scene
-        original = scene.frame_current
         if self.base_bone is None:
             rest = self.rest_world
         else:
             rest = self.rest_world @ self.armature.data.bones[self.base_bone].matrix_local
         rest_inverse = rest.inverted()
-        viewer, body = [], []
-        try:
-            for frame in range(self.start, self.end + 1):
-                scene.frame_set(frame)
-                t = (frame - self.start) / self.fps
-                matrix = self.viewer.matrix_world
-                if self.viewer_bone:
-                    matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
-                location, rotation, _ = matrix.decompose()
-                viewer.append((t, tuple(location), _wxyz(rotation)))
-                moved = self._base_world() @ rest_inverse
-                location, rotation, _ = moved.decompose()
-                body.append((t, tuple(location), _wxyz(rotation)))
-                progress(0.5 * (frame - self.start) / (self.end - self.start))
-        finally:
-            scene.frame_set(original)
-        return viewer, body
+        self.viewer_samples, self.body_samples = [], []
+        for frame in range(self.start, self.end + 1):
+            scene.frame_set(frame)
+            t = (frame - self.start) / self.fps
+            matrix = self.viewer.matrix_world
+            if self.viewer_bone:
+                matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
+            location, rotation, _ = matrix.decompose()
+            self.viewer_samples.append((t, tuple(location), _wxyz(rotation)))
+            moved = self._base_world() @ rest_inverse
+            location, rotation, _ = moved.decompose()
+            self.body_samples.append((t, tuple(location), _wxyz(rotation)))
+            yield (frame - self.start + 1) / (self.end - self.start + 1)
+
+    def baker_run(self, baker, folder):
+        return core.BakerRun(baker, folder, self.head_request(), core.viewer_request(self.viewer_samples),
+                             self.model, self.seed, self.fps, (self.end - self.start) / self.fps,
+                             motion=core.motion_request(self.body_samples))
 
 
 def _set_keys(curve, frames, values):
@@ -403,7 +407,7 @@ def place_on_gaze_track(datablock, action, first_frame, driven_paths):
 
 
 class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
-    """Bake natural eye contact with the viewer into an Action (one undo step)"""
+    """Bake natural eye contact with the viewer into an Action (one undo step; Esc cancels)"""
 
     bl_idname = "gazebake.bake_gaze"
     bl_label = "Bake Gaze"
@@ -413,28 +417,110 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
         name="Keep Files In", default="", options={"SKIP_SAVE"},
         description="A folder to keep the baker's request and answer in (default: removed)")
 
+    def _begin(self, context):
+        self.plan = Plan(context, context.scene.gazebake)
+        self.baker = baker_path(context)
+        self.folder = self.keep_files or core.new_request_folder()
+        os.makedirs(self.folder, exist_ok=True)
+        self.original_frame = context.scene.frame_current
+        self.run = None
+
+    def _finish(self, context, track):
+        """Writes the bake: the only step that changes the scene."""
+        action = write_actions(self.plan, track, self.plan.viewer_samples)
+        self.report({"INFO"}, "Bake Gaze: wrote %s (%d frames)" % (action.name, self.plan.end - self.plan.start + 1))
+        return {"FINISHED"}
+
+    def _clean_up(self, context):
+        if getattr(self, "run", None) is not None:
+            self.run.kill()
+        scene = context.scene
+        if getattr(self, "original_frame", None) is not None and scene.frame_current != self.original_frame:
+            scene.frame_set(self.original_frame)
+        if getattr(self, "folder", None) and not self.keep_files:
+            shutil.rmtree(self.folder, ignore_errors=True)
+
     def execute(self, context):
         wm = context.window_manager
         wm.progress_begin(0, 100)
-        folder = self.keep_files or core.new_request_folder()
         try:
-            plan = Plan(context, context.scene.gazebake)
-            baker = baker_path(context)
-            head = plan.head_request()
-            viewer_samples, body_samples = plan.samples(lambda f: wm.progress_update(100 * f))
-            viewer = core.viewer_request(viewer_samples)
-            motion = core.motion_request(body_samples)
-            os.makedirs(folder, exist_ok=True)
-            track = core.run_baker(baker, folder, head, viewer, plan.model, plan.seed, plan.fps,
-                                   (plan.end - plan.start) / plan.fps, motion=motion)
+            self._begin(context)
+            try:
+                for fraction in self.plan.sampling():
+                    wm.progress_update(50 * fraction)
+            finally:
+                context.scene.frame_set(self.original_frame)
+            self.run = self.plan.baker_run(self.baker, self.folder)
+            self.run.start()
+            track = self.run.wait()
             wm.progress_update(75)
-            action = write_actions(plan, track, viewer_samples)
+            return self._finish(context, track)
         except core.BakeError as error:
             self.report({"ERROR"}, "Bake Gaze: %s" % error)
             return {"CANCELLED"}
         finally:
             wm.progress_end()
-            if not self.keep_files:
-                shutil.rmtree(folder, ignore_errors=True)
-        self.report({"INFO"}, "Bake Gaze: wrote %s (%d frames)" % (action.name, plan.end - plan.start + 1))
-        return {"FINISHED"}
+            self._clean_up(context)
+
+    # From the panel: a modal bake with progress in the status bar; Esc
+    # cancels it and leaves the scene as it was (nothing is written before the end).
+    def invoke(self, context, _event):
+        try:
+            self._begin(context)
+        except core.BakeError as error:
+            self.report({"ERROR"}, "Bake Gaze: %s" % error)
+            return {"CANCELLED"}
+        self.steps = self.plan.sampling()
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        self.timer = wm.event_timer_add(0.001, window=context.window)
+        wm.modal_handler_add(self)
+        self._status(context, "sampling the viewer, 0%")
+        return {"RUNNING_MODAL"}
+
+    def _status(self, context, text):
+        if context.workspace is not None:
+            context.workspace.status_text_set("Gaze Bake: %s (Esc to cancel)" % text if text else None)
+
+    def _end_modal(self, context):
+        wm = context.window_manager
+        wm.event_timer_remove(self.timer)
+        wm.progress_end()
+        self._status(context, None)
+        self._clean_up(context)
+
+    def modal(self, context, event):
+        if event.type == "ESC":
+            self._end_modal(context)
+            self.report({"WARNING"}, "Bake Gaze: cancelled; nothing was changed")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"RUNNING_MODAL"}
+        wm = context.window_manager
+        try:
+            if self.steps is not None:
+                # About a twentieth of a second of sampling per timer event.
+                deadline = time.monotonic() + 0.05
+                for fraction in self.steps:
+                    wm.progress_update(50 * fraction)
+                    if time.monotonic() > deadline:
+                        self._status(context, "sampling the viewer, %d%%" % (100 * fraction))
+                        return {"RUNNING_MODAL"}
+                self.steps = None
+                context.scene.frame_set(self.original_frame)
+                self.run = self.plan.baker_run(self.baker, self.folder)
+                self.run.start()
+                self._status(context, "baking")
+                return {"RUNNING_MODAL"}
+            track = self.run.poll()
+            if track is None:
+                return {"RUNNING_MODAL"}
+            self.run = None
+            wm.progress_update(75)
+            result = self._finish(context, track)
+        except core.BakeError as error:
+            self._end_modal(context)
+            self.report({"ERROR"}, "Bake Gaze: %s" % error)
+            return {"CANCELLED"}
+        self._end_modal(context)
+        return result
