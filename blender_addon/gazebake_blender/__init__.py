@@ -17,8 +17,9 @@ import bpy  # noqa: E402
 
 from . import operators, properties, ui  # noqa: E402
 
-_classes = (properties.GazebakeSettings, ui.GazebakePreferences, operators.GAZEBAKE_OT_bake_gaze,
-            ui.GAZEBAKE_PT_panel)
+_classes = (properties.GazebakeLidBone, properties.GazebakeSettings, ui.GazebakePreferences,
+            operators.GAZEBAKE_OT_bake_gaze, operators.GAZEBAKE_OT_capture_lids,
+            operators.GAZEBAKE_OT_clear_lids, ui.GAZEBAKE_PT_panel)
 
 
 def register():

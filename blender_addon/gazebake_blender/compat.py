@@ -29,6 +29,20 @@ def new_fcurve(action, datablock, data_path, index):
     return action.fcurves.new(data_path, index=index)
 
 
+def is_selected(pose_bone):
+    """Blender 5.0 keeps a bone's selection on its pose bone; before, on the bone."""
+    if "select" in pose_bone.bl_rna.properties:
+        return pose_bone.select
+    return pose_bone.bone.select
+
+
+def set_selected(pose_bone, selected):
+    if "select" in pose_bone.bl_rna.properties:
+        pose_bone.select = selected
+    else:
+        pose_bone.bone.select = selected
+
+
 def ensure_fcurve(action, datablock, data_path, index):
     """The action's F-curve for (data_path, index), made if it has none.
     The action must be the datablock's active one on slotted actions."""

@@ -75,6 +75,15 @@ class Plan:
             if keys is None or s.blink_shape not in keys.key_blocks:
                 raise core.BakeError("the mesh %s has no shape key '%s'" % (s.blink_mesh.name, s.blink_shape))
             self.shape = (keys, s.blink_shape)
+        self.lids = []
+        if s.use_lid_bones:
+            if len(s.lid_bones) == 0:
+                raise core.BakeError("no closed lid pose captured (pose the lids closed, select them, "
+                                     "press Capture Closed Lids)")
+            for lid in s.lid_bones:
+                if lid.name not in bones:
+                    raise core.BakeError("the armature %s has no lid bone '%s'" % (self.armature.name, lid.name))
+                self.lids.append((lid.name, tuple(lid.location), tuple(lid.rotation), tuple(lid.scale)))
         if s.viewer is None:
             raise core.BakeError("choose the viewer (a camera, an empty or a bone)")
         if s.viewer == self.armature:
@@ -217,7 +226,7 @@ def write_actions(plan, track, viewer_samples=None):
     action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
     new_curve = compat.ensure_fcurve if into else compat.new_fcurve
     set_keys = _merge_keys if into else _set_keys
-    bone_paths = ['pose.bones["%s"]' % name for name in plan.bones.values()]
+    bone_paths = ['pose.bones["%s"]' % name for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
     curves = {}
     with compat.keying(plan.armature, action):
         for key, name in rotated.items():
@@ -241,6 +250,7 @@ def write_actions(plan, track, viewer_samples=None):
                     curve = new_curve(action, plan.armature, path, index)
                     set_keys(curve, frames, [0.0] * len(frames))
                     curves[key].append(curve)
+        _key_lids(plan, action, frames, track["frames"]["blink"], new_curve, set_keys)
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
@@ -256,6 +266,23 @@ def write_actions(plan, track, viewer_samples=None):
         if not into:
             place_on_gaze_track(keys, blink_action, frames[0], [path])
     return action
+
+
+def _key_lids(plan, action, frames, blink, new_curve, set_keys):
+    """Lid bones blend from their rest pose to the captured closed pose by the
+    blink curve: location and scale linearly, rotation by slerp."""
+    for name, location, rotation, scale in plan.lids:
+        pose_bone = plan.armature.pose.bones[name]
+        pose_bone.rotation_mode = "QUATERNION"
+        closed = mathutils.Quaternion(rotation)
+        rotations = [mathutils.Quaternion().slerp(closed, w) for w in blink]
+        channels = (("location", [[w * location[i] for w in blink] for i in range(3)]),
+                    ("rotation_quaternion", [[q[i] for q in rotations] for i in range(4)]),
+                    ("scale", [[1.0 + w * (scale[i] - 1.0) for w in blink] for i in range(3)]))
+        for prop, per_index in channels:
+            path = 'pose.bones["%s"].%s' % (name, prop)
+            for index, values in enumerate(per_index):
+                set_keys(new_curve(action, plan.armature, path, index), frames, values)
 
 
 def _user_action(datablock, name):
@@ -404,6 +431,45 @@ def place_on_gaze_track(datablock, action, first_frame, driven_paths):
     compat.set_strip_slot(strip, compat.slot_for(action, datablock))
     strip.blend_type = "REPLACE"
     strip.extrapolation = "NOTHING"
+
+
+class GAZEBAKE_OT_capture_lids(bpy.types.Operator):
+    """Store the selected pose bones' current pose as the closed lids (pose the lids closed first)"""
+
+    bl_idname = "gazebake.capture_lids"
+    bl_label = "Capture Closed Lids"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        s = context.scene.gazebake
+        if s.armature is None:
+            self.report({"ERROR"}, "Capture Closed Lids: choose the armature first")
+            return {"CANCELLED"}
+        selected = [pb for pb in s.armature.pose.bones if compat.is_selected(pb)]
+        if not selected:
+            self.report({"ERROR"}, "Capture Closed Lids: select the lid bones of %s (posed closed)" % s.armature.name)
+            return {"CANCELLED"}
+        s.lid_bones.clear()
+        for pose_bone in selected:
+            location, rotation, scale = pose_bone.matrix_basis.decompose()
+            item = s.lid_bones.add()
+            item.name = pose_bone.name
+            item.location, item.rotation, item.scale = location, rotation, scale
+        s.use_lid_bones = True
+        self.report({"INFO"}, "Capture Closed Lids: %d bones" % len(selected))
+        return {"FINISHED"}
+
+
+class GAZEBAKE_OT_clear_lids(bpy.types.Operator):
+    """Forget the captured closed lids"""
+
+    bl_idname = "gazebake.clear_lids"
+    bl_label = "Clear"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        context.scene.gazebake.lid_bones.clear()
+        return {"FINISHED"}
 
 
 class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):

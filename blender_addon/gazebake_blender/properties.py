@@ -38,6 +38,13 @@ def _guess_shape(self, _context):
         self.blink_shape = core.guess_blink_shape([k.name for k in self.blink_mesh.data.shape_keys.key_blocks])
 
 
+class GazebakeLidBone(bpy.types.PropertyGroup):
+    """A lid bone and its closed pose (its basis when the lids were posed closed)."""
+    location: bpy.props.FloatVectorProperty(size=3)
+    rotation: bpy.props.FloatVectorProperty(size=4, default=(1.0, 0.0, 0.0, 0.0))
+    scale: bpy.props.FloatVectorProperty(size=3, default=(1.0, 1.0, 1.0))
+
+
 class GazebakeSettings(bpy.types.PropertyGroup):
     armature: bpy.props.PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
                                         update=_guess_bones)
@@ -61,6 +68,10 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     blink_mesh: bpy.props.PointerProperty(name="Blink Mesh", type=bpy.types.Object, poll=_is_mesh,
                                           update=_guess_shape)
     blink_shape: bpy.props.StringProperty(name="Blink Shape Key")
+    use_lid_bones: bpy.props.BoolProperty(
+        name="Blink With Lid Bones", default=False,
+        description="Blink by blending the lid bones from their rest pose to the closed pose captured for them")
+    lid_bones: bpy.props.CollectionProperty(type=GazebakeLidBone)
     viewer: bpy.props.PointerProperty(name="Viewer", type=bpy.types.Object,
                                       description="The viewer's head: a camera, an empty or an armature")
     viewer_bone: bpy.props.StringProperty(name="Viewer Bone", description="When the viewer is an armature")

@@ -43,6 +43,17 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
                 layout.prop_search(s, key, bones, "bones")
             if s.neck:
                 layout.prop(s, "neck_share")
+        if s.armature is not None:
+            layout.prop(s, "use_lid_bones")
+            if s.use_lid_bones:
+                if len(s.lid_bones):
+                    layout.label(text="Closed pose of %d lid bones: %s" % (
+                        len(s.lid_bones), ", ".join(b.name for b in s.lid_bones)[:60]))
+                else:
+                    layout.label(text="Pose the lids closed, select their bones, then:")
+                row = layout.row(align=True)
+                row.operator("gazebake.capture_lids")
+                row.operator("gazebake.clear_lids")
         layout.prop(s, "blink_mesh")
         if s.blink_mesh is not None and s.blink_mesh.data.shape_keys is not None:
             layout.prop_search(s, "blink_shape", s.blink_mesh.data.shape_keys, "key_blocks")

@@ -25,6 +25,7 @@ sys.path.insert(0, ADDON_DIR)
 os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
 
 import gazebake_blender  # noqa: E402
+from gazebake_blender import compat  # noqa: E402
 
 FAILURES = []
 LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
@@ -150,6 +151,64 @@ def main():
     check(checked > 100, "generated rig: too few fixation frames checked: %d" % checked)
     check(worst < 0.5, "generated rig: eyes miss the fixated region by up to %.4f degrees" % worst)
     check(turned > 30.0, "generated rig: the head turned only %.1f degrees toward the viewer behind" % turned)
+
+    # Bone lids on the generated rig: pose the upper lids closed (each upper
+    # control onto its lower partner), capture, bake, and watch the deforming
+    # lid bone follow the blink through the rig's constraints.
+    scene.frame_set(1)
+    rig.animation_data.nla_tracks.remove(rig.animation_data.nla_tracks["gazebake"])
+    bpy.context.view_layer.update()
+    # How open the left eye is: the gap between the middle upper and lower
+    # deforming lid bones (both follow the eye's own motion in Rigify).
+    def gap():
+        return (rig.pose.bones["DEF-lid.T.L.002"].matrix.translation -
+                rig.pose.bones["DEF-lid.B.L.002"].matrix.translation).length
+
+    open_gap = gap()
+    pairs = []
+    for side in ("L", "R"):
+        pairs += [("lid.T.%s.001" % side, "lid.B.%s.003" % side), ("lid.T.%s.002" % side, "lid.B.%s.002" % side),
+                  ("lid.T.%s.003" % side, "lid.B.%s.001" % side)]
+    for pose_bone in rig.pose.bones:
+        compat.set_selected(pose_bone, False)
+    for upper, lower in pairs:
+        matrix = rig.pose.bones[upper].matrix.copy()
+        matrix.translation = rig.pose.bones[lower].matrix.translation
+        rig.pose.bones[upper].matrix = matrix
+        bpy.context.view_layer.update()
+        compat.set_selected(rig.pose.bones[upper], True)
+    closed_gap = gap()
+    check(bpy.ops.gazebake.capture_lids() == {"FINISHED"}, "capturing the closed lids failed")
+    check(len(s.lid_bones) == 6 and s.use_lid_bones, "captured %d lid bones" % len(s.lid_bones))
+    for upper, _ in pairs:  # the user opens the lids again
+        rig.pose.bones[upper].matrix_basis = mathutils.Matrix.Identity(4)
+    s.overwrite = True
+    track = bake(scene, rig, camera, "gaze_rig")
+    blink = track["frames"]["blink"]
+    travel = open_gap - closed_gap
+    worst = 0.0
+    closed_blinks = 0
+    for event in track["events"]:
+        if event["type"] != "blink" or event.get("truncated"):
+            continue
+        frames = [k for k in range(len(blink)) if event["t0"] * 24 <= k <= event["t1"] * 24]
+        peak = max(frames, key=lambda k: blink[k])
+        scene.frame_set(scene.frame_start + peak)
+        # The lids close as far as the blink curve does at that frame (at 24 fps a
+        # frame may miss the 30 ms closed phase).
+        expected = open_gap - blink[peak] * travel
+        worst = max(worst, abs(gap() - expected))
+        closed_blinks += gap() < open_gap - 0.6 * travel
+    for k in range(0, len(blink), 7):
+        if blink[k] == 0.0:
+            scene.frame_set(scene.frame_start + k)
+            worst = max(worst, abs(gap() - open_gap))
+    blinks = sum(1 for e in track["events"] if e["type"] == "blink" and not e.get("truncated"))
+    print("lids: gap %.1f mm open, %.1f mm closed; %d of %d blinks close them; worst %.2f mm off"
+          % (1000 * open_gap, 1000 * closed_gap, closed_blinks, blinks, 1000 * worst))
+    check(travel > 0.005, "the closed pose does not close the lids (%.4f m)" % travel)
+    check(blinks > 0 and closed_blinks == blinks, "the lids close in %d of %d blinks" % (closed_blinks, blinks))
+    check(worst < 0.15 * travel, "the lids are %.2f mm off the blink curve" % (1000 * worst))
 
 
 main()
