@@ -137,28 +137,92 @@ class Plan:
             return self.armature.matrix_world.copy()
         return self.armature.matrix_world @ self.armature.pose.bones[self.base_bone].matrix
 
-    def sampling(self):
+    def _viewer_from_keys(self):
+        """A function of the frame giving the viewer's world matrix from its
+        F-curves, when keys alone move it (no parent, constraints, drivers,
+        NLA or delta transforms); else None (then the scene is evaluated)."""
+        viewer = self.viewer
+        data = viewer.animation_data
+        if self.viewer_bone or viewer.parent is not None or len(viewer.constraints) > 0:
+            return None
+        if any(tuple(v) != d for v, d in ((viewer.delta_location, (0.0, 0.0, 0.0)),
+                                           (viewer.delta_scale, (1.0, 1.0, 1.0)))):
+            return None
+        if tuple(viewer.delta_rotation_euler) != (0.0, 0.0, 0.0) or \
+                tuple(viewer.delta_rotation_quaternion) != (1.0, 0.0, 0.0, 0.0):
+            return None
+        mode = viewer.rotation_mode
+        rotation_path = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}.get(
+            mode, "rotation_euler")
+        static = {"location": tuple(viewer.location), "scale": tuple(viewer.scale),
+                  rotation_path: tuple(getattr(viewer, rotation_path))}
+        curves = {}
+        if data is not None:
+            if len(data.nla_tracks) > 0 or len(data.drivers) > 0:
+                return None
+            if data.action is not None:
+                for curve in compat.fcurves(data.action, viewer):
+                    if curve.data_path in static and not curve.mute:
+                        curves[(curve.data_path, curve.array_index)] = curve
+
+        def channel(path, frame):
+            return [curves[(path, i)].evaluate(frame) if (path, i) in curves else value
+                    for i, value in enumerate(static[path])]
+
+        def matrix(frame):
+            rotation = channel(rotation_path, frame)
+            if mode == "QUATERNION":
+                turn = mathutils.Quaternion(rotation).normalized().to_matrix().to_4x4()
+            elif mode == "AXIS_ANGLE":
+                turn = mathutils.Matrix.Rotation(rotation[0], 4, mathutils.Vector(rotation[1:]))
+            else:
+                turn = mathutils.Euler(rotation, mode).to_matrix().to_4x4()
+            scale = channel("scale", frame)
+            return (mathutils.Matrix.Translation(channel("location", frame)) @ turn @
+                    mathutils.Matrix.Diagonal((scale[0], scale[1], scale[2], 1.0)))
+
+        return matrix
+
+    def _body_is_still(self):
+        """Nothing moves the armature: no animation, parent or object constraints."""
+        armature = self.armature
+        data = armature.animation_data
+        animated = data is not None and (data.action is not None or len(data.nla_tracks) > 0 or
+                                         len(data.drivers) > 0)
+        return not animated and armature.parent is None and len(armature.constraints) == 0
+
+    def sampling(self, evaluate_everything=False):
         """Samples frame by frame (a generator, so a modal bake can stop
         between frames): per frame the viewer's world pose, and the body's
         motion (the neck base's world transform relative to its rest pose at
         bake time), appended to self.viewer_samples and self.body_samples.
-        Yields the fraction done; the caller restores the current frame."""
+        Yields the fraction done; the caller restores the current frame.
+
+        The scene is evaluated (frame_set) only when it must be: a viewer moved
+        by keys alone is read from its F-curves, and a still body is sampled once."""
         scene = self.scene
         if self.base_bone is None:
             rest = self.rest_world
         else:
             rest = self.rest_world @ self.armature.data.bones[self.base_bone].matrix_local
         rest_inverse = rest.inverted()
+        from_keys = None if evaluate_everything else self._viewer_from_keys()
+        still = not evaluate_everything and self._body_is_still()
+        still_body = self._base_world() @ rest_inverse if still else None
         self.viewer_samples, self.body_samples = [], []
         for frame in range(self.start, self.end + 1):
-            scene.frame_set(frame)
+            if from_keys is None or not still:
+                scene.frame_set(frame)
             t = (frame - self.start) / self.fps
-            matrix = self.viewer.matrix_world
-            if self.viewer_bone:
-                matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
+            if from_keys is not None:
+                matrix = from_keys(frame)
+            else:
+                matrix = self.viewer.matrix_world
+                if self.viewer_bone:
+                    matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
             location, rotation, _ = matrix.decompose()
             self.viewer_samples.append((t, tuple(location), _wxyz(rotation)))
-            moved = self._base_world() @ rest_inverse
+            moved = still_body if still else self._base_world() @ rest_inverse
             location, rotation, _ = moved.decompose()
             self.body_samples.append((t, tuple(location), _wxyz(rotation)))
             yield (frame - self.start + 1) / (self.end - self.start + 1)

@@ -137,6 +137,27 @@ def main():
     before = user_action_state()
     pose_before = undriven_pose(scene, rig)
 
+    # A viewer moved by keys alone is read from its F-curves: the same samples
+    # as evaluating the scene frame by frame.
+    keyed = bpy.data.objects.new("KeyedViewer", None)
+    scene.collection.objects.link(keyed)
+    for frame, location, rotation in ((1, (0, -1.2, 1.6), (1.5, 0, 0)), (50, (0.8, -1.0, 1.7), (1.4, 0.1, 0.6)),
+                                      (120, (-0.5, -1.1, 1.6), (1.6, -0.1, -0.4))):
+        keyed.location, keyed.rotation_euler = location, rotation
+        keyed.keyframe_insert("location", frame=frame)
+        keyed.keyframe_insert("rotation_euler", frame=frame)
+    s.viewer = keyed
+    plan = gazebake_blender.operators.Plan(bpy.context, s)
+    list(plan.sampling())
+    fast = plan.viewer_samples
+    list(plan.sampling(evaluate_everything=True))
+    slow = plan.viewer_samples
+    scene.frame_set(1)
+    difference = max(abs(a - b) for p, q in zip(fast, slow) for u, v in zip(p[1:], q[1:]) for a, b in zip(u, v))
+    check(len(fast) == len(slow) == 120 and difference < 1e-6,
+          "keyed viewer: F-curve samples differ from the evaluated scene by %g" % difference)
+    s.viewer = camera
+
     kept = os.path.join(WORK, "kept")
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
     check(result == {"FINISHED"}, "bake returned %s" % result)

@@ -1,0 +1,106 @@
+"""Times, in one Blender run, the add-on's bake of a generated Rigify rig
+(Blender's own human metarig, generated) beside what an animator would do
+instead: the rig's eye target and head aimed at the camera by constraints,
+baked with Blender's Bake Action (visual keying).
+
+    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES]
+
+FRAMES defaults to 10,000. The camera is moved by keys alone (no constraints),
+as a recorded or hand-keyed viewer is. Prints both times, where the add-on's
+time goes, and the ratio (docs/performance.md).
+"""
+import math
+import os
+import sys
+import time
+
+import addon_utils
+import bpy
+
+ARGS = sys.argv[sys.argv.index("--") + 1:]
+BAKER = ARGS[0]
+FRAMES = int(ARGS[1]) if len(ARGS) > 1 else 10000
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
+os.environ["PATH"] = os.path.dirname(os.path.abspath(BAKER)) + os.pathsep + os.environ.get("PATH", "")
+
+import gazebake_blender  # noqa: E402
+from gazebake_blender import operators  # noqa: E402
+
+
+def build():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("rigify", default_set=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, FRAMES
+    scene.render.fps = 24
+    bpy.ops.object.armature_human_metarig_add()
+    metarig = bpy.context.active_object
+    bpy.ops.pose.rigify_generate()
+    rig = next(o for o in bpy.data.objects if o.type == "ARMATURE" and o != metarig)
+    bpy.data.objects.remove(metarig)
+    height = rig.data.bones["head"].head_local.z + 0.1
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    camera.rotation_mode = "XYZ"
+    for i, frame in enumerate(range(1, FRAMES + 1, 120)):
+        angle = math.radians(40.0 * math.sin(i))
+        camera.location = (1.3 * math.sin(angle), -1.3 * math.cos(angle), height)
+        camera.rotation_euler = (math.radians(90.0), 0.0, angle)
+        camera.keyframe_insert("location", frame=frame)
+        camera.keyframe_insert("rotation_euler", frame=frame)
+    return scene, rig, camera
+
+
+gazebake_blender.register()
+scene, rig, camera = build()
+s = scene.gazebake
+s.armature, s.viewer = rig, camera
+assert s.mode == "AIM", s.mode
+timings = {}
+original_sampling = operators.Plan.sampling
+
+
+def timed_sampling(self, *args, **kwargs):
+    start = time.perf_counter()
+    yield from original_sampling(self, *args, **kwargs)
+    timings["sampling"] = time.perf_counter() - start
+
+
+operators.Plan.sampling = timed_sampling
+original_aim = operators._aim
+
+
+def timed_aim(*args, **kwargs):
+    start = time.perf_counter()
+    original_aim(*args, **kwargs)
+    timings["aim passes"] = time.perf_counter() - start
+
+
+operators._aim = timed_aim
+start = time.perf_counter()
+result = bpy.ops.gazebake.bake_gaze()
+addon_seconds = time.perf_counter() - start
+assert result == {"FINISHED"}, result
+
+scene, rig, camera = build()
+bpy.context.view_layer.objects.active = rig
+bpy.ops.object.mode_set(mode="POSE")
+eyes = rig.pose.bones["eyes"]
+follow = eyes.constraints.new("COPY_LOCATION")
+follow.target = camera
+head = rig.pose.bones["head"]
+track = head.constraints.new("DAMPED_TRACK")
+track.target = camera
+track.track_axis = "TRACK_NEGATIVE_Z"
+for pose_bone in rig.pose.bones:
+    operators.compat.set_selected(pose_bone, pose_bone.name in ("eyes", "head"))
+start = time.perf_counter()
+bpy.ops.nla.bake(frame_start=1, frame_end=FRAMES, only_selected=True, visual_keying=True,
+                 clear_constraints=True, bake_types={"POSE"})
+reference_seconds = time.perf_counter() - start
+print("Blender %s, %d frames, generated Rigify rig (%d bones)" % (bpy.app.version_string, FRAMES, len(rig.data.bones)))
+print("add-on Bake Gaze (aim targets): %.2f s (sampling %.2f s, aim passes %.2f s)"
+      % (addon_seconds, timings.get("sampling", 0.0), timings.get("aim passes", 0.0)))
+print("constraints + Bake Action: %.2f s" % reference_seconds)
+print("ratio (Bake Action / add-on): %.2f" % (reference_seconds / addon_seconds))
