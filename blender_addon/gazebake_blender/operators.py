@@ -184,12 +184,19 @@ class Plan:
         return matrix
 
     def _body_is_still(self):
-        """Nothing moves the armature: no animation, parent or object constraints."""
+        """Nothing moves the armature's body: no action or NLA track of the
+        user's (a previous gaze track moves only what the gaze drives), no
+        parent or object constraints, and drivers (Rigify has many) that do
+        not read the frame."""
         armature = self.armature
         data = armature.animation_data
-        animated = data is not None and (data.action is not None or len(data.nla_tracks) > 0 or
-                                         len(data.drivers) > 0)
-        return not animated and armature.parent is None and len(armature.constraints) == 0
+        if armature.parent is not None or len(armature.constraints) > 0:
+            return False
+        if data is None:
+            return True
+        if data.action is not None or any(track.name != GAZE_TRACK for track in data.nla_tracks):
+            return False
+        return not any("frame" in driver.driver.expression for driver in data.drivers)
 
     def sampling(self, evaluate_everything=False):
         """Samples frame by frame (a generator, so a modal bake can stop
@@ -292,6 +299,7 @@ def write_actions(plan, track, viewer_samples=None):
     set_keys = _merge_keys if into else _set_keys
     bone_paths = ['pose.bones["%s"]' % name for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
     curves = {}
+    keyed = {}
     with compat.keying(plan.armature, action):
         for key, name in rotated.items():
             bone = bones[name]
@@ -301,6 +309,7 @@ def write_actions(plan, track, viewer_samples=None):
                  for k in range(len(frames))])
             plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
             path = 'pose.bones["%s"].rotation_quaternion' % name
+            keyed[key] = rotations
             curves[key] = []
             for index in range(4):
                 curve = new_curve(action, plan.armature, path, index)
@@ -318,7 +327,7 @@ def write_actions(plan, track, viewer_samples=None):
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
-        _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples)
+        _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed)
     if plan.shape:
         keys, shape = plan.shape
         name = plan.action_name + "_blink"
@@ -370,11 +379,42 @@ def _merge_keys(curve, frames, values):
     curve.update()
 
 
-def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples):
+def _only_the_gaze_animates(armature):
+    """Nothing but the gaze track animates the armature (drivers on constant
+    inputs, as Rigify's, allowed): its bones' relations are the same on every
+    frame, so probing a few frames tells them."""
+    data = armature.animation_data
+    if data is None or data.action is not None or armature.parent is not None or len(armature.constraints) > 0:
+        return False
+    return all(track.name == GAZE_TRACK for track in data.nla_tracks)
+
+
+def _probe_frames(frames):
+    count = len(frames)
+    return sorted({frames[0], frames[count // 4], frames[count // 2], frames[(3 * count) // 4], frames[-1]})
+
+
+def _all_close(matrices, tolerance=1e-5):
+    first = matrices[0]
+    return all(abs(m[i][j] - first[i][j]) <= tolerance for m in matrices[1:] for i in range(4) for j in range(4))
+
+
+def _rotation_close(matrices, tolerance=1e-5):
+    first = matrices[0].to_quaternion()
+    return all(first.rotation_difference(m.to_quaternion()).angle <= tolerance for m in matrices[1:])
+
+
+def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed):
     """Aim-target rigs (Rigify, Auto-Rig Pro): the head is corrected for the
     parent it really has (Rigify's head follows its own MCH chain, not the
     neck), then each eye target is placed on the eye's gaze line at the
-    viewer's distance, through the evaluated rig, frame by frame."""
+    viewer's distance.
+
+    Through the evaluated rig: frame by frame in general; when nothing but the
+    gaze animates the armature, the rig is evaluated at five probe frames
+    only, and if the head's parent is fixed and the targets' parents and the
+    eye centres ride rigidly on the head there, those relations are used for
+    every frame (else frame by frame)."""
     scene, armature = plan.scene, plan.armature
     bones = armature.data.bones
     to_armature = mathutils.Quaternion(armature_rotation).inverted()
@@ -384,18 +424,36 @@ def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples):
 
     head = plan.bones["head"]
     neck = plan.bones.get("neck")
+    eyes = ("left_eye", "right_eye")
+    head_rest = bones[head].matrix_local.to_quaternion()
+    wanted_head = [in_armature(deltas["head"][k]) @ head_rest for k in range(len(frames))]
+    probes = _probe_frames(frames) if len(frames) > 10 and _only_the_gaze_animates(armature) else None
+
+    def target_frame(key):
+        target_bone = plan.bones[key]
+        return _parent_pose(armature, target_bone) @ _rest_to_pose(bones, target_bone)
+
     original = scene.frame_current
     try:
         # The head as if it hung from the neck: rotate it from its real parent.
         if neck is not None and bones[head].parent is not None and bones[head].parent.name != neck:
+            fixed_parent = None
+            if probes:
+                sampled = []
+                for frame in probes:
+                    scene.frame_set(frame)
+                    sampled.append(_parent_pose(armature, head) @ _rest_to_pose(bones, head))
+                if _rotation_close(sampled):  # only its rotation matters here
+                    fixed_parent = sampled[0]
             values = [[], [], [], []]
             previous = None
-            for frame in frames:
-                scene.frame_set(frame)
-                k = frame - frames[0]
-                wanted = (in_armature(deltas["head"][k]) @ bones[head].matrix_local.to_quaternion())
-                parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
-                basis = (parent.to_quaternion().inverted() @ wanted).normalized()
+            for k, frame in enumerate(frames):
+                if fixed_parent is None:
+                    scene.frame_set(frame)
+                    parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
+                else:
+                    parent = fixed_parent
+                basis = (parent.to_quaternion().inverted() @ wanted_head[k]).normalized()
                 if previous is not None and basis.dot(previous) < 0.0:
                     basis = -basis
                 previous = basis
@@ -403,29 +461,70 @@ def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples):
                     values[index].append(basis[index])
             for index in range(4):
                 _replace_keys(curves["head"][index], frames, values[index])
+        # Rigid on the head? Then the targets' parents and the eye centres
+        # follow the head as asked, frame by frame, without evaluating the
+        # rig. The head's position rides on the neck (as keyed) when there is one.
+        riding = None
+        if probes:
+            neck_parents, head_offsets, relations, ok = [], [], {key: ([], []) for key in eyes}, True
+            for frame in probes:
+                scene.frame_set(frame)
+                k = frame - frames[0]
+                now = armature.pose.bones[head].matrix.copy()
+                ok = ok and _rotation_close([now, wanted_head[k].to_matrix().to_4x4()])
+                if neck is not None:
+                    neck_parents.append(_parent_pose(armature, neck) @ _rest_to_pose(bones, neck))
+                    head_offsets.append(mathutils.Matrix.Translation(
+                        armature.pose.bones[neck].matrix.inverted() @ now.translation))
+                else:
+                    head_offsets.append(mathutils.Matrix.Translation(now.translation))
+                inverse = now.inverted()
+                for key in eyes:
+                    relations[key][0].append(inverse @ target_frame(key))
+                    relations[key][1].append(mathutils.Matrix.Translation(
+                        inverse @ armature.pose.bones[plan.pivots[key]].matrix.translation))
+            ok = ok and _all_close(head_offsets) and (neck is None or _all_close(neck_parents))
+            ok = ok and all(_all_close(r[0]) and _all_close(r[1]) for r in relations.values())
+            if ok:
+                riding = (neck_parents[0] if neck is not None else None, head_offsets[0].to_translation(),
+                          {key: (relations[key][0][0], relations[key][1][0].to_translation()) for key in eyes})
+
+        def head_position(k):
+            neck_parent, offset, _ = riding
+            if neck_parent is None:
+                return offset
+            basis = mathutils.Quaternion(keyed["neck"][k]).to_matrix().to_4x4()
+            return (neck_parent @ basis) @ offset
+
         # The eye targets on the gaze lines.
-        values = {key: [[], [], []] for key in ("left_eye", "right_eye")}
+        values = {key: [[], [], []] for key in eyes}
         world_inverse = armature.matrix_world.inverted()
-        for frame in frames:
-            scene.frame_set(frame)
-            k = frame - frames[0]
-            head_now = armature.pose.bones[head].matrix.to_quaternion()
-            head_rest = bones[head].matrix_local.to_quaternion()
-            # The head as evaluated, over what the bake asked of it.
-            residual = head_now @ head_rest.inverted() @ in_armature(deltas["head"][k]).inverted()
+        for k, frame in enumerate(frames):
+            if riding is None:
+                scene.frame_set(frame)
+                head_now = armature.pose.bones[head].matrix.to_quaternion()
+                # The head as evaluated, over what the bake asked of it.
+                residual = head_now @ head_rest.inverted() @ in_armature(deltas["head"][k]).inverted()
+            else:
+                head_now = mathutils.Matrix.Translation(head_position(k)) @ wanted_head[k].to_matrix().to_4x4()
+                residual = mathutils.Quaternion()
             viewer = world_inverse @ mathutils.Vector(viewer_samples[k][1])
-            for key in ("left_eye", "right_eye"):
+            for key in eyes:
                 pivot = plan.pivots[key]
                 eye = residual @ in_armature(deltas[key][k]) @ bones[pivot].matrix_local.to_quaternion()
                 forward = (eye @ mathutils.Vector((0.0, 1.0, 0.0))).normalized()
-                centre = armature.pose.bones[pivot].matrix.translation
+                if riding is None:
+                    centre = armature.pose.bones[pivot].matrix.translation
+                    frame_of_target = target_frame(key)
+                else:
+                    relation, offset = riding[2][key]
+                    centre = head_now @ offset
+                    frame_of_target = head_now @ relation
                 target = centre + forward * max(0.05, (viewer - centre).length)
-                target_bone = plan.bones[key]
-                frame_of_target = _parent_pose(armature, target_bone) @ _rest_to_pose(bones, target_bone)
                 location = frame_of_target.inverted() @ target
                 for index in range(3):
                     values[key][index].append(location[index])
-        for key in ("left_eye", "right_eye"):
+        for key in eyes:
             for index in range(3):
                 _replace_keys(curves[key][index], frames, values[key][index])
     finally:
