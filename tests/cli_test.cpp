@@ -63,6 +63,32 @@ TEST(Cli, MatchesTheGoldenTrack) {
       << "the track differs from tests/golden/walkaround_seed7_10s_24fps.json";
 }
 
+// One golden track per other preset, so a change to the simulator (its split
+// into parts, say) shows for every model, not only `paper`.
+class CliPresetGolden : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliPresetGolden, MatchesItsGoldenTrack) {
+  const TempDir dir;
+  const std::string model = GetParam();
+  const auto result = RunCli({"bake", "--viewer", kWalk, "--model", model, "--seed", "7",
+                              "--duration", "10", "--fps", "24", "--out", dir.Path("golden.json")});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string golden = "tests/golden/" + model + "_walkaround_seed7_10s_24fps.json";
+  const std::string expected = ReadFile(SourcePath(golden));
+  ASSERT_FALSE(expected.empty());
+  EXPECT_TRUE(ReadFile(dir.Path("golden.json")) == expected) << "the track differs from " << golden;
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, CliPresetGolden,
+                         ::testing::Values("simple", "face-tracking", "random"),
+                         [](const ::testing::TestParamInfo<const char*>& param_info) {
+                           std::string name = param_info.param;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
+
 // A head file describing the default character bakes the golden track exactly.
 TEST(Cli, AHeadFileDescribesTheCharacter) {
   const TempDir dir;
