@@ -1148,11 +1148,77 @@ std::vector<Hostile> OutputSafetyCases() {
   };
 }
 
+// The body's motion (--character-motion, --body-animation) and the browser page.
+std::vector<Hostile> MotionAndViewCases() {
+  auto bake = [](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"bake", "--viewer", "{dir}/walk.json", "--out",
+                                     "{dir}/out.json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  const std::string zero_rotation =
+      R"({"keyframes": [{"t": 0, "position": [0, 0, 0], "rotation": [0, 0, 0, 0]}]})";
+  return {
+      {"MotionMissing", bake({"--character-motion", "{dir}/none.json"}), "none.json: cannot open"},
+      {"MotionWrongKind",
+       bake({"--character-motion", "{dir}/m.txt"}),
+       "m.txt: a character motion is a .json or .csv file",
+       {{"m.txt", "0 0 1 0 0 0"}}},
+      {"MotionSyntax",
+       bake({"--character-motion", "{dir}/m.json"}),
+       "m.json:1:",
+       {{"m.json", "{"}}},
+      {"MotionZeroRotation",
+       bake({"--character-motion", "{dir}/m.json"}),
+       "m.json",
+       {{"m.json", zero_rotation}}},
+      {"MotionCsvBadNumber",
+       bake({"--character-motion", "{dir}/m.csv"}),
+       "m.csv:2",
+       {{"m.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,0,zero,0,0,0,1\n"}}},
+      {"MotionAndBodyAnimation",
+       bake({"--character", "{dir}/demo.glb", "--character-motion", "{dir}/m.json",
+             "--body-animation", "walk"}),
+       "give one",
+       {{"m.json", zero_rotation}}},
+      {"BodyAnimationWithoutCharacter", bake({"--body-animation", "walk"}),
+       "--body-animation: needs --character"},
+      {"BodyAnimationMissing", bake({"--character", "{dir}/demo.glb", "--body-animation", "run"}),
+       "demo.glb: no animation named 'run'"},
+      {"ViewBadQuaternion",
+       {"view", "{dir}/t.json", "-o", "{dir}/p.html"},
+       "t.json: frames.head_rotation[0]: expected [x, y, z, w]",
+       {{"t.json", TrackWith([](json& d) {
+           d["frames"]["head_rotation"][0] = {1, 2};
+         })}}},
+      {"ViewNotUnitQuaternion",
+       {"view", "{dir}/t.json", "-o", "{dir}/p.html"},
+       "t.json: frames.left_eye_rotation[0]: not a unit quaternion",
+       {{"t.json", TrackWith([](json& d) {
+           d["frames"]["left_eye_rotation"][0] = {0, 0, 0, 2};
+         })}}},
+      {"ViewOutputNotHtml",
+       {"view", "{dir}/t.json", "-o", "{dir}/p.svg"},
+       "p.svg: the page must be .html",
+       {{"t.json", TrackWith([](json&) {})}}},
+      {"CharacterHeadMatrixWithShear",
+       {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--out",
+        "{dir}/out.glb"},
+       "c.gltf: nodes[0] 'Head'.matrix: it has shear",
+       {{"c.gltf",
+         R"({"asset": {"version": "2.0"}, "nodes": [
+              {"name": "Head", "children": [1, 2],
+               "matrix": [1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 1.5, 0, 1]},
+              {"name": "LeftEye", "translation": [0.032, 0.08, 0.07]},
+              {"name": "RightEye", "translation": [-0.032, 0.08, 0.07]}]})"}}},
+  };
+}
+
 std::vector<Hostile> AllCases() {
   std::vector<Hostile> all;
-  for (auto group :
-       {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(), RigCases(),
-        ModelAndLayoutCases(), TrackCases(), ManifestCases(), OutputSafetyCases()}) {
+  for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
+                     RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
+                     OutputSafetyCases(), MotionAndViewCases()}) {
     all.insert(all.end(), group.begin(), group.end());
   }
   return all;
