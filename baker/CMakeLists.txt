@@ -9,6 +9,7 @@ add_library(gazebake_io
   src/formats/model_io.cpp
   src/formats/track_io.cpp
   src/formats/viewer_io.cpp
+  src/gltf/blink_keys.cpp
   src/gltf/character_support.cpp
   src/gltf/glb_container.cpp
   src/gltf/gltf_animation_writer.cpp

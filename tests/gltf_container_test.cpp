@@ -226,3 +226,57 @@ TEST(GltfContainers, InspectNamesUnnamedAnimations) {
 
 }  // namespace
 }  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+// At 24 fps the blink's 30 ms closed phase falls between frames: the weights
+// channel has keys there too, so every blink reaches 1.
+TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
+  const TempDir dir;
+  for (const char* out : {"b.glb", "b.json"}) {
+    ASSERT_EQ(RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--fps", "24", "--seed", "3",
+                      "--out", dir.Path(out)})
+                  .exit_code,
+              0);
+  }
+  ExpectValid(dir.Path("b.glb"));
+  const GltfCharacter file = Load(dir.Path("b.glb"));
+  const ordered_json& animation = file.json["animations"].back();
+  const ordered_json* weights = nullptr;
+  for (const ordered_json& channel : animation["channels"]) {
+    if (channel["target"]["path"] == "weights")
+      weights = &animation["samplers"][channel["sampler"].get<size_t>()];
+  }
+  ASSERT_NE(weights, nullptr);
+  auto floats = [&](size_t accessor_index) {
+    const ordered_json& accessor = file.json["accessors"][accessor_index];
+    const ordered_json& view = file.json["bufferViews"][accessor["bufferView"].get<size_t>()];
+    const size_t count = accessor["count"].get<size_t>() * (accessor["type"] == "VEC4" ? 4 : 1);
+    std::vector<float> values(count);
+    std::memcpy(values.data(), file.bin.data() + view.value("byteOffset", size_t{0}),
+                count * sizeof(float));
+    return values;
+  };
+  const std::vector<float> times = floats((*weights)["input"].get<size_t>());
+  const std::vector<float> values = floats((*weights)["output"].get<size_t>());
+  ASSERT_EQ(values.size(), times.size());  // the demo's eyelids have one morph target
+  const auto track = nlohmann::json::parse(ReadFile(dir.Path("b.json")));
+  size_t blinks = 0;
+  for (const auto& event : track["events"]) {
+    if (event["type"] != "blink" || event.contains("truncated")) continue;
+    ++blinks;
+    float peak = 0.0f;
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (times[i] >= event["t0"].get<double>() && times[i] <= event["t1"].get<double>()) {
+        peak = std::max(peak, values[i]);
+      }
+    }
+    EXPECT_FLOAT_EQ(peak, 1.0f) << "blink at t=" << event["t0"];
+  }
+  EXPECT_GT(blinks, 5u);
+  EXPECT_GT(times.size(), track["frames"]["t"].size()) << "no keys at the closed phases";
+}
+
+}  // namespace
+}  // namespace gazebake

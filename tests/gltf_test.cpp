@@ -351,6 +351,16 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   expect["nodes"] = {"LeftEye", "RightEye", "Head", "Neck"};
   expect["shape_key"] = "Blink";
   for (int i = 0; i <= 6 * 24; ++i) expect["times"].push_back(i / 24.0);
+  // The blink's keys: the frames and the closed phases (the weights sampler's input).
+  const GltfCharacter baked = Load(out);
+  for (const auto& channel : baked.json["animations"].back()["channels"]) {
+    if (channel["target"]["path"] != "weights") continue;
+    const auto& sampler =
+        baked.json["animations"].back()["samplers"][channel["sampler"].get<size_t>()];
+    for (float t : ReadFloats(baked, sampler["input"].get<int>()))
+      expect["blink_times"].push_back(t);
+  }
+  ASSERT_GT(expect["blink_times"].size(), expect["times"].size());
   dir.Write("expect.json", expect.dump());
   const auto blender = testing::RunShell("blender -b --factory-startup --python '" +
                                          SourcePath("tests/blender/check_gltf_import.py") +

@@ -5,7 +5,8 @@ on the blink shape key, at the frames the animation's times give.
     blender -b --factory-startup --python check_gltf_import.py -- FILE.glb EXPECT.json
 
 EXPECT.json: {"animation": "gaze", "nodes": ["LeftEye", ...], "shape_key": "Blink",
-              "times": [t0, t1, ...]} (seconds). Exit status 0 when all holds.
+              "times": [t0, t1, ...], "blink_times": [...]} (seconds; blink_times
+              default to times). Exit status 0 when all holds.
 """
 import json
 import sys
@@ -38,7 +39,7 @@ def main():
     times = expect["times"]
     expected_frames = [t * fps for t in times]
 
-    def check_keys(fcurves, what):
+    def check_keys(fcurves, what, expected_frames=expected_frames):
         if not fcurves:
             fail("no curves for " + what)
         for curve in fcurves:
@@ -90,10 +91,11 @@ def main():
                 continue
             path = 'key_blocks["%s"].value' % expect["shape_key"]
             curves = [c for c in action.fcurves if c.data_path == path]
-            check_keys(curves, mesh.name + " " + path)
+            # The blink has keys at the closed phases too ("blink_times").
+            check_keys(curves, mesh.name + " " + path, [t * fps for t in expect.get("blink_times", times)])
             values = [k.co.y for k in curves[0].keyframe_points]
-            if max(values) < 0.5:
-                fail("the blink never closes the eyes (max %g)" % max(values))
+            if max(values) < 0.999:
+                fail("the blink never closes the eyes fully (max %g)" % max(values))
             print("ok: shape key %s on %s, %d keys" % (expect["shape_key"], mesh.name, len(values)))
             found = True
         if not found:

@@ -37,6 +37,9 @@ struct GazeAnimationOptions {
   bool replace = false;
   double start_s = 0.0;               // trajectory time of the animation's time 0
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
+  // Where blinks are fully closed (trajectory time): the blink channels get
+  // keys there too, so the lids close at any frame rate. Empty: frames only.
+  std::vector<double> blink_closed_times;
 };
 
 // The container of the written file, which may differ from the input's:

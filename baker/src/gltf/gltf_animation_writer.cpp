@@ -8,6 +8,7 @@
 
 #include "gazebake_io/text_fields.h"
 #include "gltf/animation_data.h"
+#include "gltf/blink_keys.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
 
@@ -316,9 +317,19 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     }
     add_channel(node, "rotation", data.AddFloats(document, buffer, values, "VEC4", 4, false));
   }
-  // Blink: one weights channel per mesh node, other targets at their defaults.
+  // Blink: one weights channel per mesh node, other targets at their defaults,
+  // keyed per frame and where each blink is fully closed.
   std::map<int, std::vector<const BlinkBind*>> binds_by_node;
   for (const BlinkBind& bind : rig.blinks) binds_by_node[bind.node].push_back(&bind);
+  const BlinkKeys blink = MergeBlinkKeys(frames, options.blink_closed_times);
+  int blink_time_accessor = time_accessor;
+  if (!binds_by_node.empty() && blink.t.size() != n) {
+    std::vector<float> blink_times(blink.t.size());
+    for (size_t i = 0; i < blink.t.size(); ++i) {
+      blink_times[i] = static_cast<float>(blink.t[i] - options.start_s);
+    }
+    blink_time_accessor = data.AddFloats(document, buffer, blink_times, "SCALAR", 1, true);
+  }
   for (const auto& [node, binds] : binds_by_node) {
     const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(node)].mesh)];
     // The node's own weights override the mesh's (both checked against the
@@ -326,15 +337,21 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     const std::vector<double>& node_weights = character.nodes[size_t(node)].weights;
     const std::vector<double> defaults = node_weights.empty() ? mesh.default_weights : node_weights;
     std::vector<float> values;
-    values.reserve(n * defaults.size());
-    for (size_t i = 0; i < n; ++i) {
+    values.reserve(blink.t.size() * defaults.size());
+    for (double closure : blink.weight) {
       std::vector<double> weights = defaults;
-      for (const BlinkBind* bind : binds) {
-        weights[size_t(bind->target)] += frames.blink[i] * bind->weight;
-      }
+      for (const BlinkBind* bind : binds) weights[size_t(bind->target)] += closure * bind->weight;
       for (double w : weights) values.push_back(static_cast<float>(w));
     }
-    add_channel(node, "weights", data.AddFloats(document, buffer, values, "SCALAR", 1, false));
+    ordered_json sampler;
+    sampler["input"] = blink_time_accessor;
+    sampler["interpolation"] = "LINEAR";
+    sampler["output"] = data.AddFloats(document, buffer, values, "SCALAR", 1, false);
+    animation["samplers"].push_back(sampler);
+    ordered_json channel;
+    channel["sampler"] = animation["samplers"].size() - 1;
+    channel["target"] = {{"node", node}, {"path", "weights"}};
+    animation["channels"].push_back(channel);
   }
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
 

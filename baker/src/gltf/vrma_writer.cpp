@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "gltf/animation_data.h"
+#include "gltf/blink_keys.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
 
@@ -224,41 +225,6 @@ std::vector<float> QuaternionKeys(const std::vector<Quat>& rotations) {
   return values;
 }
 
-struct BlinkKeys {
-  std::vector<double> t;
-  std::vector<double> weight;
-};
-
-// The frames' blink values, and 1 at the start and end of each blink's closed
-// phase: without them a frame rate whose frames straddle the closed phase
-// (30 ms by default) would never show the lids fully closed.
-BlinkKeys BlinkKeysOf(const GazeTrack& track, const BlinkModel& model) {
-  const TrackFrames& frames = track.frames;
-  std::vector<double> closed;
-  for (const GazeEvent& event : track.events) {
-    if (event.type != EventType::kBlink) continue;
-    for (double t : {event.t0 + model.close_s, event.t0 + model.close_s + model.closed_s}) {
-      if (frames.size() > 0 && t > frames.t.front() && t < frames.t.back()) closed.push_back(t);
-    }
-  }
-  std::sort(closed.begin(), closed.end());
-  BlinkKeys keys;
-  size_t next = 0;
-  constexpr double kSameKey = 1e-6;  // s: a frame this close already is the key
-  for (size_t i = 0; i < frames.size(); ++i) {
-    for (; next < closed.size() && closed[next] <= frames.t[i] + kSameKey; ++next) {
-      if (closed[next] < frames.t[i] - kSameKey &&
-          (keys.t.empty() || closed[next] > keys.t.back() + kSameKey)) {
-        keys.t.push_back(closed[next]);
-        keys.weight.push_back(1.0);
-      }
-    }
-    keys.t.push_back(frames.t[i]);
-    keys.weight.push_back(frames.blink[i]);
-  }
-  return keys;
-}
-
 }  // namespace
 
 VrmaSkeleton VrmaSkeletonFromHead(const CharacterHead& head) {
@@ -389,7 +355,7 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
               data.AddFloats(document, 0, QuaternionKeys(head), "VEC4", 4, false));
   add_channel(look_at_node, "rotation",
               data.AddFloats(document, 0, QuaternionKeys(look), "VEC4", 4, false));
-  const BlinkKeys blink = BlinkKeysOf(track, blink_model);
+  const BlinkKeys blink = MergeBlinkKeys(frames, BlinkClosedTimes(track, blink_model));
   std::vector<float> blink_times;
   std::vector<float> blink_values;
   for (size_t i = 0; i < blink.t.size(); ++i) {

@@ -16,6 +16,7 @@
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 #include "gazebake_io/vrma_writer.h"
+#include "gltf/blink_keys.h"
 #include "gltf/character_support.h"
 
 namespace gazebake::io {
@@ -377,6 +378,7 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
   animation.replace = options.replace;
   animation.start_s = spec.settings.start_s;
   animation.provenance = provenance;
+  animation.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
   Result<GltfOutputOptions> output =
       OutputContainerFor(*prepared.character, out_path, rendered.warnings);
   if (!output.ok()) return output.status();

@@ -1,5 +1,7 @@
 #include "gazebake_io/batch_job.h"
 
+#include "gltf/blink_keys.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,8 +42,9 @@ struct VariantResult {
   std::array<int, kRegionCount> fixations{};
   int blinks = 0;
   int head_shifts = 0;
-  TrackFrames frames;  // single-file batches only
-  GazeModel model;     // single-file batches only
+  TrackFrames frames;                      // single-file batches only
+  std::vector<double> blink_closed_times;  // single-file batches only
+  GazeModel model;                         // single-file batches only
 };
 
 ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepared) {
@@ -270,6 +273,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
       if (single) {
         result.frames = track.frames;
         result.model = spec.model;
+        result.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
       } else {
         Result<RenderedOutput> rendered = RenderBake(prepared, spec, track, bake, outputs[i]);
         std::lock_guard<std::mutex> lock(mutex);
@@ -320,6 +324,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
                               {"start_s", prepared.header.start_s},
                               {"duration_s", prepared.header.duration_s},
                               {"fps", prepared.header.fps}};
+      animation.blink_closed_times = result.blink_closed_times;
       if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
       result.frames = TrackFrames{};
     }
