@@ -19,6 +19,7 @@ from . import operators, properties, ui  # noqa: E402
 
 _classes = (properties.GazebakeLidBone, properties.GazebakeSettings, ui.GazebakePreferences,
             operators.GAZEBAKE_OT_bake_gaze, operators.GAZEBAKE_OT_capture_lids,
+            operators.GAZEBAKE_OT_capture_lids_from_action,
             operators.GAZEBAKE_OT_clear_lids, ui.GAZEBAKE_PT_panel)
 
 

@@ -623,6 +623,61 @@ class GAZEBAKE_OT_capture_lids(bpy.types.Operator):
         return {"FINISHED"}
 
 
+def _pose_from_action(action, armature, name, frame):
+    """A bone's basis (location, rotation quaternion, scale) as `action` keys
+    it at `frame`, or None when the action does not animate the bone."""
+    prefix = 'pose.bones["%s"].' % name
+    values = {}
+    for curve in compat.fcurves(action, armature):
+        if curve.data_path.startswith(prefix):
+            values[(curve.data_path[len(prefix):], curve.array_index)] = curve.evaluate(frame)
+    if not values:
+        return None
+
+    def channel(prop, defaults):
+        return [values.get((prop, i), d) for i, d in enumerate(defaults)]
+
+    location = channel("location", (0.0, 0.0, 0.0))
+    scale = channel("scale", (1.0, 1.0, 1.0))
+    if any(key[0] == "rotation_quaternion" for key in values):
+        rotation = mathutils.Quaternion(channel("rotation_quaternion", (1.0, 0.0, 0.0, 0.0))).normalized()
+    elif any(key[0] == "rotation_euler" for key in values):
+        mode = armature.pose.bones[name].rotation_mode
+        order = mode if mode in ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX") else "XYZ"
+        rotation = mathutils.Euler(channel("rotation_euler", (0.0, 0.0, 0.0)), order).to_quaternion()
+    else:
+        rotation = mathutils.Quaternion()
+    return location, rotation, scale
+
+
+class GAZEBAKE_OT_capture_lids_from_action(bpy.types.Operator):
+    """Take the closed lids from an action at a frame (a pose library pose, say): the selected lid bones it animates"""
+
+    bl_idname = "gazebake.capture_lids_from_action"
+    bl_label = "Capture Closed Lids From Action"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        s = context.scene.gazebake
+        if s.armature is None or s.lid_action is None:
+            self.report({"ERROR"}, "Capture Closed Lids: choose the armature and the action with the closed lids")
+            return {"CANCELLED"}
+        selected = [pb.name for pb in s.armature.pose.bones if compat.is_selected(pb)]
+        poses = [(name, _pose_from_action(s.lid_action, s.armature, name, s.lid_frame)) for name in selected]
+        poses = [(name, pose) for name, pose in poses if pose is not None]
+        if not poses:
+            self.report({"ERROR"}, "Capture Closed Lids: %s animates none of the selected bones" % s.lid_action.name)
+            return {"CANCELLED"}
+        s.lid_bones.clear()
+        for name, (location, rotation, scale) in poses:
+            item = s.lid_bones.add()
+            item.name = name
+            item.location, item.rotation, item.scale = location, rotation, scale
+        s.use_lid_bones = True
+        self.report({"INFO"}, "Capture Closed Lids: %d bones from %s, frame %d" % (len(poses), s.lid_action.name, s.lid_frame))
+        return {"FINISHED"}
+
+
 class GAZEBAKE_OT_clear_lids(bpy.types.Operator):
     """Forget the captured closed lids"""
 

@@ -72,6 +72,10 @@ class GazebakeSettings(bpy.types.PropertyGroup):
         name="Blink With Lid Bones", default=False,
         description="Blink by blending the lid bones from their rest pose to the closed pose captured for them")
     lid_bones: bpy.props.CollectionProperty(type=GazebakeLidBone)
+    lid_action: bpy.props.PointerProperty(
+        name="Closed Lids Action", type=bpy.types.Action,
+        description="An action (a pose library pose, say) that holds the closed lids")
+    lid_frame: bpy.props.IntProperty(name="Frame", default=1, description="The frame of that action")
     viewer: bpy.props.PointerProperty(name="Viewer", type=bpy.types.Object,
                                       description="The viewer's head: a camera, an empty or an armature")
     viewer_bone: bpy.props.StringProperty(name="Viewer Bone", description="When the viewer is an armature")

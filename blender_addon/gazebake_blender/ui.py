@@ -54,6 +54,10 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
                 row = layout.row(align=True)
                 row.operator("gazebake.capture_lids")
                 row.operator("gazebake.clear_lids")
+                row = layout.row(align=True)
+                row.prop(s, "lid_action", text="")
+                row.prop(s, "lid_frame")
+                row.operator("gazebake.capture_lids_from_action", text="From Action")
         layout.prop(s, "blink_mesh")
         if s.blink_mesh is not None and s.blink_mesh.data.shape_keys is not None:
             layout.prop_search(s, "blink_shape", s.blink_mesh.data.shape_keys, "key_blocks")

@@ -180,6 +180,25 @@ def main():
     closed_gap = gap()
     check(bpy.ops.gazebake.capture_lids() == {"FINISHED"}, "capturing the closed lids failed")
     check(len(s.lid_bones) == 6 and s.use_lid_bones, "captured %d lid bones" % len(s.lid_bones))
+    captured = [(b.name, tuple(b.location), tuple(b.rotation), tuple(b.scale)) for b in s.lid_bones]
+    # The same closed pose from an action (a pose library pose, say) at frame 12.
+    closed_action = bpy.data.actions.new("LidsClosed")
+    with compat.keying(rig, closed_action):
+        for upper, _ in pairs:
+            pose_bone = rig.pose.bones[upper]
+            pose_bone.rotation_mode = "QUATERNION"
+            for prop, count in (("location", 3), ("rotation_quaternion", 4), ("scale", 3)):
+                for index in range(count):
+                    curve = compat.ensure_fcurve(closed_action, rig, 'pose.bones["%s"].%s' % (upper, prop), index)
+                    curve.keyframe_points.insert(12, getattr(pose_bone, prop)[index])
+    s.lid_bones.clear()
+    s.lid_action, s.lid_frame = closed_action, 12
+    check(bpy.ops.gazebake.capture_lids_from_action() == {"FINISHED"}, "capturing the lids from an action failed")
+    from_action = [(b.name, tuple(b.location), tuple(b.rotation), tuple(b.scale)) for b in s.lid_bones]
+    same = len(from_action) == len(captured) and all(
+        a[0] == b[0] and all(abs(x - y) < 1e-5 for u, v in zip(a[1:], b[1:]) for x, y in zip(u, v))
+        for a, b in zip(sorted(from_action), sorted(captured)))
+    check(same, "the closed lids from the action differ from the captured pose")
     for upper, _ in pairs:  # the user opens the lids again
         rig.pose.bones[upper].matrix_basis = mathutils.Matrix.Identity(4)
     s.overwrite = True
