@@ -47,4 +47,14 @@ class AnimationData {
   std::string data_;
 };
 
+// Appends a LINEAR sampler (times `input`, values `output`, both accessor
+// indices) and the channel driving `path` of `node` with it.
+inline void AddLinearChannel(nlohmann::ordered_json& animation, size_t input, size_t output,
+                             int node, const char* path) {
+  animation["samplers"].push_back(
+      {{"input", input}, {"interpolation", "LINEAR"}, {"output", output}});
+  animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
+                                   {"target", {{"node", node}, {"path", path}}}});
+}
+
 }  // namespace gazebake::io

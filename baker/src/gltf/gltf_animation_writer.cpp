@@ -295,17 +295,6 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   animation["name"] = options.name;
   animation["channels"] = ordered_json::array();
   animation["samplers"] = ordered_json::array();
-  auto add_channel = [&](int node, const char* path, int output) {
-    ordered_json sampler;
-    sampler["input"] = time_accessor;
-    sampler["interpolation"] = "LINEAR";
-    sampler["output"] = output;
-    animation["samplers"].push_back(sampler);
-    ordered_json channel;
-    channel["sampler"] = animation["samplers"].size() - 1;
-    channel["target"] = {{"node", node}, {"path", path}};
-    animation["channels"].push_back(channel);
-  };
   for (const auto& [node, rotations] : local_rotations) {
     std::vector<float> values;
     values.reserve(n * 4);
@@ -315,7 +304,9 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
       v.normalize();
       values.insert(values.end(), {v[0], v[1], v[2], v[3]});
     }
-    add_channel(node, "rotation", data.AddFloats(document, buffer, values, "VEC4", 4, false));
+    AddLinearChannel(animation, size_t(time_accessor),
+                     size_t(data.AddFloats(document, buffer, values, "VEC4", 4, false)), node,
+                     "rotation");
   }
   // Blink: one weights channel per mesh node, other targets at their defaults,
   // keyed per frame and where each blink is fully closed.
@@ -343,15 +334,9 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
       for (const BlinkBind* bind : binds) weights[size_t(bind->target)] += closure * bind->weight;
       for (double w : weights) values.push_back(static_cast<float>(w));
     }
-    ordered_json sampler;
-    sampler["input"] = blink_time_accessor;
-    sampler["interpolation"] = "LINEAR";
-    sampler["output"] = data.AddFloats(document, buffer, values, "SCALAR", 1, false);
-    animation["samplers"].push_back(sampler);
-    ordered_json channel;
-    channel["sampler"] = animation["samplers"].size() - 1;
-    channel["target"] = {{"node", node}, {"path", "weights"}};
-    animation["channels"].push_back(channel);
+    AddLinearChannel(animation, size_t(blink_time_accessor),
+                     size_t(data.AddFloats(document, buffer, values, "SCALAR", 1, false)), node,
+                     "weights");
   }
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
 

@@ -328,10 +328,7 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
                             {"channels", ordered_json::array()},
                             {"samplers", ordered_json::array()}};
   auto add_channel = [&](int node, const char* path, int output) {
-    animation["samplers"].push_back(
-        {{"input", time_accessor}, {"interpolation", "LINEAR"}, {"output", output}});
-    animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
-                                     {"target", {{"node", node}, {"path", path}}}});
+    AddLinearChannel(animation, size_t(time_accessor), size_t(output), node, path);
   };
   // The humanoid's rest rotations are all identity, so a bone's local rotation
   // is its rotation relative to its parent in the body frame.
@@ -365,12 +362,9 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   const int blink_time_accessor = blink.t.size() == n
                                       ? time_accessor
                                       : data.AddFloats(document, 0, blink_times, "SCALAR", 1, true);
-  animation["samplers"].push_back(
-      {{"input", blink_time_accessor},
-       {"interpolation", "LINEAR"},
-       {"output", data.AddFloats(document, 0, blink_values, "VEC3", 3, false)}});
-  animation["channels"].push_back({{"sampler", animation["samplers"].size() - 1},
-                                   {"target", {{"node", blink_node}, {"path", "translation"}}}});
+  AddLinearChannel(animation, size_t(blink_time_accessor),
+                   size_t(data.AddFloats(document, 0, blink_values, "VEC3", 3, false)), blink_node,
+                   "translation");
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
   document["animations"] = ordered_json::array({animation});
   document["buffers"].push_back({{"byteLength", data.end()}});
