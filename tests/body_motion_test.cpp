@@ -32,12 +32,6 @@ constexpr double kEnd = 40.0;       // the walkaround's length
 const Vec3 kWalked(0.5, 0.0, 0.0);  // the root's translation at kEnd
 constexpr double kTurnDeg = 20.0;   // the root's turn about +Y at kEnd
 
-GltfCharacter Load(const std::string& path) {
-  auto loaded = io::LoadGltfCharacter(path);
-  if (!loaded.ok()) throw std::runtime_error(loaded.status().message());
-  return std::move(loaded).value();
-}
-
 // The root's pose at t: the body animation (linear from rest to walked and turned).
 Eigen::Affine3d RootAt(double t) {
   const double u = std::clamp(t / kEnd, 0.0, 1.0);
@@ -49,7 +43,7 @@ Eigen::Affine3d RootAt(double t) {
 
 // The demo head as a .gltf with a second animation, "walk", on its root.
 std::string WalkingDemo(const TempDir& dir) {
-  GltfCharacter demo = Load(kDemo);
+  GltfCharacter demo = testing::LoadCharacter(kDemo);
   ordered_json document = demo.json;
   std::string bin(demo.bin.begin(), demo.bin.end());
   while (bin.size() % 4) bin.push_back('\0');
@@ -95,7 +89,7 @@ std::string WalkingDemo(const TempDir& dir) {
 // The worst angle between an eye's forward and its line to the fixated region,
 // at every frame inside a fixation, with the root walking as "walk" says.
 double WorstAim(const std::string& baked, const std::string& track_path, size_t& checked) {
-  const GltfCharacter file = Load(baked);
+  const GltfCharacter file = testing::LoadCharacter(baked);
   const auto track = nlohmann::json::parse(ReadFile(track_path));
   const ViewerTrajectory viewer(io::ReadViewerFile(kWalk).value());
   const FaceLayout layout = DefaultFaceLayout();

@@ -22,32 +22,9 @@ using testing::TempDir;
 
 const std::string kDemo = SourcePath("examples/character/demo_head.glb");
 const std::string kWalk = SourcePath("examples/walkaround.json");
-const std::string kCubeDir = SourcePath("../shared/data/three-vrm-cube");
 // Debian's assimp-testmodels: a model we did not write, every node a matrix.
 const std::string kEngine =
     "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-
-GltfCharacter Load(const std::string& path) {
-  auto loaded = io::LoadGltfCharacter(path);
-  if (!loaded.ok()) throw std::runtime_error(loaded.status().message());
-  return std::move(loaded).value();
-}
-
-// The cube with a real PNG for its thumbnail (the shared copy has none).
-std::string CopyCube(const TempDir& dir) {
-  for (const char* name :
-       {"cube.gltf", "cube_mesh.bin", "cube_mesh_morph_x.bin", "cube_mesh_morph_y.bin"}) {
-    dir.Write(name, ReadFile(kCubeDir + "/" + name));
-  }
-  const unsigned char png[] = {
-      0x89, 0x50, 0x4E, 0x47, 0x0D, 0x0A, 0x1A, 0x0A, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x48,
-      0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00,
-      0x00, 0x1F, 0x15, 0xC4, 0x89, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x44, 0x41, 0x54, 0x78,
-      0x9C, 0x63, 0xF8, 0xCF, 0xC0, 0xF0, 0x1F, 0x00, 0x05, 0x00, 0x01, 0xFF, 0x89, 0x99,
-      0x3D, 0x1D, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
-  dir.Write("thumbnail.png", std::string(reinterpret_cast<const char*>(png), sizeof(png)));
-  return dir.Path("cube.gltf");
-}
 
 void ExpectValid(const std::string& path) {
   const std::string report = testing::Validate(path);
@@ -123,19 +100,19 @@ std::string Bake(const std::string& character, const std::string& out,
 TEST(GltfContainers, GltfToGlbAndVrmStandAlone) {
   const TempDir in_dir;
   const TempDir out_dir;
-  const std::string cube = CopyCube(in_dir);
+  const std::string cube = testing::CopyVrmCube(in_dir);
   for (const char* name : {"cube.glb", "cube.vrm"}) {
     const std::string out = out_dir.Path(name);
     ASSERT_EQ(Bake(cube, out), "");
     ExpectValid(out);
-    const GltfCharacter output = Load(out);
+    const GltfCharacter output = testing::LoadCharacter(out);
     EXPECT_TRUE(output.is_glb);
     // One buffer, the BIN chunk; images inside it: nothing beside the file.
     ASSERT_EQ(output.json["buffers"].size(), 1u);
     EXPECT_FALSE(output.json["buffers"][0].contains("uri"));
     EXPECT_TRUE(output.json["images"][0].contains("bufferView"));
     EXPECT_EQ(output.json["images"][0]["mimeType"], "image/png");
-    ExpectSameOutsideTheBake(Load(cube), output);
+    ExpectSameOutsideTheBake(testing::LoadCharacter(cube), output);
   }
   EXPECT_EQ(testing::CountFiles(out_dir.Path("")), 2u) << "a GLB needs nothing beside it";
 }
@@ -145,8 +122,8 @@ TEST(GltfContainers, GlbToGltfWritesItsBinaryBeside) {
   const std::string out = dir.Path("demo.gltf");
   ASSERT_EQ(Bake(kDemo, out), "");
   ExpectValid(out);
-  const GltfCharacter input = Load(kDemo);
-  const GltfCharacter output = Load(out);
+  const GltfCharacter input = testing::LoadCharacter(kDemo);
+  const GltfCharacter output = testing::LoadCharacter(out);
   EXPECT_FALSE(output.is_glb);
   EXPECT_EQ(output.json["buffers"][0]["uri"], "demo.bin");
   EXPECT_EQ(ReadFile(dir.Path("demo.bin")), std::string(input.bin.begin(), input.bin.end()));
@@ -155,20 +132,21 @@ TEST(GltfContainers, GlbToGltfWritesItsBinaryBeside) {
   const std::string glb = dir.Path("again.glb");
   ASSERT_EQ(Bake(out, glb, {"--animation-name", "second"}), "");
   ExpectValid(glb);
-  ExpectSameOutsideTheBake(output, Load(glb));
+  ExpectSameOutsideTheBake(output, testing::LoadCharacter(glb));
 }
 
 TEST(GltfContainers, VrmToGltfKeepsTheVrmExtension) {
   const TempDir in_dir;
   const TempDir out_dir;
   const std::string vrm = out_dir.Path("cube.vrm");
-  ASSERT_EQ(Bake(CopyCube(in_dir), vrm), "");
+  ASSERT_EQ(Bake(testing::CopyVrmCube(in_dir), vrm), "");
   const std::string gltf = out_dir.Path("cube_again.gltf");
   ASSERT_EQ(Bake(vrm, gltf, {"--animation-name", "second"}), "");
   ExpectValid(gltf);
-  const GltfCharacter output = Load(gltf);
-  EXPECT_EQ(output.json["extensions"]["VRMC_vrm"], Load(vrm).json["extensions"]["VRMC_vrm"]);
-  ExpectSameOutsideTheBake(Load(vrm), output);
+  const GltfCharacter output = testing::LoadCharacter(gltf);
+  EXPECT_EQ(output.json["extensions"]["VRMC_vrm"],
+            testing::LoadCharacter(vrm).json["extensions"]["VRMC_vrm"]);
+  ExpectSameOutsideTheBake(testing::LoadCharacter(vrm), output);
 }
 
 // 2CylinderEngine: every node has a `matrix`; a rig file maps three of them.
@@ -189,8 +167,8 @@ TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
   const std::string out = dir.Path("engine.glb");
   ASSERT_EQ(Bake(kEngine, out, {"--rig", dir.Path("rig.json")}), "");
   ExpectValid(out);
-  const GltfCharacter input = Load(kEngine);
-  const GltfCharacter output = Load(out);
+  const GltfCharacter input = testing::LoadCharacter(kEngine);
+  const GltfCharacter output = testing::LoadCharacter(out);
   for (int node : {1, 2, 5}) {
     const ordered_json& written = output.json["nodes"][size_t(node)];
     EXPECT_FALSE(written.contains("matrix")) << node;
@@ -216,7 +194,7 @@ TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
 TEST(GltfContainers, InspectNamesUnnamedAnimations) {
   const TempDir dir;
   ASSERT_EQ(Bake(kDemo, dir.Path("baked.gltf")), "");
-  ordered_json document = Load(dir.Path("baked.gltf")).json;
+  ordered_json document = testing::LoadCharacter(dir.Path("baked.gltf")).json;
   document["animations"][0].erase("name");
   dir.Write("unnamed.gltf", document.dump());
   const auto inspect = RunCli({"inspect", dir.Path("unnamed.gltf")});
@@ -241,7 +219,7 @@ TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
               0);
   }
   ExpectValid(dir.Path("b.glb"));
-  const GltfCharacter file = Load(dir.Path("b.glb"));
+  const GltfCharacter file = testing::LoadCharacter(dir.Path("b.glb"));
   const ordered_json& animation = file.json["animations"].back();
   const ordered_json* weights = nullptr;
   for (const ordered_json& channel : animation["channels"]) {

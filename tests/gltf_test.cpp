@@ -23,13 +23,6 @@ using testing::TempDir;
 
 const std::string kDemo = SourcePath("examples/character/demo_head.glb");
 const std::string kWalk = SourcePath("examples/walkaround.json");
-const std::string kCubeDir = SourcePath("../shared/data/three-vrm-cube");
-
-GltfCharacter Load(const std::string& path) {
-  auto loaded = io::LoadGltfCharacter(path);
-  if (!loaded.ok()) throw std::runtime_error(loaded.status().message());
-  return std::move(loaded).value();
-}
 
 std::vector<float> ReadFloats(const GltfCharacter& file, int accessor_index) {
   const ordered_json& accessor = file.json["accessors"][size_t(accessor_index)];
@@ -66,8 +59,8 @@ TEST(GltfBake, DemoHeadIsDetectedAndBakesAValidGlbThatPreservesEverything) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(Validate(out), "errors=0 warnings=0 infos=0 hints=0\n");
 
-  const GltfCharacter input = Load(kDemo);
-  const GltfCharacter output = Load(out);
+  const GltfCharacter input = testing::LoadCharacter(kDemo);
+  const GltfCharacter output = testing::LoadCharacter(out);
   // Preservation: the input's binary bytes are the output's first bytes...
   ASSERT_GE(output.bin.size(), input.bin.size());
   EXPECT_TRUE(std::equal(input.bin.begin(), input.bin.end(), output.bin.begin()));
@@ -120,7 +113,7 @@ TEST(GltfBake, EyesInTheFilePointAtTheFixatedRegion) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(Validate(glb), "errors=0 warnings=0 infos=0 hints=0\n");
-  const GltfCharacter file = Load(glb);
+  const GltfCharacter file = testing::LoadCharacter(glb);
   const auto track = nlohmann::json::parse(ReadFile(track_path));
   const ViewerTrajectory viewer(io::ReadViewerFile(kWalk).value());
   const FaceLayout layout = DefaultFaceLayout();
@@ -199,29 +192,11 @@ TEST(GltfBake, EyesInTheFilePointAtTheFixatedRegion) {
   EXPECT_LT(worst, 0.1) << "worst at t=" << worst_t;
 }
 
-// Copies the VRM 1.0 cube into `dir` with a stand-in for its thumbnail, which
-// the shared copy does not include (the validator would report the missing file).
-std::string CopyCube(const TempDir& dir) {
-  for (const char* name :
-       {"cube.gltf", "cube_mesh.bin", "cube_mesh_morph_x.bin", "cube_mesh_morph_y.bin"}) {
-    dir.Write(name, ReadFile(kCubeDir + "/" + name));
-  }
-  // A 1x1 PNG.
-  const unsigned char png[] = {
-      0x89, 0x50, 0x4E, 0x47, 0x0D, 0x0A, 0x1A, 0x0A, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x48,
-      0x44, 0x52, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x06, 0x00, 0x00,
-      0x00, 0x1F, 0x15, 0xC4, 0x89, 0x00, 0x00, 0x00, 0x0D, 0x49, 0x44, 0x41, 0x54, 0x78,
-      0x9C, 0x63, 0xF8, 0xCF, 0xC0, 0xF0, 0x1F, 0x00, 0x05, 0x00, 0x01, 0xFF, 0x89, 0x99,
-      0x3D, 0x1D, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
-  dir.Write("thumbnail.png", std::string(reinterpret_cast<const char*>(png), sizeof(png)));
-  return dir.Path("cube.gltf");
-}
-
 TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
   const TempDir in_dir;
   const TempDir out_dir;
-  const std::string cube = CopyCube(in_dir);
-  const GltfCharacter input = Load(cube);
+  const std::string cube = testing::CopyVrmCube(in_dir);
+  const GltfCharacter input = testing::LoadCharacter(cube);
   const io::RigDetection detection = io::DetectRig(input);
   EXPECT_TRUE(detection.missing.empty());
   EXPECT_EQ(detection.rig.source, "VRM 1.0 (VRMC_vrm)");
@@ -237,7 +212,7 @@ TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
   EXPECT_EQ(ReadFile(out_dir.Path("cube_mesh.bin")), ReadFile(in_dir.Path("cube_mesh.bin")));
   const std::string report = Validate(out);
   EXPECT_NE(report.find("errors=0 warnings=0"), std::string::npos) << report;
-  const GltfCharacter output = Load(out);
+  const GltfCharacter output = testing::LoadCharacter(out);
   EXPECT_EQ(output.json["extensions"]["VRMC_vrm"], input.json["extensions"]["VRMC_vrm"]);
   EXPECT_EQ(output.json["extensionsUsed"], input.json["extensionsUsed"]);
   // Outside the animation and its new buffer, the JSON is the input's.
@@ -249,7 +224,7 @@ TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
 // VRM 0.x: humanoid bones as a list, the blink as a blend-shape group binding
 // meshes (weights 0-100), and characters facing -Z.
 TEST(GltfBake, Vrm0IsDetected) {
-  GltfCharacter demo = Load(kDemo);
+  GltfCharacter demo = testing::LoadCharacter(kDemo);
   ordered_json document = demo.json;
   document["extensionsUsed"] = {"VRM"};
   document["extensions"]["VRM"] = {
@@ -288,7 +263,7 @@ TEST(GltfBake, ReplaceSwapsTheAnimationInPlace) {
   const auto replaced = RunCli({"bake", "--character", first, "--viewer", kWalk, "--seed", "2",
                                 "--replace", "--out", second});
   ASSERT_EQ(replaced.exit_code, 0) << replaced.err;
-  const GltfCharacter output = Load(second);
+  const GltfCharacter output = testing::LoadCharacter(second);
   ASSERT_EQ(output.json["animations"].size(), 1u);
   EXPECT_EQ(output.json["animations"][0]["extras"]["gazebake"]["seed"], 2);
   // The old animation's accessors stay (unused), which the validator reports as information only.
@@ -297,7 +272,7 @@ TEST(GltfBake, ReplaceSwapsTheAnimationInPlace) {
   const auto named = RunCli({"bake", "--character", first, "--viewer", kWalk, "--animation-name",
                              "gaze_b", "--out", dir.Path("third.glb")});
   ASSERT_EQ(named.exit_code, 0) << named.err;
-  EXPECT_EQ(Load(dir.Path("third.glb")).json["animations"].size(), 2u);
+  EXPECT_EQ(testing::LoadCharacter(dir.Path("third.glb")).json["animations"].size(), 2u);
 }
 
 TEST(GltfBake, InspectReportsTheRigAndWhatIsMissing) {
@@ -352,7 +327,7 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   expect["shape_key"] = "Blink";
   for (int i = 0; i <= 6 * 24; ++i) expect["times"].push_back(i / 24.0);
   // The blink's keys: the frames and the closed phases (the weights sampler's input).
-  const GltfCharacter baked = Load(out);
+  const GltfCharacter baked = testing::LoadCharacter(out);
   for (const auto& channel : baked.json["animations"].back()["channels"]) {
     if (channel["target"]["path"] != "weights") continue;
     const auto& sampler =
@@ -401,7 +376,7 @@ TEST_P(GltfBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
       R"({"format":"gazebake-rig","version":1,"left_eye":{"node":"LeftEye"},"right_eye":{"node":"RightEye"},"head":{"node":"Head"},"blink":[{"node":"Neck","target":0}]})");
   {
     // The demo head with its left eye's TRS as a sheared matrix, as a .gltf.
-    GltfCharacter sheared = Load(kDemo);
+    GltfCharacter sheared = testing::LoadCharacter(kDemo);
     ordered_json& eye = sheared.json["nodes"][4];
     const ordered_json translation = eye.value("translation", ordered_json::array({0, 0, 0}));
     eye.erase("translation");

@@ -6,6 +6,7 @@
 
 #include "gazebake/simulation.h"
 #include "gazebake/trajectory.h"
+#include "gazebake_io/gltf_character.h"
 
 namespace gazebake::testing {
 
@@ -55,6 +56,12 @@ CliResult RunShell(const std::string& command);
 // by tools/install-deps.sh --test): its counts line, prefixed by "FAILED " and
 // followed by its messages unless there are no errors and no warnings.
 std::string Validate(const std::string& path);
+
+// A character file, loaded; throws (failing the test) when it does not load.
+io::GltfCharacter LoadCharacter(const std::string& path);
+// Copies three-vrm's VRM 1.0 cube (../shared/data) into `dir` with a 1x1 PNG
+// for its thumbnail, which the shared copy lacks; the .gltf's path.
+std::string CopyVrmCube(const TempDir& dir);
 
 // `args` with each "{dir}" replaced by the folder's path (for parameterised runs).
 std::vector<std::string> InDir(const std::vector<std::string>& args, const TempDir& dir);
