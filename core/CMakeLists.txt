@@ -9,6 +9,7 @@ add_library(gazebake_core
   src/model.cpp
   src/random.cpp
   src/regions.cpp
+  src/retarget.cpp
   src/simulation.cpp
   src/trajectory.cpp
   src/variation.cpp

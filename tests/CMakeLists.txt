@@ -24,6 +24,7 @@ add_executable(gazebake_tests
   model_test.cpp
   preview_page_test.cpp
   random_test.cpp
+  retarget_test.cpp
   rig_names_test.cpp
   simulation_statistics_test.cpp
   simulation_test.cpp

@@ -163,7 +163,7 @@ TEST(Heatmap, PaperGazeLandsMostlyOnTheEyesAndNoseAndFaceTrackingOnTheNose) {
   BakeSpec spec;
   spec.settings.duration_s = 300;
   spec.model = PaperModel();
-  io::LoadedTrack paper{{}, RunBake(spec, viewer)};
+  io::LoadedTrack paper{{}, RunBake(spec, viewer), {}};
   paper.header.fps = 30;
   const auto shares = io::RegionShares(paper, io::DefaultFaceRegions());
   const double eyes_and_nose =
@@ -173,7 +173,7 @@ TEST(Heatmap, PaperGazeLandsMostlyOnTheEyesAndNoseAndFaceTrackingOnTheNose) {
     EXPECT_LT(Share(shares, other), Share(shares, Region::kPLE)) << RegionCode(other);
   }
   spec.model = FaceTrackingModel();
-  io::LoadedTrack tracking{{}, RunBake(spec, viewer)};
+  io::LoadedTrack tracking{{}, RunBake(spec, viewer), {}};
   tracking.header.fps = 30;
   const auto tracking_shares = io::RegionShares(tracking, io::DefaultFaceRegions());
   EXPECT_GT(Share(tracking_shares, Region::kPN), 0.99);

@@ -41,36 +41,6 @@ def q_normalized(q):
     return tuple(c / n for c in q)
 
 
-def q_slerp(a, b, t):
-    dot = sum(x * y for x, y in zip(a, b))
-    if dot < 0.0:
-        b, dot = tuple(-c for c in b), -dot
-    if dot > 0.9995:
-        return q_normalized(tuple(x + t * (y - x) for x, y in zip(a, b)))
-    theta = math.acos(dot)
-    s = math.sin(theta)
-    wa, wb = math.sin((1 - t) * theta) / s, math.sin(t * theta) / s
-    return tuple(wa * x + wb * y for x, y in zip(a, b))
-
-
-def q_from_matrix(m):
-    """Unit quaternion of a 3x3 rotation matrix (rows)."""
-    trace = m[0][0] + m[1][1] + m[2][2]
-    if trace > 0:
-        s = 0.5 / math.sqrt(trace + 1.0)
-        q = (0.25 / s, (m[2][1] - m[1][2]) * s, (m[0][2] - m[2][0]) * s, (m[1][0] - m[0][1]) * s)
-    elif m[0][0] > m[1][1] and m[0][0] > m[2][2]:
-        s = 2.0 * math.sqrt(1.0 + m[0][0] - m[1][1] - m[2][2])
-        q = ((m[2][1] - m[1][2]) / s, 0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s)
-    elif m[1][1] > m[2][2]:
-        s = 2.0 * math.sqrt(1.0 + m[1][1] - m[0][0] - m[2][2])
-        q = ((m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s)
-    else:
-        s = 2.0 * math.sqrt(1.0 + m[2][2] - m[0][0] - m[1][1])
-        q = ((m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s)
-    return q_normalized(q)
-
-
 def to_gazebake_vector(v):
     return (v[0], v[2], -v[1])
 
@@ -89,30 +59,20 @@ def orientation_to_gazebake(q):
     return q_normalized(q_mul(C_QUATERNION, q))
 
 
-def from_gazebake_quaternion(q):
-    w, x, y, z = q
-    return (w, x, -z, y)
+def orientation_request(q):
+    """A Blender world orientation (w, x, y, z) as the baker's [x, y, z, w]."""
+    w, x, y, z = orientation_to_gazebake(q)
+    return [x, y, z, w]
 
 
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+def orientation_from_track(q):
+    """A track's world orientation [x, y, z, w] as a Blender (w, x, y, z)."""
+    return q_normalized(q_mul(q_conj(C_QUATERNION), (q[3], q[0], q[1], q[2])))
 
 
-def normalized(v):
-    n = math.sqrt(sum(c * c for c in v))
-    return tuple(c / n for c in v)
-
-
-def body_rotation(forward):
-    """gazebake's body frame: +Z along the (horizontal) forward, +Y up."""
-    z = normalized((forward[0], 0.0, forward[2]))
-    x = normalized(cross((0.0, 1.0, 0.0), z))
-    y = cross(z, x)
-    return q_from_matrix(((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2])))
-
-
-def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3):
-    """A gazebake-head document from Blender world positions and forward."""
+def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3, bones=None):
+    """A gazebake-head document from Blender world positions and forward, and
+    the bones the baker retargets to (docs/characters.md)."""
     doc = {"format": "gazebake-head", "version": 1,
            "head_pivot": list(to_gazebake_vector(head)),
            "left_eye": list(to_gazebake_vector(left_eye)),
@@ -121,6 +81,8 @@ def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3):
     if neck is not None:
         doc["neck_pivot"] = list(to_gazebake_vector(neck))
         doc["neck_share"] = neck_share
+    if bones:
+        doc["bones"] = bones
     return doc
 
 
@@ -138,6 +100,8 @@ def motion_request(samples):
     """The body's motion as --character-motion keyframes, from (t, Blender
     translation, Blender (w, x, y, z) rotation) of the neck base's world
     transform relative to its rest pose: the same transform in gazebake's axes."""
+    if samples and all(sample[1:] == samples[0][1:] for sample in samples):
+        samples = samples[:1]  # a still body: one keyframe holds for the whole bake
     keyframes = []
     for t, position, rotation in samples:
         w, x, y, z = to_gazebake_quaternion(q_normalized(rotation))
@@ -158,7 +122,7 @@ class BakerRun:
         for name, document in (("head", head), ("viewer", viewer), ("motion", motion)):
             if document is not None:
                 with open(paths[name], "w") as f:
-                    json.dump(document, f)
+                    f.write(json.dumps(document))  # json.dump would use the slow pure-Python encoder
         self.track_path = paths["track"]
         self.command = [baker, "bake", "--viewer", paths["viewer"], "--head", paths["head"], "--model", model,
                         "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
@@ -178,6 +142,9 @@ class BakerRun:
         if self.process.poll() is None:
             return None
         _, stderr = self.process.communicate()
+        return self._answer(stderr)
+
+    def _answer(self, stderr):
         if self.process.returncode != 0:
             message = stderr.strip().splitlines()
             raise BakeError(message[-1] if message else "the baker failed (status %d)" % self.process.returncode)
@@ -186,11 +153,12 @@ class BakerRun:
 
     def wait(self, timeout=600):
         try:
-            self.process.wait(timeout=timeout)
+            # communicate() wakes when the pipes close; wait(timeout) would poll with sleeps.
+            _, stderr = self.process.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
             self.kill()
             raise BakeError("the baker took longer than %d s" % timeout)
-        return self.poll()
+        return self._answer(stderr)
 
     def kill(self):
         if self.process is not None and self.process.poll() is None:
@@ -203,50 +171,6 @@ def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=6
     run = BakerRun(baker, folder, head, viewer, model, seed, fps, duration, motion)
     run.start()
     return run.wait(timeout)
-
-
-def world_deltas(track, body_forward, neck_share):
-    """Per frame, the world rotation (Blender frame, (w, x, y, z)) that turns the
-    rest pose of the neck, head and each eye into the baked pose."""
-    body = body_rotation(to_gazebake_vector(body_forward))
-    body_inv = q_conj(body)
-    frames = track["frames"]
-    deltas = {"neck": [], "head": [], "left_eye": [], "right_eye": []}
-
-    def as_wxyz(q):
-        return (q[3], q[0], q[1], q[2])
-
-    for k in range(len(frames["t"])):
-        h = as_wxyz(frames["head_rotation"][k])
-        head = q_mul(q_mul(body, h), body_inv)
-        neck = q_mul(q_mul(body, q_slerp((1.0, 0.0, 0.0, 0.0), h, neck_share)), body_inv)
-        left = q_mul(q_mul(q_mul(body, h), as_wxyz(frames["left_eye_rotation"][k])), body_inv)
-        right = q_mul(q_mul(q_mul(body, h), as_wxyz(frames["right_eye_rotation"][k])), body_inv)
-        for name, q in (("neck", neck), ("head", head), ("left_eye", left), ("right_eye", right)):
-            deltas[name].append(from_gazebake_quaternion(q_normalized(q)))
-    return deltas
-
-
-def pose_rotation(rest, delta, parent_delta, armature):
-    """The pose bone's rotation_quaternion for a world delta.
-
-    rest: the bone's rest rotation in armature space; armature: the armature
-    object's world rotation; deltas in world space. In armature space the
-    bone's pose is D_parent R_rest Q = D R_rest, so Q = R_rest^-1 D_parent^-1 D R_rest.
-    """
-    to_arm = q_conj(armature)
-    d = q_mul(q_mul(to_arm, delta), armature)
-    p = q_mul(q_mul(to_arm, parent_delta), armature)
-    return q_normalized(q_mul(q_mul(q_mul(q_conj(rest), q_conj(p)), d), rest))
-
-
-def same_hemisphere(quaternions):
-    out = []
-    for q in quaternions:
-        if out and sum(a * b for a, b in zip(q, out[-1])) < 0.0:
-            q = tuple(-c for c in q)
-        out.append(q)
-    return out
 
 
 def new_request_folder():

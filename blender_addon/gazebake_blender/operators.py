@@ -57,6 +57,13 @@ class Plan:
             if s.neck not in bones:
                 raise core.BakeError("the armature %s has no neck bone '%s'" % (self.armature.name, s.neck))
             self.bones["neck"] = s.neck
+        labels = {"left_eye": "left eye", "right_eye": "right eye", "head": "head", "neck": "neck"}
+        seen = {}
+        for key, name in self.bones.items():
+            if name in seen:
+                raise core.BakeError("the %s and the %s are the same bone '%s': each needs its own"
+                                     % (labels[seen[name]], labels[key], name))
+            seen[name] = key
         self.neck_share = s.neck_share if s.neck else 0.0
         self.aim = s.mode == "AIM"
         self.pivots = {}
@@ -129,7 +136,37 @@ class Plan:
         forward = world.to_quaternion() @ mathutils.Vector((0.0, -1.0, 0.0))
         self.forward = tuple(forward)
         return core.head_request(position("head"), position("left_eye"), position("right_eye"), self.forward,
-                                 position("neck") if "neck" in self.bones else None, self.neck_share)
+                                 position("neck") if "neck" in self.bones else None, self.neck_share,
+                                 bones=self.driven_bones())
+
+    def driven_bones(self):
+        """The bones the baker retargets to (the head file's "bones"): the
+        rotated ones (neck, head, and the eyes unless they are aim targets),
+        parents first; with aim targets also the eye pivots, and the world
+        orientations of those and of the head, which the targets are placed from."""
+        bones = self.armature.data.bones
+        armature = self.armature.matrix_world.to_quaternion()
+        listed, out = [], []
+        rotated = [key for key in ("neck", "head", "left_eye", "right_eye")
+                   if key in self.bones and not (self.aim and key in ("left_eye", "right_eye"))]
+        entries = [(key, self.bones[key], self.aim and key == "head") for key in rotated]
+        entries += [(key, self.pivots[key], True) for key in ("left_eye", "right_eye") if self.aim]
+        for key, name, world in entries:
+            bone = bones[name]
+            parent = bone.parent
+            entry = {"name": name, "drives": key,
+                     "rest_rotation": core.orientation_request(_wxyz(armature @ bone.matrix_local.to_quaternion())),
+                     "parent_rest_rotation": core.orientation_request(_wxyz(
+                         armature @ parent.matrix_local.to_quaternion() if parent is not None else armature))}
+            while parent is not None and parent.name not in listed:
+                parent = parent.parent
+            if parent is not None:
+                entry["driven_parent"] = parent.name
+            if world:
+                entry["world_rotation"] = True
+            listed.append(name)
+            out.append(entry)
+        return out
 
     def _base_world(self):
         """The neck base's evaluated world matrix at the current frame."""
@@ -254,11 +291,20 @@ def _set_keys(curve, frames, values):
 def _replace_keys(curve, frames, values):
     """New values for the keys at `frames` (which the curve has)."""
     by_frame = dict(zip(frames, values))
-    for point in curve.keyframe_points:
-        frame = int(round(point.co[0]))
-        if frame in by_frame and abs(point.co[0] - frame) < 1e-6:
-            point.co[1] = by_frame[frame]
-            point.handle_left[1] = point.handle_right[1] = by_frame[frame]
+    points = curve.keyframe_points
+    # Whole arrays through foreach_get/set: per-point RNA access costs more than the bake.
+    arrays = {}
+    for prop in ("co", "handle_left", "handle_right"):
+        arrays[prop] = [0.0] * (2 * len(points))
+        points.foreach_get(prop, arrays[prop])
+    co = arrays["co"]
+    for i in range(len(points)):
+        frame = int(round(co[2 * i]))
+        if frame in by_frame and abs(co[2 * i] - frame) < 1e-6:
+            for values_of in arrays.values():
+                values_of[2 * i + 1] = by_frame[frame]
+    for prop, array in arrays.items():
+        points.foreach_set(prop, array)
     curve.update()
 
 
@@ -277,22 +323,13 @@ def _parent_pose(armature, name):
 
 
 def write_actions(plan, track, viewer_samples=None):
-    """Writes the bake into the scene: the only step that changes it."""
-    deltas = core.world_deltas(track, plan.forward, plan.neck_share)
+    """Writes the bake into the scene: the only step that changes it. The
+    baker did the retargeting (the track's "bones"); this keys its answer."""
     frames = [plan.start + k for k in range(len(track["frames"]["t"]))]
-    armature_rotation = _wxyz(plan.armature.matrix_world.to_quaternion())
-    bones = plan.armature.data.bones
+    baked = {bone["name"]: bone for bone in track["bones"]}
     # Rotation keys: every chosen bone, but aim targets, which get locations.
     rotated = {key: name for key, name in plan.bones.items()
                if not (plan.aim and key in ("left_eye", "right_eye"))}
-    animated = {name: key for key, name in rotated.items()}
-
-    def parent_delta(bone, k):
-        parent = bone.parent
-        while parent is not None and parent.name not in animated:
-            parent = parent.parent
-        return deltas[animated[parent.name]][k] if parent is not None else (1.0, 0.0, 0.0, 0.0)
-
     into = plan.into_action
     action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
     new_curve = compat.ensure_fcurve if into else compat.new_fcurve
@@ -302,11 +339,7 @@ def write_actions(plan, track, viewer_samples=None):
     keyed = {}
     with compat.keying(plan.armature, action):
         for key, name in rotated.items():
-            bone = bones[name]
-            rest = _wxyz(bone.matrix_local.to_quaternion())
-            rotations = core.same_hemisphere(
-                [core.pose_rotation(rest, deltas[key][k], parent_delta(bone, k), armature_rotation)
-                 for k in range(len(frames))])
+            rotations = [(q[3], q[0], q[1], q[2]) for q in baked[name]["rotation"]]
             plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
             path = 'pose.bones["%s"].rotation_quaternion' % name
             keyed[key] = rotations
@@ -327,7 +360,12 @@ def write_actions(plan, track, viewer_samples=None):
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
-        _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed)
+        to_armature = plan.armature.matrix_world.to_quaternion().inverted()
+        oriented = {key: [to_armature @ mathutils.Quaternion(core.orientation_from_track(q))
+                          for q in baked[name]["world_rotation"]]
+                    for key, name in (("head", plan.bones["head"]), ("left_eye", plan.pivots["left_eye"]),
+                                      ("right_eye", plan.pivots["right_eye"]))}
+        _aim(plan, frames, oriented, curves, viewer_samples, keyed)
     if plan.shape:
         keys, shape = plan.shape
         name = plan.action_name + "_blink"
@@ -404,7 +442,7 @@ def _rotation_close(matrices, tolerance=1e-5):
     return all(first.rotation_difference(m.to_quaternion()).angle <= tolerance for m in matrices[1:])
 
 
-def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed):
+def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
     """Aim-target rigs (Rigify, Auto-Rig Pro): the head is corrected for the
     parent it really has (Rigify's head follows its own MCH chain, not the
     neck), then each eye target is placed on the eye's gaze line at the
@@ -417,16 +455,10 @@ def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed)
     every frame (else frame by frame)."""
     scene, armature = plan.scene, plan.armature
     bones = armature.data.bones
-    to_armature = mathutils.Quaternion(armature_rotation).inverted()
-
-    def in_armature(delta):
-        return to_armature @ mathutils.Quaternion(delta) @ mathutils.Quaternion(armature_rotation)
-
     head = plan.bones["head"]
     neck = plan.bones.get("neck")
     eyes = ("left_eye", "right_eye")
-    head_rest = bones[head].matrix_local.to_quaternion()
-    wanted_head = [in_armature(deltas["head"][k]) @ head_rest for k in range(len(frames))]
+    wanted_head = oriented["head"]  # armature space, as the baker retargeted it
     probes = _probe_frames(frames) if len(frames) > 10 and _only_the_gaze_animates(armature) else None
 
     def target_frame(key):
@@ -504,14 +536,14 @@ def _aim(plan, frames, deltas, armature_rotation, curves, viewer_samples, keyed)
                 scene.frame_set(frame)
                 head_now = armature.pose.bones[head].matrix.to_quaternion()
                 # The head as evaluated, over what the bake asked of it.
-                residual = head_now @ head_rest.inverted() @ in_armature(deltas["head"][k]).inverted()
+                residual = head_now @ wanted_head[k].inverted()
             else:
                 head_now = mathutils.Matrix.Translation(head_position(k)) @ wanted_head[k].to_matrix().to_4x4()
                 residual = mathutils.Quaternion()
             viewer = world_inverse @ mathutils.Vector(viewer_samples[k][1])
             for key in eyes:
                 pivot = plan.pivots[key]
-                eye = residual @ in_armature(deltas[key][k]) @ bones[pivot].matrix_local.to_quaternion()
+                eye = residual @ oriented[key][k]
                 forward = (eye @ mathutils.Vector((0.0, 1.0, 0.0))).normalized()
                 if riding is None:
                     centre = armature.pose.bones[pivot].matrix.translation

@@ -7,6 +7,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  (void)gazebake::io::ParseCharacterHeadJson(text, "fuzz.json");
+  (void)gazebake::io::ParseHeadFileJson(text, "fuzz.json");
   return 0;
 }

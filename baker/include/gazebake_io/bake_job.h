@@ -10,6 +10,7 @@
 
 #include "gazebake/simulation.h"
 #include "gazebake/status.h"
+#include "gazebake_io/character_head_io.h"
 #include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
@@ -56,8 +57,9 @@ struct PreparedBake {
   std::unique_ptr<ViewerTrajectory> viewer;
   std::optional<GltfCharacter> character;
   std::optional<Rig> rig;
-  TrackHeader header;          // seed and model fields describe spec
-  std::string character_hash;  // of the character file's bytes, when there is one
+  TrackHeader header;                // seed and model fields describe spec
+  std::string character_hash;        // of the character file's bytes, when there is one
+  std::vector<HeadBone> head_bones;  // the head file's bones: tracks give their rotations
 };
 
 // The output kind an --out path names: ".json" or a character extension, lower case.

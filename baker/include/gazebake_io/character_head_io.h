@@ -1,15 +1,37 @@
 #pragma once
 // A character's head without a character file (`--head`, format "gazebake-head"):
-// where its head pivot and eyes are, which way it faces, and an optional neck.
-// Tools such as the Blender add-on describe their rig this way (docs/characters.md).
+// where its head pivot and eyes are, which way it faces, an optional neck, and
+// optionally the rig's bones that carry them, so the track gives each bone's
+// rotation (docs/characters.md). Tools such as the Blender add-on describe
+// their rig this way.
 #include <string>
+#include <vector>
 
 #include "gazebake/character.h"
+#include "gazebake/retarget.h"
 #include "gazebake/status.h"
+#include "gazebake_io/track_io.h"
 
 namespace gazebake::io {
 
-Result<CharacterHead> ParseCharacterHeadJson(const std::string& text, const std::string& source);
-Result<CharacterHead> LoadCharacterHead(const std::string& path);
+// A bone the head file names: which part it carries, its rest orientation and
+// its parent's (world, gazebake axes), and its nearest driven ancestor.
+struct HeadBone {
+  std::string name;
+  RetargetJoint joint;          // driven_ancestor indexes HeadFile::bones
+  bool world_rotation = false;  // the track also gives the bone's world orientation
+};
+
+struct HeadFile {
+  CharacterHead head;
+  std::vector<HeadBone> bones;  // parents before children
+};
+
+Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& source);
+Result<HeadFile> LoadHeadFile(const std::string& path);
+
+// Each bone's rotation per frame of a bake of `head` (core Retarget).
+std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
+                                  const TrackFrames& frames);
 
 }  // namespace gazebake::io

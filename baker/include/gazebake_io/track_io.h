@@ -2,7 +2,9 @@
 // The track file "gazebake-track" version 1 (docs/track-format.md): a public contract.
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include "gazebake/retarget.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
 
@@ -19,13 +21,25 @@ struct TrackHeader {
   double simulation_rate_hz = 1000.0;
 };
 
+// A rig bone's rotation per frame, when the head file names bones: from its
+// rest pose in its own rest frame (a Blender pose bone's rotation), and, when
+// asked for, its world orientation (gazebake axes).
+struct TrackBone {
+  std::string name;
+  RigPart drives = RigPart::kHead;
+  std::vector<Quat> rotation;
+  std::vector<Quat> world_rotation;  // empty unless asked for
+};
+
 // Deterministic text: fixed key order and fixed decimals (times 1e-6 s, angles
 // 1e-4 degrees, quaternions 1e-7), so equal tracks give equal bytes.
-std::string TrackToJson(const GazeTrack& track, const TrackHeader& header);
+std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
+                        const std::vector<TrackBone>& bones = {});
 
 struct LoadedTrack {
   TrackHeader header;
   GazeTrack track;
+  std::vector<TrackBone> bones;
 };
 // Reads a track file back (events and the frame arrays); errors name the field.
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);

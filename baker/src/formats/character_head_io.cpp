@@ -1,17 +1,91 @@
 #include "gazebake_io/character_head_io.h"
 
+#include <optional>
+
 #include "gazebake_io/file_io.h"
 #include "support/json_fields.h"
 
 namespace gazebake::io {
 
-Result<CharacterHead> ParseCharacterHeadJson(const std::string& text, const std::string& source) {
+namespace {
+
+std::optional<RigPart> PartNamed(const std::string& name) {
+  if (name == "neck") return RigPart::kNeck;
+  if (name == "head") return RigPart::kHead;
+  if (name == "left_eye") return RigPart::kLeftEye;
+  if (name == "right_eye") return RigPart::kRightEye;
+  return std::nullopt;
+}
+
+Status ParseBones(const JsonObject& root, const nlohmann::json& list, const CharacterHead& head,
+                  std::vector<HeadBone>& bones) {
+  if (list.size() > 4) return root.Error("bones", "at most 4 bones (neck, head and two eyes)");
+  const Quat body = head.body_rotation;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "bones[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject(list[i], root.source(), path); !s.ok()) return s;
+    const JsonObject entry(list[i], root.source(), path);
+    if (Status s = entry.OnlyFields({"name", "drives", "rest_rotation", "parent_rest_rotation",
+                                     "driven_parent", "world_rotation"});
+        !s.ok()) {
+      return s;
+    }
+    HeadBone bone;
+    if (Status s = entry.String("name", bone.name, true); !s.ok()) return s;
+    if (bone.name.empty()) return entry.Error("name", "is empty");
+    std::string drives;
+    if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
+    const std::optional<RigPart> part = PartNamed(drives);
+    if (!part) {
+      return entry.Error("drives", "expected \"neck\", \"head\", \"left_eye\" or \"right_eye\"");
+    }
+    if (*part == RigPart::kNeck && head.neck_share <= 0.0) {
+      return entry.Error("drives", "a neck bone needs neck_pivot (and a neck_share above 0)");
+    }
+    bone.joint.part = *part;
+    if (Status s = entry.UnitQuaternion("rest_rotation", bone.joint.rest_world, true); !s.ok())
+      return s;
+    if (Status s =
+            entry.UnitQuaternion("parent_rest_rotation", bone.joint.parent_rest_world, false);
+        !s.ok())
+      return s;
+    if (Status s = entry.Boolean("world_rotation", bone.world_rotation, false); !s.ok()) return s;
+    for (const HeadBone& earlier : bones) {
+      if (earlier.name == bone.name)
+        return entry.Error("name", "'" + bone.name + "' is listed twice");
+      if (earlier.joint.part == bone.joint.part) {
+        return entry.Error("drives",
+                           "'" + drives + "' is carried by '" + earlier.name + "' already");
+      }
+    }
+    if (entry.Has("driven_parent") && !list[i]["driven_parent"].is_null()) {
+      std::string parent;
+      if (Status s = entry.String("driven_parent", parent, true); !s.ok()) return s;
+      for (size_t k = 0; k < bones.size(); ++k) {
+        if (bones[k].name == parent) bone.joint.driven_ancestor = static_cast<int>(k);
+      }
+      if (bone.joint.driven_ancestor < 0) {
+        return entry.Error("driven_parent",
+                           "'" + parent + "' is not a bone listed before this one");
+      }
+    }
+    const RetargetJoint with_axes = WithRestAxes(bone.joint, body);
+    bone.joint.forward = with_axes.forward;
+    bone.joint.up = with_axes.up;
+    bones.push_back(bone);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& source) {
   Result<nlohmann::json> parsed = ParseJsonText(text, source);
   if (!parsed.ok()) return parsed.status();
   if (Status s = ExpectObject(parsed.value(), source, ""); !s.ok()) return s;
   const JsonObject root(parsed.value(), source, "");
   if (Status s = root.OnlyFields({"format", "version", "head_pivot", "left_eye", "right_eye",
-                                  "body_forward", "neck_pivot", "neck_share"});
+                                  "body_forward", "neck_pivot", "neck_share", "bones"});
       !s.ok()) {
     return s;
   }
@@ -50,13 +124,46 @@ Result<CharacterHead> ParseCharacterHeadJson(const std::string& text, const std:
   } else if (root.Has("neck_share")) {
     return root.Error("neck_share", "needs neck_pivot");
   }
-  return head;
+  HeadFile file;
+  file.head = head;
+  const nlohmann::json* bones = nullptr;
+  if (Status s = root.Array("bones", bones, false); !s.ok()) return s;
+  if (bones != nullptr) {
+    if (Status s = ParseBones(root, *bones, head, file.bones); !s.ok()) return s;
+  }
+  return file;
 }
 
-Result<CharacterHead> LoadCharacterHead(const std::string& path) {
+Result<HeadFile> LoadHeadFile(const std::string& path) {
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  return ParseCharacterHeadJson(text.value(), path);
+  return ParseHeadFileJson(text.value(), path);
+}
+
+std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
+                                  const TrackFrames& frames) {
+  std::vector<TrackBone> out;
+  if (bones.empty()) return out;
+  std::vector<RetargetJoint> joints;
+  for (const HeadBone& bone : bones) joints.push_back(bone.joint);
+  const std::vector<RetargetedJoint> retargeted =
+      Retarget(joints, head.body_rotation, frames, head.neck_share);
+  for (size_t k = 0; k < bones.size(); ++k) {
+    TrackBone track;
+    track.name = bones[k].name;
+    track.drives = bones[k].joint.part;
+    track.rotation.reserve(frames.size());
+    for (const Quat& local : retargeted[k].local) {
+      Quat q = RestRelativeRotation(joints[k], local);
+      // One hemisphere throughout, starting with w >= 0: no sign flips between keys.
+      const bool flip = track.rotation.empty() ? q.w() < 0.0 : q.dot(track.rotation.back()) < 0.0;
+      if (flip) q.coeffs() = -q.coeffs();
+      track.rotation.push_back(q);
+    }
+    if (bones[k].world_rotation) track.world_rotation = retargeted[k].world;
+    out.push_back(std::move(track));
+  }
+  return out;
 }
 
 }  // namespace gazebake::io

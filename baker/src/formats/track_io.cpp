@@ -121,7 +121,26 @@ std::string FormatFixed(double value, int decimals) {
   return text;
 }
 
-std::string TrackToJson(const GazeTrack& track, const TrackHeader& header) {
+namespace {
+
+const char* PartName(RigPart part) {
+  switch (part) {
+    case RigPart::kNeck:
+      return "neck";
+    case RigPart::kHead:
+      return "head";
+    case RigPart::kLeftEye:
+      return "left_eye";
+    case RigPart::kRightEye:
+      return "right_eye";
+  }
+  return "head";
+}
+
+}  // namespace
+
+std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
+                        const std::vector<TrackBone>& bones) {
   std::string out;
   out.reserve(256 + track.events.size() * 80 + track.frames.size() * 200);
   out += "{\n";
@@ -155,7 +174,22 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header) {
   AppendQuaternions(out, "left_eye_rotation", frames.left_eye_rotation);
   AppendQuaternions(out, "right_eye_rotation", frames.right_eye_rotation);
   AppendQuaternions(out, "head_rotation", frames.head_rotation, true);
-  out += "  }\n";
+  out += bones.empty() ? "  }\n" : "  },\n";
+  if (!bones.empty()) {
+    out += "  \"bones\": [\n";
+    for (size_t i = 0; i < bones.size(); ++i) {
+      const TrackBone& bone = bones[i];
+      out += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
+      out += "    \"drives\": \"";
+      out += PartName(bone.drives);
+      out += "\",\n";
+      const bool world = !bone.world_rotation.empty();
+      AppendQuaternions(out, "rotation", bone.rotation, !world);
+      if (world) AppendQuaternions(out, "world_rotation", bone.world_rotation, true);
+      out += i + 1 < bones.size() ? "   },\n" : "   }\n";
+    }
+    out += "  ]\n";
+  }
   out += "}\n";
   return out;
 }
@@ -206,6 +240,68 @@ Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
     return Status::Ok();
   }
   return e.Error("type", "unknown event type '" + type + "'");
+}
+
+}  // namespace
+
+namespace {
+
+Status ParseQuaternionList(const nlohmann::json& list, const std::string& where,
+                           std::vector<Quat>& values) {
+  values.reserve(list.size());
+  for (size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& q = list[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (!q.is_array() || q.size() != 4 ||
+        !std::all_of(q.begin(), q.end(), [](const nlohmann::json& v) { return v.is_number(); })) {
+      return Status::Error(at + ": expected [x, y, z, w]");
+    }
+    const Quat rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                        q[2].get<double>());
+    if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
+      return Status::Error(at + ": not a unit quaternion");
+    }
+    values.push_back(rotation.normalized());
+  }
+  return Status::Ok();
+}
+
+// The optional "bones" list: per bone its name, part and rotations per frame.
+Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<TrackBone>& bones) {
+  const nlohmann::json* list = nullptr;
+  if (Status s = root.Array("bones", list, false); !s.ok()) return s;
+  if (list == nullptr) return Status::Ok();
+  if (list->size() > 4) return root.Error("bones", "at most 4 bones");
+  for (size_t i = 0; i < list->size(); ++i) {
+    const std::string path = "bones[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*list)[i], root.source(), path); !s.ok()) return s;
+    const JsonObject entry((*list)[i], root.source(), path);
+    if (Status s = entry.OnlyFields({"name", "drives", "rotation", "world_rotation"}); !s.ok())
+      return s;
+    TrackBone bone;
+    if (Status s = entry.String("name", bone.name, true); !s.ok()) return s;
+    std::string drives;
+    if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
+    bool known = false;
+    for (RigPart part : {RigPart::kNeck, RigPart::kHead, RigPart::kLeftEye, RigPart::kRightEye}) {
+      if (drives == PartName(part)) bone.drives = part, known = true;
+    }
+    if (!known) return entry.Error("drives", "unknown part '" + drives + "'");
+    for (const auto& [key, values] :
+         {std::pair<const char*, std::vector<Quat>*>{"rotation", &bone.rotation},
+          {"world_rotation", &bone.world_rotation}}) {
+      const nlohmann::json* rotations = nullptr;
+      if (Status s = entry.Array(key, rotations, std::string(key) == "rotation"); !s.ok()) return s;
+      if (rotations == nullptr) continue;
+      if (rotations->size() != frame_count) return entry.Error(key, "not as long as frames.t");
+      if (Status s =
+              ParseQuaternionList(*rotations, root.source() + ": " + entry.FieldName(key), *values);
+          !s.ok())
+        return s;
+    }
+    bones.push_back(std::move(bone));
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -279,22 +375,10 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
     if (Status s = frames.Array(name, list, false); !s.ok()) return s;
     if (list == nullptr) continue;
     if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
-    values->reserve(list->size());
-    for (size_t i = 0; i < list->size(); ++i) {
-      const nlohmann::json& q = (*list)[i];
-      const std::string at = source + ": frames." + name + "[" + std::to_string(i) + "]";
-      if (!q.is_array() || q.size() != 4 ||
-          !std::all_of(q.begin(), q.end(), [](const nlohmann::json& v) { return v.is_number(); })) {
-        return Status::Error(at + ": expected [x, y, z, w]");
-      }
-      const Quat rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
-                          q[2].get<double>());
-      if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
-        return Status::Error(at + ": not a unit quaternion");
-      }
-      values->push_back(rotation.normalized());
-    }
+    if (Status s = ParseQuaternionList(*list, source + ": frames." + name, *values); !s.ok())
+      return s;
   }
+  if (Status s = ParseTrackBones(root, f.t.size(), loaded.bones); !s.ok()) return s;
   for (size_t i = 0; i < f.t.size(); ++i) {
     const std::string at = "frames.t[" + std::to_string(i) + "]";
     if (f.t[i] < header.start_s - 1e-3 || f.t[i] > end_s + 1e-3) {

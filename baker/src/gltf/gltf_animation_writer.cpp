@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <map>
 #include <optional>
 
@@ -22,12 +21,6 @@ std::vector<int> RigNodes(const Rig& rig) {
   if (rig.neck && rig.neck_share > 0.0) nodes.push_back(rig.neck->node);
   return nodes;
 }
-
-struct AnimatedNode {
-  int node;
-  // World rotation wanted at frame i, for the node's forward and up axes.
-  std::function<Eigen::Matrix3d(size_t)> look;
-};
 
 }  // namespace
 
@@ -205,70 +198,38 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   const size_t n = frames.size();
   const Quat body = BodyRotation(rig.body_forward);
 
-  // Each animated node's world look frame per output frame, in the body's terms.
-  std::vector<AnimatedNode> animated;
-  auto head_rotation = [&](size_t i) { return body * frames.head_rotation[i]; };
-  if (rig.neck && rig.neck_share > 0.0) {
-    animated.push_back({rig.neck->node, [&, share = rig.neck_share](size_t i) {
-                          const Quat neck =
-                              body * Quat::Identity().slerp(share, frames.head_rotation[i]);
-                          return LookFrame(neck * Vec3::UnitZ(), neck * Vec3::UnitY());
-                        }});
-  }
-  animated.push_back({rig.head.node, [&](size_t i) {
-                        const Quat q = head_rotation(i);
-                        return LookFrame(q * Vec3::UnitZ(), q * Vec3::UnitY());
-                      }});
-  animated.push_back({rig.left_eye.node, [&](size_t i) {
-                        const Quat q = head_rotation(i) * frames.left_eye_rotation[i];
-                        return LookFrame(q * Vec3::UnitZ(), q * Vec3::UnitY());
-                      }});
-  animated.push_back({rig.right_eye.node, [&](size_t i) {
-                        const Quat q = head_rotation(i) * frames.right_eye_rotation[i];
-                        return LookFrame(q * Vec3::UnitZ(), q * Vec3::UnitY());
-                      }});
-  auto rig_node_of = [&](int node) -> const RigNode* {
-    if (rig.neck && rig.neck->node == node) return &*rig.neck;
-    if (rig.head.node == node) return &rig.head;
-    if (rig.left_eye.node == node) return &rig.left_eye;
-    return &rig.right_eye;
-  };
-
-  // Local rotations: each node's wanted world rotation under its parent's new one.
-  // A parent that is not animated moves with its nearest animated ancestor.
-  std::map<int, std::vector<Quat>> world_rotations;  // ordered by node index: deterministic
-  std::map<int, std::vector<Quat>> local_rotations;
-  for (const AnimatedNode& item : animated) {
-    const GltfNodeInfo& info = character.nodes[size_t(item.node)];
-    const RigNode& rig_node = *rig_node_of(item.node);
-    const Quat rest_to_local = info.rest_rotation.conjugate();
-    const Vec3 forward = rig_node.forward.value_or(rest_to_local * (body * Vec3::UnitZ()));
-    const Vec3 up = rig_node.up.value_or(rest_to_local * (body * Vec3::UnitY()));
-    const Eigen::Matrix3d axes_inverse = LookFrame(forward, up).transpose();
-    // Nearest animated ancestor, and the parent's rest rotation relative to it.
-    int ancestor = info.parent;
-    while (ancestor >= 0 && !world_rotations.contains(ancestor)) {
-      ancestor = character.nodes[size_t(ancestor)].parent;
-    }
-    const Quat parent_rest =
-        info.parent >= 0 ? character.nodes[size_t(info.parent)].rest_rotation : Quat::Identity();
-    std::vector<Quat>& world = world_rotations[item.node];
-    std::vector<Quat>& local = local_rotations[item.node];
-    world.resize(n);
-    local.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      world[i] = Quat(item.look(i) * axes_inverse).normalized();
-      Quat parent_world = parent_rest;
-      if (ancestor >= 0) {
-        const Quat& ancestor_rest = character.nodes[size_t(ancestor)].rest_rotation;
-        parent_world = world_rotations[ancestor][i] * ancestor_rest.conjugate() * parent_rest;
+  // The driven nodes, parents before children as the rig lists them: neck,
+  // head, eyes. A parent that is not driven moves with its nearest driven ancestor.
+  std::vector<std::pair<const RigNode*, RigPart>> parts;
+  if (rig.neck && rig.neck_share > 0.0) parts.push_back({&*rig.neck, RigPart::kNeck});
+  parts.push_back({&rig.head, RigPart::kHead});
+  parts.push_back({&rig.left_eye, RigPart::kLeftEye});
+  parts.push_back({&rig.right_eye, RigPart::kRightEye});
+  std::vector<RetargetJoint> joints;
+  std::vector<int> joint_nodes;
+  for (const auto& [rig_node, part] : parts) {
+    const GltfNodeInfo& info = character.nodes[size_t(rig_node->node)];
+    RetargetJoint joint;
+    joint.part = part;
+    joint.rest_world = info.rest_rotation;
+    if (info.parent >= 0)
+      joint.parent_rest_world = character.nodes[size_t(info.parent)].rest_rotation;
+    joint = WithRestAxes(joint, body);
+    if (rig_node->forward) joint.forward = *rig_node->forward;
+    if (rig_node->up) joint.up = *rig_node->up;
+    for (int ancestor = info.parent; ancestor >= 0 && joint.driven_ancestor < 0;
+         ancestor = character.nodes[size_t(ancestor)].parent) {
+      for (size_t k = 0; k < joint_nodes.size(); ++k) {
+        if (joint_nodes[k] == ancestor) joint.driven_ancestor = static_cast<int>(k);
       }
-      Quat q = (parent_world.conjugate() * world[i]).normalized();
-      // One hemisphere throughout: no sign flips between keys.
-      if (i > 0 ? q.dot(local[i - 1]) < 0.0 : q.w() < 0.0) q.coeffs() = -q.coeffs();
-      local[i] = q;
     }
+    joints.push_back(joint);
+    joint_nodes.push_back(rig_node->node);
   }
+  const std::vector<RetargetedJoint> retargeted =
+      Retarget(joints, body, frames, rig.neck ? rig.neck_share : 0.0);
+  std::map<int, std::vector<Quat>> local_rotations;  // ordered by node index: deterministic
+  for (size_t k = 0; k < joints.size(); ++k) local_rotations[joint_nodes[k]] = retargeted[k].local;
 
   // Channels cannot target a node with a matrix: it becomes translation,
   // rotation and scale (the same transform).

@@ -290,9 +290,10 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     if (!options.character_path.empty()) {
       return Status::Error("--head and --character both describe the character: give one");
     }
-    Result<CharacterHead> head = LoadCharacterHead(options.head_path);
+    Result<HeadFile> head = LoadHeadFile(options.head_path);
     if (!head.ok()) return head.status();
-    spec.character = head.value();
+    spec.character = head.value().head;
+    prepared.head_bones = std::move(head).value().bones;
   }
   if (!options.character_path.empty()) {
     Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path);
@@ -349,7 +350,8 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
   if (OutputExtension(out_path) == ".json") {
-    rendered.bytes = TrackToJson(track, header);
+    rendered.bytes =
+        TrackToJson(track, header, BoneTracks(prepared.head_bones, spec.character, track.frames));
     return rendered;
   }
   const nlohmann::ordered_json provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},

@@ -217,6 +217,25 @@ Status JsonObject::Vector3(const std::string& key, Vec3& out, bool required) con
   return Status::Ok();
 }
 
+Status JsonObject::UnitQuaternion(const std::string& key, Quat& out, bool required) const {
+  const auto it = value_.find(key);
+  if (it == value_.end()) return required ? Error(key, "missing") : Status::Ok();
+  if (!it->is_array() || it->size() != 4) return Error(key, "expected [x, y, z, w]");
+  double q[4];
+  for (size_t i = 0; i < 4; ++i) {
+    const auto& element = (*it)[i];
+    if (!element.is_number() || !std::isfinite(element.get<double>())) {
+      return Error(key, "expected 4 finite numbers [x, y, z, w]");
+    }
+    q[i] = element.get<double>();
+  }
+  const Quat value(q[3], q[0], q[1], q[2]);
+  // Rounding in the writer is renormalised; anything further off is not a rotation.
+  if (std::abs(value.norm() - 1.0) > 1e-3) return Error(key, "is not a unit quaternion");
+  out = value.normalized();
+  return Status::Ok();
+}
+
 Status JsonObject::Object(const std::string& key, const nlohmann::json*& out, bool required) const {
   const auto it = value_.find(key);
   if (it == value_.end()) return required ? Error(key, "missing") : Status::Ok();

@@ -42,6 +42,8 @@ class JsonObject {
   Status Boolean(const std::string& key, bool& out, bool required) const;
   Status String(const std::string& key, std::string& out, bool required) const;
   Status Vector3(const std::string& key, Vec3& out, bool required) const;
+  // [x, y, z, w] within 1e-3 of unit length, returned normalised.
+  Status UnitQuaternion(const std::string& key, Quat& out, bool required) const;
   Status Object(const std::string& key, const nlohmann::json*& out, bool required) const;
   Status Array(const std::string& key, const nlohmann::json*& out, bool required) const;
   // Fails on any field not in `known`.
