@@ -360,7 +360,7 @@ def write_actions(plan, track, viewer_samples=None):
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
-        to_armature = plan.armature.matrix_world.to_quaternion().inverted()
+        to_armature = plan.rest_world.to_quaternion().inverted()  # the armature when the bake began
         oriented = {key: [to_armature @ mathutils.Quaternion(core.orientation_from_track(q))
                           for q in baked[name]["world_rotation"]]
                     for key, name in (("head", plan.bones["head"]), ("left_eye", plan.pivots["left_eye"]),
@@ -465,6 +465,15 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
         target_bone = plan.bones[key]
         return _parent_pose(armature, target_bone) @ _rest_to_pose(bones, target_bone)
 
+    def body_turn():
+        """The body's rotation from its rest pose at the current frame
+        (armature space): the baker aimed from the moved body, and the rig's
+        head and eyes do not always hang from it (Rigify's head follows the torso)."""
+        if plan.base_bone is None:
+            return mathutils.Quaternion()
+        return (armature.pose.bones[plan.base_bone].matrix.to_quaternion() @
+                bones[plan.base_bone].matrix_local.to_quaternion().inverted())
+
     original = scene.frame_current
     try:
         # The head as if it hung from the neck: rotate it from its real parent.
@@ -483,9 +492,10 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
                 if fixed_parent is None:
                     scene.frame_set(frame)
                     parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
+                    wanted = body_turn() @ wanted_head[k]
                 else:
-                    parent = fixed_parent
-                basis = (parent.to_quaternion().inverted() @ wanted_head[k]).normalized()
+                    parent, wanted = fixed_parent, wanted_head[k]
+                basis = (parent.to_quaternion().inverted() @ wanted).normalized()
                 if previous is not None and basis.dot(previous) < 0.0:
                     basis = -basis
                 previous = basis
@@ -534,9 +544,11 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
         for k, frame in enumerate(frames):
             if riding is None:
                 scene.frame_set(frame)
+                world_inverse = armature.matrix_world.inverted()  # the armature may walk
+                turn = body_turn()
                 head_now = armature.pose.bones[head].matrix.to_quaternion()
                 # The head as evaluated, over what the bake asked of it.
-                residual = head_now @ wanted_head[k].inverted()
+                residual = head_now @ (turn @ wanted_head[k]).inverted() @ turn
             else:
                 head_now = mathutils.Matrix.Translation(head_position(k)) @ wanted_head[k].to_matrix().to_4x4()
                 residual = mathutils.Quaternion()

@@ -229,6 +229,26 @@ def main():
     check(blinks > 0 and closed_blinks == blinks, "the lids close in %d of %d blinks" % (closed_blinks, blinks))
     check(worst < 0.15 * travel, "the lids are %.2f mm off the blink curve" % (1000 * worst))
 
+    # The generated rig with its own animation: the chest control twists 20
+    # degrees and the armature walks, so the body is sampled and the targets
+    # placed through the evaluated rig frame by frame (no probed shortcut).
+    chest = rig.pose.bones["chest"]
+    chest.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (80, 20.0), (160, -10.0), (240, 5.0)):
+        chest.rotation_euler = (0.0, math.radians(angle), 0.0)
+        chest.keyframe_insert("rotation_euler", frame=frame)
+    for frame, x in ((1, 0.0), (240, 0.5)):
+        rig.location = (x, 0.0, 0.0)
+        rig.keyframe_insert("location", frame=frame)
+    track = bake(scene, rig, camera, "gaze_rig")
+    worst, checked, turned = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
+    print("animated generated rig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind"
+          % (checked, worst, turned))
+    check(checked > 100, "animated generated rig: too few fixation frames checked: %d" % checked)
+    check(worst < 0.5, "animated generated rig: eyes miss the fixated region by up to %.4f degrees" % worst)
+    check(rig.animation_data.action is not None and rig.animation_data.action.users >= 1,
+          "the rig's own action is gone after the bake")
+
 
 main()
 if FAILURES:
