@@ -7,6 +7,12 @@ add_library(gazebake_core
   src/gaze_math.cpp
   src/head_motion.cpp
   src/model.cpp
+  src/parts/eyes.cpp
+  src/parts/frame_sampler.cpp
+  src/parts/geometry.cpp
+  src/parts/head.cpp
+  src/parts/lids.cpp
+  src/parts/viewer_in_body.cpp
   src/random.cpp
   src/regions.cpp
   src/retarget.cpp
@@ -14,5 +20,5 @@ add_library(gazebake_core
   src/trajectory.cpp
   src/variation.cpp
 )
-target_include_directories(gazebake_core PUBLIC include)
+target_include_directories(gazebake_core PUBLIC include PRIVATE src)
 target_link_libraries(gazebake_core PUBLIC Eigen3::Eigen)

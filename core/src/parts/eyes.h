@@ -1,0 +1,77 @@
+#pragma once
+// The eyes: resting on the attention's target (held there in the world while
+// the head moves: VOR), and saccades between targets by the saccade law.
+#include <cmath>
+#include <vector>
+
+#include "gazebake/fixation_sequence.h"
+#include "gazebake/model.h"
+#include "gazebake/track.h"
+#include "parts/geometry.h"
+#include "parts/viewer_in_body.h"
+
+namespace gazebake::parts {
+
+// The paper's saccade (MODEL.md §5): each reference frame the eyes cover a
+// fixed fraction of what remains, so remaining(t) = remaining(0) * exp(-rate * t),
+// and the saccade ends when what remains is below a threshold.
+class ExponentialSaccade {
+ public:
+  explicit ExponentialSaccade(const SaccadeModel& model)
+      // From (1 - fraction) per reference frame.
+      : rate_(model.reference_rate_hz * -std::log1p(-model.fraction_per_step)),
+        threshold_(DegToRad(model.finish_threshold_deg)) {}
+  // When a saccade that starts at t with `remaining` radians to go ends.
+  double EndTime(double t, double remaining) const {
+    return remaining > threshold_ ? t + std::log(remaining / threshold_) / rate_ : t;
+  }
+  // The fraction of the starting offset left `elapsed` seconds in.
+  double Left(double elapsed) const { return std::exp(-rate_ * elapsed); }
+
+ private:
+  double rate_;
+  double threshold_;
+};
+
+class Eyes {
+ public:
+  Eyes(const Geometry& geometry, const SaccadeModel& saccade, FixationSequence& attention,
+       ViewerInBody& viewer)
+      : geometry_(geometry), saccade_(saccade), attention_(attention), viewer_(viewer) {}
+
+  // Resting on the attention's first target.
+  void Start(double t, const ViewerPose& viewer, const HeadPose& head);
+  // Through t_end with the head at `head`: fixations end and saccades start
+  // and end (each logged), and the gaze is set for t_end.
+  void Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
+               std::vector<GazeEvent>& events);
+  // The fixation or saccade under way at the end of the bake, logged as truncated.
+  void Finish(double t_end, std::vector<GazeEvent>& events) const;
+
+  const FixationTarget& target() const { return target_; }
+  // The point the eyes converge on, for the head at `head`.
+  Vec3 GazePoint(const HeadPose& head) const { return head.cyclopean + direction_ * distance_; }
+
+ private:
+  void StartSaccade(double t, const HeadPose& head);
+  void LogFixation(double t1, bool truncated, std::vector<GazeEvent>& events) const;
+  void LogSaccade(double t1, bool truncated, std::vector<GazeEvent>& events) const;
+
+  const Geometry& geometry_;
+  const ExponentialSaccade saccade_;
+  FixationSequence& attention_;
+  ViewerInBody& viewer_;
+  enum class Phase { kFixation, kSaccade } phase_ = Phase::kFixation;
+  FixationTarget target_;
+  FixationTarget previous_target_;
+  double fixation_start_ = 0.0;
+  double fixation_end_ = 0.0;
+  double saccade_start_ = 0.0;
+  double saccade_end_ = 0.0;
+  Quat saccade_offset_ = Quat::Identity();  // gaze = offset * target direction, shrinking
+  double saccade_distance_offset_ = 0.0;
+  Vec3 direction_ = Vec3::UnitZ();
+  double distance_ = 1.0;
+};
+
+}  // namespace gazebake::parts

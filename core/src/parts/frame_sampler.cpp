@@ -1,0 +1,63 @@
+#include "parts/frame_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gazebake::parts {
+
+FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& settings, Lids& lids,
+                           const ViewerInBody& viewer, TrackFrames& frames)
+    : geometry_(geometry), settings_(settings), lids_(lids), viewer_(viewer), frames_(frames) {
+  frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
+  const size_t capacity = static_cast<size_t>(frame_count_);
+  for (auto* v :
+       {&frames.t, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
+        &frames.head_pitch_deg, &frames.blink, &frames.gaze_face_x, &frames.gaze_face_y}) {
+    v->reserve(capacity);
+  }
+  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {
+    v->reserve(capacity);
+  }
+}
+
+void FrameSampler::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
+  const HeadPose pose = geometry_.PoseFor(head);
+  const Quat to_head = pose.world.conjugate();
+  auto eye_direction = [&](const Vec3& eye) {
+    return ClampToCone((to_head * (gaze_point - eye)).normalized(), geometry_.eye_range());
+  };
+  const YawPitch cyclopean = DirectionYawPitch(eye_direction(pose.cyclopean));
+  TrackFrames& frames = frames_;
+  frames.t.push_back(t);
+  frames.eye_yaw_deg.push_back(RadToDeg(cyclopean.yaw));
+  frames.eye_pitch_deg.push_back(RadToDeg(cyclopean.pitch));
+  frames.head_yaw_deg.push_back(RadToDeg(head.yaw));
+  frames.head_pitch_deg.push_back(RadToDeg(head.pitch));
+  frames.blink.push_back(lids_.ClosureAt(t));
+  const ViewerPose viewer = viewer_.At(t);
+  const Vec3 face_origin = viewer.position + viewer.rotation * geometry_.layout().tracked_to_origin;
+  const Vec3 on_face = viewer.rotation.conjugate() * (gaze_point - face_origin);
+  frames.gaze_face_x.push_back(on_face.x());
+  frames.gaze_face_y.push_back(on_face.y());
+  frames.left_eye_rotation.push_back(
+      YawPitchRotation(DirectionYawPitch(eye_direction(pose.left_eye))));
+  frames.right_eye_rotation.push_back(
+      YawPitchRotation(DirectionYawPitch(eye_direction(pose.right_eye))));
+  frames.head_rotation.push_back(YawPitchRotation(head));
+}
+
+void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_step) {
+  while (next_frame_ < frame_count_) {
+    const double t = settings_.start_s + static_cast<double>(next_frame_) / settings_.fps;
+    if (t > b.t && !final_step) return;
+    // Linear interpolation between internal steps (error bounded by the step; see docs).
+    const double span = b.t - a.t;
+    const double u = span > 0.0 ? std::clamp((t - a.t) / span, 0.0, 1.0) : 1.0;
+    const YawPitch head = {a.head.yaw + u * (b.head.yaw - a.head.yaw),
+                           a.head.pitch + u * (b.head.pitch - a.head.pitch)};
+    EmitFrame(t, head, a.gaze_point + u * (b.gaze_point - a.gaze_point));
+    ++next_frame_;
+  }
+}
+
+}  // namespace gazebake::parts

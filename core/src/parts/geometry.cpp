@@ -1,0 +1,58 @@
+#include "parts/geometry.h"
+
+#include <algorithm>
+
+#include "gazebake/head_motion.h"
+
+namespace gazebake::parts {
+
+HeadPose Geometry::PoseFor(YawPitch head) const {
+  const CharacterHead& character = character_;
+  HeadPose pose;
+  pose.world = character.body_rotation * YawPitchRotation(head);
+  pose.pivot = character.head_pivot;
+  if (character.neck_share > 0.0) {
+    // The neck's part of the head's rotation, as a rotation in the world.
+    const Quat head_in_world = pose.world * character.body_rotation.conjugate();
+    const Quat neck_in_world = Quat::Identity().slerp(character.neck_share, head_in_world);
+    pose.pivot =
+        character.neck_pivot + neck_in_world * (character.head_pivot - character.neck_pivot);
+  }
+  pose.left_eye = pose.pivot + pose.world * character.left_eye_offset;
+  pose.right_eye = pose.pivot + pose.world * character.right_eye_offset;
+  pose.cyclopean = 0.5 * (pose.left_eye + pose.right_eye);
+  return pose;
+}
+
+Vec3 Geometry::FaceCentre(const ViewerPose& viewer) const {
+  return viewer.position +
+         viewer.rotation * (layout_.tracked_to_origin + layout_.Offset(Region::kPN));
+}
+
+Vec3 Geometry::TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
+                           const HeadPose& pose) const {
+  if (target.is_region) {
+    return viewer.position +
+           viewer.rotation * (layout_.tracked_to_origin + layout_.Offset(target.region));
+  }
+  // An eye rotation relative to the head, at the distance of the viewer's face.
+  const double distance = (FaceCentre(viewer) - pose.cyclopean).norm();
+  return pose.cyclopean + pose.world * (YawPitchDirection(target.head_direction) * distance);
+}
+
+AimGoal Geometry::Aim(const Vec3& point, const HeadPose& pose) const {
+  const Vec3 offset = point - pose.cyclopean;
+  AimGoal goal;
+  goal.distance = std::max(offset.norm(), 1e-3);
+  const Vec3 in_head = pose.world.conjugate() * (offset / goal.distance);
+  goal.direction = pose.world * ClampToCone(in_head, eye_range_);
+  return goal;
+}
+
+YawPitch Geometry::HeadGoal(const ViewerPose& viewer) const {
+  const Vec3 in_body =
+      character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
+  return ClampHeadAngles(DirectionYawPitch(in_body), head_model_);
+}
+
+}  // namespace gazebake::parts

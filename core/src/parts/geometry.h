@@ -1,0 +1,55 @@
+#pragma once
+// Where things are at one instant: the character's head posed at given angles,
+// the viewer's face regions, and where the eyes must aim to see a target.
+// Shared by the parts of the simulation; holds no state of its own.
+#include "gazebake/character.h"
+#include "gazebake/face_layout.h"
+#include "gazebake/fixation_sequence.h"
+#include "gazebake/gaze_math.h"
+#include "gazebake/model.h"
+#include "gazebake/trajectory.h"
+
+namespace gazebake::parts {
+
+// The character's head at one instant.
+struct HeadPose {
+  Quat world;  // head frame to world
+  Vec3 pivot;
+  Vec3 left_eye;
+  Vec3 right_eye;
+  Vec3 cyclopean;
+};
+
+// Where the eyes aim: a direction from the cyclopean point and a distance.
+struct AimGoal {
+  Vec3 direction;  // world, limited to the eye range
+  double distance = 1.0;
+};
+
+class Geometry {
+ public:
+  Geometry(const CharacterHead& character, const FaceLayout& layout, const GazeModel& model)
+      : character_(character),
+        layout_(layout),
+        head_model_(model.head),
+        eye_range_(DegToRad(model.eye_range_deg)) {}
+
+  const Cone& eye_range() const { return eye_range_; }
+  const FaceLayout& layout() const { return layout_; }
+
+  HeadPose PoseFor(YawPitch head) const;
+  Vec3 FaceCentre(const ViewerPose& viewer) const;
+  Vec3 TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
+                   const HeadPose& pose) const;
+  AimGoal Aim(const Vec3& point, const HeadPose& pose) const;
+  // The head angles that face the viewer, within the neck's limits.
+  YawPitch HeadGoal(const ViewerPose& viewer) const;
+
+ private:
+  const CharacterHead& character_;
+  const FaceLayout& layout_;
+  const HeadModel& head_model_;
+  const Cone eye_range_;
+};
+
+}  // namespace gazebake::parts

@@ -1,0 +1,33 @@
+#pragma once
+// The viewer as the character's (possibly moving) body sees it: the model
+// runs in the body's rest frame (simulation.h, BodyMotion).
+#include <optional>
+
+#include "gazebake/simulation.h"
+#include "gazebake/trajectory.h"
+
+namespace gazebake::parts {
+
+class ViewerInBody {
+ public:
+  ViewerInBody(const ViewerTrajectory& viewer, const std::optional<BodyMotion>& motion)
+      : viewer_(viewer),
+        cursor_(viewer),
+        motion_spec_(motion),
+        motion_(motion ? std::optional<ViewerTrajectory>(ViewerTrajectory(motion->poses))
+                       : std::nullopt) {}
+
+  // At any time, by binary search.
+  ViewerPose At(double t) const;
+  // For the steps, whose times only increase: by cursors.
+  ViewerPose StepAt(double t);
+
+ private:
+  const ViewerTrajectory& viewer_;
+  TrajectoryCursor cursor_;
+  const std::optional<BodyMotion>& motion_spec_;
+  const std::optional<ViewerTrajectory> motion_;  // the body's, when it moves
+  std::optional<TrajectoryCursor> motion_cursor_;
+};
+
+}  // namespace gazebake::parts
