@@ -23,6 +23,7 @@ add_executable(gazebake_tests
   io_test.cpp
   model_test.cpp
   preview_page_test.cpp
+  parts_test.cpp
   random_test.cpp
   retarget_test.cpp
   rig_names_test.cpp
@@ -33,6 +34,8 @@ add_executable(gazebake_tests
   vrm_runtime_test.cpp
 )
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
+# The simulation's parts are private to core; their unit tests reach them here.
+target_include_directories(gazebake_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(gazebake_tests PRIVATE
   GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAZEBAKE_CLI="$<TARGET_FILE:gazebake>"

@@ -1,0 +1,145 @@
+// The simulation's parts (core/src/parts), each on its own: what it logs and
+// when, against the model's numbers rather than against a replay of the loop.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gazebake/blink.h"
+#include "gazebake/model.h"
+#include "parts/eyes.h"
+#include "parts/geometry.h"
+#include "parts/head.h"
+#include "parts/lids.h"
+#include "parts/viewer_in_body.h"
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+TEST(Lids, ABlinkAskedForWhileRefractoryIsDropped) {
+  BlinkModel model;
+  model.spontaneous = false;
+  parts::Lids lids(model, 1);
+  std::vector<GazeEvent> events;
+  lids.Start(0.0);
+  const double length = BlinkDuration(model);
+  lids.Blink(1.0, BlinkCause::kGazeShift, events);
+  lids.Blink(1.0 + length + model.refractory_s - 0.01, BlinkCause::kGazeShift, events);
+  lids.Blink(1.0 + length + model.refractory_s + 0.01, BlinkCause::kGazeShift, events);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_DOUBLE_EQ(events[0].t1 - events[0].t0, length);
+  EXPECT_EQ(events[1].cause, BlinkCause::kGazeShift);
+  EXPECT_DOUBLE_EQ(lids.ClosureAt(0.5), 0.0);
+  EXPECT_DOUBLE_EQ(lids.ClosureAt(1.0 + model.close_s + 0.5 * model.closed_s), 1.0);
+  EXPECT_DOUBLE_EQ(lids.ClosureAt(1.0 + length + 0.1), 0.0);
+}
+
+TEST(Lids, SpontaneousBlinksKeepTheirIntervalsAndTheRefractoryTime) {
+  const BlinkModel model;
+  parts::Lids lids(model, 7);
+  std::vector<GazeEvent> events;
+  lids.Start(0.0);
+  for (int step = 1; step <= 600; ++step) lids.Advance(step, events);
+  ASSERT_GT(events.size(), 100u);
+  double sum = 0.0;
+  for (size_t i = 1; i < events.size(); ++i) {
+    EXPECT_GE(events[i].t0, events[i - 1].t1 + model.refractory_s - 1e-12);
+    EXPECT_EQ(events[i].cause, BlinkCause::kSpontaneous);
+    sum += events[i].t0 - events[i - 1].t0;
+  }
+  // Log-normal intervals of mean 3.5 s: 170 of them average within 5%.
+  EXPECT_NEAR(sum / double(events.size() - 1), model.interval_mean_s, 0.05 * model.interval_mean_s);
+}
+
+TEST(ExponentialSaccade, EndsWhenWhatRemainsReachesTheThreshold) {
+  const SaccadeModel model;
+  const parts::ExponentialSaccade saccade(model);
+  const double threshold = DegToRad(model.finish_threshold_deg);
+  for (double degrees : {1.0, 5.0, 20.0, 40.0}) {
+    const double remaining = DegToRad(degrees);
+    const double end = saccade.EndTime(2.0, remaining);
+    EXPECT_NEAR(remaining * saccade.Left(end - 2.0), threshold, 1e-12) << degrees;
+    EXPECT_GT(end, 2.0);
+  }
+  EXPECT_EQ(saccade.EndTime(2.0, 0.5 * threshold), 2.0);  // already there
+  // Longer for larger amplitudes, as the paper's law gives.
+  EXPECT_LT(saccade.EndTime(0.0, DegToRad(4.0)), saccade.EndTime(0.0, DegToRad(7.0)));
+}
+
+struct Scene {
+  GazeModel model = PaperModel();
+  CharacterHead character = DefaultCharacterHead();
+  FaceLayout layout = DefaultFaceLayout();
+  parts::Geometry geometry{character, layout, model};
+};
+
+ViewerPose ViewerAtYaw(double degrees) {
+  const double a = DegToRad(degrees);
+  const Vec3 position(1.2 * std::sin(a), 1.65, 1.2 * std::cos(a));
+  // Looking back at the character (the viewer looks along its -Z).
+  return {position, Quat(Eigen::AngleAxisd(a, Vec3::UnitY()))};
+}
+
+TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
+  Scene scene;
+  parts::Head head(scene.geometry, scene.model.head);
+  head.Start(ViewerAtYaw(0.0));
+  EXPECT_NEAR(head.angles().yaw, 0.0, 1e-9);
+  FixationTarget nose;
+  nose.region = Region::kPN;
+  std::vector<GazeEvent> events;
+  EXPECT_FALSE(head.Trigger(0.001, ViewerAtYaw(0.0), nose));
+  head.Move(0.001, 0.001, events);
+  // The viewer steps 60 degrees to the side: beyond the 20-degree eye range.
+  const ViewerPose aside = ViewerAtYaw(60.0);
+  EXPECT_TRUE(head.Trigger(0.002, aside, nose));
+  double t = 0.002;
+  head.Move(t, 0.001, events);
+  while (events.empty() && t < 5.0) {
+    t += 0.001;
+    EXPECT_FALSE(head.Trigger(t, aside, nose));  // one shift at a time
+    head.Move(t, 0.001, events);
+  }
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, EventType::kHeadShift);
+  EXPECT_DOUBLE_EQ(events[0].t0, 0.002);
+  EXPECT_NEAR(RadToDeg(head.angles().yaw), RadToDeg(scene.geometry.HeadGoal(aside).yaw),
+              scene.model.head.settle_deg);
+  EXPECT_GT(RadToDeg(head.angles().yaw), 30.0);
+}
+
+TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {
+  Scene scene;
+  const ViewerTrajectory trajectory(testing::StillViewer(30.0));
+  parts::ViewerInBody viewer(trajectory, std::nullopt);
+  FixationSequence attention(scene.model.sequence, 5);
+  FixationSequence same(scene.model.sequence, 5);
+  parts::Eyes eyes(scene.geometry, scene.model.saccade, attention, viewer);
+  const parts::HeadPose head = scene.geometry.PoseFor({});
+  eyes.Start(0.0, viewer.At(0.0), head);
+  std::vector<GazeEvent> events;
+  for (int k = 1; k <= 20000; ++k) eyes.Advance(k * 0.001, viewer.At(k * 0.001), head, events);
+  std::vector<double> asked;
+  for (int i = 0; i < 200; ++i) asked.push_back(same.Next().duration_s);
+  size_t fixations = 0;
+  for (const GazeEvent& event : events) {
+    if (event.type != EventType::kFixation) continue;
+    ASSERT_LT(fixations, asked.size());
+    EXPECT_NEAR(event.t1 - event.t0, asked[fixations], 1e-9) << "fixation " << fixations;
+    ++fixations;
+  }
+  EXPECT_GT(fixations, 20u);
+  const parts::ExponentialSaccade law(scene.model.saccade);
+  size_t saccades = 0;
+  for (const GazeEvent& event : events) {
+    if (event.type != EventType::kSaccade) continue;
+    // Between regions of a still face, a saccade is a few tens of milliseconds.
+    EXPECT_GT(event.t1 - event.t0, 0.0);
+    EXPECT_LT(event.t1 - event.t0, law.EndTime(0.0, DegToRad(20.0)));
+    ++saccades;
+  }
+  EXPECT_GT(saccades, 10u);
+}
+
+}  // namespace
+}  // namespace gazebake
