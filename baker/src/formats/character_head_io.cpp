@@ -145,6 +145,7 @@ std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const Char
   std::vector<TrackBone> out;
   if (bones.empty()) return out;
   std::vector<RetargetJoint> joints;
+  joints.reserve(bones.size());
   for (const HeadBone& bone : bones) joints.push_back(bone.joint);
   const std::vector<RetargetedJoint> retargeted =
       Retarget(joints, head.body_rotation, frames, head.neck_share);
