@@ -23,6 +23,7 @@ add_library(gazebake_io
   src/jobs/bake_job.cpp
   src/jobs/batch_job.cpp
   src/jobs/fit.cpp
+  src/jobs/track_stats.cpp
   src/pictures/pictures.cpp
   src/pictures/view_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp

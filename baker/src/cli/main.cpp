@@ -19,6 +19,7 @@
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
+#include "gazebake_io/track_stats.h"
 #include "gazebake_io/view_page.h"
 
 namespace {
@@ -342,6 +343,13 @@ int Run(int argc, char** argv) {
   view_command->add_option("--face-layout", view.face_layout_path,
                            "Face-layout file (viewer calibration)");
 
+  std::string stats_track;
+  bool stats_json = false;
+  CLI::App* stats_command = app.add_subcommand(
+      "stats", "Measure a track as an eye-movement scientist would, beside human references");
+  stats_command->add_option("track", stats_track, "Track (.json)")->required();
+  stats_command->add_flag("--json", stats_json, "Print JSON (for scripts)");
+
   std::string model_name;
   CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
   model_command->require_subcommand(1);
@@ -356,7 +364,7 @@ int Run(int argc, char** argv) {
     if (!known) {
       return Fail(std::string("unknown command '") + argv[1] +
                   "' (bake, batch, rerun, merge-manifests, preview, heatmap, view, fit, "
-                  "inspect, model); see gazebake --help");
+                  "stats, inspect, model); see gazebake --help");
     }
   }
   try {
@@ -457,6 +465,14 @@ int Run(int argc, char** argv) {
     const auto status = gazebake::io::RunViewJob(view);
     if (!status.ok()) return Fail(status.message());
     std::printf("wrote %s\n", view.out_path.c_str());
+    return 0;
+  }
+  if (stats_command->parsed()) {
+    const auto track = gazebake::io::LoadTrack(stats_track);
+    if (!track.ok()) return Fail(track.status().message());
+    const gazebake::io::TrackStats stats = gazebake::io::MeasureTrack(track.value());
+    std::cout << (stats_json ? gazebake::io::StatsJson(stats, stats_track)
+                             : gazebake::io::StatsText(stats, track.value(), stats_track));
     return 0;
   }
   if (inspect_command->parsed()) {

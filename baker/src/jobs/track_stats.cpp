@@ -1,0 +1,408 @@
+#include "gazebake_io/track_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace gazebake::io {
+namespace {
+
+// Speeds and microsaccades need frames this dense (a 4-degree saccade lasts
+// about 30 ms: 6 frames at 200 fps).
+constexpr double kDenseFps = 200.0;
+// A gaze shift is the saccade and what the gaze does in this time after it
+// (the head catching up, the eyes riding on it).
+constexpr double kShiftWindowS = 0.4;
+// A blink belongs to a head shift when it starts this close to the shift's start.
+constexpr double kShiftBlinkWindowS = 0.05;
+// Within fixations, a microsaccade is where the gaze speed rises past this,
+// measured on the viewer's face at this distance.
+constexpr double kMicrosaccadeSpeedDegS = 10.0;
+constexpr double kNominalDistanceM = 1.2;
+// A head shift that starts this soon after a saccade started is that gaze
+// shift's head movement (head lags are tens of milliseconds).
+constexpr double kHeadLagWindowS = 0.1;
+
+double Mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / double(values.size());
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Coefficient of variation with the sample standard deviation.
+double Cv(const std::vector<double>& values) {
+  const double mean = Mean(values);
+  double squares = 0.0;
+  for (double v : values) squares += (v - mean) * (v - mean);
+  return std::sqrt(squares / double(values.size() - 1)) / mean;
+}
+
+Quat HeadAt(const TrackFrames& f, size_t i) {
+  return YawPitchRotation({DegToRad(f.head_yaw_deg[i]), DegToRad(f.head_pitch_deg[i])});
+}
+
+// The frame at or before t (the first frame before the track starts).
+size_t FrameAtOrBefore(const TrackFrames& f, double t) {
+  const auto it = std::upper_bound(f.t.begin(), f.t.end(), t);
+  return it == f.t.begin() ? 0 : size_t(it - f.t.begin()) - 1;
+}
+
+// Angles interpolated linearly between frames.
+struct Pose {
+  Vec3 gaze;
+  Quat head;
+};
+Pose PoseAt(const TrackFrames& f, double t) {
+  const size_t i = FrameAtOrBefore(f, t);
+  const size_t j = std::min(i + 1, f.size() - 1);
+  const double span = f.t[j] - f.t[i];
+  const double u = span > 0.0 ? std::clamp((t - f.t[i]) / span, 0.0, 1.0) : 0.0;
+  auto lerp = [&](const std::vector<double>& v) { return DegToRad(v[i] + u * (v[j] - v[i])); };
+  const Quat head = YawPitchRotation({lerp(f.head_yaw_deg), lerp(f.head_pitch_deg)});
+  return {head * YawPitchDirection({lerp(f.eye_yaw_deg), lerp(f.eye_pitch_deg)}), head};
+}
+
+double AngleDeg(const Vec3& a, const Vec3& b) { return RadToDeg(AngleBetween(a, b)); }
+
+std::vector<const GazeEvent*> Complete(const GazeTrack& track, EventType type) {
+  std::vector<const GazeEvent*> out;
+  for (const GazeEvent& e : track.events) {
+    if (e.type == type && !e.truncated && e.t1 > e.t0) out.push_back(&e);
+  }
+  return out;
+}
+
+std::string Number(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+class Measurer {
+ public:
+  explicit Measurer(const LoadedTrack& loaded)
+      : track_(loaded.track),
+        f_(loaded.track.frames),
+        fps_(loaded.header.fps),
+        duration_s_(loaded.header.duration_s),
+        dense_(loaded.header.fps >= kDenseFps) {}
+
+  TrackStats Run() {
+    Saccades();
+    Fixations();
+    HeadCoordination();
+    Blinks();
+    Add("viewer_jump_latency_ms", "reaction to a viewer who jumps (ms)", std::nullopt, 0,
+        "150-250 ms, then a saccade", "needs the viewer's path; not measured from a track");
+    Add("lid_pitch_coupling", "upper lid following eye pitch", std::nullopt, 0,
+        "the upper lid follows eye pitch", "the track has no lid channel");
+    return std::move(stats_);
+  }
+
+ private:
+  void Add(std::string key, std::string label, std::optional<double> value, size_t count,
+           std::string reference, std::string note = "") {
+    stats_.measures.push_back(
+        {std::move(key), std::move(label), value, count, std::move(reference), std::move(note)});
+  }
+  std::string SparseNote() const {
+    return "needs frames at >= 200 fps (this track: " + Number(fps_, 0) +
+           " fps); bake with --fps 500 to measure";
+  }
+
+  void Saccades() {
+    const std::vector<const GazeEvent*> saccades = Complete(track_, EventType::kSaccade);
+    struct Measured {
+      double amplitude_deg, duration_ms;
+      std::optional<double> peak_deg_s, peak_fraction;
+    };
+    std::vector<Measured> measured;
+    for (const GazeEvent* e : saccades) {
+      Measured m{AngleDeg(PoseAt(f_, e->t0).gaze, PoseAt(f_, e->t1).gaze), 1000.0 * (e->t1 - e->t0),
+                 std::nullopt, std::nullopt};
+      if (dense_) {
+        double peak = -1.0, at = 0.0;
+        for (size_t i = FrameAtOrBefore(f_, e->t0); i + 1 < f_.size() && f_.t[i] < e->t1; ++i) {
+          const double speed =
+              AngleDeg(GazeInBody(f_, i), GazeInBody(f_, i + 1)) / (f_.t[i + 1] - f_.t[i]);
+          if (speed > peak) peak = speed, at = 0.5 * (f_.t[i] + f_.t[i + 1]);
+        }
+        if (peak >= 0.0) {
+          m.peak_deg_s = peak;
+          m.peak_fraction = std::clamp((at - e->t0) / (e->t1 - e->t0), 0.0, 1.0);
+        }
+      }
+      measured.push_back(m);
+    }
+    Add("saccades", "saccades (complete)", double(measured.size()), measured.size(), "");
+    for (double centre : {2.0, 4.0, 5.0, 7.0, 10.0, 20.0}) {
+      std::vector<double> durations, peaks;
+      for (const Measured& m : measured) {
+        if (std::fabs(m.amplitude_deg - centre) > 0.2 * centre) continue;
+        durations.push_back(m.duration_ms);
+        if (m.peak_deg_s) peaks.push_back(*m.peak_deg_s);
+      }
+      const std::string at = Number(centre, 0);
+      const double duration_ref = 21.0 + 2.2 * centre;
+      const double peak_ref = 473.0 * (1.0 - std::exp(-centre / 7.8));
+      Add("saccade_duration_ms_at_" + at + "deg", "saccade duration at " + at + " deg (ms)",
+          durations.empty() ? std::nullopt : std::optional<double>(Mean(durations)),
+          durations.size(), Number(duration_ref, 1) + " (21 ms + 2.2 ms/deg)",
+          durations.empty() ? "no saccade within 20% of " + at + " deg" : "");
+      std::string peak_note = !dense_         ? SparseNote()
+                              : peaks.empty() ? "no saccade within 20% of " + at + " deg"
+                                              : "";
+      Add("saccade_peak_speed_deg_s_at_" + at + "deg",
+          "saccade peak speed at " + at + " deg (deg/s)",
+          peaks.empty() ? std::nullopt : std::optional<double>(Mean(peaks)), peaks.size(),
+          Number(peak_ref, 0) + " (473 (1 - exp(-A / 7.8)))", peak_note);
+    }
+    std::vector<double> fractions;
+    for (const Measured& m : measured) {
+      if (m.peak_fraction && m.amplitude_deg >= 2.0) fractions.push_back(*m.peak_fraction);
+    }
+    Add("saccade_peak_time_fraction", "time of peak speed within the saccade (0 onset, 1 end)",
+        fractions.empty() ? std::nullopt : std::optional<double>(Mean(fractions)), fractions.size(),
+        "0.3-0.5 (a skewed bell: peak before the middle)",
+        dense_ ? (fractions.empty() ? "no saccade of 2 deg or more" : "") : SparseNote());
+  }
+
+  void Fixations() {
+    const std::vector<const GazeEvent*> fixations = Complete(track_, EventType::kFixation);
+    std::vector<double> durations;
+    for (const GazeEvent* e : fixations) durations.push_back(e->t1 - e->t0);
+    const size_t n = durations.size();
+    const size_t short_ones =
+        size_t(std::count_if(durations.begin(), durations.end(), [](double d) { return d < 0.1; }));
+    auto value = [&](double v) { return n ? std::optional<double>(v) : std::nullopt; };
+    Add("fixations", "fixations (complete)", double(n), n, "");
+    Add("fixations_under_100ms_share", "share of fixations under 100 ms",
+        value(double(short_ones) / double(std::max<size_t>(n, 1))), n,
+        "rare in conversation (under 0.05)");
+    Add("fixation_mean_s", "fixation duration, mean (s)", value(Mean(durations)), n, "");
+    Add("fixation_median_s", "fixation duration, median (s)", value(n ? Median(durations) : 0.0), n,
+        "");
+    // Movement within fixations: microsaccades (onsets of fast movement) and their size.
+    if (!dense_) {
+      Add("microsaccades_per_s", "microsaccades within fixations (per s)", std::nullopt, 0,
+          "1-2 per s of 0.1-0.5 deg", SparseNote());
+      Add("microsaccade_size_deg", "microsaccade size (deg)", std::nullopt, 0, "0.1-0.5",
+          SparseNote());
+      return;
+    }
+    // On the viewer's face, where the gaze lands (the track's gaze_face_x/y):
+    // smooth pursuit of a moving viewer and the head's turns do not move it;
+    // only the eyes' own jumps off the fixated point do. Angles at the
+    // nominal conversational distance.
+    size_t onsets = 0;
+    double time_s = 0.0;
+    std::vector<double> sizes;
+    auto on_face = [&](size_t i) { return Eigen::Vector2d(f_.gaze_face_x[i], f_.gaze_face_y[i]); };
+    auto degrees = [](double metres) { return RadToDeg(std::atan2(metres, kNominalDistanceM)); };
+    for (const GazeEvent* e : fixations) {
+      const double from = e->t0 + 0.02, to = e->t1 - 0.02;
+      if (to <= from) continue;
+      time_s += to - from;
+      bool moving = false;
+      Eigen::Vector2d start;
+      for (size_t i = FrameAtOrBefore(f_, from); i + 1 < f_.size() && f_.t[i + 1] <= to; ++i) {
+        if (f_.t[i] < from) continue;
+        const double step = degrees((on_face(i + 1) - on_face(i)).norm());
+        const bool fast = step / (f_.t[i + 1] - f_.t[i]) >= kMicrosaccadeSpeedDegS;
+        if (fast && !moving) ++onsets, start = on_face(i);
+        if (!fast && moving) sizes.push_back(degrees((on_face(i) - start).norm()));
+        moving = fast;
+      }
+    }
+    Add("microsaccades_per_s", "microsaccades within fixations (per s)",
+        time_s > 0.0 ? std::optional<double>(double(onsets) / time_s) : std::nullopt, onsets,
+        "1-2 per s of 0.1-0.5 deg", "on the viewer's face, at 1.2 m");
+    Add("microsaccade_size_deg", "microsaccade size (deg)",
+        sizes.empty() ? std::nullopt : std::optional<double>(Mean(sizes)), sizes.size(), "0.1-0.5",
+        sizes.empty() ? "no movement within fixations" : "");
+  }
+
+  void HeadCoordination() {
+    const std::vector<const GazeEvent*> saccades = Complete(track_, EventType::kSaccade);
+    const double end = f_.t.back();
+    // Head share of gaze shifts, by gaze amplitude.
+    const std::pair<double, double> bins[] = {{0, 15}, {15, 25}, {25, 40}, {40, 180}};
+    std::vector<double> shares[4];
+    for (size_t k = 0; k < saccades.size(); ++k) {
+      double until = std::min(saccades[k]->t1 + kShiftWindowS, end);
+      if (k + 1 < saccades.size()) until = std::min(until, saccades[k + 1]->t0);
+      const Pose a = PoseAt(f_, saccades[k]->t0), b = PoseAt(f_, until);
+      const double gaze = AngleDeg(a.gaze, b.gaze);
+      if (gaze < 1.0) continue;
+      const double head = RadToDeg(a.head.angularDistance(b.head));
+      for (size_t bin = 0; bin < 4; ++bin) {
+        if (gaze >= bins[bin].first && gaze < bins[bin].second) shares[bin].push_back(head / gaze);
+      }
+    }
+    const char* references[] = {"about 0 (eyes alone)", "growing past 15-20 deg",
+                                "growing (Freedman & Sparks 1997)", "most of the shift"};
+    for (size_t bin = 0; bin < 4; ++bin) {
+      const std::string range = Number(bins[bin].first, 0) +
+                                (bins[bin].second < 180 ? "-" + Number(bins[bin].second, 0) : "+");
+      Add("head_share_" + range + "deg", "head share of gaze shifts of " + range + " deg",
+          shares[bin].empty() ? std::nullopt : std::optional<double>(Mean(shares[bin])),
+          shares[bin].size(), references[bin],
+          shares[bin].empty() ? "no gaze shift of that size" : "");
+    }
+    // Head start after the eyes: from the latest saccade start to the head shift's start.
+    std::vector<double> lags;
+    for (const GazeEvent* shift : Complete(track_, EventType::kHeadShift)) {
+      const GazeEvent* latest = nullptr;
+      for (const GazeEvent* s : saccades) {
+        if (s->t0 <= shift->t0 + 1e-9 && s->t0 >= shift->t0 - kHeadLagWindowS) latest = s;
+      }
+      if (latest != nullptr) lags.push_back(1000.0 * (shift->t0 - latest->t0));
+    }
+    Add("head_lag_ms", "head start after the eyes (ms)",
+        lags.empty() ? std::nullopt : std::optional<double>(Mean(lags)), lags.size(),
+        "20-50 ms later", lags.empty() ? "no head shift within 100 ms after a saccade" : "");
+    // Head motion between shifts.
+    double squares = 0.0;
+    size_t samples = 0;
+    for (size_t i = 0; i + 1 < f_.size(); ++i) {
+      bool shifting = false;
+      for (const GazeEvent& e : track_.events) {
+        if (e.type == EventType::kHeadShift && f_.t[i + 1] >= e.t0 && f_.t[i] <= e.t1) {
+          shifting = true;
+          break;
+        }
+      }
+      if (shifting) continue;
+      const double speed =
+          RadToDeg(HeadAt(f_, i).angularDistance(HeadAt(f_, i + 1))) / (f_.t[i + 1] - f_.t[i]);
+      squares += speed * speed;
+      ++samples;
+    }
+    Add("head_speed_between_shifts_deg_s", "head speed between shifts, RMS (deg/s)",
+        samples ? std::optional<double>(std::sqrt(squares / double(samples))) : std::nullopt,
+        samples, "small continuous motion (above 0)");
+  }
+
+  void Blinks() {
+    const std::vector<const GazeEvent*> blinks = Complete(track_, EventType::kBlink);
+    const size_t n = blinks.size();
+    std::vector<double> durations, starts;
+    size_t complete = 0;
+    for (const GazeEvent* e : blinks) {
+      durations.push_back(1000.0 * (e->t1 - e->t0));
+      double closure = 0.0;
+      for (size_t i = FrameAtOrBefore(f_, e->t0); i < f_.size() && f_.t[i] <= e->t1; ++i) {
+        closure = std::max(closure, f_.blink[i]);
+      }
+      complete += closure >= 0.99;
+    }
+    for (const GazeEvent& e : track_.events) {
+      if (e.type == EventType::kBlink) starts.push_back(e.t0);
+    }
+    std::vector<double> intervals;
+    for (size_t i = 1; i < starts.size(); ++i) intervals.push_back(starts[i] - starts[i - 1]);
+    auto when = [](bool ok, double v) { return ok ? std::optional<double>(v) : std::nullopt; };
+    Add("blinks_per_min", "blink rate (per minute)",
+        when(duration_s_ > 0.0, 60.0 * double(n) / duration_s_), n,
+        "17 at rest, 26 in conversation (Bentivoglio et al. 1997)");
+    Add("blink_duration_mean_ms", "blink duration, mean (ms)", when(n > 0, Mean(durations)), n,
+        "variable length");
+    Add("blink_duration_cv", "blink duration, coefficient of variation",
+        when(n > 1, n > 1 ? Cv(durations) : 0.0), n, "above 0 (variable length)");
+    Add("blink_complete_share", "share of blinks that close the lids fully (in the frames)",
+        when(n > 0, double(complete) / double(std::max<size_t>(n, 1))), n,
+        "below 1 (some incomplete)",
+        fps_ < 60.0 ? "from the frames: at low frame rates a frame may miss the closed phase" : "");
+    Add("blink_interval_cv", "blink interval, coefficient of variation",
+        when(intervals.size() > 1, intervals.size() > 1 ? Cv(intervals) : 0.0), intervals.size(),
+        "more irregular than log-normal 3.5 +- 1.0 s (0.29)");
+    // Gaze-evoked blinks: the share of head shifts that bring one, by the shift's size.
+    const std::pair<double, double> bins[] = {{0, 20}, {20, 33}, {33, 180}};
+    size_t with[3] = {0, 0, 0}, of[3] = {0, 0, 0};
+    for (const GazeEvent* shift : Complete(track_, EventType::kHeadShift)) {
+      const double size =
+          RadToDeg(PoseAt(f_, shift->t0).head.angularDistance(PoseAt(f_, shift->t1).head));
+      bool blinked = false;
+      for (const GazeEvent& e : track_.events) {
+        blinked |= e.type == EventType::kBlink && std::fabs(e.t0 - shift->t0) <= kShiftBlinkWindowS;
+      }
+      for (size_t bin = 0; bin < 3; ++bin) {
+        if (size >= bins[bin].first && size < bins[bin].second) ++of[bin], with[bin] += blinked;
+      }
+    }
+    const char* references[] = {"low for small shifts", "rising with size",
+                                "about 0.97 above 33 deg (Evinger et al. 1994)"};
+    for (size_t bin = 0; bin < 3; ++bin) {
+      const std::string range = Number(bins[bin].first, 0) +
+                                (bins[bin].second < 180 ? "-" + Number(bins[bin].second, 0) : "+");
+      Add("head_shift_blink_share_" + range + "deg",
+          "share of head shifts of " + range + " deg with a blink",
+          when(of[bin] > 0, double(with[bin]) / double(std::max<size_t>(of[bin], 1))), of[bin],
+          references[bin], of[bin] ? "" : "no head shift of that size");
+    }
+  }
+
+  const GazeTrack& track_;
+  const TrackFrames& f_;
+  const double fps_;
+  const double duration_s_;
+  const bool dense_;
+  TrackStats stats_;
+};
+
+}  // namespace
+
+Vec3 GazeInBody(const TrackFrames& frames, size_t i) {
+  return HeadAt(frames, i) *
+         YawPitchDirection({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
+}
+
+TrackStats MeasureTrack(const LoadedTrack& track) {
+  if (track.track.frames.size() == 0) return {};
+  return Measurer(track).Run();
+}
+
+std::string StatsText(const TrackStats& stats, const LoadedTrack& track, const std::string& path) {
+  std::string out = path + ": " + Number(track.header.duration_s, 3) + " s at " +
+                    Number(track.header.fps, 0) + " fps, model " + track.header.model_name +
+                    ", seed " + std::to_string(track.header.seed) + "\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%-58s %10s %6s  %s\n", "measure", "value", "n", "reference");
+  out += line;
+  for (const StatsMeasure& m : stats.measures) {
+    const std::string value = m.value ? Number(*m.value, 3) : "-";
+    std::snprintf(line, sizeof line, "%-58s %10s %6zu  %s\n", m.label.c_str(), value.c_str(),
+                  m.count, m.reference.c_str());
+    out += line;
+    if (!m.note.empty()) out += "    (" + m.note + ")\n";
+  }
+  return out;
+}
+
+std::string StatsJson(const TrackStats& stats, const std::string& path) {
+  nlohmann::ordered_json doc;
+  doc["format"] = "gazebake-stats";
+  doc["version"] = 1;
+  doc["track"] = path;
+  doc["measures"] = nlohmann::ordered_json::array();
+  for (const StatsMeasure& m : stats.measures) {
+    nlohmann::ordered_json item;
+    item["key"] = m.key;
+    item["label"] = m.label;
+    item["value"] = m.value ? nlohmann::ordered_json(*m.value) : nlohmann::ordered_json(nullptr);
+    item["count"] = m.count;
+    item["reference"] = m.reference;
+    if (!m.note.empty()) item["note"] = m.note;
+    doc["measures"].push_back(item);
+  }
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace gazebake::io

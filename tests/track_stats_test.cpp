@@ -1,0 +1,146 @@
+// `gazebake stats`: each measure on a track built by hand, where the answer is
+// known, and the command on a real bake.
+#include "gazebake_io/track_stats.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace gazebake {
+namespace {
+
+using io::StatsMeasure;
+
+const StatsMeasure& Find(const io::TrackStats& stats, const std::string& key) {
+  for (const StatsMeasure& m : stats.measures) {
+    if (m.key == key) return m;
+  }
+  throw std::runtime_error("no measure " + key);
+}
+
+GazeEvent Event(EventType type, double t0, double t1) {
+  GazeEvent e;
+  e.type = type;
+  e.t0 = t0;
+  e.t1 = t1;
+  return e;
+}
+
+// One second at `fps`: fixations of 50, 150 and 250 ms; a 10-degree saccade
+// over 40 ms and a 5-degree one back over 30 ms, both at constant speed; a head
+// shift 20 ms after the first saccade starts; a full blink and a half one.
+io::LoadedTrack HandMadeTrack(double fps) {
+  io::LoadedTrack loaded;
+  loaded.header.fps = fps;
+  loaded.header.duration_s = 1.0;
+  GazeTrack& track = loaded.track;
+  track.events = {Event(EventType::kFixation, 0.0, 0.05),  Event(EventType::kSaccade, 0.05, 0.09),
+                  Event(EventType::kHeadShift, 0.07, 0.2), Event(EventType::kFixation, 0.09, 0.24),
+                  Event(EventType::kSaccade, 0.24, 0.27),  Event(EventType::kFixation, 0.27, 0.52),
+                  Event(EventType::kBlink, 0.3, 0.5),      Event(EventType::kBlink, 0.6, 0.8)};
+  TrackFrames& f = track.frames;
+  const int n = int(fps) + 1;
+  for (int k = 0; k < n; ++k) {
+    const double t = k / fps;
+    double yaw = 0.0;
+    if (t > 0.05) yaw = std::min(10.0, 250.0 * (t - 0.05));
+    if (t > 0.24) yaw = std::max(5.0, 10.0 - (5.0 / 0.03) * (t - 0.24));
+    f.t.push_back(t);
+    f.eye_yaw_deg.push_back(yaw);
+    f.eye_pitch_deg.push_back(0.0);
+    f.head_yaw_deg.push_back(0.0);
+    f.head_pitch_deg.push_back(0.0);
+    double blink = 0.0;
+    if (t >= 0.3 && t <= 0.5) blink = 1.0;
+    if (t >= 0.6 && t <= 0.8) blink = 0.5;
+    f.blink.push_back(blink);
+    f.gaze_face_x.push_back(0.0);
+    f.gaze_face_y.push_back(0.0);
+  }
+  return loaded;
+}
+
+TEST(TrackStats, MeasuresWhatAHandMadeTrackHolds) {
+  const io::TrackStats stats = io::MeasureTrack(HandMadeTrack(1000.0));
+  EXPECT_EQ(Find(stats, "saccades").value, 2.0);
+  const StatsMeasure& duration10 = Find(stats, "saccade_duration_ms_at_10deg");
+  ASSERT_TRUE(duration10.value);
+  EXPECT_NEAR(*duration10.value, 40.0, 1e-9);
+  EXPECT_EQ(duration10.count, 1u);
+  const StatsMeasure& peak10 = Find(stats, "saccade_peak_speed_deg_s_at_10deg");
+  ASSERT_TRUE(peak10.value);
+  EXPECT_NEAR(*peak10.value, 250.0, 1.0);
+  ASSERT_TRUE(Find(stats, "saccade_peak_speed_deg_s_at_5deg").value);
+  EXPECT_NEAR(*Find(stats, "saccade_peak_speed_deg_s_at_5deg").value, 5.0 / 0.03, 1.0);
+  EXPECT_NEAR(*Find(stats, "saccade_duration_ms_at_5deg").value, 30.0, 1e-9);
+  EXPECT_FALSE(Find(stats, "saccade_duration_ms_at_20deg").value);
+  EXPECT_NEAR(*Find(stats, "fixations_under_100ms_share").value, 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(*Find(stats, "fixation_mean_s").value, 0.15, 1e-12);
+  EXPECT_NEAR(*Find(stats, "fixation_median_s").value, 0.15, 1e-12);
+  EXPECT_NEAR(*Find(stats, "head_lag_ms").value, 20.0, 1e-9);
+  EXPECT_NEAR(*Find(stats, "blinks_per_min").value, 120.0, 1e-9);
+  EXPECT_NEAR(*Find(stats, "blink_duration_mean_ms").value, 200.0, 1e-9);
+  EXPECT_NEAR(*Find(stats, "blink_duration_cv").value, 0.0, 1e-12);
+  EXPECT_NEAR(*Find(stats, "blink_complete_share").value, 0.5, 1e-12);
+  EXPECT_FALSE(Find(stats, "blink_interval_cv").value);  // one interval has no spread
+  EXPECT_EQ(*Find(stats, "microsaccades_per_s").value, 0.0);
+  EXPECT_FALSE(Find(stats, "lid_pitch_coupling").value);
+}
+
+TEST(TrackStats, SpeedsNeedDenseFramesAndSaySo) {
+  const io::TrackStats stats = io::MeasureTrack(HandMadeTrack(30.0));
+  const StatsMeasure& peak = Find(stats, "saccade_peak_speed_deg_s_at_10deg");
+  EXPECT_FALSE(peak.value);
+  EXPECT_NE(peak.note.find("200 fps"), std::string::npos) << peak.note;
+  EXPECT_FALSE(Find(stats, "microsaccades_per_s").value);
+  // Durations come from the events, whatever the frame rate.
+  EXPECT_NEAR(*Find(stats, "saccade_duration_ms_at_10deg").value, 40.0, 1e-9);
+}
+
+TEST(TrackStats, CommandMeasuresABakeAndPrintsJson) {
+  testing::TempDir dir;
+  const std::string track = dir.Path("t.json");
+  ASSERT_EQ(testing::RunCli({"bake", "--viewer", testing::SourcePath("examples/walkaround.json"),
+                             "--seed", "7", "--fps", "500", "--duration", "20", "--out", track})
+                .exit_code,
+            0);
+  const auto text = testing::RunCli({"stats", track});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("saccade peak speed at 4 deg"), std::string::npos);
+  const auto json = testing::RunCli({"stats", track, "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json doc = nlohmann::json::parse(json.out);
+  EXPECT_EQ(doc["format"], "gazebake-stats");
+  const nlohmann::json baked = nlohmann::json::parse(testing::ReadFile(track));
+  size_t blinks = 0, fixations = 0;
+  for (const auto& e : baked["events"]) {
+    if (e.value("truncated", false)) continue;
+    blinks += e["type"] == "blink";
+    fixations += e["type"] == "fixation";
+  }
+  for (const auto& m : doc["measures"]) {
+    if (m["key"] == "blinks_per_min") {
+      EXPECT_EQ(m["count"], blinks);
+    }
+    if (m["key"] == "fixations") {
+      EXPECT_EQ(m["value"], double(fixations));
+    }
+    if (m["key"] == "saccade_peak_time_fraction") {
+      EXPECT_LT(m["value"].get<double>(), 0.15);  // the paper's saccades peak at onset
+    }
+  }
+}
+
+TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {
+  testing::TempDir dir;
+  dir.Write("bad.json", R"({"format":"gazebake-track","version":1})");
+  const auto result = testing::RunCli({"stats", dir.Path("bad.json")});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("bad.json"), std::string::npos) << result.err;
+  EXPECT_TRUE(result.out.empty());
+}
+
+}  // namespace
+}  // namespace gazebake
