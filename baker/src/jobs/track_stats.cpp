@@ -177,6 +177,7 @@ class Measurer {
   void Fixations() {
     const std::vector<const GazeEvent*> fixations = Complete(track_, EventType::kFixation);
     std::vector<double> durations;
+    durations.reserve(fixations.size());
     for (const GazeEvent* e : fixations) durations.push_back(e->t1 - e->t0);
     const size_t n = durations.size();
     const size_t short_ones =
