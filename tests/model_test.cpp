@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <variant>
+
+#include "gazebake_io/model_io.h"
 
 namespace gazebake {
 namespace {
@@ -78,6 +81,65 @@ TEST(ValidateModel, RejectsBadParametersNamingTheField) {
   model = RandomModel();
   model.sequence.random_range_deg = 30;
   EXPECT_NE(ValidateModel(model).message().find("sequence.range_deg"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+GazeModel MainSequencePaper() {
+  GazeModel model = PaperModel();
+  model.name = "paper-main-sequence";
+  MainSequenceSaccadeLaw law;
+  law.peak_time_fraction = 0.35;
+  model.saccade = law;
+  return model;
+}
+
+TEST(SaccadeLaws, AMainSequenceModelFileReadsBackAsWritten) {
+  const GazeModel model = MainSequencePaper();
+  const std::string text = io::ModelToJson(model);
+  EXPECT_NE(text.find("\"law\": \"main_sequence\""), std::string::npos);
+  Result<GazeModel> read = io::ParseModelJson(text, "m.json");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ASSERT_TRUE(std::holds_alternative<MainSequenceSaccadeLaw>(read.value().saccade));
+  EXPECT_EQ(std::get<MainSequenceSaccadeLaw>(read.value().saccade).peak_time_fraction, 0.35);
+  EXPECT_EQ(io::ModelToJson(read.value()), text);
+  // The paper's law is written as version-1 files always had it, without "law".
+  EXPECT_EQ(io::ModelToJson(PaperModel()).find("\"law\""), std::string::npos);
+}
+
+TEST(SaccadeLaws, EachLawChecksItsOwnFields) {
+  GazeModel model = MainSequencePaper();
+  std::get<MainSequenceSaccadeLaw>(model.saccade).peak_time_fraction = 1.2;
+  Status status = ValidateModel(model);
+  EXPECT_NE(status.message().find("saccade.peak_time_fraction"), std::string::npos)
+      << status.message();
+  model = MainSequencePaper();
+  std::get<MainSequenceSaccadeLaw>(model.saccade).peak_speed_max_deg_s = 50.0;
+  status = ValidateModel(model);
+  EXPECT_NE(status.message().find("peak speed is not above the mean speed"), std::string::npos)
+      << status.message();
+  const std::string unknown = [] {
+    std::string text = io::ModelToJson(MainSequencePaper());
+    const std::string law = "\"main_sequence\"";
+    return text.replace(text.find(law), law.size(), "\"ballistic\"");
+  }();
+  Result<GazeModel> read = io::ParseModelJson(unknown, "m.json");
+  ASSERT_FALSE(read.ok());
+  EXPECT_NE(read.status().message().find("m.json: saccade.law"), std::string::npos)
+      << read.status().message();
+  const std::string foreign = [] {
+    std::string text = io::ModelToJson(PaperModel());
+    const std::string field = "\"fraction_per_step\"";
+    return text.replace(text.find(field), field.size(), "\"peak_time_fraction\"");
+  }();
+  read = io::ParseModelJson(foreign, "m.json");
+  ASSERT_FALSE(read.ok());
+  EXPECT_NE(read.status().message().find("saccade.peak_time_fraction"), std::string::npos)
+      << read.status().message();
 }
 
 }  // namespace

@@ -52,18 +52,47 @@ TEST(Lids, SpontaneousBlinksKeepTheirIntervalsAndTheRefractoryTime) {
 }
 
 TEST(ExponentialSaccade, EndsWhenWhatRemainsReachesTheThreshold) {
-  const SaccadeModel model;
-  const parts::ExponentialSaccade saccade(model);
+  const ExponentialSaccadeLaw model;
+  parts::ExponentialSaccade saccade(model);
   const double threshold = DegToRad(model.finish_threshold_deg);
   for (double degrees : {1.0, 5.0, 20.0, 40.0}) {
     const double remaining = DegToRad(degrees);
-    const double end = saccade.EndTime(2.0, remaining);
+    const double end = saccade.Start(2.0, remaining);
     EXPECT_NEAR(remaining * saccade.Left(end - 2.0), threshold, 1e-12) << degrees;
     EXPECT_GT(end, 2.0);
   }
-  EXPECT_EQ(saccade.EndTime(2.0, 0.5 * threshold), 2.0);  // already there
+  EXPECT_EQ(saccade.Start(2.0, 0.5 * threshold), 2.0);  // already there
   // Longer for larger amplitudes, as the paper's law gives.
-  EXPECT_LT(saccade.EndTime(0.0, DegToRad(4.0)), saccade.EndTime(0.0, DegToRad(7.0)));
+  EXPECT_LT(saccade.Start(0.0, DegToRad(4.0)), saccade.Start(0.0, DegToRad(7.0)));
+}
+
+TEST(MainSequenceSaccade, DurationPeakSpeedAndPeakTimeFollowTheLaw) {
+  const MainSequenceSaccadeLaw law;
+  parts::MainSequenceSaccade saccade(law);
+  double worst_peak_error = 0.0, worst_at = 0.0;
+  for (double degrees : {0.5, 2.0, 5.0, 10.0, 20.0, 40.0}) {
+    const double end = saccade.Start(1.0, DegToRad(degrees));
+    const double duration = law.duration_base_s + law.duration_per_deg_s * degrees;
+    EXPECT_NEAR(end - 1.0, duration, 1e-12) << degrees;
+    EXPECT_EQ(saccade.Left(0.0), 1.0);
+    EXPECT_EQ(saccade.Left(duration), 0.0);
+    // The speed, by differences at 0.1% of the duration.
+    const double dt = duration / 1000.0;
+    double peak = 0.0, peak_at = 0.0, previous = 1.0;
+    for (int k = 1; k <= 1000; ++k) {
+      const double left = saccade.Left(k * dt);
+      EXPECT_LE(left, previous + 1e-15) << "moves back at " << degrees << " deg";
+      const double speed = degrees * (previous - left) / dt;
+      if (speed > peak) peak = speed, peak_at = (k - 0.5) / 1000.0;
+      previous = left;
+    }
+    const double wanted =
+        law.peak_speed_max_deg_s * (1.0 - std::exp(-degrees / law.peak_speed_scale_deg));
+    const double error = std::fabs(peak / wanted - 1.0);
+    if (error > worst_peak_error) worst_peak_error = error, worst_at = degrees;
+    EXPECT_NEAR(peak_at, law.peak_time_fraction, 0.01) << degrees;
+  }
+  EXPECT_LT(worst_peak_error, 0.01) << "worst at " << worst_at << " deg";
 }
 
 struct Scene {
@@ -129,13 +158,13 @@ TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {
     ++fixations;
   }
   EXPECT_GT(fixations, 20u);
-  const parts::ExponentialSaccade law(scene.model.saccade);
+  parts::ExponentialSaccade law(std::get<ExponentialSaccadeLaw>(scene.model.saccade));
   size_t saccades = 0;
   for (const GazeEvent& event : events) {
     if (event.type != EventType::kSaccade) continue;
     // Between regions of a still face, a saccade is a few tens of milliseconds.
     EXPECT_GT(event.t1 - event.t0, 0.0);
-    EXPECT_LT(event.t1 - event.t0, law.EndTime(0.0, DegToRad(20.0)));
+    EXPECT_LT(event.t1 - event.t0, law.Start(0.0, DegToRad(20.0)));
     ++saccades;
   }
   EXPECT_GT(saccades, 10u);

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gazebake/model.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -131,6 +132,33 @@ TEST(TrackStats, CommandMeasuresABakeAndPrintsJson) {
       EXPECT_LT(m["value"].get<double>(), 0.15);  // the paper's saccades peak at onset
     }
   }
+}
+
+// The main-sequence law, baked and measured: durations and peak speeds on the
+// main sequence (within 10%), peaking before the middle; the paper's law is not.
+TEST(TrackStats, MainSequenceSaccadesMeasureOnTheMainSequence) {
+  GazeModel model = PaperModel();
+  model.saccade = MainSequenceSaccadeLaw{};
+  io::LoadedTrack loaded;
+  loaded.header.fps = 1000.0;
+  loaded.header.duration_s = 60.0;
+  loaded.track = testing::Bake(model, testing::StillViewer(60.0), 11, 60.0, 1000.0);
+  const io::TrackStats stats = io::MeasureTrack(loaded);
+  for (const char* at : {"2", "5"}) {
+    const double amplitude = std::stod(at);
+    const StatsMeasure& duration = Find(stats, std::string("saccade_duration_ms_at_") + at + "deg");
+    const StatsMeasure& peak =
+        Find(stats, std::string("saccade_peak_speed_deg_s_at_") + at + "deg");
+    ASSERT_TRUE(duration.value && peak.value) << at;
+    EXPECT_GT(duration.count, 20u) << at;
+    EXPECT_NEAR(*duration.value / (21.0 + 2.2 * amplitude), 1.0, 0.1) << at;
+    EXPECT_NEAR(*peak.value / (473.0 * (1.0 - std::exp(-amplitude / 7.8))), 1.0, 0.1) << at;
+  }
+  EXPECT_NEAR(*Find(stats, "saccade_peak_time_fraction").value, 0.4, 0.05);
+  loaded.track = testing::Bake(PaperModel(), testing::StillViewer(60.0), 11, 60.0, 1000.0);
+  const io::TrackStats paper = io::MeasureTrack(loaded);
+  EXPECT_GT(*Find(paper, "saccade_peak_speed_deg_s_at_5deg").value, 1.5 * 224.0);
+  EXPECT_LT(*Find(paper, "saccade_peak_time_fraction").value, 0.15);
 }
 
 TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {

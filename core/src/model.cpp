@@ -97,23 +97,55 @@ Status ValidateSequence(const SequenceModel& sequence) {
   return Status::Error("sequence.type: unknown");
 }
 
+Status ValidateSaccadeLaw(const ExponentialSaccadeLaw& law) {
+  if (Status s = CheckRange("saccade.fraction_per_step", law.fraction_per_step, 1e-6, 1.0 - 1e-9);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("saccade.reference_rate_hz", law.reference_rate_hz, 1.0, 10000.0);
+      !s.ok()) {
+    return s;
+  }
+  return CheckRange("saccade.finish_threshold_deg", law.finish_threshold_deg, 1e-4, 10.0);
+}
+
+Status ValidateSaccadeLaw(const MainSequenceSaccadeLaw& law) {
+  if (Status s = CheckRange("saccade.duration_base_s", law.duration_base_s, 0.001, 0.5); !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.duration_per_deg_s", law.duration_per_deg_s, 0.0, 0.05);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.peak_speed_max_deg_s", law.peak_speed_max_deg_s, 1.0, 5000.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.peak_speed_scale_deg", law.peak_speed_scale_deg, 0.01, 180.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.peak_time_fraction", law.peak_time_fraction, 0.05, 0.95);
+      !s.ok())
+    return s;
+  // A bell peaks above its mean speed: at every amplitude the peak speed must
+  // exceed amplitude / duration, or no profile has that duration and peak.
+  for (int k = 1; k <= 1800; ++k) {
+    const double amplitude = 0.1 * k;
+    const double duration = law.duration_base_s + law.duration_per_deg_s * amplitude;
+    const double peak =
+        law.peak_speed_max_deg_s * -std::expm1(-amplitude / law.peak_speed_scale_deg);
+    if (peak * duration < 1.01 * amplitude) {
+      return Status::Error("saccade: at " + std::to_string(amplitude) +
+                           " deg the peak speed is not above the mean speed (amplitude / "
+                           "duration); raise peak_speed_max_deg_s or the durations");
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ValidateModel(const GazeModel& model) {
   if (model.name.empty()) return Status::Error("name: must not be empty");
   if (Status s = ValidateSequence(model.sequence); !s.ok()) return s;
-  const SaccadeModel& saccade = model.saccade;
-  if (Status s =
-          CheckRange("saccade.fraction_per_step", saccade.fraction_per_step, 1e-6, 1.0 - 1e-9);
-      !s.ok()) {
-    return s;
-  }
-  if (Status s = CheckRange("saccade.reference_rate_hz", saccade.reference_rate_hz, 1.0, 10000.0);
-      !s.ok()) {
-    return s;
-  }
-  if (Status s =
-          CheckRange("saccade.finish_threshold_deg", saccade.finish_threshold_deg, 1e-4, 10.0);
+  if (Status s = std::visit([](const auto& law) { return ValidateSaccadeLaw(law); }, model.saccade);
       !s.ok()) {
     return s;
   }

@@ -186,6 +186,66 @@ Status ParseSection(const JsonObject& root, const std::string& key,
   return Status::Ok();
 }
 
+// The saccade section: "law" names the law (absent: "exponential", the
+// paper's, which is written without it so version-1 files keep their bytes).
+Status ParseSaccade(const JsonObject& root, SaccadeLaw& out) {
+  const json* section = nullptr;
+  if (Status s = root.Object("saccade", section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), "saccade");
+  std::string law = "exponential";
+  if (Status s = object.String("law", law, false); !s.ok()) return s;
+  auto numbers = [&](std::initializer_list<NumberField> fields) {
+    std::set<std::string> known = {"law"};
+    for (const NumberField& field : fields) known.insert(field.key);
+    if (Status s = object.OnlyFields(known); !s.ok()) return s;
+    for (const NumberField& field : fields) {
+      if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+    }
+    return Status::Ok();
+  };
+  if (law == "exponential") {
+    ExponentialSaccadeLaw exponential;
+    if (Status s = numbers({{"fraction_per_step", &exponential.fraction_per_step},
+                            {"reference_rate_hz", &exponential.reference_rate_hz},
+                            {"finish_threshold_deg", &exponential.finish_threshold_deg}});
+        !s.ok()) {
+      return s;
+    }
+    out = exponential;
+    return Status::Ok();
+  }
+  if (law == "main_sequence") {
+    MainSequenceSaccadeLaw main_sequence;
+    if (Status s = numbers({{"duration_base_s", &main_sequence.duration_base_s},
+                            {"duration_per_deg_s", &main_sequence.duration_per_deg_s},
+                            {"peak_speed_max_deg_s", &main_sequence.peak_speed_max_deg_s},
+                            {"peak_speed_scale_deg", &main_sequence.peak_speed_scale_deg},
+                            {"peak_time_fraction", &main_sequence.peak_time_fraction}});
+        !s.ok()) {
+      return s;
+    }
+    out = main_sequence;
+    return Status::Ok();
+  }
+  return object.Error("law", "expected \"exponential\" or \"main_sequence\", got \"" + law + "\"");
+}
+
+ordered_json SaccadeJson(const ExponentialSaccadeLaw& law) {
+  return {{"fraction_per_step", law.fraction_per_step},
+          {"reference_rate_hz", law.reference_rate_hz},
+          {"finish_threshold_deg", law.finish_threshold_deg}};
+}
+
+ordered_json SaccadeJson(const MainSequenceSaccadeLaw& law) {
+  return {{"law", "main_sequence"},
+          {"duration_base_s", law.duration_base_s},
+          {"duration_per_deg_s", law.duration_per_deg_s},
+          {"peak_speed_max_deg_s", law.peak_speed_max_deg_s},
+          {"peak_speed_scale_deg", law.peak_speed_scale_deg},
+          {"peak_time_fraction", law.peak_time_fraction}};
+}
+
 std::string HeadModeName(HeadMode mode) {
   return mode == HeadMode::kAlwaysTrackFace ? "always_track_face" : "when_target_leaves_eye_range";
 }
@@ -220,15 +280,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (model.sequence.kind == SequenceKind::kRandomRotation)
     model.head.mode = HeadMode::kAlwaysTrackFace;
 
-  SaccadeModel& saccade = model.saccade;
-  if (Status s = ParseSection(root, "saccade",
-                              {{"fraction_per_step", &saccade.fraction_per_step},
-                               {"reference_rate_hz", &saccade.reference_rate_hz},
-                               {"finish_threshold_deg", &saccade.finish_threshold_deg}},
-                              {});
-      !s.ok()) {
-    return s;
-  }
+  if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
     return s;
   }
@@ -330,9 +382,7 @@ std::string ModelToJson(const GazeModel& model) {
       break;
   }
   document["sequence"] = sequence;
-  document["saccade"] = {{"fraction_per_step", model.saccade.fraction_per_step},
-                         {"reference_rate_hz", model.saccade.reference_rate_hz},
-                         {"finish_threshold_deg", model.saccade.finish_threshold_deg}};
+  document["saccade"] = std::visit([](const auto& law) { return SaccadeJson(law); }, model.saccade);
   document["eyes"] = {{"range_deg", model.eye_range_deg}};
   const HeadModel& head = model.head;
   document["head"] = {{"mode", HeadModeName(head.mode)},

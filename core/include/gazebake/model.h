@@ -2,6 +2,7 @@
 // A gaze model as data (MODEL.md §3-§8). Presets build one; model files load one.
 #include <array>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "gazebake/regions.h"
@@ -52,12 +53,29 @@ struct SequenceModel {
   double random_interval_max_s = 3.0;
 };
 
-// Saccades in continuous time: remaining(t) = remaining(0) * (1 - fraction)^(t * rate).
-struct SaccadeModel {
+// The paper's saccades, in continuous time:
+// remaining(t) = remaining(0) * (1 - fraction)^(t * rate), ending below a threshold.
+struct ExponentialSaccadeLaw {
   double fraction_per_step = 0.8;
   double reference_rate_hz = 90.0;
   double finish_threshold_deg = 0.1;
 };
+
+// Main-sequence saccades: an amplitude A (degrees) takes
+// duration_base_s + duration_per_deg_s * A, peaks at
+// peak_speed_max_deg_s * (1 - exp(-A / peak_speed_scale_deg)), with a
+// skewed bell speed profile peaking at peak_time_fraction of the duration
+// (docs/model.md, "Saccade laws").
+struct MainSequenceSaccadeLaw {
+  double duration_base_s = 0.021;
+  double duration_per_deg_s = 0.0022;
+  double peak_speed_max_deg_s = 473.0;
+  double peak_speed_scale_deg = 7.8;
+  double peak_time_fraction = 0.4;
+};
+
+// How a saccade moves the eyes; each law validates its own fields.
+using SaccadeLaw = std::variant<ExponentialSaccadeLaw, MainSequenceSaccadeLaw>;
 
 enum class HeadMode {
   kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye
@@ -93,7 +111,7 @@ struct GazeModel {
   std::string name = "paper";
   std::string description;
   SequenceModel sequence;
-  SaccadeModel saccade;
+  SaccadeLaw saccade;
   double eye_range_deg = 20.0;
   HeadModel head;
   BlinkModel blinks;

@@ -1,6 +1,72 @@
 #include "parts/eyes.h"
 
+#include <algorithm>
+#include <type_traits>
+
 namespace gazebake::parts {
+
+namespace {
+
+// log of the beta density's peak, for exponents a = n f and b = n (1 - f).
+double LogPeakOfBeta(double n, double f) {
+  const double a = n * f, b = n * (1.0 - f);
+  const double log_peak_density =
+      (a > 0.0 ? a * std::log(f) : 0.0) + (b > 0.0 ? b * std::log(1.0 - f) : 0.0);
+  return log_peak_density -
+         (std::lgamma(a + 1.0) + std::lgamma(b + 1.0) - std::lgamma(a + b + 2.0));
+}
+
+}  // namespace
+
+double MainSequenceSaccade::Start(double t, double remaining) {
+  const double amplitude_deg = RadToDeg(remaining);
+  duration_ = law_.duration_base_s + law_.duration_per_deg_s * amplitude_deg;
+  const double peak_deg_s =
+      law_.peak_speed_max_deg_s * -std::expm1(-amplitude_deg / law_.peak_speed_scale_deg);
+  // The profile's peak over its mean speed; above 1 (ValidateModel checks it).
+  const double ratio = std::max(1.0, peak_deg_s * duration_ / std::max(amplitude_deg, 1e-12));
+  const double f = law_.peak_time_fraction;
+  double low = 0.0, high = 400.0;
+  for (int i = 0; i < 100; ++i) {  // the peak grows with n: bisection
+    const double mid = 0.5 * (low + high);
+    (LogPeakOfBeta(mid, f) < std::log(ratio) ? low : high) = mid;
+  }
+  const double n = 0.5 * (low + high);
+  const double a = n * f, b = n * (1.0 - f);
+  // The integral of the density by the trapezoid rule on a fine table, normalised.
+  position_.assign(kTableIntervals + 1, 0.0);
+  auto density = [&](double u) { return std::pow(u, a) * std::pow(1.0 - u, b); };
+  double previous = density(0.0);
+  for (int k = 1; k <= kTableIntervals; ++k) {
+    const double current = density(double(k) / kTableIntervals);
+    position_[size_t(k)] = position_[size_t(k - 1)] + 0.5 * (previous + current);
+    previous = current;
+  }
+  const double total = position_.back();
+  for (double& p : position_) p /= total;
+  return t + duration_;
+}
+
+double MainSequenceSaccade::Left(double elapsed) const {
+  if (duration_ <= 0.0 || elapsed >= duration_) return 0.0;
+  if (elapsed <= 0.0) return 1.0;
+  const double x = elapsed / duration_ * kTableIntervals;
+  const size_t k = std::min(size_t(x), size_t(kTableIntervals - 1));
+  const double u = x - double(k);
+  return 1.0 - (position_[k] + u * (position_[k + 1] - position_[k]));
+}
+
+SaccadeMotion::SaccadeMotion(const SaccadeLaw& law)
+    : motion_(std::visit(
+          [](const auto& l) -> std::variant<ExponentialSaccade, MainSequenceSaccade> {
+            using Law = std::decay_t<decltype(l)>;
+            if constexpr (std::is_same_v<Law, ExponentialSaccadeLaw>) {
+              return ExponentialSaccade(l);
+            } else {
+              return MainSequenceSaccade(l);
+            }
+          },
+          law)) {}
 
 void Eyes::Start(double t, const ViewerPose& viewer, const HeadPose& head) {
   target_ = attention_.Next();
@@ -21,7 +87,7 @@ void Eyes::StartSaccade(double t, const HeadPose& head) {
   saccade_start_ = t;
   saccade_offset_ = Quat::FromTwoVectors(goal.direction, direction_);
   saccade_distance_offset_ = distance_ - goal.distance;
-  saccade_end_ = saccade_.EndTime(t, AngleBetween(goal.direction, direction_));
+  saccade_end_ = saccade_.Start(t, AngleBetween(goal.direction, direction_));
   phase_ = Phase::kSaccade;
 }
 

@@ -2,6 +2,7 @@
 // The eyes: resting on the attention's target (held there in the world while
 // the head moves: VOR), and saccades between targets by the saccade law.
 #include <cmath>
+#include <variant>
 #include <vector>
 
 #include "gazebake/fixation_sequence.h"
@@ -17,12 +18,12 @@ namespace gazebake::parts {
 // and the saccade ends when what remains is below a threshold.
 class ExponentialSaccade {
  public:
-  explicit ExponentialSaccade(const SaccadeModel& model)
+  explicit ExponentialSaccade(const ExponentialSaccadeLaw& law)
       // From (1 - fraction) per reference frame.
-      : rate_(model.reference_rate_hz * -std::log1p(-model.fraction_per_step)),
-        threshold_(DegToRad(model.finish_threshold_deg)) {}
-  // When a saccade that starts at t with `remaining` radians to go ends.
-  double EndTime(double t, double remaining) const {
+      : rate_(law.reference_rate_hz * -std::log1p(-law.fraction_per_step)),
+        threshold_(DegToRad(law.finish_threshold_deg)) {}
+  // Starts a saccade at t with `remaining` radians to go: when it ends.
+  double Start(double t, double remaining) {
     return remaining > threshold_ ? t + std::log(remaining / threshold_) / rate_ : t;
   }
   // The fraction of the starting offset left `elapsed` seconds in.
@@ -33,9 +34,45 @@ class ExponentialSaccade {
   double threshold_;
 };
 
+// A main-sequence saccade (MainSequenceSaccadeLaw): its duration and peak
+// speed from the amplitude, and a speed profile shaped as a beta density
+// t^a (1 - t)^b over the normalised time, peaking at the law's fraction, with
+// a + b chosen so that the peak is the main sequence's. Its position is that
+// density's integral, tabulated when the saccade starts.
+class MainSequenceSaccade {
+ public:
+  explicit MainSequenceSaccade(const MainSequenceSaccadeLaw& law) : law_(law) {}
+  double Start(double t, double remaining);
+  double Left(double elapsed) const;
+
+  // For tests: the profile of the saccade under way.
+  double duration() const { return duration_; }
+
+ private:
+  static constexpr int kTableIntervals = 512;
+  const MainSequenceSaccadeLaw& law_;
+  double duration_ = 0.0;
+  std::vector<double> position_;  // covered fraction at k / kTableIntervals of the duration
+};
+
+// The saccade law a model names, as one type for the eyes.
+class SaccadeMotion {
+ public:
+  explicit SaccadeMotion(const SaccadeLaw& law);
+  double Start(double t, double remaining) {
+    return std::visit([&](auto& motion) { return motion.Start(t, remaining); }, motion_);
+  }
+  double Left(double elapsed) const {
+    return std::visit([&](const auto& motion) { return motion.Left(elapsed); }, motion_);
+  }
+
+ private:
+  std::variant<ExponentialSaccade, MainSequenceSaccade> motion_;
+};
+
 class Eyes {
  public:
-  Eyes(const Geometry& geometry, const SaccadeModel& saccade, FixationSequence& attention,
+  Eyes(const Geometry& geometry, const SaccadeLaw& saccade, FixationSequence& attention,
        ViewerInBody& viewer)
       : geometry_(geometry), saccade_(saccade), attention_(attention), viewer_(viewer) {}
 
@@ -58,7 +95,7 @@ class Eyes {
   void LogSaccade(double t1, bool truncated, std::vector<GazeEvent>& events) const;
 
   const Geometry& geometry_;
-  const ExponentialSaccade saccade_;
+  SaccadeMotion saccade_;
   FixationSequence& attention_;
   ViewerInBody& viewer_;
   enum class Phase { kFixation, kSaccade } phase_ = Phase::kFixation;
