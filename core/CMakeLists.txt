@@ -8,6 +8,7 @@ add_library(gazebake_core
   src/head_motion.cpp
   src/model.cpp
   src/parts/eyes.cpp
+  src/parts/fixational.cpp
   src/parts/frame_sampler.cpp
   src/parts/geometry.cpp
   src/parts/head.cpp

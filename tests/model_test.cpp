@@ -111,6 +111,28 @@ TEST(SaccadeLaws, AMainSequenceModelFileReadsBackAsWritten) {
   EXPECT_EQ(io::ModelToJson(PaperModel()).find("\"law\""), std::string::npos);
 }
 
+TEST(FixationalLaws, MicrosaccadesReadBackAndStillEyesAreWrittenAsBefore) {
+  GazeModel model = PaperModel();
+  MicrosaccadeFixation micro;
+  micro.rate_hz = 2.0;
+  model.fixational = micro;
+  const std::string text = io::ModelToJson(model);
+  Result<GazeModel> read = io::ParseModelJson(text, "m.json");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ASSERT_TRUE(std::holds_alternative<MicrosaccadeFixation>(read.value().fixational));
+  EXPECT_EQ(std::get<MicrosaccadeFixation>(read.value().fixational).rate_hz, 2.0);
+  EXPECT_EQ(io::ModelToJson(read.value()), text);
+  EXPECT_EQ(io::ModelToJson(PaperModel()).find("fixational"), std::string::npos);
+  std::get<MicrosaccadeFixation>(model.fixational).refractory_s = 0.5;  // 2/s cannot fit
+  EXPECT_NE(ValidateModel(model).message().find("fixational.refractory_s"), std::string::npos);
+  std::string unknown = text;
+  unknown.replace(unknown.find("\"microsaccades\""), 15, "\"tremor\"");
+  read = io::ParseModelJson(unknown, "m.json");
+  ASSERT_FALSE(read.ok());
+  EXPECT_NE(read.status().message().find("m.json: fixational.law"), std::string::npos)
+      << read.status().message();
+}
+
 TEST(SaccadeLaws, EachLawChecksItsOwnFields) {
   GazeModel model = MainSequencePaper();
   std::get<MainSequenceSaccadeLaw>(model.saccade).peak_time_fraction = 1.2;

@@ -95,6 +95,34 @@ TEST(MainSequenceSaccade, DurationPeakSpeedAndPeakTimeFollowTheLaw) {
   EXPECT_LT(worst_peak_error, 0.01) << "worst at " << worst_at << " deg";
 }
 
+TEST(Microsaccades, JumpAtTheirRateWithinTheirSizeAndKeepTheGazeNearTheTarget) {
+  const MicrosaccadeFixation law;
+  parts::Microsaccades micro(law, 3);
+  micro.StartFixation(10.0);
+  size_t jumps = 0;
+  double worst_offset = 0.0, size_sum = 0.0;
+  Eigen::Vector2d previous = micro.OffsetAt(10.0), jump_start = previous;
+  bool jumping = false;
+  const double dt = 0.001;
+  for (int k = 1; k <= 120000; ++k) {  // a two-minute fixation
+    const Eigen::Vector2d offset = micro.OffsetAt(10.0 + k * dt);
+    worst_offset = std::max(worst_offset, offset.norm());
+    const bool fast = (offset - previous).norm() / dt > 5.0;  // drift is 0.1 deg/s
+    if (fast && !jumping) ++jumps, jump_start = previous;
+    if (!fast && jumping) size_sum += (previous - jump_start).norm();
+    jumping = fast;
+    previous = offset;
+  }
+  EXPECT_NEAR(double(jumps) / 120.0, law.rate_hz, 0.15 * law.rate_hz);
+  EXPECT_LE(worst_offset, law.max_offset_deg + 1e-12);
+  const double mean_size = size_sum / double(jumps);
+  EXPECT_GT(mean_size, 0.8 * law.size_min_deg);
+  EXPECT_LT(mean_size, law.size_max_deg);
+  // A new fixation starts on the target.
+  micro.StartFixation(200.0);
+  EXPECT_EQ(micro.OffsetAt(200.0).norm(), 0.0);
+}
+
 struct Scene {
   GazeModel model = PaperModel();
   CharacterHead character = DefaultCharacterHead();
@@ -143,7 +171,7 @@ TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {
   parts::ViewerInBody viewer(trajectory, std::nullopt);
   FixationSequence attention(scene.model.sequence, 5);
   FixationSequence same(scene.model.sequence, 5);
-  parts::Eyes eyes(scene.geometry, scene.model.saccade, attention, viewer);
+  parts::Eyes eyes(scene.geometry, scene.model, 5, attention, viewer);
   const parts::HeadPose head = scene.geometry.PoseFor({});
   eyes.Start(0.0, viewer.At(0.0), head);
   std::vector<GazeEvent> events;

@@ -161,6 +161,44 @@ TEST(TrackStats, MainSequenceSaccadesMeasureOnTheMainSequence) {
   EXPECT_LT(*Find(paper, "saccade_peak_time_fraction").value, 0.15);
 }
 
+// Microsaccades, baked into the `simple` cycle's 0.4-s fixations and measured
+// on the face: present, of their size, and the gaze stays on the region; the
+// paper's eyes hold still.
+TEST(TrackStats, MicrosaccadesMoveTheGazeWithinTheRegion) {
+  GazeModel model = SimpleModel();
+  model.fixational = MicrosaccadeFixation{};
+  io::LoadedTrack loaded;
+  loaded.header.fps = 1000.0;
+  loaded.header.duration_s = 60.0;
+  loaded.track = testing::Bake(model, testing::StillViewer(60.0), 5, 60.0, 1000.0);
+  const io::TrackStats stats = io::MeasureTrack(loaded);
+  const StatsMeasure& rate = Find(stats, "microsaccades_per_s");
+  ASSERT_TRUE(rate.value);
+  EXPECT_GT(*rate.value, 0.5);
+  EXPECT_LT(*rate.value, 2.0);
+  const StatsMeasure& size = Find(stats, "microsaccade_size_deg");
+  ASSERT_TRUE(size.value);
+  EXPECT_GT(*size.value, 0.08);
+  EXPECT_LT(*size.value, 0.5);
+  // Within 0.5 degrees of the region's centre at the viewer's 1.2 m: 10.5 mm.
+  const TrackFrames& f = loaded.track.frames;
+  double worst_mm = 0.0;
+  for (const GazeEvent& e : loaded.track.events) {
+    if (e.type != EventType::kFixation || e.truncated) continue;
+    const size_t first = size_t(std::ceil((e.t0 + 0.001) * 1000.0));
+    const size_t last = size_t(std::floor(e.t1 * 1000.0));
+    for (size_t i = first; i <= last && i < f.size(); ++i) {
+      const double dx = f.gaze_face_x[i] - f.gaze_face_x[first];
+      const double dy = f.gaze_face_y[i] - f.gaze_face_y[first];
+      worst_mm = std::max(worst_mm, 1000.0 * std::hypot(dx, dy));
+    }
+  }
+  EXPECT_LT(worst_mm, 2.0 * 10.5);  // both ends of the offset's range
+  EXPECT_GT(worst_mm, 1.0);
+  loaded.track = testing::Bake(SimpleModel(), testing::StillViewer(60.0), 5, 60.0, 1000.0);
+  EXPECT_EQ(*Find(io::MeasureTrack(loaded), "microsaccades_per_s").value, 0.0);
+}
+
 TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {
   testing::TempDir dir;
   dir.Write("bad.json", R"({"format":"gazebake-track","version":1})");

@@ -97,6 +97,25 @@ Status ValidateSequence(const SequenceModel& sequence) {
   return Status::Error("sequence.type: unknown");
 }
 
+Status ValidateFixational(const StillFixation&) { return Status::Ok(); }
+
+Status ValidateFixational(const MicrosaccadeFixation& law) {
+  if (Status s = CheckRange("fixational.rate_hz", law.rate_hz, 0.01, 10.0); !s.ok()) return s;
+  if (Status s = CheckRange("fixational.refractory_s", law.refractory_s, 0.0, 2.0); !s.ok())
+    return s;
+  if (law.refractory_s * law.rate_hz >= 0.9) {
+    return Status::Error(
+        "fixational.refractory_s: leaves no room for rate_hz microsaccades a second");
+  }
+  if (Status s = CheckRange("fixational.size_min_deg", law.size_min_deg, 0.01, 2.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("fixational.size_max_deg", law.size_max_deg, law.size_min_deg, 2.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("fixational.drift_deg_s", law.drift_deg_s, 0.0, 5.0); !s.ok()) return s;
+  return CheckRange("fixational.max_offset_deg", law.max_offset_deg, law.size_min_deg, 5.0);
+}
+
 Status ValidateSaccadeLaw(const ExponentialSaccadeLaw& law) {
   if (Status s = CheckRange("saccade.fraction_per_step", law.fraction_per_step, 1e-6, 1.0 - 1e-9);
       !s.ok()) {
@@ -146,6 +165,11 @@ Status ValidateModel(const GazeModel& model) {
   if (model.name.empty()) return Status::Error("name: must not be empty");
   if (Status s = ValidateSequence(model.sequence); !s.ok()) return s;
   if (Status s = std::visit([](const auto& law) { return ValidateSaccadeLaw(law); }, model.saccade);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s =
+          std::visit([](const auto& law) { return ValidateFixational(law); }, model.fixational);
       !s.ok()) {
     return s;
   }

@@ -37,7 +37,7 @@ class Simulator {
         attention_(spec.model.sequence, spec.settings.seed),
         lids_(spec.model.blinks, spec.settings.seed),
         head_(geometry_, spec.model.head),
-        eyes_(geometry_, spec.model.saccade, attention_, viewer_),
+        eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
         frames_(geometry_, spec.settings, lids_, viewer_, track_.frames) {}
 
   GazeTrack Run();

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "gazebake_io/file_io.h"
@@ -231,6 +232,50 @@ Status ParseSaccade(const JsonObject& root, SaccadeLaw& out) {
   return object.Error("law", "expected \"exponential\" or \"main_sequence\", got \"" + law + "\"");
 }
 
+// The fixational section: absent or "still" for the paper's still eyes
+// (written without the section), or "microsaccades".
+Status ParseFixational(const JsonObject& root, FixationalMotion& out) {
+  const json* section = nullptr;
+  if (Status s = root.Object("fixational", section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), "fixational");
+  std::string law;
+  if (Status s = object.String("law", law, true); !s.ok()) return s;
+  if (law == "still") {
+    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
+    out = StillFixation{};
+    return Status::Ok();
+  }
+  if (law != "microsaccades") {
+    return object.Error("law", "expected \"still\" or \"microsaccades\", got \"" + law + "\"");
+  }
+  MicrosaccadeFixation micro;
+  const NumberField fields[] = {
+      {"rate_hz", &micro.rate_hz},           {"refractory_s", &micro.refractory_s},
+      {"size_min_deg", &micro.size_min_deg}, {"size_max_deg", &micro.size_max_deg},
+      {"drift_deg_s", &micro.drift_deg_s},   {"max_offset_deg", &micro.max_offset_deg}};
+  std::set<std::string> known = {"law"};
+  for (const NumberField& field : fields) known.insert(field.key);
+  if (Status s = object.OnlyFields(known); !s.ok()) return s;
+  for (const NumberField& field : fields) {
+    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+  }
+  out = micro;
+  return Status::Ok();
+}
+
+std::optional<ordered_json> FixationalJson(const StillFixation&) { return std::nullopt; }
+
+std::optional<ordered_json> FixationalJson(const MicrosaccadeFixation& law) {
+  return ordered_json{{"law", "microsaccades"},
+                      {"rate_hz", law.rate_hz},
+                      {"refractory_s", law.refractory_s},
+                      {"size_min_deg", law.size_min_deg},
+                      {"size_max_deg", law.size_max_deg},
+                      {"drift_deg_s", law.drift_deg_s},
+                      {"max_offset_deg", law.max_offset_deg}};
+}
+
 ordered_json SaccadeJson(const ExponentialSaccadeLaw& law) {
   return {{"fraction_per_step", law.fraction_per_step},
           {"reference_rate_hz", law.reference_rate_hz},
@@ -259,7 +304,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
-                                  "eyes", "head", "blinks"});
+                                  "fixational", "eyes", "head", "blinks"});
       !s.ok()) {
     return s;
   }
@@ -281,6 +326,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
     model.head.mode = HeadMode::kAlwaysTrackFace;
 
   if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
+  if (Status s = ParseFixational(root, model.fixational); !s.ok()) return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
     return s;
   }
@@ -383,6 +429,10 @@ std::string ModelToJson(const GazeModel& model) {
   }
   document["sequence"] = sequence;
   document["saccade"] = std::visit([](const auto& law) { return SaccadeJson(law); }, model.saccade);
+  if (const std::optional<ordered_json> fixational =
+          std::visit([](const auto& law) { return FixationalJson(law); }, model.fixational)) {
+    document["fixational"] = *fixational;
+  }
   document["eyes"] = {{"range_deg", model.eye_range_deg}};
   const HeadModel& head = model.head;
   document["head"] = {{"mode", HeadModeName(head.mode)},

@@ -77,6 +77,23 @@ struct MainSequenceSaccadeLaw {
 // How a saccade moves the eyes; each law validates its own fields.
 using SaccadeLaw = std::variant<ExponentialSaccadeLaw, MainSequenceSaccadeLaw>;
 
+// Movement within a fixation. The paper's eyes hold the target exactly.
+struct StillFixation {};
+
+// Microsaccades and drift (docs/model.md, "Movement within fixations"): the
+// gaze drifts slowly off the target and small saccades, at random times, jump
+// back toward it, so it stays within max_offset_deg.
+struct MicrosaccadeFixation {
+  double rate_hz = 1.5;        // microsaccades per second, on average
+  double refractory_s = 0.15;  // at least this between two
+  double size_min_deg = 0.1;   // each jump's size, uniform
+  double size_max_deg = 0.5;
+  double drift_deg_s = 0.1;     // the drift's speed between jumps
+  double max_offset_deg = 0.5;  // the gaze stays this close to the target
+};
+
+using FixationalMotion = std::variant<StillFixation, MicrosaccadeFixation>;
+
 enum class HeadMode {
   kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye
                               // range
@@ -112,6 +129,7 @@ struct GazeModel {
   std::string description;
   SequenceModel sequence;
   SaccadeLaw saccade;
+  FixationalMotion fixational;
   double eye_range_deg = 20.0;
   HeadModel head;
   BlinkModel blinks;

@@ -16,6 +16,7 @@ enum class RandomStream : uint64_t {
   kRandomTarget = 4,  // the comparison model "random": jump targets and intervals
   kVariation = 5,     // batch variants' model variation
   kBootstrap = 6,     // gazebake fit's bootstrap resamples
+  kFixational = 7,    // microsaccades and drift within fixations
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

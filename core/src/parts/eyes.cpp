@@ -76,6 +76,7 @@ void Eyes::Start(double t, const ViewerPose& viewer, const HeadPose& head) {
   phase_ = Phase::kFixation;
   fixation_start_ = t;
   fixation_end_ = t + target_.duration_s;
+  fixational_.StartFixation(t);
 }
 
 void Eyes::StartSaccade(double t, const HeadPose& head) {
@@ -107,6 +108,7 @@ void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
     phase_ = Phase::kFixation;
     fixation_start_ = saccade_end_;
     fixation_end_ = saccade_end_ + target_.duration_s;
+    fixational_.StartFixation(saccade_end_);
   }
   // The gaze at t_end: on the target while resting (it stays on the target in the
   // world while the head moves: VOR), or offset from it by the shrinking saccade offset.
@@ -114,6 +116,13 @@ void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
   if (phase_ == Phase::kFixation) {
     direction_ = goal.direction;
     distance_ = goal.distance;
+    if (const std::optional<Eigen::Vector2d> offset = fixational_.OffsetAt(t_end)) {
+      // Off the target by the offset, in the head's yaw and pitch.
+      YawPitch in_head = DirectionYawPitch(head.world.conjugate() * goal.direction);
+      in_head.yaw += DegToRad(offset->x());
+      in_head.pitch += DegToRad(offset->y());
+      direction_ = head.world * ClampToCone(YawPitchDirection(in_head), geometry_.eye_range());
+    }
     return;
   }
   const double left = saccade_.Left(t_end - saccade_start_);

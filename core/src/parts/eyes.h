@@ -8,6 +8,7 @@
 #include "gazebake/fixation_sequence.h"
 #include "gazebake/model.h"
 #include "gazebake/track.h"
+#include "parts/fixational.h"
 #include "parts/geometry.h"
 #include "parts/viewer_in_body.h"
 
@@ -72,9 +73,13 @@ class SaccadeMotion {
 
 class Eyes {
  public:
-  Eyes(const Geometry& geometry, const SaccadeLaw& saccade, FixationSequence& attention,
+  Eyes(const Geometry& geometry, const GazeModel& model, uint64_t seed, FixationSequence& attention,
        ViewerInBody& viewer)
-      : geometry_(geometry), saccade_(saccade), attention_(attention), viewer_(viewer) {}
+      : geometry_(geometry),
+        saccade_(model.saccade),
+        fixational_(model.fixational, seed),
+        attention_(attention),
+        viewer_(viewer) {}
 
   // Resting on the attention's first target.
   void Start(double t, const ViewerPose& viewer, const HeadPose& head);
@@ -96,6 +101,7 @@ class Eyes {
 
   const Geometry& geometry_;
   SaccadeMotion saccade_;
+  FixationalMotionPart fixational_;
   FixationSequence& attention_;
   ViewerInBody& viewer_;
   enum class Phase { kFixation, kSaccade } phase_ = Phase::kFixation;
