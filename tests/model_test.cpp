@@ -133,6 +133,22 @@ TEST(FixationalLaws, MicrosaccadesReadBackAndStillEyesAreWrittenAsBefore) {
       << read.status().message();
 }
 
+TEST(BlinkVariationLaws, VariableBlinksReadBackAndFixedOnesAreWrittenAsBefore) {
+  GazeModel model = PaperModel();
+  VariableBlinks variable;
+  variable.incomplete_share = 0.3;
+  model.blink_variation = variable;
+  const std::string text = io::ModelToJson(model);
+  Result<GazeModel> read = io::ParseModelJson(text, "m.json");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ASSERT_TRUE(std::holds_alternative<VariableBlinks>(read.value().blink_variation));
+  EXPECT_EQ(std::get<VariableBlinks>(read.value().blink_variation).incomplete_share, 0.3);
+  EXPECT_EQ(io::ModelToJson(read.value()), text);
+  EXPECT_EQ(io::ModelToJson(PaperModel()).find("blink_variation"), std::string::npos);
+  std::get<VariableBlinks>(model.blink_variation).length_cv = -0.1;
+  EXPECT_NE(ValidateModel(model).message().find("blink_variation.length_cv"), std::string::npos);
+}
+
 TEST(SaccadeLaws, EachLawChecksItsOwnFields) {
   GazeModel model = MainSequencePaper();
   std::get<MainSequenceSaccadeLaw>(model.saccade).peak_time_fraction = 1.2;

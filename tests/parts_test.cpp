@@ -2,6 +2,7 @@
 // when, against the model's numbers rather than against a replay of the loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gazebake/blink.h"
@@ -19,7 +20,7 @@ namespace {
 TEST(Lids, ABlinkAskedForWhileRefractoryIsDropped) {
   BlinkModel model;
   model.spontaneous = false;
-  parts::Lids lids(model, 1);
+  parts::Lids lids(model, FixedBlinks{}, 1);
   std::vector<GazeEvent> events;
   lids.Start(0.0);
   const double length = BlinkDuration(model);
@@ -36,7 +37,7 @@ TEST(Lids, ABlinkAskedForWhileRefractoryIsDropped) {
 
 TEST(Lids, SpontaneousBlinksKeepTheirIntervalsAndTheRefractoryTime) {
   const BlinkModel model;
-  parts::Lids lids(model, 7);
+  parts::Lids lids(model, FixedBlinks{}, 7);
   std::vector<GazeEvent> events;
   lids.Start(0.0);
   for (int step = 1; step <= 600; ++step) lids.Advance(step, events);
@@ -49,6 +50,50 @@ TEST(Lids, SpontaneousBlinksKeepTheirIntervalsAndTheRefractoryTime) {
   }
   // Log-normal intervals of mean 3.5 s: 170 of them average within 5%.
   EXPECT_NEAR(sum / double(events.size() - 1), model.interval_mean_s, 0.05 * model.interval_mean_s);
+}
+
+TEST(Lids, VariableBlinksVaryInLengthAndDepthAndGazeShiftsBlinkByTheirSize) {
+  BlinkModel model;
+  const VariableBlinks variation;
+  parts::Lids lids(model, variation, 9);
+  std::vector<GazeEvent> events;
+  lids.Start(0.0);
+  for (int step = 1; step <= 7200; ++step) lids.Advance(step, events);  // two hours
+  ASSERT_GT(events.size(), 1500u);
+  std::vector<double> scales;
+  size_t incomplete = 0;
+  for (const GazeEvent& e : events) {
+    scales.push_back(e.length_scale);
+    EXPECT_NEAR(e.t1 - e.t0, BlinkDuration(model) * e.length_scale, 1e-12);
+    if (e.closure < 1.0) {
+      ++incomplete;
+      EXPECT_GE(e.closure, variation.incomplete_closure_min);
+      EXPECT_LE(e.closure, 0.95);
+    }
+  }
+  double mean = 0.0, squares = 0.0;
+  for (double v : scales) mean += v / double(scales.size());
+  for (double v : scales) squares += (v - mean) * (v - mean) / double(scales.size() - 1);
+  EXPECT_NEAR(mean, 1.0, 0.03);
+  EXPECT_NEAR(std::sqrt(squares) / mean, variation.length_cv, 0.03);
+  EXPECT_NEAR(double(incomplete) / double(events.size()), variation.incomplete_share, 0.03);
+  // A blink's closed phase reaches its own closure.
+  const auto partial = std::find_if(events.begin(), events.end(),
+                                    [](const GazeEvent& e) { return e.closure < 1.0; });
+  ASSERT_NE(partial, events.end());
+  const double closed =
+      partial->t0 + (model.close_s + 0.5 * model.closed_s) * partial->length_scale;
+  EXPECT_NEAR(lids.ClosureAt(closed), partial->closure, 1e-12);
+  // Gaze shifts: a blink about 96% of the time at 33 deg, 8% at 10 deg.
+  BlinkModel no_spontaneous;
+  no_spontaneous.spontaneous = false;
+  for (const auto& [degrees, expected] : {std::pair{33.0, 0.963}, std::pair{10.0, 0.076}}) {
+    parts::Lids shifts(no_spontaneous, variation, 4);
+    std::vector<GazeEvent> blinks;
+    shifts.Start(0.0);
+    for (int k = 0; k < 2000; ++k) shifts.GazeShift(10.0 * k, degrees, blinks);
+    EXPECT_NEAR(double(blinks.size()) / 2000.0, expected, 0.02) << degrees;
+  }
 }
 
 TEST(ExponentialSaccade, EndsWhenWhatRemainsReachesTheThreshold) {
@@ -145,16 +190,18 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   FixationTarget nose;
   nose.region = Region::kPN;
   std::vector<GazeEvent> events;
-  EXPECT_FALSE(head.Trigger(0.001, ViewerAtYaw(0.0), nose));
+  EXPECT_FALSE(head.Trigger(0.001, ViewerAtYaw(0.0), nose).has_value());
   head.Move(0.001, 0.001, events);
   // The viewer steps 60 degrees to the side: beyond the 20-degree eye range.
   const ViewerPose aside = ViewerAtYaw(60.0);
-  EXPECT_TRUE(head.Trigger(0.002, aside, nose));
+  const std::optional<double> shift = head.Trigger(0.002, aside, nose);
+  ASSERT_TRUE(shift.has_value());
+  EXPECT_NEAR(*shift, RadToDeg(scene.geometry.HeadGoal(aside).yaw), 1e-9);
   double t = 0.002;
   head.Move(t, 0.001, events);
   while (events.empty() && t < 5.0) {
     t += 0.001;
-    EXPECT_FALSE(head.Trigger(t, aside, nose));  // one shift at a time
+    EXPECT_FALSE(head.Trigger(t, aside, nose).has_value());  // one shift at a time
     head.Move(t, 0.001, events);
   }
   ASSERT_EQ(events.size(), 1u);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gazebake/model.h"
+#include "gazebake_io/model_io.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -197,6 +198,41 @@ TEST(TrackStats, MicrosaccadesMoveTheGazeWithinTheRegion) {
   EXPECT_GT(worst_mm, 1.0);
   loaded.track = testing::Bake(SimpleModel(), testing::StillViewer(60.0), 5, 60.0, 1000.0);
   EXPECT_EQ(*Find(io::MeasureTrack(loaded), "microsaccades_per_s").value, 0.0);
+}
+
+// Variable blinks, baked, written, read back and measured: lengths vary, some
+// blinks close only partly, and the track carries each blink's shape.
+TEST(TrackStats, VariableBlinksMeasureAsVariable) {
+  testing::TempDir dir;
+  GazeModel model = PaperModel();
+  model.name = "variable-blinks";
+  model.blink_variation = VariableBlinks{};
+  dir.Write("m.json", io::ModelToJson(model));
+  const std::string track = dir.Path("t.json");
+  ASSERT_EQ(testing::RunCli({"bake", "--viewer", testing::SourcePath("examples/walkaround.json"),
+                             "--model", dir.Path("m.json"), "--seed", "2", "--fps", "250", "--out",
+                             track})
+                .exit_code,
+            0);
+  Result<io::LoadedTrack> loaded = io::LoadTrack(track);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  size_t partial = 0;
+  for (const GazeEvent& e : loaded.value().track.events) {
+    if (e.type == EventType::kBlink && e.closure < 1.0) ++partial;
+  }
+  EXPECT_GT(partial, 0u);
+  const io::TrackStats stats = io::MeasureTrack(loaded.value());
+  EXPECT_GT(*Find(stats, "blink_duration_cv").value, 0.1);
+  EXPECT_LT(*Find(stats, "blink_complete_share").value, 1.0);
+  // Into a character: validator-clean, and the blink keys reach each blink's closure.
+  const std::string glb = dir.Path("c.glb");
+  ASSERT_EQ(
+      testing::RunCli({"bake", "--viewer", testing::SourcePath("examples/walkaround.json"),
+                       "--model", dir.Path("m.json"), "--seed", "2", "--fps", "24", "--character",
+                       testing::SourcePath("examples/character/demo_head.glb"), "--out", glb})
+          .exit_code,
+      0);
+  EXPECT_EQ(testing::Validate(glb).find("FAILED"), std::string::npos) << testing::Validate(glb);
 }
 
 TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {

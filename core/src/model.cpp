@@ -97,6 +97,24 @@ Status ValidateSequence(const SequenceModel& sequence) {
   return Status::Error("sequence.type: unknown");
 }
 
+Status ValidateBlinkVariation(const FixedBlinks&) { return Status::Ok(); }
+
+Status ValidateBlinkVariation(const VariableBlinks& law) {
+  if (Status s = CheckRange("blink_variation.length_cv", law.length_cv, 0.0, 1.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("blink_variation.incomplete_share", law.incomplete_share, 0.0, 1.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("blink_variation.incomplete_closure_min", law.incomplete_closure_min,
+                            0.05, 0.95);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("blink_variation.shift_half_deg", law.shift_half_deg, 0.0, 180.0);
+      !s.ok())
+    return s;
+  return CheckRange("blink_variation.shift_width_deg", law.shift_width_deg, 0.01, 90.0);
+}
+
 Status ValidateFixational(const StillFixation&) { return Status::Ok(); }
 
 Status ValidateFixational(const MicrosaccadeFixation& law) {
@@ -170,6 +188,11 @@ Status ValidateModel(const GazeModel& model) {
   }
   if (Status s =
           std::visit([](const auto& law) { return ValidateFixational(law); }, model.fixational);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = std::visit([](const auto& law) { return ValidateBlinkVariation(law); },
+                            model.blink_variation);
       !s.ok()) {
     return s;
   }

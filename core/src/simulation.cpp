@@ -35,7 +35,7 @@ class Simulator {
         geometry_(spec.character, spec.layout, spec.model),
         viewer_(viewer, spec.body_motion),
         attention_(spec.model.sequence, spec.settings.seed),
-        lids_(spec.model.blinks, spec.settings.seed),
+        lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
         head_(geometry_, spec.model.head),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
         frames_(geometry_, spec.settings, lids_, viewer_, track_.frames) {}
@@ -96,9 +96,8 @@ GazeTrack Simulator::Run() {
     const double t = k == steps ? t_end : t_start + static_cast<double>(k) * dt;
     const ViewerPose viewer = viewer_.StepAt(t);
     lids_.Advance(t, events);
-    if (head_.Trigger(t, viewer, eyes_.target()) && spec_.model.blinks.on_gaze_shift) {
-      lids_.Blink(t, BlinkCause::kGazeShift, events);
-    }
+    const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
+    if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
     head_.Move(t, t - previous.t, events);
     eyes_.Advance(t, viewer, head_.pose(), events);
     const parts::StepSample current = Sample(t);

@@ -32,6 +32,12 @@ Result<NodeTrs> DecomposeNodeMatrix(const GltfCharacter& character, int node);
 // decomposes). Checked before a bake runs.
 Status CheckAnimatedNodes(const GltfCharacter& character, const Rig& rig);
 
+// A key where a blink is fully closed: its time and how far the lids close.
+struct ClosedBlinkKey {
+  double t = 0.0;
+  double weight = 1.0;
+};
+
 struct GazeAnimationOptions {
   std::string name = "gaze";
   bool replace = false;
@@ -39,7 +45,7 @@ struct GazeAnimationOptions {
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
   // Where blinks are fully closed (trajectory time): the blink channels get
   // keys there too, so the lids close at any frame rate. Empty: frames only.
-  std::vector<double> blink_closed_times;
+  std::vector<ClosedBlinkKey> blink_closed_times;
 };
 
 // The container of the written file, which may differ from the input's:

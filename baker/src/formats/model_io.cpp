@@ -2,8 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "gazebake_io/file_io.h"
 #include "support/json_fields.h"
@@ -264,6 +264,50 @@ Status ParseFixational(const JsonObject& root, FixationalMotion& out) {
   return Status::Ok();
 }
 
+// The blink_variation section: absent or "fixed" for the paper's blinks
+// (written without the section), or "variable".
+Status ParseBlinkVariation(const JsonObject& root, BlinkVariation& out) {
+  const json* section = nullptr;
+  if (Status s = root.Object("blink_variation", section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), "blink_variation");
+  std::string law;
+  if (Status s = object.String("law", law, true); !s.ok()) return s;
+  if (law == "fixed") {
+    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
+    out = FixedBlinks{};
+    return Status::Ok();
+  }
+  if (law != "variable") {
+    return object.Error("law", "expected \"fixed\" or \"variable\", got \"" + law + "\"");
+  }
+  VariableBlinks variable;
+  const NumberField fields[] = {{"length_cv", &variable.length_cv},
+                                {"incomplete_share", &variable.incomplete_share},
+                                {"incomplete_closure_min", &variable.incomplete_closure_min},
+                                {"shift_half_deg", &variable.shift_half_deg},
+                                {"shift_width_deg", &variable.shift_width_deg}};
+  std::set<std::string> known = {"law"};
+  for (const NumberField& field : fields) known.insert(field.key);
+  if (Status s = object.OnlyFields(known); !s.ok()) return s;
+  for (const NumberField& field : fields) {
+    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+  }
+  out = variable;
+  return Status::Ok();
+}
+
+std::optional<ordered_json> BlinkVariationJson(const FixedBlinks&) { return std::nullopt; }
+
+std::optional<ordered_json> BlinkVariationJson(const VariableBlinks& law) {
+  return ordered_json{{"law", "variable"},
+                      {"length_cv", law.length_cv},
+                      {"incomplete_share", law.incomplete_share},
+                      {"incomplete_closure_min", law.incomplete_closure_min},
+                      {"shift_half_deg", law.shift_half_deg},
+                      {"shift_width_deg", law.shift_width_deg}};
+}
+
 std::optional<ordered_json> FixationalJson(const StillFixation&) { return std::nullopt; }
 
 std::optional<ordered_json> FixationalJson(const MicrosaccadeFixation& law) {
@@ -304,7 +348,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
-                                  "fixational", "eyes", "head", "blinks"});
+                                  "fixational", "eyes", "head", "blinks", "blink_variation"});
       !s.ok()) {
     return s;
   }
@@ -327,6 +371,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
 
   if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
   if (Status s = ParseFixational(root, model.fixational); !s.ok()) return s;
+  if (Status s = ParseBlinkVariation(root, model.blink_variation); !s.ok()) return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
     return s;
   }
@@ -452,6 +497,10 @@ std::string ModelToJson(const GazeModel& model) {
                         {"closed_s", blinks.closed_s},
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
+  if (const std::optional<ordered_json> variation = std::visit(
+          [](const auto& law) { return BlinkVariationJson(law); }, model.blink_variation)) {
+    document["blink_variation"] = *variation;
+  }
   return document.dump(2) + "\n";
 }
 

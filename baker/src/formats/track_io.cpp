@@ -16,6 +16,7 @@ namespace {
 constexpr int kTimeDecimals = 6;
 constexpr int kAngleDecimals = 4;
 constexpr int kBlinkDecimals = 4;
+constexpr int kScaleDecimals = 6;
 constexpr int kQuaternionDecimals = 7;
 constexpr int kFaceDecimals = 5;  // 10 micrometres
 
@@ -66,6 +67,12 @@ void AppendEvent(std::string& out, const GazeEvent& event) {
     case EventType::kBlink:
       out += std::string(", \"cause\": ") +
              (event.cause == BlinkCause::kGazeShift ? "\"gaze_shift\"" : "\"spontaneous\"");
+      // Variable blinks only: a fixed blink's shape is the model's.
+      if (event.length_scale != 1.0) {
+        out += ", \"length_scale\": " + FormatFixed(event.length_scale, kScaleDecimals);
+      }
+      if (event.closure != 1.0)
+        out += ", \"closure\": " + FormatFixed(event.closure, kBlinkDecimals);
       break;
     case EventType::kHeadShift:
       break;
@@ -233,7 +240,9 @@ Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
       return e.Error("cause", "expected \"spontaneous\" or \"gaze_shift\"");
     }
     event.cause = cause == "gaze_shift" ? BlinkCause::kGazeShift : BlinkCause::kSpontaneous;
-    return Status::Ok();
+    if (Status s = e.NumberIn("length_scale", event.length_scale, 0.01, 100.0, false); !s.ok())
+      return s;
+    return e.NumberIn("closure", event.closure, 0.0, 1.0, false);
   }
   if (type == "head_shift") {
     event.type = EventType::kHeadShift;

@@ -43,7 +43,7 @@ struct VariantResult {
   int blinks = 0;
   int head_shifts = 0;
   TrackFrames frames;                      // single-file batches only
-  std::vector<double> blink_closed_times;  // single-file batches only
+  std::vector<ClosedBlinkKey> blink_closed_times;  // single-file batches only
   GazeModel model;                         // single-file batches only
 };
 

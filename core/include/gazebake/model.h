@@ -124,6 +124,23 @@ struct BlinkModel {
   double refractory_s = 0.4;  // no blink starts this soon after another ended
 };
 
+// How blinks vary. The paper's are all alike: the same length, fully
+// closed, one at every gaze shift beyond the eye range.
+struct FixedBlinks {};
+
+// Variable blinks (docs/model.md, "Blinks"): each blink's length scaled by a
+// log-normal factor of mean 1, some closing only partly, and gaze-shift blinks
+// more likely the larger the shift (a logistic in the head's shift size).
+struct VariableBlinks {
+  double length_cv = 0.3;               // of the length factor
+  double incomplete_share = 0.2;        // blinks that close only partly
+  double incomplete_closure_min = 0.5;  // those close to uniform [min, 0.95]
+  double shift_half_deg = 20.0;         // a shift this large brings a blink half the time
+  double shift_width_deg = 4.0;         // the logistic's width
+};
+
+using BlinkVariation = std::variant<FixedBlinks, VariableBlinks>;
+
 struct GazeModel {
   std::string name = "paper";
   std::string description;
@@ -133,6 +150,7 @@ struct GazeModel {
   double eye_range_deg = 20.0;
   HeadModel head;
   BlinkModel blinks;
+  BlinkVariation blink_variation;
 };
 
 // Field names in messages are those of the model file format (docs/model-file.md).

@@ -17,6 +17,7 @@ enum class RandomStream : uint64_t {
   kVariation = 5,     // batch variants' model variation
   kBootstrap = 6,     // gazebake fit's bootstrap resamples
   kFixational = 7,    // microsaccades and drift within fixations
+  kBlinkShape = 8,    // variable blinks: lengths, completeness, gaze-shift coin flips
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

@@ -26,6 +26,8 @@ struct GazeEvent {
   std::optional<Region> to;
   // kBlink
   BlinkCause cause = BlinkCause::kSpontaneous;
+  double length_scale = 1.0;  // the blink's phases, each scaled by this
+  double closure = 1.0;       // how far the lids close (1: fully)
 };
 
 // Arrays of equal length, one entry per output frame.

@@ -11,7 +11,8 @@ void Head::Start(const ViewerPose& viewer) {
   pose_ = geometry_.PoseFor(state_.angles);
 }
 
-bool Head::Trigger(double t, const ViewerPose& viewer, const FixationTarget& eyes_target) {
+std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
+                                    const FixationTarget& eyes_target) {
   live_goal_ = geometry_.HeadGoal(viewer);
   const double goal_distance =
       std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
@@ -20,13 +21,14 @@ bool Head::Trigger(double t, const ViewerPose& viewer, const FixationTarget& eye
       (geometry_.TargetPoint(eyes_target, viewer, pose_) - pose_.cyclopean).normalized();
   const bool target_out_of_range =
       geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
-  if (shift_active_) return false;
+  if (shift_active_) return std::nullopt;
   const bool wanted = model_.mode == HeadMode::kAlwaysTrackFace ? true : target_out_of_range;
-  if (!(wanted && goal_distance > DegToRad(model_.retarget_deg))) return false;
+  if (!(wanted && goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
   shift_active_ = true;
   shift_start_ = t;
   // A large gaze shift (|θhead − θeye| beyond the eye range) may bring a blink.
-  return target_out_of_range;
+  if (!target_out_of_range) return std::nullopt;
+  return RadToDeg(goal_distance);
 }
 
 void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {

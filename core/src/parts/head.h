@@ -2,6 +2,7 @@
 // The head: whether a head shift starts (the eyes' target beyond their range,
 // or always tracking the face), the turn toward the viewer's face, and when
 // the shift settles (MODEL.md §6).
+#include <optional>
 #include <vector>
 
 #include "gazebake/head_motion.h"
@@ -18,9 +19,10 @@ class Head {
   // Settled, facing the viewer within the neck's limits.
   void Start(const ViewerPose& viewer);
   // The first half of a step: checks whether a head shift starts at t, given
-  // where the eyes' target is. True when one starts because the target left
-  // the eye range (a gaze shift, which may bring a blink).
-  bool Trigger(double t, const ViewerPose& viewer, const FixationTarget& eyes_target);
+  // where the eyes' target is. When one starts because the target left the
+  // eye range (a gaze shift, which may bring a blink): the shift's size in degrees.
+  std::optional<double> Trigger(double t, const ViewerPose& viewer,
+                                const FixationTarget& eyes_target);
   // The second half: turns the head over dt; a shift that settles is logged.
   void Move(double t, double dt, std::vector<GazeEvent>& events);
   // A shift still under way at the end of the bake, logged as truncated.

@@ -1,6 +1,8 @@
 #pragma once
 // The lids: spontaneous blinks on their own clock, blinks other parts ask for
-// (a gaze shift's), the refractory time between them, and the closure at any time.
+// (a gaze shift's), the refractory time between them, each blink's shape
+// (fixed, or variable in length and completeness), and the closure at any time.
+#include <optional>
 #include <vector>
 
 #include "gazebake/model.h"
@@ -11,22 +13,33 @@ namespace gazebake::parts {
 
 class Lids {
  public:
-  Lids(const BlinkModel& model, uint64_t seed) : model_(model), rng_(seed, RandomStream::kBlink) {}
+  Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t seed);
 
   void Start(double t);
   // Spontaneous blinks due by the end of a step, each logged as an event.
   void Advance(double t_end_of_step, std::vector<GazeEvent>& events);
   // A blink at t, unless the lids are refractory then.
   void Blink(double t, BlinkCause cause, std::vector<GazeEvent>& events);
+  // A gaze shift of `shift_deg` starts at t: a blink, always for fixed
+  // blinks, with the variation's probability for variable ones.
+  void GazeShift(double t, double shift_deg, std::vector<GazeEvent>& events);
   // Closure (0 open, 1 closed) at t; t only increases between calls.
   double ClosureAt(double t);
 
  private:
+  struct Started {
+    double t0 = 0.0;
+    double length_scale = 1.0;
+    double closure = 1.0;
+  };
   const BlinkModel& model_;
   Rng rng_;
+  std::optional<VariableBlinks> variable_;
+  // Variable blinks' own draws, so the intervals' stream stays as it was.
+  std::optional<Rng> shape_rng_;
   double next_spontaneous_ = 0.0;
   double last_blink_end_ = -1e300;
-  std::vector<double> blink_starts_;
+  std::vector<Started> blinks_;
   size_t blink_cursor_ = 0;
 };
 
