@@ -80,7 +80,7 @@ TEST_P(CliPresetGolden, MatchesItsGoldenTrack) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, CliPresetGolden,
-                         ::testing::Values("simple", "face-tracking", "random"),
+                         ::testing::Values("natural", "simple", "face-tracking", "random"),
                          [](const ::testing::TestParamInfo<const char*>& param_info) {
                            std::string name = param_info.param;
                            for (char& c : name) {

@@ -92,21 +92,23 @@ AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, doubl
   return result;
 }
 
-TEST(Bake, SameInputsAndSeedGiveByteIdenticalTracks) {
+class EveryPreset : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EveryPreset, SameInputsAndSeedGiveByteIdenticalTracks) {
+  const GazeModel model = PresetModel(GetParam()).value();
   const RawTrajectory raw = Walkaround();
   io::TrackHeader header;
-  const std::string a = io::TrackToJson(Bake(PaperModel(), raw, 11), header);
-  const std::string b = io::TrackToJson(Bake(PaperModel(), raw, 11), header);
-  const std::string c = io::TrackToJson(Bake(PaperModel(), raw, 12), header);
-  EXPECT_EQ(a, b);
-  EXPECT_NE(a, c);
+  const std::string a = io::TrackToJson(Bake(model, raw, 11), header);
+  EXPECT_EQ(a, io::TrackToJson(Bake(model, raw, 11), header));
+  EXPECT_NE(a, io::TrackToJson(Bake(model, raw, 12), header));
 }
 
-TEST(Bake, EventTimesDoNotDependOnTheFrameRate) {
+TEST_P(EveryPreset, EventTimesDoNotDependOnTheFrameRate) {
+  const GazeModel model = PresetModel(GetParam()).value();
   const RawTrajectory raw = Walkaround();
-  const GazeTrack at24 = Bake(PaperModel(), raw, 5, -1, 24);
-  const GazeTrack at30 = Bake(PaperModel(), raw, 5, -1, 30);
-  const GazeTrack at60 = Bake(PaperModel(), raw, 5, -1, 60);
+  const GazeTrack at24 = Bake(model, raw, 5, -1, 24);
+  const GazeTrack at30 = Bake(model, raw, 5, -1, 30);
+  const GazeTrack at60 = Bake(model, raw, 5, -1, 60);
   EXPECT_TRUE(SameEvents(at24.events, at30.events));
   EXPECT_TRUE(SameEvents(at30.events, at60.events));
   EXPECT_EQ(at24.frames.size(), 40u * 24 + 1);
@@ -115,8 +117,19 @@ TEST(Bake, EventTimesDoNotDependOnTheFrameRate) {
   for (size_t k = 0; k < at30.frames.size(); k += 5) {
     ASSERT_NEAR(at30.frames.eye_yaw_deg[k], at60.frames.eye_yaw_deg[2 * k], 1e-9);
     ASSERT_NEAR(at30.frames.head_yaw_deg[k], at24.frames.head_yaw_deg[k * 4 / 5], 1e-9);
+    ASSERT_NEAR(at30.frames.blink[k], at60.frames.blink[2 * k], 1e-12);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Presets, EveryPreset,
+                         ::testing::Values("paper", "natural", "simple", "face-tracking", "random"),
+                         [](const ::testing::TestParamInfo<const char*>& param_info) {
+                           std::string name = param_info.param;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
 
 TEST(Bake, ChangingBlinkSettingsLeavesFixationsUnchanged) {
   const RawTrajectory raw = Walkaround();

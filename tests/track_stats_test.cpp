@@ -235,6 +235,44 @@ TEST(TrackStats, VariableBlinksMeasureAsVariable) {
   EXPECT_EQ(testing::Validate(glb).find("FAILED"), std::string::npos) << testing::Validate(glb);
 }
 
+// The natural preset, 20 minutes of a still viewer at 500 fps, measured: the
+// rows of issue #12's table it addresses so far.
+TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
+  io::LoadedTrack loaded;
+  loaded.header.fps = 500.0;
+  loaded.header.duration_s = 1200.0;
+  loaded.track = testing::Bake(NaturalModel(), testing::StillViewer(1200.0), 3, 1200.0, 500.0);
+  const io::TrackStats stats = io::MeasureTrack(loaded);
+  auto value = [&](const char* key) {
+    const StatsMeasure& m = Find(stats, key);
+    if (!m.value) throw std::runtime_error(std::string(key) + ": " + m.note);
+    return *m.value;
+  };
+  EXPECT_LT(value("fixations_under_100ms_share"), 0.05);
+  for (const auto& [key, reference] :
+       {std::pair{"saccade_duration_ms_at_2deg", 21.0 + 2.2 * 2.0},
+        {"saccade_duration_ms_at_5deg", 21.0 + 2.2 * 5.0},
+        {"saccade_peak_speed_deg_s_at_2deg", 473.0 * (1.0 - std::exp(-2.0 / 7.8))},
+        {"saccade_peak_speed_deg_s_at_5deg", 473.0 * (1.0 - std::exp(-5.0 / 7.8))}}) {
+    EXPECT_NEAR(value(key) / reference, 1.0, 0.1) << key;
+  }
+  const double peak_time = value("saccade_peak_time_fraction");
+  EXPECT_GE(peak_time, 0.3);
+  EXPECT_LE(peak_time, 0.5);
+  const double microsaccades = value("microsaccades_per_s");
+  EXPECT_GE(microsaccades, 0.5);
+  EXPECT_LE(microsaccades, 2.0);
+  const double size = value("microsaccade_size_deg");
+  EXPECT_GE(size, 0.1);
+  EXPECT_LE(size, 0.5);
+  EXPECT_GT(value("blink_duration_cv"), 0.1);
+  EXPECT_LT(value("blink_complete_share"), 1.0);
+  EXPECT_GT(value("blink_interval_cv"), 0.5);
+  const double rate = value("blinks_per_min");
+  EXPECT_GE(rate, 15.0);
+  EXPECT_LE(rate, 26.0);
+}
+
 TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {
   testing::TempDir dir;
   dir.Write("bad.json", R"({"format":"gazebake-track","version":1})");

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 tools/build.sh build
 ./build/baker/gazebake bake --viewer examples/walkaround.json --seed 7 --duration 10 --fps 24 \
   --out tests/golden/walkaround_seed7_10s_24fps.json
-for model in simple face-tracking random; do
+for model in natural simple face-tracking random; do
   ./build/baker/gazebake bake --viewer examples/walkaround.json --model "$model" --seed 7 \
     --duration 10 --fps 24 --out "tests/golden/${model}_walkaround_seed7_10s_24fps.json"
 done

@@ -80,7 +80,7 @@ class GazebakeSettings(bpy.types.PropertyGroup):
                                       description="The viewer's head: a camera, an empty or an armature")
     viewer_bone: bpy.props.StringProperty(name="Viewer Bone", description="When the viewer is an armature")
     model: bpy.props.StringProperty(name="Model", default="paper",
-                                    description="A preset (paper, simple, face-tracking, random) or a model file")
+                                    description="A preset (paper, natural, simple, face-tracking, random) or a model file")
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
     use_scene_range: bpy.props.BoolProperty(name="Scene Frame Range", default=True)
     frame_start: bpy.props.IntProperty(name="Start", default=1)

@@ -272,6 +272,28 @@ GazeModel PaperModel() {
   return model;
 }
 
+GazeModel NaturalModel() {
+  GazeModel model = PaperModel();
+  model.name = "natural";
+  model.description =
+      "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
+      "with conversational fixation durations, main-sequence saccades, microsaccades and "
+      "drift, and variable blinks. Head coordination, pursuit, torso and lid follow are the "
+      "paper's or absent for now.";
+  // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
+  // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
+  for (DurationModel& duration : model.sequence.durations) {
+    duration.mean_s *= 2.5;
+    duration.sd_s = 0.45 * duration.mean_s;
+  }
+  model.saccade = MainSequenceSaccadeLaw{};
+  model.fixational = MicrosaccadeFixation{};
+  model.blinks.interval_mean_s = 3.0;  // 20 a minute, between rest and conversation
+  model.blinks.interval_sd_s = 2.0;    // irregular: CV about 0.67
+  model.blink_variation = VariableBlinks{};
+  return model;
+}
+
 GazeModel SimpleModel() {
   GazeModel model;
   model.name = "simple";
@@ -305,15 +327,18 @@ GazeModel RandomModel() {
   return model;
 }
 
-std::vector<std::string> PresetNames() { return {"paper", "simple", "face-tracking", "random"}; }
+std::vector<std::string> PresetNames() {
+  return {"paper", "natural", "simple", "face-tracking", "random"};
+}
 
 Result<GazeModel> PresetModel(const std::string& name) {
   if (name == "paper") return PaperModel();
+  if (name == "natural") return NaturalModel();
   if (name == "simple") return SimpleModel();
   if (name == "face-tracking") return FaceTrackingModel();
   if (name == "random") return RandomModel();
   return Status::Error("unknown model preset '" + name +
-                       "' (presets: paper, simple, face-tracking, random)");
+                       "' (presets: paper, natural, simple, face-tracking, random)");
 }
 
 }  // namespace gazebake

@@ -515,8 +515,9 @@ Result<GazeModel> LoadModel(const std::string& name_or_path) {
   if (!IsModelFile(name_or_path)) return PresetModel(name_or_path);
   std::error_code error;
   if (!std::filesystem::exists(name_or_path, error)) {
-    return Status::Error("unknown model '" + name_or_path +
-                         "': not a preset (paper, simple, face-tracking, random) nor a file");
+    return Status::Error(
+        "unknown model '" + name_or_path +
+        "': not a preset (paper, natural, simple, face-tracking, random) nor a file");
   }
   Result<std::string> text = ReadTextFile(name_or_path);
   if (!text.ok()) return text.status();

@@ -158,6 +158,7 @@ Status ValidateModel(const GazeModel& model);
 
 // Presets. The paper's transition matrix is illustrative, not measured (MODEL.md §3).
 GazeModel PaperModel();
+GazeModel NaturalModel();
 GazeModel SimpleModel();
 GazeModel FaceTrackingModel();
 GazeModel RandomModel();
