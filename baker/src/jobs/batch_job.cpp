@@ -42,9 +42,9 @@ struct VariantResult {
   std::array<int, kRegionCount> fixations{};
   int blinks = 0;
   int head_shifts = 0;
-  TrackFrames frames;                      // single-file batches only
+  TrackFrames frames;                              // single-file batches only
   std::vector<ClosedBlinkKey> blink_closed_times;  // single-file batches only
-  GazeModel model;                         // single-file batches only
+  GazeModel model;                                 // single-file batches only
 };
 
 ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepared) {
