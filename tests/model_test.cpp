@@ -149,6 +149,20 @@ TEST(BlinkVariationLaws, VariableBlinksReadBackAndFixedOnesAreWrittenAsBefore) {
   EXPECT_NE(ValidateModel(model).message().find("blink_variation.length_cv"), std::string::npos);
 }
 
+TEST(HeadCoordinationLaws, GradedHeadReadsBackAndTheTriggeredOneIsWrittenAsBefore) {
+  const GazeModel model = NaturalModel();
+  ASSERT_TRUE(std::holds_alternative<GradedHead>(model.head_coordination));
+  const std::string text = io::ModelToJson(model);
+  Result<GazeModel> read = io::ParseModelJson(text, "m.json");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  EXPECT_EQ(io::ModelToJson(read.value()), text);
+  EXPECT_EQ(io::ModelToJson(PaperModel()).find("head_coordination"), std::string::npos);
+  GazeModel bad = model;
+  std::get<GradedHead>(bad.head_coordination).share_full_deg = 10.0;  // below the onset
+  EXPECT_NE(ValidateModel(bad).message().find("head_coordination.share_full_deg"),
+            std::string::npos);
+}
+
 TEST(SaccadeLaws, EachLawChecksItsOwnFields) {
   GazeModel model = MainSequencePaper();
   std::get<MainSequenceSaccadeLaw>(model.saccade).peak_time_fraction = 1.2;

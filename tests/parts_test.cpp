@@ -184,7 +184,7 @@ ViewerPose ViewerAtYaw(double degrees) {
 
 TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   Scene scene;
-  parts::Head head(scene.geometry, scene.model.head);
+  parts::Head head(scene.geometry, scene.model.head, TriggeredHead{});
   head.Start(ViewerAtYaw(0.0));
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-9);
   FixationTarget nose;
@@ -210,6 +210,45 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   EXPECT_NEAR(RadToDeg(head.angles().yaw), RadToDeg(scene.geometry.HeadGoal(aside).yaw),
               scene.model.head.settle_deg);
   EXPECT_GT(RadToDeg(head.angles().yaw), 30.0);
+}
+
+TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
+  Scene scene;
+  const GradedHead law;
+  parts::Head head(scene.geometry, scene.model.head, law);
+  head.Start(ViewerAtYaw(0.0));
+  std::vector<GazeEvent> events;
+  const ViewerPose aside = ViewerAtYaw(50.0);
+  const double to_face = RadToDeg(scene.geometry.HeadGoal(aside).yaw);
+  FixationTarget nose;
+  // A small gaze shift: the eyes alone.
+  head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0));
+  for (double t = 1.001; t < 1.2; t += 0.001) {
+    EXPECT_FALSE(head.Trigger(t, ViewerAtYaw(5.0), nose).has_value());
+    head.Move(t, 0.001, events);
+  }
+  EXPECT_TRUE(events.empty());
+  EXPECT_NEAR(head.angles().yaw, 0.0, 1e-12);
+  // A 40-degree gaze shift toward a viewer 50 degrees aside.
+  head.GazeShiftStarted(2.0, 40.0, aside);
+  const double share = std::max(
+      law.share_max * (40.0 - law.share_onset_deg) / (law.share_full_deg - law.share_onset_deg),
+      (to_face - 0.9 * scene.model.eye_range_deg) / to_face);
+  double started = -1.0, fastest = 0.0, previous = 0.0;
+  for (int k = 1; k <= 3000 && events.empty(); ++k) {
+    const double t = 2.0 + 0.001 * k;
+    if (head.Trigger(t, aside, nose).has_value()) started = t;
+    head.Move(t, 0.001, events);
+    const double yaw = RadToDeg(head.angles().yaw);
+    fastest = std::max(fastest, (yaw - previous) / 0.001);
+    previous = yaw;
+  }
+  EXPECT_NEAR(started, 2.0 + law.latency_s, 1e-9);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_NEAR(events[0].t0, 2.0 + law.latency_s, 1e-12);
+  EXPECT_NEAR(RadToDeg(head.angles().yaw), share * to_face, scene.model.head.settle_deg);
+  EXPECT_LE(fastest, law.speed_per_deg_s * share * to_face + 1e-6);
+  EXPECT_GT(fastest, 0.5 * law.speed_per_deg_s * share * to_face);
 }
 
 TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {

@@ -97,6 +97,26 @@ Status ValidateSequence(const SequenceModel& sequence) {
   return Status::Error("sequence.type: unknown");
 }
 
+Status ValidateHeadCoordination(const TriggeredHead&) { return Status::Ok(); }
+
+Status ValidateHeadCoordination(const GradedHead& law) {
+  if (Status s = CheckRange("head_coordination.share_onset_deg", law.share_onset_deg, 0.0, 170.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.share_full_deg", law.share_full_deg,
+                            law.share_onset_deg + 1.0, 180.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.share_max", law.share_max, 0.0, 1.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.latency_s", law.latency_s, 0.0, 1.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.speed_per_deg_s", law.speed_per_deg_s, 0.1, 100.0);
+      !s.ok())
+    return s;
+  return CheckRange("head_coordination.min_turn_deg", law.min_turn_deg, 0.0, 45.0);
+}
+
 Status ValidateBlinkVariation(const FixedBlinks&) { return Status::Ok(); }
 
 Status ValidateBlinkVariation(const VariableBlinks& law) {
@@ -196,6 +216,11 @@ Status ValidateModel(const GazeModel& model) {
       !s.ok()) {
     return s;
   }
+  if (Status s = std::visit([](const auto& law) { return ValidateHeadCoordination(law); },
+                            model.head_coordination);
+      !s.ok()) {
+    return s;
+  }
   if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
   if (model.sequence.kind == SequenceKind::kRandomRotation &&
       model.sequence.random_range_deg > model.eye_range_deg) {
@@ -278,8 +303,8 @@ GazeModel NaturalModel() {
   model.description =
       "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
       "with conversational fixation durations, main-sequence saccades, microsaccades and "
-      "drift, and variable blinks. Head coordination, pursuit, torso and lid follow are the "
-      "paper's or absent for now.";
+      "drift, variable blinks and graded eye-head coordination. Pursuit, idle head motion, "
+      "torso and lid follow are the paper's or absent for now.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
   for (DurationModel& duration : model.sequence.durations) {
@@ -291,6 +316,7 @@ GazeModel NaturalModel() {
   model.blinks.interval_mean_s = 3.0;  // 20 a minute, between rest and conversation
   model.blinks.interval_sd_s = 2.0;    // irregular: CV about 0.67
   model.blink_variation = VariableBlinks{};
+  model.head_coordination = GradedHead{};
   return model;
 }
 

@@ -36,7 +36,7 @@ class Simulator {
         viewer_(viewer, spec.body_motion),
         attention_(spec.model.sequence, spec.settings.seed),
         lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
-        head_(geometry_, spec.model.head),
+        head_(geometry_, spec.model.head, spec.model.head_coordination),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
         frames_(geometry_, spec.settings, lids_, viewer_, track_.frames) {}
 
@@ -99,7 +99,9 @@ GazeTrack Simulator::Run() {
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
     head_.Move(t, t - previous.t, events);
-    eyes_.Advance(t, viewer, head_.pose(), events);
+    if (const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events)) {
+      head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
+    }
     const parts::StepSample current = Sample(t);
     frames_.Emit(previous, current, k == steps);
     previous = current;

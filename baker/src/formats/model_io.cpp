@@ -297,6 +297,52 @@ Status ParseBlinkVariation(const JsonObject& root, BlinkVariation& out) {
   return Status::Ok();
 }
 
+// The head_coordination section: absent or "triggered" for the paper's head
+// (written without the section), or "graded".
+Status ParseHeadCoordination(const JsonObject& root, HeadCoordination& out) {
+  const json* section = nullptr;
+  if (Status s = root.Object("head_coordination", section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), "head_coordination");
+  std::string law;
+  if (Status s = object.String("law", law, true); !s.ok()) return s;
+  if (law == "triggered") {
+    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
+    out = TriggeredHead{};
+    return Status::Ok();
+  }
+  if (law != "graded") {
+    return object.Error("law", "expected \"triggered\" or \"graded\", got \"" + law + "\"");
+  }
+  GradedHead graded;
+  const NumberField fields[] = {{"share_onset_deg", &graded.share_onset_deg},
+                                {"share_full_deg", &graded.share_full_deg},
+                                {"share_max", &graded.share_max},
+                                {"latency_s", &graded.latency_s},
+                                {"speed_per_deg_s", &graded.speed_per_deg_s},
+                                {"min_turn_deg", &graded.min_turn_deg}};
+  std::set<std::string> known = {"law"};
+  for (const NumberField& field : fields) known.insert(field.key);
+  if (Status s = object.OnlyFields(known); !s.ok()) return s;
+  for (const NumberField& field : fields) {
+    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+  }
+  out = graded;
+  return Status::Ok();
+}
+
+std::optional<ordered_json> HeadCoordinationJson(const TriggeredHead&) { return std::nullopt; }
+
+std::optional<ordered_json> HeadCoordinationJson(const GradedHead& law) {
+  return ordered_json{{"law", "graded"},
+                      {"share_onset_deg", law.share_onset_deg},
+                      {"share_full_deg", law.share_full_deg},
+                      {"share_max", law.share_max},
+                      {"latency_s", law.latency_s},
+                      {"speed_per_deg_s", law.speed_per_deg_s},
+                      {"min_turn_deg", law.min_turn_deg}};
+}
+
 std::optional<ordered_json> BlinkVariationJson(const FixedBlinks&) { return std::nullopt; }
 
 std::optional<ordered_json> BlinkVariationJson(const VariableBlinks& law) {
@@ -348,7 +394,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
-                                  "fixational", "eyes", "head", "blinks", "blink_variation"});
+                                  "fixational", "eyes", "head", "head_coordination", "blinks",
+                                  "blink_variation"});
       !s.ok()) {
     return s;
   }
@@ -372,6 +419,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
   if (Status s = ParseFixational(root, model.fixational); !s.ok()) return s;
   if (Status s = ParseBlinkVariation(root, model.blink_variation); !s.ok()) return s;
+  if (Status s = ParseHeadCoordination(root, model.head_coordination); !s.ok()) return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
     return s;
   }
@@ -497,6 +545,10 @@ std::string ModelToJson(const GazeModel& model) {
                         {"closed_s", blinks.closed_s},
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
+  if (const std::optional<ordered_json> coordination = std::visit(
+          [](const auto& law) { return HeadCoordinationJson(law); }, model.head_coordination)) {
+    document["head_coordination"] = *coordination;
+  }
   if (const std::optional<ordered_json> variation = std::visit(
           [](const auto& law) { return BlinkVariationJson(law); }, model.blink_variation)) {
     document["blink_variation"] = *variation;

@@ -124,6 +124,25 @@ struct BlinkModel {
   double refractory_s = 0.4;  // no blink starts this soon after another ended
 };
 
+// How the head joins gaze shifts. The paper's head turns only when the
+// target leaves the eye range (HeadModel.mode), then all the way to the face.
+struct TriggeredHead {};
+
+// Graded eye-head coordination (docs/model.md, "Graded head"): at each
+// saccade the head plans a turn toward the face of a share of the way that
+// grows with the gaze shift's size, starts it latency_s after the eyes, and
+// turns faster for larger turns; the eyes counter-rotate as it catches up (VOR).
+struct GradedHead {
+  double share_onset_deg = 15.0;  // gaze shifts below this move the head not at all
+  double share_full_deg = 60.0;   // the share reaches share_max here
+  double share_max = 0.85;
+  double latency_s = 0.03;       // the head starts this long after the eyes
+  double speed_per_deg_s = 4.0;  // peak head speed per degree of the turn (1/s)
+  double min_turn_deg = 1.0;     // smaller planned turns are not made
+};
+
+using HeadCoordination = std::variant<TriggeredHead, GradedHead>;
+
 // How blinks vary. The paper's are all alike: the same length, fully
 // closed, one at every gaze shift beyond the eye range.
 struct FixedBlinks {};
@@ -149,6 +168,7 @@ struct GazeModel {
   FixationalMotion fixational;
   double eye_range_deg = 20.0;
   HeadModel head;
+  HeadCoordination head_coordination;
   BlinkModel blinks;
   BlinkVariation blink_variation;
 };

@@ -88,12 +88,15 @@ void Eyes::StartSaccade(double t, const HeadPose& head) {
   saccade_start_ = t;
   saccade_offset_ = Quat::FromTwoVectors(goal.direction, direction_);
   saccade_distance_offset_ = distance_ - goal.distance;
-  saccade_end_ = saccade_.Start(t, AngleBetween(goal.direction, direction_));
+  saccade_size_ = AngleBetween(goal.direction, direction_);
+  saccade_end_ = saccade_.Start(t, saccade_size_);
   phase_ = Phase::kSaccade;
 }
 
-void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
-                   std::vector<GazeEvent>& events) {
+std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& viewer,
+                                                const HeadPose& head,
+                                                std::vector<GazeEvent>& events) {
+  std::optional<SaccadeStart> started;
   for (;;) {
     if (phase_ == Phase::kFixation) {
       if (fixation_end_ > t_end) break;
@@ -101,6 +104,7 @@ void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
       previous_target_ = target_;
       target_ = attention_.Next();
       StartSaccade(fixation_end_, head);
+      started = SaccadeStart{saccade_start_, RadToDeg(saccade_size_)};
       continue;
     }
     if (saccade_end_ > t_end) break;
@@ -123,7 +127,7 @@ void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
       in_head.pitch += DegToRad(offset->y());
       direction_ = head.world * ClampToCone(YawPitchDirection(in_head), geometry_.eye_range());
     }
-    return;
+    return started;
   }
   const double left = saccade_.Left(t_end - saccade_start_);
   const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
@@ -131,6 +135,7 @@ void Eyes::Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
   direction_ = head.world * ClampToCone(head.world.conjugate() * (offset * goal.direction),
                                         geometry_.eye_range());
   distance_ = goal.distance + saccade_distance_offset_ * left;
+  return started;
 }
 
 void Eyes::Finish(double t_end, std::vector<GazeEvent>& events) const {

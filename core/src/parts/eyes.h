@@ -2,6 +2,7 @@
 // The eyes: resting on the attention's target (held there in the world while
 // the head moves: VOR), and saccades between targets by the saccade law.
 #include <cmath>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -85,8 +86,13 @@ class Eyes {
   void Start(double t, const ViewerPose& viewer, const HeadPose& head);
   // Through t_end with the head at `head`: fixations end and saccades start
   // and end (each logged), and the gaze is set for t_end.
-  void Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
-               std::vector<GazeEvent>& events);
+  // Returns the last saccade started in that time: when, and its size in degrees.
+  struct SaccadeStart {
+    double t = 0.0;
+    double size_deg = 0.0;
+  };
+  std::optional<SaccadeStart> Advance(double t_end, const ViewerPose& viewer, const HeadPose& head,
+                                      std::vector<GazeEvent>& events);
   // The fixation or saccade under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
@@ -113,6 +119,7 @@ class Eyes {
   double saccade_end_ = 0.0;
   Quat saccade_offset_ = Quat::Identity();  // gaze = offset * target direction, shrinking
   double saccade_distance_offset_ = 0.0;
+  double saccade_size_ = 0.0;  // radians, at its start
   Vec3 direction_ = Vec3::UnitZ();
   double distance_ = 1.0;
 };

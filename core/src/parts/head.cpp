@@ -1,8 +1,44 @@
 #include "parts/head.h"
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace gazebake::parts {
+
+Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination)
+    : geometry_(geometry), model_(model), shift_model_(model) {
+  std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<Law, GradedHead>) {
+          graded_ = law;
+        } else {
+          static_assert(std::is_same_v<Law, TriggeredHead>, "a head law without a part");
+        }
+      },
+      coordination);
+}
+
+void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer) {
+  if (!graded_ || shift_active_) return;
+  const GradedHead& law = *graded_;
+  const YawPitch face = geometry_.HeadGoal(viewer);
+  const double to_face_deg =
+      RadToDeg(std::hypot(face.yaw - state_.angles.yaw, face.pitch - state_.angles.pitch));
+  if (to_face_deg <= 0.0) return;
+  double share = law.share_max * std::clamp((gaze_deg - law.share_onset_deg) /
+                                                (law.share_full_deg - law.share_onset_deg),
+                                            0.0, 1.0);
+  // At least enough that the face comes within the eyes' reach (with a margin).
+  const double reach_deg = 0.9 * RadToDeg(geometry_.eye_range().half_angle);
+  share = std::max(share, (to_face_deg - reach_deg) / to_face_deg);
+  if (share * to_face_deg < law.min_turn_deg) return;
+  planned_ = true;
+  planned_start_ = t + law.latency_s;
+  planned_goal_ = {state_.angles.yaw + share * (face.yaw - state_.angles.yaw),
+                   state_.angles.pitch + share * (face.pitch - state_.angles.pitch)};
+}
 
 void Head::Start(const ViewerPose& viewer) {
   state_.angles = geometry_.HeadGoal(viewer);
@@ -22,10 +58,29 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   const bool target_out_of_range =
       geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
   if (shift_active_) return std::nullopt;
+  // A planned turn waits for its latency; the eyes lead.
+  if (graded_ && planned_ && t < planned_start_) return std::nullopt;
+  if (graded_ && planned_) {
+    // The planned share of a gaze shift, at its own speed.
+    planned_ = false;
+    graded_turn_ = true;
+    shift_active_ = true;
+    shift_start_ = planned_start_;
+    goal_ = planned_goal_;
+    const double turn_deg =
+        RadToDeg(std::hypot(goal_.yaw - state_.angles.yaw, goal_.pitch - state_.angles.pitch));
+    shift_model_ = model_;
+    shift_model_.max_speed_deg_s =
+        std::min(model_.max_speed_deg_s, graded_->speed_per_deg_s * turn_deg);
+    return turn_deg;
+  }
   const bool wanted = model_.mode == HeadMode::kAlwaysTrackFace ? true : target_out_of_range;
   if (!(wanted && goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
   shift_active_ = true;
   shift_start_ = t;
+  planned_ = false;
+  graded_turn_ = false;
+  shift_model_ = model_;
   // A large gaze shift (|θhead − θeye| beyond the eye range) may bring a blink.
   if (!target_out_of_range) return std::nullopt;
   return RadToDeg(goal_distance);
@@ -34,14 +89,18 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
 void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
   // The goal follows the viewer during a shift (and always when tracking the face);
   // otherwise the head settles on the goal it last had.
-  if (shift_active_ || model_.mode == HeadMode::kAlwaysTrackFace) goal_ = live_goal_;
-  state_ = StepHead(state_, goal_, model_, dt);
+  // A graded turn keeps the goal it planned.
+  if (!graded_turn_ && (shift_active_ || model_.mode == HeadMode::kAlwaysTrackFace)) {
+    goal_ = live_goal_;
+  }
+  state_ = StepHead(state_, goal_, graded_ ? shift_model_ : model_, dt);
   pose_ = geometry_.PoseFor(state_.angles);
   if (!shift_active_) return;
   const double remaining =
       std::hypot(goal_.yaw - state_.angles.yaw, goal_.pitch - state_.angles.pitch);
   if (remaining < DegToRad(model_.settle_deg)) {
     shift_active_ = false;
+    graded_turn_ = false;
     GazeEvent event;
     event.type = EventType::kHeadShift;
     event.t0 = shift_start_;

@@ -14,7 +14,7 @@ namespace gazebake::parts {
 
 class Head {
  public:
-  Head(const Geometry& geometry, const HeadModel& model) : geometry_(geometry), model_(model) {}
+  Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination);
 
   // Settled, facing the viewer within the neck's limits.
   void Start(const ViewerPose& viewer);
@@ -25,6 +25,10 @@ class Head {
                                 const FixationTarget& eyes_target);
   // The second half: turns the head over dt; a shift that settles is logged.
   void Move(double t, double dt, std::vector<GazeEvent>& events);
+  // The eyes started a saccade at t of `gaze_deg` toward a target: with
+  // graded coordination the head plans its share of the shift, to start after
+  // its latency (the paper's head ignores this).
+  void GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer);
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
@@ -40,6 +44,13 @@ class Head {
   YawPitch live_goal_;  // from Trigger, for Move
   bool shift_active_ = false;
   double shift_start_ = 0.0;
+  // Graded coordination: the law, a planned turn and the limits of the one under way.
+  std::optional<GradedHead> graded_;
+  bool planned_ = false;
+  bool graded_turn_ = false;  // the shift under way is a planned share
+  double planned_start_ = 0.0;
+  YawPitch planned_goal_;
+  HeadModel shift_model_;  // model_ with the turn's speed
 };
 
 }  // namespace gazebake::parts
