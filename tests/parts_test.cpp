@@ -184,8 +184,8 @@ ViewerPose ViewerAtYaw(double degrees) {
 
 TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   Scene scene;
-  parts::Head head(scene.geometry, scene.model.head, TriggeredHead{});
-  head.Start(ViewerAtYaw(0.0));
+  parts::Head head(scene.geometry, scene.model.head, TriggeredHead{}, 1);
+  head.Start(0.0, ViewerAtYaw(0.0));
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-9);
   FixationTarget nose;
   nose.region = Region::kPN;
@@ -215,8 +215,8 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
 TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   Scene scene;
   const GradedHead law;
-  parts::Head head(scene.geometry, scene.model.head, law);
-  head.Start(ViewerAtYaw(0.0));
+  parts::Head head(scene.geometry, scene.model.head, law, 1);
+  head.Start(0.0, ViewerAtYaw(0.0));
   std::vector<GazeEvent> events;
   const ViewerPose aside = ViewerAtYaw(50.0);
   const double to_face = RadToDeg(scene.geometry.HeadGoal(aside).yaw);

@@ -265,6 +265,9 @@ TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
   const double size = value("microsaccade_size_deg");
   EXPECT_GE(size, 0.1);
   EXPECT_LE(size, 0.5);
+  const double sway = value("head_speed_between_shifts_deg_s");  // a living head
+  EXPECT_GT(sway, 0.1);
+  EXPECT_LT(sway, 5.0);
   EXPECT_GT(value("blink_duration_cv"), 0.1);
   EXPECT_LT(value("blink_complete_share"), 1.0);
   EXPECT_GT(value("blink_interval_cv"), 0.5);

@@ -114,7 +114,13 @@ Status ValidateHeadCoordination(const GradedHead& law) {
   if (Status s = CheckRange("head_coordination.speed_per_deg_s", law.speed_per_deg_s, 0.1, 100.0);
       !s.ok())
     return s;
-  return CheckRange("head_coordination.min_turn_deg", law.min_turn_deg, 0.0, 45.0);
+  if (Status s = CheckRange("head_coordination.min_turn_deg", law.min_turn_deg, 0.0, 45.0); !s.ok())
+    return s;
+  if (Status s =
+          CheckRange("head_coordination.idle_amplitude_deg", law.idle_amplitude_deg, 0.0, 5.0);
+      !s.ok())
+    return s;
+  return CheckRange("head_coordination.idle_period_s", law.idle_period_s, 0.5, 60.0);
 }
 
 Status ValidateBlinkVariation(const FixedBlinks&) { return Status::Ok(); }
@@ -303,8 +309,8 @@ GazeModel NaturalModel() {
   model.description =
       "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
       "with conversational fixation durations, main-sequence saccades, microsaccades and "
-      "drift, variable blinks and graded eye-head coordination. Pursuit, idle head motion, "
-      "torso and lid follow are the paper's or absent for now.";
+      "drift, variable blinks, graded eye-head coordination and an idle head sway. Pursuit, "
+      "head roll, torso and lid follow are the paper's or absent for now.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
   for (DurationModel& duration : model.sequence.durations) {
@@ -316,7 +322,9 @@ GazeModel NaturalModel() {
   model.blinks.interval_mean_s = 3.0;  // 20 a minute, between rest and conversation
   model.blinks.interval_sd_s = 2.0;    // irregular: CV about 0.67
   model.blink_variation = VariableBlinks{};
-  model.head_coordination = GradedHead{};
+  GradedHead head;
+  head.idle_amplitude_deg = 0.3;  // a living head is never quite still
+  model.head_coordination = head;
   return model;
 }
 

@@ -36,7 +36,7 @@ class Simulator {
         viewer_(viewer, spec.body_motion),
         attention_(spec.model.sequence, spec.settings.seed),
         lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
-        head_(geometry_, spec.model.head, spec.model.head_coordination),
+        head_(geometry_, spec.model.head, spec.model.head_coordination, spec.settings.seed),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
         frames_(geometry_, spec.settings, lids_, viewer_, track_.frames) {}
 
@@ -86,7 +86,7 @@ GazeTrack Simulator::Run() {
   // Start settled: the head faces the viewer (within its limits), the eyes rest
   // on the first target.
   const ViewerPose first = viewer_.StepAt(t_start);
-  head_.Start(first);
+  head_.Start(t_start, first);
   eyes_.Start(t_start, first, head_.pose());
   lids_.Start(t_start);
   parts::StepSample previous = Sample(t_start);

@@ -320,7 +320,9 @@ Status ParseHeadCoordination(const JsonObject& root, HeadCoordination& out) {
                                 {"share_max", &graded.share_max},
                                 {"latency_s", &graded.latency_s},
                                 {"speed_per_deg_s", &graded.speed_per_deg_s},
-                                {"min_turn_deg", &graded.min_turn_deg}};
+                                {"min_turn_deg", &graded.min_turn_deg},
+                                {"idle_amplitude_deg", &graded.idle_amplitude_deg},
+                                {"idle_period_s", &graded.idle_period_s}};
   std::set<std::string> known = {"law"};
   for (const NumberField& field : fields) known.insert(field.key);
   if (Status s = object.OnlyFields(known); !s.ok()) return s;
@@ -340,7 +342,9 @@ std::optional<ordered_json> HeadCoordinationJson(const GradedHead& law) {
                       {"share_max", law.share_max},
                       {"latency_s", law.latency_s},
                       {"speed_per_deg_s", law.speed_per_deg_s},
-                      {"min_turn_deg", law.min_turn_deg}};
+                      {"min_turn_deg", law.min_turn_deg},
+                      {"idle_amplitude_deg", law.idle_amplitude_deg},
+                      {"idle_period_s", law.idle_period_s}};
 }
 
 std::optional<ordered_json> BlinkVariationJson(const FixedBlinks&) { return std::nullopt; }

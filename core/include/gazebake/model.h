@@ -138,7 +138,11 @@ struct GradedHead {
   double share_max = 0.85;
   double latency_s = 0.03;       // the head starts this long after the eyes
   double speed_per_deg_s = 4.0;  // peak head speed per degree of the turn (1/s)
-  double min_turn_deg = 1.0;     // smaller planned turns are not made
+  double min_turn_deg = 1.0;  // smaller planned turns are not made  // Idle motion: a slow, smooth
+                              // sway of the head in yaw and pitch, this
+  // large (RMS per axis) with this main period; 0 for none.
+  double idle_amplitude_deg = 0.0;
+  double idle_period_s = 4.0;
 };
 
 using HeadCoordination = std::variant<TriggeredHead, GradedHead>;

@@ -18,6 +18,7 @@ enum class RandomStream : uint64_t {
   kBootstrap = 6,     // gazebake fit's bootstrap resamples
   kFixational = 7,    // microsaccades and drift within fixations
   kBlinkShape = 8,    // variable blinks: lengths, completeness, gaze-shift coin flips
+  kHeadIdle = 9,      // the graded head's idle sway
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

@@ -6,13 +6,26 @@
 
 namespace gazebake::parts {
 
-Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination)
+Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination,
+           uint64_t seed)
     : geometry_(geometry), model_(model), shift_model_(model) {
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         if constexpr (std::is_same_v<Law, GradedHead>) {
           graded_ = law;
+          if (law.idle_amplitude_deg > 0.0) {
+            // Periods at ratios 1 : 0.61 : 0.37 (no common beat), random phases;
+            // three equal sinusoids of amplitude a have an RMS of a * sqrt(1.5).
+            Rng rng(seed, RandomStream::kHeadIdle);
+            const double amplitude = DegToRad(law.idle_amplitude_deg) / std::sqrt(1.5);
+            for (std::vector<Sway>* axis : {&yaw_sway_, &pitch_sway_}) {
+              for (double ratio : {1.0, 0.61, 0.37}) {
+                axis->push_back(
+                    {amplitude, 2.0 * kPi / (law.idle_period_s * ratio), rng.Uniform(-kPi, kPi)});
+              }
+            }
+          }
         } else {
           static_assert(std::is_same_v<Law, TriggeredHead>, "a head law without a part");
         }
@@ -40,11 +53,31 @@ void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer)
                    state_.angles.pitch + share * (face.pitch - state_.angles.pitch)};
 }
 
-void Head::Start(const ViewerPose& viewer) {
+YawPitch Head::Idle(double t) const {
+  YawPitch sway;
+  for (const Sway& s : yaw_sway_)
+    sway.yaw += s.amplitude * std::sin(s.angular_frequency * t + s.phase);
+  for (const Sway& s : pitch_sway_) {
+    sway.pitch += s.amplitude * std::sin(s.angular_frequency * t + s.phase);
+  }
+  return sway;
+}
+
+void Head::Pose(double t) {
+  current_ = state_.angles;
+  if (!yaw_sway_.empty()) {
+    const YawPitch sway = Idle(t);
+    current_ =
+        ClampHeadAngles({state_.angles.yaw + sway.yaw, state_.angles.pitch + sway.pitch}, model_);
+  }
+  pose_ = geometry_.PoseFor(current_);
+}
+
+void Head::Start(double t, const ViewerPose& viewer) {
   state_.angles = geometry_.HeadGoal(viewer);
   state_.velocity = {};
   goal_ = state_.angles;
-  pose_ = geometry_.PoseFor(state_.angles);
+  Pose(t);
 }
 
 std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
@@ -94,7 +127,7 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
     goal_ = live_goal_;
   }
   state_ = StepHead(state_, goal_, graded_ ? shift_model_ : model_, dt);
-  pose_ = geometry_.PoseFor(state_.angles);
+  Pose(t);
   if (!shift_active_) return;
   const double remaining =
       std::hypot(goal_.yaw - state_.angles.yaw, goal_.pitch - state_.angles.pitch);

@@ -14,10 +14,11 @@ namespace gazebake::parts {
 
 class Head {
  public:
-  Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination);
+  Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination,
+       uint64_t seed);
 
-  // Settled, facing the viewer within the neck's limits.
-  void Start(const ViewerPose& viewer);
+  // Settled at t, facing the viewer within the neck's limits.
+  void Start(double t, const ViewerPose& viewer);
   // The first half of a step: checks whether a head shift starts at t, given
   // where the eyes' target is. When one starts because the target left the
   // eye range (a gaze shift, which may bring a blink): the shift's size in degrees.
@@ -32,14 +33,26 @@ class Head {
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
-  YawPitch angles() const { return state_.angles; }
+  // Where the head is: its turn plus any idle sway.
+  YawPitch angles() const { return current_; }
   const HeadPose& pose() const { return pose_; }
 
  private:
   const Geometry& geometry_;
   const HeadModel& model_;
+  // The sway at t (zero without idle motion): three sinusoids per axis.
+  YawPitch Idle(double t) const;
+  void Pose(double t);
+
   HeadState state_;
-  HeadPose pose_;  // of state_.angles
+  YawPitch current_;  // state_.angles plus the sway
+  HeadPose pose_;     // of current_
+  struct Sway {
+    double amplitude = 0.0;  // radians, per sinusoid
+    double angular_frequency = 0.0;
+    double phase = 0.0;
+  };
+  std::vector<Sway> yaw_sway_, pitch_sway_;
   YawPitch goal_;
   YawPitch live_goal_;  // from Trigger, for Move
   bool shift_active_ = false;
