@@ -163,6 +163,21 @@ TEST(HeadCoordinationLaws, GradedHeadReadsBackAndTheTriggeredOneIsWrittenAsBefor
             std::string::npos);
 }
 
+TEST(PursuitLaws, SmoothPursuitReadsBackAndLockedGazeIsWrittenAsBefore) {
+  GazeModel model = PaperModel();
+  SmoothPursuit smooth;
+  smooth.latency_s = 0.18;
+  model.pursuit = smooth;
+  const std::string text = io::ModelToJson(model);
+  Result<GazeModel> read = io::ParseModelJson(text, "m.json");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  EXPECT_EQ(std::get<SmoothPursuit>(read.value().pursuit).latency_s, 0.18);
+  EXPECT_EQ(io::ModelToJson(read.value()), text);
+  EXPECT_EQ(io::ModelToJson(PaperModel()).find("pursuit"), std::string::npos);
+  std::get<SmoothPursuit>(model.pursuit).time_constant_s = 0.0;
+  EXPECT_NE(ValidateModel(model).message().find("pursuit.time_constant_s"), std::string::npos);
+}
+
 TEST(SaccadeLaws, EachLawChecksItsOwnFields) {
   GazeModel model = MainSequencePaper();
   std::get<MainSequenceSaccadeLaw>(model.saccade).peak_time_fraction = 1.2;

@@ -131,6 +131,46 @@ INSTANTIATE_TEST_SUITE_P(Presets, EveryPreset,
                            return name;
                          });
 
+// A viewer who jumps 0.3 m sideways at t = 5 s, looked at by the face-tracking
+// model: the paper's eyes follow within the step; with smooth pursuit they
+// lag, and a catch-up saccade comes after the pursuit's latency.
+TEST(Bake, SmoothPursuitReactsToAJumpingViewerAfterItsLatency) {
+  RawTrajectory raw;
+  const Vec3 before(0.0, 1.65, 1.2), after(0.3, 1.65, 1.2);
+  raw.keyframes = {{0.0, before, Quat::Identity()},
+                   {5.0, before, Quat::Identity()},
+                   {5.001, after, Quat::Identity()},
+                   {10.0, after, Quat::Identity()}};
+  GazeModel model = FaceTrackingModel();
+  model.blinks.spontaneous = false;
+  const GazeTrack locked = Bake(model, raw, 1, 10.0, 100.0);
+  model.pursuit = SmoothPursuit{};
+  model.saccade = MainSequenceSaccadeLaw{};
+  const GazeTrack pursuing = Bake(model, raw, 1, 10.0, 100.0);
+  const size_t k = 510;  // t = 5.1 s
+  ASSERT_NEAR(locked.frames.t[k], 5.1, 1e-9);
+  auto off_nose_mm = [&](const GazeTrack& track) {
+    const Vec3 nose = DefaultFaceLayout().Offset(Region::kPN);
+    return 1000.0 * std::hypot(track.frames.gaze_face_x[k] - nose.x(),
+                               track.frames.gaze_face_y[k] - nose.y());
+  };
+  EXPECT_LT(off_nose_mm(locked), 1.0);
+  EXPECT_GT(off_nose_mm(pursuing), 10.0);
+  std::vector<double> catch_ups;
+  for (const GazeEvent& e : pursuing.events) {
+    if (e.type == EventType::kSaccade) catch_ups.push_back(e.t0);
+  }
+  ASSERT_EQ(catch_ups.size(), 1u);
+  EXPECT_GE(catch_ups[0] - 5.0, 0.15);
+  EXPECT_LE(catch_ups[0] - 5.0, 0.25);
+  // After it the eyes are on the nose again.
+  EXPECT_LT(
+      1000.0 * std::hypot(
+                   pursuing.frames.gaze_face_x[600] - DefaultFaceLayout().Offset(Region::kPN).x(),
+                   pursuing.frames.gaze_face_y[600] - DefaultFaceLayout().Offset(Region::kPN).y()),
+      1.0);
+}
+
 TEST(Bake, ChangingBlinkSettingsLeavesFixationsUnchanged) {
   const RawTrajectory raw = Walkaround();
   GazeModel other = PaperModel();

@@ -97,6 +97,16 @@ Status ValidateSequence(const SequenceModel& sequence) {
   return Status::Error("sequence.type: unknown");
 }
 
+Status ValidatePursuit(const LockedGaze&) { return Status::Ok(); }
+
+Status ValidatePursuit(const SmoothPursuit& law) {
+  if (Status s = CheckRange("pursuit.time_constant_s", law.time_constant_s, 0.001, 2.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("pursuit.catch_up_deg", law.catch_up_deg, 0.05, 20.0); !s.ok())
+    return s;
+  return CheckRange("pursuit.latency_s", law.latency_s, 0.0, 1.0);
+}
+
 Status ValidateHeadCoordination(const TriggeredHead&) { return Status::Ok(); }
 
 Status ValidateHeadCoordination(const GradedHead& law) {
@@ -222,6 +232,10 @@ Status ValidateModel(const GazeModel& model) {
       !s.ok()) {
     return s;
   }
+  if (Status s = std::visit([](const auto& law) { return ValidatePursuit(law); }, model.pursuit);
+      !s.ok()) {
+    return s;
+  }
   if (Status s = std::visit([](const auto& law) { return ValidateHeadCoordination(law); },
                             model.head_coordination);
       !s.ok()) {
@@ -309,8 +323,8 @@ GazeModel NaturalModel() {
   model.description =
       "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
       "with conversational fixation durations, main-sequence saccades, microsaccades and "
-      "drift, variable blinks, graded eye-head coordination and an idle head sway. Pursuit, "
-      "head roll, torso and lid follow are the paper's or absent for now.";
+      "drift, smooth pursuit with catch-up saccades, variable blinks, graded eye-head "
+      "coordination and an idle head sway. Head roll, torso and lid follow are absent for now.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
   for (DurationModel& duration : model.sequence.durations) {
@@ -319,6 +333,7 @@ GazeModel NaturalModel() {
   }
   model.saccade = MainSequenceSaccadeLaw{};
   model.fixational = MicrosaccadeFixation{};
+  model.pursuit = SmoothPursuit{};
   model.blinks.interval_mean_s = 3.0;  // 20 a minute, between rest and conversation
   model.blinks.interval_sd_s = 2.0;    // irregular: CV about 0.67
   model.blink_variation = VariableBlinks{};

@@ -297,6 +297,46 @@ Status ParseBlinkVariation(const JsonObject& root, BlinkVariation& out) {
   return Status::Ok();
 }
 
+// The pursuit section: absent or "locked" for the paper's gaze (written
+// without the section), or "smooth".
+Status ParsePursuit(const JsonObject& root, PursuitLaw& out) {
+  const json* section = nullptr;
+  if (Status s = root.Object("pursuit", section, false); !s.ok()) return s;
+  if (section == nullptr) return Status::Ok();
+  const JsonObject object(*section, root.source(), "pursuit");
+  std::string law;
+  if (Status s = object.String("law", law, true); !s.ok()) return s;
+  if (law == "locked") {
+    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
+    out = LockedGaze{};
+    return Status::Ok();
+  }
+  if (law != "smooth") {
+    return object.Error("law", "expected \"locked\" or \"smooth\", got \"" + law + "\"");
+  }
+  SmoothPursuit smooth;
+  const NumberField fields[] = {{"time_constant_s", &smooth.time_constant_s},
+                                {"catch_up_deg", &smooth.catch_up_deg},
+                                {"latency_s", &smooth.latency_s}};
+  std::set<std::string> known = {"law"};
+  for (const NumberField& field : fields) known.insert(field.key);
+  if (Status s = object.OnlyFields(known); !s.ok()) return s;
+  for (const NumberField& field : fields) {
+    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+  }
+  out = smooth;
+  return Status::Ok();
+}
+
+std::optional<ordered_json> PursuitJson(const LockedGaze&) { return std::nullopt; }
+
+std::optional<ordered_json> PursuitJson(const SmoothPursuit& law) {
+  return ordered_json{{"law", "smooth"},
+                      {"time_constant_s", law.time_constant_s},
+                      {"catch_up_deg", law.catch_up_deg},
+                      {"latency_s", law.latency_s}};
+}
+
 // The head_coordination section: absent or "triggered" for the paper's head
 // (written without the section), or "graded".
 Status ParseHeadCoordination(const JsonObject& root, HeadCoordination& out) {
@@ -398,8 +438,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
-                                  "fixational", "eyes", "head", "head_coordination", "blinks",
-                                  "blink_variation"});
+                                  "fixational", "pursuit", "eyes", "head", "head_coordination",
+                                  "blinks", "blink_variation"});
       !s.ok()) {
     return s;
   }
@@ -422,6 +462,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
 
   if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
   if (Status s = ParseFixational(root, model.fixational); !s.ok()) return s;
+  if (Status s = ParsePursuit(root, model.pursuit); !s.ok()) return s;
   if (Status s = ParseBlinkVariation(root, model.blink_variation); !s.ok()) return s;
   if (Status s = ParseHeadCoordination(root, model.head_coordination); !s.ok()) return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
@@ -549,6 +590,10 @@ std::string ModelToJson(const GazeModel& model) {
                         {"closed_s", blinks.closed_s},
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
+  if (const std::optional<ordered_json> pursuit =
+          std::visit([](const auto& law) { return PursuitJson(law); }, model.pursuit)) {
+    document["pursuit"] = *pursuit;
+  }
   if (const std::optional<ordered_json> coordination = std::visit(
           [](const auto& law) { return HeadCoordinationJson(law); }, model.head_coordination)) {
     document["head_coordination"] = *coordination;

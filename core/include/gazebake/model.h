@@ -124,6 +124,22 @@ struct BlinkModel {
   double refractory_s = 0.4;  // no blink starts this soon after another ended
 };
 
+// How the eyes follow a target that moves during a fixation. The paper's
+// stay locked on it, however fast it moves or jumps.
+struct LockedGaze {};
+
+// Smooth pursuit with catch-up saccades (docs/model.md, "Pursuit"): the gaze
+// follows the target with a first-order lag, and when it has been more than
+// catch_up_deg behind for latency_s, a saccade catches up (a viewer who jumps
+// is seen after that latency).
+struct SmoothPursuit {
+  double time_constant_s = 0.08;
+  double catch_up_deg = 1.0;
+  double latency_s = 0.2;
+};
+
+using PursuitLaw = std::variant<LockedGaze, SmoothPursuit>;
+
 // How the head joins gaze shifts. The paper's head turns only when the
 // target leaves the eye range (HeadModel.mode), then all the way to the face.
 struct TriggeredHead {};
@@ -170,6 +186,7 @@ struct GazeModel {
   SequenceModel sequence;
   SaccadeLaw saccade;
   FixationalMotion fixational;
+  PursuitLaw pursuit;
   double eye_range_deg = 20.0;
   HeadModel head;
   HeadCoordination head_coordination;

@@ -111,18 +111,52 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     if (saccade_end_ > saccade_start_) LogSaccade(saccade_end_, false, events);
     phase_ = Phase::kFixation;
     fixation_start_ = saccade_end_;
-    fixation_end_ = saccade_end_ + target_.duration_s;
+    // A catch-up saccade leaves the fixation's planned end where it was.
+    fixation_end_ =
+        catch_up_ ? std::max(fixation_end_, saccade_end_) : saccade_end_ + target_.duration_s;
+    catch_up_ = false;
+    pursuit_restart_ = true;
     fixational_.StartFixation(saccade_end_);
   }
   // The gaze at t_end: on the target while resting (it stays on the target in the
   // world while the head moves: VOR), or offset from it by the shrinking saccade offset.
   const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
+  if (phase_ == Phase::kFixation && pursuit_) {
+    // The gaze follows the target with a first-order lag; behind by more than
+    // catch_up_deg for the latency, a saccade catches up.
+    if (pursuit_restart_) {
+      pursuit_direction_ = goal.direction;
+      pursuit_restart_ = false;
+      behind_since_.reset();
+    } else {
+      const double follow = -std::expm1(-(t_end - pursuit_time_) / pursuit_->time_constant_s);
+      pursuit_direction_ = SlerpDirection(pursuit_direction_, goal.direction, follow);
+    }
+    pursuit_time_ = t_end;
+    const double behind_deg = RadToDeg(AngleBetween(pursuit_direction_, goal.direction));
+    if (behind_deg <= pursuit_->catch_up_deg) {
+      behind_since_.reset();
+    } else if (!behind_since_) {
+      behind_since_ = t_end;
+    } else if (t_end - *behind_since_ >= pursuit_->latency_s) {
+      LogFixation(t_end, false, events);
+      previous_target_ = target_;
+      direction_ = pursuit_direction_;  // the saccade starts where the eyes are
+      StartSaccade(t_end, head);
+      catch_up_ = true;
+      behind_since_.reset();
+      started = SaccadeStart{saccade_start_, RadToDeg(saccade_size_)};
+    }
+  }
   if (phase_ == Phase::kFixation) {
-    direction_ = goal.direction;
+    const Vec3 on_target = pursuit_ ? pursuit_direction_ : goal.direction;
+    direction_ = pursuit_ ? head.world * ClampToCone(head.world.conjugate() * on_target,
+                                                     geometry_.eye_range())
+                          : goal.direction;
     distance_ = goal.distance;
     if (const std::optional<Eigen::Vector2d> offset = fixational_.OffsetAt(t_end)) {
       // Off the target by the offset, in the head's yaw and pitch.
-      YawPitch in_head = DirectionYawPitch(head.world.conjugate() * goal.direction);
+      YawPitch in_head = DirectionYawPitch(head.world.conjugate() * on_target);
       in_head.yaw += DegToRad(offset->x());
       in_head.pitch += DegToRad(offset->y());
       direction_ = head.world * ClampToCone(YawPitchDirection(in_head), geometry_.eye_range());

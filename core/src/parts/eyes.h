@@ -3,6 +3,7 @@
 // the head moves: VOR), and saccades between targets by the saccade law.
 #include <cmath>
 #include <optional>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -79,6 +80,17 @@ class Eyes {
       : geometry_(geometry),
         saccade_(model.saccade),
         fixational_(model.fixational, seed),
+        pursuit_(std::visit(
+            [](const auto& law) -> std::optional<SmoothPursuit> {
+              using Law = std::decay_t<decltype(law)>;
+              if constexpr (std::is_same_v<Law, SmoothPursuit>) {
+                return law;
+              } else {
+                static_assert(std::is_same_v<Law, LockedGaze>, "a pursuit law without a part");
+                return std::nullopt;
+              }
+            },
+            model.pursuit)),
         attention_(attention),
         viewer_(viewer) {}
 
@@ -108,6 +120,14 @@ class Eyes {
   const Geometry& geometry_;
   SaccadeMotion saccade_;
   FixationalMotionPart fixational_;
+  // Smooth pursuit: where the eyes look during a fixation, when they last
+  // moved, since when they have been behind, and whether a saccade is a catch-up.
+  const std::optional<SmoothPursuit> pursuit_;
+  Vec3 pursuit_direction_ = Vec3::UnitZ();
+  double pursuit_time_ = 0.0;
+  bool pursuit_restart_ = true;
+  std::optional<double> behind_since_;
+  bool catch_up_ = false;
   FixationSequence& attention_;
   ViewerInBody& viewer_;
   enum class Phase { kFixation, kSaccade } phase_ = Phase::kFixation;
