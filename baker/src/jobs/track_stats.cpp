@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 namespace gazebake::io {
 namespace {
@@ -85,6 +87,19 @@ std::string Number(double value, int decimals) {
   return text;
 }
 
+// Pieces joined by appending (GCC 12 at -O3 warns falsely on "literal" + a
+// temporary string).
+std::string Cat(std::initializer_list<std::string_view> pieces) {
+  std::string out;
+  for (std::string_view piece : pieces) out.append(piece);
+  return out;
+}
+
+// "0-15", "40+": a bin of degrees.
+std::string BinLabel(double low, double high) {
+  return high < 180 ? Cat({Number(low, 0), "-", Number(high, 0)}) : Cat({Number(low, 0), "+"});
+}
+
 class Measurer {
  public:
   explicit Measurer(const LoadedTrack& loaded)
@@ -113,8 +128,8 @@ class Measurer {
         {std::move(key), std::move(label), value, count, std::move(reference), std::move(note)});
   }
   std::string SparseNote() const {
-    return "needs frames at >= 200 fps (this track: " + Number(fps_, 0) +
-           " fps); bake with --fps 500 to measure";
+    return Cat({"needs frames at >= 200 fps (this track: ", Number(fps_, 0),
+                " fps); bake with --fps 500 to measure"});
   }
 
   void Saccades() {
@@ -250,8 +265,7 @@ class Measurer {
     const char* references[] = {"about 0 (eyes alone)", "growing past 15-20 deg",
                                 "growing (Freedman & Sparks 1997)", "most of the shift"};
     for (size_t bin = 0; bin < 4; ++bin) {
-      const std::string range = Number(bins[bin].first, 0) +
-                                (bins[bin].second < 180 ? "-" + Number(bins[bin].second, 0) : "+");
+      const std::string range = BinLabel(bins[bin].first, bins[bin].second);
       Add("head_share_" + range + "deg", "head share of gaze shifts of " + range + " deg",
           shares[bin].empty() ? std::nullopt : std::optional<double>(Mean(shares[bin])),
           shares[bin].size(), references[bin],
@@ -341,8 +355,7 @@ class Measurer {
     const char* references[] = {"low for small shifts", "rising with size",
                                 "about 0.97 above 33 deg (Evinger et al. 1994)"};
     for (size_t bin = 0; bin < 3; ++bin) {
-      const std::string range = Number(bins[bin].first, 0) +
-                                (bins[bin].second < 180 ? "-" + Number(bins[bin].second, 0) : "+");
+      const std::string range = BinLabel(bins[bin].first, bins[bin].second);
       Add("head_shift_blink_share_" + range + "deg",
           "share of head shifts of " + range + " deg with a blink",
           when(of[bin] > 0, double(with[bin]) / double(std::max<size_t>(of[bin], 1))), of[bin],
@@ -371,9 +384,9 @@ TrackStats MeasureTrack(const LoadedTrack& track) {
 }
 
 std::string StatsText(const TrackStats& stats, const LoadedTrack& track, const std::string& path) {
-  std::string out = path + ": " + Number(track.header.duration_s, 3) + " s at " +
-                    Number(track.header.fps, 0) + " fps, model " + track.header.model_name +
-                    ", seed " + std::to_string(track.header.seed) + "\n";
+  std::string out = Cat({path, ": ", Number(track.header.duration_s, 3), " s at ",
+                         Number(track.header.fps, 0), " fps, model ", track.header.model_name,
+                         ", seed ", std::to_string(track.header.seed), "\n"});
   char line[512];
   std::snprintf(line, sizeof line, "%-58s %10s %6s  %s\n", "measure", "value", "n", "reference");
   out += line;
@@ -382,7 +395,7 @@ std::string StatsText(const TrackStats& stats, const LoadedTrack& track, const s
     std::snprintf(line, sizeof line, "%-58s %10s %6zu  %s\n", m.label.c_str(), value.c_str(),
                   m.count, m.reference.c_str());
     out += line;
-    if (!m.note.empty()) out += "    (" + m.note + ")\n";
+    if (!m.note.empty()) out.append("    (").append(m.note).append(")\n");
   }
   return out;
 }
