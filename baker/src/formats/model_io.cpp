@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "gazebake_io/file_io.h"
 #include "support/json_fields.h"
@@ -187,242 +190,117 @@ Status ParseSection(const JsonObject& root, const std::string& key,
   return Status::Ok();
 }
 
-// The saccade section: "law" names the law (absent: "exponential", the
-// paper's, which is written without it so version-1 files keep their bytes).
-Status ParseSaccade(const JsonObject& root, SaccadeLaw& out) {
-  const json* section = nullptr;
-  if (Status s = root.Object("saccade", section, false); !s.ok()) return s;
-  if (section == nullptr) return Status::Ok();
-  const JsonObject object(*section, root.source(), "saccade");
-  std::string law = "exponential";
-  if (Status s = object.String("law", law, false); !s.ok()) return s;
-  auto numbers = [&](std::initializer_list<NumberField> fields) {
+// The model's laws (docs/model-file.md): each alternative's name in model
+// files and its number fields, one table that the reader and the writer share.
+const char* LawName(const ExponentialSaccadeLaw&) { return "exponential"; }
+const char* LawName(const MainSequenceSaccadeLaw&) { return "main_sequence"; }
+const char* LawName(const StillFixation&) { return "still"; }
+const char* LawName(const MicrosaccadeFixation&) { return "microsaccades"; }
+const char* LawName(const LockedGaze&) { return "locked"; }
+const char* LawName(const SmoothPursuit&) { return "smooth"; }
+const char* LawName(const TriggeredHead&) { return "triggered"; }
+const char* LawName(const GradedHead&) { return "graded"; }
+const char* LawName(const FixedBlinks&) { return "fixed"; }
+const char* LawName(const VariableBlinks&) { return "variable"; }
+
+std::vector<NumberField> LawFields(ExponentialSaccadeLaw& law) {
+  return {{"fraction_per_step", &law.fraction_per_step},
+          {"reference_rate_hz", &law.reference_rate_hz},
+          {"finish_threshold_deg", &law.finish_threshold_deg}};
+}
+std::vector<NumberField> LawFields(MainSequenceSaccadeLaw& law) {
+  return {{"duration_base_s", &law.duration_base_s},
+          {"duration_per_deg_s", &law.duration_per_deg_s},
+          {"peak_speed_max_deg_s", &law.peak_speed_max_deg_s},
+          {"peak_speed_scale_deg", &law.peak_speed_scale_deg},
+          {"peak_time_fraction", &law.peak_time_fraction}};
+}
+std::vector<NumberField> LawFields(StillFixation&) { return {}; }
+std::vector<NumberField> LawFields(MicrosaccadeFixation& law) {
+  return {{"rate_hz", &law.rate_hz},           {"refractory_s", &law.refractory_s},
+          {"size_min_deg", &law.size_min_deg}, {"size_max_deg", &law.size_max_deg},
+          {"drift_deg_s", &law.drift_deg_s},   {"max_offset_deg", &law.max_offset_deg}};
+}
+std::vector<NumberField> LawFields(LockedGaze&) { return {}; }
+std::vector<NumberField> LawFields(SmoothPursuit& law) {
+  return {{"time_constant_s", &law.time_constant_s},
+          {"catch_up_deg", &law.catch_up_deg},
+          {"latency_s", &law.latency_s}};
+}
+std::vector<NumberField> LawFields(TriggeredHead&) { return {}; }
+std::vector<NumberField> LawFields(GradedHead& law) {
+  return {{"share_onset_deg", &law.share_onset_deg},
+          {"share_full_deg", &law.share_full_deg},
+          {"share_max", &law.share_max},
+          {"latency_s", &law.latency_s},
+          {"speed_per_deg_s", &law.speed_per_deg_s},
+          {"min_turn_deg", &law.min_turn_deg},
+          {"idle_amplitude_deg", &law.idle_amplitude_deg},
+          {"idle_period_s", &law.idle_period_s}};
+}
+std::vector<NumberField> LawFields(FixedBlinks&) { return {}; }
+std::vector<NumberField> LawFields(VariableBlinks& law) {
+  return {{"length_cv", &law.length_cv},
+          {"incomplete_share", &law.incomplete_share},
+          {"incomplete_closure_min", &law.incomplete_closure_min},
+          {"shift_half_deg", &law.shift_half_deg},
+          {"shift_width_deg", &law.shift_width_deg}};
+}
+
+// The alternative of `Variant` that `law` names, with its fields from `object`.
+template <typename Variant, size_t... I>
+Status ParseLawNamed(const JsonObject& object, const std::string& law, Variant& out,
+                     std::index_sequence<I...>) {
+  bool found = false;
+  Status status = Status::Ok();
+  auto try_alternative = [&](auto alternative) {
+    if (found || law != LawName(alternative)) return;
+    found = true;
+    const std::vector<NumberField> fields = LawFields(alternative);
     std::set<std::string> known = {"law"};
     for (const NumberField& field : fields) known.insert(field.key);
-    if (Status s = object.OnlyFields(known); !s.ok()) return s;
+    status = object.OnlyFields(known);
     for (const NumberField& field : fields) {
-      if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
+      if (status.ok()) status = object.Number(field.key, *field.value, false);
     }
-    return Status::Ok();
+    if (status.ok()) out = alternative;
   };
-  if (law == "exponential") {
-    ExponentialSaccadeLaw exponential;
-    if (Status s = numbers({{"fraction_per_step", &exponential.fraction_per_step},
-                            {"reference_rate_hz", &exponential.reference_rate_hz},
-                            {"finish_threshold_deg", &exponential.finish_threshold_deg}});
-        !s.ok()) {
-      return s;
-    }
-    out = exponential;
-    return Status::Ok();
-  }
-  if (law == "main_sequence") {
-    MainSequenceSaccadeLaw main_sequence;
-    if (Status s = numbers({{"duration_base_s", &main_sequence.duration_base_s},
-                            {"duration_per_deg_s", &main_sequence.duration_per_deg_s},
-                            {"peak_speed_max_deg_s", &main_sequence.peak_speed_max_deg_s},
-                            {"peak_speed_scale_deg", &main_sequence.peak_speed_scale_deg},
-                            {"peak_time_fraction", &main_sequence.peak_time_fraction}});
-        !s.ok()) {
-      return s;
-    }
-    out = main_sequence;
-    return Status::Ok();
-  }
-  return object.Error("law", "expected \"exponential\" or \"main_sequence\", got \"" + law + "\"");
+  (try_alternative(std::variant_alternative_t<I, Variant>{}), ...);
+  if (found) return status;
+  std::string names;
+  ((names.append(I == 0 ? "\"" : " or \"")
+        .append(LawName(std::variant_alternative_t<I, Variant>{}))
+        .append("\"")),
+   ...);
+  return object.Error(
+      "law", std::string("expected ").append(names).append(", got \"").append(law).append("\""));
 }
 
-// The fixational section: absent or "still" for the paper's still eyes
-// (written without the section), or "microsaccades".
-Status ParseFixational(const JsonObject& root, FixationalMotion& out) {
+// A law section: "law" names the alternative (where it may be absent, the
+// first one, the paper's), and only that alternative's fields may follow.
+template <typename Variant>
+Status ParseLawSection(const JsonObject& root, const char* key, bool law_optional, Variant& out) {
   const json* section = nullptr;
-  if (Status s = root.Object("fixational", section, false); !s.ok()) return s;
+  if (Status s = root.Object(key, section, false); !s.ok()) return s;
   if (section == nullptr) return Status::Ok();
-  const JsonObject object(*section, root.source(), "fixational");
-  std::string law;
-  if (Status s = object.String("law", law, true); !s.ok()) return s;
-  if (law == "still") {
-    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
-    out = StillFixation{};
-    return Status::Ok();
-  }
-  if (law != "microsaccades") {
-    return object.Error("law", "expected \"still\" or \"microsaccades\", got \"" + law + "\"");
-  }
-  MicrosaccadeFixation micro;
-  const NumberField fields[] = {
-      {"rate_hz", &micro.rate_hz},           {"refractory_s", &micro.refractory_s},
-      {"size_min_deg", &micro.size_min_deg}, {"size_max_deg", &micro.size_max_deg},
-      {"drift_deg_s", &micro.drift_deg_s},   {"max_offset_deg", &micro.max_offset_deg}};
-  std::set<std::string> known = {"law"};
-  for (const NumberField& field : fields) known.insert(field.key);
-  if (Status s = object.OnlyFields(known); !s.ok()) return s;
-  for (const NumberField& field : fields) {
-    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
-  }
-  out = micro;
-  return Status::Ok();
+  const JsonObject object(*section, root.source(), key);
+  std::string law = LawName(std::variant_alternative_t<0, Variant>{});
+  if (Status s = object.String("law", law, !law_optional); !s.ok()) return s;
+  return ParseLawNamed(object, law, out, std::make_index_sequence<std::variant_size_v<Variant>>{});
 }
 
-// The blink_variation section: absent or "fixed" for the paper's blinks
-// (written without the section), or "variable".
-Status ParseBlinkVariation(const JsonObject& root, BlinkVariation& out) {
-  const json* section = nullptr;
-  if (Status s = root.Object("blink_variation", section, false); !s.ok()) return s;
-  if (section == nullptr) return Status::Ok();
-  const JsonObject object(*section, root.source(), "blink_variation");
-  std::string law;
-  if (Status s = object.String("law", law, true); !s.ok()) return s;
-  if (law == "fixed") {
-    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
-    out = FixedBlinks{};
-    return Status::Ok();
-  }
-  if (law != "variable") {
-    return object.Error("law", "expected \"fixed\" or \"variable\", got \"" + law + "\"");
-  }
-  VariableBlinks variable;
-  const NumberField fields[] = {{"length_cv", &variable.length_cv},
-                                {"incomplete_share", &variable.incomplete_share},
-                                {"incomplete_closure_min", &variable.incomplete_closure_min},
-                                {"shift_half_deg", &variable.shift_half_deg},
-                                {"shift_width_deg", &variable.shift_width_deg}};
-  std::set<std::string> known = {"law"};
-  for (const NumberField& field : fields) known.insert(field.key);
-  if (Status s = object.OnlyFields(known); !s.ok()) return s;
-  for (const NumberField& field : fields) {
-    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
-  }
-  out = variable;
-  return Status::Ok();
-}
-
-// The pursuit section: absent or "locked" for the paper's gaze (written
-// without the section), or "smooth".
-Status ParsePursuit(const JsonObject& root, PursuitLaw& out) {
-  const json* section = nullptr;
-  if (Status s = root.Object("pursuit", section, false); !s.ok()) return s;
-  if (section == nullptr) return Status::Ok();
-  const JsonObject object(*section, root.source(), "pursuit");
-  std::string law;
-  if (Status s = object.String("law", law, true); !s.ok()) return s;
-  if (law == "locked") {
-    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
-    out = LockedGaze{};
-    return Status::Ok();
-  }
-  if (law != "smooth") {
-    return object.Error("law", "expected \"locked\" or \"smooth\", got \"" + law + "\"");
-  }
-  SmoothPursuit smooth;
-  const NumberField fields[] = {{"time_constant_s", &smooth.time_constant_s},
-                                {"catch_up_deg", &smooth.catch_up_deg},
-                                {"latency_s", &smooth.latency_s}};
-  std::set<std::string> known = {"law"};
-  for (const NumberField& field : fields) known.insert(field.key);
-  if (Status s = object.OnlyFields(known); !s.ok()) return s;
-  for (const NumberField& field : fields) {
-    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
-  }
-  out = smooth;
-  return Status::Ok();
-}
-
-std::optional<ordered_json> PursuitJson(const LockedGaze&) { return std::nullopt; }
-
-std::optional<ordered_json> PursuitJson(const SmoothPursuit& law) {
-  return ordered_json{{"law", "smooth"},
-                      {"time_constant_s", law.time_constant_s},
-                      {"catch_up_deg", law.catch_up_deg},
-                      {"latency_s", law.latency_s}};
-}
-
-// The head_coordination section: absent or "triggered" for the paper's head
-// (written without the section), or "graded".
-Status ParseHeadCoordination(const JsonObject& root, HeadCoordination& out) {
-  const json* section = nullptr;
-  if (Status s = root.Object("head_coordination", section, false); !s.ok()) return s;
-  if (section == nullptr) return Status::Ok();
-  const JsonObject object(*section, root.source(), "head_coordination");
-  std::string law;
-  if (Status s = object.String("law", law, true); !s.ok()) return s;
-  if (law == "triggered") {
-    if (Status s = object.OnlyFields({"law"}); !s.ok()) return s;
-    out = TriggeredHead{};
-    return Status::Ok();
-  }
-  if (law != "graded") {
-    return object.Error("law", "expected \"triggered\" or \"graded\", got \"" + law + "\"");
-  }
-  GradedHead graded;
-  const NumberField fields[] = {{"share_onset_deg", &graded.share_onset_deg},
-                                {"share_full_deg", &graded.share_full_deg},
-                                {"share_max", &graded.share_max},
-                                {"latency_s", &graded.latency_s},
-                                {"speed_per_deg_s", &graded.speed_per_deg_s},
-                                {"min_turn_deg", &graded.min_turn_deg},
-                                {"idle_amplitude_deg", &graded.idle_amplitude_deg},
-                                {"idle_period_s", &graded.idle_period_s}};
-  std::set<std::string> known = {"law"};
-  for (const NumberField& field : fields) known.insert(field.key);
-  if (Status s = object.OnlyFields(known); !s.ok()) return s;
-  for (const NumberField& field : fields) {
-    if (Status s = object.Number(field.key, *field.value, false); !s.ok()) return s;
-  }
-  out = graded;
-  return Status::Ok();
-}
-
-std::optional<ordered_json> HeadCoordinationJson(const TriggeredHead&) { return std::nullopt; }
-
-std::optional<ordered_json> HeadCoordinationJson(const GradedHead& law) {
-  return ordered_json{{"law", "graded"},
-                      {"share_onset_deg", law.share_onset_deg},
-                      {"share_full_deg", law.share_full_deg},
-                      {"share_max", law.share_max},
-                      {"latency_s", law.latency_s},
-                      {"speed_per_deg_s", law.speed_per_deg_s},
-                      {"min_turn_deg", law.min_turn_deg},
-                      {"idle_amplitude_deg", law.idle_amplitude_deg},
-                      {"idle_period_s", law.idle_period_s}};
-}
-
-std::optional<ordered_json> BlinkVariationJson(const FixedBlinks&) { return std::nullopt; }
-
-std::optional<ordered_json> BlinkVariationJson(const VariableBlinks& law) {
-  return ordered_json{{"law", "variable"},
-                      {"length_cv", law.length_cv},
-                      {"incomplete_share", law.incomplete_share},
-                      {"incomplete_closure_min", law.incomplete_closure_min},
-                      {"shift_half_deg", law.shift_half_deg},
-                      {"shift_width_deg", law.shift_width_deg}};
-}
-
-std::optional<ordered_json> FixationalJson(const StillFixation&) { return std::nullopt; }
-
-std::optional<ordered_json> FixationalJson(const MicrosaccadeFixation& law) {
-  return ordered_json{{"law", "microsaccades"},
-                      {"rate_hz", law.rate_hz},
-                      {"refractory_s", law.refractory_s},
-                      {"size_min_deg", law.size_min_deg},
-                      {"size_max_deg", law.size_max_deg},
-                      {"drift_deg_s", law.drift_deg_s},
-                      {"max_offset_deg", law.max_offset_deg}};
-}
-
-ordered_json SaccadeJson(const ExponentialSaccadeLaw& law) {
-  return {{"fraction_per_step", law.fraction_per_step},
-          {"reference_rate_hz", law.reference_rate_hz},
-          {"finish_threshold_deg", law.finish_threshold_deg}};
-}
-
-ordered_json SaccadeJson(const MainSequenceSaccadeLaw& law) {
-  return {{"law", "main_sequence"},
-          {"duration_base_s", law.duration_base_s},
-          {"duration_per_deg_s", law.duration_per_deg_s},
-          {"peak_speed_max_deg_s", law.peak_speed_max_deg_s},
-          {"peak_speed_scale_deg", law.peak_speed_scale_deg},
-          {"peak_time_fraction", law.peak_time_fraction}};
+// The paper's alternative (the first) is written as version-1 files always
+// had it: without "law", and no section at all when it has no fields.
+template <typename Variant>
+void WriteLawSection(ordered_json& document, const char* key, const Variant& law) {
+  std::visit(
+      [&](auto alternative) {  // a copy: LawFields points into it
+        ordered_json section = ordered_json::object();
+        if (law.index() != 0) section["law"] = LawName(alternative);
+        for (const NumberField& field : LawFields(alternative)) section[field.key] = *field.value;
+        if (!section.empty()) document[key] = section;
+      },
+      law);
 }
 
 std::string HeadModeName(HeadMode mode) {
@@ -460,11 +338,14 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (model.sequence.kind == SequenceKind::kRandomRotation)
     model.head.mode = HeadMode::kAlwaysTrackFace;
 
-  if (Status s = ParseSaccade(root, model.saccade); !s.ok()) return s;
-  if (Status s = ParseFixational(root, model.fixational); !s.ok()) return s;
-  if (Status s = ParsePursuit(root, model.pursuit); !s.ok()) return s;
-  if (Status s = ParseBlinkVariation(root, model.blink_variation); !s.ok()) return s;
-  if (Status s = ParseHeadCoordination(root, model.head_coordination); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "saccade", true, model.saccade); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "fixational", false, model.fixational); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "pursuit", false, model.pursuit); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "blink_variation", false, model.blink_variation); !s.ok())
+    return s;
+  if (Status s = ParseLawSection(root, "head_coordination", false, model.head_coordination);
+      !s.ok())
+    return s;
   if (Status s = ParseSection(root, "eyes", {{"range_deg", &model.eye_range_deg}}, {}); !s.ok()) {
     return s;
   }
@@ -566,11 +447,8 @@ std::string ModelToJson(const GazeModel& model) {
       break;
   }
   document["sequence"] = sequence;
-  document["saccade"] = std::visit([](const auto& law) { return SaccadeJson(law); }, model.saccade);
-  if (const std::optional<ordered_json> fixational =
-          std::visit([](const auto& law) { return FixationalJson(law); }, model.fixational)) {
-    document["fixational"] = *fixational;
-  }
+  WriteLawSection(document, "saccade", model.saccade);
+  WriteLawSection(document, "fixational", model.fixational);
   document["eyes"] = {{"range_deg", model.eye_range_deg}};
   const HeadModel& head = model.head;
   document["head"] = {{"mode", HeadModeName(head.mode)},
@@ -590,18 +468,9 @@ std::string ModelToJson(const GazeModel& model) {
                         {"closed_s", blinks.closed_s},
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
-  if (const std::optional<ordered_json> pursuit =
-          std::visit([](const auto& law) { return PursuitJson(law); }, model.pursuit)) {
-    document["pursuit"] = *pursuit;
-  }
-  if (const std::optional<ordered_json> coordination = std::visit(
-          [](const auto& law) { return HeadCoordinationJson(law); }, model.head_coordination)) {
-    document["head_coordination"] = *coordination;
-  }
-  if (const std::optional<ordered_json> variation = std::visit(
-          [](const auto& law) { return BlinkVariationJson(law); }, model.blink_variation)) {
-    document["blink_variation"] = *variation;
-  }
+  WriteLawSection(document, "pursuit", model.pursuit);
+  WriteLawSection(document, "head_coordination", model.head_coordination);
+  WriteLawSection(document, "blink_variation", model.blink_variation);
   return document.dump(2) + "\n";
 }
 
