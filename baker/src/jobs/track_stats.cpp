@@ -272,29 +272,42 @@ class Measurer {
           shares[bin].empty() ? "no gaze shift of that size" : "");
     }
     // Head start after the eyes: from the latest saccade start to the head shift's start.
+    std::vector<double> saccade_starts;
+    saccade_starts.reserve(saccades.size());
+    for (const GazeEvent* s : saccades) saccade_starts.push_back(s->t0);
+    std::sort(saccade_starts.begin(), saccade_starts.end());
     std::vector<double> lags;
     for (const GazeEvent* shift : Complete(track_, EventType::kHeadShift)) {
-      const GazeEvent* latest = nullptr;
-      for (const GazeEvent* s : saccades) {
-        if (s->t0 <= shift->t0 + 1e-9 && s->t0 >= shift->t0 - kHeadLagWindowS) latest = s;
-      }
-      if (latest != nullptr) lags.push_back(1000.0 * (shift->t0 - latest->t0));
+      const auto after =
+          std::upper_bound(saccade_starts.begin(), saccade_starts.end(), shift->t0 + 1e-9);
+      if (after == saccade_starts.begin()) continue;
+      const double latest = *(after - 1);
+      if (latest >= shift->t0 - kHeadLagWindowS) lags.push_back(1000.0 * (shift->t0 - latest));
     }
     Add("head_lag_ms", "head start after the eyes (ms)",
         lags.empty() ? std::nullopt : std::optional<double>(Mean(lags)), lags.size(),
         "20-50 ms later", lags.empty() ? "no head shift within 100 ms after a saccade" : "");
     // Head motion between shifts.
+    // The shifts' spans, merged and in time order, passed by a cursor as the frames go.
+    std::vector<std::pair<double, double>> spans;
+    for (const GazeEvent& e : track_.events) {
+      if (e.type == EventType::kHeadShift) spans.emplace_back(e.t0, e.t1);
+    }
+    std::sort(spans.begin(), spans.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& span : spans) {
+      if (!merged.empty() && span.first <= merged.back().second) {
+        merged.back().second = std::max(merged.back().second, span.second);
+      } else {
+        merged.push_back(span);
+      }
+    }
     double squares = 0.0;
     size_t samples = 0;
+    size_t span = 0;
     for (size_t i = 0; i + 1 < f_.size(); ++i) {
-      bool shifting = false;
-      for (const GazeEvent& e : track_.events) {
-        if (e.type == EventType::kHeadShift && f_.t[i + 1] >= e.t0 && f_.t[i] <= e.t1) {
-          shifting = true;
-          break;
-        }
-      }
-      if (shifting) continue;
+      while (span < merged.size() && merged[span].second < f_.t[i]) ++span;
+      if (span < merged.size() && merged[span].first <= f_.t[i + 1]) continue;  // shifting
       const double speed =
           RadToDeg(HeadAt(f_, i).angularDistance(HeadAt(f_, i + 1))) / (f_.t[i + 1] - f_.t[i]);
       squares += speed * speed;
