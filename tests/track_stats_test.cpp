@@ -22,6 +22,15 @@ const StatsMeasure& Find(const io::TrackStats& stats, const std::string& key) {
   throw std::runtime_error("no measure " + key);
 }
 
+// A bake of a viewer standing still for `seconds`, as `stats` would load it.
+io::LoadedTrack StillBake(const GazeModel& model, uint64_t seed, double seconds, double fps) {
+  io::LoadedTrack loaded;
+  loaded.header.fps = fps;
+  loaded.header.duration_s = seconds;
+  loaded.track = testing::Bake(model, testing::StillViewer(seconds), seed, seconds, fps);
+  return loaded;
+}
+
 GazeEvent Event(EventType type, double t0, double t1) {
   GazeEvent e;
   e.type = type;
@@ -140,10 +149,7 @@ TEST(TrackStats, CommandMeasuresABakeAndPrintsJson) {
 TEST(TrackStats, MainSequenceSaccadesMeasureOnTheMainSequence) {
   GazeModel model = PaperModel();
   model.saccade = MainSequenceSaccadeLaw{};
-  io::LoadedTrack loaded;
-  loaded.header.fps = 1000.0;
-  loaded.header.duration_s = 60.0;
-  loaded.track = testing::Bake(model, testing::StillViewer(60.0), 11, 60.0, 1000.0);
+  io::LoadedTrack loaded = StillBake(model, 11, 60.0, 1000.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
   for (const char* at : {"2", "5"}) {
     const double amplitude = std::stod(at);
@@ -156,7 +162,7 @@ TEST(TrackStats, MainSequenceSaccadesMeasureOnTheMainSequence) {
     EXPECT_NEAR(*peak.value / (473.0 * (1.0 - std::exp(-amplitude / 7.8))), 1.0, 0.1) << at;
   }
   EXPECT_NEAR(*Find(stats, "saccade_peak_time_fraction").value, 0.4, 0.05);
-  loaded.track = testing::Bake(PaperModel(), testing::StillViewer(60.0), 11, 60.0, 1000.0);
+  loaded = StillBake(PaperModel(), 11, 60.0, 1000.0);
   const io::TrackStats paper = io::MeasureTrack(loaded);
   EXPECT_GT(*Find(paper, "saccade_peak_speed_deg_s_at_5deg").value, 1.5 * 224.0);
   EXPECT_LT(*Find(paper, "saccade_peak_time_fraction").value, 0.15);
@@ -168,10 +174,7 @@ TEST(TrackStats, MainSequenceSaccadesMeasureOnTheMainSequence) {
 TEST(TrackStats, MicrosaccadesMoveTheGazeWithinTheRegion) {
   GazeModel model = SimpleModel();
   model.fixational = MicrosaccadeFixation{};
-  io::LoadedTrack loaded;
-  loaded.header.fps = 1000.0;
-  loaded.header.duration_s = 60.0;
-  loaded.track = testing::Bake(model, testing::StillViewer(60.0), 5, 60.0, 1000.0);
+  io::LoadedTrack loaded = StillBake(model, 5, 60.0, 1000.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
   const StatsMeasure& rate = Find(stats, "microsaccades_per_s");
   ASSERT_TRUE(rate.value);
@@ -196,7 +199,7 @@ TEST(TrackStats, MicrosaccadesMoveTheGazeWithinTheRegion) {
   }
   EXPECT_LT(worst_mm, 2.0 * 10.5);  // both ends of the offset's range
   EXPECT_GT(worst_mm, 1.0);
-  loaded.track = testing::Bake(SimpleModel(), testing::StillViewer(60.0), 5, 60.0, 1000.0);
+  loaded = StillBake(SimpleModel(), 5, 60.0, 1000.0);
   EXPECT_EQ(*Find(io::MeasureTrack(loaded), "microsaccades_per_s").value, 0.0);
 }
 
@@ -238,10 +241,7 @@ TEST(TrackStats, VariableBlinksMeasureAsVariable) {
 // The natural preset, 20 minutes of a still viewer at 500 fps, measured: the
 // rows of issue #12's table it addresses so far.
 TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
-  io::LoadedTrack loaded;
-  loaded.header.fps = 500.0;
-  loaded.header.duration_s = 1200.0;
-  loaded.track = testing::Bake(NaturalModel(), testing::StillViewer(1200.0), 3, 1200.0, 500.0);
+  io::LoadedTrack loaded = StillBake(NaturalModel(), 3, 1200.0, 500.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
   auto value = [&](const char* key) {
     const StatsMeasure& m = Find(stats, key);
