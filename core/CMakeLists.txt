@@ -13,6 +13,7 @@ add_library(gazebake_core
   src/parts/geometry.cpp
   src/parts/head.cpp
   src/parts/lids.cpp
+  src/parts/torso.cpp
   src/parts/viewer_in_body.cpp
   src/random.cpp
   src/regions.cpp

@@ -11,6 +11,7 @@
 #include "parts/geometry.h"
 #include "parts/head.h"
 #include "parts/lids.h"
+#include "parts/torso.h"
 #include "parts/viewer_in_body.h"
 #include "test_support.h"
 
@@ -249,6 +250,65 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   EXPECT_NEAR(RadToDeg(head.angles().yaw), share * to_face, scene.model.head.settle_deg);
   EXPECT_LE(fastest, law.speed_per_deg_s * share * to_face + 1e-6);
   EXPECT_GT(fastest, 0.5 * law.speed_per_deg_s * share * to_face);
+}
+
+TEST(Torso, StaysStillWithinItsOnsetAndTurnsByTheExcessBeyondItWithinItsLimitAndSpeed) {
+  Scene scene;
+  const TurningTorso law;
+  parts::Torso torso(scene.geometry, law);
+  ASSERT_TRUE(torso.turns());
+  torso.Start(ViewerAtYaw(30.0));
+  EXPECT_EQ(torso.yaw(), 0.0);
+  // 40 degrees aside: within the onset, the torso stays.
+  for (int k = 0; k < 2000; ++k) torso.Move(0.001, ViewerAtYaw(40.0));
+  EXPECT_EQ(torso.yaw(), 0.0);
+  // 70 degrees aside (seen from the head's pivot): the torso takes the excess.
+  const ViewerPose aside = ViewerAtYaw(70.0);
+  const double face = RadToDeg(scene.geometry.FaceYaw(aside));
+  double fastest = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double before = torso.yaw();
+    torso.Move(0.001, aside);
+    fastest = std::max(fastest, RadToDeg(torso.yaw() - before) / 0.001);
+  }
+  EXPECT_NEAR(RadToDeg(torso.yaw()), face - law.onset_yaw_deg, law.settle_deg);
+  EXPECT_LE(fastest, law.max_speed_deg_s + 1e-9);
+  EXPECT_GT(fastest, 0.3 * law.max_speed_deg_s);
+  // Behind the character: at its limit, never past it.
+  double widest = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    torso.Move(0.001, ViewerAtYaw(150.0));
+    widest = std::max(widest, RadToDeg(torso.yaw()));
+  }
+  EXPECT_NEAR(RadToDeg(torso.yaw()), law.yaw_limit_deg, law.settle_deg);
+  EXPECT_LE(widest, law.yaw_limit_deg + 1e-12);
+  // The paper's torso does not turn.
+  parts::Torso still(scene.geometry, StillTorso{});
+  EXPECT_FALSE(still.turns());
+  still.Start(ViewerAtYaw(150.0));
+  still.Move(0.001, ViewerAtYaw(150.0));
+  EXPECT_EQ(still.yaw(), 0.0);
+}
+
+TEST(Geometry, ATurnedTorsoCarriesTheHeadAboutItsPivotAndTheNeckLimitHoldsAboutIt) {
+  Scene scene;
+  const double torso = DegToRad(30.0);
+  const YawPitch head = {DegToRad(50.0), DegToRad(10.0)};
+  const parts::HeadPose turned = scene.geometry.PoseFor(head, torso);
+  // The head's orientation relative to the body is the same however it is split.
+  EXPECT_LT(turned.world.angularDistance(scene.geometry.PoseFor(head).world), 1e-12);
+  // Its pivot is carried about the torso's pivot: same height and distance.
+  const Vec3 arm = scene.character.head_pivot - scene.character.torso_pivot;
+  const Vec3 carried = turned.pivot - scene.character.torso_pivot;
+  EXPECT_NEAR(carried.y(), arm.y(), 1e-12);
+  EXPECT_NEAR(carried.norm(), arm.norm(), 1e-12);
+  EXPECT_NEAR((turned.cyclopean - turned.pivot).norm(),
+              (scene.geometry.PoseFor(head).cyclopean - scene.geometry.PoseFor(head).pivot).norm(),
+              1e-12);
+  // The neck's yaw limit is about the torso: 76.4 + 30 degrees relative to the body.
+  const YawPitch far = scene.geometry.WithinNeck({DegToRad(150.0), 0.0}, torso);
+  EXPECT_NEAR(RadToDeg(far.yaw), scene.model.head.yaw_limit_deg + 30.0, 1e-9);
+  EXPECT_NEAR(RadToDeg(scene.geometry.WithinNeck({DegToRad(-90.0), 0.0}, torso).yaw), -46.4, 1e-9);
 }
 
 TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {

@@ -151,6 +151,29 @@ Status ValidateBlinkVariation(const VariableBlinks& law) {
   return CheckRange("blink_variation.shift_width_deg", law.shift_width_deg, 0.01, 90.0);
 }
 
+Status ValidateTorso(const StillTorso&) { return Status::Ok(); }
+
+Status ValidateTorso(const TurningTorso& law) {
+  if (Status s = CheckRange("torso.onset_yaw_deg", law.onset_yaw_deg, 0.0, 180.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("torso.yaw_limit_deg", law.yaw_limit_deg, 0.0, 90.0); !s.ok()) return s;
+  if (Status s = CheckRange("torso.max_speed_deg_s", law.max_speed_deg_s, 1.0, 1000.0); !s.ok())
+    return s;
+  if (Status s =
+          CheckRange("torso.max_acceleration_deg_s2", law.max_acceleration_deg_s2, 1.0, 100000.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("torso.gain_per_s", law.gain_per_s, 0.1, 1000.0); !s.ok()) return s;
+  if (Status s = CheckRange("torso.settle_deg", law.settle_deg, 0.01, 10.0); !s.ok()) return s;
+  return CheckRange("torso.retarget_deg", law.retarget_deg, law.settle_deg, 90.0);
+}
+
+Status ValidateLidFollow(const StillLids&) { return Status::Ok(); }
+
+Status ValidateLidFollow(const FollowingLids& law) {
+  return CheckRange("lid_follow.gain", law.gain, 0.0, 2.0);
+}
+
 Status ValidateFixational(const StillFixation&) { return Status::Ok(); }
 
 Status ValidateFixational(const MicrosaccadeFixation& law) {
@@ -241,6 +264,15 @@ Status ValidateModel(const GazeModel& model) {
       !s.ok()) {
     return s;
   }
+  if (Status s = std::visit([](const auto& law) { return ValidateTorso(law); }, model.torso);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s =
+          std::visit([](const auto& law) { return ValidateLidFollow(law); }, model.lid_follow);
+      !s.ok()) {
+    return s;
+  }
   if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
   if (model.sequence.kind == SequenceKind::kRandomRotation &&
       model.sequence.random_range_deg > model.eye_range_deg) {
@@ -324,7 +356,8 @@ GazeModel NaturalModel() {
       "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
       "with conversational fixation durations, main-sequence saccades, microsaccades and "
       "drift, smooth pursuit with catch-up saccades, variable blinks, graded eye-head "
-      "coordination and an idle head sway. Head roll, torso and lid follow are absent for now.";
+      "coordination and an idle head sway, a torso that joins beyond the neck's reach, and "
+      "upper lids that follow the eyes' pitch. Head roll is absent for now.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
   for (DurationModel& duration : model.sequence.durations) {
@@ -340,6 +373,8 @@ GazeModel NaturalModel() {
   GradedHead head;
   head.idle_amplitude_deg = 0.3;  // a living head is never quite still
   model.head_coordination = head;
+  model.torso = TurningTorso{};
+  model.lid_follow = FollowingLids{};
   return model;
 }
 

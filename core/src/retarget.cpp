@@ -21,8 +21,16 @@ Quat BodyRotation(const Vec3& body_forward) { return Quat(LookFrame(body_forward
 
 Quat PartGazeOrientation(RigPart part, const Quat& body, const TrackFrames& frames, size_t i,
                          double neck_share) {
+  const bool torso = !frames.torso_rotation.empty();
   switch (part) {
+    case RigPart::kTorso:
+      return torso ? body * frames.torso_rotation[i] : body;
     case RigPart::kNeck:
+      if (torso) {
+        const Quat& turn = frames.torso_rotation[i];
+        return body * turn *
+               Quat::Identity().slerp(neck_share, turn.conjugate() * frames.head_rotation[i]);
+      }
       return body * Quat::Identity().slerp(neck_share, frames.head_rotation[i]);
     case RigPart::kHead:
       return body * frames.head_rotation[i];

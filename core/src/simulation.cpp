@@ -12,6 +12,7 @@
 #include "parts/geometry.h"
 #include "parts/head.h"
 #include "parts/lids.h"
+#include "parts/torso.h"
 #include "parts/viewer_in_body.h"
 
 namespace gazebake {
@@ -24,8 +25,8 @@ constexpr double kTimeSlack = 1e-9;
 std::string Seconds(double t) { return std::to_string(t) + " s"; }
 
 // The bake as parts with one job each, stepped in a fixed order at the
-// internal rate: lids (spontaneous blinks), head (trigger, then turn), eyes
-// (fixations and saccades to the attention's targets), then the frames due.
+// internal rate: lids (spontaneous blinks), torso, head (trigger, then turn),
+// eyes (fixations and saccades to the attention's targets), then the frames due.
 // Parts talk through the calls below and log events to one list, in the
 // order they happen (a blink at a head shift's start comes before the shift).
 class Simulator {
@@ -36,15 +37,16 @@ class Simulator {
         viewer_(viewer, spec.body_motion),
         attention_(spec.model.sequence, spec.settings.seed),
         lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
+        torso_(geometry_, spec.model.torso),
         head_(geometry_, spec.model.head, spec.model.head_coordination, spec.settings.seed),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
-        frames_(geometry_, spec.settings, lids_, viewer_, track_.frames) {}
+        frames_(geometry_, spec.settings, spec.model, lids_, viewer_, track_.frames) {}
 
   GazeTrack Run();
 
  private:
   parts::StepSample Sample(double t) const {
-    return {t, head_.angles(), eyes_.GazePoint(head_.pose())};
+    return {t, head_.angles(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
   }
   void Finish(double t_end);
 
@@ -54,6 +56,7 @@ class Simulator {
   parts::ViewerInBody viewer_;
   FixationSequence attention_;
   parts::Lids lids_;
+  parts::Torso torso_;
   parts::Head head_;
   parts::Eyes eyes_;
   parts::FrameSampler frames_;
@@ -86,6 +89,8 @@ GazeTrack Simulator::Run() {
   // Start settled: the head faces the viewer (within its limits), the eyes rest
   // on the first target.
   const ViewerPose first = viewer_.StepAt(t_start);
+  torso_.Start(first);
+  head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
   head_.Start(t_start, first);
   eyes_.Start(t_start, first, head_.pose());
   lids_.Start(t_start);
@@ -96,6 +101,8 @@ GazeTrack Simulator::Run() {
     const double t = k == steps ? t_end : t_start + static_cast<double>(k) * dt;
     const ViewerPose viewer = viewer_.StepAt(t);
     lids_.Advance(t, events);
+    torso_.Move(t - previous.t, viewer);
+    head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
     head_.Move(t, t - previous.t, events);

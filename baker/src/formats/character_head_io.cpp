@@ -10,6 +10,7 @@ namespace gazebake::io {
 namespace {
 
 std::optional<RigPart> PartNamed(const std::string& name) {
+  if (name == "torso") return RigPart::kTorso;
   if (name == "neck") return RigPart::kNeck;
   if (name == "head") return RigPart::kHead;
   if (name == "left_eye") return RigPart::kLeftEye;
@@ -19,7 +20,9 @@ std::optional<RigPart> PartNamed(const std::string& name) {
 
 Status ParseBones(const JsonObject& root, const nlohmann::json& list, const CharacterHead& head,
                   std::vector<HeadBone>& bones) {
-  if (list.size() > 4) return root.Error("bones", "at most 4 bones (neck, head and two eyes)");
+  if (list.size() > 5) {
+    return root.Error("bones", "at most 5 bones (torso, neck, head and two eyes)");
+  }
   const Quat body = head.body_rotation;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string path = "bones[" + std::to_string(i) + "]";
@@ -37,7 +40,8 @@ Status ParseBones(const JsonObject& root, const nlohmann::json& list, const Char
     if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
     const std::optional<RigPart> part = PartNamed(drives);
     if (!part) {
-      return entry.Error("drives", "expected \"neck\", \"head\", \"left_eye\" or \"right_eye\"");
+      return entry.Error("drives",
+                         "expected \"torso\", \"neck\", \"head\", \"left_eye\" or \"right_eye\"");
     }
     if (*part == RigPart::kNeck && head.neck_share <= 0.0) {
       return entry.Error("drives", "a neck bone needs neck_pivot (and a neck_share above 0)");
@@ -84,8 +88,9 @@ Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& s
   if (!parsed.ok()) return parsed.status();
   if (Status s = ExpectObject(parsed.value(), source, ""); !s.ok()) return s;
   const JsonObject root(parsed.value(), source, "");
-  if (Status s = root.OnlyFields({"format", "version", "head_pivot", "left_eye", "right_eye",
-                                  "body_forward", "neck_pivot", "neck_share", "bones"});
+  if (Status s =
+          root.OnlyFields({"format", "version", "head_pivot", "left_eye", "right_eye",
+                           "body_forward", "neck_pivot", "neck_share", "torso_pivot", "bones"});
       !s.ok()) {
     return s;
   }
@@ -124,6 +129,10 @@ Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& s
   } else if (root.Has("neck_share")) {
     return root.Error("neck_share", "needs neck_pivot");
   }
+  // Where a turning torso turns (models with a torso law): given, or a
+  // typical chest's depth below the head's pivot.
+  head.torso_pivot = pivot - Vec3(0.0, kTorsoBelowHeadM, 0.0);
+  if (Status s = root.Vector3("torso_pivot", head.torso_pivot, false); !s.ok()) return s;
   HeadFile file;
   file.head = head;
   const nlohmann::json* bones = nullptr;

@@ -202,6 +202,10 @@ const char* LawName(const TriggeredHead&) { return "triggered"; }
 const char* LawName(const GradedHead&) { return "graded"; }
 const char* LawName(const FixedBlinks&) { return "fixed"; }
 const char* LawName(const VariableBlinks&) { return "variable"; }
+const char* LawName(const StillTorso&) { return "still"; }
+const char* LawName(const TurningTorso&) { return "turning"; }
+const char* LawName(const StillLids&) { return "still"; }
+const char* LawName(const FollowingLids&) { return "follow_pitch"; }
 
 std::vector<NumberField> LawFields(ExponentialSaccadeLaw& law) {
   return {{"fraction_per_step", &law.fraction_per_step},
@@ -238,6 +242,18 @@ std::vector<NumberField> LawFields(GradedHead& law) {
           {"idle_amplitude_deg", &law.idle_amplitude_deg},
           {"idle_period_s", &law.idle_period_s}};
 }
+std::vector<NumberField> LawFields(StillTorso&) { return {}; }
+std::vector<NumberField> LawFields(TurningTorso& law) {
+  return {{"onset_yaw_deg", &law.onset_yaw_deg},
+          {"yaw_limit_deg", &law.yaw_limit_deg},
+          {"max_speed_deg_s", &law.max_speed_deg_s},
+          {"max_acceleration_deg_s2", &law.max_acceleration_deg_s2},
+          {"gain_per_s", &law.gain_per_s},
+          {"retarget_deg", &law.retarget_deg},
+          {"settle_deg", &law.settle_deg}};
+}
+std::vector<NumberField> LawFields(StillLids&) { return {}; }
+std::vector<NumberField> LawFields(FollowingLids& law) { return {{"gain", &law.gain}}; }
 std::vector<NumberField> LawFields(FixedBlinks&) { return {}; }
 std::vector<NumberField> LawFields(VariableBlinks& law) {
   return {{"length_cv", &law.length_cv},
@@ -317,7 +333,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
                                   "fixational", "pursuit", "eyes", "head", "head_coordination",
-                                  "blinks", "blink_variation"});
+                                  "blinks", "blink_variation", "torso", "lid_follow"});
       !s.ok()) {
     return s;
   }
@@ -343,6 +359,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   if (Status s = ParseLawSection(root, "pursuit", false, model.pursuit); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "blink_variation", false, model.blink_variation); !s.ok())
     return s;
+  if (Status s = ParseLawSection(root, "torso", false, model.torso); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "lid_follow", false, model.lid_follow); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "head_coordination", false, model.head_coordination);
       !s.ok())
     return s;
@@ -471,6 +489,8 @@ std::string ModelToJson(const GazeModel& model) {
   WriteLawSection(document, "pursuit", model.pursuit);
   WriteLawSection(document, "head_coordination", model.head_coordination);
   WriteLawSection(document, "blink_variation", model.blink_variation);
+  WriteLawSection(document, "torso", model.torso);
+  WriteLawSection(document, "lid_follow", model.lid_follow);
   return document.dump(2) + "\n";
 }
 

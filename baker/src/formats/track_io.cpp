@@ -132,6 +132,8 @@ namespace {
 
 const char* PartName(RigPart part) {
   switch (part) {
+    case RigPart::kTorso:
+      return "torso";
     case RigPart::kNeck:
       return "neck";
     case RigPart::kHead:
@@ -180,7 +182,15 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
   AppendNumbers(out, "gaze_face_y", frames.gaze_face_y, kFaceDecimals);
   AppendQuaternions(out, "left_eye_rotation", frames.left_eye_rotation);
   AppendQuaternions(out, "right_eye_rotation", frames.right_eye_rotation);
-  AppendQuaternions(out, "head_rotation", frames.head_rotation, true);
+  // The channels of models that have them, present only then.
+  const bool torso = !frames.torso_yaw_deg.empty();
+  const bool lids = !frames.lid_pitch_deg.empty();
+  AppendQuaternions(out, "head_rotation", frames.head_rotation, !torso && !lids);
+  if (torso) {
+    AppendNumbers(out, "torso_yaw_deg", frames.torso_yaw_deg, kAngleDecimals);
+    AppendQuaternions(out, "torso_rotation", frames.torso_rotation, !lids);
+  }
+  if (lids) AppendNumbers(out, "lid_pitch_deg", frames.lid_pitch_deg, kAngleDecimals, true);
   out += bones.empty() ? "  }\n" : "  },\n";
   if (!bones.empty()) {
     out += "  \"bones\": [\n";
@@ -375,11 +385,26 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
       return frames.Error(name, "not as long as frames.t");
     }
   }
+  // The channels of models that have them: absent, or one entry per frame.
+  for (const auto& [name, values] :
+       {std::pair<const char*, std::vector<double>*>{"torso_yaw_deg", &f.torso_yaw_deg},
+        {"lid_pitch_deg", &f.lid_pitch_deg}}) {
+    if (!frames.Has(name)) continue;
+    if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
+    if (values->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
+    for (size_t i = 0; i < values->size(); ++i) {
+      if (!(std::fabs((*values)[i]) <= 180.0)) {
+        return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
+                             "]: outside [-180, 180] degrees");
+      }
+    }
+  }
   // The quaternions (optional: the angles above are the contract's core).
   for (const auto& [name, values] :
        {std::pair<const char*, std::vector<Quat>*>{"left_eye_rotation", &f.left_eye_rotation},
         {"right_eye_rotation", &f.right_eye_rotation},
-        {"head_rotation", &f.head_rotation}}) {
+        {"head_rotation", &f.head_rotation},
+        {"torso_rotation", &f.torso_rotation}}) {
     const nlohmann::json* list = nullptr;
     if (Status s = frames.Array(name, list, false); !s.ok()) return s;
     if (list == nullptr) continue;

@@ -18,7 +18,13 @@ struct CharacterHead {
   // head turns the rest.
   Vec3 neck_pivot = Vec3(0.0, 1.45, 0.0);
   double neck_share = 0.0;
+  // The point a torso turns about (the base of the chest), for models whose
+  // torso turns (TurningTorso); it carries the neck and head with it.
+  Vec3 torso_pivot = Vec3(0.0, 1.2, 0.0);
 };
+
+// Where a torso turns when nothing says: this far below the head's pivot.
+inline constexpr double kTorsoBelowHeadM = 0.32;
 
 // A character standing at the origin, facing +Z, eyes 1.60 m above the ground.
 inline CharacterHead DefaultCharacterHead() { return CharacterHead{}; }

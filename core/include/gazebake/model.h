@@ -154,9 +154,9 @@ struct GradedHead {
   double share_max = 0.85;
   double latency_s = 0.03;       // the head starts this long after the eyes
   double speed_per_deg_s = 4.0;  // peak head speed per degree of the turn (1/s)
-  double min_turn_deg = 1.0;  // smaller planned turns are not made  // Idle motion: a slow, smooth
-                              // sway of the head in yaw and pitch, this
-  // large (RMS per axis) with this main period; 0 for none.
+  double min_turn_deg = 1.0;     // smaller planned turns are not made
+  // Idle motion: a slow, smooth sway of the head in yaw and pitch, this large
+  // (RMS per axis) with this main period; 0 for none.
   double idle_amplitude_deg = 0.0;
   double idle_period_s = 4.0;
 };
@@ -180,6 +180,39 @@ struct VariableBlinks {
 
 using BlinkVariation = std::variant<FixedBlinks, VariableBlinks>;
 
+// The torso. The paper's character turns only its head and eyes: a viewer
+// beyond the neck's reach leaves the eyes pinned at their limit.
+struct StillTorso {};
+
+// A torso that joins beyond the neck's reach (docs/model.md, "Torso"): when
+// the viewer's face is more than onset_yaw_deg to the side of the body, the
+// torso turns (about the body's up axis, at the character's torso pivot) by the
+// excess, within yaw_limit_deg, slower than the head; the head's own yaw
+// relative to the torso stays within the head's yaw limit. A new torso turn
+// starts only when its goal is retarget_deg away, and ends within settle_deg.
+struct TurningTorso {
+  double onset_yaw_deg = 50.0;
+  double yaw_limit_deg = 40.0;
+  double max_speed_deg_s = 60.0;
+  double max_acceleration_deg_s2 = 240.0;
+  double gain_per_s = 4.0;
+  double retarget_deg = 5.0;
+  double settle_deg = 0.5;
+};
+
+using TorsoLaw = std::variant<StillTorso, TurningTorso>;
+
+// The upper lids outside blinks. The paper's stay where they are.
+struct StillLids {};
+
+// Upper lids that follow the eyes' pitch (docs/model.md, "Lid follow"): the
+// lid's offset from rest is gain times the eyes' pitch, in degrees (+ up).
+struct FollowingLids {
+  double gain = 1.0;
+};
+
+using LidFollow = std::variant<StillLids, FollowingLids>;
+
 struct GazeModel {
   std::string name = "paper";
   std::string description;
@@ -192,6 +225,8 @@ struct GazeModel {
   HeadCoordination head_coordination;
   BlinkModel blinks;
   BlinkVariation blink_variation;
+  TorsoLaw torso;
+  LidFollow lid_follow;
 };
 
 // Field names in messages are those of the model file format (docs/model-file.md).

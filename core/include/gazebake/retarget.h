@@ -10,7 +10,7 @@
 
 namespace gazebake {
 
-enum class RigPart { kNeck, kHead, kLeftEye, kRightEye };
+enum class RigPart { kTorso, kNeck, kHead, kLeftEye, kRightEye };
 
 // Orthonormal frame (columns x, y, z) with +Z along `forward` and +Y toward `up`.
 Eigen::Matrix3d LookFrame(const Vec3& forward, const Vec3& up);
@@ -19,8 +19,9 @@ Eigen::Matrix3d LookFrame(const Vec3& forward, const Vec3& up);
 Quat BodyRotation(const Vec3& body_forward);
 
 // The world orientation of `part`'s gaze frame (+Z where it looks, +Y its up)
-// at frame i: the body's rotation, then the head's (the neck's share of it for
-// the neck), then the eye's.
+// at frame i: the body's rotation, then the torso's (identity for a track
+// without a torso channel), the head's (for the neck, the neck's share of the
+// head's rotation relative to the torso), then the eye's.
 Quat PartGazeOrientation(RigPart part, const Quat& body, const TrackFrames& frames, size_t i,
                          double neck_share);
 

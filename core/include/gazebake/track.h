@@ -35,7 +35,9 @@ struct TrackFrames {
   std::vector<double> t;
   std::vector<double> eye_yaw_deg;  // cyclopean gaze relative to the head's forward
   std::vector<double> eye_pitch_deg;
-  std::vector<double> head_yaw_deg;  // head relative to the body's forward
+  // The head relative to the body's forward (with a turning torso, its yaw
+  // includes the torso's: relative to the torso it is head_yaw - torso_yaw).
+  std::vector<double> head_yaw_deg;
   std::vector<double> head_pitch_deg;
   std::vector<double> blink;  // 0 open, 1 closed
   // Where the gaze lands on the viewer's face: the gaze point in the face
@@ -45,6 +47,11 @@ struct TrackFrames {
   std::vector<Quat> left_eye_rotation;  // local to the head, rest looking along +Z
   std::vector<Quat> right_eye_rotation;
   std::vector<Quat> head_rotation;  // local to the body
+  // Channels of models that have them (TurningTorso, FollowingLids): one entry
+  // per frame, or empty.
+  std::vector<double> torso_yaw_deg;  // the torso relative to the body, about its up axis
+  std::vector<Quat> torso_rotation;   // local to the body
+  std::vector<double> lid_pitch_deg;  // the upper lids' offset from rest (+ up), degrees
 
   size_t size() const { return t.size(); }
 };

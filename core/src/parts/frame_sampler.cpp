@@ -5,9 +5,12 @@
 
 namespace gazebake::parts {
 
-FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& settings, Lids& lids,
-                           const ViewerInBody& viewer, TrackFrames& frames)
+FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& settings,
+                           const GazeModel& model, Lids& lids, const ViewerInBody& viewer,
+                           TrackFrames& frames)
     : geometry_(geometry), settings_(settings), lids_(lids), viewer_(viewer), frames_(frames) {
+  torso_channel_ = std::holds_alternative<TurningTorso>(model.torso);
+  if (const auto* lids_law = std::get_if<FollowingLids>(&model.lid_follow)) lid_follow_ = *lids_law;
   frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
   const size_t capacity = static_cast<size_t>(frame_count_);
   for (auto* v :
@@ -18,10 +21,15 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {
     v->reserve(capacity);
   }
+  if (torso_channel_) {
+    frames.torso_yaw_deg.reserve(capacity);
+    frames.torso_rotation.reserve(capacity);
+  }
+  if (lid_follow_) frames.lid_pitch_deg.reserve(capacity);
 }
 
-void FrameSampler::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
-  const HeadPose pose = geometry_.PoseFor(head);
+void FrameSampler::EmitFrame(double t, YawPitch head, double torso_yaw, const Vec3& gaze_point) {
+  const HeadPose pose = geometry_.PoseFor(head, torso_yaw);
   const Quat to_head = pose.world.conjugate();
   auto eye_direction = [&](const Vec3& eye) {
     return ClampToCone((to_head * (gaze_point - eye)).normalized(), geometry_.eye_range());
@@ -44,6 +52,12 @@ void FrameSampler::EmitFrame(double t, YawPitch head, const Vec3& gaze_point) {
   frames.right_eye_rotation.push_back(
       YawPitchRotation(DirectionYawPitch(eye_direction(pose.right_eye))));
   frames.head_rotation.push_back(YawPitchRotation(head));
+  if (torso_channel_) {
+    frames.torso_yaw_deg.push_back(RadToDeg(torso_yaw));
+    frames.torso_rotation.push_back(YawPitchRotation({torso_yaw, 0.0}));
+  }
+  // The upper lids in register with the eyes' pitch (Becker & Fuchs 1988).
+  if (lid_follow_) frames.lid_pitch_deg.push_back(lid_follow_->gain * RadToDeg(cyclopean.pitch));
 }
 
 void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_step) {
@@ -55,7 +69,8 @@ void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_ste
     const double u = span > 0.0 ? std::clamp((t - a.t) / span, 0.0, 1.0) : 1.0;
     const YawPitch head = {a.head.yaw + u * (b.head.yaw - a.head.yaw),
                            a.head.pitch + u * (b.head.pitch - a.head.pitch)};
-    EmitFrame(t, head, a.gaze_point + u * (b.gaze_point - a.gaze_point));
+    EmitFrame(t, head, a.torso_yaw + u * (b.torso_yaw - a.torso_yaw),
+              a.gaze_point + u * (b.gaze_point - a.gaze_point));
     ++next_frame_;
   }
 }

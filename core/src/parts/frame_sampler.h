@@ -1,6 +1,8 @@
 #pragma once
 // Output frames at the bake's frame rate, interpolated between the internal
 // steps: the schedule of events is in seconds and never depends on the frame rate.
+#include <optional>
+
 #include "gazebake/simulation.h"
 #include "gazebake/track.h"
 #include "parts/geometry.h"
@@ -12,26 +14,30 @@ namespace gazebake::parts {
 // What is kept of each internal step for interpolating output frames.
 struct StepSample {
   double t = 0.0;
-  YawPitch head;
+  YawPitch head;  // relative to the body
+  double torso_yaw = 0.0;
   Vec3 gaze_point;
 };
 
 class FrameSampler {
  public:
-  FrameSampler(const Geometry& geometry, const BakeSettings& settings, Lids& lids,
-               const ViewerInBody& viewer, TrackFrames& frames);
+  // Frames carry the torso and lid channels only when the model has them.
+  FrameSampler(const Geometry& geometry, const BakeSettings& settings, const GazeModel& model,
+               Lids& lids, const ViewerInBody& viewer, TrackFrames& frames);
 
   // Every frame due between two steps (all that remain after the final one).
   void Emit(const StepSample& a, const StepSample& b, bool final_step);
 
  private:
-  void EmitFrame(double t, YawPitch head, const Vec3& gaze_point);
+  void EmitFrame(double t, YawPitch head, double torso_yaw, const Vec3& gaze_point);
 
   const Geometry& geometry_;
   const BakeSettings& settings_;
   Lids& lids_;
   const ViewerInBody& viewer_;
   TrackFrames& frames_;
+  bool torso_channel_ = false;
+  std::optional<FollowingLids> lid_follow_;
   long long next_frame_ = 0;
   long long frame_count_ = 0;
 };

@@ -6,8 +6,24 @@
 
 namespace gazebake::parts {
 
-HeadPose Geometry::PoseFor(YawPitch head) const {
+HeadPose Geometry::PoseFor(YawPitch head, double torso_yaw) const {
   const CharacterHead& character = character_;
+  if (torso_yaw != 0.0) {
+    // Posed relative to the torso, then carried by its turn about its pivot:
+    // body * turn * head_in_torso = body * head, since yaws about one axis add.
+    HeadPose pose = PoseFor({head.yaw - torso_yaw, head.pitch});
+    const Quat turn = character.body_rotation * Quat(Eigen::AngleAxisd(torso_yaw, Vec3::UnitY())) *
+                      character.body_rotation.conjugate();
+    auto carry = [&](const Vec3& p) -> Vec3 {
+      return character.torso_pivot + turn * (p - character.torso_pivot);
+    };
+    pose.world = (turn * pose.world).normalized();
+    pose.pivot = carry(pose.pivot);
+    pose.left_eye = carry(pose.left_eye);
+    pose.right_eye = carry(pose.right_eye);
+    pose.cyclopean = 0.5 * (pose.left_eye + pose.right_eye);
+    return pose;
+  }
   HeadPose pose;
   pose.world = character.body_rotation * YawPitchRotation(head);
   pose.pivot = character.head_pivot;
@@ -49,10 +65,22 @@ AimGoal Geometry::Aim(const Vec3& point, const HeadPose& pose) const {
   return goal;
 }
 
-YawPitch Geometry::HeadGoal(const ViewerPose& viewer) const {
+YawPitch Geometry::WithinNeck(YawPitch total, double torso_yaw) const {
+  if (torso_yaw == 0.0) return ClampHeadAngles(total, head_model_);
+  const YawPitch in_torso = ClampHeadAngles({total.yaw - torso_yaw, total.pitch}, head_model_);
+  return {in_torso.yaw + torso_yaw, in_torso.pitch};
+}
+
+YawPitch Geometry::HeadGoal(const ViewerPose& viewer, double torso_yaw) const {
   const Vec3 in_body =
       character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
-  return ClampHeadAngles(DirectionYawPitch(in_body), head_model_);
+  return WithinNeck(DirectionYawPitch(in_body), torso_yaw);
+}
+
+double Geometry::FaceYaw(const ViewerPose& viewer) const {
+  const Vec3 in_body =
+      character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
+  return DirectionYawPitch(in_body).yaw;
 }
 
 }  // namespace gazebake::parts

@@ -37,13 +37,22 @@ class Geometry {
   const Cone& eye_range() const { return eye_range_; }
   const FaceLayout& layout() const { return layout_; }
 
-  HeadPose PoseFor(YawPitch head) const;
+  // The head at `head` (relative to the body), the torso turned by
+  // `torso_yaw` (radians) about its pivot, carrying neck and head with it.
+  HeadPose PoseFor(YawPitch head, double torso_yaw = 0.0) const;
+  // `total` (relative to the body) with the head's yaw relative to the torso
+  // and its pitch within the neck's limits.
+  YawPitch WithinNeck(YawPitch total, double torso_yaw) const;
   Vec3 FaceCentre(const ViewerPose& viewer) const;
   Vec3 TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
                    const HeadPose& pose) const;
   AimGoal Aim(const Vec3& point, const HeadPose& pose) const;
-  // The head angles that face the viewer, within the neck's limits.
-  YawPitch HeadGoal(const ViewerPose& viewer) const;
+  // The head angles (relative to the body) that face the viewer, within the
+  // neck's limits about the torso's yaw.
+  YawPitch HeadGoal(const ViewerPose& viewer, double torso_yaw = 0.0) const;
+  // The yaw of the viewer's face seen from the head's pivot at rest, relative
+  // to the body, without limits.
+  double FaceYaw(const ViewerPose& viewer) const;
 
  private:
   const CharacterHead& character_;

@@ -36,7 +36,7 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
 void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer) {
   if (!graded_ || shift_active_) return;
   const GradedHead& law = *graded_;
-  const YawPitch face = geometry_.HeadGoal(viewer);
+  const YawPitch face = geometry_.HeadGoal(viewer, torso_yaw_);
   const double to_face_deg =
       RadToDeg(std::hypot(face.yaw - state_.angles.yaw, face.pitch - state_.angles.pitch));
   if (to_face_deg <= 0.0) return;
@@ -67,14 +67,14 @@ void Head::Pose(double t) {
   current_ = state_.angles;
   if (!yaw_sway_.empty()) {
     const YawPitch sway = Idle(t);
-    current_ =
-        ClampHeadAngles({state_.angles.yaw + sway.yaw, state_.angles.pitch + sway.pitch}, model_);
+    current_ = geometry_.WithinNeck(
+        {state_.angles.yaw + sway.yaw, state_.angles.pitch + sway.pitch}, torso_yaw_);
   }
-  pose_ = geometry_.PoseFor(current_);
+  pose_ = geometry_.PoseFor(current_, torso_yaw_);
 }
 
 void Head::Start(double t, const ViewerPose& viewer) {
-  state_.angles = geometry_.HeadGoal(viewer);
+  state_.angles = geometry_.HeadGoal(viewer, torso_yaw_);
   state_.velocity = {};
   goal_ = state_.angles;
   Pose(t);
@@ -82,7 +82,7 @@ void Head::Start(double t, const ViewerPose& viewer) {
 
 std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
                                     const FixationTarget& eyes_target) {
-  live_goal_ = geometry_.HeadGoal(viewer);
+  live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
   const double goal_distance =
       std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
   // pose_ is still the head's pose before this step.
@@ -126,7 +126,18 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
   if (!graded_turn_ && (shift_active_ || model_.mode == HeadMode::kAlwaysTrackFace)) {
     goal_ = live_goal_;
   }
-  state_ = StepHead(state_, goal_, graded_ ? shift_model_ : model_, dt);
+  if (torso_yaw_limit_ == 0.0) {
+    state_ = StepHead(state_, goal_, graded_ ? shift_model_ : model_, dt);
+  } else {
+    // The torso widens the head's reach relative to the body; relative to the
+    // torso the neck's limit stays hard.
+    HeadModel reach = graded_ ? shift_model_ : model_;
+    reach.yaw_limit_deg += RadToDeg(torso_yaw_limit_);
+    state_ = StepHead(state_, goal_, reach, dt);
+    const YawPitch within = geometry_.WithinNeck(state_.angles, torso_yaw_);
+    if (within.yaw != state_.angles.yaw) state_.velocity.yaw = 0.0;
+    state_.angles = within;
+  }
   Pose(t);
   if (!shift_active_) return;
   const double remaining =

@@ -17,6 +17,13 @@ class Head {
   Head(const Geometry& geometry, const HeadModel& model, const HeadCoordination& coordination,
        uint64_t seed);
 
+  // Where the torso is (radians, relative to the body) and how far it may
+  // turn: the head's angles stay relative to the body, its yaw within the
+  // neck's limit about the torso's. Set before Start and each step's Trigger.
+  void SetTorso(double yaw, double yaw_limit) {
+    torso_yaw_ = yaw;
+    torso_yaw_limit_ = yaw_limit;
+  }
   // Settled at t, facing the viewer within the neck's limits.
   void Start(double t, const ViewerPose& viewer);
   // The first half of a step: checks whether a head shift starts at t, given
@@ -33,8 +40,9 @@ class Head {
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
-  // Where the head is: its turn plus any idle sway.
+  // Where the head is, relative to the body: its turn plus any idle sway.
   YawPitch angles() const { return current_; }
+  double torso_yaw() const { return torso_yaw_; }
   const HeadPose& pose() const { return pose_; }
 
  private:
@@ -44,6 +52,8 @@ class Head {
   YawPitch Idle(double t) const;
   void Pose(double t);
 
+  double torso_yaw_ = 0.0;
+  double torso_yaw_limit_ = 0.0;
   HeadState state_;
   YawPitch current_;  // state_.angles plus the sway
   HeadPose pose_;     // of current_
