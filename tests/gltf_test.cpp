@@ -1,8 +1,10 @@
 // Baking into glTF characters, checked from the output files themselves.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "gazebake/face_layout.h"
@@ -219,6 +221,93 @@ TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
   ordered_json stripped = WithoutGazeAnimation(output.json, input.json);
   stripped["buffers"].erase(stripped["buffers"].size() - 1);
   EXPECT_EQ(stripped, input.json);
+}
+
+// The natural preset's channels in a VRM: the torso turns the humanoid's
+// chest (here its spine, the cube having no chest) and the lids follow the
+// eyes' pitch through the lookUp/lookDown expressions' morphs; a paper bake
+// of the same file drives neither.
+TEST(GltfBake, NaturalDrivesTheTorsoAndTheLidMorphsOfAVrmAndThePaperDrivesNeither) {
+  const TempDir in_dir;
+  const TempDir out_dir;
+  const std::string cube = testing::CopyVrmCube(in_dir);
+  ordered_json document = ordered_json::parse(ReadFile(cube));
+  ordered_json& preset = document["extensions"]["VRMC_vrm"]["expressions"]["preset"];
+  preset["lookUp"] = {{"morphTargetBinds", {{{"node", 16}, {"index", 0}, {"weight", 1.0}}}}};
+  preset["lookDown"] = {{"morphTargetBinds", {{{"node", 16}, {"index", 1}, {"weight", 1.0}}}}};
+  { std::ofstream(cube, std::ios::binary) << document.dump(2); }
+  const io::RigDetection detection = io::DetectRig(testing::LoadCharacter(cube));
+  ASSERT_TRUE(detection.rig.torso.has_value());
+  const int spine = detection.rig.torso->node;
+  EXPECT_EQ(document["nodes"][size_t(spine)]["name"], "Spine");
+  ASSERT_EQ(detection.rig.lid_up.size(), 1u);
+  ASSERT_EQ(detection.rig.lid_down.size(), 1u);
+
+  const std::string track_path = out_dir.Path("natural.json");
+  const std::string out = out_dir.Path("natural.glb");
+  for (const std::string& path : {track_path, out}) {
+    // The track of the same bake: the character's own head.
+    const auto result = RunCli({"bake", "--character", cube, "--viewer", kWalk, "--model",
+                                "natural", "--seed", "3", "--out", path});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const std::string report = Validate(out);
+  EXPECT_NE(report.find("errors=0 warnings=0"), std::string::npos) << report;
+  const nlohmann::json track = nlohmann::json::parse(ReadFile(track_path));
+  const std::vector<double> times = track["frames"]["t"];
+  const std::vector<double> lids = track["frames"]["lid_pitch_deg"];
+  const std::vector<double> torso = track["frames"]["torso_yaw_deg"];
+  // The walkaround goes behind the character: the torso turns to its limit.
+  EXPECT_NEAR(*std::max_element(torso.begin(), torso.end()), 40.0, 0.5);
+
+  const GltfCharacter output = testing::LoadCharacter(out);
+  const ordered_json& animation = output.json["animations"].back();
+  bool torso_keyed = false, face_keyed = false;
+  for (const ordered_json& channel : animation["channels"]) {
+    const int node = channel["target"]["node"];
+    const ordered_json& sampler = animation["samplers"][channel["sampler"].get<size_t>()];
+    if (node == spine && channel["target"]["path"] == "rotation") {
+      torso_keyed = true;
+      // The spine's turn at each frame is the torso's yaw (its rest is upright).
+      const std::vector<float> q = ReadFloats(output, sampler["output"]);
+      double worst = 0.0;
+      for (size_t i = 0; i < times.size(); ++i) {
+        const Quat turn(q[4 * i + 3], q[4 * i], q[4 * i + 1], q[4 * i + 2]);
+        const double yaw = RadToDeg(2.0 * std::atan2(turn.y(), turn.w()));
+        worst = std::max(worst, std::fabs(yaw - torso[i]));
+      }
+      EXPECT_LT(worst, 1e-3);
+    }
+    if (node == 16 && channel["target"]["path"] == "weights") {
+      face_keyed = true;
+      const std::vector<float> key_times = ReadFloats(output, sampler["input"]);
+      const std::vector<float> weights = ReadFloats(output, sampler["output"]);
+      ASSERT_EQ(weights.size(), 2 * key_times.size());
+      size_t frame = 0, checked = 0;
+      double lowest_down = 1.0, highest_down = 0.0;
+      for (size_t k = 0; k < key_times.size(); ++k) {
+        while (frame + 1 < times.size() && times[frame] < key_times[k] - 1e-4) ++frame;
+        if (std::fabs(times[frame] - key_times[k]) > 1e-4) continue;
+        EXPECT_NEAR(weights[2 * k], std::clamp(lids[frame] / 20.0, 0.0, 1.0), 1e-4);
+        EXPECT_NEAR(weights[2 * k + 1], std::clamp(-lids[frame] / 20.0, 0.0, 1.0), 1e-4);
+        lowest_down = std::min<double>(lowest_down, weights[2 * k + 1]);
+        highest_down = std::max<double>(highest_down, weights[2 * k + 1]);
+        ++checked;
+      }
+      EXPECT_EQ(checked, times.size());
+      EXPECT_GT(highest_down - lowest_down, 0.1);  // the lids do move
+    }
+  }
+  EXPECT_TRUE(torso_keyed);
+  EXPECT_TRUE(face_keyed);
+
+  const std::string paper = out_dir.Path("paper.gltf");
+  ASSERT_EQ(RunCli({"bake", "--character", cube, "--viewer", kWalk, "--out", paper}).exit_code, 0);
+  for (const ordered_json& channel :
+       testing::LoadCharacter(paper).json["animations"].back()["channels"]) {
+    EXPECT_NE(channel["target"]["node"], spine);
+    EXPECT_NE(channel["target"]["node"], 16);
+  }
 }
 
 // VRM 0.x: humanoid bones as a list, the blink as a blend-shape group binding

@@ -32,7 +32,15 @@ struct Rig {
   RigNode head;
   std::optional<RigNode> neck;
   double neck_share = 0.0;  // of the head's rotation
+  // The chest: turned by models whose torso turns (optional; without it the
+  // head and neck carry the torso's turn too).
+  std::optional<RigNode> torso;
   std::vector<BlinkBind> blinks;
+  // Upper-lid follow (models with FollowingLids): morphs that raise and lower
+  // the lids, at full weight when the lids' offset is lid_range_deg.
+  std::vector<BlinkBind> lid_up;
+  std::vector<BlinkBind> lid_down;
+  double lid_range_deg = 20.0;
   Vec3 body_forward = Vec3::UnitZ();  // world; up is +Y
 };
 

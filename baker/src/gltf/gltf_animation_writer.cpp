@@ -19,6 +19,7 @@ using nlohmann::ordered_json;
 std::vector<int> RigNodes(const Rig& rig) {
   std::vector<int> nodes = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
   if (rig.neck && rig.neck_share > 0.0) nodes.push_back(rig.neck->node);
+  if (rig.torso) nodes.push_back(rig.torso->node);
   return nodes;
 }
 
@@ -201,6 +202,9 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   // The driven nodes, parents before children as the rig lists them: neck,
   // head, eyes. A parent that is not driven moves with its nearest driven ancestor.
   std::vector<std::pair<const RigNode*, RigPart>> parts;
+  // A torso node turns only for tracks that have the channel (without a torso
+  // node, the head and neck carry its turn: the track's head is relative to the body).
+  if (rig.torso && !frames.torso_rotation.empty()) parts.push_back({&*rig.torso, RigPart::kTorso});
   if (rig.neck && rig.neck_share > 0.0) parts.push_back({&*rig.neck, RigPart::kNeck});
   parts.push_back({&rig.head, RigPart::kHead});
   parts.push_back({&rig.left_eye, RigPart::kLeftEye});
@@ -269,11 +273,41 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
                      size_t(data.AddFloats(document, buffer, values, "VEC4", 4, false)), node,
                      "rotation");
   }
-  // Blink: one weights channel per mesh node, other targets at their defaults,
-  // keyed per frame and where each blink is fully closed.
-  std::map<int, std::vector<const BlinkBind*>> binds_by_node;
-  for (const BlinkBind& bind : rig.blinks) binds_by_node[bind.node].push_back(&bind);
+  // Blink and lid follow: one weights channel per mesh node, other targets at
+  // their defaults, keyed per frame and where each blink is fully closed.
+  struct MorphDrive {
+    const BlinkBind* bind;
+    enum class By { kBlink, kLidUp, kLidDown } by;
+  };
+  std::map<int, std::vector<MorphDrive>> binds_by_node;
+  for (const BlinkBind& bind : rig.blinks) {
+    binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kBlink});
+  }
+  const bool lids = !frames.lid_pitch_deg.empty();
+  if (lids) {
+    for (const BlinkBind& bind : rig.lid_up) {
+      binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kLidUp});
+    }
+    for (const BlinkBind& bind : rig.lid_down) {
+      binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kLidDown});
+    }
+  }
   const BlinkKeys blink = MergeBlinkKeys(frames, options.blink_closed_times);
+  // The lids' offset at each blink key: the frames' values, linear between frames.
+  std::vector<double> lid_deg;
+  if (lids) {
+    lid_deg.reserve(blink.t.size());
+    size_t frame = 0;
+    for (double t : blink.t) {
+      while (frame + 1 < n && frames.t[frame + 1] <= t) ++frame;
+      const double span = frame + 1 < n ? frames.t[frame + 1] - frames.t[frame] : 0.0;
+      const double u = span > 0.0 ? std::clamp((t - frames.t[frame]) / span, 0.0, 1.0) : 0.0;
+      lid_deg.push_back(frame + 1 < n
+                            ? frames.lid_pitch_deg[frame] + u * (frames.lid_pitch_deg[frame + 1] -
+                                                                 frames.lid_pitch_deg[frame])
+                            : frames.lid_pitch_deg[frame]);
+    }
+  }
   int blink_time_accessor = time_accessor;
   if (!binds_by_node.empty() && blink.t.size() != n) {
     std::vector<float> blink_times(blink.t.size());
@@ -290,9 +324,16 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     const std::vector<double> defaults = node_weights.empty() ? mesh.default_weights : node_weights;
     std::vector<float> values;
     values.reserve(blink.t.size() * defaults.size());
-    for (double closure : blink.weight) {
+    for (size_t k = 0; k < blink.t.size(); ++k) {
       std::vector<double> weights = defaults;
-      for (const BlinkBind* bind : binds) weights[size_t(bind->target)] += closure * bind->weight;
+      const double up = lids ? std::clamp(lid_deg[k] / rig.lid_range_deg, 0.0, 1.0) : 0.0;
+      const double down = lids ? std::clamp(-lid_deg[k] / rig.lid_range_deg, 0.0, 1.0) : 0.0;
+      for (const MorphDrive& drive : binds) {
+        const double amount = drive.by == MorphDrive::By::kBlink   ? blink.weight[k]
+                              : drive.by == MorphDrive::By::kLidUp ? up
+                                                                   : down;
+        weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
+      }
       for (double w : weights) values.push_back(static_cast<float>(w));
     }
     AddLinearChannel(animation, size_t(blink_time_accessor),

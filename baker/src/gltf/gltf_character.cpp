@@ -175,6 +175,8 @@ CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& ri
     head.neck_pivot = character.nodes[size_t(rig.neck->node)].rest_position;
     head.neck_share = rig.neck_share;
   }
+  head.torso_pivot = rig.torso ? character.nodes[size_t(rig.torso->node)].rest_position
+                               : head.head_pivot - Vec3(0.0, kTorsoBelowHeadM, 0.0);
   return head;
 }
 

@@ -35,19 +35,32 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     describe("neck", rig.neck->node);
     out << "    takes " << rig.neck_share << " of the head's rotation\n";
   }
+  if (rig.torso) {
+    describe("torso", rig.torso->node);
+    out << "    turns for models whose torso turns (natural)\n";
+  }
   out << "  body forward: (" << rig.body_forward.x() << ", " << rig.body_forward.y() << ", "
       << rig.body_forward.z() << ")\n";
-  for (const BlinkBind& bind : rig.blinks) {
-    const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(bind.node)].mesh)];
-    const std::string target_name = size_t(bind.target) < mesh.target_names.size()
-                                        ? " '" + mesh.target_names[size_t(bind.target)] + "'"
-                                        : "";
-    out << "  blink: " << NodeLabel(character, bind.node) << " morph target " << bind.target
-        << target_name << " weight " << bind.weight << "\n";
+  for (const auto& [what, binds] :
+       {std::pair<const char*, const std::vector<BlinkBind>*>{"blink", &rig.blinks},
+        {"lids up", &rig.lid_up},
+        {"lids down", &rig.lid_down}}) {
+    for (const BlinkBind& bind : *binds) {
+      const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(bind.node)].mesh)];
+      const std::string target_name = size_t(bind.target) < mesh.target_names.size()
+                                          ? " '" + mesh.target_names[size_t(bind.target)] + "'"
+                                          : "";
+      out << "  " << what << ": " << NodeLabel(character, bind.node) << " morph target "
+          << bind.target << target_name << " weight " << bind.weight << "\n";
+    }
+  }
+  if (!rig.lid_up.empty() || !rig.lid_down.empty()) {
+    out << "    the lids' morphs reach full weight at " << rig.lid_range_deg << " degrees\n";
   }
   for (const std::string& note : detection.notes) out << "note: " << note << "\n";
   std::vector<int> driven = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
   if (rig.neck) driven.push_back(rig.neck->node);
+  if (rig.torso) driven.push_back(rig.torso->node);
   for (int node : driven) {
     if (node < 0 || character.nodes[size_t(node)].matrix.empty()) continue;
     const Result<NodeTrs> trs = DecomposeNodeMatrix(character, node);

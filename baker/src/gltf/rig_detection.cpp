@@ -1,6 +1,7 @@
 #include <cmath>
 #include <set>
 
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/rig.h"
 #include "gltf/character_support.h"
 #include "gltf/rig_names.h"
@@ -90,26 +91,39 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
   rig.right_eye.node = bone("rightEye");
   rig.head.node = bone("head");
   if (const int neck = bone("neck"); neck >= 0) rig.neck = RigNode{neck, {}, {}};
-  if (vrm.contains("expressions") && vrm["expressions"].contains("preset") &&
-      vrm["expressions"]["preset"].contains("blink")) {
-    const ordered_json& blink = vrm["expressions"]["preset"]["blink"];
-    if (blink.contains("morphTargetBinds") && blink["morphTargetBinds"].is_array()) {
-      for (const ordered_json& bind : blink["morphTargetBinds"]) {
-        const int node = bind.contains("node") ? JsonNodeIndex(bind["node"], character) : -1;
-        if (node < 0 || !bind.contains("index") || !bind["index"].is_number_integer()) continue;
-        const double weight = bind.contains("weight") && bind["weight"].is_number()
-                                  ? bind["weight"].get<double>()
-                                  : 1.0;
-        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
-        const std::string field = "extensions.VRMC_vrm.expressions.preset.blink.morphTargetBinds";
-        if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
-          detection.problems.push_back(s.message());
-          continue;
-        }
-        rig.blinks.push_back({node, index, weight});
-      }
-    }
+  // The torso turns at the chest: upperChest where the avatar has one.
+  for (const char* name : {"upperChest", "chest", "spine"}) {
+    if (const int node = bone(name); node >= 0 && !rig.torso) rig.torso = RigNode{node, {}, {}};
   }
+  // Each preset expression's morph binds (blink; lookUp and lookDown for the lids).
+  auto binds = [&](const char* preset, std::vector<BlinkBind>& out) {
+    if (!vrm.contains("expressions") || !vrm["expressions"].contains("preset") ||
+        !vrm["expressions"]["preset"].contains(preset)) {
+      return;
+    }
+    const ordered_json& expression = vrm["expressions"]["preset"][preset];
+    if (!expression.contains("morphTargetBinds") || !expression["morphTargetBinds"].is_array()) {
+      return;
+    }
+    for (const ordered_json& bind : expression["morphTargetBinds"]) {
+      const int node = bind.contains("node") ? JsonNodeIndex(bind["node"], character) : -1;
+      if (node < 0 || !bind.contains("index") || !bind["index"].is_number_integer()) continue;
+      const double weight = bind.contains("weight") && bind["weight"].is_number()
+                                ? bind["weight"].get<double>()
+                                : 1.0;
+      const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
+      const std::string field =
+          std::string("extensions.VRMC_vrm.expressions.preset.") + preset + ".morphTargetBinds";
+      if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
+        detection.problems.push_back(s.message());
+        continue;
+      }
+      out.push_back({node, index, weight});
+    }
+  };
+  binds("blink", rig.blinks);
+  binds("lookUp", rig.lid_up);
+  binds("lookDown", rig.lid_down);
   return true;
 }
 
@@ -122,6 +136,8 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
   rig.body_forward = -Vec3::UnitZ();  // VRM 0.x characters face -Z
   if (vrm.contains("humanoid") && vrm["humanoid"].contains("humanBones") &&
       vrm["humanoid"]["humanBones"].is_array()) {
+    // The torso turns at the chest: upperChest, else chest, else spine.
+    bool torso_from_spine = false;
     for (const ordered_json& bone : vrm["humanoid"]["humanBones"]) {
       if (!bone.contains("bone") || !bone["bone"].is_string() || !bone.contains("node")) continue;
       const std::string name = bone["bone"].get<std::string>();
@@ -130,11 +146,29 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
       if (name == "rightEye") rig.right_eye.node = node;
       if (name == "head") rig.head.node = node;
       if (name == "neck" && node >= 0) rig.neck = RigNode{node, {}, {}};
+      if (name == "upperChest" && node >= 0) {
+        rig.torso = RigNode{node, {}, {}};
+        torso_from_spine = false;
+      }
+      if (name == "chest" && node >= 0 && (!rig.torso || torso_from_spine)) {
+        rig.torso = RigNode{node, {}, {}};
+        torso_from_spine = false;
+      }
+      if (name == "spine" && node >= 0 && !rig.torso) {
+        rig.torso = RigNode{node, {}, {}};
+        torso_from_spine = true;
+      }
     }
   }
   if (vrm.contains("blendShapeMaster") && vrm["blendShapeMaster"].contains("blendShapeGroups")) {
     for (const ordered_json& group : vrm["blendShapeMaster"]["blendShapeGroups"]) {
-      if (!group.contains("presetName") || group["presetName"] != "blink") continue;
+      if (!group.contains("presetName") || !group["presetName"].is_string()) continue;
+      const std::string preset = group["presetName"].get<std::string>();
+      std::vector<BlinkBind>* out = preset == "blink"      ? &rig.blinks
+                                    : preset == "lookup"   ? &rig.lid_up
+                                    : preset == "lookdown" ? &rig.lid_down
+                                                           : nullptr;
+      if (out == nullptr) continue;
       if (!group.contains("binds") || !group["binds"].is_array()) continue;
       for (const ordered_json& bind : group["binds"]) {
         if (!bind.contains("mesh") || !bind.contains("index")) continue;
@@ -145,7 +179,8 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
                                   : 1.0;
         const int mesh = SmallIndex(bind["mesh"]) ? bind["mesh"].get<int>() : -1;
         const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
-        const std::string field = "extensions.VRM.blendShapeMaster.blendShapeGroups (blink)";
+        const std::string field =
+            "extensions.VRM.blendShapeMaster.blendShapeGroups (" + preset + ")";
         if (mesh < 0 || size_t(mesh) >= character.meshes.size()) {
           detection.problems.push_back(character.path + ": " + field + ": mesh " +
                                        bind["mesh"].dump() + " is out of range");
@@ -157,7 +192,7 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
             detection.problems.push_back(s.message());
             continue;
           }
-          rig.blinks.push_back({static_cast<int>(n), index, weight});
+          out->push_back({static_cast<int>(n), index, weight});
         }
       }
     }
@@ -220,6 +255,11 @@ void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
       }
       if (neck >= 0) rig.neck = RigNode{neck, {}, {}};
     }
+    if (!rig.torso) {
+      if (const int torso = FindNodeExactly(character, profile->torso); torso >= 0) {
+        rig.torso = RigNode{torso, {}, {}};
+      }
+    }
   }
   if (rig.left_eye.node < 0) rig.left_eye.node = FindNodeByNames(character, names.left_eye);
   if (rig.right_eye.node < 0) rig.right_eye.node = FindNodeByNames(character, names.right_eye);
@@ -227,6 +267,11 @@ void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
   if (!rig.neck) {
     if (const int neck = FindNodeByNames(character, names.neck); neck >= 0) {
       rig.neck = RigNode{neck, {}, {}};
+    }
+  }
+  if (!rig.torso) {
+    if (const int torso = FindNodeByNames(character, names.torso); torso >= 0) {
+      rig.torso = RigNode{torso, {}, {}};
     }
   }
   if (rig.blinks.empty()) {
@@ -251,6 +296,14 @@ RigDetection DetectRig(const GltfCharacter& character) {
   DetectByNames(character, detection);  // fills what VRM left out
   Rig& rig = detection.rig;
   if (rig.neck) rig.neck_share = 0.3;
+  // A found chest that no rotation channel can drive is left out (it is
+  // optional); a rig file that names one is refused instead.
+  if (rig.torso && !character.nodes[size_t(rig.torso->node)].matrix.empty() &&
+      !DecomposeNodeMatrix(character, rig.torso->node).ok()) {
+    detection.notes.push_back(NodeLabel(character, rig.torso->node) +
+                              " has a matrix with shear: the torso is not driven");
+    rig.torso.reset();
+  }
   if (rig.left_eye.node < 0) detection.missing.push_back("left eye");
   if (rig.right_eye.node < 0) detection.missing.push_back("right eye");
   if (rig.head.node < 0) detection.missing.push_back("head");

@@ -65,54 +65,15 @@ Result<RigNode> ParseRigNode(const nlohmann::json& value, const std::string& fie
   return rig_node;
 }
 
-}  // namespace
-
-Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
-                         const GltfCharacter& character) {
-  Result<nlohmann::json> parsed = ParseJsonText(text, source);
-  if (!parsed.ok()) return parsed.status();
-  const nlohmann::json& document = parsed.value();
-  if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
-  const JsonObject root(document, source, "");
-  if (Status s = root.OnlyFields(
-          {"format", "version", "left_eye", "right_eye", "head", "neck", "blink", "body_forward"});
-      !s.ok()) {
-    return s;
-  }
-  std::string format;
-  if (Status s = root.String("format", format, true); !s.ok()) return s;
-  if (format != "gazebake-rig") return root.Error("format", "expected \"gazebake-rig\"");
-  double version = 0;
-  if (Status s = root.Number("version", version, true); !s.ok()) return s;
-  if (version != 1) return root.Error("version", "this gazebake reads rig files of version 1");
-  Rig rig;
-  rig.source = source;
-  for (auto [key, target] : {std::pair<const char*, RigNode*>{"left_eye", &rig.left_eye},
-                             {"right_eye", &rig.right_eye},
-                             {"head", &rig.head}}) {
-    if (!root.Has(key)) return root.Error(key, "missing");
-    Result<RigNode> node = ParseRigNode(document[key], key, source, character, nullptr);
-    if (!node.ok()) return node.status();
-    *target = node.value();
-  }
-  if (root.Has("neck")) {
-    rig.neck_share = 0.3;
-    Result<RigNode> node =
-        ParseRigNode(document["neck"], "neck", source, character, &rig.neck_share);
-    if (!node.ok()) return node.status();
-    rig.neck = node.value();
-  }
-  if (root.Has("body_forward")) {
-    if (Status s = root.Vector3("body_forward", rig.body_forward, true); !s.ok()) return s;
-    const Vec3 horizontal(rig.body_forward.x(), 0.0, rig.body_forward.z());
-    if (horizontal.norm() < 1e-6) return root.Error("body_forward", "must not be vertical");
-    rig.body_forward = horizontal.normalized();
-  }
+// A list of morph binds ("blink", "lid_up", "lid_down"): node, target (index or name), weight.
+Status ParseMorphBinds(const JsonObject& root, const char* key, const GltfCharacter& character,
+                       std::vector<BlinkBind>& out) {
+  const std::string& source = root.source();
   const nlohmann::json* blinks = nullptr;
-  if (Status s = root.Array("blink", blinks, false); !s.ok()) return s;
+  if (Status s = root.Array(key, blinks, false); !s.ok()) return s;
   if (blinks != nullptr) {
     for (size_t i = 0; i < blinks->size(); ++i) {
-      const std::string field = "blink[" + std::to_string(i) + "]";
+      const std::string field = std::string(key) + "[" + std::to_string(i) + "]";
       const nlohmann::json& value = (*blinks)[i];
       if (Status s = ExpectObject(value, source, field); !s.ok()) return s;
       const JsonObject object(value, source, field);
@@ -149,9 +110,68 @@ Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
         return object.Error("target", "expected a morph target index or name");
       }
       if (Status s = object.Number("weight", bind.weight, false); !s.ok()) return s;
-      rig.blinks.push_back(bind);
+      out.push_back(bind);
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
+                         const GltfCharacter& character) {
+  Result<nlohmann::json> parsed = ParseJsonText(text, source);
+  if (!parsed.ok()) return parsed.status();
+  const nlohmann::json& document = parsed.value();
+  if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
+  const JsonObject root(document, source, "");
+  if (Status s =
+          root.OnlyFields({"format", "version", "left_eye", "right_eye", "head", "neck", "torso",
+                           "blink", "lid_up", "lid_down", "lid_range_deg", "body_forward"});
+      !s.ok()) {
+    return s;
+  }
+  std::string format;
+  if (Status s = root.String("format", format, true); !s.ok()) return s;
+  if (format != "gazebake-rig") return root.Error("format", "expected \"gazebake-rig\"");
+  double version = 0;
+  if (Status s = root.Number("version", version, true); !s.ok()) return s;
+  if (version != 1) return root.Error("version", "this gazebake reads rig files of version 1");
+  Rig rig;
+  rig.source = source;
+  for (auto [key, target] : {std::pair<const char*, RigNode*>{"left_eye", &rig.left_eye},
+                             {"right_eye", &rig.right_eye},
+                             {"head", &rig.head}}) {
+    if (!root.Has(key)) return root.Error(key, "missing");
+    Result<RigNode> node = ParseRigNode(document[key], key, source, character, nullptr);
+    if (!node.ok()) return node.status();
+    *target = node.value();
+  }
+  if (root.Has("neck")) {
+    rig.neck_share = 0.3;
+    Result<RigNode> node =
+        ParseRigNode(document["neck"], "neck", source, character, &rig.neck_share);
+    if (!node.ok()) return node.status();
+    rig.neck = node.value();
+  }
+  if (root.Has("torso")) {
+    Result<RigNode> node = ParseRigNode(document["torso"], "torso", source, character, nullptr);
+    if (!node.ok()) return node.status();
+    rig.torso = node.value();
+  }
+  if (root.Has("body_forward")) {
+    if (Status s = root.Vector3("body_forward", rig.body_forward, true); !s.ok()) return s;
+    const Vec3 horizontal(rig.body_forward.x(), 0.0, rig.body_forward.z());
+    if (horizontal.norm() < 1e-6) return root.Error("body_forward", "must not be vertical");
+    rig.body_forward = horizontal.normalized();
+  }
+  for (auto [key, out] : {std::pair<const char*, std::vector<BlinkBind>*>{"blink", &rig.blinks},
+                          {"lid_up", &rig.lid_up},
+                          {"lid_down", &rig.lid_down}}) {
+    if (Status s = ParseMorphBinds(root, key, character, *out); !s.ok()) return s;
+  }
+  if (Status s = root.NumberIn("lid_range_deg", rig.lid_range_deg, 1.0, 90.0, false); !s.ok())
+    return s;
   return rig;
 }
 

@@ -38,6 +38,7 @@ RigNames KnownRigNames() {
     profile.right_eye = String(entry, "right_eye");
     profile.head = String(entry, "head");
     profile.neck = String(entry, "neck");
+    profile.torso = String(entry, "torso");
     profile.neck_alternatives = Strings(entry, "neck_alternatives");
     profile.blink = Strings(entry, "blink");
     profile.eye_bones = Strings(entry, "eye_bones");
@@ -50,6 +51,7 @@ RigNames KnownRigNames() {
         {"right_eye", &names.right_eye},
         {"head", &names.head},
         {"neck", &names.neck},
+        {"torso", &names.torso},
         {"blink", &names.blink},
         {"blink_pair", &names.blink_pair}}) {
     for (const std::string& name : Strings(generic, key)) set->insert(name);

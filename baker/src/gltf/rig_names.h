@@ -12,7 +12,7 @@ struct RigProfile {
   std::string name;
   std::vector<std::string> when;  // exact node/bone names that must all exist
   bool aim = false;               // eyes are driven by aim targets ("mode": "aim")
-  std::string left_eye, right_eye, head, neck;
+  std::string left_eye, right_eye, head, neck, torso;
   std::vector<std::string> neck_alternatives;
   std::vector<std::string> blink;      // exact morph target / shape key names
   std::vector<std::string> eye_bones;  // aim rigs: the bones the eyes are (left, right)
@@ -22,7 +22,7 @@ struct RigProfile {
 struct RigNames {
   std::vector<RigProfile> profiles;  // in the order they are tried
   // Normalised names (NormalisedName).
-  std::set<std::string> left_eye, right_eye, head, neck, blink, blink_pair;
+  std::set<std::string> left_eye, right_eye, head, neck, torso, blink, blink_pair;
 };
 
 // Parses the compiled-in table; it is checked by the tests, so a malformed
