@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -207,15 +208,12 @@ class VrmRuntime : public ::testing::Test {
   }
 
   // Bakes `character` (empty: none) to a .vrma and a track of the same run.
-  void Bake(const std::string& character, const std::string& name, GazeTrack& track) {
+  void Bake(const std::string& character, const std::string& name, GazeTrack& track,
+            const std::string& model = "paper") {
     for (const char* extension : {".vrma", ".json"}) {
-      std::vector<std::string> args = {"bake",
-                                       "--viewer",
-                                       SourcePath("examples/walkaround.json"),
-                                       "--seed",
-                                       "7",
-                                       "--out",
-                                       dir_.Path(name + extension)};
+      std::vector<std::string> args = {"bake",   "--viewer", SourcePath("examples/walkaround.json"),
+                                       "--seed", "7",        "--model",
+                                       model,    "--out",    dir_.Path(name + extension)};
       if (!character.empty()) args.insert(args.end(), {"--character", character});
       const CliResult run = RunCli(args);
       ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -307,6 +305,37 @@ TEST_F(VrmRuntime, OneTakeRetargetsOntoAnotherAvatar) {
     }
   }
   EXPECT_LT(worst, 1e-3) << "lookAt angles differ between avatars by " << worst << " degrees";
+}
+
+// The natural preset's take: its chest turn, neck and head play in three-vrm
+// as the bake's head rotation (the torso carries the head past the neck's
+// 76.4° when the viewer is behind), and its lids are lookUp/lookDown tracks.
+TEST_F(VrmRuntime, NaturalTakeTurnsTheChestAndTheHeadFollowsTheBake) {
+  GazeTrack track;
+  ASSERT_NO_FATAL_FAILURE(Bake("", "natural", track, "natural"));
+  ASSERT_FALSE(track.frames.torso_yaw_deg.empty());
+  const Checks checks = MakeChecks(track);
+  Played played;
+  ASSERT_TRUE(Play(second_, dir_.Path("natural.vrma"), checks, dir_, played));
+  EXPECT_TRUE(played.report["messages"].empty()) << played.report["messages"].dump();
+  ExpectHeadFollowsBake(played, checks);
+  double most_turned = 0.0;
+  for (double t : checks.head_times) {
+    const Vec3 head = Forward(At(played, t), "head");
+    most_turned = std::max(most_turned, std::fabs(RadToDeg(std::atan2(head.x(), head.z()))));
+  }
+  EXPECT_GT(most_turned, 90.0);
+  // The take's JSON chunk (a GLB: 12-byte header, then the chunk's length and type).
+  const std::string glb = testing::ReadFile(dir_.Path("natural.vrma"));
+  ASSERT_GT(glb.size(), 20u);
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const nlohmann::json take = nlohmann::json::parse(glb.substr(20, json_length));
+  const nlohmann::json& expressions =
+      take["extensions"]["VRMC_vrm_animation"]["expressions"]["preset"];
+  EXPECT_TRUE(expressions.contains("lookUp"));
+  EXPECT_TRUE(expressions.contains("lookDown"));
+  std::printf("natural take: head turned up to %.1f deg from the body's forward\n", most_turned);
 }
 
 // Without a character the take is for a default humanoid; it still plays.

@@ -113,6 +113,8 @@ constexpr struct {
     {"rightHand", -0.70, 1.40, 0},
 };
 constexpr double kDefaultHeadHeight = 1.52;
+// The lids' offset at which the lookUp/lookDown expressions are full (as a rig's lid_range_deg).
+constexpr double kVrmaLidRangeDeg = 20.0;
 
 // Default bones under a head pivot and an optional neck pivot (body frame).
 std::vector<std::pair<std::string, Vec3>> DefaultBones(const Vec3& head_pivot,
@@ -270,10 +272,18 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   const std::vector<PlacedBone> bones = PlaceBones(skeleton);
   int head_bone = -1;
   int neck_bone = -1;
+  std::map<std::string, int> bone_index;
   for (size_t i = 0; i < bones.size(); ++i) {
     if (bones[i].name == "head") head_bone = static_cast<int>(i);
     if (bones[i].name == "neck") neck_bone = static_cast<int>(i);
+    bone_index[bones[i].name] = static_cast<int>(i);
   }
+  // A turning torso turns the spine: the one bone below the neck every VRM
+  // avatar has (chest and upperChest are optional, and a runtime drops the
+  // tracks of bones its avatar lacks).
+  const int torso_bone =
+      !frames.torso_rotation.empty() && bone_index.contains("spine") ? bone_index["spine"] : -1;
+  const bool lids = !frames.lid_pitch_deg.empty();
   // Skeletons come from VrmaSkeletonFrom*, which always have a head.
   if (head_bone < 0) return Status::Error(out_path + ": the skeleton has no head bone");
 
@@ -290,6 +300,9 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   }
   const int look_at_node = static_cast<int>(bones.size());
   const int blink_node = look_at_node + 1;
+  // With lid follow, the lookUp and lookDown expressions' nodes follow.
+  const int look_up_node = blink_node + 1;
+  const int look_down_node = blink_node + 2;
   children[size_t(head_bone)].push_back(look_at_node);
   std::vector<int> roots;
   for (size_t i = 0; i < bones.size(); ++i) {
@@ -305,13 +318,22 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   nodes.push_back({{"name", "lookAt"}, {"translation", Vec3Json(skeleton.look_at_offset)}});
   nodes.push_back({{"name", "blink"}});
   roots.push_back(blink_node);
+  ordered_json expressions = {{"blink", {{"node", blink_node}}}};
+  if (lids) {
+    nodes.push_back({{"name", "lookUp"}});
+    nodes.push_back({{"name", "lookDown"}});
+    roots.push_back(look_up_node);
+    roots.push_back(look_down_node);
+    expressions["lookUp"] = {{"node", look_up_node}};
+    expressions["lookDown"] = {{"node", look_down_node}};
+  }
   document["scene"] = 0;
   document["scenes"] = ordered_json::array({{{"nodes", roots}}});
   document["nodes"] = nodes;
   document["extensions"]["VRMC_vrm_animation"] = {
       {"specVersion", "1.0"},
       {"humanoid", {{"humanBones", human_bones}}},
-      {"expressions", {{"preset", {{"blink", {{"node", blink_node}}}}}}},
+      {"expressions", {{"preset", expressions}}},
       {"lookAt",
        {{"node", look_at_node}, {"offsetFromHeadBone", Vec3Json(skeleton.look_at_offset)}}}};
   document["buffers"] = ordered_json::array();
@@ -333,16 +355,27 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   // The humanoid's rest rotations are all identity, so a bone's local rotation
   // is its rotation relative to its parent in the body frame.
   const bool neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
+  const bool torso_turns = torso_bone >= 0;
+  std::vector<Quat> torso(n, Quat::Identity());
   std::vector<Quat> neck(n, Quat::Identity());
   std::vector<Quat> head(n);
   std::vector<Quat> look(n);
   for (size_t i = 0; i < n; ++i) {
-    if (neck_turns) neck[i] = Quat::Identity().slerp(skeleton.neck_share, frames.head_rotation[i]);
-    head[i] = neck[i].conjugate() * frames.head_rotation[i];
+    // In the body frame: the torso's turn, the neck's share of the head's
+    // rotation relative to it, then the head; each bone keyed relative to the
+    // one above (the bones in between stay at rest).
+    if (torso_turns) torso[i] = frames.torso_rotation[i];
+    const Quat head_in_torso = torso[i].conjugate() * frames.head_rotation[i];
+    if (neck_turns) neck[i] = Quat::Identity().slerp(skeleton.neck_share, head_in_torso);
+    head[i] = neck[i].conjugate() * head_in_torso;
     // The cyclopean gaze relative to the head: VRM reads it as yaw (about +Y)
     // and pitch (about +X, positive down), extrinsic Z-X-Y.
     look[i] =
         YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
+  }
+  if (torso_turns) {
+    add_channel(torso_bone, "rotation",
+                data.AddFloats(document, 0, QuaternionKeys(torso), "VEC4", 4, false));
   }
   if (neck_turns) {
     add_channel(neck_bone, "rotation",
@@ -365,6 +398,22 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   AddLinearChannel(animation, size_t(blink_time_accessor),
                    size_t(data.AddFloats(document, 0, blink_values, "VEC3", 3, false)), blink_node,
                    "translation");
+  if (lids) {
+    // An expression's weight is its node's translation x: full at the eyes' 20° range.
+    std::vector<float> up_values, down_values;
+    up_values.reserve(3 * n);
+    down_values.reserve(3 * n);
+    for (double lid : frames.lid_pitch_deg) {
+      up_values.insert(up_values.end(),
+                       {float(std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0)), 0.0f, 0.0f});
+      down_values.insert(down_values.end(),
+                         {float(std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0)), 0.0f, 0.0f});
+    }
+    add_channel(look_up_node, "translation",
+                data.AddFloats(document, 0, up_values, "VEC3", 3, false));
+    add_channel(look_down_node, "translation",
+                data.AddFloats(document, 0, down_values, "VEC3", 3, false));
+  }
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
   document["animations"] = ordered_json::array({animation});
   document["buffers"].push_back({{"byteLength", data.end()}});
