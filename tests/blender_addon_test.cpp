@@ -81,6 +81,18 @@ TEST_P(BlenderAddon, DrivesRigifyMetarigAndGeneratedRig) {
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }
 
+// The natural preset on a rig with a chest (tests/blender/test_natural.py): the
+// chest keyed with the torso's turn, the head where the track says, the lid
+// shape keys following the lid offsets; a paper bake leaves chest and lids alone.
+TEST_P(BlenderAddon, NaturalTurnsTheChestAndMovesTheLids) {
+  const TempDir dir;
+  const auto blender = Run(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_natural.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 // Keys = Your Action (tests/blender/test_key_into_action.py): keys replaced over
 // the frame range only, no new action or track, saved and reopened.
 TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {

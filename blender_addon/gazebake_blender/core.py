@@ -70,7 +70,7 @@ def orientation_from_track(q):
     return q_normalized(q_mul(q_conj(C_QUATERNION), (q[3], q[0], q[1], q[2])))
 
 
-def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3, bones=None):
+def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3, bones=None, torso=None):
     """A gazebake-head document from Blender world positions and forward, and
     the bones the baker retargets to (docs/characters.md)."""
     doc = {"format": "gazebake-head", "version": 1,
@@ -81,6 +81,8 @@ def head_request(head, left_eye, right_eye, forward, neck=None, neck_share=0.3, 
     if neck is not None:
         doc["neck_pivot"] = list(to_gazebake_vector(neck))
         doc["neck_share"] = neck_share
+    if torso is not None:
+        doc["torso_pivot"] = list(to_gazebake_vector(torso))
     if bones:
         doc["bones"] = bones
     return doc
@@ -191,13 +193,39 @@ def normalised_name(name):
     return "".join(c for c in name.split(":")[-1].lower() if c.isalnum())
 
 
+# The bones a rig's table entry names, as the C++ detector reads them.
+BONE_KEYS = ("left_eye", "right_eye", "head", "neck", "torso")
+
+
+def model_turns_torso(model):
+    """Whether a model (a preset name or a model file) turns the torso."""
+    if model == "natural":
+        return True
+    if not model.lower().endswith(".json") or not os.path.isfile(model):
+        return False
+    try:
+        with open(model) as f:
+            section = json.load(f).get("torso", {})
+    except (OSError, ValueError, AttributeError):
+        return False  # the baker reports what is wrong with the file
+    return isinstance(section, dict) and section.get("law") == "turning"
+
+
+def lid_weights(lid_pitch_deg, range_deg):
+    """The lid-up and lid-down shape key values for the lids' offsets (degrees,
+    + up): full at range_deg, as the glTF writer's lid morphs."""
+    up = [min(max(v / range_deg, 0.0), 1.0) for v in lid_pitch_deg]
+    down = [min(max(-v / range_deg, 0.0), 1.0) for v in lid_pitch_deg]
+    return up, down
+
+
 def detect_rig(names, table=None):
     """What the table finds among bone `names`: a dict with the bones (or ""),
     the rig's name ("" for generic names), its mode ("rotation" or "aim") and a
     note for the panel."""
     table = table or rig_names()
     present = set(names)
-    found = {"left_eye": "", "right_eye": "", "head": "", "neck": "", "rig": "", "mode": "rotation",
+    found = {"left_eye": "", "right_eye": "", "head": "", "neck": "", "torso": "", "rig": "", "mode": "rotation",
              "note": "", "eye_bones": []}
     for profile in table["profiles"]:
         if all(name in present for name in profile["when"]):
@@ -205,22 +233,16 @@ def detect_rig(names, table=None):
             found["mode"] = profile["mode"]
             found["note"] = profile.get("note", "")
             found["eye_bones"] = [b for b in profile.get("eye_bones", []) if b in present]
-            for key in ("left_eye", "right_eye", "head", "neck"):
+            for key in BONE_KEYS:
                 candidates = [profile.get(key, "")] + (profile.get("neck_alternatives", []) if key == "neck" else [])
                 found[key] = next((c for c in candidates if c and c in present), "")
             break
     generic = table["generic"]
-    for key in ("left_eye", "right_eye", "head", "neck"):
+    for key in BONE_KEYS:
         if not found[key]:
             wanted = set(generic[key])
             found[key] = next((n for n in names if normalised_name(n) in wanted), "")
     return found
-
-
-def guess_bones(names):
-    """Likely left eye, right eye, head and neck bones among `names` (or "")."""
-    found = detect_rig(names)
-    return {key: found[key] for key in ("left_eye", "right_eye", "head", "neck")}
 
 
 def guess_blink_shape(names):

@@ -53,11 +53,14 @@ class Plan:
             if not name or name not in bones:
                 raise core.BakeError("the armature %s has no %s bone '%s'" % (self.armature.name, label, name))
             self.bones[key] = name
-        if s.neck:
-            if s.neck not in bones:
-                raise core.BakeError("the armature %s has no neck bone '%s'" % (self.armature.name, s.neck))
-            self.bones["neck"] = s.neck
-        labels = {"left_eye": "left eye", "right_eye": "right eye", "head": "head", "neck": "neck"}
+        for key in ("neck", "torso"):
+            name = getattr(s, key)
+            if name:
+                if name not in bones:
+                    raise core.BakeError("the armature %s has no %s bone '%s'" % (self.armature.name, key, name))
+                self.bones[key] = name
+        labels = {"left_eye": "left eye", "right_eye": "right eye", "head": "head", "neck": "neck",
+                  "torso": "torso"}
         seen = {}
         for key, name in self.bones.items():
             if name in seen:
@@ -77,11 +80,20 @@ class Plan:
                     raise core.BakeError("the %s is the target itself: choose the eye bone it turns" % label)
                 self.pivots[key] = name
         self.shape = None
+        self.lid_shapes = {}
+        self.lid_range_deg = s.lid_range_deg
         if s.blink_mesh is not None:
             keys = s.blink_mesh.data.shape_keys
             if keys is None or s.blink_shape not in keys.key_blocks:
                 raise core.BakeError("the mesh %s has no shape key '%s'" % (s.blink_mesh.name, s.blink_shape))
             self.shape = (keys, s.blink_shape)
+            # Lid follow: shape keys keyed only when the model's lids follow the eyes.
+            self.lid_shapes = {}
+            for key, name in (("up", s.lid_up_shape), ("down", s.lid_down_shape)):
+                if name:
+                    if name not in keys.key_blocks:
+                        raise core.BakeError("the mesh %s has no shape key '%s'" % (s.blink_mesh.name, name))
+                    self.lid_shapes[key] = name
         self.lids = []
         if s.use_lid_bones:
             if len(s.lid_bones) == 0:
@@ -118,9 +130,13 @@ class Plan:
                                      % s.action_name)
         self.model = s.model or "paper"
         self.seed = s.seed
+        # The torso bone only for models that turn the torso: otherwise it is
+        # the user's to animate, and part of the body's motion.
+        if "torso" in self.bones and not core.model_turns_torso(bpy.path.abspath(self.model)):
+            del self.bones["torso"]
         # The neck base: the bone the head's chain hangs from (None: the
         # armature object itself). Its evaluated motion is the body's.
-        top = bones[self.bones.get("neck", self.bones["head"])]
+        top = bones[self.bones.get("torso", self.bones.get("neck", self.bones["head"]))]
         self.base_bone = top.parent.name if top.parent is not None else None
         self.rest_world = self.armature.matrix_world.copy()
 
@@ -137,7 +153,8 @@ class Plan:
         self.forward = tuple(forward)
         return core.head_request(position("head"), position("left_eye"), position("right_eye"), self.forward,
                                  position("neck") if "neck" in self.bones else None, self.neck_share,
-                                 bones=self.driven_bones())
+                                 bones=self.driven_bones(),
+                                 torso=position("torso") if "torso" in self.bones else None)
 
     def driven_bones(self):
         """The bones the baker retargets to (the head file's "bones"): the
@@ -147,7 +164,7 @@ class Plan:
         bones = self.armature.data.bones
         armature = self.armature.matrix_world.to_quaternion()
         listed, out = [], []
-        rotated = [key for key in ("neck", "head", "left_eye", "right_eye")
+        rotated = [key for key in ("torso", "neck", "head", "left_eye", "right_eye")
                    if key in self.bones and not (self.aim and key in ("left_eye", "right_eye"))]
         entries = [(key, self.bones[key], self.aim and key == "head") for key in rotated]
         entries += [(key, self.pivots[key], True) for key in ("left_eye", "right_eye") if self.aim]
@@ -371,11 +388,20 @@ def write_actions(plan, track, viewer_samples=None):
         name = plan.action_name + "_blink"
         blink_action = _user_action(keys, name) if into else _fresh_action(name)
         path = 'key_blocks["%s"].value' % shape
+        paths = [path]
         with compat.keying(keys, blink_action):
             curve = new_curve(blink_action, keys, path, 0)
             set_keys(curve, frames, track["frames"]["blink"])
+            lid_pitch = track["frames"].get("lid_pitch_deg")
+            if lid_pitch and plan.lid_shapes:
+                up, down = core.lid_weights(lid_pitch, plan.lid_range_deg)
+                for key, values in (("up", up), ("down", down)):
+                    if key in plan.lid_shapes:
+                        lid_path = 'key_blocks["%s"].value' % plan.lid_shapes[key]
+                        set_keys(new_curve(blink_action, keys, lid_path, 0), frames, values)
+                        paths.append(lid_path)
         if not into:
-            place_on_gaze_track(keys, blink_action, frames[0], [path])
+            place_on_gaze_track(keys, blink_action, frames[0], paths)
     return action
 
 

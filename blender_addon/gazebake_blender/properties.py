@@ -17,7 +17,7 @@ def _guess_bones(self, _context):
         self.detected_rig = ""
         return
     found = core.detect_rig([b.name for b in self.armature.data.bones])
-    for key in ("left_eye", "right_eye", "head", "neck"):
+    for key in core.BONE_KEYS:
         if found[key] and not getattr(self, key):
             setattr(self, key, found[key])
     if found["mode"] == "aim":
@@ -63,11 +63,20 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     detected_note: bpy.props.StringProperty(name="Detected Note", default="")
     head: bpy.props.StringProperty(name="Head")
     neck: bpy.props.StringProperty(name="Neck", description="Optional")
+    torso: bpy.props.StringProperty(
+        name="Torso", description="Optional: the chest bone, turned by models whose torso turns (natural)")
     neck_share: bpy.props.FloatProperty(name="Neck Share", default=0.3, min=0.0, max=1.0,
                                         description="Part of the head's rotation the neck takes")
     blink_mesh: bpy.props.PointerProperty(name="Blink Mesh", type=bpy.types.Object, poll=_is_mesh,
                                           update=_guess_shape)
     blink_shape: bpy.props.StringProperty(name="Blink Shape Key")
+    lid_up_shape: bpy.props.StringProperty(
+        name="Lids Up Shape Key", description="Optional: raises the upper lids, for models whose lids follow the eyes")
+    lid_down_shape: bpy.props.StringProperty(
+        name="Lids Down Shape Key", description="Optional: lowers the upper lids, for models whose lids follow the eyes")
+    lid_range_deg: bpy.props.FloatProperty(
+        name="Lid Range", default=20.0, min=1.0, max=90.0,
+        description="The lids' offset (degrees) at which those shape keys are full")
     use_lid_bones: bpy.props.BoolProperty(
         name="Blink With Lid Bones", default=False,
         description="Blink by blending the lid bones from their rest pose to the closed pose captured for them")

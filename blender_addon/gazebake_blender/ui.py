@@ -39,7 +39,7 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
                     layout.prop_search(s, key, bones, "bones")
             else:
                 layout.label(text="Rotate: the eye bones get rotation keys.")
-            for key in ("head", "neck"):
+            for key in ("head", "neck", "torso"):
                 layout.prop_search(s, key, bones, "bones")
             if s.neck:
                 layout.prop(s, "neck_share")
@@ -61,6 +61,11 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
         layout.prop(s, "blink_mesh")
         if s.blink_mesh is not None and s.blink_mesh.data.shape_keys is not None:
             layout.prop_search(s, "blink_shape", s.blink_mesh.data.shape_keys, "key_blocks")
+            layout.label(text="Lids that follow the eyes (natural), optional:")
+            for key in ("lid_up_shape", "lid_down_shape"):
+                layout.prop_search(s, key, s.blink_mesh.data.shape_keys, "key_blocks")
+            if s.lid_up_shape or s.lid_down_shape:
+                layout.prop(s, "lid_range_deg")
         layout.prop(s, "viewer")
         if s.viewer is not None and s.viewer.type == "ARMATURE":
             layout.prop_search(s, "viewer_bone", s.viewer.data, "bones")
