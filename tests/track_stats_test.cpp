@@ -97,7 +97,7 @@ TEST(TrackStats, MeasuresWhatAHandMadeTrackHolds) {
   EXPECT_NEAR(*Find(stats, "blink_complete_share").value, 0.5, 1e-12);
   EXPECT_FALSE(Find(stats, "blink_interval_cv").value);  // one interval has no spread
   EXPECT_EQ(*Find(stats, "microsaccades_per_s").value, 0.0);
-  EXPECT_FALSE(Find(stats, "lid_pitch_coupling").value);
+  EXPECT_FALSE(Find(stats, "lid_pitch_slope").value);  // no lid channel
 }
 
 TEST(TrackStats, SpeedsNeedDenseFramesAndSaySo) {
@@ -274,6 +274,113 @@ TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
   const double rate = value("blinks_per_min");
   EXPECT_GE(rate, 15.0);
   EXPECT_LE(rate, 26.0);
+  // The lids follow the eyes' pitch, and nothing passes its limit.
+  EXPECT_NEAR(value("lid_pitch_slope"), 1.0, 0.1);
+  EXPECT_GT(value("lid_pitch_correlation"), 0.95);
+  EXPECT_LE(value("eye_angle_max_deg"), 20.0 + 1e-3);
+  EXPECT_LE(value("head_yaw_in_torso_max_deg"), 76.4 + 1e-3);
+  EXPECT_LE(value("torso_yaw_max_deg"), 40.0 + 1e-3);
+}
+
+// A viewer who walks from 120 degrees on one side of the character to 120 on
+// the other and back, once a minute, between 1.1 and 1.9 m away (within
+// reach of the eyes, the neck and a turning torso).
+RawTrajectory WalkingViewer(double seconds) {
+  RawTrajectory raw;
+  for (double t = 0.0; t <= seconds + 1e-9; t += 0.25) {
+    const double azimuth = DegToRad(120.0) * std::sin(2.0 * kPi * t / 60.0);
+    const double distance = 1.5 + 0.4 * std::sin(2.0 * kPi * t / 23.0);
+    const Vec3 position(distance * std::sin(azimuth), 1.65 + 0.1 * std::sin(2.0 * kPi * t / 17.0),
+                        distance * std::cos(azimuth));
+    // Facing the character.
+    raw.keyframes.push_back({t, position, Quat(Eigen::AngleAxisd(azimuth, Vec3::UnitY()))});
+  }
+  return raw;
+}
+
+// The natural preset, 20 minutes of that walking viewer at 500 fps: the
+// figures that do not depend on the viewer keeping still stay on their
+// references, larger saccades join the main sequence at 10 and 20 degrees,
+// the torso turns when the viewer is beyond the neck's reach, and nothing
+// passes its limit.
+TEST(TrackStats, NaturalPresetWithAWalkingViewerMeasuresNearTheReferences) {
+  const GazeModel model = NaturalModel();
+  BakeSpec spec;
+  spec.model = model;
+  spec.settings.seed = 4;
+  spec.settings.duration_s = 1200.0;
+  spec.settings.fps = 500.0;
+  const ViewerTrajectory viewer(WalkingViewer(1200.0));
+  ASSERT_TRUE(ValidateBake(spec, viewer).ok()) << ValidateBake(spec, viewer).message();
+  io::LoadedTrack loaded;
+  loaded.header.fps = spec.settings.fps;
+  loaded.header.duration_s = spec.settings.duration_s;
+  loaded.track = RunBake(spec, viewer);
+  const io::TrackStats stats = io::MeasureTrack(loaded);
+  auto value = [&](const char* key) {
+    const StatsMeasure& m = Find(stats, key);
+    if (!m.value) throw std::runtime_error(std::string(key) + ": " + m.note);
+    return *m.value;
+  };
+  EXPECT_LT(value("fixations_under_100ms_share"), 0.05);
+  for (const auto& [key, reference] :
+       {std::pair{"saccade_duration_ms_at_2deg", 21.0 + 2.2 * 2.0},
+        {"saccade_duration_ms_at_5deg", 21.0 + 2.2 * 5.0},
+        {"saccade_peak_speed_deg_s_at_2deg", 473.0 * (1.0 - std::exp(-2.0 / 7.8))},
+        {"saccade_peak_speed_deg_s_at_5deg", 473.0 * (1.0 - std::exp(-5.0 / 7.8))}}) {
+    EXPECT_NEAR(value(key) / reference, 1.0, 0.1) << key;
+  }
+  // Small gaze shifts are the eyes' (the head's own turn on the torso, from
+  // rest; its idle sway and the pursuit within the window make it above 0).
+  EXPECT_LT(value("head_share_0-15deg"), 0.3);
+  const double microsaccades = value("microsaccades_per_s");
+  EXPECT_GE(microsaccades, 0.5);
+  EXPECT_LE(microsaccades, 2.0);
+  EXPECT_GT(value("blink_interval_cv"), 0.5);
+  const double rate = value("blinks_per_min");
+  EXPECT_GE(rate, 15.0);
+  EXPECT_LE(rate, 26.0);
+  EXPECT_NEAR(value("lid_pitch_slope"), 1.0, 0.1);
+  EXPECT_LE(value("eye_angle_max_deg"), 20.0 + 1e-3);
+  EXPECT_LE(value("head_yaw_in_torso_max_deg"), 76.4 + 1e-3);
+  EXPECT_LE(value("torso_yaw_max_deg"), 40.0 + 1e-3);
+  EXPECT_GT(value("torso_yaw_max_deg"), 35.0);  // the viewer goes behind: the torso joins
+}
+
+// A viewer who jumps sideways every 1.5 s at 1.2 m: 10 degrees for five
+// minutes, then 20 for five. The natural preset's eyes catch up with a
+// saccade after the pursuit's latency, on the main sequence at 10 and 20 degrees.
+TEST(TrackStats, NaturalSaccadesToAJumpingViewerAreOnTheMainSequenceAt10And20Degrees) {
+  RawTrajectory raw;
+  for (int k = 0; k < 400; ++k) {
+    const double half = k < 200 ? 5.0 : 10.0;
+    const double azimuth = DegToRad(k % 2 == 0 ? -half : half);
+    const Vec3 position(1.2 * std::sin(azimuth), 1.6, 1.2 * std::cos(azimuth));
+    const Quat facing(Eigen::AngleAxisd(azimuth, Vec3::UnitY()));
+    raw.keyframes.push_back({1.5 * k, position, facing});
+    raw.keyframes.push_back({1.5 * k + 1.499, position, facing});
+  }
+  BakeSpec spec;
+  spec.model = NaturalModel();
+  spec.settings.seed = 6;
+  spec.settings.duration_s = 599.0;
+  spec.settings.fps = 500.0;
+  const ViewerTrajectory viewer(raw);
+  ASSERT_TRUE(ValidateBake(spec, viewer).ok()) << ValidateBake(spec, viewer).message();
+  io::LoadedTrack loaded;
+  loaded.header.fps = spec.settings.fps;
+  loaded.header.duration_s = spec.settings.duration_s;
+  loaded.track = RunBake(spec, viewer);
+  const io::TrackStats stats = io::MeasureTrack(loaded);
+  for (const double amplitude : {10.0, 20.0}) {
+    const std::string at = std::to_string(int(amplitude)) + "deg";
+    const StatsMeasure& duration = Find(stats, "saccade_duration_ms_at_" + at);
+    const StatsMeasure& peak = Find(stats, "saccade_peak_speed_deg_s_at_" + at);
+    ASSERT_TRUE(duration.value && peak.value) << duration.note << peak.note;
+    EXPECT_GE(duration.count, 50u) << at;
+    EXPECT_NEAR(*duration.value / (21.0 + 2.2 * amplitude), 1.0, 0.1) << at;
+    EXPECT_NEAR(*peak.value / (473.0 * (1.0 - std::exp(-amplitude / 7.8))), 1.0, 0.1) << at;
+  }
 }
 
 TEST(TrackStats, ABadTrackIsAnErrorNamingTheFile) {

@@ -104,6 +104,10 @@ Status ValidatePursuit(const SmoothPursuit& law) {
     return s;
   if (Status s = CheckRange("pursuit.catch_up_deg", law.catch_up_deg, 0.05, 20.0); !s.ok())
     return s;
+  if (Status s = CheckRange("pursuit.velocity_gain", law.velocity_gain, 0.0, 1.0); !s.ok())
+    return s;
+  if (Status s = CheckRange("pursuit.max_speed_deg_s", law.max_speed_deg_s, 0.0, 1000.0); !s.ok())
+    return s;
   return CheckRange("pursuit.latency_s", law.latency_s, 0.0, 1.0);
 }
 

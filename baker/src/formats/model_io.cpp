@@ -229,7 +229,9 @@ std::vector<NumberField> LawFields(LockedGaze&) { return {}; }
 std::vector<NumberField> LawFields(SmoothPursuit& law) {
   return {{"time_constant_s", &law.time_constant_s},
           {"catch_up_deg", &law.catch_up_deg},
-          {"latency_s", &law.latency_s}};
+          {"latency_s", &law.latency_s},
+          {"velocity_gain", &law.velocity_gain},
+          {"max_speed_deg_s", &law.max_speed_deg_s}};
 }
 std::vector<NumberField> LawFields(TriggeredHead&) { return {}; }
 std::vector<NumberField> LawFields(GradedHead& law) {

@@ -59,7 +59,8 @@ size_t FrameAtOrBefore(const TrackFrames& f, double t) {
 // Angles interpolated linearly between frames.
 struct Pose {
   Vec3 gaze;
-  Quat head;
+  Quat head;           // relative to the body
+  Quat head_on_torso;  // relative to the torso (the head's own turn)
 };
 Pose PoseAt(const TrackFrames& f, double t) {
   const size_t i = FrameAtOrBefore(f, t);
@@ -68,7 +69,9 @@ Pose PoseAt(const TrackFrames& f, double t) {
   const double u = span > 0.0 ? std::clamp((t - f.t[i]) / span, 0.0, 1.0) : 0.0;
   auto lerp = [&](const std::vector<double>& v) { return DegToRad(v[i] + u * (v[j] - v[i])); };
   const Quat head = YawPitchRotation({lerp(f.head_yaw_deg), lerp(f.head_pitch_deg)});
-  return {head * YawPitchDirection({lerp(f.eye_yaw_deg), lerp(f.eye_pitch_deg)}), head};
+  const double torso = f.torso_yaw_deg.size() == f.size() ? lerp(f.torso_yaw_deg) : 0.0;
+  const Quat on_torso = YawPitchRotation({lerp(f.head_yaw_deg) - torso, lerp(f.head_pitch_deg)});
+  return {head * YawPitchDirection({lerp(f.eye_yaw_deg), lerp(f.eye_pitch_deg)}), head, on_torso};
 }
 
 double AngleDeg(const Vec3& a, const Vec3& b) { return RadToDeg(AngleBetween(a, b)); }
@@ -116,8 +119,8 @@ class Measurer {
     Blinks();
     Add("viewer_jump_latency_ms", "reaction to a viewer who jumps (ms)", std::nullopt, 0,
         "150-250 ms, then a saccade", "needs the viewer's path; not measured from a track");
-    Add("lid_pitch_coupling", "upper lid following eye pitch", std::nullopt, 0,
-        "the upper lid follows eye pitch", "the track has no lid channel");
+    Lids();
+    Limits();
     return std::move(stats_);
   }
 
@@ -248,16 +251,27 @@ class Measurer {
   void HeadCoordination() {
     const std::vector<const GazeEvent*> saccades = Complete(track_, EventType::kSaccade);
     const double end = f_.t.back();
-    // Head share of gaze shifts, by gaze amplitude.
+    // Head share of gaze shifts, by gaze amplitude: shifts that start with the
+    // head at rest (as Freedman & Sparks measured them), not those made while
+    // the head is already turning after a moving viewer.
+    const std::vector<std::pair<double, double>> head_spans = HeadShiftSpans();
+    auto head_turning = [&](double t) {
+      // The last merged span starting before t, by binary search.
+      const auto after = std::upper_bound(head_spans.begin(), head_spans.end(),
+                                          std::pair<double, double>(t, -1e300));
+      return after != head_spans.begin() && t < (after - 1)->second;
+    };
     const std::pair<double, double> bins[] = {{0, 15}, {15, 25}, {25, 40}, {40, 180}};
     std::vector<double> shares[4];
     for (size_t k = 0; k < saccades.size(); ++k) {
+      if (head_turning(saccades[k]->t0)) continue;
       double until = std::min(saccades[k]->t1 + kShiftWindowS, end);
       if (k + 1 < saccades.size()) until = std::min(until, saccades[k + 1]->t0);
       const Pose a = PoseAt(f_, saccades[k]->t0), b = PoseAt(f_, until);
       const double gaze = AngleDeg(a.gaze, b.gaze);
       if (gaze < 1.0) continue;
-      const double head = RadToDeg(a.head.angularDistance(b.head));
+      // The head's own share: on the torso, which may turn beneath it.
+      const double head = RadToDeg(a.head_on_torso.angularDistance(b.head_on_torso));
       for (size_t bin = 0; bin < 4; ++bin) {
         if (gaze >= bins[bin].first && gaze < bins[bin].second) shares[bin].push_back(head / gaze);
       }
@@ -287,21 +301,8 @@ class Measurer {
     Add("head_lag_ms", "head start after the eyes (ms)",
         lags.empty() ? std::nullopt : std::optional<double>(Mean(lags)), lags.size(),
         "20-50 ms later", lags.empty() ? "no head shift within 100 ms after a saccade" : "");
-    // Head motion between shifts.
-    // The shifts' spans, merged and in time order, passed by a cursor as the frames go.
-    std::vector<std::pair<double, double>> spans;
-    for (const GazeEvent& e : track_.events) {
-      if (e.type == EventType::kHeadShift) spans.emplace_back(e.t0, e.t1);
-    }
-    std::sort(spans.begin(), spans.end());
-    std::vector<std::pair<double, double>> merged;
-    for (const auto& span : spans) {
-      if (!merged.empty() && span.first <= merged.back().second) {
-        merged.back().second = std::max(merged.back().second, span.second);
-      } else {
-        merged.push_back(span);
-      }
-    }
+    // Head motion between shifts, the merged spans passed by a cursor as the frames go.
+    const std::vector<std::pair<double, double>>& merged = head_spans;
     double squares = 0.0;
     size_t samples = 0;
     size_t span = 0;
@@ -316,6 +317,24 @@ class Measurer {
     Add("head_speed_between_shifts_deg_s", "head speed between shifts, RMS (deg/s)",
         samples ? std::optional<double>(std::sqrt(squares / double(samples))) : std::nullopt,
         samples, "small continuous motion (above 0)");
+  }
+
+  // The head shifts' spans, merged and in time order.
+  std::vector<std::pair<double, double>> HeadShiftSpans() const {
+    std::vector<std::pair<double, double>> spans;
+    for (const GazeEvent& e : track_.events) {
+      if (e.type == EventType::kHeadShift) spans.emplace_back(e.t0, e.t1);
+    }
+    std::sort(spans.begin(), spans.end());
+    std::vector<std::pair<double, double>> merged;
+    for (const auto& span : spans) {
+      if (!merged.empty() && span.first <= merged.back().second) {
+        merged.back().second = std::max(merged.back().second, span.second);
+      } else {
+        merged.push_back(span);
+      }
+    }
+    return merged;
   }
 
   void Blinks() {
@@ -374,6 +393,56 @@ class Measurer {
           when(of[bin] > 0, double(with[bin]) / double(std::max<size_t>(of[bin], 1))), of[bin],
           references[bin], of[bin] ? "" : "no head shift of that size");
     }
+  }
+
+  // Lid-eye coordination: the least-squares slope of the lids' offset on the
+  // eyes' pitch, and their correlation, over the frames outside blinks.
+  void Lids() {
+    const bool has = f_.lid_pitch_deg.size() == f_.size();
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    size_t n = 0;
+    for (size_t i = 0; has && i < f_.size(); ++i) {
+      if (f_.blink[i] > 0.01) continue;
+      const double x = f_.eye_pitch_deg[i], y = f_.lid_pitch_deg[i];
+      sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+      ++n;
+    }
+    const double nd = double(n);
+    const double vx = sxx - sx * sx / std::max(nd, 1.0);
+    const double vy = syy - sy * sy / std::max(nd, 1.0);
+    const double cxy = sxy - sx * sy / std::max(nd, 1.0);
+    const bool measurable = has && n > 2 && vx > 1e-9;
+    const std::string note = has ? (measurable ? "" : "the eyes' pitch does not vary")
+                                 : "the track has no lid channel (the model's lids do not follow)";
+    Add("lid_pitch_slope", "upper lid offset per degree of eye pitch",
+        measurable ? std::optional<double>(cxy / vx) : std::nullopt, n,
+        "about 1: the lid moves in register with the eye (Becker & Fuchs 1988)", note);
+    Add("lid_pitch_correlation", "upper lid offset against eye pitch, correlation",
+        measurable && vy > 1e-12 ? std::optional<double>(cxy / std::sqrt(vx * vy)) : std::nullopt,
+        n, "close to 1", note);
+  }
+
+  // The largest angles in the track, against the limits of the model that made it.
+  void Limits() {
+    double eye = 0.0, head_in_torso = 0.0, torso = 0.0;
+    const bool has_torso = f_.torso_yaw_deg.size() == f_.size();
+    for (size_t i = 0; i < f_.size(); ++i) {
+      eye = std::max(eye, RadToDeg(AngleBetween(YawPitchDirection({DegToRad(f_.eye_yaw_deg[i]),
+                                                                   DegToRad(f_.eye_pitch_deg[i])}),
+                                                Vec3::UnitZ())));
+      const double torso_yaw = has_torso ? f_.torso_yaw_deg[i] : 0.0;
+      head_in_torso = std::max(head_in_torso, std::fabs(f_.head_yaw_deg[i] - torso_yaw));
+      torso = std::max(torso, std::fabs(torso_yaw));
+    }
+    const size_t n = f_.size();
+    Add("eye_angle_max_deg", "largest eye rotation from the head's forward (deg)", eye, n,
+        "within the model's eye range (20 deg in the presets)");
+    Add("head_yaw_in_torso_max_deg", "largest head yaw relative to the torso (deg)", head_in_torso,
+        n, "within the model's head yaw limit (76.4 deg in the presets)");
+    Add("torso_yaw_max_deg", "largest torso yaw (deg)",
+        has_torso ? std::optional<double>(torso) : std::nullopt, n,
+        "within the torso's limit (40 deg in natural)",
+        has_torso ? "" : "the track has no torso channel (the model's torso does not turn)");
   }
 
   const GazeTrack& track_;

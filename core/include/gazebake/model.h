@@ -129,13 +129,17 @@ struct BlinkModel {
 struct LockedGaze {};
 
 // Smooth pursuit with catch-up saccades (docs/model.md, "Pursuit"): the gaze
-// follows the target with a first-order lag, and when it has been more than
-// catch_up_deg behind for latency_s, a saccade catches up (a viewer who jumps
-// is seen after that latency).
+// turns with the target at velocity_gain of its angular speed (up to
+// max_speed_deg_s; a faster move, such as a jump, is not pursued), closes what
+// remains with a first-order lag, and when it has been more than catch_up_deg
+// behind for latency_s, a saccade catches up (a viewer who jumps is seen after
+// that latency).
 struct SmoothPursuit {
   double time_constant_s = 0.08;
   double catch_up_deg = 1.0;
   double latency_s = 0.2;
+  double velocity_gain = 0.9;
+  double max_speed_deg_s = 40.0;
 };
 
 using PursuitLaw = std::variant<LockedGaze, SmoothPursuit>;

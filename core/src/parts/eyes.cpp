@@ -91,6 +91,18 @@ void Eyes::StartSaccade(double t, const HeadPose& head) {
   saccade_size_ = AngleBetween(goal.direction, direction_);
   saccade_end_ = saccade_.Start(t, saccade_size_);
   phase_ = Phase::kSaccade;
+  saccade_target_ = goal.direction;
+  pursuit_goal_ = goal.direction;
+  pursuit_time_ = t;
+}
+
+Vec3 Eyes::FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain) const {
+  // The target's turn since the last step, when it is a smooth move (not faster
+  // than the pursuit's top speed: a jump is not followed).
+  const double moved = AngleBetween(pursuit_goal_, target_now);
+  if (!(moved > 0.0 && dt > 0.0 && RadToDeg(moved) <= pursuit_->max_speed_deg_s * dt)) return from;
+  const Quat turn = Quat::FromTwoVectors(pursuit_goal_, target_now);
+  return (Quat::Identity().slerp(gain, turn) * from).normalized();
 }
 
 std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& viewer,
@@ -115,23 +127,39 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     fixation_end_ =
         catch_up_ ? std::max(fixation_end_, saccade_end_) : saccade_end_ + target_.duration_s;
     catch_up_ = false;
-    pursuit_restart_ = true;
+    // With pursuit, the fixation starts where the saccade landed.
+    if (pursuit_) {
+      pursuit_direction_ = saccade_target_;
+      pursuit_time_ = saccade_end_;
+      behind_since_.reset();
+    } else {
+      pursuit_restart_ = true;
+    }
     fixational_.StartFixation(saccade_end_);
   }
   // The gaze at t_end: on the target while resting (it stays on the target in the
   // world while the head moves: VOR), or offset from it by the shrinking saccade offset.
   const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
   if (phase_ == Phase::kFixation && pursuit_) {
-    // The gaze follows the target with a first-order lag; behind by more than
-    // catch_up_deg for the latency, a saccade catches up.
+    // The gaze turns with the target at the pursuit's gain of its speed (not
+    // with a jump), closes the rest with a first-order lag; behind by more
+    // than catch_up_deg for the latency, a saccade catches up.
     if (pursuit_restart_) {
       pursuit_direction_ = goal.direction;
       pursuit_restart_ = false;
       behind_since_.reset();
     } else {
-      const double follow = -std::expm1(-(t_end - pursuit_time_) / pursuit_->time_constant_s);
-      pursuit_direction_ = SlerpDirection(pursuit_direction_, goal.direction, follow);
+      const double dt = t_end - pursuit_time_;
+      pursuit_direction_ =
+          FollowTarget(pursuit_direction_, goal.direction, dt, pursuit_->velocity_gain);
+      // Small position errors are closed smoothly; larger ones are left to a
+      // catch-up saccade.
+      if (RadToDeg(AngleBetween(pursuit_direction_, goal.direction)) <= pursuit_->catch_up_deg) {
+        const double follow = -std::expm1(-dt / pursuit_->time_constant_s);
+        pursuit_direction_ = SlerpDirection(pursuit_direction_, goal.direction, follow);
+      }
     }
+    pursuit_goal_ = goal.direction;
     pursuit_time_ = t_end;
     const double behind_deg = RadToDeg(AngleBetween(pursuit_direction_, goal.direction));
     if (behind_deg <= pursuit_->catch_up_deg) {
@@ -165,9 +193,18 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
   }
   const double left = saccade_.Left(t_end - saccade_start_);
   const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
+  // With pursuit the saccade's target moves with the target's smooth motion,
+  // not with a jump during it (a later catch-up saccade takes that).
+  Vec3 aim = goal.direction;
+  if (pursuit_) {
+    saccade_target_ = FollowTarget(saccade_target_, goal.direction, t_end - pursuit_time_, 1.0);
+    pursuit_goal_ = goal.direction;
+    pursuit_time_ = t_end;
+    aim = saccade_target_;
+  }
   // Limited to the eye range: the head may have turned under the eyes.
-  direction_ = head.world * ClampToCone(head.world.conjugate() * (offset * goal.direction),
-                                        geometry_.eye_range());
+  direction_ =
+      head.world * ClampToCone(head.world.conjugate() * (offset * aim), geometry_.eye_range());
   distance_ = goal.distance + saccade_distance_offset_ * left;
   return started;
 }

@@ -114,16 +114,22 @@ class Eyes {
 
  private:
   void StartSaccade(double t, const HeadPose& head);
+  // `from` turned with the target's smooth motion since the last step (by
+  // `gain` of it); a jump (faster than the pursuit's top speed) is not followed.
+  Vec3 FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain) const;
   void LogFixation(double t1, bool truncated, std::vector<GazeEvent>& events) const;
   void LogSaccade(double t1, bool truncated, std::vector<GazeEvent>& events) const;
 
   const Geometry& geometry_;
   SaccadeMotion saccade_;
   FixationalMotionPart fixational_;
-  // Smooth pursuit: where the eyes look during a fixation, when they last
-  // moved, since when they have been behind, and whether a saccade is a catch-up.
+  // Smooth pursuit: where the eyes look during a fixation and where the target
+  // was, when they last moved, since when they have been behind, and whether a
+  // saccade is a catch-up.
   const std::optional<SmoothPursuit> pursuit_;
   Vec3 pursuit_direction_ = Vec3::UnitZ();
+  Vec3 pursuit_goal_ = Vec3::UnitZ();    // the target's direction at the last step
+  Vec3 saccade_target_ = Vec3::UnitZ();  // with pursuit: where the saccade under way goes
   double pursuit_time_ = 0.0;
   bool pursuit_restart_ = true;
   std::optional<double> behind_since_;

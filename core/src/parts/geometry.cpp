@@ -67,8 +67,15 @@ AimGoal Geometry::Aim(const Vec3& point, const HeadPose& pose) const {
 
 YawPitch Geometry::WithinNeck(YawPitch total, double torso_yaw) const {
   if (torso_yaw == 0.0) return ClampHeadAngles(total, head_model_);
-  const YawPitch in_torso = ClampHeadAngles({total.yaw - torso_yaw, total.pitch}, head_model_);
-  return {in_torso.yaw + torso_yaw, in_torso.pitch};
+  // Angles within the limits come back exactly as they were (no round trip
+  // through the torso's frame), so callers can tell a clamp by comparing.
+  const double limit = DegToRad(head_model_.yaw_limit_deg);
+  const double relative = total.yaw - torso_yaw;
+  const YawPitch clamped = ClampHeadAngles({0.0, total.pitch}, head_model_);
+  const double yaw = relative > limit    ? torso_yaw + limit
+                     : relative < -limit ? torso_yaw - limit
+                                         : total.yaw;
+  return {yaw, clamped.pitch};
 }
 
 YawPitch Geometry::HeadGoal(const ViewerPose& viewer, double torso_yaw) const {

@@ -140,8 +140,11 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
   }
   Pose(t);
   if (!shift_active_) return;
+  // Measured to the goal as far as the neck can reach it about the torso now:
+  // a goal past the neck's limit ends the shift at the limit.
+  const YawPitch reachable = geometry_.WithinNeck(goal_, torso_yaw_);
   const double remaining =
-      std::hypot(goal_.yaw - state_.angles.yaw, goal_.pitch - state_.angles.pitch);
+      std::hypot(reachable.yaw - state_.angles.yaw, reachable.pitch - state_.angles.pitch);
   if (remaining < DegToRad(model_.settle_deg)) {
     shift_active_ = false;
     graded_turn_ = false;
