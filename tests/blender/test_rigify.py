@@ -136,7 +136,8 @@ def main():
 
     # The generated rig: aim targets, through the rig's own constraints.
     s.armature = None
-    for key in ("left_eye", "right_eye", "head", "neck", "left_eye_pivot", "right_eye_pivot"):
+    check(s.torso == "spine.003", "metarig torso: '%s'" % s.torso)
+    for key in ("left_eye", "right_eye", "head", "neck", "torso", "left_eye_pivot", "right_eye_pivot"):
         setattr(s, key, "")
     s.mode = "ROTATION"
     s.armature = rig
@@ -145,6 +146,7 @@ def main():
           ("AIM", "eye.L", "eye.R", "ORG-eye.L", "ORG-eye.R", "head", "neck"),
           "generated rig fields: %s" % [s.mode, s.left_eye, s.right_eye, s.left_eye_pivot,
                                         s.right_eye_pivot, s.head, s.neck])
+    check(s.torso == "chest", "generated rig torso: '%s'" % s.torso)
     track = bake(scene, rig, camera, "gaze_rig")
     worst, checked, turned = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
     print("generated rig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind" % (checked, worst, turned))
@@ -202,6 +204,7 @@ def main():
     for upper, _ in pairs:  # the user opens the lids again
         rig.pose.bones[upper].matrix_basis = mathutils.Matrix.Identity(4)
     s.overwrite = True
+    check(s.torso == "chest", "generated rig torso: '%s'" % s.torso)
     track = bake(scene, rig, camera, "gaze_rig")
     blink = track["frames"]["blink"]
     travel = open_gap - closed_gap
@@ -240,6 +243,7 @@ def main():
     for frame, x in ((1, 0.0), (240, 0.5)):
         rig.location = (x, 0.0, 0.0)
         rig.keyframe_insert("location", frame=frame)
+    check(s.torso == "chest", "generated rig torso: '%s'" % s.torso)
     track = bake(scene, rig, camera, "gaze_rig")
     worst, checked, turned = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
     print("animated generated rig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind"
