@@ -294,7 +294,7 @@ TEST(GltfBake, NaturalDrivesTheTorsoAndTheLidMorphsOfAVrmAndThePaperDrivesNeithe
         highest_down = std::max<double>(highest_down, weights[2 * k + 1]);
         ++checked;
       }
-      EXPECT_EQ(checked, times.size());
+      EXPECT_GE(checked, times.size());            // every frame (a blink key may sit beside one)
       EXPECT_GT(highest_down - lowest_down, 0.1);  // the lids do move
     }
   }

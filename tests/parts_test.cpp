@@ -290,6 +290,41 @@ TEST(Torso, StaysStillWithinItsOnsetAndTurnsByTheExcessBeyondItWithinItsLimitAnd
   EXPECT_EQ(still.yaw(), 0.0);
 }
 
+TEST(Head, IdleRollTiltsTheHeadAboutItsForwardWithinItsAmplitudeAndThePaperNeverRolls) {
+  Scene scene;
+  GradedHead law;
+  law.idle_amplitude_deg = 0.3;
+  law.idle_roll_deg = 0.5;
+  parts::Head head(scene.geometry, scene.model.head, law, 9);
+  head.Start(0.0, ViewerAtYaw(0.0));
+  std::vector<GazeEvent> events;
+  FixationTarget nose;
+  double squares = 0.0, widest = 0.0;
+  const int steps = 60000;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = 0.001 * k;
+    (void)head.Trigger(t, ViewerAtYaw(0.0), nose);
+    head.Move(t, 0.001, events);
+    squares += head.roll() * head.roll();
+    widest = std::max(widest, std::fabs(RadToDeg(head.roll())));
+    // The pose's eye line tilts by the roll: the right eye is lower for a
+    // positive roll (the head's top toward the character's right).
+    const parts::HeadPose& pose = head.pose();
+    const Vec3 across = pose.world.conjugate() * (pose.left_eye - pose.right_eye);
+    ASSERT_NEAR(across.y(), 0.0, 1e-12);  // in the head's own frame, level
+  }
+  const double rms = RadToDeg(std::sqrt(squares / steps));
+  EXPECT_NEAR(rms, 0.5, 0.15);
+  EXPECT_LE(widest, 3.0 * 0.5 / std::sqrt(1.5) + 1e-9);  // three sinusoids at most
+  // A positive roll lowers the right eye in the world.
+  const parts::HeadPose tilted = scene.geometry.PoseFor({0.0, 0.0}, 0.0, DegToRad(10.0));
+  EXPECT_GT(tilted.left_eye.y(), tilted.right_eye.y());
+  parts::Head paper(scene.geometry, scene.model.head, TriggeredHead{}, 9);
+  paper.Start(0.0, ViewerAtYaw(0.0));
+  paper.Move(0.001, 0.001, events);
+  EXPECT_EQ(paper.roll(), 0.0);
+}
+
 TEST(Geometry, ATurnedTorsoCarriesTheHeadAboutItsPivotAndTheNeckLimitHoldsAboutIt) {
   Scene scene;
   const double torso = DegToRad(30.0);

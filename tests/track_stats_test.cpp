@@ -280,6 +280,8 @@ TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
   EXPECT_LE(value("eye_angle_max_deg"), 20.0 + 1e-3);
   EXPECT_LE(value("head_yaw_in_torso_max_deg"), 76.4 + 1e-3);
   EXPECT_LE(value("torso_yaw_max_deg"), 40.0 + 1e-3);
+  // The head rolls a little, as the model says (0.5 degrees RMS).
+  EXPECT_NEAR(value("head_roll_rms_deg"), 0.5, 0.2);
 }
 
 // A viewer who walks from 120 degrees on one side of the character to 120 on

@@ -134,6 +134,9 @@ Status ValidateHeadCoordination(const GradedHead& law) {
           CheckRange("head_coordination.idle_amplitude_deg", law.idle_amplitude_deg, 0.0, 5.0);
       !s.ok())
     return s;
+  if (Status s = CheckRange("head_coordination.idle_roll_deg", law.idle_roll_deg, 0.0, 5.0);
+      !s.ok())
+    return s;
   return CheckRange("head_coordination.idle_period_s", law.idle_period_s, 0.5, 60.0);
 }
 
@@ -357,11 +360,11 @@ GazeModel NaturalModel() {
   GazeModel model = PaperModel();
   model.name = "natural";
   model.description =
-      "In progress (docs/model.md, 'The natural preset'): the paper's regions and transitions "
-      "with conversational fixation durations, main-sequence saccades, microsaccades and "
-      "drift, smooth pursuit with catch-up saccades, variable blinks, graded eye-head "
-      "coordination and an idle head sway, a torso that joins beyond the neck's reach, and "
-      "upper lids that follow the eyes' pitch. Head roll is absent for now.";
+      "docs/model.md, 'The natural preset': the paper's regions and transitions with "
+      "conversational fixation durations, main-sequence saccades, microsaccades and drift, "
+      "smooth pursuit with catch-up saccades, variable blinks, graded eye-head coordination "
+      "with an idle sway and roll of the head, a torso that joins beyond the neck's reach, and "
+      "upper lids that follow the eyes' pitch.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
   for (DurationModel& duration : model.sequence.durations) {
@@ -376,6 +379,7 @@ GazeModel NaturalModel() {
   model.blink_variation = VariableBlinks{};
   GradedHead head;
   head.idle_amplitude_deg = 0.3;  // a living head is never quite still
+  head.idle_roll_deg = 0.5;       // and tilts a little
   model.head_coordination = head;
   model.torso = TurningTorso{};
   model.lid_follow = FollowingLids{};

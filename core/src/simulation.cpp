@@ -46,7 +46,7 @@ class Simulator {
 
  private:
   parts::StepSample Sample(double t) const {
-    return {t, head_.angles(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
+    return {t, head_.angles(), head_.roll(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
   }
   void Finish(double t_end);
 

@@ -242,7 +242,8 @@ std::vector<NumberField> LawFields(GradedHead& law) {
           {"speed_per_deg_s", &law.speed_per_deg_s},
           {"min_turn_deg", &law.min_turn_deg},
           {"idle_amplitude_deg", &law.idle_amplitude_deg},
-          {"idle_period_s", &law.idle_period_s}};
+          {"idle_period_s", &law.idle_period_s},
+          {"idle_roll_deg", &law.idle_roll_deg}};
 }
 std::vector<NumberField> LawFields(StillTorso&) { return {}; }
 std::vector<NumberField> LawFields(TurningTorso& law) {

@@ -183,9 +183,12 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
   AppendQuaternions(out, "left_eye_rotation", frames.left_eye_rotation);
   AppendQuaternions(out, "right_eye_rotation", frames.right_eye_rotation);
   // The channels of models that have them, present only then.
+  const bool roll = !frames.head_roll_deg.empty();
   const bool torso = !frames.torso_yaw_deg.empty();
   const bool lids = !frames.lid_pitch_deg.empty();
-  AppendQuaternions(out, "head_rotation", frames.head_rotation, !torso && !lids);
+  AppendQuaternions(out, "head_rotation", frames.head_rotation, !roll && !torso && !lids);
+  if (roll)
+    AppendNumbers(out, "head_roll_deg", frames.head_roll_deg, kAngleDecimals, !torso && !lids);
   if (torso) {
     AppendNumbers(out, "torso_yaw_deg", frames.torso_yaw_deg, kAngleDecimals);
     AppendQuaternions(out, "torso_rotation", frames.torso_rotation, !lids);
@@ -388,7 +391,8 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
   // The channels of models that have them: absent, or one entry per frame.
   for (const auto& [name, values] :
        {std::pair<const char*, std::vector<double>*>{"torso_yaw_deg", &f.torso_yaw_deg},
-        {"lid_pitch_deg", &f.lid_pitch_deg}}) {
+        {"lid_pitch_deg", &f.lid_pitch_deg},
+        {"head_roll_deg", &f.head_roll_deg}}) {
     if (!frames.Has(name)) continue;
     if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
     if (values->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");

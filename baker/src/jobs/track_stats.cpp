@@ -46,8 +46,16 @@ double Cv(const std::vector<double>& values) {
   return std::sqrt(squares / double(values.size() - 1)) / mean;
 }
 
+// The head's roll about its forward, where the track has it.
+Quat RollAt(const TrackFrames& f, double roll_deg) {
+  return f.head_roll_deg.size() == f.size()
+             ? Quat(Eigen::AngleAxisd(DegToRad(roll_deg), Vec3::UnitZ()))
+             : Quat::Identity();
+}
+
 Quat HeadAt(const TrackFrames& f, size_t i) {
-  return YawPitchRotation({DegToRad(f.head_yaw_deg[i]), DegToRad(f.head_pitch_deg[i])});
+  const Quat head = YawPitchRotation({DegToRad(f.head_yaw_deg[i]), DegToRad(f.head_pitch_deg[i])});
+  return f.head_roll_deg.size() == f.size() ? head * RollAt(f, f.head_roll_deg[i]) : head;
 }
 
 // The frame at or before t (the first frame before the track starts).
@@ -68,7 +76,8 @@ Pose PoseAt(const TrackFrames& f, double t) {
   const double span = f.t[j] - f.t[i];
   const double u = span > 0.0 ? std::clamp((t - f.t[i]) / span, 0.0, 1.0) : 0.0;
   auto lerp = [&](const std::vector<double>& v) { return DegToRad(v[i] + u * (v[j] - v[i])); };
-  const Quat head = YawPitchRotation({lerp(f.head_yaw_deg), lerp(f.head_pitch_deg)});
+  Quat head = YawPitchRotation({lerp(f.head_yaw_deg), lerp(f.head_pitch_deg)});
+  if (f.head_roll_deg.size() == f.size()) head = head * RollAt(f, RadToDeg(lerp(f.head_roll_deg)));
   const double torso = f.torso_yaw_deg.size() == f.size() ? lerp(f.torso_yaw_deg) : 0.0;
   const Quat on_torso = YawPitchRotation({lerp(f.head_yaw_deg) - torso, lerp(f.head_pitch_deg)});
   return {head * YawPitchDirection({lerp(f.eye_yaw_deg), lerp(f.eye_pitch_deg)}), head, on_torso};
@@ -439,6 +448,16 @@ class Measurer {
         "within the model's eye range (20 deg in the presets)");
     Add("head_yaw_in_torso_max_deg", "largest head yaw relative to the torso (deg)", head_in_torso,
         n, "within the model's head yaw limit (76.4 deg in the presets)");
+    const bool has_roll = f_.head_roll_deg.size() == f_.size();
+    double roll_squares = 0.0;
+    for (size_t i = 0; has_roll && i < f_.size(); ++i) {
+      roll_squares += f_.head_roll_deg[i] * f_.head_roll_deg[i];
+    }
+    Add("head_roll_rms_deg", "head roll, RMS (deg)",
+        has_roll && n > 0 ? std::optional<double>(std::sqrt(roll_squares / double(n)))
+                          : std::nullopt,
+        has_roll ? n : 0, "small continuous motion, never quite still",
+        has_roll ? "" : "the track has no roll channel (the model's head does not roll)");
     Add("torso_yaw_max_deg", "largest torso yaw (deg)",
         has_torso ? std::optional<double>(torso) : std::nullopt, n,
         "within the torso's limit (40 deg in natural)",

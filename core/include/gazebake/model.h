@@ -163,6 +163,8 @@ struct GradedHead {
   // (RMS per axis) with this main period; 0 for none.
   double idle_amplitude_deg = 0.0;
   double idle_period_s = 4.0;
+  // The sway's roll about the head's forward (RMS, same periods); 0 for none.
+  double idle_roll_deg = 0.0;
 };
 
 using HeadCoordination = std::variant<TriggeredHead, GradedHead>;

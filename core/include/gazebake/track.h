@@ -52,6 +52,9 @@ struct TrackFrames {
   std::vector<double> torso_yaw_deg;  // the torso relative to the body, about its up axis
   std::vector<Quat> torso_rotation;   // local to the body
   std::vector<double> lid_pitch_deg;  // the upper lids' offset from rest (+ up), degrees
+  // The head's roll about its forward (GradedHead idle roll; + tilts its top
+  // toward the character's right); head_rotation includes it.
+  std::vector<double> head_roll_deg;
 
   size_t size() const { return t.size(); }
 };

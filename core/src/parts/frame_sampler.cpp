@@ -10,6 +10,8 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
                            TrackFrames& frames)
     : geometry_(geometry), settings_(settings), lids_(lids), viewer_(viewer), frames_(frames) {
   torso_channel_ = std::holds_alternative<TurningTorso>(model.torso);
+  const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
+  roll_channel_ = graded != nullptr && graded->idle_roll_deg > 0.0;
   if (const auto* lids_law = std::get_if<FollowingLids>(&model.lid_follow)) lid_follow_ = *lids_law;
   frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
   const size_t capacity = static_cast<size_t>(frame_count_);
@@ -26,10 +28,12 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
     frames.torso_rotation.reserve(capacity);
   }
   if (lid_follow_) frames.lid_pitch_deg.reserve(capacity);
+  if (roll_channel_) frames.head_roll_deg.reserve(capacity);
 }
 
-void FrameSampler::EmitFrame(double t, YawPitch head, double torso_yaw, const Vec3& gaze_point) {
-  const HeadPose pose = geometry_.PoseFor(head, torso_yaw);
+void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_yaw,
+                             const Vec3& gaze_point) {
+  const HeadPose pose = geometry_.PoseFor(head, torso_yaw, roll);
   const Quat to_head = pose.world.conjugate();
   auto eye_direction = [&](const Vec3& eye) {
     return ClampToCone((to_head * (gaze_point - eye)).normalized(), geometry_.eye_range());
@@ -51,7 +55,13 @@ void FrameSampler::EmitFrame(double t, YawPitch head, double torso_yaw, const Ve
       YawPitchRotation(DirectionYawPitch(eye_direction(pose.left_eye))));
   frames.right_eye_rotation.push_back(
       YawPitchRotation(DirectionYawPitch(eye_direction(pose.right_eye))));
-  frames.head_rotation.push_back(YawPitchRotation(head));
+  if (roll_channel_) {
+    frames.head_rotation.push_back(
+        (YawPitchRotation(head) * Quat(Eigen::AngleAxisd(roll, Vec3::UnitZ()))).normalized());
+    frames.head_roll_deg.push_back(RadToDeg(roll));
+  } else {
+    frames.head_rotation.push_back(YawPitchRotation(head));
+  }
   if (torso_channel_) {
     frames.torso_yaw_deg.push_back(RadToDeg(torso_yaw));
     frames.torso_rotation.push_back(YawPitchRotation({torso_yaw, 0.0}));
@@ -69,7 +79,8 @@ void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_ste
     const double u = span > 0.0 ? std::clamp((t - a.t) / span, 0.0, 1.0) : 1.0;
     const YawPitch head = {a.head.yaw + u * (b.head.yaw - a.head.yaw),
                            a.head.pitch + u * (b.head.pitch - a.head.pitch)};
-    EmitFrame(t, head, a.torso_yaw + u * (b.torso_yaw - a.torso_yaw),
+    EmitFrame(t, head, a.head_roll + u * (b.head_roll - a.head_roll),
+              a.torso_yaw + u * (b.torso_yaw - a.torso_yaw),
               a.gaze_point + u * (b.gaze_point - a.gaze_point));
     ++next_frame_;
   }

@@ -15,6 +15,7 @@ namespace gazebake::parts {
 struct StepSample {
   double t = 0.0;
   YawPitch head;  // relative to the body
+  double head_roll = 0.0;
   double torso_yaw = 0.0;
   Vec3 gaze_point;
 };
@@ -29,7 +30,7 @@ class FrameSampler {
   void Emit(const StepSample& a, const StepSample& b, bool final_step);
 
  private:
-  void EmitFrame(double t, YawPitch head, double torso_yaw, const Vec3& gaze_point);
+  void EmitFrame(double t, YawPitch head, double roll, double torso_yaw, const Vec3& gaze_point);
 
   const Geometry& geometry_;
   const BakeSettings& settings_;
@@ -37,6 +38,7 @@ class FrameSampler {
   const ViewerInBody& viewer_;
   TrackFrames& frames_;
   bool torso_channel_ = false;
+  bool roll_channel_ = false;
   std::optional<FollowingLids> lid_follow_;
   long long next_frame_ = 0;
   long long frame_count_ = 0;

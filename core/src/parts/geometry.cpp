@@ -6,12 +6,12 @@
 
 namespace gazebake::parts {
 
-HeadPose Geometry::PoseFor(YawPitch head, double torso_yaw) const {
+HeadPose Geometry::PoseFor(YawPitch head, double torso_yaw, double roll) const {
   const CharacterHead& character = character_;
   if (torso_yaw != 0.0) {
     // Posed relative to the torso, then carried by its turn about its pivot:
     // body * turn * head_in_torso = body * head, since yaws about one axis add.
-    HeadPose pose = PoseFor({head.yaw - torso_yaw, head.pitch});
+    HeadPose pose = PoseFor({head.yaw - torso_yaw, head.pitch}, 0.0, roll);
     const Quat turn = character.body_rotation * Quat(Eigen::AngleAxisd(torso_yaw, Vec3::UnitY())) *
                       character.body_rotation.conjugate();
     auto carry = [&](const Vec3& p) -> Vec3 {
@@ -26,6 +26,7 @@ HeadPose Geometry::PoseFor(YawPitch head, double torso_yaw) const {
   }
   HeadPose pose;
   pose.world = character.body_rotation * YawPitchRotation(head);
+  if (roll != 0.0) pose.world = pose.world * Quat(Eigen::AngleAxisd(roll, Vec3::UnitZ()));
   pose.pivot = character.head_pivot;
   if (character.neck_share > 0.0) {
     // The neck's part of the head's rotation, as a rotation in the world.

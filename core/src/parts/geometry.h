@@ -37,9 +37,10 @@ class Geometry {
   const Cone& eye_range() const { return eye_range_; }
   const FaceLayout& layout() const { return layout_; }
 
-  // The head at `head` (relative to the body), the torso turned by
-  // `torso_yaw` (radians) about its pivot, carrying neck and head with it.
-  HeadPose PoseFor(YawPitch head, double torso_yaw = 0.0) const;
+  // The head at `head` (relative to the body) rolled by `roll` about its
+  // forward, the torso turned by `torso_yaw` (radians) about its pivot,
+  // carrying neck and head with it.
+  HeadPose PoseFor(YawPitch head, double torso_yaw = 0.0, double roll = 0.0) const;
   // `total` (relative to the body) with the head's yaw relative to the torso
   // and its pitch within the neck's limits.
   YawPitch WithinNeck(YawPitch total, double torso_yaw) const;

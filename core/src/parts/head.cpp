@@ -26,6 +26,16 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
               }
             }
           }
+          if (law.idle_roll_deg > 0.0) {
+            // After the yaw and pitch draws, so those stay as they were.
+            Rng rng(seed, RandomStream::kHeadIdle);
+            for (int k = 0; k < 6; ++k) rng.Uniform(-kPi, kPi);
+            const double amplitude = DegToRad(law.idle_roll_deg) / std::sqrt(1.5);
+            for (double ratio : {1.0, 0.61, 0.37}) {
+              roll_sway_.push_back(
+                  {amplitude, 2.0 * kPi / (law.idle_period_s * ratio), rng.Uniform(-kPi, kPi)});
+            }
+          }
         } else {
           static_assert(std::is_same_v<Law, TriggeredHead>, "a head law without a part");
         }
@@ -53,6 +63,13 @@ void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer)
                    state_.angles.pitch + share * (face.pitch - state_.angles.pitch)};
 }
 
+double Head::IdleRoll(double t) const {
+  double roll = 0.0;
+  for (const Sway& s : roll_sway_)
+    roll += s.amplitude * std::sin(s.angular_frequency * t + s.phase);
+  return roll;
+}
+
 YawPitch Head::Idle(double t) const {
   YawPitch sway;
   for (const Sway& s : yaw_sway_)
@@ -70,7 +87,8 @@ void Head::Pose(double t) {
     current_ = geometry_.WithinNeck(
         {state_.angles.yaw + sway.yaw, state_.angles.pitch + sway.pitch}, torso_yaw_);
   }
-  pose_ = geometry_.PoseFor(current_, torso_yaw_);
+  if (!roll_sway_.empty()) roll_ = IdleRoll(t);
+  pose_ = geometry_.PoseFor(current_, torso_yaw_, roll_);
 }
 
 void Head::Start(double t, const ViewerPose& viewer) {

@@ -42,6 +42,8 @@ class Head {
 
   // Where the head is, relative to the body: its turn plus any idle sway.
   YawPitch angles() const { return current_; }
+  // Its roll about its forward (radians; + tilts its top toward the character's right).
+  double roll() const { return roll_; }
   double torso_yaw() const { return torso_yaw_; }
   const HeadPose& pose() const { return pose_; }
 
@@ -50,6 +52,7 @@ class Head {
   const HeadModel& model_;
   // The sway at t (zero without idle motion): three sinusoids per axis.
   YawPitch Idle(double t) const;
+  double IdleRoll(double t) const;
   void Pose(double t);
 
   double torso_yaw_ = 0.0;
@@ -62,7 +65,8 @@ class Head {
     double angular_frequency = 0.0;
     double phase = 0.0;
   };
-  std::vector<Sway> yaw_sway_, pitch_sway_;
+  std::vector<Sway> yaw_sway_, pitch_sway_, roll_sway_;
+  double roll_ = 0.0;
   YawPitch goal_;
   YawPitch live_goal_;  // from Trigger, for Move
   bool shift_active_ = false;
