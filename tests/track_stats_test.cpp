@@ -374,6 +374,12 @@ TEST(TrackStats, NaturalSaccadesToAJumpingViewerAreOnTheMainSequenceAt10And20Deg
   loaded.header.duration_s = spec.settings.duration_s;
   loaded.track = RunBake(spec, viewer);
   const io::TrackStats stats = io::MeasureTrack(loaded);
+  // Each jump is seen after the pursuit's latency (0.2 s, within 150-250 ms).
+  const StatsMeasure& latency = Find(stats, "viewer_jump_latency_ms");
+  ASSERT_TRUE(latency.value) << latency.note;
+  EXPECT_GE(latency.count, 300u);
+  EXPECT_GE(*latency.value, 150.0);
+  EXPECT_LE(*latency.value, 250.0);
   for (const double amplitude : {10.0, 20.0}) {
     const std::string at = std::to_string(int(amplitude)) + "deg";
     const StatsMeasure& duration = Find(stats, "saccade_duration_ms_at_" + at);

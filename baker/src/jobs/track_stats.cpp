@@ -25,6 +25,9 @@ constexpr double kNominalDistanceM = 1.2;
 // A head shift that starts this soon after a saccade started is that gaze
 // shift's head movement (head lags are tens of milliseconds).
 constexpr double kHeadLagWindowS = 0.1;
+// A leap of the gaze point on the viewer's face this large within one frame,
+// during a fixation, is the viewer jumping (degrees at the nominal distance).
+constexpr double kViewerJumpDeg = 2.0;
 
 double Mean(const std::vector<double>& values) {
   double sum = 0.0;
@@ -126,8 +129,7 @@ class Measurer {
     Fixations();
     HeadCoordination();
     Blinks();
-    Add("viewer_jump_latency_ms", "reaction to a viewer who jumps (ms)", std::nullopt, 0,
-        "150-250 ms, then a saccade", "needs the viewer's path; not measured from a track");
+    JumpLatency();
     Lids();
     Limits();
     return std::move(stats_);
@@ -402,6 +404,41 @@ class Measurer {
           when(of[bin] > 0, double(with[bin]) / double(std::max<size_t>(of[bin], 1))), of[bin],
           references[bin], of[bin] ? "" : "no head shift of that size");
     }
+  }
+
+  // Reaction to a viewer who jumps, seen in the track alone: during a
+  // fixation the gaze point on the viewer's face leaps (the face moved; the
+  // eyes did not), and the next saccade is the reaction. A model whose eyes
+  // stay locked on the face shows no such leap.
+  void JumpLatency() {
+    std::vector<double> latencies;
+    const std::vector<const GazeEvent*> saccades = Complete(track_, EventType::kSaccade);
+    std::vector<double> starts;
+    starts.reserve(saccades.size());
+    for (const GazeEvent* s : saccades) starts.push_back(s->t0);
+    std::sort(starts.begin(), starts.end());
+    auto degrees = [](double metres) { return RadToDeg(std::atan2(metres, kNominalDistanceM)); };
+    for (const GazeEvent* e : Complete(track_, EventType::kFixation)) {
+      for (size_t i = FrameAtOrBefore(f_, e->t0); i + 1 < f_.size() && f_.t[i + 1] <= e->t1; ++i) {
+        if (f_.t[i] < e->t0) continue;
+        const double leap = degrees(std::hypot(f_.gaze_face_x[i + 1] - f_.gaze_face_x[i],
+                                               f_.gaze_face_y[i + 1] - f_.gaze_face_y[i]));
+        if (leap < kViewerJumpDeg) continue;
+        const auto next = std::lower_bound(starts.begin(), starts.end(), f_.t[i + 1]);
+        if (next != starts.end() && *next - f_.t[i] < 1.0) {
+          latencies.push_back(1000.0 * (*next - 0.5 * (f_.t[i] + f_.t[i + 1])));
+        }
+        break;  // one jump per fixation: the reaction ends it
+      }
+    }
+    Add("viewer_jump_latency_ms", "reaction to a viewer who jumps (ms)",
+        latencies.empty() ? std::nullopt : std::optional<double>(Mean(latencies)), latencies.size(),
+        "150-250 ms, then a saccade",
+        latencies.empty()
+            ? Cat({"no leap of the gaze point on the face of ", Number(kViewerJumpDeg, 0),
+                   " deg or more within a frame during a fixation (a locked gaze "
+                   "follows a jumping viewer at once)"})
+            : "");
   }
 
   // Lid-eye coordination: the least-squares slope of the lids' offset on the
