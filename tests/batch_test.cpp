@@ -141,16 +141,19 @@ TEST(Batch, VariationMakesVariantsDifferInCharacter) {
   EXPECT_NE(a.eye_preference, b.eye_preference);
   const GazeModel varied = ApplyVariation(PaperModel(), a);
   EXPECT_TRUE(ValidateModel(varied).ok()) << ValidateModel(varied).message();
-  EXPECT_DOUBLE_EQ(varied.sequence.durations[0].mean_s,
-                   PaperModel().sequence.durations[0].mean_s * a.duration_scale);
+  EXPECT_DOUBLE_EQ(
+      std::get<MarkovSequence>(varied.sequence).durations[0].mean_s,
+      std::get<MarkovSequence>(PaperModel().sequence).durations[0].mean_s * a.duration_scale);
   EXPECT_DOUBLE_EQ(varied.blinks.interval_mean_s, 3.5 * a.blink_interval_scale);
   // A larger eye preference makes steps to the eyes likelier, from every region.
   ModelVariation eyes;
   eyes.eye_preference = 2.0;
   const GazeModel eyes_model = ApplyVariation(PaperModel(), eyes);
   for (int row = 0; row < kRegionCount; ++row) {
-    EXPECT_GT(eyes_model.sequence.transitions[row][RegionIndex(Region::kPLE)],
-              PaperModel().sequence.transitions[row][RegionIndex(Region::kPLE)]);
+    EXPECT_GT(
+        std::get<MarkovSequence>(eyes_model.sequence).transitions[row][RegionIndex(Region::kPLE)],
+        std::get<MarkovSequence>(PaperModel().sequence)
+            .transitions[row][RegionIndex(Region::kPLE)]);
   }
   // Factors spread as documented: exp(N(0, 0.2)) for durations.
   double sum_log = 0.0, sum_log2 = 0.0;

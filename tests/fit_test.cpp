@@ -32,7 +32,7 @@ TEST(Fit, HandMadeInputGivesTheHandComputedFractions) {
   ASSERT_TRUE(sessions.ok()) << sessions.status().message();
   const auto fit = io::FitModel(sessions.value(), io::FitOptions{});
   ASSERT_TRUE(fit.ok()) << fit.status().message();
-  const auto& p = fit.value().model.sequence.transitions;
+  const auto& p = std::get<MarkovSequence>(fit.value().model.sequence).transitions;
   auto P = [&](Region from, Region to) {
     return p[size_t(RegionIndex(from))][size_t(RegionIndex(to))];
   };
@@ -50,8 +50,8 @@ TEST(Fit, HandMadeInputGivesTheHandComputedFractions) {
   EXPECT_EQ(P(Region::kPDN, Region::kPUP), 1.0);
   EXPECT_EQ(P(Region::kPRE, Region::kPRE), 0.0);
   // PLE durations 0.1, 0.2, 0.3, 0.3: mean 0.225, sample SD sqrt(0.0275 / 3).
-  const DurationModel& ple =
-      fit.value().model.sequence.durations[size_t(RegionIndex(Region::kPLE))];
+  const DurationModel& ple = std::get<MarkovSequence>(fit.value().model.sequence)
+                                 .durations[size_t(RegionIndex(Region::kPLE))];
   const double d[] = {0.3 - 0.2, 2.2 - 2.0, 0.3 - 0.0, 1.1 - 0.8};
   const double mean = (d[0] + d[1] + d[2] + d[3]) / 4;
   double squares = 0;
@@ -60,14 +60,14 @@ TEST(Fit, HandMadeInputGivesTheHandComputedFractions) {
   EXPECT_DOUBLE_EQ(ple.sd_s, std::sqrt(squares / 3));
   EXPECT_NEAR(ple.mean_s, 0.225, 1e-12);
   // Ties for the first region go to the paper's order: PUP (a) before PLE (b).
-  EXPECT_EQ(fit.value().model.sequence.initial_region, Region::kPUP);
+  EXPECT_EQ(std::get<MarkovSequence>(fit.value().model.sequence).initial_region, Region::kPUP);
 
   io::FitOptions smoothed;
   smoothed.smoothing = 0.5;
   const auto with_smoothing = io::FitModel(sessions.value(), smoothed);
   ASSERT_TRUE(with_smoothing.ok());
-  EXPECT_EQ(with_smoothing.value().model.sequence.transitions[size_t(RegionIndex(Region::kPLE))]
-                                                             [size_t(RegionIndex(Region::kPRE))],
+  EXPECT_EQ(std::get<MarkovSequence>(with_smoothing.value().model.sequence)
+                .transitions[size_t(RegionIndex(Region::kPLE))][size_t(RegionIndex(Region::kPRE))],
             2.5 / 7.0);
 }
 
@@ -112,13 +112,16 @@ TEST(Fit, ABakedTracksFixationsGiveBackTheModel) {
     const double n = from_counts[size_t(from)];
     ASSERT_GT(n, 300);
     for (int to = 0; to < kRegionCount; ++to) {
-      const double p = paper.sequence.transitions[size_t(from)][size_t(to)];
-      EXPECT_NEAR(fitted.value().sequence.transitions[size_t(from)][size_t(to)], p,
-                  4 * std::sqrt(p * (1 - p) / n))
+      const double p =
+          std::get<MarkovSequence>(paper.sequence).transitions[size_t(from)][size_t(to)];
+      EXPECT_NEAR(
+          std::get<MarkovSequence>(fitted.value().sequence).transitions[size_t(from)][size_t(to)],
+          p, 4 * std::sqrt(p * (1 - p) / n))
           << from << "->" << to;
     }
-    const DurationModel& truth = paper.sequence.durations[size_t(from)];
-    const DurationModel& got = fitted.value().sequence.durations[size_t(from)];
+    const DurationModel& truth = std::get<MarkovSequence>(paper.sequence).durations[size_t(from)];
+    const DurationModel& got =
+        std::get<MarkovSequence>(fitted.value().sequence).durations[size_t(from)];
     const int count = fixation_counts[size_t(from)];
     EXPECT_NEAR(got.mean_s, truth.mean_s, 4 * truth.sd_s / std::sqrt(double(count))) << from;
   }

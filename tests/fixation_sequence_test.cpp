@@ -30,7 +30,7 @@ TEST(FixationSequence, MarkovStartsAtTheInitialRegionAndRepeatsForASeed) {
 TEST(FixationSequence, NeverStepsWhereTheMatrixHasZero) {
   GazeModel model = PaperModel();
   // From PLE only to PRE or PN.
-  auto& row = model.sequence.transitions[RegionIndex(Region::kPLE)];
+  auto& row = std::get<MarkovSequence>(model.sequence).transitions[RegionIndex(Region::kPLE)];
   row.fill(0.0);
   row[RegionIndex(Region::kPRE)] = 0.5;
   row[RegionIndex(Region::kPN)] = 0.5;
@@ -48,7 +48,7 @@ TEST(FixationSequence, NeverStepsWhereTheMatrixHasZero) {
 
 TEST(FixationSequence, UniformDurationsStayInTheirRangeAboveTheFloor) {
   GazeModel model = PaperModel();
-  for (DurationModel& d : model.sequence.durations) {
+  for (DurationModel& d : std::get<MarkovSequence>(model.sequence).durations) {
     d = {DurationDistribution::kUniform, 0.2, 0.3, 0.05};
   }
   ASSERT_TRUE(ValidateModel(model).ok());

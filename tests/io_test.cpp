@@ -113,7 +113,7 @@ TEST(ModelFile, OptionalSectionsDefaultToThePaperValues) {
                      R"("sequence":{"type":"cycle","steps":[{"region":"PLE","duration_s":0.3}]}})",
                      "mine.json");
   ASSERT_TRUE(parsed.ok()) << ErrorOf(parsed.status());
-  EXPECT_EQ(parsed.value().sequence.cycle.size(), 1u);
+  EXPECT_EQ(std::get<CycleSequence>(parsed.value().sequence).steps.size(), 1u);
   EXPECT_DOUBLE_EQ(parsed.value().head.yaw_limit_deg, 76.4);
   EXPECT_DOUBLE_EQ(parsed.value().eye_range_deg, 20.0);
 }

@@ -24,10 +24,13 @@ TEST(Presets, AllValidate) {
 
 TEST(Presets, PaperUsesTable1AndStartsAtPFR) {
   const GazeModel model = PaperModel();
-  EXPECT_EQ(model.sequence.initial_region, Region::kPFR);
-  EXPECT_DOUBLE_EQ(model.sequence.durations[RegionIndex(Region::kPRE)].mean_s, 0.20);
-  EXPECT_DOUBLE_EQ(model.sequence.durations[RegionIndex(Region::kPRE)].sd_s, 0.38);
-  EXPECT_DOUBLE_EQ(model.sequence.durations[RegionIndex(Region::kPUP)].sd_s, 0.15);
+  EXPECT_EQ(std::get<MarkovSequence>(model.sequence).initial_region, Region::kPFR);
+  EXPECT_DOUBLE_EQ(
+      std::get<MarkovSequence>(model.sequence).durations[RegionIndex(Region::kPRE)].mean_s, 0.20);
+  EXPECT_DOUBLE_EQ(
+      std::get<MarkovSequence>(model.sequence).durations[RegionIndex(Region::kPRE)].sd_s, 0.38);
+  EXPECT_DOUBLE_EQ(
+      std::get<MarkovSequence>(model.sequence).durations[RegionIndex(Region::kPUP)].sd_s, 0.15);
   EXPECT_DOUBLE_EQ(model.head.yaw_limit_deg, 76.4);
   EXPECT_DOUBLE_EQ(model.eye_range_deg, 20.0);
   EXPECT_NE(model.description.find("illustrative, not measured"), std::string::npos);
@@ -35,21 +38,23 @@ TEST(Presets, PaperUsesTable1AndStartsAtPFR) {
 
 TEST(ValidateModel, RejectsRowsThatAreNotProbabilityVectors) {
   GazeModel model = PaperModel();
-  model.sequence.transitions[RegionIndex(Region::kPLE)][RegionIndex(Region::kPRE)] += 0.01;
+  std::get<MarkovSequence>(model.sequence)
+      .transitions[RegionIndex(Region::kPLE)][RegionIndex(Region::kPRE)] += 0.01;
   Status s = ValidateModel(model);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("sequence.transitions.PLE"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("never renormalised"), std::string::npos);
 
   model = PaperModel();
-  model.sequence.transitions[0][0] = -0.1;
-  model.sequence.transitions[0][1] = 0.5;
+  std::get<MarkovSequence>(model.sequence).transitions[0][0] = -0.1;
+  std::get<MarkovSequence>(model.sequence).transitions[0][1] = 0.5;
   s = ValidateModel(model);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("sequence.transitions.PUP.PUP"), std::string::npos) << s.message();
 
   model = PaperModel();
-  model.sequence.transitions[7][3] = std::numeric_limits<double>::quiet_NaN();
+  std::get<MarkovSequence>(model.sequence).transitions[7][3] =
+      std::numeric_limits<double>::quiet_NaN();
   s = ValidateModel(model);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("sequence.transitions.PDN.PFL: is NaN"), std::string::npos)
@@ -57,13 +62,13 @@ TEST(ValidateModel, RejectsRowsThatAreNotProbabilityVectors) {
 
   // Within 1e-6 is accepted as is.
   model = PaperModel();
-  model.sequence.transitions[2][2] += 5e-7;
+  std::get<MarkovSequence>(model.sequence).transitions[2][2] += 5e-7;
   EXPECT_TRUE(ValidateModel(model).ok());
 }
 
 TEST(ValidateModel, RejectsBadParametersNamingTheField) {
   GazeModel model = PaperModel();
-  model.sequence.durations[RegionIndex(Region::kPM)].sd_s = -0.1;
+  std::get<MarkovSequence>(model.sequence).durations[RegionIndex(Region::kPM)].sd_s = -0.1;
   EXPECT_NE(ValidateModel(model).message().find("sequence.durations.PM.sd_s"), std::string::npos);
 
   model = PaperModel();
@@ -75,11 +80,11 @@ TEST(ValidateModel, RejectsBadParametersNamingTheField) {
   EXPECT_NE(ValidateModel(model).message().find("blinks.close_s"), std::string::npos);
 
   model = SimpleModel();
-  model.sequence.cycle.clear();
+  std::get<CycleSequence>(model.sequence).steps.clear();
   EXPECT_NE(ValidateModel(model).message().find("sequence.steps"), std::string::npos);
 
   model = RandomModel();
-  model.sequence.random_range_deg = 30;
+  std::get<RandomRotationSequence>(model.sequence).range_deg = 30;
   EXPECT_NE(ValidateModel(model).message().find("sequence.range_deg"), std::string::npos);
 }
 

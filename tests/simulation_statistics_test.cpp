@@ -53,7 +53,7 @@ TEST_F(PaperModelStatistics, DurationsPerRegionMatchTable1) {
   }
   for (Region region : kAllRegions) {
     const int r = RegionIndex(region);
-    const DurationModel& expected = model.sequence.durations[r];
+    const DurationModel& expected = std::get<MarkovSequence>(model.sequence).durations[r];
     ASSERT_GT(count[r], 200) << RegionCode(region);
     const double n = count[r];
     const double mean = sum[r] / n;
@@ -83,7 +83,7 @@ TEST_F(PaperModelStatistics, TransitionFrequenciesMatchTheMatrix) {
   for (int from = 0; from < kRegionCount; ++from) {
     ASSERT_GT(row_totals[from], 200);
     for (int to = 0; to < kRegionCount; ++to) {
-      const double p = model.sequence.transitions[from][to];
+      const double p = std::get<MarkovSequence>(model.sequence).transitions[from][to];
       const double n = row_totals[from];
       const double observed = counts[from][to] / n;
       EXPECT_NEAR(observed, p, 4 * std::sqrt(p * (1 - p) / n))

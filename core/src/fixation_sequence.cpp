@@ -26,45 +26,50 @@ FixationSequence::FixationSequence(const SequenceModel& sequence, uint64_t seed)
       random_target_rng_(seed, RandomStream::kRandomTarget) {}
 
 FixationTarget FixationSequence::Next() {
-  FixationTarget target;
   const long long index = index_++;
-  switch (sequence_.kind) {
-    case SequenceKind::kMarkov: {
-      Region region = sequence_.initial_region;
-      if (index > 0) {
-        const auto& row = sequence_.transitions[RegionIndex(previous_)];
-        region = static_cast<Region>(region_rng_.Categorical(row));
-      }
-      previous_ = region;
-      target.region = region;
-      target.duration_s = SampleDuration(duration_rng_, sequence_.durations[RegionIndex(region)]);
-      break;
-    }
-    case SequenceKind::kCycle: {
-      const CycleStep& step = sequence_.cycle[index % sequence_.cycle.size()];
-      target.region = step.region;
-      target.duration_s = step.duration_s;
-      break;
-    }
-    case SequenceKind::kFixed:
-      target.region = sequence_.fixed_region;
-      break;
-    case SequenceKind::kRandomRotation: {
-      // Uniform over the disc of yaw/pitch within the range (rejection from the square),
-      // so every draw is a rotation the eyes can make.
-      const double range = DegToRad(sequence_.random_range_deg);
-      YawPitch angles;
-      do {
-        angles.yaw = random_target_rng_.Uniform(-range, range);
-        angles.pitch = random_target_rng_.Uniform(-range, range);
-      } while (angles.yaw * angles.yaw + angles.pitch * angles.pitch > range * range);
-      target.is_region = false;
-      target.head_direction = angles;
-      target.duration_s = random_target_rng_.Uniform(sequence_.random_interval_min_s,
-                                                     sequence_.random_interval_max_s);
-      break;
-    }
+  return std::visit([&](const auto& law) { return NextOf(law, index); }, sequence_);
+}
+
+FixationTarget FixationSequence::NextOf(const MarkovSequence& law, long long index) {
+  FixationTarget target;
+  Region region = law.initial_region;
+  if (index > 0) {
+    const auto& row = law.transitions[RegionIndex(previous_)];
+    region = static_cast<Region>(region_rng_.Categorical(row));
   }
+  previous_ = region;
+  target.region = region;
+  target.duration_s = SampleDuration(duration_rng_, law.durations[RegionIndex(region)]);
+  return target;
+}
+
+FixationTarget FixationSequence::NextOf(const CycleSequence& law, long long index) {
+  FixationTarget target;
+  const CycleStep& step = law.steps[size_t(index) % law.steps.size()];
+  target.region = step.region;
+  target.duration_s = step.duration_s;
+  return target;
+}
+
+FixationTarget FixationSequence::NextOf(const FixedSequence& law, long long) {
+  FixationTarget target;
+  target.region = law.region;
+  return target;
+}
+
+FixationTarget FixationSequence::NextOf(const RandomRotationSequence& law, long long) {
+  // Uniform over the disc of yaw/pitch within the range (rejection from the square),
+  // so every draw is a rotation the eyes can make.
+  FixationTarget target;
+  const double range = DegToRad(law.range_deg);
+  YawPitch angles;
+  do {
+    angles.yaw = random_target_rng_.Uniform(-range, range);
+    angles.pitch = random_target_rng_.Uniform(-range, range);
+  } while (angles.yaw * angles.yaw + angles.pitch * angles.pitch > range * range);
+  target.is_region = false;
+  target.head_direction = angles;
+  target.duration_s = random_target_rng_.Uniform(law.interval_min_s, law.interval_max_s);
   return target;
 }
 

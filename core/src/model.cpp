@@ -36,65 +36,57 @@ Status ValidateDuration(const std::string& field, const DurationModel& duration)
   return Status::Ok();
 }
 
-Status ValidateSequence(const SequenceModel& sequence) {
-  switch (sequence.kind) {
-    case SequenceKind::kMarkov:
-      for (Region from : kAllRegions) {
-        const std::string row = "sequence.transitions." + Code(from);
-        double sum = 0.0;
-        for (Region to : kAllRegions) {
-          const double p = sequence.transitions[RegionIndex(from)][RegionIndex(to)];
-          const std::string field = row + "." + Code(to);
-          if (std::isnan(p)) return Status::Error(field + ": is NaN");
-          if (!std::isfinite(p) || p < 0.0 || p > 1.0) {
-            return Status::Error(field + ": " + std::to_string(p) +
-                                 " is not a probability in [0, 1]");
-          }
-          sum += p;
-        }
-        if (std::fabs(sum - 1.0) > kRowSumTolerance) {
-          return Status::Error(row + ": row sums to " + std::to_string(sum) +
-                               ", not 1 (within 1e-6); rows are never renormalised");
-        }
+Status ValidateSequence(const MarkovSequence& sequence) {
+  for (Region from : kAllRegions) {
+    const std::string row = "sequence.transitions." + Code(from);
+    double sum = 0.0;
+    for (Region to : kAllRegions) {
+      const double p = sequence.transitions[RegionIndex(from)][RegionIndex(to)];
+      const std::string field = row + "." + Code(to);
+      if (std::isnan(p)) return Status::Error(field + ": is NaN");
+      if (!std::isfinite(p) || p < 0.0 || p > 1.0) {
+        return Status::Error(field + ": " + std::to_string(p) + " is not a probability in [0, 1]");
       }
-      for (Region region : kAllRegions) {
-        const std::string field = "sequence.durations." + Code(region);
-        if (Status s = ValidateDuration(field, sequence.durations[RegionIndex(region)]); !s.ok()) {
-          return s;
-        }
-      }
-      return Status::Ok();
-    case SequenceKind::kCycle:
-      if (sequence.cycle.empty()) return Status::Error("sequence.steps: the cycle is empty");
-      for (size_t i = 0; i < sequence.cycle.size(); ++i) {
-        const std::string field = "sequence.steps[" + std::to_string(i) + "].duration_s";
-        if (Status s = CheckRange(field, sequence.cycle[i].duration_s, kMinMeanFixationS, 3600.0);
-            !s.ok()) {
-          return s;
-        }
-      }
-      return Status::Ok();
-    case SequenceKind::kFixed:
-      return Status::Ok();
-    case SequenceKind::kRandomRotation:
-      if (Status s = CheckRange("sequence.range_deg", sequence.random_range_deg, 0.0, 90.0);
-          !s.ok()) {
-        return s;
-      }
-      if (Status s =
-              CheckRange("sequence.interval_min_s", sequence.random_interval_min_s, 0.0, 3600.0);
-          !s.ok()) {
-        return s;
-      }
-      if (Status s =
-              CheckRange("sequence.interval_max_s", sequence.random_interval_max_s,
-                         std::max(sequence.random_interval_min_s, kMinMeanFixationS), 3600.0);
-          !s.ok()) {
-        return s;
-      }
-      return Status::Ok();
+      sum += p;
+    }
+    if (std::fabs(sum - 1.0) > kRowSumTolerance) {
+      return Status::Error(row + ": row sums to " + std::to_string(sum) +
+                           ", not 1 (within 1e-6); rows are never renormalised");
+    }
   }
-  return Status::Error("sequence.type: unknown");
+  for (Region region : kAllRegions) {
+    const std::string field = "sequence.durations." + Code(region);
+    if (Status s = ValidateDuration(field, sequence.durations[RegionIndex(region)]); !s.ok()) {
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ValidateSequence(const CycleSequence& sequence) {
+  if (sequence.steps.empty()) return Status::Error("sequence.steps: the cycle is empty");
+  for (size_t i = 0; i < sequence.steps.size(); ++i) {
+    const std::string field = "sequence.steps[" + std::to_string(i) + "].duration_s";
+    if (Status s = CheckRange(field, sequence.steps[i].duration_s, kMinMeanFixationS, 3600.0);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status ValidateSequence(const FixedSequence&) { return Status::Ok(); }
+
+Status ValidateSequence(const RandomRotationSequence& sequence) {
+  if (Status s = CheckRange("sequence.range_deg", sequence.range_deg, 0.0, 90.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("sequence.interval_min_s", sequence.interval_min_s, 0.0, 3600.0);
+      !s.ok()) {
+    return s;
+  }
+  return CheckRange("sequence.interval_max_s", sequence.interval_max_s,
+                    std::max(sequence.interval_min_s, kMinMeanFixationS), 3600.0);
 }
 
 Status ValidatePursuit(const LockedGaze&) { return Status::Ok(); }
@@ -247,7 +239,10 @@ Status ValidateSaccadeLaw(const MainSequenceSaccadeLaw& law) {
 
 Status ValidateModel(const GazeModel& model) {
   if (model.name.empty()) return Status::Error("name: must not be empty");
-  if (Status s = ValidateSequence(model.sequence); !s.ok()) return s;
+  if (Status s = std::visit([](const auto& law) { return ValidateSequence(law); }, model.sequence);
+      !s.ok()) {
+    return s;
+  }
   if (Status s = std::visit([](const auto& law) { return ValidateSaccadeLaw(law); }, model.saccade);
       !s.ok()) {
     return s;
@@ -281,8 +276,8 @@ Status ValidateModel(const GazeModel& model) {
     return s;
   }
   if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
-  if (model.sequence.kind == SequenceKind::kRandomRotation &&
-      model.sequence.random_range_deg > model.eye_range_deg) {
+  if (const auto* random = std::get_if<RandomRotationSequence>(&model.sequence);
+      random != nullptr && random->range_deg > model.eye_range_deg) {
     return Status::Error("sequence.range_deg: larger than eyes.range_deg");
   }
   const HeadModel& head = model.head;
@@ -327,8 +322,7 @@ GazeModel PaperModel() {
       "Nakamoto & Tsuruno: Markov chain over 8 face regions with Table 1 fixation durations. "
       "The transition matrix is illustrative, not measured: the paper's fitted numbers are "
       "not published.";
-  SequenceModel& sequence = model.sequence;
-  sequence.kind = SequenceKind::kMarkov;
+  MarkovSequence sequence;
   sequence.initial_region = Region::kPFR;
   // Rows and columns: PUP PLE PRE PFL PFR PN PM PDN (MODEL.md §3).
   sequence.transitions = {{
@@ -353,6 +347,7 @@ GazeModel PaperModel() {
   set(Region::kPFR, 0.20, 0.30);
   set(Region::kPRE, 0.20, 0.38);
   set(Region::kPUP, 0.11, 0.15);
+  model.sequence = sequence;
   return model;
 }
 
@@ -367,7 +362,7 @@ GazeModel NaturalModel() {
       "upper lids that follow the eyes' pitch.";
   // Table 1's means scaled by 2.5 (the paper's relative weights kept), log-normal
   // with a coefficient of variation of 0.45: under 2% of fixations below 100 ms.
-  for (DurationModel& duration : model.sequence.durations) {
+  for (DurationModel& duration : std::get<MarkovSequence>(model.sequence).durations) {
     duration.mean_s *= 2.5;
     duration.sd_s = 0.45 * duration.mean_s;
   }
@@ -392,8 +387,8 @@ GazeModel SimpleModel() {
   model.description =
       "The paper's simple comparison model (§4.4): face centre 459.42 ms, right eye 408.21 ms, "
       "left eye 408.21 ms, repeated.";
-  model.sequence.kind = SequenceKind::kCycle;
-  model.sequence.cycle = {{Region::kPN, 0.45942}, {Region::kPRE, 0.40821}, {Region::kPLE, 0.40821}};
+  model.sequence =
+      CycleSequence{{{Region::kPN, 0.45942}, {Region::kPRE, 0.40821}, {Region::kPLE, 0.40821}}};
   return model;
 }
 
@@ -403,8 +398,7 @@ GazeModel FaceTrackingModel() {
   model.description =
       "The paper's face-tracking comparison model (§4.4): the eyes follow the "
       "centre of the face (PN), always.";
-  model.sequence.kind = SequenceKind::kFixed;
-  model.sequence.fixed_region = Region::kPN;
+  model.sequence = FixedSequence{Region::kPN};
   return model;
 }
 
@@ -414,7 +408,7 @@ GazeModel RandomModel() {
   model.description =
       "The paper's random comparison model (§4.4): the head always faces the viewer; after "
       "resting 0-3.0 s (uniform) the eyes jump to a uniformly random rotation within 20 degrees.";
-  model.sequence.kind = SequenceKind::kRandomRotation;
+  model.sequence = RandomRotationSequence{};
   model.head.mode = HeadMode::kAlwaysTrackFace;
   return model;
 }

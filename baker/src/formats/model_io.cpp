@@ -57,7 +57,7 @@ Status ParseDuration(const json& value, const std::string& source, const std::st
   return Status::Ok();
 }
 
-Status ParseMarkov(const JsonObject& object, const std::string& source, SequenceModel& out) {
+Status ParseMarkov(const JsonObject& object, const std::string& source, MarkovSequence& out) {
   if (Status s = object.OnlyFields({"type", "initial_region", "transitions", "durations"});
       !s.ok()) {
     return s;
@@ -116,13 +116,14 @@ Status ParseSequence(const json& value, const std::string& source, SequenceModel
   const JsonObject object(value, source, "sequence");
   std::string type;
   if (Status s = object.String("type", type, true); !s.ok()) return s;
-  out = SequenceModel{};
   if (type == "markov") {
-    out.kind = SequenceKind::kMarkov;
-    return ParseMarkov(object, source, out);
+    MarkovSequence markov;
+    if (Status s = ParseMarkov(object, source, markov); !s.ok()) return s;
+    out = markov;
+    return Status::Ok();
   }
   if (type == "cycle") {
-    out.kind = SequenceKind::kCycle;
+    CycleSequence cycle;
     if (Status s = object.OnlyFields({"type", "steps"}); !s.ok()) return s;
     const json* steps = nullptr;
     if (Status s = object.Array("steps", steps, true); !s.ok()) return s;
@@ -134,26 +135,33 @@ Status ParseSequence(const json& value, const std::string& source, SequenceModel
       CycleStep cycle_step;
       if (Status s = ParseRegion(step, "region", cycle_step.region, true); !s.ok()) return s;
       if (Status s = step.Number("duration_s", cycle_step.duration_s, true); !s.ok()) return s;
-      out.cycle.push_back(cycle_step);
+      cycle.steps.push_back(cycle_step);
     }
+    out = cycle;
     return Status::Ok();
   }
   if (type == "fixed") {
-    out.kind = SequenceKind::kFixed;
+    FixedSequence fixed;
     if (Status s = object.OnlyFields({"type", "region"}); !s.ok()) return s;
-    return ParseRegion(object, "region", out.fixed_region, true);
+    if (Status s = ParseRegion(object, "region", fixed.region, true); !s.ok()) return s;
+    out = fixed;
+    return Status::Ok();
   }
   if (type == "random_rotation") {
-    out.kind = SequenceKind::kRandomRotation;
+    RandomRotationSequence random;
     if (Status s = object.OnlyFields({"type", "range_deg", "interval_min_s", "interval_max_s"});
         !s.ok()) {
       return s;
     }
-    if (Status s = object.Number("range_deg", out.random_range_deg, false); !s.ok()) return s;
-    if (Status s = object.Number("interval_min_s", out.random_interval_min_s, false); !s.ok()) {
+    if (Status s = object.Number("range_deg", random.range_deg, false); !s.ok()) return s;
+    if (Status s = object.Number("interval_min_s", random.interval_min_s, false); !s.ok()) {
       return s;
     }
-    return object.Number("interval_max_s", out.random_interval_max_s, false);
+    if (Status s = object.Number("interval_max_s", random.interval_max_s, false); !s.ok()) {
+      return s;
+    }
+    out = random;
+    return Status::Ok();
   }
   return object.Error("type", "'" + type + "' is not markov, cycle, fixed or random_rotation");
 }
@@ -322,6 +330,67 @@ void WriteLawSection(ordered_json& document, const char* key, const Variant& law
       law);
 }
 
+ordered_json SequenceJson(const MarkovSequence& seq) {
+  ordered_json sequence;
+  sequence["type"] = "markov";
+  sequence["initial_region"] = Code(seq.initial_region);
+  ordered_json transitions;
+  for (Region from : kAllRegions) {
+    ordered_json row;
+    for (Region to : kAllRegions)
+      row[Code(to)] = seq.transitions[RegionIndex(from)][RegionIndex(to)];
+    transitions[Code(from)] = row;
+  }
+  sequence["transitions"] = transitions;
+  ordered_json durations;
+  for (Region region : kAllRegions) {
+    const DurationModel& d = seq.durations[RegionIndex(region)];
+    ordered_json entry;
+    entry["distribution"] =
+        d.distribution == DurationDistribution::kUniform ? "uniform" : "lognormal";
+    entry["mean_s"] = d.mean_s;
+    entry["sd_s"] = d.sd_s;
+    if (d.distribution == DurationDistribution::kUniform) entry["floor_s"] = d.floor_s;
+    durations[Code(region)] = entry;
+  }
+  sequence["durations"] = durations;
+  return sequence;
+}
+
+ordered_json SequenceJson(const CycleSequence& seq) {
+  ordered_json sequence;
+  sequence["type"] = "cycle";
+  ordered_json steps = ordered_json::array();
+  for (const CycleStep& step : seq.steps) {
+    ordered_json entry;
+    entry["region"] = Code(step.region);
+    entry["duration_s"] = step.duration_s;
+    steps.push_back(entry);
+  }
+  sequence["steps"] = steps;
+  return sequence;
+}
+
+ordered_json SequenceJson(const FixedSequence& seq) {
+  ordered_json sequence;
+  sequence["type"] = "fixed";
+  sequence["region"] = Code(seq.region);
+  return sequence;
+}
+
+ordered_json SequenceJson(const RandomRotationSequence& seq) {
+  ordered_json sequence;
+  sequence["type"] = "random_rotation";
+  sequence["range_deg"] = seq.range_deg;
+  sequence["interval_min_s"] = seq.interval_min_s;
+  sequence["interval_max_s"] = seq.interval_max_s;
+  return sequence;
+}
+
+ordered_json SequenceJson(const SequenceModel& sequence) {
+  return std::visit([](const auto& law) { return SequenceJson(law); }, sequence);
+}
+
 std::string HeadModeName(HeadMode mode) {
   return mode == HeadMode::kAlwaysTrackFace ? "always_track_face" : "when_target_leaves_eye_range";
 }
@@ -354,8 +423,9 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const json* sequence = nullptr;
   if (Status s = root.Object("sequence", sequence, true); !s.ok()) return s;
   if (Status s = ParseSequence(*sequence, source, model.sequence); !s.ok()) return s;
-  if (model.sequence.kind == SequenceKind::kRandomRotation)
+  if (std::holds_alternative<RandomRotationSequence>(model.sequence)) {
     model.head.mode = HeadMode::kAlwaysTrackFace;
+  }
 
   if (Status s = ParseLawSection(root, "saccade", true, model.saccade); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "fixational", false, model.fixational); !s.ok()) return s;
@@ -415,59 +485,7 @@ std::string ModelToJson(const GazeModel& model) {
   document["version"] = kModelVersion;
   document["name"] = model.name;
   document["description"] = model.description;
-  ordered_json sequence;
-  const SequenceModel& seq = model.sequence;
-  switch (seq.kind) {
-    case SequenceKind::kMarkov: {
-      sequence["type"] = "markov";
-      sequence["initial_region"] = Code(seq.initial_region);
-      ordered_json transitions;
-      for (Region from : kAllRegions) {
-        ordered_json row;
-        for (Region to : kAllRegions) {
-          row[Code(to)] = seq.transitions[RegionIndex(from)][RegionIndex(to)];
-        }
-        transitions[Code(from)] = row;
-      }
-      sequence["transitions"] = transitions;
-      ordered_json durations;
-      for (Region region : kAllRegions) {
-        const DurationModel& d = seq.durations[RegionIndex(region)];
-        ordered_json entry;
-        entry["distribution"] =
-            d.distribution == DurationDistribution::kUniform ? "uniform" : "lognormal";
-        entry["mean_s"] = d.mean_s;
-        entry["sd_s"] = d.sd_s;
-        if (d.distribution == DurationDistribution::kUniform) entry["floor_s"] = d.floor_s;
-        durations[Code(region)] = entry;
-      }
-      sequence["durations"] = durations;
-      break;
-    }
-    case SequenceKind::kCycle: {
-      sequence["type"] = "cycle";
-      ordered_json steps = ordered_json::array();
-      for (const CycleStep& step : seq.cycle) {
-        ordered_json entry;
-        entry["region"] = Code(step.region);
-        entry["duration_s"] = step.duration_s;
-        steps.push_back(entry);
-      }
-      sequence["steps"] = steps;
-      break;
-    }
-    case SequenceKind::kFixed:
-      sequence["type"] = "fixed";
-      sequence["region"] = Code(seq.fixed_region);
-      break;
-    case SequenceKind::kRandomRotation:
-      sequence["type"] = "random_rotation";
-      sequence["range_deg"] = seq.random_range_deg;
-      sequence["interval_min_s"] = seq.random_interval_min_s;
-      sequence["interval_max_s"] = seq.random_interval_max_s;
-      break;
-  }
-  document["sequence"] = sequence;
+  document["sequence"] = SequenceJson(model.sequence);
   WriteLawSection(document, "saccade", model.saccade);
   WriteLawSection(document, "fixational", model.fixational);
   document["eyes"] = {{"range_deg", model.eye_range_deg}};

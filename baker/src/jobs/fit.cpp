@@ -248,8 +248,8 @@ Result<FitResult> FitModel(const std::vector<Session>& sessions, const FitOption
   GazeModel& model = result.model;
   model = paper;
   model.name = options.name;
-  SequenceModel& sequence = model.sequence;
-  sequence.kind = SequenceKind::kMarkov;
+  // A fit is a Markov chain: the paper's, re-estimated.
+  MarkovSequence& sequence = std::get<MarkovSequence>(model.sequence);
   // The initial region: the most frequent first region (ties: the paper's order).
   sequence.initial_region = kAllRegions[size_t(
       std::max_element(result.initial_counts.begin(), result.initial_counts.end()) -
@@ -282,7 +282,7 @@ Result<FitResult> FitModel(const std::vector<Session>& sessions, const FitOption
         sparse += (sparse.empty() ? "" : ", ") + Code(region);
         continue;
       }
-      duration = paper.sequence.durations[size_t(RegionIndex(region))];
+      duration = std::get<MarkovSequence>(paper.sequence).durations[size_t(RegionIndex(region))];
       result.flags.push_back(
           Code(region) + ": " + std::to_string(d.size()) +
           " fixations; durations taken from the paper's Table 1 (--allow-sparse)");
@@ -398,7 +398,7 @@ std::string FitReport(const FitResult& result, const FitOptions& options) {
   out << (options.bootstrap > 0 ? "; bootstrap 95% intervals" : "") << "):\n";
   for (Region region : kAllRegions) {
     const int r = RegionIndex(region);
-    const DurationModel& d = result.model.sequence.durations[size_t(r)];
+    const DurationModel& d = std::get<MarkovSequence>(result.model.sequence).durations[size_t(r)];
     std::snprintf(buffer, sizeof(buffer), "  %-4s n=%-6d mean %.4f  SD %.4f", Code(region).c_str(),
                   result.fixation_counts[size_t(r)], d.mean_s, d.sd_s);
     out << buffer;
@@ -418,16 +418,17 @@ std::string FitReport(const FitResult& result, const FitOptions& options) {
       for (Region to : kAllRegions) {
         const Interval& i =
             result.transition_intervals[size_t(RegionIndex(from))][size_t(RegionIndex(to))];
-        std::snprintf(
-            buffer, sizeof(buffer), " %s %.3f [%.3f,%.3f]", Code(to).c_str(),
-            result.model.sequence.transitions[size_t(RegionIndex(from))][size_t(RegionIndex(to))],
-            i.low, i.high);
+        std::snprintf(buffer, sizeof(buffer), " %s %.3f [%.3f,%.3f]", Code(to).c_str(),
+                      std::get<MarkovSequence>(result.model.sequence)
+                          .transitions[size_t(RegionIndex(from))][size_t(RegionIndex(to))],
+                      i.low, i.high);
         out << buffer;
       }
       out << "\n";
     }
   }
-  out << "initial region: " << Code(result.model.sequence.initial_region) << "\n";
+  out << "initial region: " << Code(std::get<MarkovSequence>(result.model.sequence).initial_region)
+      << "\n";
   for (const std::string& flag : result.flags) out << "note: " << flag << "\n";
   return out.str();
 }

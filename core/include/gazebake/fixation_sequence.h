@@ -27,6 +27,12 @@ class FixationSequence {
   FixationTarget Next();
 
  private:
+  // The n-th target (n = index) by each law.
+  FixationTarget NextOf(const MarkovSequence& law, long long index);
+  FixationTarget NextOf(const CycleSequence& law, long long index);
+  FixationTarget NextOf(const FixedSequence& law, long long index);
+  FixationTarget NextOf(const RandomRotationSequence& law, long long index);
+
   const SequenceModel& sequence_;
   Rng region_rng_;
   Rng duration_rng_;

@@ -24,12 +24,14 @@ struct DurationModel {
   double floor_s = 0.0;  // uniform only: shorter draws become this
 };
 
-// Which target comes next and how long the eyes rest on it.
-enum class SequenceKind {
-  kMarkov,          // the paper's model: Markov chain + per-region durations
-  kCycle,           // "simple": a fixed cycle of regions with fixed durations
-  kFixed,           // "face-tracking": one region, for ever
-  kRandomRotation,  // "random": uniform eye rotations within a cone, uniform intervals
+// Which target comes next and how long the eyes rest on it (the attention):
+// one law of four, each validating itself.
+
+// The paper's model: a Markov chain over the regions, per-region durations.
+struct MarkovSequence {
+  Region initial_region = Region::kPFR;
+  TransitionMatrix transitions{};  // rows: from, columns: to, in Region order
+  std::array<DurationModel, kRegionCount> durations{};
 };
 
 struct CycleStep {
@@ -37,21 +39,25 @@ struct CycleStep {
   double duration_s = 0.0;
 };
 
-struct SequenceModel {
-  SequenceKind kind = SequenceKind::kMarkov;
-  // kMarkov
-  Region initial_region = Region::kPFR;
-  TransitionMatrix transitions{};  // rows: from, columns: to, in Region order
-  std::array<DurationModel, kRegionCount> durations{};
-  // kCycle
-  std::vector<CycleStep> cycle;
-  // kFixed
-  Region fixed_region = Region::kPN;
-  // kRandomRotation
-  double random_range_deg = 20.0;
-  double random_interval_min_s = 0.0;
-  double random_interval_max_s = 3.0;
+// "simple": a fixed cycle of regions with fixed durations.
+struct CycleSequence {
+  std::vector<CycleStep> steps;
 };
+
+// "face-tracking": one region, for ever.
+struct FixedSequence {
+  Region region = Region::kPN;
+};
+
+// "random": uniform eye rotations within a cone, at uniform intervals.
+struct RandomRotationSequence {
+  double range_deg = 20.0;
+  double interval_min_s = 0.0;
+  double interval_max_s = 3.0;
+};
+
+using SequenceModel =
+    std::variant<MarkovSequence, CycleSequence, FixedSequence, RandomRotationSequence>;
 
 // The paper's saccades, in continuous time:
 // remaining(t) = remaining(0) * (1 - fraction)^(t * rate), ending below a threshold.
