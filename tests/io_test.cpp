@@ -150,6 +150,12 @@ TEST(ModelFile, RejectsInvalidModelsNamingTheField) {
        "blinks.typo: unknown field"},
       {PaperWith("\"mode\": \"when_target_leaves_eye_range\"", "\"mode\": \"sometimes\""),
        "head.mode: 'sometimes'"},
+      // The head's mode and its coordination law must agree.
+      {PaperWith("\"mode\": \"when_target_leaves_eye_range\"", "\"mode\": \"always_track_face\"")
+           .replace(0, 1, "{\"head_coordination\": {\"law\": \"graded\"},"),
+       "head.mode: always_track_face cannot be combined with head_coordination.law \"graded\""},
+      {PaperWith("{", "{\"head_coordination\": {\"law\": \"tracking\"},"),
+       "head.mode: when_target_leaves_eye_range contradicts head_coordination.law \"tracking\""},
   };
   for (const BadInput& c : cases) {
     const auto parsed = ParseModelJson(c.text, "m.json");

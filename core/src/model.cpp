@@ -104,6 +104,7 @@ Status ValidatePursuit(const SmoothPursuit& law) {
 }
 
 Status ValidateHeadCoordination(const TriggeredHead&) { return Status::Ok(); }
+Status ValidateHeadCoordination(const TrackingHead&) { return Status::Ok(); }
 
 Status ValidateHeadCoordination(const GradedHead& law) {
   if (Status s = CheckRange("head_coordination.share_onset_deg", law.share_onset_deg, 0.0, 170.0);
@@ -409,7 +410,7 @@ GazeModel RandomModel() {
       "The paper's random comparison model (§4.4): the head always faces the viewer; after "
       "resting 0-3.0 s (uniform) the eyes jump to a uniformly random rotation within 20 degrees.";
   model.sequence = RandomRotationSequence{};
-  model.head.mode = HeadMode::kAlwaysTrackFace;
+  model.head_coordination = TrackingHead{};
   return model;
 }
 

@@ -208,6 +208,7 @@ const char* LawName(const LockedGaze&) { return "locked"; }
 const char* LawName(const SmoothPursuit&) { return "smooth"; }
 const char* LawName(const TriggeredHead&) { return "triggered"; }
 const char* LawName(const GradedHead&) { return "graded"; }
+const char* LawName(const TrackingHead&) { return "tracking"; }
 const char* LawName(const FixedBlinks&) { return "fixed"; }
 const char* LawName(const VariableBlinks&) { return "variable"; }
 const char* LawName(const StillTorso&) { return "still"; }
@@ -242,6 +243,7 @@ std::vector<NumberField> LawFields(SmoothPursuit& law) {
           {"max_speed_deg_s", &law.max_speed_deg_s}};
 }
 std::vector<NumberField> LawFields(TriggeredHead&) { return {}; }
+std::vector<NumberField> LawFields(TrackingHead&) { return {}; }
 std::vector<NumberField> LawFields(GradedHead& law) {
   return {{"share_onset_deg", &law.share_onset_deg},
           {"share_full_deg", &law.share_full_deg},
@@ -391,10 +393,6 @@ ordered_json SequenceJson(const SequenceModel& sequence) {
   return std::visit([](const auto& law) { return SequenceJson(law); }, sequence);
 }
 
-std::string HeadModeName(HeadMode mode) {
-  return mode == HeadMode::kAlwaysTrackFace ? "always_track_face" : "when_target_leaves_eye_range";
-}
-
 }  // namespace
 
 Result<GazeModel> ParseModelJson(const std::string& text, const std::string& source) {
@@ -423,9 +421,6 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const json* sequence = nullptr;
   if (Status s = root.Object("sequence", sequence, true); !s.ok()) return s;
   if (Status s = ParseSequence(*sequence, source, model.sequence); !s.ok()) return s;
-  if (std::holds_alternative<RandomRotationSequence>(model.sequence)) {
-    model.head.mode = HeadMode::kAlwaysTrackFace;
-  }
 
   if (Status s = ParseLawSection(root, "saccade", true, model.saccade); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "fixational", false, model.fixational); !s.ok()) return s;
@@ -441,7 +436,11 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
     return s;
   }
   HeadModel& head = model.head;
-  std::string head_mode = HeadModeName(head.mode);
+  // The random comparison model's head tracks the face unless the file says otherwise.
+  std::string head_mode = std::holds_alternative<RandomRotationSequence>(model.sequence) ||
+                                  std::holds_alternative<TrackingHead>(model.head_coordination)
+                              ? "always_track_face"
+                              : "when_target_leaves_eye_range";
   if (Status s = ParseSection(root, "head",
                               {{"yaw_limit_deg", &head.yaw_limit_deg},
                                {"pitch_limit_deg", &head.pitch_limit_deg},
@@ -455,9 +454,18 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
     return s;
   }
   if (head_mode == "when_target_leaves_eye_range") {
-    head.mode = HeadMode::kWhenTargetLeavesEyeRange;
+    if (std::holds_alternative<TrackingHead>(model.head_coordination)) {
+      return Status::Error(source +
+                           ": head.mode: when_target_leaves_eye_range contradicts "
+                           "head_coordination.law \"tracking\"");
+    }
   } else if (head_mode == "always_track_face") {
-    head.mode = HeadMode::kAlwaysTrackFace;
+    if (std::holds_alternative<GradedHead>(model.head_coordination)) {
+      return Status::Error(source +
+                           ": head.mode: always_track_face cannot be combined with "
+                           "head_coordination.law \"graded\"");
+    }
+    model.head_coordination = TrackingHead{};
   } else {
     return Status::Error(source + ": head.mode: '" + head_mode +
                          "' is not when_target_leaves_eye_range or always_track_face");
@@ -490,7 +498,9 @@ std::string ModelToJson(const GazeModel& model) {
   WriteLawSection(document, "fixational", model.fixational);
   document["eyes"] = {{"range_deg", model.eye_range_deg}};
   const HeadModel& head = model.head;
-  document["head"] = {{"mode", HeadModeName(head.mode)},
+  document["head"] = {{"mode", std::holds_alternative<TrackingHead>(model.head_coordination)
+                                   ? "always_track_face"
+                                   : "when_target_leaves_eye_range"},
                       {"yaw_limit_deg", head.yaw_limit_deg},
                       {"pitch_limit_deg", head.pitch_limit_deg},
                       {"max_speed_deg_s", head.max_speed_deg_s},
@@ -508,7 +518,10 @@ std::string ModelToJson(const GazeModel& model) {
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
   WriteLawSection(document, "pursuit", model.pursuit);
-  WriteLawSection(document, "head_coordination", model.head_coordination);
+  // A tracking head is head.mode (as version-1 files always said it), not a section.
+  if (!std::holds_alternative<TrackingHead>(model.head_coordination)) {
+    WriteLawSection(document, "head_coordination", model.head_coordination);
+  }
   WriteLawSection(document, "blink_variation", model.blink_variation);
   WriteLawSection(document, "torso", model.torso);
   WriteLawSection(document, "lid_follow", model.lid_follow);

@@ -100,16 +100,9 @@ struct MicrosaccadeFixation {
 
 using FixationalMotion = std::variant<StillFixation, MicrosaccadeFixation>;
 
-enum class HeadMode {
-  kWhenTargetLeavesEyeRange,  // the paper: turn toward the face when the target leaves the eye
-                              // range
-  kAlwaysTrackFace,           // "random" model: the head always faces the viewer
-};
-
 // The head turns with a bounded-speed, bounded-acceleration profile that
 // brakes in time (see docs/model.md).
 struct HeadModel {
-  HeadMode mode = HeadMode::kWhenTargetLeavesEyeRange;
   double yaw_limit_deg = 76.4;
   double pitch_limit_deg = 30.0;
   double max_speed_deg_s = 150.0;
@@ -151,8 +144,13 @@ struct SmoothPursuit {
 using PursuitLaw = std::variant<LockedGaze, SmoothPursuit>;
 
 // How the head joins gaze shifts. The paper's head turns only when the
-// target leaves the eye range (HeadModel.mode), then all the way to the face.
+// target leaves the eye range, then all the way to the face.
 struct TriggeredHead {};
+
+// The "random" comparison model's head: it always faces the viewer (the goal
+// follows the viewer at every step). Model files say so with
+// head.mode "always_track_face".
+struct TrackingHead {};
 
 // Graded eye-head coordination (docs/model.md, "Graded head"): at each
 // saccade the head plans a turn toward the face of a share of the way that
@@ -173,7 +171,7 @@ struct GradedHead {
   double idle_roll_deg = 0.0;
 };
 
-using HeadCoordination = std::variant<TriggeredHead, GradedHead>;
+using HeadCoordination = std::variant<TriggeredHead, GradedHead, TrackingHead>;
 
 // How blinks vary. The paper's are all alike: the same length, fully
 // closed, one at every gaze shift beyond the eye range.

@@ -36,6 +36,8 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
                   {amplitude, 2.0 * kPi / (law.idle_period_s * ratio), rng.Uniform(-kPi, kPi)});
             }
           }
+        } else if constexpr (std::is_same_v<Law, TrackingHead>) {
+          tracking_ = true;
         } else {
           static_assert(std::is_same_v<Law, TriggeredHead>, "a head law without a part");
         }
@@ -125,7 +127,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
         std::min(model_.max_speed_deg_s, graded_->speed_per_deg_s * turn_deg);
     return turn_deg;
   }
-  const bool wanted = model_.mode == HeadMode::kAlwaysTrackFace ? true : target_out_of_range;
+  const bool wanted = tracking_ || target_out_of_range;
   if (!(wanted && goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
   shift_active_ = true;
   shift_start_ = t;
@@ -141,7 +143,7 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
   // The goal follows the viewer during a shift (and always when tracking the face);
   // otherwise the head settles on the goal it last had.
   // A graded turn keeps the goal it planned.
-  if (!graded_turn_ && (shift_active_ || model_.mode == HeadMode::kAlwaysTrackFace)) {
+  if (!graded_turn_ && (shift_active_ || tracking_)) {
     goal_ = live_goal_;
   }
   if (torso_yaw_limit_ == 0.0) {

@@ -73,6 +73,7 @@ class Head {
   double shift_start_ = 0.0;
   // Graded coordination: the law, a planned turn and the limits of the one under way.
   std::optional<GradedHead> graded_;
+  bool tracking_ = false;  // TrackingHead: the goal follows the viewer always
   bool planned_ = false;
   bool graded_turn_ = false;  // the shift under way is a planned share
   double planned_start_ = 0.0;
