@@ -303,8 +303,8 @@ TEST(GltfBake, NaturalDrivesTheTorsoAndTheLidMorphsOfAVrmAndThePaperDrivesNeithe
 
   const std::string paper = out_dir.Path("paper.gltf");
   ASSERT_EQ(RunCli({"bake", "--character", cube, "--viewer", kWalk, "--out", paper}).exit_code, 0);
-  for (const ordered_json& channel :
-       testing::LoadCharacter(paper).json["animations"].back()["channels"]) {
+  const GltfCharacter paper_output = testing::LoadCharacter(paper);
+  for (const ordered_json& channel : paper_output.json["animations"].back()["channels"]) {
     EXPECT_NE(channel["target"]["node"], spine);
     EXPECT_NE(channel["target"]["node"], 16);
   }
