@@ -168,13 +168,6 @@ class BakerRun:
             self.process.communicate()
 
 
-def run_baker(baker, folder, head, viewer, model, seed, fps, duration, timeout=600, motion=None):
-    """Writes the request files to `folder`, runs the baker, returns the track dict."""
-    run = BakerRun(baker, folder, head, viewer, model, seed, fps, duration, motion)
-    run.start()
-    return run.wait(timeout)
-
-
 def new_request_folder():
     return tempfile.mkdtemp(prefix="gazebake-")
 

@@ -49,16 +49,15 @@ double Cv(const std::vector<double>& values) {
   return std::sqrt(squares / double(values.size() - 1)) / mean;
 }
 
-// The head's roll about its forward, where the track has it.
-Quat RollAt(const TrackFrames& f, double roll_deg) {
-  return f.head_roll_deg.size() == f.size()
-             ? Quat(Eigen::AngleAxisd(DegToRad(roll_deg), Vec3::UnitZ()))
-             : Quat::Identity();
-}
+// The head's roll about its forward (degrees, as the track's head_roll_deg).
+Quat Roll(double roll_deg) { return Quat(Eigen::AngleAxisd(DegToRad(roll_deg), Vec3::UnitZ())); }
 
+bool HasRoll(const TrackFrames& f) { return f.head_roll_deg.size() == f.size(); }
+
+// The head relative to the body at frame i, with its roll where the track has it.
 Quat HeadAt(const TrackFrames& f, size_t i) {
   const Quat head = YawPitchRotation({DegToRad(f.head_yaw_deg[i]), DegToRad(f.head_pitch_deg[i])});
-  return f.head_roll_deg.size() == f.size() ? head * RollAt(f, f.head_roll_deg[i]) : head;
+  return HasRoll(f) ? head * Roll(f.head_roll_deg[i]) : head;
 }
 
 // The frame at or before t (the first frame before the track starts).
@@ -80,7 +79,7 @@ Pose PoseAt(const TrackFrames& f, double t) {
   const double u = span > 0.0 ? std::clamp((t - f.t[i]) / span, 0.0, 1.0) : 0.0;
   auto lerp = [&](const std::vector<double>& v) { return DegToRad(v[i] + u * (v[j] - v[i])); };
   Quat head = YawPitchRotation({lerp(f.head_yaw_deg), lerp(f.head_pitch_deg)});
-  if (f.head_roll_deg.size() == f.size()) head = head * RollAt(f, RadToDeg(lerp(f.head_roll_deg)));
+  if (HasRoll(f)) head = head * Roll(RadToDeg(lerp(f.head_roll_deg)));
   const double torso = f.torso_yaw_deg.size() == f.size() ? lerp(f.torso_yaw_deg) : 0.0;
   const Quat on_torso = YawPitchRotation({lerp(f.head_yaw_deg) - torso, lerp(f.head_pitch_deg)});
   return {head * YawPitchDirection({lerp(f.eye_yaw_deg), lerp(f.eye_pitch_deg)}), head, on_torso};
