@@ -22,13 +22,26 @@ const StatsMeasure& Find(const io::TrackStats& stats, const std::string& key) {
   throw std::runtime_error("no measure " + key);
 }
 
-// A bake of a viewer standing still for `seconds`, as `stats` would load it.
-io::LoadedTrack StillBake(const GazeModel& model, uint64_t seed, double seconds, double fps) {
+// A bake of `viewer` over its first `seconds`, as `stats` would load it.
+io::LoadedTrack LoadedBake(const GazeModel& model, const RawTrajectory& viewer, uint64_t seed,
+                           double seconds, double fps) {
   io::LoadedTrack loaded;
   loaded.header.fps = fps;
   loaded.header.duration_s = seconds;
-  loaded.track = testing::Bake(model, testing::StillViewer(seconds), seed, seconds, fps);
+  loaded.track = testing::Bake(model, viewer, seed, seconds, fps);
   return loaded;
+}
+
+// A bake of a viewer standing still for `seconds`, as `stats` would load it.
+io::LoadedTrack StillBake(const GazeModel& model, uint64_t seed, double seconds, double fps) {
+  return LoadedBake(model, testing::StillViewer(seconds), seed, seconds, fps);
+}
+
+// A measure's value; a measure without one fails the test with its note.
+double ValueOf(const io::TrackStats& stats, const std::string& key) {
+  const StatsMeasure& m = Find(stats, key);
+  if (!m.value) throw std::runtime_error(key + ": " + m.note);
+  return *m.value;
 }
 
 GazeEvent Event(EventType type, double t0, double t1) {
@@ -243,11 +256,7 @@ TEST(TrackStats, VariableBlinksMeasureAsVariable) {
 TEST(TrackStats, NaturalPresetMeasuresNearTheReferences) {
   io::LoadedTrack loaded = StillBake(NaturalModel(), 3, 1200.0, 500.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
-  auto value = [&](const char* key) {
-    const StatsMeasure& m = Find(stats, key);
-    if (!m.value) throw std::runtime_error(std::string(key) + ": " + m.note);
-    return *m.value;
-  };
+  auto value = [&](const char* key) { return ValueOf(stats, key); };
   EXPECT_LT(value("fixations_under_100ms_share"), 0.05);
   for (const auto& [key, reference] :
        {std::pair{"saccade_duration_ms_at_2deg", 21.0 + 2.2 * 2.0},
@@ -306,24 +315,10 @@ RawTrajectory WalkingViewer(double seconds) {
 // the torso turns when the viewer is beyond the neck's reach, and nothing
 // passes its limit.
 TEST(TrackStats, NaturalPresetWithAWalkingViewerMeasuresNearTheReferences) {
-  const GazeModel model = NaturalModel();
-  BakeSpec spec;
-  spec.model = model;
-  spec.settings.seed = 4;
-  spec.settings.duration_s = 1200.0;
-  spec.settings.fps = 500.0;
-  const ViewerTrajectory viewer(WalkingViewer(1200.0));
-  ASSERT_TRUE(ValidateBake(spec, viewer).ok()) << ValidateBake(spec, viewer).message();
-  io::LoadedTrack loaded;
-  loaded.header.fps = spec.settings.fps;
-  loaded.header.duration_s = spec.settings.duration_s;
-  loaded.track = RunBake(spec, viewer);
+  const io::LoadedTrack loaded =
+      LoadedBake(NaturalModel(), WalkingViewer(1200.0), 4, 1200.0, 500.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
-  auto value = [&](const char* key) {
-    const StatsMeasure& m = Find(stats, key);
-    if (!m.value) throw std::runtime_error(std::string(key) + ": " + m.note);
-    return *m.value;
-  };
+  auto value = [&](const char* key) { return ValueOf(stats, key); };
   EXPECT_LT(value("fixations_under_100ms_share"), 0.05);
   for (const auto& [key, reference] :
        {std::pair{"saccade_duration_ms_at_2deg", 21.0 + 2.2 * 2.0},
@@ -362,17 +357,7 @@ TEST(TrackStats, NaturalSaccadesToAJumpingViewerAreOnTheMainSequenceAt10And20Deg
     raw.keyframes.push_back({1.5 * k, position, facing});
     raw.keyframes.push_back({1.5 * k + 1.499, position, facing});
   }
-  BakeSpec spec;
-  spec.model = NaturalModel();
-  spec.settings.seed = 6;
-  spec.settings.duration_s = 599.0;
-  spec.settings.fps = 500.0;
-  const ViewerTrajectory viewer(raw);
-  ASSERT_TRUE(ValidateBake(spec, viewer).ok()) << ValidateBake(spec, viewer).message();
-  io::LoadedTrack loaded;
-  loaded.header.fps = spec.settings.fps;
-  loaded.header.duration_s = spec.settings.duration_s;
-  loaded.track = RunBake(spec, viewer);
+  const io::LoadedTrack loaded = LoadedBake(NaturalModel(), raw, 6, 599.0, 500.0);
   const io::TrackStats stats = io::MeasureTrack(loaded);
   // Each jump is seen after the pursuit's latency (0.2 s, within 150-250 ms).
   const StatsMeasure& latency = Find(stats, "viewer_jump_latency_ms");

@@ -296,10 +296,7 @@ class Measurer {
           shares[bin].empty() ? "no gaze shift of that size" : "");
     }
     // Head start after the eyes: from the latest saccade start to the head shift's start.
-    std::vector<double> saccade_starts;
-    saccade_starts.reserve(saccades.size());
-    for (const GazeEvent* s : saccades) saccade_starts.push_back(s->t0);
-    std::sort(saccade_starts.begin(), saccade_starts.end());
+    const std::vector<double> saccade_starts = SortedStarts(saccades);
     std::vector<double> lags;
     for (const GazeEvent* shift : Complete(track_, EventType::kHeadShift)) {
       const auto after =
@@ -327,6 +324,15 @@ class Measurer {
     Add("head_speed_between_shifts_deg_s", "head speed between shifts, RMS (deg/s)",
         samples ? std::optional<double>(std::sqrt(squares / double(samples))) : std::nullopt,
         samples, "small continuous motion (above 0)");
+  }
+
+  // The events' start times, sorted (for binary search).
+  static std::vector<double> SortedStarts(const std::vector<const GazeEvent*>& events) {
+    std::vector<double> starts;
+    starts.reserve(events.size());
+    for (const GazeEvent* e : events) starts.push_back(e->t0);
+    std::sort(starts.begin(), starts.end());
+    return starts;
   }
 
   // The head shifts' spans, merged and in time order.
@@ -411,11 +417,7 @@ class Measurer {
   // stay locked on the face shows no such leap.
   void JumpLatency() {
     std::vector<double> latencies;
-    const std::vector<const GazeEvent*> saccades = Complete(track_, EventType::kSaccade);
-    std::vector<double> starts;
-    starts.reserve(saccades.size());
-    for (const GazeEvent* s : saccades) starts.push_back(s->t0);
-    std::sort(starts.begin(), starts.end());
+    const std::vector<double> starts = SortedStarts(Complete(track_, EventType::kSaccade));
     auto degrees = [](double metres) { return RadToDeg(std::atan2(metres, kNominalDistanceM)); };
     for (const GazeEvent* e : Complete(track_, EventType::kFixation)) {
       for (size_t i = FrameAtOrBefore(f_, e->t0); i + 1 < f_.size() && f_.t[i + 1] <= e->t1; ++i) {

@@ -79,16 +79,16 @@ YawPitch Geometry::WithinNeck(YawPitch total, double torso_yaw) const {
   return {yaw, clamped.pitch};
 }
 
-YawPitch Geometry::HeadGoal(const ViewerPose& viewer, double torso_yaw) const {
+YawPitch Geometry::FaceDirection(const ViewerPose& viewer) const {
   const Vec3 in_body =
       character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
-  return WithinNeck(DirectionYawPitch(in_body), torso_yaw);
+  return DirectionYawPitch(in_body);
 }
 
-double Geometry::FaceYaw(const ViewerPose& viewer) const {
-  const Vec3 in_body =
-      character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
-  return DirectionYawPitch(in_body).yaw;
+YawPitch Geometry::HeadGoal(const ViewerPose& viewer, double torso_yaw) const {
+  return WithinNeck(FaceDirection(viewer), torso_yaw);
 }
+
+double Geometry::FaceYaw(const ViewerPose& viewer) const { return FaceDirection(viewer).yaw; }
 
 }  // namespace gazebake::parts

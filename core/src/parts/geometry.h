@@ -56,6 +56,9 @@ class Geometry {
   double FaceYaw(const ViewerPose& viewer) const;
 
  private:
+  // The viewer's face seen from the head's pivot at rest, relative to the body.
+  YawPitch FaceDirection(const ViewerPose& viewer) const;
+
   const CharacterHead& character_;
   const FaceLayout& layout_;
   const HeadModel& head_model_;
