@@ -6,6 +6,7 @@ add_library(gazebake_core
   src/fixation_sequence.cpp
   src/gaze_math.cpp
   src/head_motion.cpp
+  src/key_reduction.cpp
   src/model.cpp
   src/parts/eyes.cpp
   src/parts/fixational.cpp

@@ -21,6 +21,8 @@ add_executable(gazebake_tests
   hostile_input_test.cpp
   head_motion_test.cpp
   io_test.cpp
+  key_reduction_gltf_test.cpp
+  key_reduction_test.cpp
   model_test.cpp
   preview_page_test.cpp
   parts_test.cpp

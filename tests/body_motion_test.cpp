@@ -158,8 +158,10 @@ TEST(BodyMotion, BodyAnimationKeepsTheEyesOnTheViewer) {
   const TempDir dir;
   const std::string walking = WalkingDemo(dir);
   for (const char* out : {"moving.glb", "moving.json", "still.glb", "still.json"}) {
-    std::vector<std::string> args = {"bake",   "--character", walking, "--viewer",   kWalk,
-                                     "--seed", "8",           "--out", dir.Path(out)};
+    // Every frame keyed: the aim is compared frame by frame with the track.
+    std::vector<std::string> args = {"bake", "--character", walking,      "--viewer",
+                                     kWalk,  "--seed",      "8",          "--keys",
+                                     "all",  "--out",       dir.Path(out)};
     if (std::string(out).rfind("moving", 0) == 0)
       args.insert(args.end(), {"--body-animation", "walk"});
     const auto run = RunCli(args);
@@ -191,7 +193,7 @@ TEST(BodyMotion, CharacterMotionFileKeepsTheEyesOnTheViewer) {
   dir.Write("motion.json", ordered_json{{"keyframes", keys}}.dump());
   for (const char* out : {"file.glb", "file.json"}) {
     const auto run =
-        RunCli({"bake", "--character", walking, "--viewer", kWalk, "--seed", "8",
+        RunCli({"bake", "--character", walking, "--viewer", kWalk, "--seed", "8", "--keys", "all",
                 "--character-motion", dir.Path("motion.json"), "--out", dir.Path(out)});
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }

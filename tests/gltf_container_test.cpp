@@ -209,7 +209,8 @@ namespace gazebake {
 namespace {
 
 // At 24 fps the blink's 30 ms closed phase falls between frames: the weights
-// channel has keys there too, so every blink reaches 1.
+// channel has keys there too, so every blink reaches 1 (and key reduction keeps
+// them: the closed hold plays exactly).
 TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
   const TempDir dir;
   for (const char* out : {"b.glb", "b.json"}) {
@@ -253,7 +254,6 @@ TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
     EXPECT_FLOAT_EQ(peak, 1.0f) << "blink at t=" << event["t0"];
   }
   EXPECT_GT(blinks, 5u);
-  EXPECT_GT(times.size(), track["frames"]["t"].size()) << "no keys at the closed phases";
 }
 
 }  // namespace

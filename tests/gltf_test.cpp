@@ -110,8 +110,9 @@ TEST(GltfBake, EyesInTheFilePointAtTheFixatedRegion) {
   const std::string glb = dir.Path("demo.glb");
   const std::string track_path = dir.Path("demo.json");
   for (const std::string& out : {glb, track_path}) {
-    const auto r =
-        RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--seed", "8", "--out", out});
+    // Every frame keyed: the aim is compared frame by frame with the track.
+    const auto r = RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--seed", "8", "--keys",
+                           "all", "--out", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(Validate(glb), "errors=0 warnings=0 infos=0 hints=0\n");
@@ -248,7 +249,7 @@ TEST(GltfBake, NaturalDrivesTheTorsoAndTheLidMorphsOfAVrmAndThePaperDrivesNeithe
   for (const std::string& path : {track_path, out}) {
     // The track of the same bake: the character's own head.
     const auto result = RunCli({"bake", "--character", cube, "--viewer", kWalk, "--model",
-                                "natural", "--seed", "3", "--out", path});
+                                "natural", "--seed", "3", "--keys", "all", "--out", path});
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
   const std::string report = Validate(out);
@@ -407,7 +408,7 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   const TempDir dir;
   const std::string out = dir.Path("demo.glb");
   const auto result = RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--duration", "6",
-                              "--fps", "24", "--out", out});
+                              "--fps", "24", "--keys", "all", "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(Validate(out), "errors=0 warnings=0 infos=0 hints=0\n");
   nlohmann::json expect;
@@ -429,6 +430,40 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   const auto blender = testing::RunShell("blender -b --factory-startup --python '" +
                                          SourcePath("tests/blender/check_gltf_import.py") +
                                          "' -- '" + out + "' '" + dir.Path("expect.json") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
+}
+
+// Blender's importer brings reduced keys in as they are (LINEAR keys, the
+// file's count) and plays them as it plays the dense bake: within the stated
+// error, sampled ten times a frame (Blender blends quaternion keys by
+// components, not slerp; the error holds for both).
+TEST(GltfBake, BlenderPlaysTheReducedKeysAsItPlaysEveryKey) {
+  const TempDir dir;
+  for (const char* keys : {"all", "reduced"}) {
+    const auto result =
+        RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--duration", "20", "--fps", "24",
+                "--keys", keys, "--out", dir.Path(std::string(keys) + ".glb")});
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+  }
+  const GltfCharacter reduced = testing::LoadCharacter(dir.Path("reduced.glb"));
+  nlohmann::json expect = {{"nodes", {"LeftEye", "RightEye", "Head", "Neck"}},
+                           {"shape_key", "Blink"},
+                           {"duration_s", 20},
+                           {"max_error_deg", 0.05},
+                           {"max_weight_error", 0.005}};
+  const ordered_json& animation = reduced.json["animations"].back();
+  for (const auto& channel : animation["channels"]) {
+    if (channel["target"]["path"] != "rotation") continue;
+    const std::string name = reduced.nodes[channel["target"]["node"].get<size_t>()].name;
+    const auto& sampler = animation["samplers"][channel["sampler"].get<size_t>()];
+    expect["keys"][name] = reduced.json["accessors"][sampler["input"].get<size_t>()]["count"];
+  }
+  dir.Write("expect.json", expect.dump());
+  const auto blender = testing::RunShell(
+      "blender -b --factory-startup --python '" +
+      SourcePath("tests/blender/check_gltf_reduced.py") + "' -- '" + dir.Path("all.glb") + "' '" +
+      dir.Path("reduced.glb") + "' '" + dir.Path("expect.json") + "'");
   EXPECT_EQ(blender.exit_code, 0) << blender.out;
   EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }

@@ -28,10 +28,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-# The Khronos glTF-Validator (npm gltf-validator), pinned by tools/validator/package-lock.json.
+# The Khronos glTF-Validator (npm gltf-validator) and gltf-transform (the key
+# reduction baseline), pinned by tools/validator/package-lock.json.
 validator="$(dirname "$0")/validator"
-if [ $with_tests -eq 1 ] && [ ! -d "$validator/node_modules/gltf-validator" ]; then
-  echo "installing: gltf-validator (npm)"
+if [ $with_tests -eq 1 ] && { [ ! -d "$validator/node_modules/gltf-validator" ] || [ ! -d "$validator/node_modules/@gltf-transform/cli" ]; }; then
+  echo "installing: gltf-validator, @gltf-transform/cli (npm)"
   (cd "$validator" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi
 # three.js, three-vrm and three-vrm-animation for the VRM runtime tests, pinned

@@ -40,6 +40,7 @@ struct BakeOptions {
   std::string animation_name = "gaze";
   bool replace = false;
   std::string out_path;  // .json: a track; .glb/.vrm/.gltf: the character with the animation
+  KeyOptions keys;       // animations (.glb/.vrm/.gltf/.vrma); a track keeps every frame
 };
 
 struct BakeSummary {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "gazebake/key_reduction.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
 #include "gazebake_io/gltf_character.h"
@@ -38,6 +39,18 @@ struct ClosedBlinkKey {
   double weight = 1.0;
 };
 
+// Which keys an animation carries (docs/key-reduction.md): by default only
+// those needed to play within the stated key error of a key on every frame.
+struct KeyOptions {
+  bool reduce = true;  // false: a key on every frame (--keys all)
+  double max_rotation_error_deg = kDefaultMaxRotationErrorDeg;
+  double max_weight_error = kDefaultMaxWeightError;
+};
+// Errors name the flag: an error that is not a positive number, or too large to mean anything.
+Status ValidateKeyOptions(const KeyOptions& keys);
+// How an animation's extras.gazebake records them: "all", or the two errors.
+nlohmann::ordered_json KeysProvenance(const KeyOptions& keys);
+
 struct GazeAnimationOptions {
   std::string name = "gaze";
   bool replace = false;
@@ -46,6 +59,7 @@ struct GazeAnimationOptions {
   // Where blinks are fully closed (trajectory time): the blink channels get
   // keys there too, so the lids close at any frame rate. Empty: frames only.
   std::vector<ClosedBlinkKey> blink_closed_times;
+  KeyOptions keys;
 };
 
 // The container of the written file, which may differ from the input's:

@@ -18,6 +18,7 @@
 #include "gazebake/model.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
+#include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/rig.h"
 
@@ -42,6 +43,7 @@ struct VrmaOptions {
   std::string name = "gaze";
   double start_s = 0.0;               // trajectory time of the animation's time 0
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
+  KeyOptions keys;
 };
 
 // The .vrma file's bytes. The blink track has a key per frame and keys where

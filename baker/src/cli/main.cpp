@@ -81,8 +81,11 @@ struct BakeFlags {
   std::string viewer_convention = "gazebake";
   std::vector<double> viewer_position;
   std::string motion_convention = "gazebake";
+  std::string keys = "reduced";
   CLI::Option* start_option = nullptr;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* max_error_option = nullptr;
+  CLI::Option* max_weight_option = nullptr;
 
   void Register(CLI::App* command, const std::string& out_help, bool out_required) {
     command
@@ -136,10 +139,30 @@ struct BakeFlags {
     command->add_flag("--replace", bake.replace, "Replace an animation of the same name");
     CLI::Option* out = command->add_option("--out", bake.out_path, out_help);
     if (out_required) out->required();
+    command
+        ->add_option("--keys", keys,
+                     "Animation keys: 'reduced' (only those needed within the errors below) "
+                     "or 'all' (one per frame)")
+        ->check(CLI::IsMember({"reduced", "all"}))
+        ->capture_default_str();
+    max_error_option = command->add_option(
+        "--max-error-deg", bake.keys.max_rotation_error_deg,
+        "Reduced keys: largest rotation error of any joint at any instant (degrees)");
+    max_error_option->capture_default_str()->check(kDecimal);
+    max_weight_option =
+        command->add_option("--max-weight-error", bake.keys.max_weight_error,
+                            "Reduced keys: largest error of a blink or lid weight at any instant");
+    max_weight_option->capture_default_str()->check(kDecimal);
   }
 
-  // After parsing: the values only the command line knew how to read.
-  void Apply() {
+  // After parsing: the values only the command line knew how to read. An
+  // error when flags contradict each other.
+  std::string Apply() {
+    bake.keys.reduce = keys == "reduced";
+    if (!bake.keys.reduce && (*max_error_option || *max_weight_option)) {
+      return std::string(*max_error_option ? "--max-error-deg" : "--max-weight-error") +
+             " has no effect with --keys all (every frame is keyed)";
+    }
     if (*start_option) bake.start_s = start_s;
     if (*duration_option) bake.duration_s = duration_s;
     if (viewer_convention == "unity")
@@ -150,6 +173,7 @@ struct BakeFlags {
       bake.viewer.position =
           gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);
     }
+    return "";
   }
 };
 
@@ -376,7 +400,7 @@ int Run(int argc, char** argv) {
   }
 
   if (bake_command->parsed()) {
-    bake_flags.Apply();
+    if (const std::string error = bake_flags.Apply(); !error.empty()) return Fail(error);
     const auto summary = gazebake::io::RunBakeJob(bake_flags.bake);
     if (!summary.ok()) return Fail(summary.status().message());
     const auto& s = summary.value();
@@ -390,7 +414,7 @@ int Run(int argc, char** argv) {
   }
   if (batch_command->parsed() || rerun_command->parsed()) {
     if (batch_command->parsed()) {
-      batch_flags.Apply();
+      if (const std::string error = batch_flags.Apply(); !error.empty()) return Fail(error);
       batch.bake = batch_flags.bake;
       if (batch.seeds.empty()) return Fail("--seeds is required");
     } else {

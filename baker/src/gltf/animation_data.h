@@ -2,9 +2,13 @@
 // The binary side of glTF animations being written: float data appended to one
 // buffer, each array described by a buffer view and an accessor.
 #include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "gazebake/key_reduction.h"
+#include "gazebake_io/gltf_animation_writer.h"
 
 namespace gazebake::io {
 
@@ -46,6 +50,65 @@ class AnimationData {
   size_t base_offset_;
   std::string data_;
 };
+
+// The times of one set of dense keys (the frames, or the blink keys), written
+// as one accessor per distinct choice of keys: channels that keep the same
+// keys share it.
+class KeyTimes {
+ public:
+  KeyTimes(std::vector<double> t, double start_s) : t_(std::move(t)), start_s_(start_s) {}
+
+  const std::vector<double>& t() const { return t_; }
+  std::vector<size_t> All() const {
+    std::vector<size_t> keys(t_.size());
+    for (size_t i = 0; i < keys.size(); ++i) keys[i] = i;
+    return keys;
+  }
+  int Accessor(nlohmann::ordered_json& document, int buffer, AnimationData& data,
+               const std::vector<size_t>& keys) {
+    const auto found = written_.find(keys);
+    if (found != written_.end()) return found->second;
+    std::vector<float> times;
+    times.reserve(keys.size());
+    for (size_t key : keys) times.push_back(static_cast<float>(t_[key] - start_s_));
+    const int accessor = data.AddFloats(document, buffer, times, "SCALAR", 1, true);
+    written_.emplace(keys, accessor);
+    return accessor;
+  }
+
+ private:
+  std::vector<double> t_;
+  double start_s_;
+  std::map<std::vector<size_t>, int> written_;
+};
+
+// The keys each driven joint's rotation channel (float32 x, y, z, w per key)
+// keeps; `parents` as ReduceJointKeys takes them, so every joint's world
+// rotation stays within the error.
+inline std::vector<std::vector<size_t>> JointKeysToKeep(
+    const KeyTimes& times, const std::vector<std::vector<float>>& joint_values,
+    const std::vector<int>& parents, const KeyOptions& options) {
+  if (!options.reduce) return std::vector<std::vector<size_t>>(joint_values.size(), times.All());
+  std::vector<std::vector<Quat>> rotations(joint_values.size());
+  for (size_t j = 0; j < joint_values.size(); ++j) {
+    const std::vector<float>& values = joint_values[j];
+    rotations[j].resize(values.size() / 4);
+    for (size_t i = 0; i < rotations[j].size(); ++i) {
+      rotations[j][i] =
+          Quat(values[4 * i + 3], values[4 * i], values[4 * i + 1], values[4 * i + 2]);
+    }
+  }
+  return ReduceJointKeys(times.t(), rotations, parents, RotationBlend::kSlerp,
+                         options.max_rotation_error_deg);
+}
+
+// The keys a weights channel (`width` float32 weights per key) keeps.
+inline std::vector<size_t> WeightKeysToKeep(const KeyTimes& times, const std::vector<float>& values,
+                                            size_t width, const KeyOptions& options) {
+  if (!options.reduce) return times.All();
+  return ReduceLinearKeys(times.t(), std::vector<double>(values.begin(), values.end()), width,
+                          options.max_weight_error);
+}
 
 // Appends a LINEAR sampler (times `input`, values `output`, both accessor
 // indices) and the channel driving `path` of `node` with it.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 
@@ -69,6 +70,36 @@ Status CheckAnimatedNodes(const GltfCharacter& character, const Rig& rig) {
     if (Result<NodeTrs> trs = DecomposeNodeMatrix(character, node); !trs.ok()) return trs.status();
   }
   return Status::Ok();
+}
+
+namespace {
+std::string Shortest(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+}  // namespace
+
+Status ValidateKeyOptions(const KeyOptions& keys) {
+  // Beyond these an "error" would be a different animation, not a reduced one.
+  constexpr double kLargestRotationErrorDeg = 10.0;
+  constexpr double kLargestWeightError = 0.5;
+  if (!(keys.max_rotation_error_deg > 0.0 &&
+        keys.max_rotation_error_deg <= kLargestRotationErrorDeg)) {
+    return Status::Error("--max-error-deg: " + Shortest(keys.max_rotation_error_deg) +
+                         " is not in (0, 10] degrees");
+  }
+  if (!(keys.max_weight_error > 0.0 && keys.max_weight_error <= kLargestWeightError)) {
+    return Status::Error("--max-weight-error: " + Shortest(keys.max_weight_error) +
+                         " is not in (0, 0.5]");
+  }
+  return Status::Ok();
+}
+
+nlohmann::ordered_json KeysProvenance(const KeyOptions& keys) {
+  if (!keys.reduce) return "all";
+  return {{"max_error_deg", keys.max_rotation_error_deg},
+          {"max_weight_error", keys.max_weight_error}};
 }
 
 GltfOutputOptions SameContainer(const GltfCharacter& character) {
@@ -232,12 +263,12 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   }
   const std::vector<RetargetedJoint> retargeted =
       Retarget(joints, body, frames, rig.neck ? rig.neck_share : 0.0);
-  std::map<int, std::vector<Quat>> local_rotations;  // ordered by node index: deterministic
-  for (size_t k = 0; k < joints.size(); ++k) local_rotations[joint_nodes[k]] = retargeted[k].local;
+  std::map<int, size_t> joint_of_node;  // ordered by node index: deterministic
+  for (size_t k = 0; k < joints.size(); ++k) joint_of_node[joint_nodes[k]] = k;
 
   // Channels cannot target a node with a matrix: it becomes translation,
   // rotation and scale (the same transform).
-  for (const auto& [node, rotations] : local_rotations) {
+  for (const auto& [node, joint] : joint_of_node) {
     if (character.nodes[size_t(node)].matrix.empty()) continue;
     Result<NodeTrs> trs = DecomposeNodeMatrix(character, node);
     if (!trs.ok()) return trs.status();
@@ -252,26 +283,36 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     json_node["scale"] = {scale.x(), scale.y(), scale.z()};
   }
 
-  std::vector<float> times(n);
-  for (size_t i = 0; i < n; ++i) times[i] = static_cast<float>(frames.t[i] - options.start_s);
-  const int time_accessor = data.AddFloats(document, buffer, times, "SCALAR", 1, true);
+  // Time accessors are written where a channel first needs them, so with every
+  // key kept the file is as it was before reduction existed.
+  KeyTimes frame_times(frames.t, options.start_s);
 
   ordered_json animation;
   animation["name"] = options.name;
   animation["channels"] = ordered_json::array();
   animation["samplers"] = ordered_json::array();
-  for (const auto& [node, rotations] : local_rotations) {
-    std::vector<float> values;
+  std::vector<std::vector<float>> joint_values(joints.size());
+  std::vector<int> parents(joints.size());
+  for (size_t k = 0; k < joints.size(); ++k) {
+    std::vector<float>& values = joint_values[k];
     values.reserve(n * 4);
-    for (const Quat& q : rotations) {
+    for (const Quat& q : retargeted[k].local) {
       // float32 components renormalised so the stored quaternion is unit.
       Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
       v.normalize();
       values.insert(values.end(), {v[0], v[1], v[2], v[3]});
     }
-    AddLinearChannel(animation, size_t(time_accessor),
-                     size_t(data.AddFloats(document, buffer, values, "VEC4", 4, false)), node,
-                     "rotation");
+    parents[k] = joints[k].driven_ancestor;
+  }
+  const std::vector<std::vector<size_t>> joint_keys =
+      JointKeysToKeep(frame_times, joint_values, parents, options.keys);
+  for (const auto& [node, joint] : joint_of_node) {
+    const std::vector<size_t>& keys = joint_keys[joint];
+    const int input = frame_times.Accessor(document, buffer, data, keys);
+    AddLinearChannel(animation, size_t(input),
+                     size_t(data.AddFloats(document, buffer, KeepKeys(joint_values[joint], keys, 4),
+                                           "VEC4", 4, false)),
+                     node, "rotation");
   }
   // Blink and lid follow: one weights channel per mesh node, other targets at
   // their defaults, keyed per frame and where each blink is fully closed.
@@ -308,14 +349,10 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
                             : frames.lid_pitch_deg[frame]);
     }
   }
-  int blink_time_accessor = time_accessor;
-  if (!binds_by_node.empty() && blink.t.size() != n) {
-    std::vector<float> blink_times(blink.t.size());
-    for (size_t i = 0; i < blink.t.size(); ++i) {
-      blink_times[i] = static_cast<float>(blink.t[i] - options.start_s);
-    }
-    blink_time_accessor = data.AddFloats(document, buffer, blink_times, "SCALAR", 1, true);
-  }
+  // The blink keys are the frames' unless a blink's closed phase falls between frames.
+  std::optional<KeyTimes> own_blink_times;
+  if (blink.t.size() != n) own_blink_times.emplace(blink.t, options.start_s);
+  KeyTimes& blink_times = own_blink_times ? *own_blink_times : frame_times;
   for (const auto& [node, binds] : binds_by_node) {
     const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(node)].mesh)];
     // The node's own weights override the mesh's (both checked against the
@@ -336,9 +373,14 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
       }
       for (double w : weights) values.push_back(static_cast<float>(w));
     }
-    AddLinearChannel(animation, size_t(blink_time_accessor),
-                     size_t(data.AddFloats(document, buffer, values, "SCALAR", 1, false)), node,
-                     "weights");
+    const std::vector<size_t> keys =
+        WeightKeysToKeep(blink_times, values, defaults.size(), options.keys);
+    const int input = blink_times.Accessor(document, buffer, data, keys);
+    AddLinearChannel(
+        animation, size_t(input),
+        size_t(data.AddFloats(document, buffer, KeepKeys(values, keys, defaults.size()), "SCALAR",
+                              1, false)),
+        node, "weights");
   }
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
 

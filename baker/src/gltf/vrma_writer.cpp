@@ -342,20 +342,25 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
 
   const size_t n = frames.size();
   AnimationData data(0);
-  std::vector<float> times(n);
-  for (size_t i = 0; i < n; ++i) times[i] = static_cast<float>(frames.t[i] - options.start_s);
-  const int time_accessor = data.AddFloats(document, 0, times, "SCALAR", 1, true);
+  KeyTimes frame_times(frames.t, options.start_s);
 
   ordered_json animation = {{"name", options.name},
                             {"channels", ordered_json::array()},
                             {"samplers", ordered_json::array()}};
-  auto add_channel = [&](int node, const char* path, int output) {
-    AddLinearChannel(animation, size_t(time_accessor), size_t(output), node, path);
+  const bool neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
+  const bool torso_turns = torso_bone >= 0;
+  // An expression's weight is its node's translation x.
+  auto add_expression = [&](int node, KeyTimes& times, const std::vector<float>& weights) {
+    const std::vector<size_t> keys = WeightKeysToKeep(times, weights, 1, options.keys);
+    std::vector<float> values;
+    values.reserve(3 * keys.size());
+    for (size_t key : keys) values.insert(values.end(), {weights[key], 0.0f, 0.0f});
+    const int input = times.Accessor(document, 0, data, keys);
+    const int output = data.AddFloats(document, 0, values, "VEC3", 3, false);
+    AddLinearChannel(animation, size_t(input), size_t(output), node, "translation");
   };
   // The humanoid's rest rotations are all identity, so a bone's local rotation
   // is its rotation relative to its parent in the body frame.
-  const bool neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
-  const bool torso_turns = torso_bone >= 0;
   std::vector<Quat> torso(n, Quat::Identity());
   std::vector<Quat> neck(n, Quat::Identity());
   std::vector<Quat> head(n);
@@ -373,46 +378,44 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
     look[i] =
         YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
   }
-  if (torso_turns) {
-    add_channel(torso_bone, "rotation",
-                data.AddFloats(document, 0, QuaternionKeys(torso), "VEC4", 4, false));
+  // The chain torso, neck, head, lookAt, each keyed as the one above leaves
+  // room (all keys without reduction): the gaze's world direction stays
+  // within the error.
+  std::vector<std::pair<int, std::vector<float>>> chain;
+  if (torso_turns) chain.emplace_back(torso_bone, QuaternionKeys(torso));
+  if (neck_turns) chain.emplace_back(neck_bone, QuaternionKeys(neck));
+  chain.emplace_back(head_bone, QuaternionKeys(head));
+  chain.emplace_back(look_at_node, QuaternionKeys(look));
+  std::vector<std::vector<float>> chain_values;
+  std::vector<int> parents;
+  for (const auto& [node, values] : chain) {
+    parents.push_back(int(chain_values.size()) - 1);
+    chain_values.push_back(values);
   }
-  if (neck_turns) {
-    add_channel(neck_bone, "rotation",
-                data.AddFloats(document, 0, QuaternionKeys(neck), "VEC4", 4, false));
+  const std::vector<std::vector<size_t>> chain_keys =
+      JointKeysToKeep(frame_times, chain_values, parents, options.keys);
+  for (size_t j = 0; j < chain.size(); ++j) {
+    const int input = frame_times.Accessor(document, 0, data, chain_keys[j]);
+    const int output =
+        data.AddFloats(document, 0, KeepKeys(chain_values[j], chain_keys[j], 4), "VEC4", 4, false);
+    AddLinearChannel(animation, size_t(input), size_t(output), chain[j].first, "rotation");
   }
-  add_channel(head_bone, "rotation",
-              data.AddFloats(document, 0, QuaternionKeys(head), "VEC4", 4, false));
-  add_channel(look_at_node, "rotation",
-              data.AddFloats(document, 0, QuaternionKeys(look), "VEC4", 4, false));
   const BlinkKeys blink = MergeBlinkKeys(frames, BlinkClosedTimes(track, blink_model));
-  std::vector<float> blink_times;
-  std::vector<float> blink_values;
-  for (size_t i = 0; i < blink.t.size(); ++i) {
-    blink_times.push_back(static_cast<float>(blink.t[i] - options.start_s));
-    blink_values.insert(blink_values.end(), {float(blink.weight[i]), 0.0f, 0.0f});
-  }
-  const int blink_time_accessor = blink.t.size() == n
-                                      ? time_accessor
-                                      : data.AddFloats(document, 0, blink_times, "SCALAR", 1, true);
-  AddLinearChannel(animation, size_t(blink_time_accessor),
-                   size_t(data.AddFloats(document, 0, blink_values, "VEC3", 3, false)), blink_node,
-                   "translation");
+  std::optional<KeyTimes> own_blink_times;
+  if (blink.t.size() != n) own_blink_times.emplace(blink.t, options.start_s);
+  add_expression(blink_node, own_blink_times ? *own_blink_times : frame_times,
+                 std::vector<float>(blink.weight.begin(), blink.weight.end()));
   if (lids) {
-    // An expression's weight is its node's translation x: full at the eyes' 20° range.
-    std::vector<float> up_values, down_values;
-    up_values.reserve(3 * n);
-    down_values.reserve(3 * n);
+    // Full at the eyes' 20° range.
+    std::vector<float> up, down;
+    up.reserve(n);
+    down.reserve(n);
     for (double lid : frames.lid_pitch_deg) {
-      up_values.insert(up_values.end(),
-                       {float(std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0)), 0.0f, 0.0f});
-      down_values.insert(down_values.end(),
-                         {float(std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0)), 0.0f, 0.0f});
+      up.push_back(float(std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0)));
+      down.push_back(float(std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0)));
     }
-    add_channel(look_up_node, "translation",
-                data.AddFloats(document, 0, up_values, "VEC3", 3, false));
-    add_channel(look_down_node, "translation",
-                data.AddFloats(document, 0, down_values, "VEC3", 3, false));
+    add_expression(look_up_node, frame_times, up);
+    add_expression(look_down_node, frame_times, down);
   }
   if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
   document["animations"] = ordered_json::array({animation});

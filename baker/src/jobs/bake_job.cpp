@@ -248,7 +248,7 @@ Status CheckBakeSettings(const BakeOptions& options) {
     return Status::Error("--duration: " + FormatSetting(*options.duration_s) +
                          " is outside (0, 86400] s");
   }
-  return Status::Ok();
+  return ValidateKeyOptions(options.keys);
 }
 
 }  // namespace
@@ -361,7 +361,8 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
                                              {"viewer_hash", header.viewer_hash},
                                              {"start_s", header.start_s},
                                              {"duration_s", header.duration_s},
-                                             {"fps", header.fps}};
+                                             {"fps", header.fps},
+                                             {"keys", KeysProvenance(options.keys)}};
   if (OutputExtension(out_path) == ".vrma") {
     const VrmaSkeleton skeleton =
         prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
@@ -370,6 +371,7 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
     vrma.name = options.animation_name;
     vrma.start_s = spec.settings.start_s;
     vrma.provenance = provenance;
+    vrma.keys = options.keys;
     Result<std::string> bytes = WriteVrma(skeleton, track, spec.model.blinks, vrma, out_path);
     if (!bytes.ok()) return bytes.status();
     rendered.bytes = std::move(bytes).value();
@@ -381,6 +383,7 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
   animation.start_s = spec.settings.start_s;
   animation.provenance = provenance;
   animation.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
+  animation.keys = options.keys;
   Result<GltfOutputOptions> output =
       OutputContainerFor(*prepared.character, out_path, rendered.warnings);
   if (!output.ok()) return output.status();

@@ -71,6 +71,9 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
   json["body_animation"] = bake.body_animation;
   json["animation_name"] = bake.animation_name;
   json["replace"] = bake.replace;
+  json["keys"] = bake.keys.reduce ? "reduced" : "all";
+  json["max_error_deg"] = bake.keys.max_rotation_error_deg;
+  json["max_weight_error"] = bake.keys.max_weight_error;
   json["fps"] = bake.fps;
   json["start_s"] = prepared.spec.settings.start_s;
   json["duration_s"] = prepared.spec.settings.duration_s;
@@ -323,8 +326,10 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
                               {"viewer_hash", prepared.header.viewer_hash},
                               {"start_s", prepared.header.start_s},
                               {"duration_s", prepared.header.duration_s},
-                              {"fps", prepared.header.fps}};
+                              {"fps", prepared.header.fps},
+                              {"keys", KeysProvenance(options.bake.keys)}};
       animation.blink_closed_times = result.blink_closed_times;
+      animation.keys = options.bake.keys;
       if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
       result.frames = TrackFrames{};
     }
@@ -432,6 +437,15 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   if (Status s = o.Vector3("viewer_position", bake.viewer.position, true); !s.ok()) return s;
   if (Status s = o.Boolean("replace", bake.replace, true); !s.ok()) return s;
   if (Status s = o.Boolean("vary", options.vary, true); !s.ok()) return s;
+  // Manifests from before key reduction keyed every frame.
+  std::string keys = "all";
+  if (Status s = o.String("keys", keys, false); !s.ok()) return s;
+  if (keys != "all" && keys != "reduced") return o.Error("keys", "expected \"all\" or \"reduced\"");
+  bake.keys.reduce = keys == "reduced";
+  if (Status s = o.Number("max_error_deg", bake.keys.max_rotation_error_deg, false); !s.ok()) {
+    return s;
+  }
+  if (Status s = o.Number("max_weight_error", bake.keys.max_weight_error, false); !s.ok()) return s;
   if (Status s = o.Number("fps", bake.fps, true); !s.ok()) return s;
   if (Status s = o.Number("start_s", start_s, true); !s.ok()) return s;
   if (Status s = o.Number("duration_s", duration_s, true); !s.ok()) return s;
