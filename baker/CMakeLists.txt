@@ -6,6 +6,7 @@ add_library(gazebake_io
   src/formats/character_head_io.cpp
   src/formats/face_layout_io.cpp
   src/formats/face_regions.cpp
+  src/formats/key_options.cpp
   src/formats/model_io.cpp
   src/formats/track_io.cpp
   src/formats/viewer_io.cpp

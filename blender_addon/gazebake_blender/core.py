@@ -117,7 +117,7 @@ class BakerRun:
     """The baker, run on the request files written to `folder`: start() it,
     then poll() until it has an answer, or kill() it (a cancelled bake)."""
 
-    def __init__(self, baker, folder, head, viewer, model, seed, fps, duration, motion=None):
+    def __init__(self, baker, folder, head, viewer, model, seed, fps, duration, motion=None, key_errors=None):
         if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
             raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
         paths = {name: os.path.join(folder, name + ".json") for name in ("head", "viewer", "track", "motion")}
@@ -131,6 +131,13 @@ class BakerRun:
                         "--duration", repr(float(duration)), "--out", paths["track"]]
         if motion is not None:
             self.command += ["--character-motion", paths["motion"]]
+        # The baker says which frames each bone keeps within the rotation error.
+        if key_errors is None:
+            self.command += ["--keys", "all"]
+        else:
+            # Six digits: Blender keeps the settings as float32 (0.05 is 0.0500000007).
+            self.command += ["--max-error-deg", "%.6g" % key_errors[0],
+                             "--max-weight-error", "%.6g" % key_errors[1]]
         self.process = None
 
     def start(self):
@@ -210,6 +217,55 @@ def lid_weights(lid_pitch_deg, range_deg):
     up = [min(max(v / range_deg, 0.0), 1.0) for v in lid_pitch_deg]
     down = [min(max(-v / range_deg, 0.0), 1.0) for v in lid_pitch_deg]
     return up, down
+
+
+def reduce_linear_keys(values, max_error):
+    """The frames (indices) a linearly interpolated channel keeps to play
+    within `max_error` of a key on every frame, as the baker chooses them for
+    glTF weights (docs/key-reduction.md): greedy farthest reach, holds exact,
+    the first and last frame always kept."""
+    count = len(values)
+    if count <= 2:
+        return list(range(count))
+    held = [(k > 0 and values[k - 1] == values[k]) or (k + 1 < count and values[k + 1] == values[k])
+            for k in range(count)]
+
+    def fits(start, end):
+        a, b = values[start], values[end]
+        span = float(end - start)
+        for k in range(start + 1, end):
+            v = values[k]
+            if abs(a + (k - start) / span * (b - a) - v) > max_error:
+                return False
+            if held[k] and (a != v or b != v):
+                return False
+        return True
+
+    keys = [0]
+    start = 0
+    while start + 1 < count:
+        good, bad = start + 1, count
+        reach = 2
+        while start + reach < count:
+            if not fits(start, start + reach):
+                bad = start + reach
+                break
+            good = start + reach
+            reach *= 2
+        if bad == count and good != count - 1:
+            if fits(start, count - 1):
+                good = count - 1
+            else:
+                bad = count - 1
+        while bad - good > 1:
+            mid = good + (bad - good) // 2
+            if fits(start, mid):
+                good = mid
+            else:
+                bad = mid
+        keys.append(good)
+        start = good
+    return keys
 
 
 def detect_rig(names, table=None):

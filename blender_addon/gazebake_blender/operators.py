@@ -118,6 +118,8 @@ class Plan:
             raise core.BakeError("the frame range %d-%d is empty" % (self.start, self.end))
         self.fps = scene.render.fps / scene.render.fps_base
         self.into_action = s.key_into == "ACTION"
+        # None: a key on every frame; else (rotation degrees, weight).
+        self.key_errors = (s.max_error_deg, s.max_weight_error) if s.reduce_keys else None
         if not s.action_name:
             raise core.BakeError("name the action to write")
         self.action_name = s.action_name
@@ -291,7 +293,7 @@ class Plan:
     def baker_run(self, baker, folder):
         return core.BakerRun(baker, folder, self.head_request(), core.viewer_request(self.viewer_samples),
                              self.model, self.seed, self.fps, (self.end - self.start) / self.fps,
-                             motion=core.motion_request(self.body_samples))
+                             motion=core.motion_request(self.body_samples), key_errors=self.key_errors)
 
 
 def _set_keys(curve, frames, values):
@@ -361,9 +363,11 @@ def write_actions(plan, track, viewer_samples=None):
             path = 'pose.bones["%s"].rotation_quaternion' % name
             keyed[key] = rotations
             curves[key] = []
+            # The frames the baker kept for this bone (reduced keys), or all.
+            kept = baked[name].get("keys", range(len(frames)))
             for index in range(4):
                 curve = new_curve(action, plan.armature, path, index)
-                set_keys(curve, frames, [q[index] for q in rotations])
+                set_keys(curve, [frames[k] for k in kept], [rotations[k][index] for k in kept])
                 curves[key].append(curve)
         if plan.aim:
             for key in ("left_eye", "right_eye"):
@@ -391,23 +395,36 @@ def write_actions(plan, track, viewer_samples=None):
         paths = [path]
         with compat.keying(keys, blink_action):
             curve = new_curve(blink_action, keys, path, 0)
-            set_keys(curve, frames, track["frames"]["blink"])
+            set_keys(*_weight_keys(plan, curve, frames, track["frames"]["blink"]))
             lid_pitch = track["frames"].get("lid_pitch_deg")
             if lid_pitch and plan.lid_shapes:
                 up, down = core.lid_weights(lid_pitch, plan.lid_range_deg)
                 for key, values in (("up", up), ("down", down)):
                     if key in plan.lid_shapes:
                         lid_path = 'key_blocks["%s"].value' % plan.lid_shapes[key]
-                        set_keys(new_curve(blink_action, keys, lid_path, 0), frames, values)
+                        set_keys(*_weight_keys(plan, new_curve(blink_action, keys, lid_path, 0), frames, values))
                         paths.append(lid_path)
         if not into:
             place_on_gaze_track(keys, blink_action, frames[0], paths)
     return action
 
 
+def _weight_keys(plan, curve, frames, values):
+    """(curve, frames, values) of a weight channel: the keys within the weight
+    error (holds exact), or every frame."""
+    if plan.key_errors is None:
+        return curve, frames, values
+    kept = core.reduce_linear_keys(values, plan.key_errors[1])
+    return curve, [frames[k] for k in kept], [values[k] for k in kept]
+
+
 def _key_lids(plan, action, frames, blink, new_curve, set_keys):
     """Lid bones blend from their rest pose to the captured closed pose by the
-    blink curve: location and scale linearly, rotation by slerp."""
+    blink curve: location and scale linearly, rotation by slerp; keyed where the
+    blink keeps keys (its weight error bounds the blend's)."""
+    if plan.key_errors is not None and plan.lids:
+        kept = core.reduce_linear_keys(blink, plan.key_errors[1])
+        frames, blink = [frames[k] for k in kept], [blink[k] for k in kept]
     for name, location, rotation, scale in plan.lids:
         pose_bone = plan.armature.pose.bones[name]
         pose_bone.rotation_mode = "QUATERNION"

@@ -99,6 +99,17 @@ class GazebakeSettings(bpy.types.PropertyGroup):
         items=(("TRACK", "Own NLA Track", "A new action on the 'gazebake' NLA track, above your animation"),
                ("ACTION", "Your Action", "Into the active action, over the frame range only (keys outside "
                 "it, and every other channel, are kept)")))
+    reduce_keys: bpy.props.BoolProperty(
+        name="Reduce Keys", default=True,
+        description="Only the keys needed to play within the errors below of a key on every frame "
+        "(off: a key on every frame)")
+    max_error_deg: bpy.props.FloatProperty(
+        name="Max Rotation Error", default=0.05, min=0.001, max=10.0, precision=3,
+        description="Largest difference of any baked bone's world rotation from a key on every "
+        "frame, at any instant (degrees)")
+    max_weight_error: bpy.props.FloatProperty(
+        name="Max Weight Error", default=0.005, min=0.0001, max=0.5, precision=4,
+        description="Largest difference of a blink or lid value from a key on every frame")
     action_name: bpy.props.StringProperty(name="Action", default="gaze")
     overwrite: bpy.props.BoolProperty(name="Overwrite", default=False,
                                       description="Replace an existing action of that name")

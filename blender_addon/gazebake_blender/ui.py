@@ -77,6 +77,11 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
             row.prop(s, "frame_start")
             row.prop(s, "frame_end")
         layout.prop(s, "key_into")
+        layout.prop(s, "reduce_keys")
+        if s.reduce_keys:
+            column = layout.column(align=True)
+            column.prop(s, "max_error_deg")
+            column.prop(s, "max_weight_error")
         if s.key_into == "TRACK":
             row = layout.row()
             row.prop(s, "action_name")

@@ -168,7 +168,32 @@ def main():
         curves = [c for c in compat.fcurves(action)
                   if c.data_path == 'pose.bones["%s"].rotation_quaternion' % bone]
         check(len(curves) == 4, "%s: %d rotation curves" % (bone, len(curves)))
-        check(all(len(c.keyframe_points) == frames for c in curves), "%s: not a key per frame" % bone)
+    # Reduced keys: each bone's curves carry the frames the baker kept (fewer
+    # than one per frame) and play within the rotation error of the track's
+    # rotation on every frame and half frame (Blender blends the components).
+    with open(os.path.join(kept, "track.json")) as f:
+        bones = {b["name"]: b for b in json.load(f)["bones"]}
+    worst_key_error = 0.0
+    for bone in ("Eye.L", "Eye.R", "Head", "Neck"):
+        curves = sorted((c for c in compat.fcurves(action)
+                         if c.data_path == 'pose.bones["%s"].rotation_quaternion' % bone),
+                        key=lambda c: c.array_index)
+        kept_frames = bones[bone]["keys"]
+        check(all(len(c.keyframe_points) == len(kept_frames) < frames for c in curves),
+              "%s: %s keys, the baker kept %d of %d frames" %
+              (bone, [len(c.keyframe_points) for c in curves], len(kept_frames), frames))
+        dense = [mathutils.Quaternion((q[3], q[0], q[1], q[2])) for q in bones[bone]["rotation"]]
+        for half in range(2 * (frames - 1) + 1):
+            k, odd = divmod(half, 2)
+            wanted = dense[k] if not odd else mathutils.Quaternion(
+                [(a + b) / 2 for a, b in zip(dense[k], dense[k + 1])]).normalized()
+            # Curve time: the strip starts at the scene's first frame.
+            played = mathutils.Quaternion([c.evaluate(1 + k + 0.5 * odd) for c in curves]).normalized()
+            angle = math.degrees(wanted.rotation_difference(played).angle)
+            worst_key_error = max(worst_key_error, min(angle, 360.0 - angle))
+    print("reduced keys: worst %.4f degrees off the track" % worst_key_error)
+    check(worst_key_error <= s.max_error_deg + 1e-4,
+          "reduced keys are %.4f degrees off the track" % worst_key_error)
     blink = bpy.data.actions.get("gaze_blink")
     check(blink is not None and compat.fcurves(blink)[0].data_path == 'key_blocks["Blink"].value',
           "no blink curve")

@@ -111,11 +111,16 @@ def main():
     check(rig.animation_data.action == action, "the rig's action is no longer active")
     check(len(rig.animation_data.nla_tracks) == 0, "an NLA track appeared")
     check(keys(action, rig, 'pose.bones["Arm.L"].rotation_euler') == arm_before, "the arm's keys changed")
+    # Inside the range, the keys the baker kept (reduced: fewer than the 61
+    # frames, the range's ends always); outside it, the user's.
+    with open(os.path.join(kept, "track.json")) as f:
+        kept_keys = {bone["name"]: bone["keys"] for bone in json.load(f)["bones"]}
     for curve_keys in keys(action, rig, 'pose.bones["Head"].rotation_quaternion'):
         frames = [round(f) for f, _ in curve_keys]
-        check(frames == [1] + list(range(30, 91)) + [200], "head keys at %s" % frames)
+        check(frames == [1] + [30 + k for k in kept_keys["Head"]] + [200], "head keys at %s" % frames)
     eye_curves = keys(action, rig, 'pose.bones["Eye.L"].rotation_quaternion')
-    check(len(eye_curves) == 4 and all(len(c) == 61 for c in eye_curves), "eye keys: %s" % [len(c) for c in eye_curves])
+    check(len(eye_curves) == 4 and all(len(c) == len(kept_keys["Eye.L"]) < 61 for c in eye_curves),
+          "eye keys: %s, kept %d" % ([len(c) for c in eye_curves], len(kept_keys["Eye.L"])))
 
     with open(os.path.join(kept, "track.json")) as f:
         track = json.load(f)

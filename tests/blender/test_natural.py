@@ -140,7 +140,8 @@ def main():
         if curves:
             got = [curves[0].evaluate(scene.frame_start + k) for k in range(len(wanted))]
             worst = max(abs(a - b) for a, b in zip(got, wanted))
-            check(worst < 1e-4, "%s is %.5f off the lid offsets" % (name, worst))
+            # Reduced keys: within the weight error (holds exact).
+            check(worst <= s.max_weight_error + 1e-6, "%s is %.5f off the lid offsets" % (name, worst))
             check(max(wanted) - min(wanted) > 0.05, "%s does not move" % name)
 
     # The paper's torso does not turn: the chest stays the user's.

@@ -10,6 +10,7 @@
 #include "gazebake/character.h"
 #include "gazebake/retarget.h"
 #include "gazebake/status.h"
+#include "gazebake_io/key_options.h"
 #include "gazebake_io/track_io.h"
 
 namespace gazebake::io {
@@ -31,7 +32,8 @@ Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& s
 Result<HeadFile> LoadHeadFile(const std::string& path);
 
 // Each bone's rotation per frame of a bake of `head` (core Retarget).
+// With `keys` reducing, each bone also says which frames an animation keeps.
 std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
-                                  const TrackFrames& frames);
+                                  const TrackFrames& frames, const KeyOptions& keys = {false});
 
 }  // namespace gazebake::io

@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "gazebake/key_reduction.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
 #include "gazebake_io/gltf_character.h"
+#include "gazebake_io/key_options.h"
 #include "gazebake_io/rig.h"
 
 namespace gazebake::io {
@@ -38,18 +38,6 @@ struct ClosedBlinkKey {
   double t = 0.0;
   double weight = 1.0;
 };
-
-// Which keys an animation carries (docs/key-reduction.md): by default only
-// those needed to play within the stated key error of a key on every frame.
-struct KeyOptions {
-  bool reduce = true;  // false: a key on every frame (--keys all)
-  double max_rotation_error_deg = kDefaultMaxRotationErrorDeg;
-  double max_weight_error = kDefaultMaxWeightError;
-};
-// Errors name the flag: an error that is not a positive number, or too large to mean anything.
-Status ValidateKeyOptions(const KeyOptions& keys);
-// How an animation's extras.gazebake records them: "all", or the two errors.
-nlohmann::ordered_json KeysProvenance(const KeyOptions& keys);
 
 struct GazeAnimationOptions {
   std::string name = "gaze";

@@ -29,6 +29,10 @@ struct TrackBone {
   RigPart drives = RigPart::kHead;
   std::vector<Quat> rotation;
   std::vector<Quat> world_rotation;  // empty unless asked for
+  // The frames an animation of `rotation` keeps (docs/key-reduction.md:
+  // within the error, blended by components as Blender's F-curves do); empty:
+  // every frame.
+  std::vector<size_t> keys;
 };
 
 // Deterministic text: fixed key order and fixed decimals (times 1e-6 s, angles

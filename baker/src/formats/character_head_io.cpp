@@ -150,7 +150,7 @@ Result<HeadFile> LoadHeadFile(const std::string& path) {
 }
 
 std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
-                                  const TrackFrames& frames) {
+                                  const TrackFrames& frames, const KeyOptions& keys) {
   std::vector<TrackBone> out;
   if (bones.empty()) return out;
   std::vector<RetargetJoint> joints;
@@ -172,6 +172,19 @@ std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const Char
     }
     if (bones[k].world_rotation) track.world_rotation = retargeted[k].world;
     out.push_back(std::move(track));
+  }
+  if (keys.reduce) {
+    // Blender blends quaternion F-curves by components; each bone's world
+    // rotation stays within the error (the budget shared down the chain).
+    std::vector<std::vector<Quat>> rotations;
+    std::vector<int> parents;
+    for (size_t k = 0; k < bones.size(); ++k) {
+      rotations.push_back(out[k].rotation);
+      parents.push_back(joints[k].driven_ancestor);
+    }
+    std::vector<std::vector<size_t>> kept = ReduceJointKeys(
+        frames.t, rotations, parents, RotationBlend::kNlerp, keys.max_rotation_error_deg);
+    for (size_t k = 0; k < bones.size(); ++k) out[k].keys = std::move(kept[k]);
   }
   return out;
 }

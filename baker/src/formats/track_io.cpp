@@ -204,6 +204,14 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
       out += PartName(bone.drives);
       out += "\",\n";
       const bool world = !bone.world_rotation.empty();
+      if (!bone.keys.empty()) {
+        out += "    \"keys\": [";
+        for (size_t k = 0; k < bone.keys.size(); ++k) {
+          if (k > 0) out += ",";
+          out += std::to_string(bone.keys[k]);
+        }
+        out += "],\n";
+      }
       AppendQuaternions(out, "rotation", bone.rotation, !world);
       if (world) AppendQuaternions(out, "world_rotation", bone.world_rotation, true);
       out += i + 1 < bones.size() ? "   },\n" : "   }\n";
@@ -293,19 +301,21 @@ Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<T
   const nlohmann::json* list = nullptr;
   if (Status s = root.Array("bones", list, false); !s.ok()) return s;
   if (list == nullptr) return Status::Ok();
-  if (list->size() > 4) return root.Error("bones", "at most 4 bones");
+  if (list->size() > 5) return root.Error("bones", "at most 5 bones");
   for (size_t i = 0; i < list->size(); ++i) {
     const std::string path = "bones[" + std::to_string(i) + "]";
     if (Status s = ExpectObject((*list)[i], root.source(), path); !s.ok()) return s;
     const JsonObject entry((*list)[i], root.source(), path);
-    if (Status s = entry.OnlyFields({"name", "drives", "rotation", "world_rotation"}); !s.ok())
+    if (Status s = entry.OnlyFields({"name", "drives", "keys", "rotation", "world_rotation"});
+        !s.ok())
       return s;
     TrackBone bone;
     if (Status s = entry.String("name", bone.name, true); !s.ok()) return s;
     std::string drives;
     if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
     bool known = false;
-    for (RigPart part : {RigPart::kNeck, RigPart::kHead, RigPart::kLeftEye, RigPart::kRightEye}) {
+    for (RigPart part :
+         {RigPart::kTorso, RigPart::kNeck, RigPart::kHead, RigPart::kLeftEye, RigPart::kRightEye}) {
       if (drives == PartName(part)) bone.drives = part, known = true;
     }
     if (!known) return entry.Error("drives", "unknown part '" + drives + "'");
@@ -320,6 +330,23 @@ Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<T
               ParseQuaternionList(*rotations, root.source() + ": " + entry.FieldName(key), *values);
           !s.ok())
         return s;
+    }
+    const nlohmann::json* keys = nullptr;
+    if (Status s = entry.Array("keys", keys, false); !s.ok()) return s;
+    if (keys != nullptr) {
+      // Ascending frame indices from the first frame to the last.
+      for (size_t k = 0; k < keys->size(); ++k) {
+        const nlohmann::json& key = (*keys)[k];
+        if (!key.is_number_unsigned() || key.get<uint64_t>() >= frame_count ||
+            (k > 0 && key.get<uint64_t>() <= bone.keys.back())) {
+          return entry.Error("keys", "entry " + std::to_string(k) +
+                                         " is not a frame index after the one before it");
+        }
+        bone.keys.push_back(key.get<size_t>());
+      }
+      if (bone.keys.empty() || bone.keys.front() != 0 || bone.keys.back() + 1 != frame_count) {
+        return entry.Error("keys", "must start at the first frame and end at the last");
+      }
     }
     bones.push_back(std::move(bone));
   }

@@ -1,0 +1,22 @@
+#pragma once
+// The key options every animation output shares (docs/key-reduction.md).
+#include <nlohmann/json.hpp>
+
+#include "gazebake/key_reduction.h"
+#include "gazebake/status.h"
+
+namespace gazebake::io {
+
+// Which keys an animation carries (docs/key-reduction.md): by default only
+// those needed to play within the stated key error of a key on every frame.
+struct KeyOptions {
+  bool reduce = true;  // false: a key on every frame (--keys all)
+  double max_rotation_error_deg = kDefaultMaxRotationErrorDeg;
+  double max_weight_error = kDefaultMaxWeightError;
+};
+// Errors name the flag: an error that is not a positive number, or too large to mean anything.
+Status ValidateKeyOptions(const KeyOptions& keys);
+// How an animation's extras.gazebake records them: "all", or the two errors.
+nlohmann::ordered_json KeysProvenance(const KeyOptions& keys);
+
+}  // namespace gazebake::io
