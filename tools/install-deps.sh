@@ -3,8 +3,9 @@
 # what its tests use (Blender and numpy for Blender's glTF importer and the
 # add-on, Xvfb for the add-on's undo test, glTF models from assimp-testmodels,
 # Chromium and playwright-core for the preview page,
-# Node.js and the Khronos glTF-Validator, three.js and three-vrm from npm,
-# clang-tidy, and Clang's libFuzzer runtime).
+# Node.js and the Khronos glTF-Validator, gltf-transform, three.js and
+# three-vrm from npm, Slurm and munge for the farm test, clang-tidy, and
+# Clang's libFuzzer runtime).
 set -euo pipefail
 with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
@@ -13,7 +14,7 @@ packages=(cmake ninja-build g++ clang clang-format
           libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
   packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev
-             assimp-testmodels chromium)
+             assimp-testmodels chromium slurm-wlm munge)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
