@@ -31,6 +31,7 @@ add_library(gazebake_io
   ${CMAKE_CURRENT_BINARY_DIR}/rig_names.cpp
   src/support/file_io.cpp
   src/support/json_fields.cpp
+  src/support/progress_line.cpp
   src/support/text_fields.cpp
   src/support/tinygltf_support.cpp
 )

@@ -7,6 +7,7 @@
 #include "gazebake/variation.h"
 #include "gazebake_io/batch_job.h"
 #include "gazebake_io/model_io.h"
+#include "gazebake_io/progress_line.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -53,6 +54,38 @@ std::string ManifestWithout(const std::string& text, const std::string& folder) 
     out.replace(at, folder.size(), "<dir>");
   }
   return out;
+}
+
+TEST(BatchProgress, TheLineGivesCountRateAndTimeLeft) {
+  EXPECT_EQ(io::ProgressLine(0, 1000, 0.0), "[                        ] 0/1000 variants");
+  EXPECT_EQ(io::ProgressLine(250, 1000, 5.0),
+            "[######                  ] 250/1000 variants  50.0/s  ETA 0:15");
+  EXPECT_EQ(io::ProgressLine(3, 7200, 2.0),
+            "[                        ] 3/7200 variants  1.50/s  ETA 1:19:58");
+  EXPECT_EQ(io::ProgressLine(40, 40, 0.5),
+            "[########################] 40/40 variants  80.0/s  done in 0:01");
+}
+
+// On a terminal (a pseudo-terminal from util-linux `script`) the batch draws
+// its progress line; with --quiet, or when stderr is not a terminal (a log, a
+// farm's capture), it does not.
+TEST(BatchProgress, DrawnOnATerminalOnlyAndNotWithQuiet) {
+  const TempDir dir;
+  const std::string batch = "'" + std::string(GAZEBAKE_CLI) + "' batch --viewer '" + kWalk +
+                            "' --duration 2 --seeds 1-6 --out '" + dir.Path("t_{seed}.json") + "'";
+  const testing::CliResult shown = testing::RunShell("script -qec \"" + batch + "\" /dev/null");
+  EXPECT_EQ(shown.exit_code, 0) << shown.out;
+  EXPECT_NE(shown.out.find("] 6/6 variants"), std::string::npos) << shown.out;
+  EXPECT_NE(shown.out.find("done in"), std::string::npos) << shown.out;
+  const testing::CliResult quiet =
+      testing::RunShell("script -qec \"" + batch + " --quiet\" /dev/null");
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find("] 6/6"), std::string::npos) << quiet.out;
+  EXPECT_NE(quiet.out.find("wrote 6 variants"), std::string::npos) << quiet.out;
+  const testing::CliResult logged = RunCli({"batch", "--viewer", kWalk, "--duration", "2",
+                                            "--seeds", "1-6", "--out", dir.Path("u_{seed}.json")});
+  EXPECT_EQ(logged.exit_code, 0);
+  EXPECT_EQ(logged.err, "");
 }
 
 TEST(Batch, ThreadCountDoesNotChangeAByte) {

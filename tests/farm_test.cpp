@@ -29,7 +29,9 @@ class LocalSlurm {
     ok_ = started.exit_code == 0;
     log_ = started.out;
   }
-  ~LocalSlurm() { RunShell(Quoted(SourcePath("tools/farm/local-slurm.sh")) + " stop " + Quoted(dir_)); }
+  ~LocalSlurm() {
+    RunShell(Quoted(SourcePath("tools/farm/local-slurm.sh")) + " stop " + Quoted(dir_));
+  }
   bool ok() const { return ok_; }
   const std::string& log() const { return log_; }
   std::string Conf() const { return dir_ + "/slurm.conf"; }
@@ -85,8 +87,8 @@ TEST(Farm, TheRecipeRefusesWhatItSetsItself) {
     EXPECT_EQ(run.exit_code, 2) << run.out;
     EXPECT_NE(run.out.find("the recipe sets"), std::string::npos) << run.out;
   }
-  const testing::CliResult no_shards =
-      RunShell(Quoted(SourcePath("tools/farm/slurm-batch.sh")) + " --manifest m.json -- gazebake batch");
+  const testing::CliResult no_shards = RunShell(Quoted(SourcePath("tools/farm/slurm-batch.sh")) +
+                                                " --manifest m.json -- gazebake batch");
   EXPECT_EQ(no_shards.exit_code, 2);
   EXPECT_NE(no_shards.out.find("usage"), std::string::npos) << no_shards.out;
 }

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
+#include "gazebake_io/progress_line.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/track_stats.h"
@@ -266,6 +268,8 @@ int Run(int argc, char** argv) {
       ->capture_default_str();
   batch_command->add_flag("--vary", batch.vary,
                           "Vary durations, blink rate and eye/mouth preference per variant");
+  bool batch_quiet = false;
+  batch_command->add_flag("--quiet", batch_quiet, "No progress line on a terminal");
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* rerun_command = app.add_subcommand(
@@ -275,6 +279,7 @@ int Run(int argc, char** argv) {
   std::string rerun_out;
   rerun_command->add_option("--seeds", rerun_seeds, "Only these seeds: A-B or a,b,c");
   rerun_command->add_option("--out", rerun_out, "Another output pattern (default: the manifest's)");
+  rerun_command->add_flag("--quiet", batch_quiet, "No progress line on a terminal");
   CLI::App* merge_command =
       app.add_subcommand("merge-manifests", "Combine the manifests of a batch's shards");
   merge_command->add_option("manifests", merge_inputs, "Shard manifests")->required();
@@ -432,13 +437,18 @@ int Run(int argc, char** argv) {
           batch.bake.out_path = rerun_out;
       }
     }
-    const bool terminal = ::isatty(2) != 0;
-    auto progress = [terminal](size_t done, size_t total) {
+    // A progress line on a terminal only (a log or a farm's capture stays
+    // clean), redrawn at most ten times a second and at the end.
+    const bool terminal = ::isatty(2) != 0 && !batch_quiet;
+    const auto started = std::chrono::steady_clock::now();
+    auto last_drawn = started - std::chrono::seconds(1);
+    auto progress = [&](size_t done, size_t total) {
       if (!terminal) return;
-      const int width = 30;
-      const int filled = total ? int(width * done / total) : width;
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu", std::string(size_t(filled), '#').c_str(),
-                   std::string(size_t(width - filled), ' ').c_str(), done, total);
+      const auto now = std::chrono::steady_clock::now();
+      if (done < total && now - last_drawn < std::chrono::milliseconds(100)) return;
+      last_drawn = now;
+      const double elapsed = std::chrono::duration<double>(now - started).count();
+      std::fprintf(stderr, "\r%s\033[K", gazebake::io::ProgressLine(done, total, elapsed).c_str());
       if (done == total) std::fprintf(stderr, "\n");
     };
     const auto summary = gazebake::io::RunBatchJob(batch, progress);
