@@ -109,8 +109,9 @@ void BM_WholeBake10MinIntoGlb(benchmark::State& state) {
 }
 BENCHMARK(BM_WholeBake10MinIntoGlb)->Unit(benchmark::kMillisecond);
 
-// A batch of 1,000 variants of a 60-second bake at 60 fps, to tracks or GLBs,
-// on 1 or 2 threads. Args: {threads, 0 tracks / 1 GLBs}.
+// A batch of 1,000 variants of a 60-second bake at 60 fps, to tracks or GLBs
+// (reduced keys, or every frame keyed), on 1 or 2 threads.
+// Args: {threads, 0 tracks / 1 GLBs / 2 GLBs with --keys all}.
 void BM_Batch1000Variants60s(benchmark::State& state) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "gazebake-bench/batch";
   std::filesystem::create_directories(dir);
@@ -118,7 +119,8 @@ void BM_Batch1000Variants60s(benchmark::State& state) {
   options.bake.viewer_path = TenMinuteCsv();
   options.bake.fps = 60;
   options.bake.duration_s = 60;
-  const bool glb = state.range(1) == 1;
+  const bool glb = state.range(1) >= 1;
+  options.bake.keys.reduce = state.range(1) != 2;
   if (glb) options.bake.character_path = GAZEBAKE_SOURCE_DIR "/examples/character/demo_head.glb";
   options.bake.out_path = (dir / (glb ? "v_{seed}.glb" : "v_{seed}.json")).string();
   options.seeds = "0-999";
@@ -136,6 +138,7 @@ BENCHMARK(BM_Batch1000Variants60s)
     ->Args({2, 0})
     ->Args({1, 1})
     ->Args({2, 1})
+    ->Args({2, 2})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -117,29 +117,49 @@ std::vector<size_t> ReduceRotationKeys(const std::vector<double>& t,
                                        const std::vector<Quat>& rotations, RotationBlend blend,
                                        const std::vector<double>& max_error_deg_at) {
   assert(rotations.size() == t.size() && max_error_deg_at.size() == t.size());
-  const std::vector<double>& allowed = max_error_deg_at;
+  const size_t count = t.size();
+  // Compared as |dot| >= cos(angle / 2) of unit quaternions (no trigonometry
+  // per check); normalised in double first, since near 1 a norm off by 1e-7
+  // (float32 keys) reads as 0.05 degrees.
+  std::vector<Quat> unit(count);
+  for (size_t k = 0; k < count; ++k) unit[k] = rotations[k].normalized();
+  std::vector<Quat> midpoint(count > 0 ? count - 1 : 0);
+  std::vector<double> cos_at(count), cos_mid(midpoint.size());
+  for (size_t k = 0; k < count; ++k) cos_at[k] = std::cos(DegToRad(max_error_deg_at[k]) / 2.0);
+  for (size_t k = 0; k + 1 < count; ++k) {
+    midpoint[k] = BlendRotations(unit[k], unit[k + 1], 0.5, blend);
+    cos_mid[k] = std::max(cos_at[k], cos_at[k + 1]);
+  }
   auto fits = [&](size_t from, size_t to) {
     const double span = t[to] - t[from];
-    for (size_t k = from; k < to; ++k) {
-      if (k > from && HeldAt(rotations, k) &&
-          (rotations[from].coeffs() != rotations[k].coeffs() ||
-           rotations[to].coeffs() != rotations[k].coeffs())) {
-        return false;
+    const Quat& a = unit[from];
+    const Quat b = SameHemisphere(unit[to], a);
+    // Slerp as a turn about one axis: a * (cos(u theta / 2), sin(u theta / 2) axis).
+    const Quat step = a.conjugate() * b;
+    const double half_angle = std::atan2(step.vec().norm(), step.w());
+    const Vec3 axis = half_angle > 0.0 ? Vec3(step.vec().normalized()) : Vec3::UnitX();
+    auto played = [&](double u) -> Quat {
+      if (blend == RotationBlend::kNlerp) {
+        return Quat(a.coeffs() * (1.0 - u) + b.coeffs() * u).normalized();
       }
+      const double h = u * half_angle;
+      const Vec3 v = axis * std::sin(h);
+      return a * Quat(std::cos(h), v.x(), v.y(), v.z());
+    };
+    for (size_t k = from; k < to; ++k) {
       if (k > from) {
-        const Quat played =
-            BlendRotations(rotations[from], rotations[to], (t[k] - t[from]) / span, blend);
-        if (RotationAngleDeg(played, rotations[k]) > allowed[k]) return false;
+        if (HeldAt(rotations, k) && (rotations[from].coeffs() != rotations[k].coeffs() ||
+                                     rotations[to].coeffs() != rotations[k].coeffs())) {
+          return false;
+        }
+        if (std::fabs(played((t[k] - t[from]) / span).dot(unit[k])) < cos_at[k]) return false;
       }
       const double mid = 0.5 * (t[k] + t[k + 1]);
-      const Quat played =
-          BlendRotations(rotations[from], rotations[to], (mid - t[from]) / span, blend);
-      const Quat dense = BlendRotations(rotations[k], rotations[k + 1], 0.5, blend);
-      if (RotationAngleDeg(played, dense) > std::min(allowed[k], allowed[k + 1])) return false;
+      if (std::fabs(played((mid - t[from]) / span).dot(midpoint[k])) < cos_mid[k]) return false;
     }
     return true;
   };
-  return GreedyKeys(t.size(), fits);
+  return GreedyKeys(count, fits);
 }
 
 std::vector<double> RotationErrorAround(const std::vector<double>& t,

@@ -52,9 +52,9 @@ Result<std::string> WriteTemporary(const std::string& path, const std::string& c
     }
     written += static_cast<size_t>(n);
   }
-  // mkstemp creates 0600; outputs get the usual permissions.
+  // mkstemp creates 0600; outputs get the usual permissions. Flushed to disk
+  // with the others in Commit (one syncfs for all, not an fsync per file).
   if (::fchmod(fd, 0644) != 0) return fail("cannot set permissions");
-  if (::fsync(fd) != 0) return fail("cannot flush to disk");
   if (::close(fd) != 0) {
     const std::string reason = Reason();
     std::remove(temporary.c_str());
@@ -159,14 +159,44 @@ Status StagedOutputs::Add(const std::string& path, const std::string& content) {
 
 Status StagedOutputs::Commit() {
   committed_ = true;
+  // Durable before visible: every staged file's data reaches the disk (one
+  // syncfs per folder's file system flushes them all at once, where an fsync
+  // per file made many-file batches wait on the disk for each), then the
+  // renames, then the folders, so after a crash each path holds either its
+  // old file or the complete new one.
+  std::vector<std::string> folders;
+  for (const Staged& staged : staged_) {
+    const std::string folder = DirectoryOf(staged.path).string();
+    if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(folder);
+  }
+  std::vector<int> folder_fds;
+  auto close_folders = [&] {
+    for (int fd : folder_fds) ::close(fd);
+  };
+  for (const std::string& folder : folders) {
+    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0 || ::syncfs(fd) != 0) {
+      const std::string reason = Reason();
+      if (fd >= 0) ::close(fd);
+      close_folders();
+      for (const Staged& staged : staged_) std::remove(staged.temporary.c_str());
+      return Status::Error(staged_.front().path + ": cannot flush " + folder + " to disk (" +
+                           reason + ")");
+    }
+    folder_fds.push_back(fd);
+  }
   for (size_t i = 0; i < staged_.size(); ++i) {
     if (std::rename(staged_[i].temporary.c_str(), staged_[i].path.c_str()) != 0) {
       const std::string reason = Reason();
       for (size_t j = i; j < staged_.size(); ++j) std::remove(staged_[j].temporary.c_str());
+      close_folders();
       return Status::Error(staged_[i].path + ": cannot rename the finished file into place (" +
                            reason + ")");
     }
   }
+  // The renames themselves (a folder that cannot be flushed still holds them).
+  for (int fd : folder_fds) ::fsync(fd);
+  close_folders();
   return Status::Ok();
 }
 
