@@ -910,6 +910,14 @@ std::vector<Hostile> ModelAndLayoutCases() {
   };
 }
 
+// A bones list of one head bone holding the track's head rotations, keyed at `keys`.
+json BonesWithKeys(const json& track, const std::vector<size_t>& keys) {
+  return json::array({{{"name", "Head"},
+                       {"drives", "head"},
+                       {"keys", keys},
+                       {"rotation", track["frames"]["head_rotation"]}}});
+}
+
 std::vector<Hostile> TrackCases() {
   auto preview = [](const std::string& track, const std::string& out = "{dir}/p.svg") {
     return std::vector<std::string>{"preview", track, "-o", out};
@@ -976,6 +984,31 @@ std::vector<Hostile> TrackCases() {
        preview("{dir}/t.json"),
        "t.json: events: expected an array",
        {{"t.json", TrackWith([](json& d) { d["events"] = 3; })}}},
+      {"PreviewBoneKeysBackwards",
+       preview("{dir}/t.json"),
+       "t.json: bones[0].keys: entry 2 is not a frame index after the one before it",
+       {{"t.json", TrackWith([](json& d) {
+           d["bones"] = BonesWithKeys(d, {0, 3, 2});
+         })}}},
+      {"PreviewBoneKeysPastTheEnd",
+       preview("{dir}/t.json"),
+       "t.json: bones[0].keys: entry 1 is not a frame index",
+       {{"t.json", TrackWith([](json& d) {
+           d["bones"] = BonesWithKeys(d, {0, 100000});
+         })}}},
+      {"PreviewBoneKeysMissTheLastFrame",
+       preview("{dir}/t.json"),
+       "t.json: bones[0].keys: must start at the first frame and end at the last",
+       {{"t.json", TrackWith([](json& d) {
+           d["bones"] = BonesWithKeys(d, {0, 1});
+         })}}},
+      {"PreviewBoneKeysNotNumbers",
+       preview("{dir}/t.json"),
+       "t.json: bones[0].keys: entry 0 is not a frame index",
+       {{"t.json", TrackWith([](json& d) {
+           d["bones"] = BonesWithKeys(d, {});
+           d["bones"][0]["keys"] = json::array({"first"});
+         })}}},
       {"PreviewOutputIsTheTrack", preview("{dir}/track.json", "{dir}/track.json"),
        "track.json: is an input of this run"},
       {"PreviewUnknownPictureKind", preview("{dir}/track.json", "{dir}/p.bmp"), "p.bmp"},
@@ -1020,6 +1053,14 @@ std::vector<Hostile> ManifestCases() {
        rerun("{dir}/m.json"),
        "m.json: format: expected \"gazebake-batch-manifest\"",
        {{"m.json", ManifestWith([](json& d) { d["format"] = "x"; })}}},
+      {"RerunUnknownKeys",
+       rerun("{dir}/m.json"),
+       "m.json: options.keys: expected \"all\" or \"reduced\"",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["keys"] = "few"; })}}},
+      {"RerunMaxErrorOutOfRange",
+       rerun("{dir}/m.json"),
+       "m.json: options.max_error_deg: must be in (0, 10] degrees",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["max_error_deg"] = 90; })}}},
       {"RerunNoOptions",
        rerun("{dir}/m.json"),
        "m.json: options: missing",

@@ -14,6 +14,11 @@ struct KeyOptions {
   double max_rotation_error_deg = kDefaultMaxRotationErrorDeg;
   double max_weight_error = kDefaultMaxWeightError;
 };
+// Beyond these an "error" would be a different animation, not a reduced one.
+inline constexpr double kLargestRotationErrorDeg = 10.0;
+inline constexpr double kLargestWeightError = 0.5;
+bool RotationErrorInRange(double degrees);
+bool WeightErrorInRange(double weight);
 // Errors name the flag: an error that is not a positive number, or too large to mean anything.
 Status ValidateKeyOptions(const KeyOptions& keys);
 // How an animation's extras.gazebake records them: "all", or the two errors.

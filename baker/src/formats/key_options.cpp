@@ -13,16 +13,17 @@ std::string Shortest(double value) {
 }
 }  // namespace
 
+bool RotationErrorInRange(double degrees) {
+  return degrees > 0.0 && degrees <= kLargestRotationErrorDeg;
+}
+bool WeightErrorInRange(double weight) { return weight > 0.0 && weight <= kLargestWeightError; }
+
 Status ValidateKeyOptions(const KeyOptions& keys) {
-  // Beyond these an "error" would be a different animation, not a reduced one.
-  constexpr double kLargestRotationErrorDeg = 10.0;
-  constexpr double kLargestWeightError = 0.5;
-  if (!(keys.max_rotation_error_deg > 0.0 &&
-        keys.max_rotation_error_deg <= kLargestRotationErrorDeg)) {
+  if (!RotationErrorInRange(keys.max_rotation_error_deg)) {
     return Status::Error("--max-error-deg: " + Shortest(keys.max_rotation_error_deg) +
                          " is not in (0, 10] degrees");
   }
-  if (!(keys.max_weight_error > 0.0 && keys.max_weight_error <= kLargestWeightError)) {
+  if (!WeightErrorInRange(keys.max_weight_error)) {
     return Status::Error("--max-weight-error: " + Shortest(keys.max_weight_error) +
                          " is not in (0, 0.5]");
   }

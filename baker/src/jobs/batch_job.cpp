@@ -445,7 +445,13 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   if (Status s = o.Number("max_error_deg", bake.keys.max_rotation_error_deg, false); !s.ok()) {
     return s;
   }
+  if (!RotationErrorInRange(bake.keys.max_rotation_error_deg)) {
+    return o.Error("max_error_deg", "must be in (0, 10] degrees");
+  }
   if (Status s = o.Number("max_weight_error", bake.keys.max_weight_error, false); !s.ok()) return s;
+  if (!WeightErrorInRange(bake.keys.max_weight_error)) {
+    return o.Error("max_weight_error", "must be in (0, 0.5]");
+  }
   if (Status s = o.Number("fps", bake.fps, true); !s.ok()) return s;
   if (Status s = o.Number("start_s", start_s, true); !s.ok()) return s;
   if (Status s = o.Number("duration_s", duration_s, true); !s.ok()) return s;
