@@ -30,12 +30,15 @@ RawTrajectory CirclingViewer(double duration_s) {
   return raw;
 }
 
+// Arg 0 (where given): 1 skips the steps in which nothing can change (the
+// default), 0 takes every step, as before that existed.
 void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel& model) {
   const ViewerTrajectory viewer(raw);
   BakeSpec spec;
   spec.model = model;
   spec.settings.duration_s = kTenMinutes;
   spec.settings.fps = 30;
+  spec.settings.skip_still_steps = state.range(0) != 0;
   size_t frames = 0;
   for (auto _ : state) {
     const GazeTrack track = RunBake(spec, viewer);
@@ -55,12 +58,34 @@ void BM_CoreStillViewer10Min(benchmark::State& state) {
   raw.keyframes.push_back({kTenMinutes, Vec3(0, 1.65, 1.2), Quat::Identity()});
   RunCore(state, raw, PaperModel());
 }
-BENCHMARK(BM_CoreStillViewer10Min)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CoreStillViewer10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_CoreCirclingViewer10Min(benchmark::State& state) {
   RunCore(state, CirclingViewer(kTenMinutes), PaperModel());
 }
-BENCHMARK(BM_CoreCirclingViewer10Min)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CoreCirclingViewer10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A viewer who stands for 20 s, then walks for 10 s, in turn (a cutscene's
+// camera holding between moves), natural and paper.
+RawTrajectory StandAndWalk(double duration_s) {
+  RawTrajectory raw;
+  double angle = 0.0;
+  auto key = [&](double t) {
+    raw.keyframes.push_back({t, Vec3(1.2 * std::sin(angle), 1.65, 1.2 * std::cos(angle)),
+                             Quat(Eigen::AngleAxisd(angle, Vec3::UnitY()))});
+  };
+  for (double t = 0.0; t < duration_s; t += 30.0) {
+    key(t);
+    key(t + 20.0);
+    angle = angle > 0.0 ? -0.6 : 0.6;
+    key(t + 30.0);
+  }
+  return raw;
+}
+void BM_CoreStandAndWalk10Min(benchmark::State& state) {
+  RunCore(state, StandAndWalk(kTenMinutes), PaperModel());
+}
+BENCHMARK(BM_CoreStandAndWalk10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // A 10-minute, 60 Hz CSV viewer circling the character, written once.
 const std::string& TenMinuteCsv() {

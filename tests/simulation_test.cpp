@@ -121,6 +121,62 @@ TEST_P(EveryPreset, EventTimesDoNotDependOnTheFrameRate) {
   }
 }
 
+// Skipping the steps in which nothing can change (BakeSettings::skip_still_steps)
+// changes no bit of any event or frame: for a viewer who stands still, and one
+// who stands, steps aside and stands again.
+TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
+  const GazeModel model = PresetModel(GetParam()).value();
+  RawTrajectory steps_aside;
+  const Vec3 here(0.0, 1.65, 1.2), there(0.5, 1.6, 1.0);
+  const Quat turned(Eigen::AngleAxisd(0.4, Vec3::UnitY()));
+  steps_aside.keyframes = {{0.0, here, Quat::Identity()},
+                           {20.0, here, Quat::Identity()},
+                           {23.0, there, turned},
+                           {60.0, there, turned}};
+  for (const RawTrajectory& raw : {StillViewer(120.0), steps_aside}) {
+    const ViewerTrajectory viewer(raw);
+    GazeTrack tracks[2];
+    for (const bool skip : {false, true}) {
+      BakeSpec spec;
+      spec.model = model;
+      spec.settings.seed = 9;
+      spec.settings.fps = 60.0;
+      spec.settings.duration_s = viewer.EndTime();
+      spec.settings.skip_still_steps = skip;
+      ASSERT_TRUE(ValidateBake(spec, viewer).ok());
+      tracks[skip] = RunBake(spec, viewer);
+    }
+    const GazeTrack& every = tracks[0];
+    const GazeTrack& skipped = tracks[1];
+    EXPECT_EQ(every.simulated_steps, std::llround(viewer.EndTime() * 1000.0));
+    // Models whose eyes hold a fixation exactly skip most steps; those with
+    // fixational motion or idle sway (natural) skip none.
+    if (std::string(GetParam()) == "natural") {
+      EXPECT_EQ(skipped.simulated_steps, every.simulated_steps);
+    } else {
+      EXPECT_LT(skipped.simulated_steps, every.simulated_steps / 2);
+    }
+    std::printf("%s: %lld of %lld steps\n", GetParam(), skipped.simulated_steps,
+                every.simulated_steps);
+    ASSERT_TRUE(SameEvents(every.events, skipped.events));
+    ASSERT_EQ(every.frames.size(), skipped.frames.size());
+    for (const auto member :
+         {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
+          &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
+          &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
+          &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
+      EXPECT_TRUE(every.frames.*member == skipped.frames.*member);
+    }
+    for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
+                              &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
+      const auto& a = every.frames.*member;
+      const auto& b = skipped.frames.*member;
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(a[i].coeffs() == b[i].coeffs()) << i;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Presets, EveryPreset,
                          ::testing::Values("paper", "natural", "simple", "face-tracking", "random"),
                          [](const ::testing::TestParamInfo<const char*>& param_info) {

@@ -49,6 +49,9 @@ class Simulator {
     return {t, head_.angles(), head_.roll(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
   }
   void Finish(double t_end);
+  long long LastStillStep(long long k, long long steps, double t_start, double dt);
+  // The viewer was found moving; it keeps moving at least until its next key.
+  double viewer_moving_until_ = -1.0;
 
   const BakeSpec& spec_;
   GazeTrack track_;
@@ -76,6 +79,32 @@ void Simulator::Finish(double t_end) {
                    [](const GazeEvent& a, const GazeEvent& b) { return a.t0 < b.t0; });
 }
 
+// The last step index after k before which nothing in the bake can change:
+// the viewer holds exactly still, the head is at rest on its goal, the torso
+// does not turn, the eyes hold a fixation exactly, and no spontaneous blink is
+// due. Such steps recompute the same state bit for bit, so skipping them
+// changes no output. Never the final step (it closes the frames).
+long long Simulator::LastStillStep(long long k, long long steps, double t_start, double dt) {
+  const double t = t_start + static_cast<double>(k) * dt;
+  // Cheapest tests first: most steps of a moving scene fail one of them.
+  if (!spec_.settings.skip_still_steps || torso_.turns()) return k;
+  double until = std::min(eyes_.StillUntil(t), lids_.NextSpontaneous());
+  if (!(until > t + dt)) return k;
+  if (t < viewer_moving_until_) return k;
+  const double viewer_until = viewer_.StillUntil(t);
+  if (!(viewer_until > t + dt)) {
+    if (viewer_until <= t) viewer_moving_until_ = viewer_.NextKeyAfter(t);
+    return k;
+  }
+  if (!head_.AtRest(dt)) return k;
+  until = std::min(until, viewer_until);
+  // The last step strictly before `until` (events at `until` are taken by
+  // the step whose time reaches it, as without skipping).
+  const double steps_to = std::ceil((until - t_start) / dt) - 1.0;
+  if (!(steps_to < static_cast<double>(steps - 1))) return steps - 1;
+  return std::max(k, static_cast<long long>(steps_to));
+}
+
 GazeTrack Simulator::Run() {
   const BakeSettings& settings = spec_.settings;
   const double t_start = settings.start_s;
@@ -99,6 +128,7 @@ GazeTrack Simulator::Run() {
   for (long long k = 1; k <= steps; ++k) {
     // Times from the step index, not accumulated, so rounding does not drift.
     const double t = k == steps ? t_end : t_start + static_cast<double>(k) * dt;
+    ++track_.simulated_steps;
     const ViewerPose viewer = viewer_.StepAt(t);
     lids_.Advance(t, events);
     torso_.Move(t - previous.t, viewer);
@@ -112,6 +142,16 @@ GazeTrack Simulator::Run() {
     const parts::StepSample current = Sample(t);
     frames_.Emit(previous, current, k == steps);
     previous = current;
+    // Steps in which nothing can change are skipped: the frames they hold
+    // are the state as it is, and the step after is taken as ever.
+    const long long still_through = LastStillStep(k, steps, t_start, dt);
+    if (still_through > k) {
+      parts::StepSample held = previous;
+      held.t = t_start + static_cast<double>(still_through) * dt;
+      frames_.Emit(previous, held, false);
+      previous = held;
+      k = still_through;
+    }
   }
   Finish(t_end);
   return std::move(track_);

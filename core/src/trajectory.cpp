@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gazebake {
 namespace {
@@ -61,11 +62,19 @@ ViewerTrajectory::ViewerTrajectory(const RawTrajectory& raw) : keyframes_(raw.ke
   }
 }
 
+namespace {
+bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
+  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
+}
+}  // namespace
+
 ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t) const {
   const ViewerKeyframe& a = keyframes_[segment];
   if (segment + 1 >= keyframes_.size() || t <= a.t) return {a.position, a.rotation};
   const ViewerKeyframe& b = keyframes_[segment + 1];
   if (t >= b.t) return {b.position, b.rotation};
+  // A held pose is exactly the key's (slerp of equal keys may differ in the last bit).
+  if (SamePose(a, b)) return {a.position, a.rotation};
   const double u = (t - a.t) / (b.t - a.t);
   return {a.position + u * (b.position - a.position), a.rotation.slerp(u, b.rotation)};
 }
@@ -76,6 +85,27 @@ ViewerPose ViewerTrajectory::Sample(double t) const {
                                 [](double value, const ViewerKeyframe& k) { return value < k.t; });
   const size_t segment = after == keyframes_.begin() ? 0 : (after - keyframes_.begin()) - 1;
   return Interpolate(segment, t);
+}
+
+double ViewerTrajectory::StillUntil(double t) const {
+  if (t >= keyframes_.back().t) return std::numeric_limits<double>::infinity();
+  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
+                                [](double value, const ViewerKeyframe& k) { return value < k.t; });
+  if (after == keyframes_.begin()) return t;  // before the first key: held, but rare; no skip
+  size_t segment = size_t(after - keyframes_.begin()) - 1;
+  if (!SamePose(keyframes_[segment], keyframes_[segment + 1])) return t;
+  while (segment + 1 < keyframes_.size() &&
+         SamePose(keyframes_[segment], keyframes_[segment + 1])) {
+    ++segment;
+  }
+  return segment + 1 >= keyframes_.size() ? std::numeric_limits<double>::infinity()
+                                          : keyframes_[segment].t;
+}
+
+double ViewerTrajectory::NextKeyAfter(double t) const {
+  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
+                                [](double value, const ViewerKeyframe& k) { return value < k.t; });
+  return after == keyframes_.end() ? std::numeric_limits<double>::infinity() : after->t;
 }
 
 ViewerPose TrajectoryCursor::Sample(double t) {

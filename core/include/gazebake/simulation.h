@@ -23,6 +23,10 @@ struct BakeSettings {
   double duration_s = 0.0;  // the bake covers [start_s, start_s + duration_s]
   double fps = 30.0;
   double simulation_rate_hz = 1000.0;
+  // Skip the internal steps in which nothing can change (the viewer, head and
+  // eyes exactly still, no blink due): the output is the same bit for bit;
+  // false takes every step (for tests and benchmarks of exactly that).
+  bool skip_still_steps = true;
 };
 
 // The character's body in motion: the world pose over time of the node its

@@ -62,6 +62,9 @@ struct TrackFrames {
 struct GazeTrack {
   std::vector<GazeEvent> events;  // ordered by t0
   TrackFrames frames;
+  // Internal steps the simulation took (steps in which nothing could change
+  // are skipped; BakeSettings::skip_still_steps). Not written to files.
+  long long simulated_steps = 0;
 };
 
 }  // namespace gazebake

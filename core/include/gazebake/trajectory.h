@@ -44,6 +44,13 @@ class ViewerTrajectory {
 
   // Pose at time t, clamped to the keyframe range. O(log n).
   ViewerPose Sample(double t) const;
+  // The end of the stretch from t over which the pose is exactly the same
+  // (keyframes equal in position and rotation, or past the last): t when it
+  // moves at t, infinity when it never moves again.
+  double StillUntil(double t) const;
+  // The next keyframe time after t (infinity past the last): a pose that
+  // moves at t moves until then.
+  double NextKeyAfter(double t) const;
 
  private:
   ViewerPose Interpolate(size_t segment, double t) const;

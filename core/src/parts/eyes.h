@@ -109,6 +109,12 @@ class Eyes {
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
   const FixationTarget& target() const { return target_; }
+  // When the eyes next change while the viewer and the head hold still: the
+  // end of a fixation held exactly on its target (no pursuit, no fixational
+  // motion); `now` when they move by the step (a saccade under way).
+  double StillUntil(double now) const {
+    return phase_ == Phase::kFixation && !pursuit_ && fixational_.Holds() ? fixation_end_ : now;
+  }
   // The point the eyes converge on, for the head at `head`.
   Vec3 GazePoint(const HeadPose& head) const { return head.cyclopean + direction_ * distance_; }
 

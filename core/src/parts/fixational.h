@@ -45,6 +45,7 @@ class FixationalMotionPart {
   void StartFixation(double t) {
     if (microsaccades_) microsaccades_->StartFixation(t);
   }
+  bool Holds() const { return !microsaccades_.has_value(); }
   // Empty when the eyes hold the target exactly.
   std::optional<Eigen::Vector2d> OffsetAt(double t) {
     if (!microsaccades_) return std::nullopt;

@@ -176,6 +176,18 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
   }
 }
 
+bool Head::AtRest(double dt) const {
+  // Tracking the face is resting too while the viewer holds still: the goal it
+  // follows holds still with them.
+  if (shift_active_ || planned_ || !yaw_sway_.empty() || !pitch_sway_.empty() ||
+      !roll_sway_.empty() || torso_yaw_limit_ != 0.0) {
+    return false;
+  }
+  const HeadState next = StepHead(state_, goal_, graded_ ? shift_model_ : model_, dt);
+  return next.angles.yaw == state_.angles.yaw && next.angles.pitch == state_.angles.pitch &&
+         next.velocity.yaw == state_.velocity.yaw && next.velocity.pitch == state_.velocity.pitch;
+}
+
 void Head::Finish(double t_end, std::vector<GazeEvent>& events) const {
   if (!shift_active_) return;
   GazeEvent event;

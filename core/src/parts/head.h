@@ -46,6 +46,11 @@ class Head {
   double roll() const { return roll_; }
   double torso_yaw() const { return torso_yaw_; }
   const HeadPose& pose() const { return pose_; }
+  // Exactly still and staying so while the viewer and the eyes' target hold
+  // still: no shift under way or planned, no idle sway, no torso turning it,
+  // and a step of `dt` leaves its state as it is
+  // to the bit (settled on its goal, or as close as doubles get).
+  bool AtRest(double dt) const;
 
  private:
   const Geometry& geometry_;

@@ -2,6 +2,7 @@
 // The lids: spontaneous blinks on their own clock, blinks other parts ask for
 // (a gaze shift's), the refractory time between them, each blink's shape
 // (fixed, or variable in length and completeness), and the closure at any time.
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -23,6 +24,11 @@ class Lids {
   // A gaze shift of `shift_deg` starts at t: a blink, always for fixed
   // blinks, with the variation's probability for variable ones.
   void GazeShift(double t, double shift_deg, std::vector<GazeEvent>& events);
+  // When the next spontaneous blink starts (infinity without them); a blink
+  // under way changes nothing but the closure, which is a function of time.
+  double NextSpontaneous() const {
+    return model_.spontaneous ? next_spontaneous_ : std::numeric_limits<double>::infinity();
+  }
   // Closure (0 open, 1 closed) at t; t only increases between calls.
   double ClosureAt(double t);
 

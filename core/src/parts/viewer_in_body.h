@@ -1,6 +1,7 @@
 #pragma once
 // The viewer as the character's (possibly moving) body sees it: the model
 // runs in the body's rest frame (simulation.h, BodyMotion).
+#include <algorithm>
 #include <optional>
 
 #include "gazebake/simulation.h"
@@ -21,6 +22,16 @@ class ViewerInBody {
   ViewerPose At(double t) const;
   // For the steps, whose times only increase: by cursors.
   ViewerPose StepAt(double t);
+  // Until when the viewer, as the body sees it, holds exactly still from t.
+  double StillUntil(double t) const {
+    const double viewer = viewer_.StillUntil(t);
+    return motion_ ? std::min(viewer, motion_->StillUntil(t)) : viewer;
+  }
+  // No key of the viewer or the body's motion before this time after t.
+  double NextKeyAfter(double t) const {
+    const double viewer = viewer_.NextKeyAfter(t);
+    return motion_ ? std::min(viewer, motion_->NextKeyAfter(t)) : viewer;
+  }
 
  private:
   const ViewerTrajectory& viewer_;
