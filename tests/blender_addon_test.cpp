@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gazebake_io/gltf_character.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -155,6 +157,43 @@ TEST_P(BlenderAddon, InstallsFromTheZipsAndBakes) {
     EXPECT_EQ(blender.exit_code, 0) << kind << ": " << blender.out;
     EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << kind << ": " << blender.out;
   }
+}
+
+// Blender's own glTF importer brings a key-reduced bake in as it is (LINEAR
+// keys, as many as the file has) and plays it as it plays the same bake with
+// every frame keyed: world rotations within 0.05 degrees and the blink within
+// 0.005, sampled ten times a frame (tests/blender/check_gltf_reduced.py;
+// Blender blends quaternion keys by components, not slerp: the error holds).
+TEST_P(BlenderAddon, ImportsAReducedGlbAndPlaysItAsEveryKey) {
+  const TempDir dir;
+  const std::string demo = SourcePath("examples/character/demo_head.glb");
+  for (const char* keys : {"all", "reduced"}) {
+    const testing::CliResult baked =
+        testing::RunCli({"bake", "--character", demo, "--viewer",
+                         SourcePath("examples/walkaround.json"), "--duration", "20", "--fps", "24",
+                         "--keys", keys, "--out", dir.Path(std::string(keys) + ".glb")});
+    ASSERT_EQ(baked.exit_code, 0) << baked.err;
+  }
+  const io::GltfCharacter reduced = testing::LoadCharacter(dir.Path("reduced.glb"));
+  nlohmann::json expect = {{"nodes", {"LeftEye", "RightEye", "Head", "Neck"}},
+                           {"shape_key", "Blink"},
+                           {"duration_s", 20},
+                           {"max_error_deg", 0.05},
+                           {"max_weight_error", 0.005}};
+  const auto& animation = reduced.json["animations"].back();
+  for (const auto& channel : animation["channels"]) {
+    if (channel["target"]["path"] != "rotation") continue;
+    const auto& sampler = animation["samplers"][channel["sampler"].get<size_t>()];
+    expect["keys"][reduced.nodes[channel["target"]["node"].get<size_t>()].name] =
+        reduced.json["accessors"][sampler["input"].get<size_t>()]["count"];
+  }
+  dir.Write("expect.json", expect.dump());
+  const auto blender =
+      Run("blender -b --factory-startup --python '" +
+          SourcePath("tests/blender/check_gltf_reduced.py") + "' -- '" + dir.Path("all.glb") +
+          "' '" + dir.Path("reduced.glb") + "' '" + dir.Path("expect.json") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }
 
 INSTANTIATE_TEST_SUITE_P(Blenders, BlenderAddon, ::testing::ValuesIn(Blenders()),

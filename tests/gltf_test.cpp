@@ -434,40 +434,6 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
   EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
 }
 
-// Blender's importer brings reduced keys in as they are (LINEAR keys, the
-// file's count) and plays them as it plays the dense bake: within the stated
-// error, sampled ten times a frame (Blender blends quaternion keys by
-// components, not slerp; the error holds for both).
-TEST(GltfBake, BlenderPlaysTheReducedKeysAsItPlaysEveryKey) {
-  const TempDir dir;
-  for (const char* keys : {"all", "reduced"}) {
-    const auto result =
-        RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--duration", "20", "--fps", "24",
-                "--keys", keys, "--out", dir.Path(std::string(keys) + ".glb")});
-    ASSERT_EQ(result.exit_code, 0) << result.err;
-  }
-  const GltfCharacter reduced = testing::LoadCharacter(dir.Path("reduced.glb"));
-  nlohmann::json expect = {{"nodes", {"LeftEye", "RightEye", "Head", "Neck"}},
-                           {"shape_key", "Blink"},
-                           {"duration_s", 20},
-                           {"max_error_deg", 0.05},
-                           {"max_weight_error", 0.005}};
-  const ordered_json& animation = reduced.json["animations"].back();
-  for (const auto& channel : animation["channels"]) {
-    if (channel["target"]["path"] != "rotation") continue;
-    const std::string name = reduced.nodes[channel["target"]["node"].get<size_t>()].name;
-    const auto& sampler = animation["samplers"][channel["sampler"].get<size_t>()];
-    expect["keys"][name] = reduced.json["accessors"][sampler["input"].get<size_t>()]["count"];
-  }
-  dir.Write("expect.json", expect.dump());
-  const auto blender = testing::RunShell(
-      "blender -b --factory-startup --python '" +
-      SourcePath("tests/blender/check_gltf_reduced.py") + "' -- '" + dir.Path("all.glb") + "' '" +
-      dir.Path("reduced.glb") + "' '" + dir.Path("expect.json") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
-}
-
 struct BadCharacterRun {
   std::string name;
   std::vector<std::string> args;  // {dir} is the test folder

@@ -28,24 +28,36 @@ def fail(message):
     sys.exit(1)
 
 
-def action_of(datablock):
+def activate_action(datablock):
+    """The datablock's action, made active if the importer left it on an NLA
+    strip (so it plays alone); None without one."""
     anim = datablock.animation_data
     if anim is None:
         return None
-    if anim.action is not None:
-        return anim.action
-    strips = [s for t in anim.nla_tracks for s in t.strips]
-    return strips[0].action if strips else None
+    if anim.action is None:
+        strips = [s for t in anim.nla_tracks for s in t.strips]
+        if not strips:
+            return None
+        anim.action = strips[0].action
+        # Blender 4.4+: one action holds a slot per object.
+        if hasattr(strips[0], "action_slot") and strips[0].action_slot is not None:
+            anim.action_slot = strips[0].action_slot
+        for track in anim.nla_tracks:
+            track.mute = True
+    return anim.action
 
 
-def curves_of(action, path):
-    # Blender 4.4+ keeps F-curves in layered actions' channelbags.
+def curves_of(datablock, path):
+    action = datablock.animation_data.action
+    # Blender 4.4+ keeps F-curves in layered actions' channelbags, one per slot.
     if hasattr(action, "layers") and len(action.layers) > 0:
+        slot = datablock.animation_data.action_slot
         found = []
         for layer in action.layers:
             for strip in layer.strips:
                 for bag in strip.channelbags:
-                    found += [c for c in bag.fcurves if c.data_path == path]
+                    if slot is None or bag.slot == slot:
+                        found += [c for c in bag.fcurves if c.data_path == path]
         return found
     return [c for c in action.fcurves if c.data_path == path]
 
@@ -59,15 +71,13 @@ def play(path, expect, times):
     fps = scene.render.fps / scene.render.fps_base
     keys = {}
     for name in expect["nodes"]:
-        action = action_of(bpy.data.objects[name])
-        if action is None:
+        obj = bpy.data.objects[name]
+        if activate_action(obj) is None:
             fail("%s: no action on %s" % (path, name))
-        curves = curves_of(action, "rotation_quaternion")
+        curves = curves_of(obj, "rotation_quaternion")
+        if len(curves) != 4:
+            fail("%s: %s has %d rotation curves" % (path, name, len(curves)))
         keys[name] = len(curves[0].keyframe_points)
-        # NLA-held actions play only when active: make each object's action active.
-        data = bpy.data.objects[name].animation_data
-        if data.action is None:
-            data.action = action
         for curve in curves:
             for point in curve.keyframe_points:
                 if point.interpolation != "LINEAR":
@@ -76,8 +86,7 @@ def play(path, expect, times):
     for mesh in bpy.data.meshes:
         if mesh.shape_keys is not None and expect["shape_key"] in mesh.shape_keys.key_blocks:
             shape = mesh.shape_keys
-            if shape.animation_data.action is None:
-                shape.animation_data.action = action_of(shape)
+            activate_action(shape)
     rotations = {name: [] for name in expect["nodes"]}
     weights = []
     for t in times:
