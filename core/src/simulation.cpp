@@ -50,6 +50,9 @@ class Simulator {
   }
   void Finish(double t_end);
   long long LastStillStep(long long k, long long steps, double t_start, double dt);
+  // Emits the frames of the skipped steps through step `last`; the sample at `last`.
+  parts::StepSample SkipStillSteps(const parts::StepSample& previous, long long last,
+                                   double t_start, double dt, const ViewerPose& viewer);
   // The viewer was found moving; it keeps moving at least until its next key.
   double viewer_moving_until_ = -1.0;
 
@@ -105,6 +108,35 @@ long long Simulator::LastStillStep(long long k, long long steps, double t_start,
   return std::max(k, static_cast<long long>(steps_to));
 }
 
+parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous, long long last,
+                                            double t_start, double dt, const ViewerPose& viewer) {
+  auto at = [&](long long j) { return t_start + static_cast<double>(j) * dt; };
+  if (!eyes_.InSaccade()) {
+    // A held fixation: every skipped step's sample is this one.
+    parts::StepSample held = previous;
+    held.t = at(last);
+    frames_.EmitHeld(held);
+    return held;
+  }
+  // A saccade: each frame due is interpolated between the two steps around
+  // it, computed as those steps compute them (the head and the viewer hold).
+  auto sample = [&](long long j) {
+    parts::StepSample s = previous;
+    s.t = at(j);
+    s.gaze_point = eyes_.SaccadeGazePoint(s.t, viewer, head_.pose());
+    return s;
+  };
+  for (double frame_t = frames_.NextFrameTime(); frame_t <= at(last);
+       frame_t = frames_.NextFrameTime()) {
+    // The step that emits it: the first whose time reaches it.
+    long long j = static_cast<long long>(std::ceil((frame_t - t_start) / dt));
+    while (j > 0 && at(j - 1) >= frame_t) --j;
+    while (at(j) < frame_t) ++j;
+    frames_.Emit(sample(j - 1), sample(j), false);
+  }
+  return sample(last);
+}
+
 GazeTrack Simulator::Run() {
   const BakeSettings& settings = spec_.settings;
   const double t_start = settings.start_s;
@@ -136,20 +168,18 @@ GazeTrack Simulator::Run() {
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
     head_.Move(t, t - previous.t, events);
-    if (const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events)) {
-      head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
-    }
+    const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events);
+    if (saccade) head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
     const parts::StepSample current = Sample(t);
     frames_.Emit(previous, current, k == steps);
     previous = current;
     // Steps in which nothing can change are skipped: the frames they hold
     // are the state as it is, and the step after is taken as ever.
-    const long long still_through = LastStillStep(k, steps, t_start, dt);
+    // (Not on a step that started a saccade: the next step's head trigger
+    // is the first to see its target.)
+    const long long still_through = saccade ? k : LastStillStep(k, steps, t_start, dt);
     if (still_through > k) {
-      parts::StepSample held = previous;
-      held.t = t_start + static_cast<double>(still_through) * dt;
-      frames_.Emit(previous, held, false);
-      previous = held;
+      previous = SkipStillSteps(previous, still_through, t_start, dt, viewer);
       k = still_through;
     }
   }

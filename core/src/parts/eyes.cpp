@@ -191,8 +191,6 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     }
     return started;
   }
-  const double left = saccade_.Left(t_end - saccade_start_);
-  const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
   // With pursuit the saccade's target moves with the target's smooth motion,
   // not with a jump during it (a later catch-up saccade takes that).
   Vec3 aim = goal.direction;
@@ -202,11 +200,18 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     pursuit_time_ = t_end;
     aim = saccade_target_;
   }
-  // Limited to the eye range: the head may have turned under the eyes.
-  direction_ =
-      head.world * ClampToCone(head.world.conjugate() * (offset * aim), geometry_.eye_range());
-  distance_ = goal.distance + saccade_distance_offset_ * left;
+  SaccadeGaze(t_end, goal, aim, head, direction_, distance_);
   return started;
+}
+
+void Eyes::SaccadeGaze(double t, const AimGoal& goal, const Vec3& aim, const HeadPose& head,
+                       Vec3& direction, double& distance) const {
+  const double left = saccade_.Left(t - saccade_start_);
+  const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
+  // Limited to the eye range: the head may have turned under the eyes.
+  direction =
+      head.world * ClampToCone(head.world.conjugate() * (offset * aim), geometry_.eye_range());
+  distance = goal.distance + saccade_distance_offset_ * left;
 }
 
 void Eyes::Finish(double t_end, std::vector<GazeEvent>& events) const {

@@ -109,17 +109,34 @@ class Eyes {
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
   const FixationTarget& target() const { return target_; }
-  // When the eyes next change while the viewer and the head hold still: the
-  // end of a fixation held exactly on its target (no pursuit, no fixational
-  // motion); `now` when they move by the step (a saccade under way).
+  // While the viewer and the head hold still, and without pursuit or
+  // fixational motion, the eyes' state changes only at the end of the
+  // fixation or saccade under way: until then a fixation holds, and a
+  // saccade's gaze is a function of time alone (SaccadeGazePoint). `now` when
+  // the steps themselves move them.
   double StillUntil(double now) const {
-    return phase_ == Phase::kFixation && !pursuit_ && fixational_.Holds() ? fixation_end_ : now;
+    if (pursuit_ || !fixational_.Holds()) return now;
+    return phase_ == Phase::kFixation ? fixation_end_ : saccade_end_;
+  }
+  bool InSaccade() const { return phase_ == Phase::kSaccade; }
+  // The gaze point a step at t computes during the saccade under way (no
+  // pursuit), with the viewer at `viewer` and the head at `head`.
+  Vec3 SaccadeGazePoint(double t, const ViewerPose& viewer, const HeadPose& head) const {
+    Vec3 direction;
+    double distance = 0.0;
+    const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
+    SaccadeGaze(t, goal, goal.direction, head, direction, distance);
+    return head.cyclopean + direction * distance;
   }
   // The point the eyes converge on, for the head at `head`.
   Vec3 GazePoint(const HeadPose& head) const { return head.cyclopean + direction_ * distance_; }
 
  private:
   void StartSaccade(double t, const HeadPose& head);
+  // The saccade's gaze at t toward `aim` (the target's direction, or with
+  // pursuit where the saccade's target has moved), within the eye range.
+  void SaccadeGaze(double t, const AimGoal& goal, const Vec3& aim, const HeadPose& head,
+                   Vec3& direction, double& distance) const;
   // `from` turned with the target's smooth motion since the last step (by
   // `gain` of it); a jump (faster than the pursuit's top speed) is not followed.
   Vec3 FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain) const;

@@ -31,8 +31,42 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   if (roll_channel_) frames.head_roll_deg.reserve(capacity);
 }
 
+void FrameSampler::RepeatFrame(double t) {
+  TrackFrames& frames = frames_;
+  frames.t.push_back(t);
+  frames.blink.push_back(lids_.ClosureAt(t));
+  for (auto* v : {&frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
+                  &frames.head_pitch_deg, &frames.gaze_face_x, &frames.gaze_face_y}) {
+    v->push_back(v->back());
+  }
+  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {
+    v->push_back(v->back());
+  }
+  if (roll_channel_) frames.head_roll_deg.push_back(frames.head_roll_deg.back());
+  if (torso_channel_) {
+    frames.torso_yaw_deg.push_back(frames.torso_yaw_deg.back());
+    frames.torso_rotation.push_back(frames.torso_rotation.back());
+  }
+  if (lid_follow_) frames.lid_pitch_deg.push_back(frames.lid_pitch_deg.back());
+}
+
+void FrameSampler::EmitHeld(const StepSample& held) {
+  const FrameInputs inputs{held.head, held.head_roll, held.torso_yaw, held.gaze_point};
+  while (next_frame_ < frame_count_) {
+    const double t = settings_.start_s + static_cast<double>(next_frame_) / settings_.fps;
+    if (t > held.t) return;
+    if (inputs == last_inputs_ && !frames_.t.empty()) {
+      RepeatFrame(t);
+    } else {
+      EmitFrame(t, held.head, held.head_roll, held.torso_yaw, held.gaze_point);
+    }
+    ++next_frame_;
+  }
+}
+
 void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_yaw,
                              const Vec3& gaze_point) {
+  last_inputs_ = {head, roll, torso_yaw, gaze_point};
   const HeadPose pose = geometry_.PoseFor(head, torso_yaw, roll);
   const Quat to_head = pose.world.conjugate();
   auto eye_direction = [&](const Vec3& eye) {

@@ -1,6 +1,7 @@
 #pragma once
 // Output frames at the bake's frame rate, interpolated between the internal
 // steps: the schedule of events is in seconds and never depends on the frame rate.
+#include <limits>
 #include <optional>
 
 #include "gazebake/simulation.h"
@@ -28,9 +29,32 @@ class FrameSampler {
 
   // Every frame due between two steps (all that remain after the final one).
   void Emit(const StepSample& a, const StepSample& b, bool final_step);
+  // Every frame due through `held.t`, for steps that all hold `held` with the
+  // viewer still: a frame from the same inputs as the last one repeats it
+  // (only its time and the lids' closure are new).
+  void EmitHeld(const StepSample& held);
+  // The time of the next frame to emit (infinity when all are out).
+  double NextFrameTime() const {
+    return next_frame_ < frame_count_
+               ? settings_.start_s + static_cast<double>(next_frame_) / settings_.fps
+               : std::numeric_limits<double>::infinity();
+  }
 
  private:
   void EmitFrame(double t, YawPitch head, double roll, double torso_yaw, const Vec3& gaze_point);
+  // The last frame again at t, with the closure at t.
+  void RepeatFrame(double t);
+  struct FrameInputs {
+    YawPitch head;
+    double roll = 0.0;
+    double torso_yaw = 0.0;
+    Vec3 gaze_point = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    bool operator==(const FrameInputs& o) const {
+      return head.yaw == o.head.yaw && head.pitch == o.head.pitch && roll == o.roll &&
+             torso_yaw == o.torso_yaw && gaze_point == o.gaze_point;
+    }
+  };
+  FrameInputs last_inputs_;
 
   const Geometry& geometry_;
   const BakeSettings& settings_;
