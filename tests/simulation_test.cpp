@@ -122,8 +122,9 @@ TEST_P(EveryPreset, EventTimesDoNotDependOnTheFrameRate) {
 }
 
 // Skipping the steps in which nothing can change (BakeSettings::skip_still_steps)
-// changes no bit of any event or frame: for a viewer who stands still, and one
-// who stands, steps aside and stands again.
+// changes no bit of any event or frame: for a viewer who stands still, one who
+// stands, steps aside and stands again, and the walkaround (always moving,
+// walking behind the character: head shifts).
 TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
   const GazeModel model = PresetModel(GetParam()).value();
   RawTrajectory steps_aside;
@@ -133,8 +134,11 @@ TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
                            {20.0, here, Quat::Identity()},
                            {23.0, there, turned},
                            {60.0, there, turned}};
-  for (const RawTrajectory& raw : {StillViewer(120.0), steps_aside}) {
-    const ViewerTrajectory viewer(raw);
+  const RawTrajectory still = StillViewer(120.0);
+  const RawTrajectory walkaround = Walkaround();
+  for (const RawTrajectory* raw :
+       std::initializer_list<const RawTrajectory*>{&still, &steps_aside, &walkaround}) {
+    const ViewerTrajectory viewer(*raw);
     GazeTrack tracks[2];
     for (const bool skip : {false, true}) {
       BakeSpec spec;
@@ -149,10 +153,14 @@ TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
     const GazeTrack& every = tracks[0];
     const GazeTrack& skipped = tracks[1];
     EXPECT_EQ(every.simulated_steps, std::llround(viewer.EndTime() * 1000.0));
-    // Models whose eyes hold a fixation exactly skip most steps (natural's
-    // fixational motion and idle sway move on every step).
+    EXPECT_EQ(every.events.size(), skipped.events.size());
+    // Models whose eyes hold a fixation exactly skip most steps while the
+    // head rests, fewer while the viewer walks round and the head turns
+    // (natural's fixational motion and idle sway move on every step).
     if (std::string(GetParam()) == "natural") {
       EXPECT_LE(skipped.simulated_steps, every.simulated_steps);
+    } else if (raw == &walkaround) {
+      EXPECT_LT(skipped.simulated_steps, every.simulated_steps * 9 / 10);
     } else {
       EXPECT_LT(skipped.simulated_steps, every.simulated_steps / 2);
     }

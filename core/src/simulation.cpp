@@ -53,8 +53,9 @@ class Simulator {
   // Emits the frames of the skipped steps through step `last`; the sample at `last`.
   parts::StepSample SkipStillSteps(const parts::StepSample& previous, long long last,
                                    double t_start, double dt, const ViewerPose& viewer);
-  // The viewer was found moving; it keeps moving at least until its next key.
-  double viewer_moving_until_ = -1.0;
+  // With the head at rest and the viewer moving: until when the eyes' target
+  // surely stays inside the eye range (so no head shift can start).
+  double TargetInRangeUntil(double t, const ViewerPose& viewer) const;
 
   const BakeSpec& spec_;
   GazeTrack track_;
@@ -93,14 +94,16 @@ long long Simulator::LastStillStep(long long k, long long steps, double t_start,
   if (!spec_.settings.skip_still_steps || torso_.turns()) return k;
   double until = std::min(eyes_.StillUntil(t), lids_.NextSpontaneous());
   if (!(until > t + dt)) return k;
-  if (t < viewer_moving_until_) return k;
-  const double viewer_until = viewer_.StillUntil(t);
-  if (!(viewer_until > t + dt)) {
-    if (viewer_until <= t) viewer_moving_until_ = viewer_.NextKeyAfter(t);
-    return k;
-  }
   if (!head_.AtRest(dt)) return k;
-  until = std::min(until, viewer_until);
+  const double viewer_until = viewer_.StillUntil(t);
+  if (viewer_until > t + dt) {
+    until = std::min(until, viewer_until);
+  } else {
+    // A moving viewer: the head's trigger is the only thing that could
+    // change, and not while the target stays inside the eye range.
+    until = std::min(until, TargetInRangeUntil(t, viewer_.At(t)));
+    if (!(until > t + dt)) return k;
+  }
   // The last step strictly before `until` (events at `until` are taken by
   // the step whose time reaches it, as without skipping).
   const double steps_to = std::ceil((until - t_start) / dt) - 1.0;
@@ -108,22 +111,46 @@ long long Simulator::LastStillStep(long long k, long long steps, double t_start,
   return std::max(k, static_cast<long long>(steps_to));
 }
 
+double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
+  const FixationTarget& target = eyes_.target();
+  if (viewer_.body_moves() || !target.is_region || head_.tracks_face()) return t;
+  const parts::HeadPose& head = head_.pose();
+  const Vec3 to_target = geometry_.TargetPoint(target, viewer, head) - head.cyclopean;
+  const double distance = to_target.norm();
+  const Vec3 in_head = head.world.conjugate() * (to_target / distance);
+  const double margin =
+      geometry_.eye_range().half_angle - std::atan2(in_head.head<2>().norm(), in_head.z());
+  if (!(margin > 0.0)) return t;
+  // The target point moves at most `speed`; seen from the eyes, its direction
+  // turns by at most speed * h / (distance - speed * h) in h seconds.
+  const double lever = (spec_.layout.tracked_to_origin + spec_.layout.Offset(target.region)).norm();
+  constexpr double kHorizonS = 0.5;  // how far ahead one bound looks
+  const double speed = viewer_.trajectory().MaxPointSpeed(t, t + kHorizonS, lever);
+  if (!(speed > 0.0)) return t + kHorizonS;
+  // Nine tenths of the time the bound allows: rounding never decides.
+  const double allowed = 0.9 * margin * distance / (speed * (1.0 + margin));
+  return t + std::min(kHorizonS, allowed);
+}
+
 parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous, long long last,
                                             double t_start, double dt, const ViewerPose& viewer) {
   auto at = [&](long long j) { return t_start + static_cast<double>(j) * dt; };
-  if (!eyes_.InSaccade()) {
+  const bool viewer_still = viewer_.StillUntil(previous.t) >= at(last);
+  if (!eyes_.InSaccade() && viewer_still) {
+    // (The eyes' state is as the last skipped step would leave it.)
     // A held fixation: every skipped step's sample is this one.
     parts::StepSample held = previous;
     held.t = at(last);
     frames_.EmitHeld(held);
     return held;
   }
-  // A saccade: each frame due is interpolated between the two steps around
-  // it, computed as those steps compute them (the head and the viewer hold).
+  // A saccade, or a moving viewer: each frame due is interpolated between
+  // the two steps around it, computed as those steps compute them (the head
+  // holds; the viewer is where it is at each step).
   auto sample = [&](long long j) {
     parts::StepSample s = previous;
     s.t = at(j);
-    s.gaze_point = eyes_.SaccadeGazePoint(s.t, viewer, head_.pose());
+    s.gaze_point = eyes_.GazePointAt(s.t, viewer_still ? viewer : viewer_.At(s.t), head_.pose());
     return s;
   };
   for (double frame_t = frames_.NextFrameTime(); frame_t <= at(last);
@@ -134,6 +161,8 @@ parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous, l
     while (at(j) < frame_t) ++j;
     frames_.Emit(sample(j - 1), sample(j), false);
   }
+  const ViewerPose last_viewer = viewer_still ? viewer : viewer_.At(at(last));
+  eyes_.SkippedTo(at(last), last_viewer, head_.pose());
   return sample(last);
 }
 

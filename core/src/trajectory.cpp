@@ -102,10 +102,20 @@ double ViewerTrajectory::StillUntil(double t) const {
                                           : keyframes_[segment].t;
 }
 
-double ViewerTrajectory::NextKeyAfter(double t) const {
-  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), t,
+double ViewerTrajectory::MaxPointSpeed(double t0, double t1, double lever_m) const {
+  auto after = std::upper_bound(keyframes_.begin(), keyframes_.end(), t0,
                                 [](double value, const ViewerKeyframe& k) { return value < k.t; });
-  return after == keyframes_.end() ? std::numeric_limits<double>::infinity() : after->t;
+  size_t segment = after == keyframes_.begin() ? 0 : size_t(after - keyframes_.begin()) - 1;
+  double fastest = 0.0;
+  for (; segment + 1 < keyframes_.size() && keyframes_[segment].t < t1; ++segment) {
+    const ViewerKeyframe& a = keyframes_[segment];
+    const ViewerKeyframe& b = keyframes_[segment + 1];
+    const double span = b.t - a.t;
+    const Quat turn = a.rotation.conjugate() * b.rotation;
+    const double angle = 2.0 * std::atan2(turn.vec().norm(), std::fabs(turn.w()));
+    fastest = std::max(fastest, ((b.position - a.position).norm() + angle * lever_m) / span);
+  }
+  return fastest;
 }
 
 ViewerPose TrajectoryCursor::Sample(double t) {

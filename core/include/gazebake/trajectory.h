@@ -48,9 +48,10 @@ class ViewerTrajectory {
   // (keyframes equal in position and rotation, or past the last): t when it
   // moves at t, infinity when it never moves again.
   double StillUntil(double t) const;
-  // The next keyframe time after t (infinity past the last): a pose that
-  // moves at t moves until then.
-  double NextKeyAfter(double t) const;
+  // A bound on the speed (m/s) over [t0, t1] of a point held `lever_m` from
+  // the viewer's tracked pose: each segment's speed plus its turn rate times
+  // the lever, the largest over the segments that overlap.
+  double MaxPointSpeed(double t0, double t1, double lever_m) const;
 
  private:
   ViewerPose Interpolate(size_t segment, double t) const;

@@ -119,14 +119,29 @@ class Eyes {
     return phase_ == Phase::kFixation ? fixation_end_ : saccade_end_;
   }
   bool InSaccade() const { return phase_ == Phase::kSaccade; }
-  // The gaze point a step at t computes during the saccade under way (no
-  // pursuit), with the viewer at `viewer` and the head at `head`.
-  Vec3 SaccadeGazePoint(double t, const ViewerPose& viewer, const HeadPose& head) const {
+  // The gaze point a step at t computes while StillUntil holds (a held
+  // fixation on the target, or the saccade under way), for the viewer and
+  // head then.
+  Vec3 GazePointAt(double t, const ViewerPose& viewer, const HeadPose& head) const {
     Vec3 direction;
     double distance = 0.0;
-    const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
-    SaccadeGaze(t, goal, goal.direction, head, direction, distance);
+    GazeAt(t, viewer, head, direction, distance);
     return head.cyclopean + direction * distance;
+  }
+  // After skipped steps: the gaze the last of them computed (a saccade starts
+  // from it).
+  void SkippedTo(double t, const ViewerPose& viewer, const HeadPose& head) {
+    GazeAt(t, viewer, head, direction_, distance_);
+  }
+  void GazeAt(double t, const ViewerPose& viewer, const HeadPose& head, Vec3& direction,
+              double& distance) const {
+    const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
+    if (phase_ == Phase::kSaccade) {
+      SaccadeGaze(t, goal, goal.direction, head, direction, distance);
+    } else {
+      direction = goal.direction;
+      distance = goal.distance;
+    }
   }
   // The point the eyes converge on, for the head at `head`.
   Vec3 GazePoint(const HeadPose& head) const { return head.cyclopean + direction_ * distance_; }

@@ -51,6 +51,7 @@ class Head {
   // and a step of `dt` leaves its state as it is
   // to the bit (settled on its goal, or as close as doubles get).
   bool AtRest(double dt) const;
+  bool tracks_face() const { return tracking_; }
 
  private:
   const Geometry& geometry_;

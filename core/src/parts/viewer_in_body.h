@@ -27,11 +27,10 @@ class ViewerInBody {
     const double viewer = viewer_.StillUntil(t);
     return motion_ ? std::min(viewer, motion_->StillUntil(t)) : viewer;
   }
-  // No key of the viewer or the body's motion before this time after t.
-  double NextKeyAfter(double t) const {
-    const double viewer = viewer_.NextKeyAfter(t);
-    return motion_ ? std::min(viewer, motion_->NextKeyAfter(t)) : viewer;
-  }
+  // With a moving body the viewer's motion as the body sees it has no simple
+  // bound (MaxPointSpeed is the viewer's own).
+  bool body_moves() const { return motion_.has_value(); }
+  const ViewerTrajectory& trajectory() const { return viewer_; }
 
  private:
   const ViewerTrajectory& viewer_;
