@@ -59,6 +59,29 @@ TEST(Trajectory, CursorAgreesWithRandomAccess) {
   }
 }
 
+TEST(Trajectory, SaysHowLongItHoldsStillAndHowFastAPointOnItMoves) {
+  RawTrajectory raw;
+  const Vec3 here(0, 1.6, 1), there(1, 1.6, 1);
+  const Quat turned(Eigen::AngleAxisd(0.5, Vec3::UnitY()));
+  raw.keyframes = {{0.0, here, Quat::Identity()},
+                   {2.0, here, Quat::Identity()},
+                   {3.0, here, Quat::Identity()},
+                   {4.0, there, turned},
+                   {6.0, there, turned}};
+  const ViewerTrajectory trajectory(raw);
+  EXPECT_EQ(trajectory.StillUntil(0.5), 3.0);  // through two held segments
+  EXPECT_EQ(trajectory.StillUntil(3.5), 3.5);  // moving
+  EXPECT_EQ(trajectory.StillUntil(4.5),
+            std::numeric_limits<double>::infinity());  // held to the end
+  // The held pose is the key's to the bit (no slerp rounding).
+  EXPECT_TRUE(trajectory.Sample(1.3).rotation.coeffs() == Quat::Identity().coeffs());
+  EXPECT_TRUE(trajectory.Sample(4.7).position == there);
+  // 1 m in 1 s, turning 0.5 rad in it: a point 0.2 m out moves at most 1.1 m/s.
+  EXPECT_NEAR(trajectory.MaxPointSpeed(3.2, 3.4, 0.2), 1.1, 1e-12);
+  EXPECT_EQ(trajectory.MaxPointSpeed(0.0, 2.5, 0.2), 0.0);
+  EXPECT_NEAR(trajectory.MaxPointSpeed(2.5, 5.0, 0.0), 1.0, 1e-12);
+}
+
 TEST(ValidateTrajectory, RejectsBadKeyframesNamingThem) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   RawTrajectory empty;

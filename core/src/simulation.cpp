@@ -83,10 +83,12 @@ void Simulator::Finish(double t_end) {
                    [](const GazeEvent& a, const GazeEvent& b) { return a.t0 < b.t0; });
 }
 
-// The last step index after k before which nothing in the bake can change:
-// the viewer holds exactly still, the head is at rest on its goal, the torso
-// does not turn, the eyes hold a fixation exactly, and no spontaneous blink is
-// due. Such steps recompute the same state bit for bit, so skipping them
+// The last step index after k before which nothing in the bake can change but
+// as a function of time: the head is at rest (a fixed point of its step), the
+// torso does not turn, no spontaneous blink is due, the eyes hold a fixation
+// or are in a saccade (StillUntil), and the viewer holds exactly still or the
+// target surely stays in the eye range. Such steps would recompute the same
+// state, or the same function of their time, bit for bit, so skipping them
 // changes no output. Never the final step (it closes the frames).
 long long Simulator::LastStillStep(long long k, long long steps, double t_start, double dt) {
   const double t = t_start + static_cast<double>(k) * dt;
