@@ -350,9 +350,8 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
   if (OutputExtension(out_path) == ".json") {
-    rendered.bytes =
-        TrackToJson(track, header,
-                    BoneTracks(prepared.head_bones, spec.character, track.frames, options.keys));
+    rendered.bytes = TrackToJson(
+        track, header, BoneTracks(prepared.head_bones, spec.character, track.frames, options.keys));
     return rendered;
   }
   const nlohmann::ordered_json provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},

@@ -167,7 +167,8 @@ Status StagedOutputs::Commit() {
   std::vector<std::string> folders;
   for (const Staged& staged : staged_) {
     const std::string folder = DirectoryOf(staged.path).string();
-    if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(folder);
+    if (std::find(folders.begin(), folders.end(), folder) == folders.end())
+      folders.push_back(folder);
   }
   std::vector<int> folder_fds;
   auto close_folders = [&] {
