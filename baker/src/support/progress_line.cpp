@@ -23,15 +23,17 @@ std::string MinutesSeconds(double seconds) {
 std::string ProgressLine(size_t done, size_t total, double elapsed_s) {
   constexpr size_t kWidth = 24;
   const size_t filled = total == 0 ? kWidth : kWidth * std::min(done, total) / total;
-  std::string line = "[" + std::string(filled, '#') + std::string(kWidth - filled, ' ') + "] ";
-  line += std::to_string(done) + "/" + std::to_string(total) + " variants";
+  // Appended piece by piece: GCC 12 -O3 warns falsely (-Wrestrict) on "[" + string.
+  std::string line = "[";
+  line.append(filled, '#').append(kWidth - filled, ' ').append("] ");
+  line.append(std::to_string(done)).append("/").append(std::to_string(total)).append(" variants");
   if (done == 0 || elapsed_s <= 0.0) return line;
   const double rate = double(done) / elapsed_s;
   char text[64];
   std::snprintf(text, sizeof text, "  %.*f/s", rate < 10.0 ? 2 : 1, rate);
   line += text;
-  if (done >= total) return line + "  done in " + MinutesSeconds(elapsed_s);
-  return line + "  ETA " + MinutesSeconds(double(total - done) / rate);
+  if (done >= total) return line.append("  done in ").append(MinutesSeconds(elapsed_s));
+  return line.append("  ETA ").append(MinutesSeconds(double(total - done) / rate));
 }
 
 }  // namespace gazebake::io
