@@ -162,19 +162,29 @@ Bakes BakeBoth(const TempDir& dir, const std::vector<std::string>& args,
   return {ReadAnimation(dir.Path("dense.glb")), ReadAnimation(dir.Path("reduced.glb"))};
 }
 
+struct BakeErrors {
+  ChannelError rotation, weight;
+};
+// Both key errors of the reduced bake over [0, duration_s], printed with the key counts.
+BakeErrors MeasureReduced(const Bakes& bakes, double duration_s) {
+  const BakeErrors errors = {WorstRotationError(bakes.dense, bakes.reduced, duration_s),
+                             WorstWeightError(bakes.dense, bakes.reduced, duration_s)};
+  std::printf(
+      "keys: %zu reduced of %zu dense; worst rotation error %.4f deg (node %d, t=%.3f s), "
+      "worst weight error %.5f (node %d, t=%.3f s)\n",
+      bakes.reduced.keys, bakes.dense.keys, errors.rotation.error.worst, errors.rotation.node,
+      errors.rotation.error.at_t, errors.weight.error.worst, errors.weight.node,
+      errors.weight.error.at_t);
+  return errors;
+}
+
 TEST(GltfKeys, ARealHeadsetSessionStaysWithinTheStatedErrorAtEveryInstant) {
   // 60 s of a recorded headset session at 60 fps, the paper model, into the
   // demo head (neck, head, two eyes, a blink morph).
   const TempDir dir;
   const Bakes bakes = BakeBoth(dir, {"bake", "--character", kDemo, "--viewer", kSession,
                                      "--duration", "60", "--fps", "60", "--seed", "1"});
-  const ChannelError rotation = WorstRotationError(bakes.dense, bakes.reduced, 60.0);
-  const ChannelError weight = WorstWeightError(bakes.dense, bakes.reduced, 60.0);
-  std::printf(
-      "keys: %zu reduced of %zu dense; worst rotation error %.4f deg (node %d, t=%.3f s), "
-      "worst weight error %.5f (t=%.3f s)\n",
-      bakes.reduced.keys, bakes.dense.keys, rotation.error.worst, rotation.node,
-      rotation.error.at_t, weight.error.worst, weight.error.at_t);
+  const auto [rotation, weight] = MeasureReduced(bakes, 60.0);
   EXPECT_LE(rotation.error.worst, kDefaultMaxRotationErrorDeg * kSlack);
   EXPECT_GT(rotation.error.worst, 0.5 * kDefaultMaxRotationErrorDeg);  // the budget is used
   EXPECT_LE(weight.error.worst, kDefaultMaxWeightError * kSlack);
@@ -191,13 +201,7 @@ TEST(GltfKeys, EveryChannelKindOfANaturalBakeStaysWithinItsErrorAndTheErrorsAreS
       dir, {"bake", "--character", cube, "--viewer", kWalk, "--model", "natural", "--seed", "3"},
       {"--max-error-deg", "0.02", "--max-weight-error", "0.002"});
   EXPECT_EQ(bakes.reduced.rotations.size(), 4u);  // chest, head, eyes (the cube has no neck)
-  const ChannelError rotation = WorstRotationError(bakes.dense, bakes.reduced, 40.0);
-  const ChannelError weight = WorstWeightError(bakes.dense, bakes.reduced, 40.0);
-  std::printf(
-      "keys: %zu reduced of %zu dense; worst rotation error %.4f deg (node %d, t=%.3f s), "
-      "worst weight error %.5f (node %d, t=%.3f s)\n",
-      bakes.reduced.keys, bakes.dense.keys, rotation.error.worst, rotation.node,
-      rotation.error.at_t, weight.error.worst, weight.node, weight.error.at_t);
+  const auto [rotation, weight] = MeasureReduced(bakes, 40.0);
   EXPECT_LE(rotation.error.worst, 0.02 * kSlack);
   EXPECT_GT(rotation.error.worst, 0.01);
   EXPECT_LE(weight.error.worst, 0.002 * kSlack);

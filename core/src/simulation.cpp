@@ -49,9 +49,15 @@ class Simulator {
     return {t, head_.angles(), head_.roll(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
   }
   void Finish(double t_end);
-  long long LastStillStep(long long k, long long steps, double t_start, double dt);
-  // Emits the frames of the skipped steps through step `last`; the sample at `last`.
-  parts::StepSample SkipStillSteps(const parts::StepSample& previous, long long last,
+  // The steps from k + 1 through `last` can be skipped (last == k: none), the
+  // viewer holding still through them or not.
+  struct StillSteps {
+    long long last = 0;
+    bool viewer_still = false;
+  };
+  StillSteps LastStillStep(long long k, long long steps, double t_start, double dt);
+  // Emits the frames of the skipped steps; the sample at the last of them.
+  parts::StepSample SkipStillSteps(const parts::StepSample& previous, const StillSteps& skip,
                                    double t_start, double dt, const ViewerPose& viewer);
   // With the head at rest and the viewer moving: until when the eyes' target
   // surely stays inside the eye range (so no head shift can start).
@@ -90,13 +96,15 @@ void Simulator::Finish(double t_end) {
 // target surely stays in the eye range. Such steps would recompute the same
 // state, or the same function of their time, bit for bit, so skipping them
 // changes no output. Never the final step (it closes the frames).
-long long Simulator::LastStillStep(long long k, long long steps, double t_start, double dt) {
+Simulator::StillSteps Simulator::LastStillStep(long long k, long long steps, double t_start,
+                                               double dt) {
   const double t = t_start + static_cast<double>(k) * dt;
+  const StillSteps none{k, false};
   // Cheapest tests first: most steps of a moving scene fail one of them.
-  if (!spec_.settings.skip_still_steps || torso_.turns()) return k;
+  if (!spec_.settings.skip_still_steps || torso_.turns()) return none;
   double until = std::min(eyes_.StillUntil(t), lids_.NextSpontaneous());
-  if (!(until > t + dt)) return k;
-  if (!head_.AtRest(dt)) return k;
+  if (!(until > t + dt)) return none;
+  if (!head_.AtRest(dt)) return none;
   const double viewer_until = viewer_.StillUntil(t);
   if (viewer_until > t + dt) {
     until = std::min(until, viewer_until);
@@ -104,13 +112,15 @@ long long Simulator::LastStillStep(long long k, long long steps, double t_start,
     // A moving viewer: the head's trigger is the only thing that could
     // change, and not while the target stays inside the eye range.
     until = std::min(until, TargetInRangeUntil(t, viewer_.At(t)));
-    if (!(until > t + dt)) return k;
+    if (!(until > t + dt)) return none;
   }
   // The last step strictly before `until` (events at `until` are taken by
   // the step whose time reaches it, as without skipping).
   const double steps_to = std::ceil((until - t_start) / dt) - 1.0;
-  if (!(steps_to < static_cast<double>(steps - 1))) return steps - 1;
-  return std::max(k, static_cast<long long>(steps_to));
+  const long long last = steps_to < static_cast<double>(steps - 1)
+                             ? std::max(k, static_cast<long long>(steps_to))
+                             : steps - 1;
+  return {last, viewer_until >= t_start + static_cast<double>(last) * dt};
 }
 
 double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
@@ -134,10 +144,12 @@ double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
   return t + std::min(kHorizonS, allowed);
 }
 
-parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous, long long last,
-                                            double t_start, double dt, const ViewerPose& viewer) {
+parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous,
+                                            const StillSteps& skip, double t_start, double dt,
+                                            const ViewerPose& viewer) {
   auto at = [&](long long j) { return t_start + static_cast<double>(j) * dt; };
-  const bool viewer_still = viewer_.StillUntil(previous.t) >= at(last);
+  const long long last = skip.last;
+  const bool viewer_still = skip.viewer_still;
   if (!eyes_.InSaccade() && viewer_still) {
     // (The eyes' state is as the last skipped step would leave it.)
     // A held fixation: every skipped step's sample is this one.
@@ -208,10 +220,10 @@ GazeTrack Simulator::Run() {
     // are the state as it is, and the step after is taken as ever.
     // (Not on a step that started a saccade: the next step's head trigger
     // is the first to see its target.)
-    const long long still_through = saccade ? k : LastStillStep(k, steps, t_start, dt);
-    if (still_through > k) {
-      previous = SkipStillSteps(previous, still_through, t_start, dt, viewer);
-      k = still_through;
+    const StillSteps skip = saccade ? StillSteps{k, false} : LastStillStep(k, steps, t_start, dt);
+    if (skip.last > k) {
+      previous = SkipStillSteps(previous, skip, t_start, dt, viewer);
+      k = skip.last;
     }
   }
   Finish(t_end);

@@ -11,21 +11,13 @@ EXPECT.json: {"nodes": ["LeftEye", ...], "shape_key": "Blink", "duration_s": 6,
 """
 import json
 import math
+import os
 import sys
 
-import numpy
-
-# Debian's Blender 3.4 importer still calls numpy.bool, which current numpy removed.
-if not hasattr(numpy, "bool"):
-    numpy.bool = bool
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from gltf_import_support import fail  # noqa: E402  (and numpy made fit for the 3.4 importer)
 
 import bpy  # noqa: E402
-
-
-def fail(message):
-    print("FAIL: " + message)
-    sys.stdout.flush()
-    sys.exit(1)
 
 
 def activate_action(datablock):

@@ -12,5 +12,7 @@ std::string_view TrimField(std::string_view field);
 bool ParseDecimal(std::string_view field, double& out);
 // ASCII lower case (file extensions, names).
 std::string LowerAscii(std::string text);
+// A setting as a message shows it: shortest %g form (0.05, 1e+09, nan).
+std::string FormatSetting(double value);
 
 }  // namespace gazebake::io

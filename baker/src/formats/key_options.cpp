@@ -1,17 +1,10 @@
 #include "gazebake_io/key_options.h"
 
-#include <cstdio>
 #include <string>
 
-namespace gazebake::io {
+#include "gazebake_io/text_fields.h"
 
-namespace {
-std::string Shortest(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-}  // namespace
+namespace gazebake::io {
 
 bool RotationErrorInRange(double degrees) {
   return degrees > 0.0 && degrees <= kLargestRotationErrorDeg;
@@ -20,11 +13,11 @@ bool WeightErrorInRange(double weight) { return weight > 0.0 && weight <= kLarge
 
 Status ValidateKeyOptions(const KeyOptions& keys) {
   if (!RotationErrorInRange(keys.max_rotation_error_deg)) {
-    return Status::Error("--max-error-deg: " + Shortest(keys.max_rotation_error_deg) +
+    return Status::Error("--max-error-deg: " + FormatSetting(keys.max_rotation_error_deg) +
                          " is not in (0, 10] degrees");
   }
   if (!WeightErrorInRange(keys.max_weight_error)) {
-    return Status::Error("--max-weight-error: " + Shortest(keys.max_weight_error) +
+    return Status::Error("--max-weight-error: " + FormatSetting(keys.max_weight_error) +
                          " is not in (0, 0.5]");
   }
   return Status::Ok();

@@ -1,7 +1,6 @@
 #include "gazebake_io/bake_job.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <optional>
 
@@ -21,12 +20,6 @@
 
 namespace gazebake::io {
 namespace {
-
-std::string FormatSetting(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
 
 bool IsCharacterExtension(const std::string& extension) {
   return extension == ".glb" || extension == ".vrm" || extension == ".gltf";

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 
 namespace gazebake::io {
 
@@ -18,6 +19,12 @@ bool ParseDecimal(std::string_view text, double& out) {
   if (text.empty()) return false;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), out);
   return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+std::string FormatSetting(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
 }
 
 std::string LowerAscii(std::string text) {
