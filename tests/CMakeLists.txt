@@ -40,6 +40,11 @@ add_executable(gazebake_tests
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
 # The simulation's parts are private to core; their unit tests reach them here.
 target_include_directories(gazebake_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# GCC 12 at -O3 warns falsely on "literal" + std::string (GCC bug 105329), which
+# the tests build their command lines with; the product's own code avoids it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gazebake_tests PRIVATE -Wno-restrict)
+endif()
 target_compile_definitions(gazebake_tests PRIVATE
   GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GAZEBAKE_CLI="$<TARGET_FILE:gazebake>"

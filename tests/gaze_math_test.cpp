@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "gazebake/random.h"
+
 namespace gazebake {
 namespace {
 
@@ -66,6 +70,60 @@ TEST(SameHemisphere, FlipsOnlyWhenNeeded) {
   const Quat minus(-q.w(), -q.x(), -q.y(), -q.z());
   EXPECT_GT(SameHemisphere(minus, q).dot(q), 0.0);
   EXPECT_EQ(SameHemisphere(q, q).coeffs(), q.coeffs());
+}
+
+Quat RandomRotation(Rng& rng) {
+  return Quat(rng.StandardNormal(), rng.StandardNormal(), rng.StandardNormal(),
+              rng.StandardNormal())
+      .normalized();
+}
+
+TEST(Slerp, GivesEigensBitsForEveryT) {
+  Rng rng(3, RandomStream::kRegion);
+  int pairs = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Quat a = RandomRotation(rng);
+    // Far apart, close (a recorded session's neighbouring keys), equal, and
+    // in the other hemisphere.
+    Quat b = RandomRotation(rng);
+    if (k % 4 == 1) b = a.slerp(1e-4 * rng.Uniform01(), b);
+    if (k % 4 == 2) b = a;
+    if (k % 4 == 3) b = Quat(-b.coeffs());
+    const SlerpSetup setup = SetUpSlerp(a, b);
+    for (double t : {0.0, 1e-3, rng.Uniform01(), 0.5, 1.0 - 1e-3, 1.0}) {
+      const Quat ours = Slerp(a, b, setup, t);
+      const Quat eigen = a.slerp(t, b);
+      ASSERT_EQ(ours.coeffs(), eigen.coeffs()) << "pair " << k << ", t " << t;
+    }
+    ++pairs;
+  }
+  EXPECT_EQ(pairs, 3000);
+}
+
+TEST(HypotShortcuts, AnswerAsHypotDoesAtTheirBoundaries) {
+  Rng rng(4, RandomStream::kRegion);
+  int decided_without_hypot = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double a = rng.Uniform(-1.0, 1.0);
+    const double b = k % 3 == 0 ? 0.0 : rng.Uniform(-1.0, 1.0);
+    // Limits at, and a few ulps either side of, each value the shortcuts
+    // compare with: hypot itself, max(|a|, |b|) and |a| + |b|, and where each
+    // shortcut stops deciding.
+    const double h = std::hypot(a, b);
+    const double largest = std::max(std::fabs(a), std::fabs(b));
+    const double sum = std::fabs(a) + std::fabs(b);
+    const double pick[] = {h, largest, sum, sum / (1.0 - 1e-12), largest / (1.0 + 1e-12)};
+    double limit = pick[k % 5];
+    for (int ulps = (k / 5) % 5 - 2; ulps > 0; --ulps) limit = std::nextafter(limit, 10.0);
+    for (int ulps = (k / 5) % 5 - 2; ulps < 0; ++ulps) limit = std::nextafter(limit, 0.0);
+    ASSERT_EQ(HypotBelow(a, b, limit), h < limit) << a << " " << b << " " << limit;
+    if (!HypotMayExceed(a, b, limit)) {
+      ASSERT_FALSE(h > limit) << a << " " << b << " " << limit;
+      ++decided_without_hypot;
+    }
+  }
+  // The shortcut does decide: |a| + |b| is under the limit for some of them.
+  EXPECT_GT(decided_without_hypot, 1000);
 }
 
 }  // namespace

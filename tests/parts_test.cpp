@@ -192,18 +192,18 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   nose.region = Region::kPN;
   std::vector<GazeEvent> events;
   EXPECT_FALSE(head.Trigger(0.001, ViewerAtYaw(0.0), nose).has_value());
-  head.Move(0.001, 0.001, events);
+  head.Move(0.001, 0.001, true, events);
   // The viewer steps 60 degrees to the side: beyond the 20-degree eye range.
   const ViewerPose aside = ViewerAtYaw(60.0);
   const std::optional<double> shift = head.Trigger(0.002, aside, nose);
   ASSERT_TRUE(shift.has_value());
   EXPECT_NEAR(*shift, RadToDeg(scene.geometry.HeadGoal(aside).yaw), 1e-9);
   double t = 0.002;
-  head.Move(t, 0.001, events);
+  head.Move(t, 0.001, true, events);
   while (events.empty() && t < 5.0) {
     t += 0.001;
     EXPECT_FALSE(head.Trigger(t, aside, nose).has_value());  // one shift at a time
-    head.Move(t, 0.001, events);
+    head.Move(t, 0.001, true, events);
   }
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].type, EventType::kHeadShift);
@@ -226,7 +226,7 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0));
   for (double t = 1.001; t < 1.2; t += 0.001) {
     EXPECT_FALSE(head.Trigger(t, ViewerAtYaw(5.0), nose).has_value());
-    head.Move(t, 0.001, events);
+    head.Move(t, 0.001, true, events);
   }
   EXPECT_TRUE(events.empty());
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-12);
@@ -239,7 +239,7 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   for (int k = 1; k <= 3000 && events.empty(); ++k) {
     const double t = 2.0 + 0.001 * k;
     if (head.Trigger(t, aside, nose).has_value()) started = t;
-    head.Move(t, 0.001, events);
+    head.Move(t, 0.001, true, events);
     const double yaw = RadToDeg(head.angles().yaw);
     fastest = std::max(fastest, (yaw - previous) / 0.001);
     previous = yaw;
@@ -304,7 +304,7 @@ TEST(Head, IdleRollTiltsTheHeadAboutItsForwardWithinItsAmplitudeAndThePaperNever
   for (int k = 1; k <= steps; ++k) {
     const double t = 0.001 * k;
     (void)head.Trigger(t, ViewerAtYaw(0.0), nose);
-    head.Move(t, 0.001, events);
+    head.Move(t, 0.001, true, events);
     squares += head.roll() * head.roll();
     widest = std::max(widest, std::fabs(RadToDeg(head.roll())));
     // The pose's eye line tilts by the roll: the right eye is lower for a
@@ -321,7 +321,7 @@ TEST(Head, IdleRollTiltsTheHeadAboutItsForwardWithinItsAmplitudeAndThePaperNever
   EXPECT_GT(tilted.left_eye.y(), tilted.right_eye.y());
   parts::Head paper(scene.geometry, scene.model.head, TriggeredHead{}, 9);
   paper.Start(0.0, ViewerAtYaw(0.0));
-  paper.Move(0.001, 0.001, events);
+  paper.Move(0.001, 0.001, true, events);
   EXPECT_EQ(paper.roll(), 0.0);
 }
 

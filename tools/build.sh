@@ -7,5 +7,5 @@ dir="${1:-build}"
 shift || true
 target=()
 if [ "${1:-}" = "--target" ]; then target=(--target "$2"); shift 2; fi
-cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
+cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
 cmake --build "$dir" "${target[@]}"

@@ -20,15 +20,15 @@ git ls-files '*.cpp' '*.h' | xargs clang-format --dry-run --Werror
 echo "== build gazebake as users do: Release, Debug and RelWithDebInfo, Clang and GCC"
 CXX=clang++ tools/build.sh build-clang "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
 CXX=clang++ tools/build.sh build-clang-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
-CXX=clang++ tools/build.sh build-clang-relwithdebinfo "${only_cli[@]}" $werror
-CXX=g++ tools/build.sh build-gcc-release "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Release
+CXX=clang++ tools/build.sh build-clang-relwithdebinfo "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo
+CXX=g++ tools/build.sh build-gcc-relwithdebinfo "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo
 CXX=g++ tools/build.sh build-gcc-debug "${only_cli[@]}" $werror -DCMAKE_BUILD_TYPE=Debug
 
 echo "== Blender 4.3 and 5.x in chroots (made once, outside the clone)"
 trap 'tools/blender-chroots.sh --unmount' EXIT
 chroots="$(tools/blender-chroots.sh | paste -sd ';' -)"
 
-echo "== build (GCC, RelWithDebInfo) and test"
+echo "== build (GCC, Release) and test"
 CXX=g++ tools/build.sh build $werror -DGAZEBAKE_REFERENCE_CLI="$PWD/build-clang/baker/gazebake" \
   -DGAZEBAKE_BLENDER_CHROOTS="$chroots"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
@@ -37,7 +37,7 @@ echo "== clang-tidy"
 tools/tidy.sh build
 
 echo "== build and test with sanitizers"
-CXX=g++ tools/build.sh build-sanitize $werror -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
+CXX=g++ tools/build.sh build-sanitize $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
 
 echo "== fuzz every reader (Clang, libFuzzer, ASan + UBSan)"

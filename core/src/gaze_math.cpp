@@ -53,4 +53,37 @@ Quat SameHemisphere(const Quat& q, const Quat& reference) {
   return q;
 }
 
+bool HypotBelow(double a, double b, double limit) {
+  if (std::max(std::fabs(a), std::fabs(b)) >= limit * (1.0 + 1e-12)) return false;
+  return std::hypot(a, b) < limit;
+}
+
+bool HypotMayExceed(double a, double b, double limit) {
+  return !(std::fabs(a) + std::fabs(b) <= limit * (1.0 - 1e-12));
+}
+
+// The same operations, in the same order, as Eigen 3.4's QuaternionBase::slerp.
+SlerpSetup SetUpSlerp(const Quat& a, const Quat& b) {
+  SlerpSetup setup;
+  setup.dot = a.dot(b);
+  const double abs_dot = std::abs(setup.dot);
+  setup.linear = abs_dot >= 1.0 - Eigen::NumTraits<double>::epsilon();
+  if (!setup.linear) {
+    setup.angle = std::acos(abs_dot);
+    setup.sin_angle = std::sin(setup.angle);
+  }
+  return setup;
+}
+
+Quat Slerp(const Quat& a, const Quat& b, const SlerpSetup& setup, double t) {
+  double scale0 = 1.0 - t;
+  double scale1 = t;
+  if (!setup.linear) {
+    scale0 = std::sin((1.0 - t) * setup.angle) / setup.sin_angle;
+    scale1 = std::sin(t * setup.angle) / setup.sin_angle;
+  }
+  if (setup.dot < 0.0) scale1 = -scale1;
+  return Quat(scale0 * a.coeffs() + scale1 * b.coeffs());
+}
+
 }  // namespace gazebake

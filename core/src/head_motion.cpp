@@ -31,11 +31,14 @@ HeadState StepHead(const HeadState& state, YawPitch goal, const HeadModel& model
   // Velocity changes by at most max_acceleration * dt.
   double change_yaw = command_yaw - state.velocity.yaw;
   double change_pitch = command_pitch - state.velocity.pitch;
-  const double change = std::hypot(change_yaw, change_pitch);
   const double max_change = max_acceleration * dt;
-  if (change > max_change) {
-    change_yaw *= max_change / change;
-    change_pitch *= max_change / change;
+  // (hypot only where the limit may bind: the outcome is hypot's)
+  if (HypotMayExceed(change_yaw, change_pitch, max_change)) {
+    const double change = std::hypot(change_yaw, change_pitch);
+    if (change > max_change) {
+      change_yaw *= max_change / change;
+      change_pitch *= max_change / change;
+    }
   }
   HeadState next;
   next.velocity = {state.velocity.yaw + change_yaw, state.velocity.pitch + change_pitch};

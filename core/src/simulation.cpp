@@ -200,17 +200,32 @@ GazeTrack Simulator::Run() {
   lids_.Start(t_start);
   parts::StepSample previous = Sample(t_start);
   frames_.Emit(previous, previous, false);
-  for (long long k = 1; k <= steps; ++k) {
+  double previous_t = t_start;
+  auto step_time = [&](long long k) {
     // Times from the step index, not accumulated, so rounding does not drift.
-    const double t = k == steps ? t_end : t_start + static_cast<double>(k) * dt;
+    return k == steps ? t_end : t_start + static_cast<double>(k) * dt;
+  };
+  for (long long k = 1; k <= steps; ++k) {
+    const double t = step_time(k);
     ++track_.simulated_steps;
+    // A light step computes only what later steps read: no frame is due in
+    // it or the next (whose frames interpolate from this step), and the eyes
+    // have no event in either (a saccade starts from the gaze of the step
+    // before it), so the head's pose and the gaze wait for a step that reads
+    // them. Every bit comes out as with every step computed in full. Only
+    // while the head turns: a head at rest may let the steps be skipped.
+    const bool light = settings.skip_still_steps && head_.shifting() && k + 1 < steps &&
+                       frames_.NextFrameTime() > step_time(k + 1) &&
+                       eyes_.StillUntil(t) > step_time(k + 1);
     const ViewerPose viewer = viewer_.StepAt(t);
     lids_.Advance(t, events);
-    torso_.Move(t - previous.t, viewer);
+    torso_.Move(t - previous_t, viewer);
     head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
-    head_.Move(t, t - previous.t, events);
+    head_.Move(t, t - previous_t, !light, events);
+    previous_t = t;
+    if (light) continue;
     const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events);
     if (saccade) head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
     const parts::StepSample current = Sample(t);
@@ -223,6 +238,7 @@ GazeTrack Simulator::Run() {
     const StillSteps skip = saccade ? StillSteps{k, false} : LastStillStep(k, steps, t_start, dt);
     if (skip.last > k) {
       previous = SkipStillSteps(previous, skip, t_start, dt, viewer);
+      previous_t = previous.t;
       k = skip.last;
     }
   }

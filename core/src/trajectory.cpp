@@ -69,6 +69,12 @@ bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
 }  // namespace
 
 ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t) const {
+  if (segment + 1 >= keyframes_.size()) return Interpolate(segment, t, SlerpSetup{});
+  return Interpolate(segment, t,
+                     SetUpSlerp(keyframes_[segment].rotation, keyframes_[segment + 1].rotation));
+}
+
+ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t, const SlerpSetup& slerp) const {
   const ViewerKeyframe& a = keyframes_[segment];
   if (segment + 1 >= keyframes_.size() || t <= a.t) return {a.position, a.rotation};
   const ViewerKeyframe& b = keyframes_[segment + 1];
@@ -76,7 +82,7 @@ ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t) const {
   // A held pose is exactly the key's (slerp of equal keys may differ in the last bit).
   if (SamePose(a, b)) return {a.position, a.rotation};
   const double u = (t - a.t) / (b.t - a.t);
-  return {a.position + u * (b.position - a.position), a.rotation.slerp(u, b.rotation)};
+  return {a.position + u * (b.position - a.position), Slerp(a.rotation, b.rotation, slerp, u)};
 }
 
 ViewerPose ViewerTrajectory::Sample(double t) const {
@@ -121,7 +127,12 @@ double ViewerTrajectory::MaxPointSpeed(double t0, double t1, double lever_m) con
 ViewerPose TrajectoryCursor::Sample(double t) {
   const auto& keys = trajectory_.keyframes_;
   while (segment_ + 1 < keys.size() && keys[segment_ + 1].t <= t) ++segment_;
-  return trajectory_.Interpolate(segment_, t);
+  if (segment_ + 1 >= keys.size()) return trajectory_.Interpolate(segment_, t);
+  if (slerp_segment_ != segment_) {
+    slerp_ = SetUpSlerp(keys[segment_].rotation, keys[segment_ + 1].rotation);
+    slerp_segment_ = segment_;
+  }
+  return trajectory_.Interpolate(segment_, t, slerp_);
 }
 
 }  // namespace gazebake

@@ -49,4 +49,24 @@ Vec3 SlerpDirection(const Vec3& from, const Vec3& to, double t);
 // Quaternion in the hemisphere of `reference` (q and -q are the same rotation).
 Quat SameHemisphere(const Quat& q, const Quat& reference);
 
+// hypot(a, b) < limit, deciding the clear cases without hypot (it is >=
+// max(|a|, |b|)); the margin is far beyond both roundings, so the answer is
+// always hypot's.
+bool HypotBelow(double a, double b, double limit);
+// false where hypot(a, b) > limit surely does not hold (hypot <= |a| + |b|);
+// true where it may, for the caller to compute hypot.
+bool HypotMayExceed(double a, double b, double limit);
+
+// Eigen's Quaternion::slerp in two halves, bit for bit: the part that depends
+// on the two rotations alone (an acos and a sin), made once for many t.
+struct SlerpSetup {
+  double dot = 0.0;
+  double angle = 0.0;  // theta; unused when `linear`
+  double sin_angle = 0.0;
+  bool linear = true;  // the rotations (nearly) equal: Eigen blends linearly
+};
+SlerpSetup SetUpSlerp(const Quat& a, const Quat& b);
+// a.slerp(t, b), given SetUpSlerp(a, b).
+Quat Slerp(const Quat& a, const Quat& b, const SlerpSetup& setup, double t);
+
 }  // namespace gazebake

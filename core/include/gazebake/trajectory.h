@@ -55,6 +55,8 @@ class ViewerTrajectory {
 
  private:
   ViewerPose Interpolate(size_t segment, double t) const;
+  // The same, with the segment's SetUpSlerp of its two rotations.
+  ViewerPose Interpolate(size_t segment, double t, const SlerpSetup& slerp) const;
   std::vector<ViewerKeyframe> keyframes_;  // unit rotations, each in the hemisphere of the previous
   friend class TrajectoryCursor;
 };
@@ -68,6 +70,9 @@ class TrajectoryCursor {
  private:
   const ViewerTrajectory& trajectory_;
   size_t segment_ = 0;
+  // The current segment's rotations set up for slerp (for this many samples in it).
+  size_t slerp_segment_ = static_cast<size_t>(-1);
+  SlerpSetup slerp_;
 };
 
 }  // namespace gazebake

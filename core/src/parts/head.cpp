@@ -91,6 +91,7 @@ void Head::Pose(double t) {
   }
   if (!roll_sway_.empty()) roll_ = IdleRoll(t);
   pose_ = geometry_.PoseFor(current_, torso_yaw_, roll_);
+  pose_current_ = true;
 }
 
 void Head::Start(double t, const ViewerPose& viewer) {
@@ -102,18 +103,15 @@ void Head::Start(double t, const ViewerPose& viewer) {
 
 std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
                                     const FixationTarget& eyes_target) {
-  live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
-  const double goal_distance =
-      std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
-  // pose_ is still the head's pose before this step.
-  const Vec3 to_target =
-      (geometry_.TargetPoint(eyes_target, viewer, pose_) - pose_.cyclopean).normalized();
-  const bool target_out_of_range =
-      geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
-  if (shift_active_) return std::nullopt;
-  // A planned turn waits for its latency; the eyes lead.
-  if (graded_ && planned_ && t < planned_start_) return std::nullopt;
+  // Only what this step uses is computed: the viewer's goal where Move follows
+  // it or a shift may start, the eye range only where a shift may start.
+  if (shift_active_) {
+    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
+    return std::nullopt;
+  }
   if (graded_ && planned_) {
+    // A planned turn waits for its latency; the eyes lead.
+    if (t < planned_start_) return std::nullopt;
     // The planned share of a gaze shift, at its own speed.
     planned_ = false;
     graded_turn_ = true;
@@ -127,8 +125,16 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
         std::min(model_.max_speed_deg_s, graded_->speed_per_deg_s * turn_deg);
     return turn_deg;
   }
-  const bool wanted = tracking_ || target_out_of_range;
-  if (!(wanted && goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
+  // pose_ is still the head's pose before this step.
+  const Vec3 to_target =
+      (geometry_.TargetPoint(eyes_target, viewer, pose_) - pose_.cyclopean).normalized();
+  const bool target_out_of_range =
+      geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
+  if (!tracking_ && !target_out_of_range) return std::nullopt;
+  live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
+  const double goal_distance =
+      std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
+  if (!(goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
   shift_active_ = true;
   shift_start_ = t;
   planned_ = false;
@@ -139,7 +145,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   return RadToDeg(goal_distance);
 }
 
-void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
+void Head::Move(double t, double dt, bool pose_wanted, std::vector<GazeEvent>& events) {
   // The goal follows the viewer during a shift (and always when tracking the face);
   // otherwise the head settles on the goal it last had.
   // A graded turn keeps the goal it planned.
@@ -158,14 +164,18 @@ void Head::Move(double t, double dt, std::vector<GazeEvent>& events) {
     if (within.yaw != state_.angles.yaw) state_.velocity.yaw = 0.0;
     state_.angles = within;
   }
-  Pose(t);
-  if (!shift_active_) return;
+  if (shift_active_) Settle(t, events);
+  // The next step's trigger reads the pose unless a shift is under way.
+  pose_current_ = false;
+  if (pose_wanted || !shift_active_) Pose(t);
+}
+
+void Head::Settle(double t, std::vector<GazeEvent>& events) {
   // Measured to the goal as far as the neck can reach it about the torso now:
   // a goal past the neck's limit ends the shift at the limit.
   const YawPitch reachable = geometry_.WithinNeck(goal_, torso_yaw_);
-  const double remaining =
-      std::hypot(reachable.yaw - state_.angles.yaw, reachable.pitch - state_.angles.pitch);
-  if (remaining < DegToRad(model_.settle_deg)) {
+  if (HypotBelow(reachable.yaw - state_.angles.yaw, reachable.pitch - state_.angles.pitch,
+                 DegToRad(model_.settle_deg))) {
     shift_active_ = false;
     graded_turn_ = false;
     GazeEvent event;

@@ -2,6 +2,7 @@
 // The head: whether a head shift starts (the eyes' target beyond their range,
 // or always tracking the face), the turn toward the viewer's face, and when
 // the shift settles (MODEL.md §6).
+#include <cassert>
 #include <optional>
 #include <vector>
 
@@ -32,7 +33,10 @@ class Head {
   std::optional<double> Trigger(double t, const ViewerPose& viewer,
                                 const FixationTarget& eyes_target);
   // The second half: turns the head over dt; a shift that settles is logged.
-  void Move(double t, double dt, std::vector<GazeEvent>& events);
+  // Its pose is computed where wanted (frames, the eyes) and where the next
+  // step's trigger reads it (no shift under way); elsewhere angles() and
+  // pose() are not to be read until a step wants them.
+  void Move(double t, double dt, bool pose_wanted, std::vector<GazeEvent>& events);
   // The eyes started a saccade at t of `gaze_deg` toward a target: with
   // graded coordination the head plans its share of the shift, to start after
   // its latency (the paper's head ignores this).
@@ -41,17 +45,25 @@ class Head {
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
   // Where the head is, relative to the body: its turn plus any idle sway.
-  YawPitch angles() const { return current_; }
+  YawPitch angles() const {
+    assert(pose_current_);
+    return current_;
+  }
   // Its roll about its forward (radians; + tilts its top toward the character's right).
   double roll() const { return roll_; }
   double torso_yaw() const { return torso_yaw_; }
-  const HeadPose& pose() const { return pose_; }
+  const HeadPose& pose() const {
+    assert(pose_current_);
+    return pose_;
+  }
   // Exactly still and staying so while the viewer and the eyes' target hold
   // still: no shift under way or planned, no idle sway, no torso turning it,
   // and a step of `dt` leaves its state as it is
   // to the bit (settled on its goal, or as close as doubles get).
   bool AtRest(double dt) const;
   bool tracks_face() const { return tracking_; }
+  // A head shift is under way.
+  bool shifting() const { return shift_active_; }
 
  private:
   const Geometry& geometry_;
@@ -60,12 +72,15 @@ class Head {
   YawPitch Idle(double t) const;
   double IdleRoll(double t) const;
   void Pose(double t);
+  // Ends the shift under way if the head has come close enough to its goal.
+  void Settle(double t, std::vector<GazeEvent>& events);
 
   double torso_yaw_ = 0.0;
   double torso_yaw_limit_ = 0.0;
   HeadState state_;
-  YawPitch current_;  // state_.angles plus the sway
-  HeadPose pose_;     // of current_
+  YawPitch current_;           // state_.angles plus the sway
+  HeadPose pose_;              // of current_
+  bool pose_current_ = false;  // current_ and pose_ are of the last step
   struct Sway {
     double amplitude = 0.0;  // radians, per sinusoid
     double angular_frequency = 0.0;
@@ -74,7 +89,7 @@ class Head {
   std::vector<Sway> yaw_sway_, pitch_sway_, roll_sway_;
   double roll_ = 0.0;
   YawPitch goal_;
-  YawPitch live_goal_;  // from Trigger, for Move
+  YawPitch live_goal_;  // from Trigger, for Move (set where Move follows it)
   bool shift_active_ = false;
   double shift_start_ = 0.0;
   // Graded coordination: the law, a planned turn and the limits of the one under way.
