@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
+#include "gazebake/random.h"
+
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/model_io.h"
@@ -208,6 +213,39 @@ TEST(TrackJson, FormatsNumbersDeterministically) {
   EXPECT_EQ(FormatFixed(-2.25, 4), "-2.25");
   EXPECT_EQ(FormatFixed(76.4, 4), "76.4");
   EXPECT_EQ(FormatFixed(30, 6), "30");
+}
+
+// As printf's "%.*f" trimmed, which the track was written with before: every
+// magnitude, ties and near-ties at each decimal count, negative zero.
+TEST(TrackJson, FormatsNumbersAsPrintfDid) {
+  auto printf_fixed = [](double value, int decimals) {
+    char buffer[400];
+    std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+    std::string text(buffer);
+    if (text.find('.') != std::string::npos) {
+      while (text.back() == '0') text.pop_back();
+      if (text.back() == '.') text.pop_back();
+    }
+    return text == "-0" ? std::string("0") : text;
+  };
+  Rng rng(5, RandomStream::kRegion);
+  int compared = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const int decimals = k % 10;
+    double value = rng.Uniform(-1.0, 1.0) * std::pow(10.0, rng.Uniform(-12.0, 12.0));
+    // Halves at the last decimal (a tie in decimal, rounded by the binary value).
+    if (k % 7 == 0)
+      value = (std::round(value * std::pow(10.0, decimals)) + 0.5) / std::pow(10.0, decimals);
+    ASSERT_EQ(FormatFixed(value, decimals), printf_fixed(value, decimals))
+        << std::hexfloat << value << " " << decimals;
+    ++compared;
+  }
+  for (double value : {0.0, -0.0, 1e300, -1e300, 5e-324, 0.5, 1.5, 2.5, -0.5, 1e15 + 0.5}) {
+    for (int decimals : {0, 1, 6, 9}) {
+      ASSERT_EQ(FormatFixed(value, decimals), printf_fixed(value, decimals)) << value;
+    }
+  }
+  EXPECT_EQ(compared, 100000);
 }
 
 TEST(AtomicWrite, ReplacesWholeFilesAndLeavesNothingOnFailure) {

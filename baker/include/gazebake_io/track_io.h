@@ -49,7 +49,10 @@ struct LoadedTrack {
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);
 Result<LoadedTrack> LoadTrack(const std::string& path);
 
-// Fixed-decimal formatting without a negative zero; trailing zeros removed.
+// Fixed-decimal formatting without a negative zero; trailing zeros removed
+// (printf's "%.*f", trimmed). decimals in [0, 20].
 std::string FormatFixed(double value, int decimals);
+// The same, appended to `out`.
+void AppendFixed(std::string& out, double value, int decimals);
 
 }  // namespace gazebake::io

@@ -3,8 +3,11 @@
 #include "gazebake/limits.h"
 
 #include <algorithm>
+#include <cassert>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "gazebake_io/file_io.h"
@@ -88,7 +91,7 @@ void AppendNumbers(std::string& out, const char* name, const std::vector<double>
   out += "\": [";
   for (size_t i = 0; i < values.size(); ++i) {
     if (i > 0) out += ",";
-    out += FormatFixed(values[i], decimals);
+    AppendFixed(out, values[i], decimals);
   }
   out += last ? "]\n" : "],\n";
 }
@@ -102,13 +105,13 @@ void AppendQuaternions(std::string& out, const char* name, const std::vector<Qua
     if (i > 0) out += ",";
     const Quat& q = values[i];
     out += '[';
-    out += FormatFixed(q.x(), kQuaternionDecimals);
+    AppendFixed(out, q.x(), kQuaternionDecimals);
     out += ',';
-    out += FormatFixed(q.y(), kQuaternionDecimals);
+    AppendFixed(out, q.y(), kQuaternionDecimals);
     out += ',';
-    out += FormatFixed(q.z(), kQuaternionDecimals);
+    AppendFixed(out, q.z(), kQuaternionDecimals);
     out += ',';
-    out += FormatFixed(q.w(), kQuaternionDecimals);
+    AppendFixed(out, q.w(), kQuaternionDecimals);
     out += ']';
   }
   out += last ? "]\n" : "],\n";
@@ -116,15 +119,26 @@ void AppendQuaternions(std::string& out, const char* name, const std::vector<Qua
 
 }  // namespace
 
-std::string FormatFixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
-  std::string text(buffer);
-  if (text.find('.') != std::string::npos) {
-    while (text.back() == '0') text.pop_back();
-    if (text.back() == '.') text.pop_back();
+void AppendFixed(std::string& out, double value, int decimals) {
+  assert(decimals >= 0 && decimals <= 20);
+  // std::to_chars writes what printf's "%.*f" does (C++17 [charconv.to.chars]),
+  // without the locale and the format parsing: the track's hot loop.
+  char buffer[350];  // 309 integer digits at most, a sign, a point, the decimals
+  const std::to_chars_result written =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
+  assert(written.ec == std::errc());
+  size_t length = static_cast<size_t>(written.ptr - buffer);
+  if (std::memchr(buffer, '.', length) != nullptr) {
+    while (buffer[length - 1] == '0') --length;
+    if (buffer[length - 1] == '.') --length;
   }
-  if (text == "-0") text = "0";
+  if (length == 2 && buffer[0] == '-' && buffer[1] == '0') length = 1, buffer[0] = '0';
+  out.append(buffer, length);
+}
+
+std::string FormatFixed(double value, int decimals) {
+  std::string text;
+  AppendFixed(text, value, decimals);
   return text;
 }
 
