@@ -191,6 +191,43 @@ TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
   EXPECT_TRUE(output.json["nodes"][3].contains("matrix"));
 }
 
+// The engine again, baked with the `natural` model and reduced keys, and with
+// every key: the glTF-Validator finds nothing in either (the input has nothing).
+TEST(GltfContainers, NaturalAndReducedBakesOfAModelWeDidNotWriteValidate) {
+  ASSERT_TRUE(std::filesystem::exists(kEngine)) << "install assimp-testmodels";
+  const TempDir dir;
+  dir.Write("rig.json",
+            R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": 3},
+                "right_eye": {"node": 5}, "head": {"node": 1}, "neck": {"node": 0}})");
+  for (const char* keys : {"reduced", "all"}) {
+    const std::string out = dir.Path(std::string("natural_") + keys + ".glb");
+    ASSERT_EQ(
+        Bake(kEngine, out, {"--rig", dir.Path("rig.json"), "--model", "natural", "--keys", keys}),
+        "");
+    ExpectValid(out);
+  }
+}
+
+// assimp-testmodels' simple_skin: node 0 is the skinned mesh, whose own
+// transform glTF ignores. A rig that maps a part to it is refused, naming the
+// field, and nothing is written (the validator warns of such a channel:
+// ANIMATION_CHANNEL_TARGET_NODE_SKIN).
+TEST(GltfContainers, ARigMappingASkinnedMeshNodeIsRefused) {
+  const std::string skin = "/usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf";
+  ASSERT_TRUE(std::filesystem::exists(skin)) << "install assimp-testmodels";
+  const TempDir dir;
+  dir.Write("rig.json",
+            R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": 2},
+                "right_eye": {"node": 0}, "head": {"node": 1}})");
+  const std::string out = dir.Path("skin.gltf");
+  const std::string error = Bake(skin, out, {"--rig", dir.Path("rig.json")});
+  EXPECT_NE(error.find(dir.Path("rig.json") + ": right_eye.node: node 0"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("is a skinned mesh"), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 1u);  // the rig file alone
+}
+
 TEST(GltfContainers, InspectNamesUnnamedAnimations) {
   const TempDir dir;
   ASSERT_EQ(Bake(kDemo, dir.Path("baked.gltf")), "");

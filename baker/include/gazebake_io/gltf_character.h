@@ -25,6 +25,9 @@ struct GltfNodeInfo {
   std::string name;
   int parent = -1;
   int mesh = -1;
+  // A skinned mesh: its own transform moves nothing (glTF 2.0 "Skins": the
+  // joints place the mesh), so it can drive no part of the gaze.
+  bool skinned = false;
   Vec3 rest_position;           // world
   Quat rest_rotation;           // world, rotation part
   std::vector<double> weights;  // the node's own morph weights (empty: the mesh's)

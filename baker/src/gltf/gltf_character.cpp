@@ -103,6 +103,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     character.nodes[i].name = model.nodes[i].name;
     character.nodes[i].mesh = model.nodes[i].mesh;
+    character.nodes[i].skinned = model.nodes[i].skin >= 0 && model.nodes[i].mesh >= 0;
     character.nodes[i].weights = model.nodes[i].weights;
     character.nodes[i].matrix = model.nodes[i].matrix;
     character.nodes[i].parent = parents[i];

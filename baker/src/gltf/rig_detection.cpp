@@ -35,6 +35,8 @@ std::vector<MorphMatch> FindMorphs(const GltfCharacter& character,
 
 int FindNodeByNames(const GltfCharacter& character, const std::set<std::string>& names) {
   for (size_t n = 0; n < character.nodes.size(); ++n) {
+    // A skinned mesh named "Head" is the mesh, not its bone (it can move nothing).
+    if (character.nodes[n].skinned) continue;
     if (names.contains(NormalisedName(character.nodes[n].name))) return static_cast<int>(n);
   }
   return -1;

@@ -42,6 +42,11 @@ Result<RigNode> ParseRigNode(const nlohmann::json& value, const std::string& fie
   if (!object.Has("node")) return object.Error("node", "missing");
   Result<int> node = ResolveNode(value["node"], field + ".node", source, character);
   if (!node.ok()) return node.status();
+  if (character.nodes[size_t(node.value())].skinned) {
+    return Status::Error(source + ": " + field + ".node: " + NodeLabel(character, node.value()) +
+                         " is a skinned mesh, which glTF places by its joints (its own "
+                         "transform moves nothing): map the joint (bone) instead");
+  }
   RigNode rig_node;
   rig_node.node = node.value();
   Vec3 axis;
