@@ -92,6 +92,44 @@ AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, doubl
   return result;
 }
 
+// Every channel of every frame, to the bit.
+void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto member :
+       {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
+        &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
+        &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
+        &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
+    EXPECT_TRUE(a.*member == b.*member);
+  }
+  for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
+                            &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
+    const auto& x = a.*member;
+    const auto& y = b.*member;
+    ASSERT_EQ(x.size(), y.size());
+    for (size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(x[i].coeffs() == y[i].coeffs()) << i;
+  }
+}
+
+void AppendFrames(const TrackFrames& piece, TrackFrames& all) {
+  auto append = [](const auto& from, auto& to) { to.insert(to.end(), from.begin(), from.end()); };
+  append(piece.t, all.t);
+  append(piece.eye_yaw_deg, all.eye_yaw_deg);
+  append(piece.eye_pitch_deg, all.eye_pitch_deg);
+  append(piece.head_yaw_deg, all.head_yaw_deg);
+  append(piece.head_pitch_deg, all.head_pitch_deg);
+  append(piece.blink, all.blink);
+  append(piece.gaze_face_x, all.gaze_face_x);
+  append(piece.gaze_face_y, all.gaze_face_y);
+  append(piece.left_eye_rotation, all.left_eye_rotation);
+  append(piece.right_eye_rotation, all.right_eye_rotation);
+  append(piece.head_rotation, all.head_rotation);
+  append(piece.torso_yaw_deg, all.torso_yaw_deg);
+  append(piece.torso_rotation, all.torso_rotation);
+  append(piece.lid_pitch_deg, all.lid_pitch_deg);
+  append(piece.head_roll_deg, all.head_roll_deg);
+}
+
 class EveryPreset : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EveryPreset, SameInputsAndSeedGiveByteIdenticalTracks) {
@@ -167,20 +205,48 @@ TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
     std::printf("%s: %lld of %lld steps\n", GetParam(), skipped.simulated_steps,
                 every.simulated_steps);
     ASSERT_TRUE(SameEvents(every.events, skipped.events));
-    ASSERT_EQ(every.frames.size(), skipped.frames.size());
-    for (const auto member :
-         {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
-          &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
-          &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
-          &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
-      EXPECT_TRUE(every.frames.*member == skipped.frames.*member);
-    }
-    for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
-                              &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
-      const auto& a = every.frames.*member;
-      const auto& b = skipped.frames.*member;
-      ASSERT_EQ(a.size(), b.size());
-      for (size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(a[i].coeffs() == b[i].coeffs()) << i;
+    ExpectSameFrames(every.frames, skipped.frames);
+  }
+}
+
+// A bake run in chunks (BakeRun) gives RunBake's frames and events to the bit,
+// whatever the chunk: one frame (every chunk starts where a held fixation may
+// repeat the frame before it), a few, many; the still viewer's frames are
+// mostly repeats.
+TEST_P(EveryPreset, BakingInChunksChangesNoBit) {
+  const GazeModel model = PresetModel(GetParam()).value();
+  const RawTrajectory still = StillViewer(30.0);
+  const RawTrajectory walkaround = Walkaround();
+  for (const RawTrajectory* raw :
+       std::initializer_list<const RawTrajectory*>{&still, &walkaround}) {
+    const ViewerTrajectory viewer(*raw);
+    BakeSpec spec;
+    spec.model = model;
+    spec.settings.seed = 4;
+    spec.settings.fps = 60.0;
+    spec.settings.duration_s = viewer.EndTime();
+    ASSERT_TRUE(ValidateBake(spec, viewer).ok());
+    const GazeTrack whole = RunBake(spec, viewer);
+    for (const size_t chunk : {size_t{1}, size_t{7}, size_t{1000}}) {
+      BakeRun run(spec, viewer);
+      TrackFrames all, piece;
+      size_t chunks = 0;
+      for (bool more = true; more;) {
+        more = run.NextFrames(chunk, piece);
+        if (more) {
+          EXPECT_GE(piece.size(), chunk);
+        }
+        AppendFrames(piece, all);
+        ++chunks;
+      }
+      const GazeTrack events = run.Finish();
+      EXPECT_TRUE(events.frames.t.empty());
+      EXPECT_EQ(events.simulated_steps, whole.simulated_steps);
+      // (Skipped steps may put out many frames at once: a chunk is at least
+      // as asked, up to the frames of a held fixation more.)
+      EXPECT_GT(chunks, 1u) << chunk;
+      ASSERT_TRUE(SameEvents(whole.events, events.events)) << chunk;
+      ExpectSameFrames(whole.frames, all);
     }
   }
 }

@@ -3,7 +3,10 @@
 #include "gazebake/limits.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <string>
 
 #include "gazebake/fixation_sequence.h"
@@ -24,6 +27,8 @@ constexpr double kTimeSlack = 1e-9;
 
 std::string Seconds(double t) { return std::to_string(t) + " s"; }
 
+}  // namespace
+
 // The bake as parts with one job each, stepped in a fixed order at the
 // internal rate: lids (spontaneous blinks), torso, head (trigger, then turn),
 // eyes (fixations and saccades to the attention's targets), then the frames due.
@@ -31,7 +36,8 @@ std::string Seconds(double t) { return std::to_string(t) + " s"; }
 // order they happen (a blink at a head shift's start comes before the shift).
 class Simulator {
  public:
-  Simulator(const BakeSpec& spec, const ViewerTrajectory& viewer)
+  // Frames are reserved for the whole bake, or left to grow chunk by chunk.
+  Simulator(const BakeSpec& spec, const ViewerTrajectory& viewer, bool reserve_all_frames)
       : spec_(spec),
         geometry_(spec.character, spec.layout, spec.model),
         viewer_(viewer, spec.body_motion),
@@ -40,15 +46,24 @@ class Simulator {
         torso_(geometry_, spec.model.torso),
         head_(geometry_, spec.model.head, spec.model.head_coordination, spec.settings.seed),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
-        frames_(geometry_, spec.settings, spec.model, lids_, viewer_, track_.frames) {}
+        frames_(geometry_, spec.settings, spec.model, lids_, viewer_, track_.frames,
+                reserve_all_frames) {}
 
-  GazeTrack Run();
+  // Starts the bake: the first frame is out.
+  void Begin();
+  // Steps on until at least `frames` frames are out or the bake has ended;
+  // whether it has ended.
+  bool StepUntil(size_t frames);
+  size_t frames_emitted() const { return frames_.emitted(); }
+  // Moves the frames out (the sampler keeps what it repeats from).
+  void TakeFrames(TrackFrames& out) { frames_.TakeFrames(out); }
+  // After the last step: the events, sorted; the steps taken.
+  GazeTrack Finish();
 
  private:
   parts::StepSample Sample(double t) const {
     return {t, head_.angles(), head_.roll(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
   }
-  void Finish(double t_end);
   // The steps from k + 1 through `last` can be skipped (last == k: none), the
   // viewer holding still through them or not.
   struct StillSteps {
@@ -65,6 +80,14 @@ class Simulator {
 
   const BakeSpec& spec_;
   GazeTrack track_;
+  // Where the stepping is: the next step's index, the last computed sample and its step's time.
+  long long k_ = 1;
+  long long steps_ = 0;
+  double t_start_ = 0.0;
+  double t_end_ = 0.0;
+  double dt_ = 0.0;
+  parts::StepSample previous_;
+  double previous_t_ = 0.0;
   const parts::Geometry geometry_;
   parts::ViewerInBody viewer_;
   FixationSequence attention_;
@@ -75,7 +98,8 @@ class Simulator {
   parts::FrameSampler frames_;
 };
 
-void Simulator::Finish(double t_end) {
+GazeTrack Simulator::Finish() {
+  const double t_end = t_end_;
   std::vector<GazeEvent>& events = track_.events;
   eyes_.Finish(t_end, events);
   head_.Finish(t_end, events);
@@ -87,6 +111,7 @@ void Simulator::Finish(double t_end) {
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const GazeEvent& a, const GazeEvent& b) { return a.t0 < b.t0; });
+  return std::move(track_);
 }
 
 // The last step index after k before which nothing in the bake can change but
@@ -180,32 +205,39 @@ parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous,
   return sample(last);
 }
 
-GazeTrack Simulator::Run() {
+void Simulator::Begin() {
   const BakeSettings& settings = spec_.settings;
-  const double t_start = settings.start_s;
-  const double t_end = settings.start_s + settings.duration_s;
-  const double dt = 1.0 / settings.simulation_rate_hz;
-  const long long steps = std::max(
-      1LL,
-      static_cast<long long>(std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
-  std::vector<GazeEvent>& events = track_.events;
-
+  t_start_ = settings.start_s;
+  t_end_ = settings.start_s + settings.duration_s;
+  dt_ = 1.0 / settings.simulation_rate_hz;
+  steps_ = std::max(1LL, static_cast<long long>(
+                             std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
   // Start settled: the head faces the viewer (within its limits), the eyes rest
   // on the first target.
-  const ViewerPose first = viewer_.StepAt(t_start);
+  const ViewerPose first = viewer_.StepAt(t_start_);
   torso_.Start(first);
   head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
-  head_.Start(t_start, first);
-  eyes_.Start(t_start, first, head_.pose());
-  lids_.Start(t_start);
-  parts::StepSample previous = Sample(t_start);
-  frames_.Emit(previous, previous, false);
-  double previous_t = t_start;
+  head_.Start(t_start_, first);
+  eyes_.Start(t_start_, first, head_.pose());
+  lids_.Start(t_start_);
+  previous_ = Sample(t_start_);
+  frames_.Emit(previous_, previous_, false);
+  previous_t_ = t_start_;
+  k_ = 1;
+}
+
+bool Simulator::StepUntil(size_t frames) {
+  const BakeSettings& settings = spec_.settings;
+  const double t_start = t_start_;
+  const double dt = dt_;
+  const long long steps = steps_;
+  std::vector<GazeEvent>& events = track_.events;
   auto step_time = [&](long long k) {
     // Times from the step index, not accumulated, so rounding does not drift.
-    return k == steps ? t_end : t_start + static_cast<double>(k) * dt;
+    return k == steps ? t_end_ : t_start + static_cast<double>(k) * dt;
   };
-  for (long long k = 1; k <= steps; ++k) {
+  for (; k_ <= steps && frames_.emitted() < frames; ++k_) {
+    const long long k = k_;
     const double t = step_time(k);
     ++track_.simulated_steps;
     // A light step computes only what later steps read: no frame is due in
@@ -219,34 +251,31 @@ GazeTrack Simulator::Run() {
                        eyes_.StillUntil(t) > step_time(k + 1);
     const ViewerPose viewer = viewer_.StepAt(t);
     lids_.Advance(t, events);
-    torso_.Move(t - previous_t, viewer);
+    torso_.Move(t - previous_t_, viewer);
     head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
-    head_.Move(t, t - previous_t, !light, events);
-    previous_t = t;
+    head_.Move(t, t - previous_t_, !light, events);
+    previous_t_ = t;
     if (light) continue;
     const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events);
     if (saccade) head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
     const parts::StepSample current = Sample(t);
-    frames_.Emit(previous, current, k == steps);
-    previous = current;
+    frames_.Emit(previous_, current, k == steps);
+    previous_ = current;
     // Steps in which nothing can change are skipped: the frames they hold
     // are the state as it is, and the step after is taken as ever.
     // (Not on a step that started a saccade: the next step's head trigger
     // is the first to see its target.)
     const StillSteps skip = saccade ? StillSteps{k, false} : LastStillStep(k, steps, t_start, dt);
     if (skip.last > k) {
-      previous = SkipStillSteps(previous, skip, t_start, dt, viewer);
-      previous_t = previous.t;
-      k = skip.last;
+      previous_ = SkipStillSteps(previous_, skip, t_start, dt, viewer);
+      previous_t_ = previous_.t;
+      k_ = skip.last;
     }
   }
-  Finish(t_end);
-  return std::move(track_);
+  return k_ > steps;
 }
-
-}  // namespace
 
 ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest) {
   // rest * body^-1 * viewer, as rigid transforms.
@@ -347,8 +376,34 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
 }
 
 GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
-  Simulator simulator(spec, viewer);
-  return simulator.Run();
+  Simulator simulator(spec, viewer, /*reserve_all_frames=*/true);
+  simulator.Begin();
+  simulator.StepUntil(std::numeric_limits<size_t>::max());
+  return simulator.Finish();
+}
+
+BakeRun::BakeRun(const BakeSpec& spec, const ViewerTrajectory& viewer)
+    : simulator_(std::make_unique<Simulator>(spec, viewer, /*reserve_all_frames=*/false)) {
+  simulator_->Begin();
+}
+
+BakeRun::~BakeRun() = default;
+
+bool BakeRun::NextFrames(size_t at_least, TrackFrames& frames) {
+  assert(!finished_);
+  const size_t out = simulator_->frames_emitted();
+  const size_t target = at_least > std::numeric_limits<size_t>::max() - out
+                            ? std::numeric_limits<size_t>::max()
+                            : out + at_least;
+  if (!ended_) ended_ = simulator_->StepUntil(target);
+  simulator_->TakeFrames(frames);
+  return !ended_;
+}
+
+GazeTrack BakeRun::Finish() {
+  assert(ended_ && !finished_);
+  finished_ = true;
+  return simulator_->Finish();
 }
 
 }  // namespace gazebake

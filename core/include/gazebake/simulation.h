@@ -5,7 +5,9 @@
 // independent of the output frame rate; event times are solved within a step
 // where the rule allows it (fixation ends exactly, saccade ends by the exact
 // exponential), and output frames interpolate between internal steps.
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "gazebake/character.h"
@@ -57,5 +59,31 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
 
 // Precondition: ValidateBake(spec, viewer).ok().
 GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
+
+class Simulator;
+
+// The same bake in pieces, for outputs that need not hold every frame: each
+// NextFrames runs on until at least `at_least` more frames are out (or the
+// end) and moves them into `frames` (its contents replaced; its capacity
+// reused). Chunk for chunk the frames, and the events at the end, are RunBake's
+// to the bit. spec and viewer must outlive the run.
+// Precondition: ValidateBake(spec, viewer).ok().
+class BakeRun {
+ public:
+  BakeRun(const BakeSpec& spec, const ViewerTrajectory& viewer);
+  BakeRun(const BakeRun&) = delete;
+  BakeRun& operator=(const BakeRun&) = delete;
+  ~BakeRun();
+  // False once the bake has ended (`frames` then holds its last frames).
+  bool NextFrames(size_t at_least, TrackFrames& frames);
+  // After NextFrames returned false: the events (sorted, as RunBake's) and the
+  // steps taken; the frames are empty.
+  GazeTrack Finish();
+
+ private:
+  std::unique_ptr<Simulator> simulator_;
+  bool ended_ = false;
+  bool finished_ = false;
+};
 
 }  // namespace gazebake

@@ -7,13 +7,14 @@ namespace gazebake::parts {
 
 FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& settings,
                            const GazeModel& model, Lids& lids, const ViewerInBody& viewer,
-                           TrackFrames& frames)
+                           TrackFrames& frames, bool reserve_all)
     : geometry_(geometry), settings_(settings), lids_(lids), viewer_(viewer), frames_(frames) {
   torso_channel_ = std::holds_alternative<TurningTorso>(model.torso);
   const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
   roll_channel_ = graded != nullptr && graded->idle_roll_deg > 0.0;
   if (const auto* lids_law = std::get_if<FollowingLids>(&model.lid_follow)) lid_follow_ = *lids_law;
   frame_count_ = static_cast<long long>(std::floor(settings.duration_s * settings.fps + 1e-9)) + 1;
+  if (!reserve_all) return;
   const size_t capacity = static_cast<size_t>(frame_count_);
   for (auto* v :
        {&frames.t, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
@@ -31,23 +32,73 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   if (roll_channel_) frames.head_roll_deg.reserve(capacity);
 }
 
+void FrameSampler::TakeFrames(TrackFrames& out) {
+  TrackFrames& frames = frames_;
+  if (!frames.t.empty()) {
+    // Keep the last frame for RepeatFrame (the next chunk may start by repeating it).
+    last_frame_ = TrackFrames{};
+    auto keep_last = [](auto& from, auto& to) {
+      if (!from.empty()) to.assign(1, from.back());
+    };
+    keep_last(frames.t, last_frame_.t);
+    keep_last(frames.blink, last_frame_.blink);
+    for (auto [from, to] : {std::pair{&frames.eye_yaw_deg, &last_frame_.eye_yaw_deg},
+                            {&frames.eye_pitch_deg, &last_frame_.eye_pitch_deg},
+                            {&frames.head_yaw_deg, &last_frame_.head_yaw_deg},
+                            {&frames.head_pitch_deg, &last_frame_.head_pitch_deg},
+                            {&frames.gaze_face_x, &last_frame_.gaze_face_x},
+                            {&frames.gaze_face_y, &last_frame_.gaze_face_y},
+                            {&frames.torso_yaw_deg, &last_frame_.torso_yaw_deg},
+                            {&frames.lid_pitch_deg, &last_frame_.lid_pitch_deg},
+                            {&frames.head_roll_deg, &last_frame_.head_roll_deg}}) {
+      keep_last(*from, *to);
+    }
+    for (auto [from, to] : {std::pair{&frames.left_eye_rotation, &last_frame_.left_eye_rotation},
+                            {&frames.right_eye_rotation, &last_frame_.right_eye_rotation},
+                            {&frames.head_rotation, &last_frame_.head_rotation},
+                            {&frames.torso_rotation, &last_frame_.torso_rotation}}) {
+      keep_last(*from, *to);
+    }
+  }
+  std::swap(out, frames);
+  // The caller's old frames go; their room stays for the next chunk.
+  for (auto* v :
+       {&frames.t, &frames.blink, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
+        &frames.head_pitch_deg, &frames.gaze_face_x, &frames.gaze_face_y, &frames.torso_yaw_deg,
+        &frames.lid_pitch_deg, &frames.head_roll_deg}) {
+    v->clear();
+  }
+  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation,
+                  &frames.torso_rotation}) {
+    v->clear();
+  }
+}
+
 void FrameSampler::RepeatFrame(double t) {
   TrackFrames& frames = frames_;
+  // The last frame: in this chunk, or the last one taken out.
+  const TrackFrames& last = frames.t.empty() ? last_frame_ : frames;
   frames.t.push_back(t);
   frames.blink.push_back(lids_.ClosureAt(t));
-  for (auto* v : {&frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
-                  &frames.head_pitch_deg, &frames.gaze_face_x, &frames.gaze_face_y}) {
-    v->push_back(v->back());
+  for (auto [to, from] : {std::pair{&frames.eye_yaw_deg, &last.eye_yaw_deg},
+                          {&frames.eye_pitch_deg, &last.eye_pitch_deg},
+                          {&frames.head_yaw_deg, &last.head_yaw_deg},
+                          {&frames.head_pitch_deg, &last.head_pitch_deg},
+                          {&frames.gaze_face_x, &last.gaze_face_x},
+                          {&frames.gaze_face_y, &last.gaze_face_y}}) {
+    to->push_back(from->back());
   }
-  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {
-    v->push_back(v->back());
+  for (auto [to, from] : {std::pair{&frames.left_eye_rotation, &last.left_eye_rotation},
+                          {&frames.right_eye_rotation, &last.right_eye_rotation},
+                          {&frames.head_rotation, &last.head_rotation}}) {
+    to->push_back(from->back());
   }
-  if (roll_channel_) frames.head_roll_deg.push_back(frames.head_roll_deg.back());
+  if (roll_channel_) frames.head_roll_deg.push_back(last.head_roll_deg.back());
   if (torso_channel_) {
-    frames.torso_yaw_deg.push_back(frames.torso_yaw_deg.back());
-    frames.torso_rotation.push_back(frames.torso_rotation.back());
+    frames.torso_yaw_deg.push_back(last.torso_yaw_deg.back());
+    frames.torso_rotation.push_back(last.torso_rotation.back());
   }
-  if (lid_follow_) frames.lid_pitch_deg.push_back(frames.lid_pitch_deg.back());
+  if (lid_follow_) frames.lid_pitch_deg.push_back(last.lid_pitch_deg.back());
 }
 
 void FrameSampler::EmitHeld(const StepSample& held) {
@@ -55,7 +106,7 @@ void FrameSampler::EmitHeld(const StepSample& held) {
   while (next_frame_ < frame_count_) {
     const double t = settings_.start_s + static_cast<double>(next_frame_) / settings_.fps;
     if (t > held.t) return;
-    if (inputs == last_inputs_ && !frames_.t.empty()) {
+    if (inputs == last_inputs_ && (!frames_.t.empty() || !last_frame_.t.empty())) {
       RepeatFrame(t);
     } else {
       EmitFrame(t, held.head, held.head_roll, held.torso_yaw, held.gaze_point);

@@ -24,8 +24,9 @@ struct StepSample {
 class FrameSampler {
  public:
   // Frames carry the torso and lid channels only when the model has them.
+  // With `reserve_all`, room for every frame of the bake is reserved at once.
   FrameSampler(const Geometry& geometry, const BakeSettings& settings, const GazeModel& model,
-               Lids& lids, const ViewerInBody& viewer, TrackFrames& frames);
+               Lids& lids, const ViewerInBody& viewer, TrackFrames& frames, bool reserve_all);
 
   // Every frame due between two steps (all that remain after the final one).
   void Emit(const StepSample& a, const StepSample& b, bool final_step);
@@ -33,6 +34,11 @@ class FrameSampler {
   // viewer still: a frame from the same inputs as the last one repeats it
   // (only its time and the lids' closure are new).
   void EmitHeld(const StepSample& held);
+  // Frames out so far (taken or not).
+  size_t emitted() const { return static_cast<size_t>(next_frame_); }
+  // Moves the frames out into `out` (its old contents dropped, its capacity
+  // kept for the next chunk); the last frame stays known, for RepeatFrame.
+  void TakeFrames(TrackFrames& out);
   // The time of the next frame to emit (infinity when all are out).
   double NextFrameTime() const {
     return next_frame_ < frame_count_
@@ -55,6 +61,7 @@ class FrameSampler {
     }
   };
   FrameInputs last_inputs_;
+  TrackFrames last_frame_;  // the last frame taken out (one entry per channel present)
 
   const Geometry& geometry_;
   const BakeSettings& settings_;
