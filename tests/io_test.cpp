@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "gazebake/random.h"
+#include "gazebake/simulation.h"
 
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
@@ -246,6 +248,59 @@ TEST(TrackJson, FormatsNumbersAsPrintfDid) {
     }
   }
   EXPECT_EQ(compared, 100000);
+}
+
+// A track streamed chunk by chunk is TrackToJson's bytes, for models with and
+// without their own channels (natural: head roll, torso, lids), and leaves
+// only itself in the folder (its scratch files are unnamed).
+TEST(TrackStream, WritesTrackToJsonsBytesChunkByChunk) {
+  const testing::TempDir dir;
+  const ViewerTrajectory viewer(testing::Walkaround());
+  for (const char* preset : {"paper", "natural"}) {
+    BakeSpec spec;
+    spec.model = PresetModel(preset).value();
+    spec.settings.seed = 3;
+    spec.settings.fps = 60.0;
+    spec.settings.duration_s = 12.0;
+    ASSERT_TRUE(ValidateBake(spec, viewer).ok());
+    TrackHeader header;
+    header.seed = 3;
+    header.model_name = preset;
+    header.fps = 60.0;
+    header.duration_s = 12.0;
+    header.simulation_rate_hz = spec.settings.simulation_rate_hz;
+    const std::string expected = TrackToJson(RunBake(spec, viewer), header, {});
+    for (const size_t chunk : {size_t{1}, size_t{100}, size_t{100000}}) {
+      const std::string path = dir.Path(std::string(preset) + ".json");
+      BakeRun run(spec, viewer);
+      TrackStreamWriter writer(path);
+      TrackFrames frames;
+      for (bool more = true; more;) {
+        more = run.NextFrames(chunk, frames);
+        ASSERT_TRUE(writer.Append(frames).ok());
+      }
+      StagedOutputs staged;
+      ASSERT_TRUE(writer.Stage(run.Finish().events, header, staged).ok());
+      ASSERT_TRUE(staged.Commit().ok());
+      EXPECT_EQ(ReadTextFile(path).value(), expected) << preset << ", chunks of " << chunk;
+      EXPECT_EQ(testing::CountFiles(dir.Path("")), 1u);
+      std::filesystem::remove(path);
+    }
+  }
+}
+
+// Staging fails in a folder that is gone: an error naming the output, and
+// nothing written.
+TEST(TrackStream, AFolderThatCannotBeWrittenIsAnError) {
+  const testing::TempDir dir;
+  const std::string path = dir.Path("gone/take.json");
+  TrackStreamWriter writer(path);
+  TrackFrames frames;
+  frames.t = {0.0};
+  const Status appended = writer.Append(frames);
+  ASSERT_FALSE(appended.ok());
+  EXPECT_NE(appended.message().find(path), std::string::npos) << appended.message();
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 0u);
 }
 
 TEST(AtomicWrite, ReplacesWholeFilesAndLeavesNothingOnFailure) {

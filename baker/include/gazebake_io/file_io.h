@@ -1,7 +1,10 @@
 #pragma once
 // Reading whole files, and writing them atomically (temporary file, then rename).
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gazebake/status.h"
@@ -20,6 +23,17 @@ Result<std::string> ReadTextFile(const std::string& path);
 // On any failure nothing is left behind and an existing `path` is unchanged.
 Status WriteFileAtomically(const std::string& path, const std::string& content);
 
+// An output being written, piece by piece, to its temporary file.
+class OutputFile {
+ public:
+  OutputFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  [[nodiscard]] Status Write(std::string_view bytes);
+
+ private:
+  int fd_;
+  std::string path_;  // the output's, for messages
+};
+
 // Outputs written together: each goes to a temporary file beside its path, and
 // Commit() renames them all into place. Whatever is not committed (a failure, or
 // destruction before Commit) is removed, so a failed run leaves no output behind
@@ -34,6 +48,10 @@ class StagedOutputs {
   // Writes `content` for `path` (not yet visible at `path`). Thread-compatible:
   // callers serialise calls on one object.
   [[nodiscard]] Status Add(const std::string& path, const std::string& content);
+  // The same, for content that `write` writes piece by piece (an output too
+  // large to hold); an error from it stages nothing.
+  [[nodiscard]] Status AddWritten(const std::string& path,
+                                  const std::function<Status(OutputFile&)>& write);
   // Renames every staged file into place, in the order added. If a rename fails,
   // the files already renamed stay (they are complete) and the rest are removed.
   [[nodiscard]] Status Commit();
@@ -45,6 +63,29 @@ class StagedOutputs {
   };
   std::vector<Staged> staged_;
   bool committed_ = false;
+};
+
+// Scratch bytes kept on disk rather than in memory (an output's parts made
+// before they can be put in order), in an unnamed file beside `beside_path`:
+// it never appears in a listing and goes when closed, however the run ends.
+class SpillFile {
+ public:
+  static Result<SpillFile> Create(const std::string& beside_path);
+  SpillFile(SpillFile&& other) noexcept;
+  SpillFile& operator=(SpillFile&&) = delete;
+  SpillFile(const SpillFile&) = delete;
+  ~SpillFile();
+  [[nodiscard]] Status Append(std::string_view bytes);
+  // Everything appended, from the start, onto `out`.
+  [[nodiscard]] Status CopyTo(OutputFile& out);
+
+ private:
+  SpillFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  Status Flush();
+  static constexpr size_t kBufferBytes = size_t(1) << 20;
+  int fd_ = -1;
+  std::string path_;    // the output's, for messages
+  std::string buffer_;  // appended, not yet written
 };
 
 // Checks that `path` can be created or replaced: its directory exists and is

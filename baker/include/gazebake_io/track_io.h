@@ -2,11 +2,13 @@
 // The track file "gazebake-track" version 1 (docs/track-format.md): a public contract.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gazebake/retarget.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
+#include "gazebake_io/file_io.h"
 
 namespace gazebake::io {
 
@@ -48,6 +50,26 @@ struct LoadedTrack {
 // Reads a track file back (events and the frame arrays); errors name the field.
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);
 Result<LoadedTrack> LoadTrack(const std::string& path);
+
+// A track without bones whose frames come in chunks (BakeRun), written
+// holding none of them: each chunk's arrays go to scratch files beside the
+// output, and Stage puts the file together, byte for byte what TrackToJson
+// writes for the same track.
+class TrackStreamWriter {
+ public:
+  explicit TrackStreamWriter(std::string out_path) : out_path_(std::move(out_path)) {}
+  [[nodiscard]] Status Append(const TrackFrames& chunk);
+  // After the last chunk: the whole track, staged for `staged`'s Commit.
+  [[nodiscard]] Status Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
+                             StagedOutputs& staged);
+
+ private:
+  std::string out_path_;
+  std::vector<SpillFile> spills_;  // one per array of "frames"
+  std::vector<std::string> column_names_;
+  size_t frames_ = 0;
+  std::string text_;  // a chunk's text for one array (its room reused)
+};
 
 // Fixed-decimal formatting without a negative zero; trailing zeros removed
 // (printf's "%.*f", trimmed). decimals in [0, 20].

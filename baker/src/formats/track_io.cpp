@@ -84,39 +84,6 @@ void AppendEvent(std::string& out, const GazeEvent& event) {
   out += "}";
 }
 
-void AppendNumbers(std::string& out, const char* name, const std::vector<double>& values,
-                   int decimals, bool last = false) {
-  out += "    \"";
-  out += name;
-  out += "\": [";
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) out += ",";
-    AppendFixed(out, values[i], decimals);
-  }
-  out += last ? "]\n" : "],\n";
-}
-
-void AppendQuaternions(std::string& out, const char* name, const std::vector<Quat>& values,
-                       bool last = false) {
-  out += "    \"";
-  out += name;
-  out += "\": [";
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) out += ",";
-    const Quat& q = values[i];
-    out += '[';
-    AppendFixed(out, q.x(), kQuaternionDecimals);
-    out += ',';
-    AppendFixed(out, q.y(), kQuaternionDecimals);
-    out += ',';
-    AppendFixed(out, q.z(), kQuaternionDecimals);
-    out += ',';
-    AppendFixed(out, q.w(), kQuaternionDecimals);
-    out += ']';
-  }
-  out += last ? "]\n" : "],\n";
-}
-
 }  // namespace
 
 void AppendFixed(std::string& out, double value, int decimals) {
@@ -162,10 +129,10 @@ const char* PartName(RigPart part) {
 
 }  // namespace
 
-std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
-                        const std::vector<TrackBone>& bones) {
-  std::string out;
-  out.reserve(256 + track.events.size() * 80 + track.frames.size() * 200);
+namespace {
+
+// The track's opening: format, provenance and settings, up to its events.
+void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += "{\n";
   out += "  \"format\": \"gazebake-track\",\n";
   out += "  \"version\": 1,\n";
@@ -178,6 +145,83 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
   out += "  \"start_s\": " + FormatFixed(header.start_s, kTimeDecimals) + ",\n";
   out += "  \"duration_s\": " + FormatFixed(header.duration_s, kTimeDecimals) + ",\n";
   out += "  \"simulation_rate_hz\": " + FormatFixed(header.simulation_rate_hz, 6) + ",\n";
+}
+
+// One array of "frames": numbers at a precision, or quaternions.
+struct FrameColumn {
+  const char* name;
+  const std::vector<double>* numbers = nullptr;
+  int decimals = 0;
+  const std::vector<Quat>* quaternions = nullptr;
+};
+
+// The frames' arrays in the order they are written; those of models that
+// have them (head roll, torso, lids) only when present.
+std::vector<FrameColumn> FrameColumns(const TrackFrames& frames) {
+  std::vector<FrameColumn> columns = {
+      {"t", &frames.t, kTimeDecimals},
+      {"eye_yaw_deg", &frames.eye_yaw_deg, kAngleDecimals},
+      {"eye_pitch_deg", &frames.eye_pitch_deg, kAngleDecimals},
+      {"head_yaw_deg", &frames.head_yaw_deg, kAngleDecimals},
+      {"head_pitch_deg", &frames.head_pitch_deg, kAngleDecimals},
+      {"blink", &frames.blink, kBlinkDecimals},
+      {"gaze_face_x", &frames.gaze_face_x, kFaceDecimals},
+      {"gaze_face_y", &frames.gaze_face_y, kFaceDecimals},
+      {"left_eye_rotation", nullptr, 0, &frames.left_eye_rotation},
+      {"right_eye_rotation", nullptr, 0, &frames.right_eye_rotation},
+      {"head_rotation", nullptr, 0, &frames.head_rotation}};
+  if (!frames.head_roll_deg.empty()) {
+    columns.push_back({"head_roll_deg", &frames.head_roll_deg, kAngleDecimals});
+  }
+  if (!frames.torso_yaw_deg.empty()) {
+    columns.push_back({"torso_yaw_deg", &frames.torso_yaw_deg, kAngleDecimals});
+    columns.push_back({"torso_rotation", nullptr, 0, &frames.torso_rotation});
+  }
+  if (!frames.lid_pitch_deg.empty()) {
+    columns.push_back({"lid_pitch_deg", &frames.lid_pitch_deg, kAngleDecimals});
+  }
+  return columns;
+}
+
+// A column's values, comma-separated; after earlier values (`continued`) a comma first.
+void AppendColumnValues(std::string& out, const FrameColumn& column, bool continued) {
+  if (column.numbers != nullptr) {
+    for (size_t i = 0; i < column.numbers->size(); ++i) {
+      if (i > 0 || continued) out += ',';
+      AppendFixed(out, (*column.numbers)[i], column.decimals);
+    }
+    return;
+  }
+  for (size_t i = 0; i < column.quaternions->size(); ++i) {
+    if (i > 0 || continued) out += ',';
+    const Quat& q = (*column.quaternions)[i];
+    out += '[';
+    AppendFixed(out, q.x(), kQuaternionDecimals);
+    out += ',';
+    AppendFixed(out, q.y(), kQuaternionDecimals);
+    out += ',';
+    AppendFixed(out, q.z(), kQuaternionDecimals);
+    out += ',';
+    AppendFixed(out, q.w(), kQuaternionDecimals);
+    out += ']';
+  }
+}
+
+void AppendColumnStart(std::string& out, const FrameColumn& column) {
+  out += "    \"";
+  out += column.name;
+  out += "\": [";
+}
+
+void AppendColumnEnd(std::string& out, bool last) { out += last ? "]\n" : "],\n"; }
+
+}  // namespace
+
+std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
+                        const std::vector<TrackBone>& bones) {
+  std::string out;
+  out.reserve(256 + track.events.size() * 80 + track.frames.size() * 200);
+  AppendTrackOpening(out, header);
   out += "  \"events\": [\n";
   for (size_t i = 0; i < track.events.size(); ++i) {
     AppendEvent(out, track.events[i]);
@@ -185,29 +229,12 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
   }
   out += "  ],\n";
   out += "  \"frames\": {\n";
-  const TrackFrames& frames = track.frames;
-  AppendNumbers(out, "t", frames.t, kTimeDecimals);
-  AppendNumbers(out, "eye_yaw_deg", frames.eye_yaw_deg, kAngleDecimals);
-  AppendNumbers(out, "eye_pitch_deg", frames.eye_pitch_deg, kAngleDecimals);
-  AppendNumbers(out, "head_yaw_deg", frames.head_yaw_deg, kAngleDecimals);
-  AppendNumbers(out, "head_pitch_deg", frames.head_pitch_deg, kAngleDecimals);
-  AppendNumbers(out, "blink", frames.blink, kBlinkDecimals);
-  AppendNumbers(out, "gaze_face_x", frames.gaze_face_x, kFaceDecimals);
-  AppendNumbers(out, "gaze_face_y", frames.gaze_face_y, kFaceDecimals);
-  AppendQuaternions(out, "left_eye_rotation", frames.left_eye_rotation);
-  AppendQuaternions(out, "right_eye_rotation", frames.right_eye_rotation);
-  // The channels of models that have them, present only then.
-  const bool roll = !frames.head_roll_deg.empty();
-  const bool torso = !frames.torso_yaw_deg.empty();
-  const bool lids = !frames.lid_pitch_deg.empty();
-  AppendQuaternions(out, "head_rotation", frames.head_rotation, !roll && !torso && !lids);
-  if (roll)
-    AppendNumbers(out, "head_roll_deg", frames.head_roll_deg, kAngleDecimals, !torso && !lids);
-  if (torso) {
-    AppendNumbers(out, "torso_yaw_deg", frames.torso_yaw_deg, kAngleDecimals);
-    AppendQuaternions(out, "torso_rotation", frames.torso_rotation, !lids);
+  const std::vector<FrameColumn> columns = FrameColumns(track.frames);
+  for (size_t i = 0; i < columns.size(); ++i) {
+    AppendColumnStart(out, columns[i]);
+    AppendColumnValues(out, columns[i], false);
+    AppendColumnEnd(out, i + 1 == columns.size());
   }
-  if (lids) AppendNumbers(out, "lid_pitch_deg", frames.lid_pitch_deg, kAngleDecimals, true);
   out += bones.empty() ? "  }\n" : "  },\n";
   if (!bones.empty()) {
     out += "  \"bones\": [\n";
@@ -226,8 +253,16 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
         }
         out += "],\n";
       }
-      AppendQuaternions(out, "rotation", bone.rotation, !world);
-      if (world) AppendQuaternions(out, "world_rotation", bone.world_rotation, true);
+      const FrameColumn rotation{"rotation", nullptr, 0, &bone.rotation};
+      AppendColumnStart(out, rotation);
+      AppendColumnValues(out, rotation, false);
+      AppendColumnEnd(out, !world);
+      if (world) {
+        const FrameColumn world_rotation{"world_rotation", nullptr, 0, &bone.world_rotation};
+        AppendColumnStart(out, world_rotation);
+        AppendColumnValues(out, world_rotation, false);
+        AppendColumnEnd(out, true);
+      }
       out += i + 1 < bones.size() ? "   },\n" : "   }\n";
     }
     out += "  ]\n";
@@ -483,6 +518,57 @@ Result<LoadedTrack> LoadTrack(const std::string& path) {
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   return ParseTrackJson(text.value(), path);
+}
+
+Status TrackStreamWriter::Append(const TrackFrames& chunk) {
+  if (chunk.size() == 0) return Status::Ok();
+  const std::vector<FrameColumn> columns = FrameColumns(chunk);
+  if (spills_.empty()) {
+    for (size_t i = 0; i < columns.size(); ++i) {
+      Result<SpillFile> spill = SpillFile::Create(out_path_);
+      if (!spill.ok()) return spill.status();
+      spills_.push_back(std::move(spill).value());
+      column_names_.emplace_back(columns[i].name);
+    }
+  }
+  // A model's channels are in every frame or in none.
+  assert(columns.size() == spills_.size());
+  for (size_t i = 0; i < columns.size(); ++i) {
+    text_.clear();
+    AppendColumnValues(text_, columns[i], frames_ > 0);
+    if (Status s = spills_[i].Append(text_); !s.ok()) return s;
+  }
+  frames_ += chunk.size();
+  return Status::Ok();
+}
+
+Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
+                                StagedOutputs& staged) {
+  assert(frames_ > 0);
+  return staged.AddWritten(out_path_, [&](OutputFile& file) -> Status {
+    std::string text;
+    AppendTrackOpening(text, header);
+    text += "  \"events\": [\n";
+    for (size_t i = 0; i < events.size(); ++i) {
+      AppendEvent(text, events[i]);
+      text += i + 1 < events.size() ? ",\n" : "\n";
+      if (text.size() >= (size_t(1) << 20)) {
+        if (Status s = file.Write(text); !s.ok()) return s;
+        text.clear();
+      }
+    }
+    text += "  ],\n";
+    text += "  \"frames\": {\n";
+    for (size_t i = 0; i < spills_.size(); ++i) {
+      AppendColumnStart(text, FrameColumn{column_names_[i].c_str()});
+      if (Status s = file.Write(text); !s.ok()) return s;
+      if (Status s = spills_[i].CopyTo(file); !s.ok()) return s;
+      text.clear();
+      AppendColumnEnd(text, i + 1 == spills_.size());
+    }
+    text += "  }\n}\n";
+    return file.Write(text);
+  });
 }
 
 }  // namespace gazebake::io

@@ -334,14 +334,23 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   return prepared;
 }
 
-Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
-                                  const GazeTrack& track, const BakeOptions& options,
-                                  const std::string& out_path) {
-  RenderedOutput rendered;
+namespace {
+
+TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   TrackHeader header = prepared.header;
   header.seed = spec.settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
+  return header;
+}
+
+}  // namespace
+
+Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
+                                  const GazeTrack& track, const BakeOptions& options,
+                                  const std::string& out_path) {
+  RenderedOutput rendered;
+  const TrackHeader header = HeaderFor(prepared, spec);
   if (OutputExtension(out_path) == ".json") {
     rendered.bytes = TrackToJson(
         track, header, BoneTracks(prepared.head_bones, spec.character, track.frames, options.keys));
@@ -405,10 +414,40 @@ BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
   return summary;
 }
 
+namespace {
+
+// A track without bones is written as the bake runs, a chunk of frames at a
+// time, so a long bake holds one chunk of them, not all (the bytes are those
+// of RenderBake).
+Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions& options) {
+  constexpr size_t kChunkFrames = 4096;
+  BakeRun run(bake.spec, *bake.viewer);
+  TrackStreamWriter writer(options.out_path);
+  TrackFrames chunk;
+  size_t frames = 0;
+  for (bool more = true; more;) {
+    more = run.NextFrames(kChunkFrames, chunk);
+    frames += chunk.size();
+    if (Status s = writer.Append(chunk); !s.ok()) return s;
+  }
+  const GazeTrack track = run.Finish();
+  StagedOutputs staged;
+  if (Status s = writer.Stage(track.events, HeaderFor(bake, bake.spec), staged); !s.ok()) return s;
+  if (Status s = staged.Commit(); !s.ok()) return s;
+  BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
+  summary.frames = frames;
+  return summary;
+}
+
+}  // namespace
+
 Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   Result<PreparedBake> prepared = PrepareBake(options);
   if (!prepared.ok()) return prepared.status();
   const PreparedBake& bake = prepared.value();
+  if (OutputExtension(options.out_path) == ".json" && bake.head_bones.empty()) {
+    return StreamTrackBake(bake, options);
+  }
   const GazeTrack track = RunBake(bake.spec, *bake.viewer);
   Result<RenderedOutput> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();

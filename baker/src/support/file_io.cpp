@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 namespace gazebake::io {
 namespace {
@@ -20,37 +21,56 @@ std::filesystem::path DirectoryOf(const std::string& path) {
   return target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
 }
 
-// Creates a temporary file beside `path` holding `content`; returns its name.
-Result<std::string> WriteTemporary(const std::string& path, const std::string& content) {
-  if (Status s = CheckOutputPath(path); !s.ok()) return s;
+// Writes all of `bytes` to `fd` (retrying short writes); false with errno set.
+bool WriteAll(int fd, std::string_view bytes) {
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// mkstemp of a hidden name beside `path`; the descriptor, or -1 with errno set.
+int CreateBeside(const std::string& path, const char* suffix, std::string& created) {
   const std::filesystem::path target(path);
   const std::filesystem::path directory = DirectoryOf(path);
   // Appended rather than "." + name: GCC 12 -O3 warns falsely (-Wrestrict) on that.
   std::string hidden_name = ".";
-  hidden_name.append(target.filename().string()).append(".tmp-XXXXXX");
+  hidden_name.append(target.filename().string()).append(suffix);
   const std::string pattern = (directory / hidden_name).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = mkstemp(name.data());
+  created = name.data();
+  return fd;
+}
+
+// Creates a temporary file beside `path` with what `write` writes; returns its name.
+Result<std::string> WriteTemporary(const std::string& path,
+                                   const std::function<Status(OutputFile&)>& write) {
+  if (Status s = CheckOutputPath(path); !s.ok()) return s;
+  std::string temporary;
+  const int fd = CreateBeside(path, ".tmp-XXXXXX", temporary);
   if (fd < 0) {
-    return Status::Error(path + ": cannot create a file in " + directory.string() + " (" +
+    return Status::Error(path + ": cannot create a file in " + DirectoryOf(path).string() + " (" +
                          Reason() + ")");
   }
-  const std::string temporary(name.data());
   auto fail = [&](const std::string& what) {
     const std::string reason = Reason();
     ::close(fd);
     std::remove(temporary.c_str());
     return Status::Error(path + ": " + what + " (" + reason + ")");
   };
-  size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return fail("write failed");
-    }
-    written += static_cast<size_t>(n);
+  OutputFile file(fd, path);
+  if (Status s = write(file); !s.ok()) {
+    ::close(fd);
+    std::remove(temporary.c_str());
+    return s;
   }
   // mkstemp creates 0600; outputs get the usual permissions. Flushed to disk
   // with the others in Commit (one syncfs for all, not an fsync per file).
@@ -150,11 +170,73 @@ StagedOutputs::~StagedOutputs() {
   for (const Staged& staged : staged_) std::remove(staged.temporary.c_str());
 }
 
+Status OutputFile::Write(std::string_view bytes) {
+  if (!WriteAll(fd_, bytes)) return Status::Error(path_ + ": write failed (" + Reason() + ")");
+  return Status::Ok();
+}
+
 Status StagedOutputs::Add(const std::string& path, const std::string& content) {
-  Result<std::string> temporary = WriteTemporary(path, content);
+  return AddWritten(path, [&](OutputFile& file) { return file.Write(content); });
+}
+
+Status StagedOutputs::AddWritten(const std::string& path,
+                                 const std::function<Status(OutputFile&)>& write) {
+  Result<std::string> temporary = WriteTemporary(path, write);
   if (!temporary.ok()) return temporary.status();
   staged_.push_back({temporary.value(), path});
   return Status::Ok();
+}
+
+Result<SpillFile> SpillFile::Create(const std::string& beside_path) {
+  std::string name;
+  const int fd = CreateBeside(beside_path, ".spill-XXXXXX", name);
+  if (fd < 0) {
+    return Status::Error(beside_path + ": cannot create a scratch file in " +
+                         DirectoryOf(beside_path).string() + " (" + Reason() + ")");
+  }
+  // Unnamed from the start: nothing is left behind, whatever ends the run.
+  std::remove(name.c_str());
+  return SpillFile(fd, beside_path);
+}
+
+SpillFile::SpillFile(SpillFile&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)),
+      path_(std::move(other.path_)),
+      buffer_(std::move(other.buffer_)) {}
+
+SpillFile::~SpillFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status SpillFile::Flush() {
+  if (!WriteAll(fd_, buffer_)) {
+    return Status::Error(path_ + ": cannot write a scratch file (" + Reason() + ")");
+  }
+  buffer_.clear();
+  return Status::Ok();
+}
+
+Status SpillFile::Append(std::string_view bytes) {
+  buffer_.append(bytes);
+  return buffer_.size() >= kBufferBytes ? Flush() : Status::Ok();
+}
+
+Status SpillFile::CopyTo(OutputFile& out) {
+  if (Status s = Flush(); !s.ok()) return s;
+  if (::lseek(fd_, 0, SEEK_SET) != 0) {
+    return Status::Error(path_ + ": cannot read back a scratch file (" + Reason() + ")");
+  }
+  std::string block(kBufferBytes, '\0');
+  for (;;) {
+    const ssize_t n = ::read(fd_, block.data(), block.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Status::Error(path_ + ": cannot read back a scratch file (" + Reason() + ")");
+    }
+    if (n == 0) return Status::Ok();
+    if (Status s = out.Write(std::string_view(block.data(), static_cast<size_t>(n))); !s.ok())
+      return s;
+  }
 }
 
 Status StagedOutputs::Commit() {
