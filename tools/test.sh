@@ -36,8 +36,10 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 echo "== clang-tidy"
 tools/tidy.sh build
 
-echo "== build and test with sanitizers"
-CXX=g++ tools/build.sh build-sanitize $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
+echo "== build and test with sanitizers and assertions"
+# (with assertions: RelWithDebInfo without NDEBUG, so programming errors stop the tests)
+CXX=g++ tools/build.sh build-sanitize $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
 ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
 
 echo "== fuzz every reader (Clang, libFuzzer, ASan + UBSan)"
