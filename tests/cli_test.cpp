@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "gazebake_io/model_io.h"
@@ -226,6 +227,31 @@ TEST(Cli, RefusesToOverwriteTheViewerFile) {
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_NE(result.err.find("is an input of this run"), std::string::npos) << result.err;
   EXPECT_EQ(ReadFile(dir.Path("walk.json")), viewer);
+}
+
+// A disk that fills up while a track streams to it (a 2 MB tmpfs, mounted by
+// the test: it needs root, as CI has, and fails rather than skips without):
+// a clear error, exit 2, an existing output unchanged and no space left taken.
+TEST(Cli, ADiskThatFillsUpMidBakeLeavesNothingBehind) {
+  const TempDir dir;
+  const std::string disk = dir.Path("disk");
+  std::filesystem::create_directory(disk);
+  ASSERT_EQ(testing::RunShell("mount -t tmpfs -o size=2m tmpfs '" + disk + "' 2>&1").exit_code, 0)
+      << "needs root to mount a small tmpfs";
+  const std::string out = disk + "/take.json";
+  { std::ofstream(out) << "precious"; }
+  // The walkaround's 40 s at 250 fps: a track of several megabytes.
+  const auto result = RunCli({"bake", "--viewer", kWalk, "--fps", "250", "--out", out});
+  const std::string left = testing::RunShell("ls -A '" + disk + "'").out;
+  const std::string used = testing::RunShell("df --output=used -B1 '" + disk + "' | tail -1").out;
+  const std::string kept = ReadFile(out);
+  testing::RunShell("umount '" + disk + "'");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("No space left on device"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find(out), std::string::npos) << result.err;
+  EXPECT_EQ(left, "take.json\n");
+  EXPECT_EQ(kept, "precious");
+  EXPECT_LT(std::stoll(used), 64 * 1024) << "scratch files left their space taken";
 }
 
 }  // namespace
