@@ -210,9 +210,9 @@ TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
 }
 
 // A bake run in chunks (BakeRun) gives RunBake's frames and events to the bit,
-// whatever the chunk: one frame (every chunk starts where a held fixation may
-// repeat the frame before it), a few, many; the still viewer's frames are
-// mostly repeats.
+// whatever the chunk: one frame (a chunk's first frame is computed afresh
+// where a held fixation would repeat the frame before it), a few, many; the
+// still viewer's frames are mostly repeats.
 TEST_P(EveryPreset, BakingInChunksChangesNoBit) {
   const GazeModel model = PresetModel(GetParam()).value();
   const RawTrajectory still = StillViewer(30.0);

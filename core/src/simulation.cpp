@@ -55,7 +55,7 @@ class Simulator {
   // whether it has ended.
   bool StepUntil(size_t frames);
   size_t frames_emitted() const { return frames_.emitted(); }
-  // Moves the frames out (the sampler keeps what it repeats from).
+  // Moves the frames out.
   void TakeFrames(TrackFrames& out) { frames_.TakeFrames(out); }
   // After the last step: the events, sorted; the steps taken.
   GazeTrack Finish();

@@ -32,73 +32,55 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   if (roll_channel_) frames.head_roll_deg.reserve(capacity);
 }
 
+namespace {
+
+// f(a.channel, b.channel, ...) for every channel of the frames given.
+template <typename F, typename... Frames>
+void ForEachChannel(F&& f, Frames&... frames) {
+  f(frames.t...);
+  f(frames.eye_yaw_deg...);
+  f(frames.eye_pitch_deg...);
+  f(frames.head_yaw_deg...);
+  f(frames.head_pitch_deg...);
+  f(frames.blink...);
+  f(frames.gaze_face_x...);
+  f(frames.gaze_face_y...);
+  f(frames.left_eye_rotation...);
+  f(frames.right_eye_rotation...);
+  f(frames.head_rotation...);
+  f(frames.torso_yaw_deg...);
+  f(frames.torso_rotation...);
+  f(frames.lid_pitch_deg...);
+  f(frames.head_roll_deg...);
+}
+
+}  // namespace
+
 void FrameSampler::TakeFrames(TrackFrames& out) {
-  TrackFrames& frames = frames_;
-  if (!frames.t.empty()) {
-    // Keep the last frame for RepeatFrame (the next chunk may start by repeating it).
-    last_frame_ = TrackFrames{};
-    auto keep_last = [](auto& from, auto& to) {
-      if (!from.empty()) to.assign(1, from.back());
-    };
-    keep_last(frames.t, last_frame_.t);
-    keep_last(frames.blink, last_frame_.blink);
-    for (auto [from, to] : {std::pair{&frames.eye_yaw_deg, &last_frame_.eye_yaw_deg},
-                            {&frames.eye_pitch_deg, &last_frame_.eye_pitch_deg},
-                            {&frames.head_yaw_deg, &last_frame_.head_yaw_deg},
-                            {&frames.head_pitch_deg, &last_frame_.head_pitch_deg},
-                            {&frames.gaze_face_x, &last_frame_.gaze_face_x},
-                            {&frames.gaze_face_y, &last_frame_.gaze_face_y},
-                            {&frames.torso_yaw_deg, &last_frame_.torso_yaw_deg},
-                            {&frames.lid_pitch_deg, &last_frame_.lid_pitch_deg},
-                            {&frames.head_roll_deg, &last_frame_.head_roll_deg}}) {
-      keep_last(*from, *to);
-    }
-    for (auto [from, to] : {std::pair{&frames.left_eye_rotation, &last_frame_.left_eye_rotation},
-                            {&frames.right_eye_rotation, &last_frame_.right_eye_rotation},
-                            {&frames.head_rotation, &last_frame_.head_rotation},
-                            {&frames.torso_rotation, &last_frame_.torso_rotation}}) {
-      keep_last(*from, *to);
-    }
-  }
-  std::swap(out, frames);
-  // The caller's old frames go; their room stays for the next chunk.
-  for (auto* v :
-       {&frames.t, &frames.blink, &frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
-        &frames.head_pitch_deg, &frames.gaze_face_x, &frames.gaze_face_y, &frames.torso_yaw_deg,
-        &frames.lid_pitch_deg, &frames.head_roll_deg}) {
-    v->clear();
-  }
-  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation,
-                  &frames.torso_rotation}) {
-    v->clear();
-  }
+  std::swap(out, frames_);
+  // The caller's old frames go; their room stays for the next chunk. (A
+  // chunk's first frame is never a repeat: EmitHeld computes it afresh from
+  // the same inputs, which gives the same bits.)
+  ForEachChannel([](auto& channel) { channel.clear(); }, frames_);
 }
 
 void FrameSampler::RepeatFrame(double t) {
   TrackFrames& frames = frames_;
-  // The last frame: in this chunk, or the last one taken out.
-  const TrackFrames& last = frames.t.empty() ? last_frame_ : frames;
   frames.t.push_back(t);
   frames.blink.push_back(lids_.ClosureAt(t));
-  for (auto [to, from] : {std::pair{&frames.eye_yaw_deg, &last.eye_yaw_deg},
-                          {&frames.eye_pitch_deg, &last.eye_pitch_deg},
-                          {&frames.head_yaw_deg, &last.head_yaw_deg},
-                          {&frames.head_pitch_deg, &last.head_pitch_deg},
-                          {&frames.gaze_face_x, &last.gaze_face_x},
-                          {&frames.gaze_face_y, &last.gaze_face_y}}) {
-    to->push_back(from->back());
+  for (auto* v : {&frames.eye_yaw_deg, &frames.eye_pitch_deg, &frames.head_yaw_deg,
+                  &frames.head_pitch_deg, &frames.gaze_face_x, &frames.gaze_face_y}) {
+    v->push_back(v->back());
   }
-  for (auto [to, from] : {std::pair{&frames.left_eye_rotation, &last.left_eye_rotation},
-                          {&frames.right_eye_rotation, &last.right_eye_rotation},
-                          {&frames.head_rotation, &last.head_rotation}}) {
-    to->push_back(from->back());
+  for (auto* v : {&frames.left_eye_rotation, &frames.right_eye_rotation, &frames.head_rotation}) {
+    v->push_back(v->back());
   }
-  if (roll_channel_) frames.head_roll_deg.push_back(last.head_roll_deg.back());
+  if (roll_channel_) frames.head_roll_deg.push_back(frames.head_roll_deg.back());
   if (torso_channel_) {
-    frames.torso_yaw_deg.push_back(last.torso_yaw_deg.back());
-    frames.torso_rotation.push_back(last.torso_rotation.back());
+    frames.torso_yaw_deg.push_back(frames.torso_yaw_deg.back());
+    frames.torso_rotation.push_back(frames.torso_rotation.back());
   }
-  if (lid_follow_) frames.lid_pitch_deg.push_back(last.lid_pitch_deg.back());
+  if (lid_follow_) frames.lid_pitch_deg.push_back(frames.lid_pitch_deg.back());
 }
 
 void FrameSampler::EmitHeld(const StepSample& held) {
@@ -106,7 +88,7 @@ void FrameSampler::EmitHeld(const StepSample& held) {
   while (next_frame_ < frame_count_) {
     const double t = settings_.start_s + static_cast<double>(next_frame_) / settings_.fps;
     if (t > held.t) return;
-    if (inputs == last_inputs_ && (!frames_.t.empty() || !last_frame_.t.empty())) {
+    if (inputs == last_inputs_ && !frames_.t.empty()) {
       RepeatFrame(t);
     } else {
       EmitFrame(t, held.head, held.head_roll, held.torso_yaw, held.gaze_point);

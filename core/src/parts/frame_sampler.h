@@ -37,7 +37,7 @@ class FrameSampler {
   // Frames out so far (taken or not).
   size_t emitted() const { return static_cast<size_t>(next_frame_); }
   // Moves the frames out into `out` (its old contents dropped, its capacity
-  // kept for the next chunk); the last frame stays known, for RepeatFrame.
+  // kept for the next chunk).
   void TakeFrames(TrackFrames& out);
   // The time of the next frame to emit (infinity when all are out).
   double NextFrameTime() const {
@@ -61,7 +61,6 @@ class FrameSampler {
     }
   };
   FrameInputs last_inputs_;
-  TrackFrames last_frame_;  // the last frame taken out (one entry per channel present)
 
   const Geometry& geometry_;
   const BakeSettings& settings_;
