@@ -1,6 +1,7 @@
 # The gaze model and kinematics. Pure: no file I/O, no clocks, no globals.
 # It links Eigen only; format readers and the CLI live in baker/.
 add_library(gazebake_core
+  src/attention.cpp
   src/blink.cpp
   src/face_layout.cpp
   src/fixation_sequence.cpp
@@ -19,6 +20,7 @@ add_library(gazebake_core
   src/random.cpp
   src/regions.cpp
   src/retarget.cpp
+  src/scene.cpp
   src/simulation.cpp
   src/trajectory.cpp
   src/variation.cpp

@@ -186,7 +186,7 @@ ViewerPose ViewerAtYaw(double degrees) {
 TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   Scene scene;
   parts::Head head(scene.geometry, scene.model.head, TriggeredHead{}, 1);
-  head.Start(0.0, ViewerAtYaw(0.0));
+  head.Start(0.0, ViewerAtYaw(0.0), 0);
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-9);
   FixationTarget nose;
   nose.region = Region::kPN;
@@ -197,7 +197,7 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   const ViewerPose aside = ViewerAtYaw(60.0);
   const std::optional<double> shift = head.Trigger(0.002, aside, nose);
   ASSERT_TRUE(shift.has_value());
-  EXPECT_NEAR(*shift, RadToDeg(scene.geometry.HeadGoal(aside).yaw), 1e-9);
+  EXPECT_NEAR(*shift, RadToDeg(scene.geometry.HeadGoal(aside, 0).yaw), 1e-9);
   double t = 0.002;
   head.Move(t, 0.001, true, events);
   while (events.empty() && t < 5.0) {
@@ -208,7 +208,7 @@ TEST(Head, ShiftsWhenTheTargetLeavesTheEyeRangeAndLogsTheShiftWhenItSettles) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].type, EventType::kHeadShift);
   EXPECT_DOUBLE_EQ(events[0].t0, 0.002);
-  EXPECT_NEAR(RadToDeg(head.angles().yaw), RadToDeg(scene.geometry.HeadGoal(aside).yaw),
+  EXPECT_NEAR(RadToDeg(head.angles().yaw), RadToDeg(scene.geometry.HeadGoal(aside, 0).yaw),
               scene.model.head.settle_deg);
   EXPECT_GT(RadToDeg(head.angles().yaw), 30.0);
 }
@@ -217,13 +217,13 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   Scene scene;
   const GradedHead law;
   parts::Head head(scene.geometry, scene.model.head, law, 1);
-  head.Start(0.0, ViewerAtYaw(0.0));
+  head.Start(0.0, ViewerAtYaw(0.0), 0);
   std::vector<GazeEvent> events;
   const ViewerPose aside = ViewerAtYaw(50.0);
-  const double to_face = RadToDeg(scene.geometry.HeadGoal(aside).yaw);
+  const double to_face = RadToDeg(scene.geometry.HeadGoal(aside, 0).yaw);
   FixationTarget nose;
   // A small gaze shift: the eyes alone.
-  head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0));
+  head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0), 0);
   for (double t = 1.001; t < 1.2; t += 0.001) {
     EXPECT_FALSE(head.Trigger(t, ViewerAtYaw(5.0), nose).has_value());
     head.Move(t, 0.001, true, events);
@@ -231,7 +231,7 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   EXPECT_TRUE(events.empty());
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-12);
   // A 40-degree gaze shift toward a viewer 50 degrees aside.
-  head.GazeShiftStarted(2.0, 40.0, aside);
+  head.GazeShiftStarted(2.0, 40.0, aside, 0);
   const double share = std::max(
       law.share_max * (40.0 - law.share_onset_deg) / (law.share_full_deg - law.share_onset_deg),
       (to_face - 0.9 * scene.model.eye_range_deg) / to_face);
@@ -257,18 +257,18 @@ TEST(Torso, StaysStillWithinItsOnsetAndTurnsByTheExcessBeyondItWithinItsLimitAnd
   const TurningTorso law;
   parts::Torso torso(scene.geometry, law);
   ASSERT_TRUE(torso.turns());
-  torso.Start(ViewerAtYaw(30.0));
+  torso.Start(ViewerAtYaw(30.0), 0);
   EXPECT_EQ(torso.yaw(), 0.0);
   // 40 degrees aside: within the onset, the torso stays.
-  for (int k = 0; k < 2000; ++k) torso.Move(0.001, ViewerAtYaw(40.0));
+  for (int k = 0; k < 2000; ++k) torso.Move(0.001, ViewerAtYaw(40.0), 0);
   EXPECT_EQ(torso.yaw(), 0.0);
   // 70 degrees aside (seen from the head's pivot): the torso takes the excess.
   const ViewerPose aside = ViewerAtYaw(70.0);
-  const double face = RadToDeg(scene.geometry.FaceYaw(aside));
+  const double face = RadToDeg(scene.geometry.FaceYaw(aside, 0));
   double fastest = 0.0;
   for (int k = 0; k < 5000; ++k) {
     const double before = torso.yaw();
-    torso.Move(0.001, aside);
+    torso.Move(0.001, aside, 0);
     fastest = std::max(fastest, RadToDeg(torso.yaw() - before) / 0.001);
   }
   EXPECT_NEAR(RadToDeg(torso.yaw()), face - law.onset_yaw_deg, law.settle_deg);
@@ -277,7 +277,7 @@ TEST(Torso, StaysStillWithinItsOnsetAndTurnsByTheExcessBeyondItWithinItsLimitAnd
   // Behind the character: at its limit, never past it.
   double widest = 0.0;
   for (int k = 0; k < 5000; ++k) {
-    torso.Move(0.001, ViewerAtYaw(150.0));
+    torso.Move(0.001, ViewerAtYaw(150.0), 0);
     widest = std::max(widest, RadToDeg(torso.yaw()));
   }
   EXPECT_NEAR(RadToDeg(torso.yaw()), law.yaw_limit_deg, law.settle_deg);
@@ -285,8 +285,8 @@ TEST(Torso, StaysStillWithinItsOnsetAndTurnsByTheExcessBeyondItWithinItsLimitAnd
   // The paper's torso does not turn.
   parts::Torso still(scene.geometry, StillTorso{});
   EXPECT_FALSE(still.turns());
-  still.Start(ViewerAtYaw(150.0));
-  still.Move(0.001, ViewerAtYaw(150.0));
+  still.Start(ViewerAtYaw(150.0), 0);
+  still.Move(0.001, ViewerAtYaw(150.0), 0);
   EXPECT_EQ(still.yaw(), 0.0);
 }
 
@@ -296,7 +296,7 @@ TEST(Head, IdleRollTiltsTheHeadAboutItsForwardWithinItsAmplitudeAndThePaperNever
   law.idle_amplitude_deg = 0.3;
   law.idle_roll_deg = 0.5;
   parts::Head head(scene.geometry, scene.model.head, law, 9);
-  head.Start(0.0, ViewerAtYaw(0.0));
+  head.Start(0.0, ViewerAtYaw(0.0), 0);
   std::vector<GazeEvent> events;
   FixationTarget nose;
   double squares = 0.0, widest = 0.0;
@@ -320,7 +320,7 @@ TEST(Head, IdleRollTiltsTheHeadAboutItsForwardWithinItsAmplitudeAndThePaperNever
   const parts::HeadPose tilted = scene.geometry.PoseFor({0.0, 0.0}, 0.0, DegToRad(10.0));
   EXPECT_GT(tilted.left_eye.y(), tilted.right_eye.y());
   parts::Head paper(scene.geometry, scene.model.head, TriggeredHead{}, 9);
-  paper.Start(0.0, ViewerAtYaw(0.0));
+  paper.Start(0.0, ViewerAtYaw(0.0), 0);
   paper.Move(0.001, 0.001, true, events);
   EXPECT_EQ(paper.roll(), 0.0);
 }
@@ -349,14 +349,16 @@ TEST(Geometry, ATurnedTorsoCarriesTheHeadAboutItsPivotAndTheNeckLimitHoldsAboutI
 TEST(Eyes, FixationsLastWhatTheAttentionAsksAndSaccadesEndByTheLaw) {
   Scene scene;
   const ViewerTrajectory trajectory(testing::StillViewer(30.0));
-  parts::ViewerInBody viewer(trajectory, std::nullopt);
-  FixationSequence attention(scene.model.sequence, 5);
+  parts::TargetsInBody viewer({&trajectory}, std::nullopt);
+  gazebake::Scene one_viewer;
+  one_viewer.targets.push_back({"viewer", TargetKind::kPerson, DefaultFaceLayout(), 1.0});
+  Attention attention(scene.model, one_viewer, {}, 0.0, 5);
   FixationSequence same(scene.model.sequence, 5);
   parts::Eyes eyes(scene.geometry, scene.model, 5, attention, viewer);
   const parts::HeadPose head = scene.geometry.PoseFor({});
-  eyes.Start(0.0, viewer.At(0.0), head);
+  eyes.Start(0.0, viewer[0].At(0.0), head);
   std::vector<GazeEvent> events;
-  for (int k = 1; k <= 20000; ++k) eyes.Advance(k * 0.001, viewer.At(k * 0.001), head, events);
+  for (int k = 1; k <= 20000; ++k) eyes.Advance(k * 0.001, viewer[0].At(k * 0.001), head, events);
   std::vector<double> asked;
   for (int i = 0; i < 200; ++i) asked.push_back(same.Next().duration_s);
   size_t fixations = 0;

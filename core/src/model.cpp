@@ -171,7 +171,57 @@ Status ValidateTorso(const TurningTorso& law) {
 Status ValidateLidFollow(const StillLids&) { return Status::Ok(); }
 
 Status ValidateLidFollow(const FollowingLids& law) {
-  return CheckRange("lid_follow.gain", law.gain, 0.0, 2.0);
+  if (Status s = CheckRange("lid_follow.gain", law.gain, 0.0, 2.0); !s.ok()) return s;
+  return CheckRange("lid_follow.droop_deg", law.droop_deg, 0.0, 30.0);
+}
+
+Status ValidateAttention(const SingleViewerAttention&) { return Status::Ok(); }
+
+Status ValidateAttention(const ConversationAttention& law) {
+  struct Check {
+    const char* field;
+    double value, low, high;
+  };
+  const Check checks[] = {
+      {"glance_cv", law.glance_cv, 0.0, 2.0},
+      {"listening_glance_s", law.listening_glance_s, 0.1, 60.0},
+      {"listening_share", law.listening_share, 0.01, 0.99},
+      {"speaking_glance_s", law.speaking_glance_s, 0.1, 60.0},
+      {"speaking_share", law.speaking_share, 0.01, 0.99},
+      {"idle_glance_s", law.idle_glance_s, 0.1, 60.0},
+      {"idle_share", law.idle_share, 0.01, 0.99},
+      {"speaker_latency_s", law.speaker_latency_s, 0.0, 5.0},
+      {"start_aversion", law.start_aversion, 0.0, 1.0},
+      {"person_weight", law.person_weight, 0.0, 100.0},
+      {"object_weight", law.object_weight, 0.0, 100.0},
+      {"aversion_min_deg", law.aversion_min_deg, 1.0, 60.0},
+      {"aversion_max_deg", law.aversion_max_deg, law.aversion_min_deg, 60.0},
+      {"thinking_up", law.thinking_up, 0.0, 1.0},
+      {"thinking_side", law.thinking_side, 0.0, 1.0},
+      {"thinking_down", law.thinking_down, 0.0, 1.0},
+      {"social_up", law.social_up, 0.0, 1.0},
+      {"social_side", law.social_side, 0.0, 1.0},
+      {"social_down", law.social_down, 0.0, 1.0},
+      {"motion_probability", law.motion_probability, 0.0, 1.0},
+      {"motion_latency_s", law.motion_latency_s, 0.0, 5.0},
+      {"motion_glance_s", law.motion_glance_s, 0.1, 60.0},
+      {"motion_still_s", law.motion_still_s, 0.05, 60.0},
+  };
+  for (const Check& check : checks) {
+    if (Status s =
+            CheckRange(std::string("attention.") + check.field, check.value, check.low, check.high);
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (!(law.thinking_up + law.thinking_side + law.thinking_down > 0.0)) {
+    return Status::Error(
+        "attention.thinking_up/side/down: all zero; an aversion needs a direction");
+  }
+  if (!(law.social_up + law.social_side + law.social_down > 0.0)) {
+    return Status::Error("attention.social_up/side/down: all zero; an aversion needs a direction");
+  }
+  return Status::Ok();
 }
 
 Status ValidateFixational(const StillFixation&) { return Status::Ok(); }
@@ -275,6 +325,18 @@ Status ValidateModel(const GazeModel& model) {
           std::visit([](const auto& law) { return ValidateLidFollow(law); }, model.lid_follow);
       !s.ok()) {
     return s;
+  }
+  if (Status s =
+          std::visit([](const auto& law) { return ValidateAttention(law); }, model.attention);
+      !s.ok()) {
+    return s;
+  }
+  if (std::holds_alternative<ConversationAttention>(model.attention) &&
+      !std::holds_alternative<MarkovSequence>(model.sequence) &&
+      !std::holds_alternative<FixedSequence>(model.sequence)) {
+    return Status::Error(
+        "attention.law: \"conversation\" moves the eyes over faces by a region sequence "
+        "(\"markov\" or \"fixed\"), not by this sequence type");
   }
   if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
   if (const auto* random = std::get_if<RandomRotationSequence>(&model.sequence);
@@ -414,8 +476,111 @@ GazeModel RandomModel() {
   return model;
 }
 
+GazeModel AttentiveModel() {
+  GazeModel model = NaturalModel();
+  model.name = "attentive";
+  model.description =
+      "docs/model.md, 'Personalities': the natural preset in a scene, with conversational "
+      "attention at the figures of Argyle & Cook (1976): listeners look at the speaker 75% of "
+      "the time, speakers at the listeners 41%, looking away at the start of an utterance.";
+  model.attention = ConversationAttention{};
+  return model;
+}
+
+GazeModel ShyModel() {
+  GazeModel model = AttentiveModel();
+  model.name = "shy";
+  model.description =
+      "docs/model.md, 'Personalities': short glances at faces, half the time or less, and "
+      "many looks away, mostly down.";
+  ConversationAttention& attention = std::get<ConversationAttention>(model.attention);
+  attention.listening_glance_s = 1.5;
+  attention.listening_share = 0.5;
+  attention.speaking_glance_s = 1.0;
+  attention.speaking_share = 0.25;
+  attention.idle_glance_s = 1.5;
+  attention.idle_share = 0.4;
+  attention.start_aversion = 0.9;
+  attention.person_weight = 0.25;
+  attention.aversion_min_deg = 10.0;
+  attention.aversion_max_deg = 22.0;
+  attention.thinking_up = 0.2;
+  attention.thinking_side = 0.3;
+  attention.thinking_down = 0.5;
+  attention.social_up = 0.05;
+  attention.social_side = 0.3;
+  attention.social_down = 0.65;
+  return model;
+}
+
+GazeModel ConfidentModel() {
+  GazeModel model = AttentiveModel();
+  model.name = "confident";
+  model.description =
+      "docs/model.md, 'Personalities': long glances at faces, most of the time, speaking "
+      "included; few looks away at the start of an utterance.";
+  ConversationAttention& attention = std::get<ConversationAttention>(model.attention);
+  attention.listening_glance_s = 4.0;
+  attention.listening_share = 0.8;
+  attention.speaking_glance_s = 2.5;
+  attention.speaking_share = 0.6;
+  attention.idle_glance_s = 4.0;
+  attention.idle_share = 0.7;
+  attention.start_aversion = 0.4;
+  return model;
+}
+
+GazeModel DistractedModel() {
+  GazeModel model = AttentiveModel();
+  model.name = "distracted";
+  model.description =
+      "docs/model.md, 'Personalities': short glances at faces and frequent glances at "
+      "objects, quick to look at anything that moves.";
+  ConversationAttention& attention = std::get<ConversationAttention>(model.attention);
+  attention.listening_glance_s = 1.8;
+  attention.listening_share = 0.55;
+  attention.speaking_glance_s = 1.5;
+  attention.speaking_share = 0.35;
+  attention.idle_glance_s = 1.5;
+  attention.idle_share = 0.45;
+  attention.object_weight = 1.5;
+  attention.motion_probability = 0.95;
+  attention.motion_latency_s = 0.2;
+  return model;
+}
+
+GazeModel TiredModel() {
+  GazeModel model = AttentiveModel();
+  model.name = "tired";
+  model.description =
+      "docs/model.md, 'Personalities': slower saccades and head, more frequent and longer "
+      "blinks, heavy lids, and more looks away.";
+  MainSequenceSaccadeLaw saccade;
+  saccade.peak_speed_max_deg_s = 380.0;  // about 80% of the rested main sequence
+  saccade.duration_per_deg_s = 0.0027;
+  model.saccade = saccade;
+  model.head.max_speed_deg_s = 100.0;
+  model.head.max_acceleration_deg_s2 = 400.0;
+  model.blinks.interval_mean_s = 2.0;  // 30 a minute
+  model.blinks.interval_sd_s = 1.2;
+  model.blinks.close_s = 0.08;
+  model.blinks.closed_s = 0.06;
+  model.blinks.open_s = 0.18;
+  std::get<FollowingLids>(model.lid_follow).droop_deg = 8.0;
+  ConversationAttention& attention = std::get<ConversationAttention>(model.attention);
+  attention.listening_share = 0.65;
+  attention.speaking_share = 0.35;
+  attention.idle_share = 0.5;
+  attention.speaker_latency_s = 0.5;
+  attention.social_down = 0.6;
+  attention.social_side = 0.35;
+  attention.social_up = 0.05;
+  return model;
+}
+
 std::vector<std::string> PresetNames() {
-  return {"paper", "natural", "simple", "face-tracking", "random"};
+  return {"paper",     "natural", "simple",    "face-tracking", "random",
+          "attentive", "shy",     "confident", "distracted",    "tired"};
 }
 
 Result<GazeModel> PresetModel(const std::string& name) {
@@ -424,8 +589,15 @@ Result<GazeModel> PresetModel(const std::string& name) {
   if (name == "simple") return SimpleModel();
   if (name == "face-tracking") return FaceTrackingModel();
   if (name == "random") return RandomModel();
-  return Status::Error("unknown model preset '" + name +
-                       "' (presets: paper, natural, simple, face-tracking, random)");
+  if (name == "attentive") return AttentiveModel();
+  if (name == "shy") return ShyModel();
+  if (name == "confident") return ConfidentModel();
+  if (name == "distracted") return DistractedModel();
+  if (name == "tired") return TiredModel();
+  std::string names;
+  for (const std::string& preset : PresetNames())
+    names.append(names.empty() ? "" : ", ").append(preset);
+  return Status::Error("unknown model preset '" + name + "' (presets: " + names + ")");
 }
 
 }  // namespace gazebake

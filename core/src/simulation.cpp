@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "gazebake/attention.h"
 #include "gazebake/fixation_sequence.h"
 #include "parts/eyes.h"
 #include "parts/frame_sampler.h"
@@ -27,7 +28,44 @@ constexpr double kTimeSlack = 1e-9;
 
 std::string Seconds(double t) { return std::to_string(t) + " s"; }
 
+// The scene a bake runs: the spec's, or the one viewer as a person.
+Scene SceneOf(const BakeSpec& spec) {
+  if (spec.scene) return *spec.scene;
+  Scene scene;
+  SceneTarget viewer;
+  viewer.id = "viewer";
+  viewer.layout = spec.layout;
+  scene.targets.push_back(viewer);
+  return scene;
+}
+
+std::vector<FaceLayout> LayoutsOf(const Scene& scene) {
+  std::vector<FaceLayout> layouts;
+  for (const SceneTarget& target : scene.targets) {
+    layouts.push_back(target.kind == TargetKind::kPerson ? target.layout : PointLayout());
+  }
+  return layouts;
+}
+
+std::vector<std::vector<double>> MotionOnsetsOf(const BakeSpec& spec, const Scene& scene,
+                                                const TargetTrajectories& targets) {
+  std::vector<std::vector<double>> onsets(targets.size());
+  const auto* law = std::get_if<ConversationAttention>(&spec.model.attention);
+  if (law == nullptr) return onsets;
+  const double end_s = spec.settings.start_s + spec.settings.duration_s;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    if (scene.targets[i].kind != TargetKind::kObject) continue;
+    onsets[i] = MotionOnsets(*targets[i], law->motion_still_s, spec.settings.start_s, end_s);
+  }
+  return onsets;
+}
+
 }  // namespace
+
+bool HasSceneChannels(const BakeSpec& spec) {
+  return std::holds_alternative<ConversationAttention>(spec.model.attention) ||
+         (spec.scene && spec.scene->targets.size() > 1);
+}
 
 // The bake as parts with one job each, stepped in a fixed order at the
 // internal rate: lids (spontaneous blinks), torso, head (trigger, then turn),
@@ -37,17 +75,19 @@ std::string Seconds(double t) { return std::to_string(t) + " s"; }
 class Simulator {
  public:
   // Frames are reserved for the whole bake, or left to grow chunk by chunk.
-  Simulator(const BakeSpec& spec, const ViewerTrajectory& viewer, bool reserve_all_frames)
+  Simulator(const BakeSpec& spec, const TargetTrajectories& targets, bool reserve_all_frames)
       : spec_(spec),
-        geometry_(spec.character, spec.layout, spec.model),
-        viewer_(viewer, spec.body_motion),
-        attention_(spec.model.sequence, spec.settings.seed),
+        scene_(SceneOf(spec)),
+        geometry_(spec.character, LayoutsOf(scene_), spec.model),
+        targets_(targets, spec.body_motion),
+        attention_(spec.model, scene_, MotionOnsetsOf(spec, scene_, targets), spec.settings.start_s,
+                   spec.settings.seed),
         lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
         torso_(geometry_, spec.model.torso),
         head_(geometry_, spec.model.head, spec.model.head_coordination, spec.settings.seed),
-        eyes_(geometry_, spec.model, spec.settings.seed, attention_, viewer_),
-        frames_(geometry_, spec.settings, spec.model, lids_, viewer_, track_.frames,
-                reserve_all_frames) {}
+        eyes_(geometry_, spec.model, spec.settings.seed, attention_, targets_),
+        frames_(geometry_, spec.settings, spec.model, lids_, targets_, HasSceneChannels(spec),
+                track_.frames, reserve_all_frames) {}
 
   // Starts the bake: the first frame is out.
   void Begin();
@@ -62,8 +102,16 @@ class Simulator {
 
  private:
   parts::StepSample Sample(double t) const {
-    return {t, head_.angles(), head_.roll(), head_.torso_yaw(), eyes_.GazePoint(head_.pose())};
+    return {t,
+            head_.angles(),
+            head_.roll(),
+            head_.torso_yaw(),
+            eyes_.GazePoint(head_.pose()),
+            attended(),
+            eyes_.target().averted};
   }
+  // The scene target the eyes are on (or averted from): the one the parts see.
+  int attended() const { return eyes_.target().target; }
   // The steps from k + 1 through `last` can be skipped (last == k: none), the
   // viewer holding still through them or not.
   struct StillSteps {
@@ -79,6 +127,7 @@ class Simulator {
   double TargetInRangeUntil(double t, const ViewerPose& viewer) const;
 
   const BakeSpec& spec_;
+  const Scene scene_;
   GazeTrack track_;
   // Where the stepping is: the next step's index, the last computed sample and its step's time.
   long long k_ = 1;
@@ -89,8 +138,8 @@ class Simulator {
   parts::StepSample previous_;
   double previous_t_ = 0.0;
   const parts::Geometry geometry_;
-  parts::ViewerInBody viewer_;
-  FixationSequence attention_;
+  parts::TargetsInBody targets_;
+  Attention attention_;
   parts::Lids lids_;
   parts::Torso torso_;
   parts::Head head_;
@@ -130,13 +179,14 @@ Simulator::StillSteps Simulator::LastStillStep(long long k, long long steps, dou
   double until = std::min(eyes_.StillUntil(t), lids_.NextSpontaneous());
   if (!(until > t + dt)) return none;
   if (!head_.AtRest(dt)) return none;
-  const double viewer_until = viewer_.StillUntil(t);
+  const parts::ViewerInBody& viewer = targets_[attended()];
+  const double viewer_until = viewer.StillUntil(t);
   if (viewer_until > t + dt) {
     until = std::min(until, viewer_until);
   } else {
     // A moving viewer: the head's trigger is the only thing that could
     // change, and not while the target stays inside the eye range.
-    until = std::min(until, TargetInRangeUntil(t, viewer_.At(t)));
+    until = std::min(until, TargetInRangeUntil(t, viewer.At(t)));
     if (!(until > t + dt)) return none;
   }
   // The last step strictly before `until` (events at `until` are taken by
@@ -150,7 +200,7 @@ Simulator::StillSteps Simulator::LastStillStep(long long k, long long steps, dou
 
 double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
   const FixationTarget& target = eyes_.target();
-  if (viewer_.body_moves() || !target.is_region || head_.tracks_face()) return t;
+  if (targets_.body_moves() || !target.is_region || head_.tracks_face()) return t;
   const parts::HeadPose& head = head_.pose();
   const Vec3 to_target = geometry_.TargetPoint(target, viewer, head) - head.cyclopean;
   const double distance = to_target.norm();
@@ -160,9 +210,10 @@ double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
   if (!(margin > 0.0)) return t;
   // The target point moves at most `speed`; seen from the eyes, its direction
   // turns by at most speed * h / (distance - speed * h) in h seconds.
-  const double lever = (spec_.layout.tracked_to_origin + spec_.layout.Offset(target.region)).norm();
+  const FaceLayout& layout = geometry_.layout(target.target);
+  const double lever = (layout.tracked_to_origin + layout.Offset(target.region)).norm();
   constexpr double kHorizonS = 0.5;  // how far ahead one bound looks
-  const double speed = viewer_.trajectory().MaxPointSpeed(t, t + kHorizonS, lever);
+  const double speed = targets_[target.target].trajectory().MaxPointSpeed(t, t + kHorizonS, lever);
   if (!(speed > 0.0)) return t + kHorizonS;
   // Nine tenths of the time the bound allows: rounding never decides.
   const double allowed = 0.9 * margin * distance / (speed * (1.0 + margin));
@@ -189,7 +240,8 @@ parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous,
   auto sample = [&](long long j) {
     parts::StepSample s = previous;
     s.t = at(j);
-    s.gaze_point = eyes_.GazePointAt(s.t, viewer_still ? viewer : viewer_.At(s.t), head_.pose());
+    s.gaze_point =
+        eyes_.GazePointAt(s.t, viewer_still ? viewer : targets_[attended()].At(s.t), head_.pose());
     return s;
   };
   for (double frame_t = frames_.NextFrameTime(); frame_t <= at(last);
@@ -200,7 +252,7 @@ parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous,
     while (at(j) < frame_t) ++j;
     frames_.Emit(sample(j - 1), sample(j), false);
   }
-  const ViewerPose last_viewer = viewer_still ? viewer : viewer_.At(at(last));
+  const ViewerPose last_viewer = viewer_still ? viewer : targets_[attended()].At(at(last));
   eyes_.SkippedTo(at(last), last_viewer, head_.pose());
   return sample(last);
 }
@@ -214,10 +266,11 @@ void Simulator::Begin() {
                              std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
   // Start settled: the head faces the viewer (within its limits), the eyes rest
   // on the first target.
-  const ViewerPose first = viewer_.StepAt(t_start_);
-  torso_.Start(first);
+  const int initial = attention_.initial_target();
+  const ViewerPose first = targets_[initial].StepAt(t_start_);
+  torso_.Start(first, initial);
   head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
-  head_.Start(t_start_, first);
+  head_.Start(t_start_, first, initial);
   eyes_.Start(t_start_, first, head_.pose());
   lids_.Start(t_start_);
   previous_ = Sample(t_start_);
@@ -249,9 +302,10 @@ bool Simulator::StepUntil(size_t frames) {
     const bool light = settings.skip_still_steps && head_.shifting() && k + 1 < steps &&
                        frames_.NextFrameTime() > step_time(k + 1) &&
                        eyes_.StillUntil(t) > step_time(k + 1);
-    const ViewerPose viewer = viewer_.StepAt(t);
+    const int attended_at_start = attended();
+    const ViewerPose viewer = targets_[attended_at_start].StepAt(t);
     lids_.Advance(t, events);
-    torso_.Move(t - previous_t_, viewer);
+    torso_.Move(t - previous_t_, viewer, attended_at_start);
     head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
     const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
@@ -259,7 +313,12 @@ bool Simulator::StepUntil(size_t frames) {
     previous_t_ = t;
     if (light) continue;
     const auto saccade = eyes_.Advance(t, viewer, head_.pose(), events);
-    if (saccade) head_.GazeShiftStarted(saccade->t, saccade->size_deg, viewer);
+    if (saccade) {
+      // The head plans its share toward the target the saccade goes to.
+      const int to = attended();
+      head_.GazeShiftStarted(saccade->t, saccade->size_deg,
+                             to == attended_at_start ? viewer : targets_[to].At(t), to);
+    }
     const parts::StepSample current = Sample(t);
     frames_.Emit(previous_, current, k == steps);
     previous_ = current;
@@ -285,7 +344,27 @@ ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const V
 }
 
 Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
+  return ValidateBake(spec, TargetTrajectories{&viewer});
+}
+
+Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
   if (Status s = ValidateModel(spec.model); !s.ok()) return Status::Error("model: " + s.message());
+  const Scene scene = SceneOf(spec);
+  if (spec.scene) {
+    if (Status s = ValidateScene(scene); !s.ok()) return Status::Error("scene: " + s.message());
+    if (scene.targets.size() > 1 &&
+        !std::holds_alternative<ConversationAttention>(spec.model.attention)) {
+      return Status::Error("model: '" + spec.model.name +
+                           "' looks at one viewer only; a scene of several targets needs a model "
+                           "with conversational attention (attentive, shy, confident, "
+                           "distracted, tired, or attention.law \"conversation\")");
+    }
+  }
+  if (targets.empty() || targets.size() != scene.targets.size() || targets.front() == nullptr) {
+    return Status::Error("scene: " + std::to_string(scene.targets.size()) + " targets but " +
+                         std::to_string(targets.size()) + " trajectories");
+  }
+  const ViewerTrajectory& viewer = *targets.front();
   if (Status s = ValidateFaceLayout(spec.layout); !s.ok()) {
     return Status::Error("face layout: " + s.message());
   }
@@ -372,18 +451,52 @@ Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
                            std::to_string(kMinViewerDistanceM) + " m)");
     }
   }
+  // Every other target too (each holds its end poses outside its keys).
+  for (size_t i = 1; i < targets.size(); ++i) {
+    if (targets[i] == nullptr) return Status::Error("scene: a target without a trajectory");
+    const ViewerTrajectory& other = *targets[i];
+    auto other_seen = [&](double t) {
+      return motion ? InBodyFrame(other.Sample(t), motion->Sample(t), spec.body_motion->rest)
+                    : other.Sample(t);
+    };
+    std::vector<double> other_times = {settings.start_s, end_s};
+    for (const ViewerKeyframe& key : other.keyframes()) {
+      if (key.t > settings.start_s && key.t < end_s) other_times.push_back(key.t);
+    }
+    if (motion) {
+      for (const ViewerKeyframe& key : motion->keyframes()) {
+        if (key.t > settings.start_s && key.t < end_s) other_times.push_back(key.t);
+      }
+    }
+    for (double t : other_times) {
+      const double distance = (other_seen(t).position - eyes).norm();
+      if (distance < kMinViewerDistanceM) {
+        return Status::Error("scene: target '" + scene.targets[i].id + "' at t = " + Seconds(t) +
+                             " is " + std::to_string(distance) +
+                             " m from the character's eyes (closer than " +
+                             std::to_string(kMinViewerDistanceM) + " m)");
+      }
+    }
+  }
   return Status::Ok();
 }
 
 GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
-  Simulator simulator(spec, viewer, /*reserve_all_frames=*/true);
+  return RunBake(spec, TargetTrajectories{&viewer});
+}
+
+GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets) {
+  Simulator simulator(spec, targets, /*reserve_all_frames=*/true);
   simulator.Begin();
   simulator.StepUntil(std::numeric_limits<size_t>::max());
   return simulator.Finish();
 }
 
 BakeRun::BakeRun(const BakeSpec& spec, const ViewerTrajectory& viewer)
-    : simulator_(std::make_unique<Simulator>(spec, viewer, /*reserve_all_frames=*/false)) {
+    : BakeRun(spec, TargetTrajectories{&viewer}) {}
+
+BakeRun::BakeRun(const BakeSpec& spec, const TargetTrajectories& targets)
+    : simulator_(std::make_unique<Simulator>(spec, targets, /*reserve_all_frames=*/false)) {
   simulator_->Begin();
 }
 

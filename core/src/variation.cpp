@@ -52,6 +52,13 @@ GazeModel ApplyVariation(const GazeModel& model, const ModelVariation& variation
         }
       },
       varied.sequence);
+  // A personality's glances and looks away keep their shares and scale in length.
+  if (auto* attention = std::get_if<ConversationAttention>(&varied.attention)) {
+    attention->listening_glance_s *= variation.duration_scale;
+    attention->speaking_glance_s *= variation.duration_scale;
+    attention->idle_glance_s *= variation.duration_scale;
+    attention->motion_glance_s *= variation.duration_scale;
+  }
   varied.blinks.interval_mean_s *= variation.blink_interval_scale;
   varied.blinks.interval_sd_s *= variation.blink_interval_scale;
   return varied;

@@ -110,7 +110,8 @@ struct BakeFlags {
                         "For a .glb/.gltf viewer: the animation (default: the first moving it)");
     command
         ->add_option("--model", bake.model,
-                     "Model preset (paper, natural, simple, face-tracking, random) or model file")
+                     "Model preset (paper, natural, simple, face-tracking, random; for scenes "
+                     "attentive, shy, confident, distracted, tired) or model file")
         ->capture_default_str();
     command->add_option("--fps", bake.fps, "Output frames per second (1 to 1000)")
         ->capture_default_str()

@@ -170,6 +170,9 @@ Status ParseSequence(const json& value, const std::string& source, SequenceModel
 struct NumberField {
   const char* key;
   double* value;
+  // Fields added to a law after files had it are written only when set, so
+  // that older models' text (and hash) stays what it was.
+  bool written_when_zero = true;
 };
 struct BoolField {
   const char* key;
@@ -215,6 +218,8 @@ const char* LawName(const StillTorso&) { return "still"; }
 const char* LawName(const TurningTorso&) { return "turning"; }
 const char* LawName(const StillLids&) { return "still"; }
 const char* LawName(const FollowingLids&) { return "follow_pitch"; }
+const char* LawName(const SingleViewerAttention&) { return "viewer"; }
+const char* LawName(const ConversationAttention&) { return "conversation"; }
 
 std::vector<NumberField> LawFields(ExponentialSaccadeLaw& law) {
   return {{"fraction_per_step", &law.fraction_per_step},
@@ -266,7 +271,35 @@ std::vector<NumberField> LawFields(TurningTorso& law) {
           {"settle_deg", &law.settle_deg}};
 }
 std::vector<NumberField> LawFields(StillLids&) { return {}; }
-std::vector<NumberField> LawFields(FollowingLids& law) { return {{"gain", &law.gain}}; }
+std::vector<NumberField> LawFields(FollowingLids& law) {
+  return {{"gain", &law.gain}, {"droop_deg", &law.droop_deg, false}};
+}
+std::vector<NumberField> LawFields(SingleViewerAttention&) { return {}; }
+std::vector<NumberField> LawFields(ConversationAttention& law) {
+  return {{"glance_cv", &law.glance_cv},
+          {"listening_glance_s", &law.listening_glance_s},
+          {"listening_share", &law.listening_share},
+          {"speaking_glance_s", &law.speaking_glance_s},
+          {"speaking_share", &law.speaking_share},
+          {"idle_glance_s", &law.idle_glance_s},
+          {"idle_share", &law.idle_share},
+          {"speaker_latency_s", &law.speaker_latency_s},
+          {"start_aversion", &law.start_aversion},
+          {"person_weight", &law.person_weight},
+          {"object_weight", &law.object_weight},
+          {"aversion_min_deg", &law.aversion_min_deg},
+          {"aversion_max_deg", &law.aversion_max_deg},
+          {"thinking_up", &law.thinking_up},
+          {"thinking_side", &law.thinking_side},
+          {"thinking_down", &law.thinking_down},
+          {"social_up", &law.social_up},
+          {"social_side", &law.social_side},
+          {"social_down", &law.social_down},
+          {"motion_probability", &law.motion_probability},
+          {"motion_latency_s", &law.motion_latency_s},
+          {"motion_glance_s", &law.motion_glance_s},
+          {"motion_still_s", &law.motion_still_s}};
+}
 std::vector<NumberField> LawFields(FixedBlinks&) { return {}; }
 std::vector<NumberField> LawFields(VariableBlinks& law) {
   return {{"length_cv", &law.length_cv},
@@ -326,7 +359,9 @@ void WriteLawSection(ordered_json& document, const char* key, const Variant& law
       [&](auto alternative) {  // a copy: LawFields points into it
         ordered_json section = ordered_json::object();
         if (law.index() != 0) section["law"] = LawName(alternative);
-        for (const NumberField& field : LawFields(alternative)) section[field.key] = *field.value;
+        for (const NumberField& field : LawFields(alternative)) {
+          if (field.written_when_zero || *field.value != 0.0) section[field.key] = *field.value;
+        }
         if (!section.empty()) document[key] = section;
       },
       law);
@@ -403,7 +438,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
   const JsonObject root(document, source, "");
   if (Status s = root.OnlyFields({"format", "version", "name", "description", "sequence", "saccade",
                                   "fixational", "pursuit", "eyes", "head", "head_coordination",
-                                  "blinks", "blink_variation", "torso", "lid_follow"});
+                                  "blinks", "blink_variation", "torso", "lid_follow", "attention"});
       !s.ok()) {
     return s;
   }
@@ -429,6 +464,7 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
     return s;
   if (Status s = ParseLawSection(root, "torso", false, model.torso); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "lid_follow", false, model.lid_follow); !s.ok()) return s;
+  if (Status s = ParseLawSection(root, "attention", false, model.attention); !s.ok()) return s;
   if (Status s = ParseLawSection(root, "head_coordination", false, model.head_coordination);
       !s.ok())
     return s;
@@ -525,6 +561,7 @@ std::string ModelToJson(const GazeModel& model) {
   WriteLawSection(document, "blink_variation", model.blink_variation);
   WriteLawSection(document, "torso", model.torso);
   WriteLawSection(document, "lid_follow", model.lid_follow);
+  WriteLawSection(document, "attention", model.attention);
   return document.dump(2) + "\n";
 }
 
@@ -539,9 +576,15 @@ Result<GazeModel> LoadModel(const std::string& name_or_path) {
   if (!IsModelFile(name_or_path)) return PresetModel(name_or_path);
   std::error_code error;
   if (!std::filesystem::exists(name_or_path, error)) {
-    return Status::Error(
-        "unknown model '" + name_or_path +
-        "': not a preset (paper, natural, simple, face-tracking, random) nor a file");
+    std::string presets;
+    for (const std::string& preset : PresetNames()) {
+      presets.append(presets.empty() ? "" : ", ").append(preset);
+    }
+    return Status::Error(std::string("unknown model '")
+                             .append(name_or_path)
+                             .append("': not a preset (")
+                             .append(presets)
+                             .append(") nor a file"));
   }
   Result<std::string> text = ReadTextFile(name_or_path);
   if (!text.ok()) return text.status();

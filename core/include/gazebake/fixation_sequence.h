@@ -11,11 +11,24 @@
 
 namespace gazebake {
 
+// Gaze aversion: which way the eyes look away from a face.
+enum class Aversion { kNone, kUp, kSide, kDown };
+
 struct FixationTarget {
   bool is_region = true;
   Region region = Region::kPN;  // when is_region
-  YawPitch head_direction;      // when !is_region: an eye rotation relative to the head
+  YawPitch head_direction;  // when !is_region and not averted: an eye rotation relative to the head
   double duration_s = std::numeric_limits<double>::infinity();  // rest after arriving
+  // Scenes: the scene target looked at (or, averted, looked away from); the
+  // one viewer of a bake without a scene is target 0.
+  int target = 0;
+  // Looking away from the target's face by `away` (yaw and pitch added to its
+  // direction in the body's frame).
+  bool averted = false;
+  Aversion aversion = Aversion::kNone;
+  YawPitch away;
+  // The fixation ends by this time (trajectory seconds) at the latest.
+  double end_by_s = std::numeric_limits<double>::infinity();
 };
 
 double SampleDuration(Rng& rng, const DurationModel& duration);

@@ -216,12 +216,67 @@ using TorsoLaw = std::variant<StillTorso, TurningTorso>;
 struct StillLids {};
 
 // Upper lids that follow the eyes' pitch (docs/model.md, "Lid follow"): the
-// lid's offset from rest is gain times the eyes' pitch, in degrees (+ up).
+// lid's offset from rest is gain times the eyes' pitch, in degrees (+ up),
+// lowered by droop_deg (a tired character's heavy lids).
 struct FollowingLids {
   double gain = 1.0;
+  double droop_deg = 0.0;
 };
 
 using LidFollow = std::variant<StillLids, FollowingLids>;
+
+// Who and what the eyes attend to. The paper's character looks at one
+// viewer's face and nothing else.
+struct SingleViewerAttention {};
+
+// Attention over a scene of people and objects with a conversation timeline
+// (docs/model.md, "Scenes and conversation"). Attention alternates between
+// glances at a face (the character's partner: the speaker while it listens, a
+// listener while it speaks, anyone when nobody speaks) and looks away from it
+// (gaze aversion, another person, an object); each state's glances last
+// *_glance_s on average and take *_share of the time, so a look away lasts
+// glance_s * (1 - share) / share on average. Lengths are log-normal with a
+// coefficient of variation glance_cv. Within a face, the eyes move over its
+// regions by the model's sequence.
+struct ConversationAttention {
+  double glance_cv = 0.5;
+  double listening_glance_s = 2.95;  // at the speaker, while the character listens
+  double listening_share = 0.75;
+  double speaking_glance_s = 1.8;  // at a listener, while the character speaks
+  double speaking_share = 0.41;
+  double idle_glance_s = 2.95;  // at anyone, while nobody speaks
+  double idle_share = 0.61;
+  // Attention reaches a new speaker this long after the utterance starts.
+  double speaker_latency_s = 0.3;
+  // The share of the character's utterances that start with it looking away.
+  double start_aversion = 0.7;
+  // What a look away goes to: gaze aversion has weight 1, each other person
+  // (while listening or idle) person_weight, each object object_weight times
+  // its salience.
+  double person_weight = 0.5;
+  double object_weight = 0.25;
+  // An aversion's direction, away from the partner's face by a size uniform
+  // in [aversion_min_deg, aversion_max_deg]: weights of up, sideways (either
+  // side alike) and down, while the character speaks (thinking) and otherwise
+  // (regulating intimacy).
+  double aversion_min_deg = 8.0;
+  double aversion_max_deg = 18.0;
+  double thinking_up = 0.4;
+  double thinking_side = 0.4;
+  double thinking_down = 0.2;
+  double social_up = 0.1;
+  double social_side = 0.5;
+  double social_down = 0.4;
+  // An object that starts to move after holding still for motion_still_s draws
+  // a glance motion_latency_s later with probability 1 - (1 - motion_probability)^salience,
+  // lasting motion_glance_s on average.
+  double motion_probability = 0.8;
+  double motion_latency_s = 0.25;
+  double motion_glance_s = 0.8;
+  double motion_still_s = 0.5;
+};
+
+using AttentionLaw = std::variant<SingleViewerAttention, ConversationAttention>;
 
 struct GazeModel {
   std::string name = "paper";
@@ -237,6 +292,7 @@ struct GazeModel {
   BlinkVariation blink_variation;
   TorsoLaw torso;
   LidFollow lid_follow;
+  AttentionLaw attention;
 };
 
 // Field names in messages are those of the model file format (docs/model-file.md).
@@ -248,6 +304,13 @@ GazeModel NaturalModel();
 GazeModel SimpleModel();
 GazeModel FaceTrackingModel();
 GazeModel RandomModel();
+// Personalities for scenes (docs/model.md, "Personalities"): `natural` with
+// conversational attention.
+GazeModel AttentiveModel();
+GazeModel ShyModel();
+GazeModel ConfidentModel();
+GazeModel DistractedModel();
+GazeModel TiredModel();
 std::vector<std::string> PresetNames();
 // Empty name lists; an unknown name gives an error status.
 Result<GazeModel> PresetModel(const std::string& name);

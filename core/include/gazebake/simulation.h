@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "gazebake/character.h"
 #include "gazebake/face_layout.h"
 #include "gazebake/model.h"
+#include "gazebake/scene.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
 #include "gazebake/trajectory.h"
@@ -44,20 +46,35 @@ struct BodyMotion {
 
 struct BakeSpec {
   GazeModel model;
-  FaceLayout layout = DefaultFaceLayout();
+  FaceLayout layout = DefaultFaceLayout();  // the viewer's, without a scene
   CharacterHead character = DefaultCharacterHead();
   BakeSettings settings;
   std::optional<BodyMotion> body_motion;
+  // Several people and things to look at, and who speaks when. Without one,
+  // the scene is the one viewer (a person with `layout`), and a scene of one
+  // person bakes as that viewer does.
+  std::optional<Scene> scene;
 };
+
+// The trajectories of the scene's targets, in its order (without a scene: the
+// viewer's alone). The first sets the bake's time window; the others hold their
+// first and last poses outside their own.
+using TargetTrajectories = std::vector<const ViewerTrajectory*>;
+
+// Whether the track says what the gaze is on (target ids, aversions): a scene
+// of more than one target, or a model with conversational attention.
+bool HasSceneChannels(const BakeSpec& spec);
 
 // The viewer as the moving body sees it: its pose carried from the body's
 // pose `body` back to the body's rest pose.
 ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest);
 
 // Everything RunBake needs to hold, checked once. Messages name the setting or field.
+Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets);
 Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
 
-// Precondition: ValidateBake(spec, viewer).ok().
+// Precondition: ValidateBake(spec, targets).ok().
+GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets);
 GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
 
 class Simulator;
@@ -70,6 +87,7 @@ class Simulator;
 // Precondition: ValidateBake(spec, viewer).ok().
 class BakeRun {
  public:
+  BakeRun(const BakeSpec& spec, const TargetTrajectories& targets);
   BakeRun(const BakeSpec& spec, const ViewerTrajectory& viewer);
   BakeRun(const BakeRun&) = delete;
   BakeRun& operator=(const BakeRun&) = delete;

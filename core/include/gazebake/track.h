@@ -3,6 +3,7 @@
 #include <optional>
 #include <vector>
 
+#include "gazebake/fixation_sequence.h"
 #include "gazebake/gaze_math.h"
 #include "gazebake/regions.h"
 
@@ -28,6 +29,15 @@ struct GazeEvent {
   BlinkCause cause = BlinkCause::kSpontaneous;
   double length_scale = 1.0;  // the blink's phases, each scaled by this
   double closure = 1.0;       // how far the lids close (1: fully)
+  // Scenes. kFixation: the target looked at (averted: looked away from) and
+  // the aversion, whose offset from the face is eye_rotation. kSaccade: the
+  // targets (and aversions) it goes from and to.
+  int target = 0;
+  Aversion aversion = Aversion::kNone;
+  int from_target = 0;
+  int to_target = 0;
+  Aversion from_aversion = Aversion::kNone;
+  Aversion to_aversion = Aversion::kNone;
 };
 
 // Arrays of equal length, one entry per output frame.
@@ -55,6 +65,11 @@ struct TrackFrames {
   // The head's roll about its forward (GradedHead idle roll; + tilts its top
   // toward the character's right); head_rotation includes it.
   std::vector<double> head_roll_deg;
+  // Scenes: the target of the gaze per frame (the scene's index of the target
+  // looked at or, in an aversion, looked away from), and whether it is an
+  // aversion; gaze_face_x/y are on that target's face. Empty without a scene.
+  std::vector<int> gaze_target;
+  std::vector<unsigned char> gaze_averted;
 
   size_t size() const { return t.size(); }
 };

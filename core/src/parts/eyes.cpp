@@ -69,13 +69,13 @@ SaccadeMotion::SaccadeMotion(const SaccadeLaw& law)
           law)) {}
 
 void Eyes::Start(double t, const ViewerPose& viewer, const HeadPose& head) {
-  target_ = attention_.Next();
+  target_ = attention_.Next(t);
   const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
   direction_ = goal.direction;
   distance_ = goal.distance;
   phase_ = Phase::kFixation;
   fixation_start_ = t;
-  fixation_end_ = t + target_.duration_s;
+  fixation_end_ = FixationEnd(t);
   fixational_.StartFixation(t);
 }
 
@@ -84,7 +84,8 @@ void Eyes::StartSaccade(double t, const HeadPose& head) {
   // that offset shrinks by the saccade law. Measured against the target, not
   // the world, the law holds exactly while the viewer and the head move, so
   // the saccade's end is known when it starts.
-  const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer_.At(t), head), head);
+  const AimGoal goal =
+      geometry_.Aim(geometry_.TargetPoint(target_, targets_[target_.target].At(t), head), head);
   saccade_start_ = t;
   saccade_offset_ = Quat::FromTwoVectors(goal.direction, direction_);
   saccade_distance_offset_ = distance_ - goal.distance;
@@ -109,12 +110,13 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
                                                 const HeadPose& head,
                                                 std::vector<GazeEvent>& events) {
   std::optional<SaccadeStart> started;
+  const int entry_target = target_.target;
   for (;;) {
     if (phase_ == Phase::kFixation) {
       if (fixation_end_ > t_end) break;
       LogFixation(fixation_end_, false, events);
       previous_target_ = target_;
-      target_ = attention_.Next();
+      target_ = attention_.Next(fixation_end_);
       StartSaccade(fixation_end_, head);
       started = SaccadeStart{saccade_start_, RadToDeg(saccade_size_)};
       continue;
@@ -124,8 +126,7 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     phase_ = Phase::kFixation;
     fixation_start_ = saccade_end_;
     // A catch-up saccade leaves the fixation's planned end where it was.
-    fixation_end_ =
-        catch_up_ ? std::max(fixation_end_, saccade_end_) : saccade_end_ + target_.duration_s;
+    fixation_end_ = catch_up_ ? std::max(fixation_end_, saccade_end_) : FixationEnd(saccade_end_);
     catch_up_ = false;
     // With pursuit, the fixation starts where the saccade landed.
     if (pursuit_) {
@@ -139,7 +140,11 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
   }
   // The gaze at t_end: on the target while resting (it stays on the target in the
   // world while the head moves: VOR), or offset from it by the shrinking saccade offset.
-  const AimGoal goal = geometry_.Aim(geometry_.TargetPoint(target_, viewer, head), head);
+  const AimGoal goal = geometry_.Aim(
+      geometry_.TargetPoint(
+          target_, target_.target == entry_target ? viewer : targets_[target_.target].At(t_end),
+          head),
+      head);
   if (phase_ == Phase::kFixation && pursuit_) {
     // The gaze turns with the target at the pursuit's gain of its speed (not
     // with a jump), closes the rest with a first-order lag; behind by more
@@ -228,10 +233,12 @@ void Eyes::LogFixation(double t1, bool truncated, std::vector<GazeEvent>& events
   fixation.t0 = fixation_start_;
   fixation.t1 = t1;
   fixation.truncated = truncated;
+  fixation.target = target_.target;
+  fixation.aversion = target_.aversion;
   if (target_.is_region) {
     fixation.region = target_.region;
   } else {
-    fixation.eye_rotation = target_.head_direction;
+    fixation.eye_rotation = target_.averted ? target_.away : target_.head_direction;
   }
   events.push_back(fixation);
 }
@@ -244,6 +251,10 @@ void Eyes::LogSaccade(double t1, bool truncated, std::vector<GazeEvent>& events)
   event.truncated = truncated;
   if (previous_target_.is_region) event.from = previous_target_.region;
   if (target_.is_region) event.to = target_.region;
+  event.from_target = previous_target_.target;
+  event.to_target = target_.target;
+  event.from_aversion = previous_target_.aversion;
+  event.to_aversion = target_.aversion;
   events.push_back(event);
 }
 

@@ -1,12 +1,14 @@
 #pragma once
 // The eyes: resting on the attention's target (held there in the world while
 // the head moves: VOR), and saccades between targets by the saccade law.
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <type_traits>
 #include <variant>
 #include <vector>
 
+#include "gazebake/attention.h"
 #include "gazebake/fixation_sequence.h"
 #include "gazebake/model.h"
 #include "gazebake/track.h"
@@ -75,8 +77,8 @@ class SaccadeMotion {
 
 class Eyes {
  public:
-  Eyes(const Geometry& geometry, const GazeModel& model, uint64_t seed, FixationSequence& attention,
-       ViewerInBody& viewer)
+  Eyes(const Geometry& geometry, const GazeModel& model, uint64_t seed, Attention& attention,
+       TargetsInBody& targets)
       : geometry_(geometry),
         saccade_(model.saccade),
         fixational_(model.fixational, seed),
@@ -92,11 +94,12 @@ class Eyes {
             },
             model.pursuit)),
         attention_(attention),
-        viewer_(viewer) {}
+        targets_(targets) {}
 
-  // Resting on the attention's first target.
+  // Resting on the attention's first target (whose pose `viewer` is).
   void Start(double t, const ViewerPose& viewer, const HeadPose& head);
-  // Through t_end with the head at `head`: fixations end and saccades start
+  // Through t_end with the head at `head` and the current target at `viewer`
+  // (a target the eyes turn to on the way is sampled itself): fixations end and saccades start
   // and end (each logged), and the gaze is set for t_end.
   // Returns the last saccade started in that time: when, and its size in degrees.
   struct SaccadeStart {
@@ -172,8 +175,13 @@ class Eyes {
   bool pursuit_restart_ = true;
   std::optional<double> behind_since_;
   bool catch_up_ = false;
-  FixationSequence& attention_;
-  ViewerInBody& viewer_;
+  // When a fixation that starts at `arrival` ends (its rest, or the attention's cut).
+  double FixationEnd(double arrival) const {
+    return std::max(arrival, std::min(arrival + target_.duration_s, target_.end_by_s));
+  }
+
+  Attention& attention_;
+  TargetsInBody& targets_;
   enum class Phase { kFixation, kSaccade } phase_ = Phase::kFixation;
   FixationTarget target_;
   FixationTarget previous_target_;

@@ -6,9 +6,14 @@
 namespace gazebake::parts {
 
 FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& settings,
-                           const GazeModel& model, Lids& lids, const ViewerInBody& viewer,
-                           TrackFrames& frames, bool reserve_all)
-    : geometry_(geometry), settings_(settings), lids_(lids), viewer_(viewer), frames_(frames) {
+                           const GazeModel& model, Lids& lids, const TargetsInBody& targets,
+                           bool scene_channels, TrackFrames& frames, bool reserve_all)
+    : geometry_(geometry),
+      settings_(settings),
+      lids_(lids),
+      targets_(targets),
+      frames_(frames),
+      scene_channels_(scene_channels) {
   torso_channel_ = std::holds_alternative<TurningTorso>(model.torso);
   const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
   roll_channel_ = graded != nullptr && graded->idle_roll_deg > 0.0;
@@ -30,6 +35,10 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   }
   if (lid_follow_) frames.lid_pitch_deg.reserve(capacity);
   if (roll_channel_) frames.head_roll_deg.reserve(capacity);
+  if (scene_channels_) {
+    frames.gaze_target.reserve(capacity);
+    frames.gaze_averted.reserve(capacity);
+  }
 }
 
 namespace {
@@ -52,6 +61,8 @@ void ForEachChannel(F&& f, Frames&... frames) {
   f(frames.torso_rotation...);
   f(frames.lid_pitch_deg...);
   f(frames.head_roll_deg...);
+  f(frames.gaze_target...);
+  f(frames.gaze_averted...);
 }
 
 }  // namespace
@@ -81,25 +92,31 @@ void FrameSampler::RepeatFrame(double t) {
     frames.torso_rotation.push_back(frames.torso_rotation.back());
   }
   if (lid_follow_) frames.lid_pitch_deg.push_back(frames.lid_pitch_deg.back());
+  if (scene_channels_) {
+    frames.gaze_target.push_back(frames.gaze_target.back());
+    frames.gaze_averted.push_back(frames.gaze_averted.back());
+  }
 }
 
 void FrameSampler::EmitHeld(const StepSample& held) {
-  const FrameInputs inputs{held.head, held.head_roll, held.torso_yaw, held.gaze_point};
+  const FrameInputs inputs{held.head,       held.head_roll, held.torso_yaw,
+                           held.gaze_point, held.target,    held.averted};
   while (next_frame_ < frame_count_) {
     const double t = settings_.start_s + static_cast<double>(next_frame_) / settings_.fps;
     if (t > held.t) return;
     if (inputs == last_inputs_ && !frames_.t.empty()) {
       RepeatFrame(t);
     } else {
-      EmitFrame(t, held.head, held.head_roll, held.torso_yaw, held.gaze_point);
+      EmitFrame(t, held.head, held.head_roll, held.torso_yaw, held.gaze_point, held.target,
+                held.averted);
     }
     ++next_frame_;
   }
 }
 
 void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_yaw,
-                             const Vec3& gaze_point) {
-  last_inputs_ = {head, roll, torso_yaw, gaze_point};
+                             const Vec3& gaze_point, int target, bool averted) {
+  last_inputs_ = {head, roll, torso_yaw, gaze_point, target, averted};
   const HeadPose pose = geometry_.PoseFor(head, torso_yaw, roll);
   const Quat to_head = pose.world.conjugate();
   auto eye_direction = [&](const Vec3& eye) {
@@ -113,8 +130,9 @@ void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_
   frames.head_yaw_deg.push_back(RadToDeg(head.yaw));
   frames.head_pitch_deg.push_back(RadToDeg(head.pitch));
   frames.blink.push_back(lids_.ClosureAt(t));
-  const ViewerPose viewer = viewer_.At(t);
-  const Vec3 face_origin = viewer.position + viewer.rotation * geometry_.layout().tracked_to_origin;
+  const ViewerPose viewer = targets_[target].At(t);
+  const Vec3 face_origin =
+      viewer.position + viewer.rotation * geometry_.layout(target).tracked_to_origin;
   const Vec3 on_face = viewer.rotation.conjugate() * (gaze_point - face_origin);
   frames.gaze_face_x.push_back(on_face.x());
   frames.gaze_face_y.push_back(on_face.y());
@@ -134,7 +152,14 @@ void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_
     frames.torso_rotation.push_back(YawPitchRotation({torso_yaw, 0.0}));
   }
   // The upper lids in register with the eyes' pitch (Becker & Fuchs 1988).
-  if (lid_follow_) frames.lid_pitch_deg.push_back(lid_follow_->gain * RadToDeg(cyclopean.pitch));
+  if (lid_follow_) {
+    frames.lid_pitch_deg.push_back(lid_follow_->gain * RadToDeg(cyclopean.pitch) -
+                                   lid_follow_->droop_deg);
+  }
+  if (scene_channels_) {
+    frames.gaze_target.push_back(target);
+    frames.gaze_averted.push_back(averted ? 1 : 0);
+  }
 }
 
 void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_step) {
@@ -148,7 +173,7 @@ void FrameSampler::Emit(const StepSample& a, const StepSample& b, bool final_ste
                            a.head.pitch + u * (b.head.pitch - a.head.pitch)};
     EmitFrame(t, head, a.head_roll + u * (b.head_roll - a.head_roll),
               a.torso_yaw + u * (b.torso_yaw - a.torso_yaw),
-              a.gaze_point + u * (b.gaze_point - a.gaze_point));
+              a.gaze_point + u * (b.gaze_point - a.gaze_point), b.target, b.averted);
     ++next_frame_;
   }
 }

@@ -19,14 +19,18 @@ struct StepSample {
   double head_roll = 0.0;
   double torso_yaw = 0.0;
   Vec3 gaze_point;
+  int target = 0;  // the scene target of the gaze (gaze_face_x/y are on its face)
+  bool averted = false;
 };
 
 class FrameSampler {
  public:
-  // Frames carry the torso and lid channels only when the model has them.
+  // Frames carry the torso and lid channels only when the model has them, the
+  // gaze's target only with `scene_channels`.
   // With `reserve_all`, room for every frame of the bake is reserved at once.
   FrameSampler(const Geometry& geometry, const BakeSettings& settings, const GazeModel& model,
-               Lids& lids, const ViewerInBody& viewer, TrackFrames& frames, bool reserve_all);
+               Lids& lids, const TargetsInBody& targets, bool scene_channels, TrackFrames& frames,
+               bool reserve_all);
 
   // Every frame due between two steps (all that remain after the final one).
   void Emit(const StepSample& a, const StepSample& b, bool final_step);
@@ -47,7 +51,8 @@ class FrameSampler {
   }
 
  private:
-  void EmitFrame(double t, YawPitch head, double roll, double torso_yaw, const Vec3& gaze_point);
+  void EmitFrame(double t, YawPitch head, double roll, double torso_yaw, const Vec3& gaze_point,
+                 int target, bool averted);
   // The last frame again at t, with the closure at t.
   void RepeatFrame(double t);
   struct FrameInputs {
@@ -55,9 +60,12 @@ class FrameSampler {
     double roll = 0.0;
     double torso_yaw = 0.0;
     Vec3 gaze_point = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    int target = 0;
+    bool averted = false;
     bool operator==(const FrameInputs& o) const {
       return head.yaw == o.head.yaw && head.pitch == o.head.pitch && roll == o.roll &&
-             torso_yaw == o.torso_yaw && gaze_point == o.gaze_point;
+             torso_yaw == o.torso_yaw && gaze_point == o.gaze_point && target == o.target &&
+             averted == o.averted;
     }
   };
   FrameInputs last_inputs_;
@@ -65,8 +73,9 @@ class FrameSampler {
   const Geometry& geometry_;
   const BakeSettings& settings_;
   Lids& lids_;
-  const ViewerInBody& viewer_;
+  const TargetsInBody& targets_;
   TrackFrames& frames_;
+  bool scene_channels_ = false;
   bool torso_channel_ = false;
   bool roll_channel_ = false;
   std::optional<FollowingLids> lid_follow_;

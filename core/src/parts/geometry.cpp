@@ -41,19 +41,31 @@ HeadPose Geometry::PoseFor(YawPitch head, double torso_yaw, double roll) const {
   return pose;
 }
 
-Vec3 Geometry::FaceCentre(const ViewerPose& viewer) const {
+Vec3 Geometry::FaceCentre(const ViewerPose& viewer, int target) const {
+  const FaceLayout& layout = this->layout(target);
   return viewer.position +
-         viewer.rotation * (layout_.tracked_to_origin + layout_.Offset(Region::kPN));
+         viewer.rotation * (layout.tracked_to_origin + layout.Offset(Region::kPN));
 }
 
 Vec3 Geometry::TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
                            const HeadPose& pose) const {
   if (target.is_region) {
+    const FaceLayout& layout = this->layout(target.target);
     return viewer.position +
-           viewer.rotation * (layout_.tracked_to_origin + layout_.Offset(target.region));
+           viewer.rotation * (layout.tracked_to_origin + layout.Offset(target.region));
+  }
+  const Vec3 face = FaceCentre(viewer, target.target);
+  const double distance = (face - pose.cyclopean).norm();
+  if (target.averted) {
+    // Away from the face by `away`, in the body's frame: where the eyes go does
+    // not swing with the head's own motion.
+    YawPitch direction =
+        DirectionYawPitch(character_.body_rotation.conjugate() * (face - pose.cyclopean));
+    direction.yaw += target.away.yaw;
+    direction.pitch += target.away.pitch;
+    return pose.cyclopean + character_.body_rotation * (YawPitchDirection(direction) * distance);
   }
   // An eye rotation relative to the head, at the distance of the viewer's face.
-  const double distance = (FaceCentre(viewer) - pose.cyclopean).norm();
   return pose.cyclopean + pose.world * (YawPitchDirection(target.head_direction) * distance);
 }
 
@@ -79,16 +91,18 @@ YawPitch Geometry::WithinNeck(YawPitch total, double torso_yaw) const {
   return {yaw, clamped.pitch};
 }
 
-YawPitch Geometry::FaceDirection(const ViewerPose& viewer) const {
+YawPitch Geometry::FaceDirection(const ViewerPose& viewer, int target) const {
   const Vec3 in_body =
-      character_.body_rotation.conjugate() * (FaceCentre(viewer) - character_.head_pivot);
+      character_.body_rotation.conjugate() * (FaceCentre(viewer, target) - character_.head_pivot);
   return DirectionYawPitch(in_body);
 }
 
-YawPitch Geometry::HeadGoal(const ViewerPose& viewer, double torso_yaw) const {
-  return WithinNeck(FaceDirection(viewer), torso_yaw);
+YawPitch Geometry::HeadGoal(const ViewerPose& viewer, int target, double torso_yaw) const {
+  return WithinNeck(FaceDirection(viewer, target), torso_yaw);
 }
 
-double Geometry::FaceYaw(const ViewerPose& viewer) const { return FaceDirection(viewer).yaw; }
+double Geometry::FaceYaw(const ViewerPose& viewer, int target) const {
+  return FaceDirection(viewer, target).yaw;
+}
 
 }  // namespace gazebake::parts

@@ -2,6 +2,9 @@
 // Where things are at one instant: the character's head posed at given angles,
 // the viewer's face regions, and where the eyes must aim to see a target.
 // Shared by the parts of the simulation; holds no state of its own.
+#include <utility>
+#include <vector>
+
 #include "gazebake/character.h"
 #include "gazebake/face_layout.h"
 #include "gazebake/fixation_sequence.h"
@@ -28,14 +31,18 @@ struct AimGoal {
 
 class Geometry {
  public:
-  Geometry(const CharacterHead& character, const FaceLayout& layout, const GazeModel& model)
+  // One layout per scene target, in the scene's order (an object's is PointLayout()).
+  Geometry(const CharacterHead& character, std::vector<FaceLayout> layouts, const GazeModel& model)
       : character_(character),
-        layout_(layout),
+        layouts_(std::move(layouts)),
         head_model_(model.head),
         eye_range_(DegToRad(model.eye_range_deg)) {}
+  // A single viewer.
+  Geometry(const CharacterHead& character, const FaceLayout& layout, const GazeModel& model)
+      : Geometry(character, std::vector<FaceLayout>{layout}, model) {}
 
   const Cone& eye_range() const { return eye_range_; }
-  const FaceLayout& layout() const { return layout_; }
+  const FaceLayout& layout(int target) const { return layouts_[static_cast<size_t>(target)]; }
 
   // The head at `head` (relative to the body) rolled by `roll` about its
   // forward, the torso turned by `torso_yaw` (radians) about its pivot,
@@ -44,23 +51,25 @@ class Geometry {
   // `total` (relative to the body) with the head's yaw relative to the torso
   // and its pitch within the neck's limits.
   YawPitch WithinNeck(YawPitch total, double torso_yaw) const;
-  Vec3 FaceCentre(const ViewerPose& viewer) const;
+  // The centre of scene target `target`'s face (an object's point), for its pose `viewer`.
+  Vec3 FaceCentre(const ViewerPose& viewer, int target) const;
+  // The point the eyes aim at for `target`, its scene target at `viewer`.
   Vec3 TargetPoint(const FixationTarget& target, const ViewerPose& viewer,
                    const HeadPose& pose) const;
   AimGoal Aim(const Vec3& point, const HeadPose& pose) const;
   // The head angles (relative to the body) that face the viewer, within the
   // neck's limits about the torso's yaw.
-  YawPitch HeadGoal(const ViewerPose& viewer, double torso_yaw = 0.0) const;
+  YawPitch HeadGoal(const ViewerPose& viewer, int target, double torso_yaw = 0.0) const;
   // The yaw of the viewer's face seen from the head's pivot at rest, relative
   // to the body, without limits.
-  double FaceYaw(const ViewerPose& viewer) const;
+  double FaceYaw(const ViewerPose& viewer, int target) const;
 
  private:
   // The viewer's face seen from the head's pivot at rest, relative to the body.
-  YawPitch FaceDirection(const ViewerPose& viewer) const;
+  YawPitch FaceDirection(const ViewerPose& viewer, int target) const;
 
   const CharacterHead& character_;
-  const FaceLayout& layout_;
+  const std::vector<FaceLayout> layouts_;
   const HeadModel& head_model_;
   const Cone eye_range_;
 };

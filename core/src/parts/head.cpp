@@ -45,10 +45,10 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
       coordination);
 }
 
-void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer) {
+void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer, int target) {
   if (!graded_ || shift_active_) return;
   const GradedHead& law = *graded_;
-  const YawPitch face = geometry_.HeadGoal(viewer, torso_yaw_);
+  const YawPitch face = geometry_.HeadGoal(viewer, target, torso_yaw_);
   const double to_face_deg =
       RadToDeg(std::hypot(face.yaw - state_.angles.yaw, face.pitch - state_.angles.pitch));
   if (to_face_deg <= 0.0) return;
@@ -94,8 +94,8 @@ void Head::Pose(double t) {
   pose_current_ = true;
 }
 
-void Head::Start(double t, const ViewerPose& viewer) {
-  state_.angles = geometry_.HeadGoal(viewer, torso_yaw_);
+void Head::Start(double t, const ViewerPose& viewer, int target) {
+  state_.angles = geometry_.HeadGoal(viewer, target, torso_yaw_);
   state_.velocity = {};
   goal_ = state_.angles;
   Pose(t);
@@ -106,7 +106,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   // Only what this step uses is computed: the viewer's goal where Move follows
   // it or a shift may start, the eye range only where a shift may start.
   if (shift_active_) {
-    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
+    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, eyes_target.target, torso_yaw_);
     return std::nullopt;
   }
   if (graded_ && planned_) {
@@ -131,7 +131,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   const bool target_out_of_range =
       geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
   if (!tracking_ && !target_out_of_range) return std::nullopt;
-  live_goal_ = geometry_.HeadGoal(viewer, torso_yaw_);
+  live_goal_ = geometry_.HeadGoal(viewer, eyes_target.target, torso_yaw_);
   const double goal_distance =
       std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
   if (!(goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;

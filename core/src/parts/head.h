@@ -25,8 +25,8 @@ class Head {
     torso_yaw_ = yaw;
     torso_yaw_limit_ = yaw_limit;
   }
-  // Settled at t, facing the viewer within the neck's limits.
-  void Start(double t, const ViewerPose& viewer);
+  // Settled at t, facing the viewer (scene target `target`, at `viewer`) within the neck's limits.
+  void Start(double t, const ViewerPose& viewer, int target);
   // The first half of a step: checks whether a head shift starts at t, given
   // where the eyes' target is. When one starts because the target left the
   // eye range (a gaze shift, which may bring a blink): the shift's size in degrees.
@@ -40,7 +40,7 @@ class Head {
   // The eyes started a saccade at t of `gaze_deg` toward a target: with
   // graded coordination the head plans its share of the shift, to start after
   // its latency (the paper's head ignores this).
-  void GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer);
+  void GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer, int target);
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 

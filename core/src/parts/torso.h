@@ -15,11 +15,11 @@ class Torso {
 
   // Whether the torso can turn at all (a track without it has no torso channel).
   bool turns() const { return law_.has_value(); }
-  // Settled at t, at its goal for the viewer.
-  void Start(const ViewerPose& viewer);
+  // Settled at t, at its goal for the viewer (scene target `target`, at `viewer`).
+  void Start(const ViewerPose& viewer, int target);
   // Over dt toward the goal for the viewer; a turn starts when the goal is
   // more than the law's retarget angle away and ends within its settle angle.
-  void Move(double dt, const ViewerPose& viewer);
+  void Move(double dt, const ViewerPose& viewer, int target);
   // The torso's yaw relative to the body (radians; + toward the character's left).
   double yaw() const { return state_.angles.yaw; }
   // Its yaw limit (radians; 0 when it does not turn).
@@ -27,7 +27,7 @@ class Torso {
 
  private:
   // The yaw the torso takes for the viewer: the face's yaw beyond the onset, within the limit.
-  double Goal(const ViewerPose& viewer) const;
+  double Goal(const ViewerPose& viewer, int target) const;
 
   const Geometry& geometry_;
   std::optional<TurningTorso> law_;

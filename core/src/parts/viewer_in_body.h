@@ -3,6 +3,7 @@
 // runs in the body's rest frame (simulation.h, BodyMotion).
 #include <algorithm>
 #include <optional>
+#include <vector>
 
 #include "gazebake/simulation.h"
 #include "gazebake/trajectory.h"
@@ -38,6 +39,24 @@ class ViewerInBody {
   const std::optional<BodyMotion>& motion_spec_;
   const std::optional<ViewerTrajectory> motion_;  // the body's, when it moves
   std::optional<TrajectoryCursor> motion_cursor_;
+};
+
+// Every target of the scene as the body sees it, by index (the one viewer of
+// a bake without a scene is target 0).
+class TargetsInBody {
+ public:
+  TargetsInBody(const std::vector<const ViewerTrajectory*>& trajectories,
+                const std::optional<BodyMotion>& motion) {
+    targets_.reserve(trajectories.size());
+    for (const ViewerTrajectory* trajectory : trajectories)
+      targets_.emplace_back(*trajectory, motion);
+  }
+  ViewerInBody& operator[](int target) { return targets_[static_cast<size_t>(target)]; }
+  const ViewerInBody& operator[](int target) const { return targets_[static_cast<size_t>(target)]; }
+  bool body_moves() const { return targets_.front().body_moves(); }
+
+ private:
+  std::vector<ViewerInBody> targets_;
 };
 
 }  // namespace gazebake::parts

@@ -1,0 +1,260 @@
+#include "gazebake/attention.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gazebake {
+namespace {
+
+// A glance is never started for less than this: what is left of one that an
+// interrupt or its end cuts shorter goes to the next.
+constexpr double kShortestLookS = 0.15;
+
+bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
+  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
+}
+
+// The singleton law the attention holds when the model has one, else null.
+const ConversationAttention* ConversationOf(const GazeModel& model) {
+  return std::get_if<ConversationAttention>(&model.attention);
+}
+
+}  // namespace
+
+std::vector<double> MotionOnsets(const ViewerTrajectory& trajectory, double still_s, double t_begin,
+                                 double t_end) {
+  std::vector<double> onsets;
+  const std::vector<ViewerKeyframe>& keys = trajectory.keyframes();
+  double still_since = -std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k + 1 < keys.size(); ++k) {
+    if (SamePose(keys[k], keys[k + 1])) continue;
+    if (keys[k].t - still_since >= still_s && keys[k].t >= t_begin && keys[k].t < t_end) {
+      onsets.push_back(keys[k].t);
+    }
+    still_since = keys[k + 1].t;
+  }
+  return onsets;
+}
+
+Attention::Attention(const GazeModel& model, const Scene& scene,
+                     const std::vector<std::vector<double>>& motion_onsets, double t_start,
+                     uint64_t seed)
+    : model_(model),
+      law_(ConversationOf(model)),
+      scene_(&scene),
+      regions_(model.sequence, seed),
+      rng_(seed, RandomStream::kAttention) {
+  episode_.end_s = std::numeric_limits<double>::infinity();
+  if (law_ == nullptr) return;  // the paper's: the first target's face, for ever
+  const ConversationAttention& law = *law_;
+  for (size_t i = 0; i < scene.targets.size(); ++i) {
+    if (scene.targets[i].kind == TargetKind::kPerson) persons_.push_back(static_cast<int>(i));
+  }
+  // Every interrupt is known from the timeline and the trajectories, and only
+  // those that change what the character attends to are kept.
+  for (const Utterance& utterance : scene.conversation) {
+    if (utterance.speaker == kCharacterSpeaks) {
+      if (utterance.t0 > t_start) interrupts_.push_back({utterance.t0, Cause::kOwnUtterance, 0});
+      continue;
+    }
+    const double t = utterance.t0 + law.speaker_latency_s;
+    if (t > t_start && t < utterance.t1 && ModeAt(t) == Mode::kListening &&
+        SpeakerAt(t) == utterance.speaker) {
+      interrupts_.push_back({t, Cause::kNewSpeaker, utterance.speaker});
+    }
+  }
+  Rng motion_rng(seed, RandomStream::kMotionGlance);
+  for (size_t i = 0; i < scene.targets.size() && i < motion_onsets.size(); ++i) {
+    const SceneTarget& target = scene.targets[i];
+    if (target.kind != TargetKind::kObject) continue;
+    const double p = 1.0 - std::pow(1.0 - law.motion_probability, target.salience);
+    for (double onset : motion_onsets[i]) {
+      // One draw per onset, in a fixed order: whether it draws a glance.
+      if (motion_rng.Uniform01() < p) {
+        interrupts_.push_back(
+            {onset + law.motion_latency_s, Cause::kObjectMotion, static_cast<int>(i)});
+      }
+    }
+  }
+  std::stable_sort(interrupts_.begin(), interrupts_.end(),
+                   [](const Interrupt& a, const Interrupt& b) { return a.t < b.t; });
+  // Start on the partner: the speaker, or the first person.
+  partner_ = persons_.front();
+  episode_.on_partner = false;  // so that the first episode is a glance at the partner
+  StartEpisode(t_start, nullptr);
+}
+
+Attention::Mode Attention::ModeAt(double t) const {
+  for (const Utterance& utterance : scene_->conversation) {
+    if (utterance.t0 > t) break;
+    if (utterance.speaker == kCharacterSpeaks && t < utterance.t1) return Mode::kSpeaking;
+  }
+  return SpeakerAt(t) >= 0 ? Mode::kListening : Mode::kIdle;
+}
+
+int Attention::SpeakerAt(double t) const {
+  // The latest to start (seen after the latency) of the utterances under way.
+  int speaker = -1;
+  for (const Utterance& utterance : scene_->conversation) {
+    if (utterance.t0 + law_->speaker_latency_s > t) break;
+    if (utterance.speaker != kCharacterSpeaks && t < utterance.t1) speaker = utterance.speaker;
+  }
+  return speaker;
+}
+
+double Attention::Length(double mean_s) {
+  return SampleLogNormal(rng_, LogNormalFromMeanSd(mean_s, law_->glance_cv * mean_s));
+}
+
+double Attention::GlanceMean(Mode mode) const {
+  switch (mode) {
+    case Mode::kListening:
+      return law_->listening_glance_s;
+    case Mode::kSpeaking:
+      return law_->speaking_glance_s;
+    case Mode::kIdle:
+      break;
+  }
+  return law_->idle_glance_s;
+}
+
+double Attention::OffMean(Mode mode) const {
+  const double share = mode == Mode::kListening  ? law_->listening_share
+                       : mode == Mode::kSpeaking ? law_->speaking_share
+                                                 : law_->idle_share;
+  return GlanceMean(mode) * (1.0 - share) / share;
+}
+
+int Attention::AnyPerson() {
+  const double pick = rng_.Uniform01() * static_cast<double>(persons_.size());
+  return persons_[std::min(persons_.size() - 1, static_cast<size_t>(pick))];
+}
+
+void Attention::Avert(Episode& episode, Mode mode) {
+  const ConversationAttention& law = *law_;
+  const bool thinking = mode == Mode::kSpeaking;
+  const double weights[3] = {thinking ? law.thinking_up : law.social_up,
+                             thinking ? law.thinking_side : law.social_side,
+                             thinking ? law.thinking_down : law.social_down};
+  const int direction = rng_.Categorical(weights);
+  const double size = DegToRad(rng_.Uniform(law.aversion_min_deg, law.aversion_max_deg));
+  const double side = rng_.Uniform01() < 0.5 ? -1.0 : 1.0;  // drawn always: a fixed order
+  episode.look = Look::kAversion;
+  episode.target = partner_;
+  episode.aversion = direction == 0   ? Aversion::kUp
+                     : direction == 1 ? Aversion::kSide
+                                      : Aversion::kDown;
+  episode.away = direction == 0   ? YawPitch{0.0, size}
+                 : direction == 1 ? YawPitch{side * size, 0.0}
+                                  : YawPitch{0.0, -size};
+}
+
+void Attention::StartEpisode(double t, const Interrupt* cause) {
+  const ConversationAttention& law = *law_;
+  const Mode mode = ModeAt(t);
+  Episode next;
+  double length = 0.0;
+  auto glance_at_partner = [&] {
+    partner_ = mode == Mode::kListening                         ? SpeakerAt(t)
+               : mode == Mode::kSpeaking || persons_.size() > 1 ? AnyPerson()
+                                                                : persons_.front();
+    next.look = Look::kFace;
+    next.target = partner_;
+    next.on_partner = true;
+    length = Length(GlanceMean(mode));
+  };
+  if (cause != nullptr && cause->cause == Cause::kObjectMotion) {
+    next.look = Look::kObject;
+    next.target = cause->target;
+    next.on_partner = false;
+    length = Length(law.motion_glance_s);
+  } else if (cause != nullptr && cause->cause == Cause::kOwnUtterance) {
+    // Speakers look away as they start an utterance (Kendon 1967).
+    if (rng_.Uniform01() < law.start_aversion) {
+      next.on_partner = false;
+      Avert(next, mode);
+      length = Length(OffMean(mode));
+    } else {
+      glance_at_partner();
+    }
+  } else if (cause != nullptr || !episode_.on_partner) {
+    // A new speaker, or after a look away: a glance at the partner.
+    glance_at_partner();
+  } else {
+    // After a glance at the partner: a look away, to an aversion, another
+    // person (not while speaking: every listener is a partner) or an object.
+    std::vector<double> weights = {1.0};
+    std::vector<int> targets = {-1};
+    for (size_t i = 0; i < scene_->targets.size(); ++i) {
+      const SceneTarget& target = scene_->targets[i];
+      const int index = static_cast<int>(i);
+      if (target.kind == TargetKind::kObject) {
+        weights.push_back(law.object_weight * target.salience);
+      } else if (mode != Mode::kSpeaking && index != partner_) {
+        weights.push_back(law.person_weight);
+      } else {
+        continue;
+      }
+      targets.push_back(index);
+    }
+    const int pick = targets[static_cast<size_t>(rng_.Categorical(weights))];
+    next.on_partner = false;
+    if (pick < 0) {
+      Avert(next, mode);
+    } else {
+      next.look = scene_->targets[static_cast<size_t>(pick)].kind == TargetKind::kObject
+                      ? Look::kObject
+                      : Look::kFace;
+      next.target = pick;
+    }
+    length = Length(OffMean(mode));
+  }
+  next.end_s = t + std::max(length, kShortestLookS);
+  // Cut short by the first interrupt after it starts.
+  while (next_interrupt_ < interrupts_.size() && interrupts_[next_interrupt_].t <= t) {
+    ++next_interrupt_;
+  }
+  if (next_interrupt_ < interrupts_.size()) {
+    next.end_s = std::min(next.end_s, interrupts_[next_interrupt_].t);
+  }
+  episode_ = next;
+}
+
+FixationTarget Attention::Next(double t) {
+  if (law_ == nullptr) return regions_.Next();
+  if (!(t < episode_.end_s - kShortestLookS)) {
+    // The episode is over (or too little of it is left): the next one, for
+    // the interrupt that ended it if one did.
+    const Interrupt* cause = nullptr;
+    while (next_interrupt_ < interrupts_.size() &&
+           interrupts_[next_interrupt_].t <= t + kShortestLookS) {
+      cause = &interrupts_[next_interrupt_];
+      ++next_interrupt_;
+    }
+    StartEpisode(t, cause);
+  }
+  FixationTarget target;
+  target.target = episode_.target;
+  target.end_by_s = episode_.end_s;
+  switch (episode_.look) {
+    case Look::kFace: {
+      const FixationTarget region = regions_.Next();
+      target.region = region.region;
+      target.duration_s = region.duration_s;
+      break;
+    }
+    case Look::kObject:
+      target.region = Region::kPN;  // an object is a point: PointLayout's offsets are zero
+      break;
+    case Look::kAversion:
+      target.is_region = false;
+      target.averted = true;
+      target.aversion = episode_.aversion;
+      target.away = episode_.away;
+      break;
+  }
+  return target;
+}
+
+}  // namespace gazebake
