@@ -152,11 +152,14 @@ void Attention::Avert(Episode& episode, Mode mode) {
 
 void Attention::StartEpisode(double t, const Interrupt* cause) {
   const ConversationAttention& law = *law_;
-  const Mode mode = ModeAt(t);
+  // An episode an interrupt starts (a little early, at most kShortestLookS,
+  // when too little of the last one was left) is decided as at the interrupt.
+  const double decided_at = cause != nullptr ? std::max(t, cause->t) : t;
+  const Mode mode = ModeAt(decided_at);
   Episode next;
   double length = 0.0;
   auto glance_at_partner = [&] {
-    partner_ = mode == Mode::kListening                         ? SpeakerAt(t)
+    partner_ = mode == Mode::kListening                         ? SpeakerAt(decided_at)
                : mode == Mode::kSpeaking || persons_.size() > 1 ? AnyPerson()
                                                                 : persons_.front();
     next.look = Look::kFace;
@@ -241,7 +244,11 @@ FixationTarget Attention::Next(double t) {
     case Look::kFace: {
       const FixationTarget region = regions_.Next();
       target.region = region.region;
-      target.duration_s = region.duration_s;
+      // The glance's last region is held to its end, so that a glance lasts
+      // the length drawn for it (not ending early for want of time).
+      target.duration_s = t + region.duration_s > episode_.end_s - kShortestLookS
+                              ? std::numeric_limits<double>::infinity()
+                              : region.duration_s;
       break;
     }
     case Look::kObject:

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gazebake/scene.h"
 #include "gazebake_io/track_io.h"
 
 namespace gazebake::io {
@@ -28,6 +29,39 @@ struct TrackStats {
 Vec3 GazeInBody(const TrackFrames& frames, size_t i);
 
 TrackStats MeasureTrack(const LoadedTrack& track);
+
+// A scene bake measured against its conversation (docs/stats.md, "Scenes").
+// A glance is a run of fixations on one person's face, not averted, with only
+// saccades between them; it is "at the speaker" when it starts while the
+// character listens to that person.
+struct ConversationMeasures {
+  // While the character listens (from listen_after_s into each utterance by
+  // another person to its end, the character silent): the share of frames
+  // whose gaze is on the speaker's face.
+  double speaker_share = 0.0;
+  size_t listening_frames = 0;
+  // While the character speaks: aversions started per minute, and the share
+  // of its utterances whose first look (within listen_after_s of the start)
+  // is an aversion.
+  double speaking_min = 0.0;
+  size_t speaking_aversions = 0;
+  double aversion_rate_per_min = 0.0;
+  size_t utterances = 0;
+  double start_aversion_share = 0.0;
+  // Mean length of complete glances at the speaker while listening, and at a
+  // listener while speaking (seconds), and how many.
+  double listening_glance_s = 0.0;
+  size_t listening_glances = 0;
+  double speaking_glance_s = 0.0;
+  size_t speaking_glances = 0;
+  // Over the whole track: the share of frames averted, and per target (the
+  // scene's order) the share of frames on it (averted frames on none).
+  double averted_share = 0.0;
+  std::vector<double> target_share;
+};
+// Precondition: the frames have the scene channels (gaze_target, gaze_averted).
+ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& scene,
+                                         double listen_after_s = 0.5);
 
 // A table for a terminal, and the same as JSON (fixed key order).
 std::string StatsText(const TrackStats& stats, const LoadedTrack& track, const std::string& path);

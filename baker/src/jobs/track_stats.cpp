@@ -522,6 +522,145 @@ TrackStats MeasureTrack(const LoadedTrack& track) {
   return Measurer(track).Run();
 }
 
+namespace {
+
+bool Speaks(const Scene& scene, int speaker, double t) {
+  for (const Utterance& u : scene.conversation) {
+    if (u.speaker == speaker && u.t0 <= t && t < u.t1) return true;
+  }
+  return false;
+}
+
+// The person the character listens to at t (silent itself, `after` into the
+// latest utterance under way), or -2.
+int ListenedTo(const Scene& scene, double t, double after) {
+  if (Speaks(scene, kCharacterSpeaks, t)) return -2;
+  int speaker = -2;
+  for (const Utterance& u : scene.conversation) {
+    if (u.t0 + after > t) break;
+    if (u.speaker != kCharacterSpeaks && t < u.t1) speaker = u.speaker;
+  }
+  return speaker;
+}
+
+}  // namespace
+
+ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& scene,
+                                         double listen_after_s) {
+  ConversationMeasures m;
+  const TrackFrames& f = track.frames;
+  const size_t n = f.size();
+  m.target_share.assign(scene.targets.size(), 0.0);
+  size_t on_speaker = 0, averted = 0, speaking_frames = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const int target = f.gaze_target[i];
+    const bool away = f.gaze_averted[i] != 0;
+    if (away) {
+      ++averted;
+    } else if (target >= 0 && static_cast<size_t>(target) < scene.targets.size()) {
+      m.target_share[static_cast<size_t>(target)] += 1.0;
+    }
+    if (Speaks(scene, kCharacterSpeaks, f.t[i])) ++speaking_frames;
+    const int speaker = ListenedTo(scene, f.t[i], listen_after_s);
+    if (speaker >= 0) {
+      ++m.listening_frames;
+      if (!away && target == speaker) ++on_speaker;
+    }
+  }
+  if (n > 0) {
+    for (double& share : m.target_share) share /= static_cast<double>(n);
+    m.averted_share = static_cast<double>(averted) / static_cast<double>(n);
+  }
+  if (m.listening_frames > 0) {
+    m.speaker_share = static_cast<double>(on_speaker) / static_cast<double>(m.listening_frames);
+  }
+  const double fps = n > 1 ? 1.0 / (f.t[1] - f.t[0]) : 1.0;
+  m.speaking_min = static_cast<double>(speaking_frames) / fps / 60.0;
+  // Fixations in order: aversions while speaking, glances, first looks.
+  std::vector<const GazeEvent*> fixations;
+  for (const GazeEvent& event : track.events) {
+    if (event.type == EventType::kFixation) fixations.push_back(&event);
+  }
+  for (const GazeEvent* fixation : fixations) {
+    if (fixation->aversion != Aversion::kNone && Speaks(scene, kCharacterSpeaks, fixation->t0)) {
+      ++m.speaking_aversions;
+    }
+  }
+  if (m.speaking_min > 0.0) {
+    m.aversion_rate_per_min = static_cast<double>(m.speaking_aversions) / m.speaking_min;
+  }
+  size_t start_aversions = 0;
+  for (const Utterance& u : scene.conversation) {
+    if (u.speaker != kCharacterSpeaks) continue;
+    // The first look that starts in the utterance's first moments.
+    for (const GazeEvent* fixation : fixations) {
+      if (fixation->t0 < u.t0) continue;
+      if (fixation->t0 > u.t0 + listen_after_s) break;
+      ++m.utterances;
+      if (fixation->aversion != Aversion::kNone) ++start_aversions;
+      break;
+    }
+  }
+  if (m.utterances > 0) {
+    m.start_aversion_share = static_cast<double>(start_aversions) / double(m.utterances);
+  }
+  // A glance runs from the start of the saccade that brings the eyes to the
+  // face to the end of its last fixation (as the attention draws its length);
+  // one that ends as an utterance starts was cut short by it and is left out.
+  std::vector<double> saccade_start_before;  // per fixation: the saccade before it starts
+  {
+    double last_saccade = 0.0;
+    size_t k = 0;
+    for (const GazeEvent& event : track.events) {
+      if (event.type == EventType::kSaccade) last_saccade = event.t0;
+      if (event.type == EventType::kFixation) {
+        saccade_start_before.push_back(std::min(last_saccade, fixations[k]->t0));
+        ++k;
+      }
+    }
+  }
+  auto cut_by_utterance = [&](double t) {
+    for (const Utterance& u : scene.conversation) {
+      if (t >= u.t0 - 0.2 && t <= u.t0 + listen_after_s + 0.2) return true;
+    }
+    return false;
+  };
+  double listening_sum = 0.0, speaking_sum = 0.0;
+  for (size_t i = 0; i < fixations.size();) {
+    const GazeEvent& first = *fixations[i];
+    const bool face = first.aversion == Aversion::kNone && first.region.has_value() &&
+                      first.target >= 0 &&
+                      static_cast<size_t>(first.target) < scene.targets.size() &&
+                      scene.targets[static_cast<size_t>(first.target)].kind == TargetKind::kPerson;
+    size_t j = i + 1;
+    if (!face) {
+      i = j;
+      continue;
+    }
+    while (j < fixations.size() && fixations[j]->target == first.target &&
+           fixations[j]->aversion == Aversion::kNone) {
+      ++j;
+    }
+    const GazeEvent& last = *fixations[j - 1];
+    // Complete: another look follows it (the bake's end did not cut it), and
+    // it started after the bake's first fixation.
+    if (j < fixations.size() && i > 0 && !cut_by_utterance(last.t1)) {
+      const double length = last.t1 - saccade_start_before[i];
+      if (ListenedTo(scene, first.t0, listen_after_s) == first.target) {
+        listening_sum += length;
+        ++m.listening_glances;
+      } else if (Speaks(scene, kCharacterSpeaks, first.t0)) {
+        speaking_sum += length;
+        ++m.speaking_glances;
+      }
+    }
+    i = j;
+  }
+  if (m.listening_glances > 0) m.listening_glance_s = listening_sum / double(m.listening_glances);
+  if (m.speaking_glances > 0) m.speaking_glance_s = speaking_sum / double(m.speaking_glances);
+  return m;
+}
+
 std::string StatsText(const TrackStats& stats, const LoadedTrack& track, const std::string& path) {
   std::string out = Cat({path, ": ", Number(track.header.duration_s, 3), " s at ",
                          Number(track.header.fps, 0), " fps, model ", track.header.model_name,
