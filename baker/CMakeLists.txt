@@ -5,6 +5,7 @@ find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 add_library(gazebake_io
   src/formats/character_head_io.cpp
   src/formats/face_layout_io.cpp
+  src/formats/scene_io.cpp
   src/formats/face_regions.cpp
   src/formats/key_options.cpp
   src/formats/model_io.cpp

@@ -223,7 +223,7 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   const double to_face = RadToDeg(scene.geometry.HeadGoal(aside, 0).yaw);
   FixationTarget nose;
   // A small gaze shift: the eyes alone.
-  head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0), 0);
+  head.GazeShiftStarted(1.0, 8.0, ViewerAtYaw(5.0), FixationTarget{});
   for (double t = 1.001; t < 1.2; t += 0.001) {
     EXPECT_FALSE(head.Trigger(t, ViewerAtYaw(5.0), nose).has_value());
     head.Move(t, 0.001, true, events);
@@ -231,7 +231,7 @@ TEST(Head, GradedHeadTurnsItsShareOfALargeGazeShiftAfterItsLatencyAtItsSpeed) {
   EXPECT_TRUE(events.empty());
   EXPECT_NEAR(head.angles().yaw, 0.0, 1e-12);
   // A 40-degree gaze shift toward a viewer 50 degrees aside.
-  head.GazeShiftStarted(2.0, 40.0, aside, 0);
+  head.GazeShiftStarted(2.0, 40.0, aside, FixationTarget{});
   const double share = std::max(
       law.share_max * (40.0 - law.share_onset_deg) / (law.share_full_deg - law.share_onset_deg),
       (to_face - 0.9 * scene.model.eye_range_deg) / to_face);

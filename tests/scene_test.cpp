@@ -2,63 +2,348 @@
 // personalities (docs/model.md, "Scenes and conversation").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <map>
+#include <optional>
+#include <stdexcept>
 
 #include "gazebake/attention.h"
 #include "gazebake/simulation.h"
+#include "gazebake_io/scene_io.h"
 #include "gazebake_io/track_stats.h"
+#include "parts/eyes.h"
 #include "test_support.h"
 
 namespace gazebake {
 namespace {
 
-RawTrajectory StandingAt(const Vec3& position, double duration_s) {
-  RawTrajectory raw;
-  raw.keyframes.push_back({0.0, position, Quat::Identity()});
-  raw.keyframes.push_back({duration_s, position, Quat::Identity()});
-  return raw;
-}
-
-// Two listeners before the character, taking turns with it for `duration_s`.
-struct TwoListeners {
-  explicit TwoListeners(double duration_s)
-      : ann(StandingAt({-0.5, 1.65, 1.4}, duration_s)),
-        ben(StandingAt({0.5, 1.65, 1.4}, duration_s)) {
-    scene.targets.push_back({"ann", TargetKind::kPerson, DefaultFaceLayout(), 1.0});
-    scene.targets.push_back({"ben", TargetKind::kPerson, DefaultFaceLayout(), 1.0});
-    const int order[] = {0, kCharacterSpeaks, 1, kCharacterSpeaks, 1, 0};
-    double t = 0.5;
-    for (int k = 0; t < duration_s - 1.0; ++k) {
-      const double length = 12.0 + std::fmod(7.3 * k, 16.0);  // 12-28 s
-      scene.conversation.push_back({order[k % 6], t, std::min(t + length, duration_s)});
-      t += length + 0.4;
-    }
+// The bundled example, as `gazebake bake --scene` reads it.
+struct BundledConversation {
+  BundledConversation() {
+    auto read =
+        io::LoadScene(testing::SourcePath("examples/conversation/scene.json"), DefaultFaceLayout());
+    if (!read.ok()) throw std::runtime_error(read.status().message());
+    loaded = std::move(read).value();
+    for (const RawTrajectory& raw : loaded.trajectories) trajectories.emplace_back(raw);
+    for (const ViewerTrajectory& trajectory : trajectories) targets.push_back(&trajectory);
   }
-  ViewerTrajectory ann, ben;
-  Scene scene;
+  GazeTrack Bake(const std::string& model, uint64_t seed, double fps = 60.0) const {
+    BakeSpec spec;
+    spec.model = PresetModel(model).value();
+    spec.scene = loaded.scene;
+    spec.settings.duration_s = 600.0;
+    spec.settings.fps = fps;
+    spec.settings.seed = seed;
+    const Status valid = ValidateBake(spec, targets);
+    if (!valid.ok()) throw std::runtime_error(valid.message());
+    return RunBake(spec, targets);
+  }
+  io::LoadedScene loaded;
+  std::deque<ViewerTrajectory> trajectories;
+  TargetTrajectories targets;
 };
 
-TEST(Scene, ProtoMeasures) {
-  TwoListeners two(600.0);
-  for (const char* name : {"attentive", "shy", "confident", "distracted", "tired"}) {
-    BakeSpec spec;
-    spec.model = PresetModel(name).value();
-    spec.scene = two.scene;
-    spec.settings.duration_s = 600.0;
-    spec.settings.fps = 60.0;
-    spec.settings.seed = 1;
-    const TargetTrajectories targets = {&two.ann, &two.ben};
-    ASSERT_TRUE(ValidateBake(spec, targets).ok()) << ValidateBake(spec, targets).message();
-    const GazeTrack track = RunBake(spec, targets);
-    const io::ConversationMeasures m = io::MeasureConversation(track, spec.scene.value());
-    std::printf(
-        "%s: speaker share %.3f (%zu), aversions/min speaking %.2f (%zu in %.2f min), start "
-        "aversion %.2f of %zu, glance listening %.2f (%zu) speaking %.2f (%zu), averted %.3f\n",
-        name, m.speaker_share, m.listening_frames, m.aversion_rate_per_min, m.speaking_aversions,
-        m.speaking_min, m.start_aversion_share, m.utterances, m.listening_glance_s,
-        m.listening_glances, m.speaking_glance_s, m.speaking_glances, m.averted_share);
+const BundledConversation& Conversation() {
+  static const BundledConversation conversation;
+  return conversation;
+}
+
+// Within `tolerance` (relative) of `stated`, with the measured value in the message.
+::testing::AssertionResult Within(double measured, double stated, double tolerance) {
+  if (std::fabs(measured - stated) <= tolerance * stated) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "measured " << measured << ", stated " << stated
+                                       << " (tolerance " << tolerance * 100 << "%)";
+}
+
+// The aversions docs/model.md states for the character's utterances. Glances
+// (mean g) and looks away (mean o) alternate, cycles of c = g + o whose
+// lengths vary with a squared coefficient of variation v = cv^2 (g^2 + o^2) / c^2;
+// a share p of utterances start with an aversion, the others with a glance;
+// a share q of later looks away are aversions (1 / (1 + object weight * total
+// salience)). In an utterance of length L, by renewal theory, about
+// p (1 + q ((L - c) / c + (1 + v) / 2)) + (1 - p) q ((L - g) / c + (1 + v) / 2).
+double StatedSpeakingAversions(const ConversationAttention& law, const Scene& scene, double end_s) {
+  const double g = law.speaking_glance_s;
+  const double o = g * (1.0 - law.speaking_share) / law.speaking_share;
+  const double c = g + o;
+  const double v = law.glance_cv * law.glance_cv * (g * g + o * o) / (c * c);
+  double salience = 0.0;
+  for (const SceneTarget& target : scene.targets) {
+    if (target.kind == TargetKind::kObject) salience += target.salience;
   }
+  const double q = 1.0 / (1.0 + law.object_weight * salience);
+  const double p = law.start_aversion;
+  double aversions = 0.0;
+  for (const Utterance& u : scene.conversation) {
+    if (u.speaker != kCharacterSpeaks) continue;
+    const double length = std::min(u.t1, end_s) - u.t0;
+    aversions += p * (1.0 + q * ((length - c) / c + (1.0 + v) / 2.0)) +
+                 (1.0 - p) * q * ((length - g) / c + (1.0 + v) / 2.0);
+  }
+  return aversions;
+}
+
+TEST(Conversation, TheBundledExampleShowsTheStatedShareGlancesAndAversionRate) {
+  const BundledConversation& example = Conversation();
+  const Scene& scene = example.loaded.scene;
+  const ConversationAttention law = std::get<ConversationAttention>(AttentiveModel().attention);
+  // 24 seeds of the ten-minute example, pooled (weighted by what each measure
+  // counts): about 1,000 aversions and 1,600 glances, so that chance is a few
+  // percent of each figure.
+  double share = 0.0, listening_glance = 0.0, speaking_glance = 0.0, aversions = 0.0;
+  size_t share_n = 0, listening_n = 0, speaking_n = 0;
+  double speaking_min = 0.0;
+  constexpr int kSeeds = 24;
+  for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    const io::ConversationMeasures m =
+        io::MeasureConversation(example.Bake("attentive", seed), scene);
+    share += m.speaker_share * double(m.listening_frames);
+    share_n += m.listening_frames;
+    listening_glance += m.listening_glance_s * double(m.listening_glances);
+    listening_n += m.listening_glances;
+    speaking_glance += m.speaking_glance_s * double(m.speaking_glances);
+    speaking_n += m.speaking_glances;
+    aversions += double(m.speaking_aversions);
+    speaking_min += m.speaking_min;
+  }
+  EXPECT_TRUE(Within(share / double(share_n), law.listening_share, 0.10));
+  EXPECT_TRUE(Within(listening_glance / double(listening_n), law.listening_glance_s, 0.10))
+      << listening_n << " glances";
+  EXPECT_TRUE(Within(speaking_glance / double(speaking_n), law.speaking_glance_s, 0.10))
+      << speaking_n << " glances";
+  const double stated = StatedSpeakingAversions(law, scene, 600.0) / (speaking_min / kSeeds);
+  EXPECT_TRUE(Within(aversions / speaking_min, stated, 0.10)) << "aversions per minute";
+  EXPECT_GT(speaking_n, 150u);
+  EXPECT_GT(listening_n, 300u);
+}
+
+TEST(Conversation, AttentionReachesEachNewSpeakerWithinTheLatency) {
+  const BundledConversation& example = Conversation();
+  const Scene& scene = example.loaded.scene;
+  const double latency =
+      std::get<ConversationAttention>(AttentiveModel().attention).speaker_latency_s;
+  size_t checked = 0;
+  double latest = 0.0;  // the latest turn to a new speaker after its utterance starts
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const GazeTrack track = example.Bake("attentive", seed);
+    for (const Utterance& u : scene.conversation) {
+      if (u.speaker == kCharacterSpeaks) continue;
+      // On the speaker's face by the latency, plus a saccade under way then and
+      // the one to the speaker (0.1 s each at most).
+      const double by = u.t0 + latency + 0.2;
+      const size_t frame = static_cast<size_t>(std::ceil(by * 60.0));
+      ASSERT_LT(frame, track.frames.size());
+      EXPECT_EQ(track.frames.gaze_target[frame], u.speaker) << "seed " << seed << ", t " << by;
+      EXPECT_EQ(track.frames.gaze_averted[frame], 0) << "seed " << seed << ", t " << by;
+      // And not before the utterance: the saccade that took it there starts after t0.
+      const GazeEvent* last_turn = nullptr;
+      for (const GazeEvent& event : track.events) {
+        if (event.t0 > by) break;
+        if (event.type == EventType::kSaccade && event.to_target == u.speaker &&
+            event.from_target != u.speaker) {
+          last_turn = &event;
+        }
+      }
+      if (last_turn != nullptr && last_turn->t0 >= u.t0) {
+        EXPECT_LE(last_turn->t0, u.t0 + latency + 0.1) << "seed " << seed;
+        latest = std::max(latest, last_turn->t0 - u.t0);
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50u);
+  EXPECT_GE(latest, latency - 0.15) << "turns wait for the latency";
+}
+
+// One listener and a ball that starts to roll at 5 s, for 8 s.
+struct RollingBall {
+  explicit RollingBall(double salience) {
+    scene.targets.push_back({"ann", TargetKind::kPerson, DefaultFaceLayout(), 1.0});
+    scene.targets.push_back({"ball", TargetKind::kObject, PointLayout(), salience});
+    RawTrajectory ball_raw;
+    ball_raw.keyframes = {{0.0, {0.35, 1.0, 0.7}, Quat::Identity()},
+                          {5.0, {0.35, 1.0, 0.7}, Quat::Identity()},
+                          {6.0, {0.55, 1.0, 0.7}, Quat::Identity()},
+                          {8.0, {0.55, 1.0, 0.7}, Quat::Identity()}};
+    ann.emplace(testing::StillViewer(8.0));
+    ball.emplace(ball_raw);
+  }
+  // Whether a saccade to the ball starts within [5 s, 5 s + latency].
+  bool GlanceDrawn(const GazeModel& model, uint64_t seed) const {
+    BakeSpec spec;
+    spec.model = model;
+    spec.scene = scene;
+    spec.settings.duration_s = 8.0;
+    spec.settings.seed = seed;
+    const TargetTrajectories targets = {&*ann, &*ball};
+    EXPECT_TRUE(ValidateBake(spec, targets).ok());
+    const double latency = std::get<ConversationAttention>(model.attention).motion_latency_s;
+    for (const GazeEvent& event : RunBake(spec, targets).events) {
+      if (event.type == EventType::kSaccade && event.to_target == 1 && event.t0 >= 5.0 &&
+          event.t0 <= 5.0 + latency + 1e-6) {
+        return true;
+      }
+    }
+    return false;
+  }
+  Scene scene;
+  std::optional<ViewerTrajectory> ann, ball;
+};
+
+TEST(Conversation, AnObjectThatStartsToMoveDrawsAGlanceWithinTheLatencyAtTheStatedRate) {
+  const GazeModel model = AttentiveModel();
+  const double p = std::get<ConversationAttention>(model.attention).motion_probability;
+  constexpr int kTrials = 400;
+  for (const double salience : {1.0, 2.0}) {
+    const RollingBall ball(salience);
+    int drawn = 0;
+    for (int seed = 0; seed < kTrials; ++seed) drawn += ball.GlanceDrawn(model, uint64_t(seed));
+    const double stated = 1.0 - std::pow(1.0 - p, salience);
+    // Binomial: three standard deviations.
+    const double sd = std::sqrt(stated * (1.0 - stated) / kTrials);
+    EXPECT_NEAR(double(drawn) / kTrials, stated, 3.0 * sd + 1e-9) << "salience " << salience;
+  }
+  // An object of no salience draws nothing.
+  const RollingBall dull(0.0);
+  for (int seed = 0; seed < 50; ++seed) EXPECT_FALSE(dull.GlanceDrawn(model, uint64_t(seed)));
+}
+
+TEST(Conversation, PersonalitiesDifferAsDocumented) {
+  const BundledConversation& example = Conversation();
+  std::map<std::string, io::ConversationMeasures> measured;
+  for (const char* name : {"attentive", "shy", "confident", "distracted", "tired"}) {
+    measured[name] = io::MeasureConversation(example.Bake(name, 3), example.loaded.scene);
+  }
+  EXPECT_GT(measured["shy"].averted_share, 1.5 * measured["confident"].averted_share);
+  EXPECT_LT(measured["shy"].speaker_share, measured["attentive"].speaker_share);
+  EXPECT_GT(measured["confident"].listening_glance_s, measured["attentive"].listening_glance_s);
+  EXPECT_GT(measured["distracted"].target_share[2], 2.0 * measured["attentive"].target_share[2]);
+  EXPECT_LT(measured["tired"].speaker_share, measured["attentive"].speaker_share);
+}
+
+TEST(Conversation, TiredBlinksMoreWithHeavierLidsAndSlowerSaccades) {
+  const BundledConversation& example = Conversation();
+  const GazeTrack attentive = example.Bake("attentive", 4);
+  const GazeTrack tired = example.Bake("tired", 4);
+  // Spontaneous blinks every 2 s on average against 3 s (less their refractory time).
+  auto spontaneous = [](const GazeTrack& track) {
+    return std::count_if(track.events.begin(), track.events.end(), [&](const GazeEvent& e) {
+      return e.type == EventType::kBlink && e.cause == BlinkCause::kSpontaneous;
+    });
+  };
+  EXPECT_GT(double(spontaneous(tired)), 1.3 * double(spontaneous(attentive)));
+  // The lids follow the eyes' pitch 8 degrees lower than the attentive's.
+  const TrackFrames& f = tired.frames;
+  double worst = 0.0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    worst = std::max(worst, std::fabs(f.lid_pitch_deg[i] - (f.eye_pitch_deg[i] - 8.0)));
+  }
+  EXPECT_LT(worst, 1e-9);
+  for (size_t i = 0; i < attentive.frames.size(); ++i) {
+    ASSERT_EQ(attentive.frames.lid_pitch_deg[i], attentive.frames.eye_pitch_deg[i]);
+  }
+  // Slower saccades: the same amplitudes take longer.
+  const GazeModel attentive_model = AttentiveModel(), tired_model = TiredModel();
+  parts::MainSequenceSaccade rested(std::get<MainSequenceSaccadeLaw>(attentive_model.saccade));
+  parts::MainSequenceSaccade slow(std::get<MainSequenceSaccadeLaw>(tired_model.saccade));
+  EXPECT_GT(slow.Start(0.0, DegToRad(15.0)), 1.1 * rested.Start(0.0, DegToRad(15.0)));
+}
+
+TEST(Conversation, ASceneBakeIsTheSameForTheSameSeedInChunksAndAtAnyFrameRate) {
+  const BundledConversation& example = Conversation();
+  BakeSpec spec;
+  spec.model = DistractedModel();
+  spec.scene = example.loaded.scene;
+  spec.settings.duration_s = 120.0;
+  spec.settings.seed = 9;
+  const GazeTrack whole = RunBake(spec, example.targets);
+  const GazeTrack again = RunBake(spec, example.targets);
+  ASSERT_EQ(whole.events.size(), again.events.size());
+  EXPECT_EQ(whole.frames.gaze_target, again.frames.gaze_target);
+  EXPECT_EQ(whole.frames.eye_yaw_deg, again.frames.eye_yaw_deg);
+  BakeRun run(spec, example.targets);
+  TrackFrames chunk, joined;
+  for (bool more = true; more;) {
+    more = run.NextFrames(333, chunk);
+    joined.gaze_target.insert(joined.gaze_target.end(), chunk.gaze_target.begin(),
+                              chunk.gaze_target.end());
+    joined.eye_yaw_deg.insert(joined.eye_yaw_deg.end(), chunk.eye_yaw_deg.begin(),
+                              chunk.eye_yaw_deg.end());
+  }
+  EXPECT_EQ(joined.gaze_target, whole.frames.gaze_target);
+  EXPECT_EQ(joined.eye_yaw_deg, whole.frames.eye_yaw_deg);
+  // The schedule is in seconds: another frame rate gives the same events.
+  spec.settings.fps = 24.0;
+  const GazeTrack slower = RunBake(spec, example.targets);
+  ASSERT_EQ(slower.events.size(), whole.events.size());
+  for (size_t i = 0; i < whole.events.size(); ++i) {
+    EXPECT_EQ(slower.events[i].t0, whole.events[i].t0) << "event " << i;
+    EXPECT_EQ(slower.events[i].target, whole.events[i].target) << "event " << i;
+  }
+}
+
+TEST(Conversation, EyesRestWhereTheTrackSaysTheGazeIs) {
+  // Where the track says the gaze is (a face region, the ball, an aversion),
+  // the eyes aim there: on a target's face the gaze point is the region's
+  // offset (the ball's centre) at fixation midpoints, and an aversion ends off
+  // the face by about its size.
+  const BundledConversation& example = Conversation();
+  BakeSpec spec;
+  spec.model = AttentiveModel();
+  spec.scene = example.loaded.scene;
+  spec.settings.duration_s = 300.0;
+  spec.settings.fps = 100.0;
+  spec.settings.seed = 2;
+  const GazeTrack track = RunBake(spec, example.targets);
+  const FaceLayout layout = DefaultFaceLayout();
+  std::vector<double> region_errors;
+  size_t fixations = 0, out_of_reach = 0;
+  std::vector<double> aversion_ratios;
+  for (const GazeEvent& event : track.events) {
+    if (event.type != EventType::kFixation) continue;
+    if (event.truncated || event.t1 - event.t0 < 0.1) continue;
+    const auto frame_at = [&](double t) { return static_cast<size_t>(std::lround(t * 100.0)); };
+    if (event.aversion != Aversion::kNone) {
+      const size_t end = frame_at(event.t1) - 1;
+      ASSERT_EQ(track.frames.gaze_target[end], event.target);
+      EXPECT_EQ(track.frames.gaze_averted[end], 1);
+      // The face is 1.4 m away: the drawn size's offset on it.
+      const double size = std::hypot(event.eye_rotation.yaw, event.eye_rotation.pitch);
+      const double off = std::hypot(track.frames.gaze_face_x[end], track.frames.gaze_face_y[end]);
+      aversion_ratios.push_back(off / (1.4 * std::tan(size)));
+      continue;
+    }
+    const size_t i = frame_at((event.t0 + event.t1) * 0.5);
+    ++fixations;
+    const double mid = (event.t0 + event.t1) * 0.5;
+    if (std::any_of(track.events.begin(), track.events.end(), [&](const GazeEvent& shift) {
+          return shift.type == EventType::kHeadShift && shift.t0 <= mid && mid <= shift.t1;
+        })) {
+      ++out_of_reach;
+      continue;
+    }
+    ASSERT_EQ(track.frames.gaze_target[i], event.target);
+    const Vec3 expected = event.target == 2 ? Vec3::Zero() : layout.Offset(*event.region);
+    const double off = std::hypot(track.frames.gaze_face_x[i] - expected.x(),
+                                  track.frames.gaze_face_y[i] - expected.y());
+    region_errors.push_back(off);
+  }
+  // Fixations while the head turns (a quarter) are left out: a target far to
+  // the side waits for the head to bring it within the eyes' 20-degree range.
+  EXPECT_LT(double(out_of_reach), 0.35 * double(fixations)) << out_of_reach << " of " << fixations;
+  ASSERT_GT(region_errors.size(), 200u);
+  std::sort(region_errors.begin(), region_errors.end());
+  // Microsaccades and drift keep the gaze within 0.5 degrees (12 mm at 1.4 m)
+  // of a region it has reached; pursuit still catching up after a turn is the rest.
+  EXPECT_LT(region_errors[region_errors.size() / 2], 0.012) << "median";
+  EXPECT_LT(region_errors[region_errors.size() * 9 / 10], 0.03) << "90th percentile";
+  ASSERT_GT(aversion_ratios.size(), 20u);
+  std::sort(aversion_ratios.begin(), aversion_ratios.end());
+  EXPECT_NEAR(aversion_ratios[aversion_ratios.size() / 2], 1.0, 0.15) << "median";
+  EXPECT_GT(aversion_ratios[aversion_ratios.size() / 10], 0.5) << "tenth percentile";
 }
 
 }  // namespace

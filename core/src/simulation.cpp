@@ -317,7 +317,7 @@ bool Simulator::StepUntil(size_t frames) {
       // The head plans its share toward the target the saccade goes to.
       const int to = attended();
       head_.GazeShiftStarted(saccade->t, saccade->size_deg,
-                             to == attended_at_start ? viewer : targets_[to].At(t), to);
+                             to == attended_at_start ? viewer : targets_[to].At(t), eyes_.target());
     }
     const parts::StepSample current = Sample(t);
     frames_.Emit(previous_, current, k == steps);
@@ -354,10 +354,10 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
     if (Status s = ValidateScene(scene); !s.ok()) return Status::Error("scene: " + s.message());
     if (scene.targets.size() > 1 &&
         !std::holds_alternative<ConversationAttention>(spec.model.attention)) {
-      return Status::Error("model: '" + spec.model.name +
-                           "' looks at one viewer only; a scene of several targets needs a model "
-                           "with conversational attention (attentive, shy, confident, "
-                           "distracted, tired, or attention.law \"conversation\")");
+      return Status::Error(
+          "model: looks at one viewer only; a scene of several targets needs a model with "
+          "conversational attention (attentive, shy, confident, distracted, tired, or "
+          "attention.law \"conversation\")");
     }
   }
   if (targets.empty() || targets.size() != scene.targets.size() || targets.front() == nullptr) {
@@ -365,6 +365,14 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
                          std::to_string(targets.size()) + " trajectories");
   }
   const ViewerTrajectory& viewer = *targets.front();
+  // The bake's window lies within the viewer's trajectory, or in a scene
+  // within the span of all the targets' (each holds its end poses beyond its own).
+  double span_start = viewer.StartTime(), span_end = viewer.EndTime();
+  for (const ViewerTrajectory* target : targets) {
+    if (target == nullptr) return Status::Error("scene: a target without a trajectory");
+    span_start = std::min(span_start, target->StartTime());
+    span_end = std::max(span_end, target->EndTime());
+  }
   if (Status s = ValidateFaceLayout(spec.layout); !s.ok()) {
     return Status::Error("face layout: " + s.message());
   }
@@ -387,15 +395,14 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
   if (!std::isfinite(settings.duration_s) || settings.duration_s <= 0.0) {
     return Status::Error("duration: must be a positive time, got " + Seconds(settings.duration_s));
   }
-  if (settings.start_s < viewer.StartTime() - kTimeSlack) {
+  if (settings.start_s < span_start - kTimeSlack) {
     return Status::Error("start: " + Seconds(settings.start_s) +
-                         " is before the viewer trajectory begins (" + Seconds(viewer.StartTime()) +
-                         ")");
+                         " is before the viewer trajectory begins (" + Seconds(span_start) + ")");
   }
-  if (settings.start_s + settings.duration_s > viewer.EndTime() + kTimeSlack) {
+  if (settings.start_s + settings.duration_s > span_end + kTimeSlack) {
     return Status::Error("duration: the bake ends at " +
                          Seconds(settings.start_s + settings.duration_s) +
-                         ", after the viewer trajectory ends (" + Seconds(viewer.EndTime()) + ")");
+                         ", after the viewer trajectory ends (" + Seconds(span_end) + ")");
   }
   if (settings.duration_s > kMaxBakeDurationS) {
     return Status::Error("duration: " + Seconds(settings.duration_s) +

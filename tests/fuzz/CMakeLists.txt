@@ -2,7 +2,7 @@
 # tools/fuzz.sh with Clang and -DGAZEBAKE_FUZZ=ON, which also instruments the
 # libraries (AddressSanitizer, UndefinedBehaviorSanitizer, coverage).
 set(GAZEBAKE_FUZZ_TARGETS
-  character corbillon face_layout face_regions fit gltf_viewer head manifest model rig track
+  character corbillon face_layout face_regions fit gltf_viewer head manifest model rig scene track
   viewer_csv viewer_json)
 foreach(name IN LISTS GAZEBAKE_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)

@@ -19,7 +19,10 @@ namespace gazebake::io {
 
 struct BakeOptions {
   std::string viewer_path;
-  ViewerSource viewer;           // how to read it (its path is viewer_path)
+  ViewerSource viewer;  // how to read it (its path is viewer_path)
+  // Or a scene (docs/scene-format.md): several people and things to look at,
+  // and who speaks when. One of viewer_path and scene_path is given.
+  std::string scene_path;
   std::string model = "paper";   // preset name or model file
   std::string face_layout_path;  // empty: the default layout
   uint64_t seed = 0;
@@ -54,8 +57,15 @@ struct BakeSummary {
 
 // Everything a bake reads, read and checked once; a batch bakes many seeds from one.
 struct PreparedBake {
-  BakeSpec spec;  // settings.seed is the options' seed
-  std::unique_ptr<ViewerTrajectory> viewer;
+  BakeSpec spec;                             // settings.seed is the options' seed
+  std::unique_ptr<ViewerTrajectory> viewer;  // the viewer, or the scene's first target
+  std::vector<std::unique_ptr<ViewerTrajectory>> other_targets;  // the scene's others, in order
+  // Every target's trajectory, in the scene's order, for RunBake.
+  TargetTrajectories targets() const {
+    TargetTrajectories all = {viewer.get()};
+    for (const auto& target : other_targets) all.push_back(target.get());
+    return all;
+  }
   std::optional<GltfCharacter> character;
   std::optional<Rig> rig;
   TrackHeader header;                // seed and model fields describe spec

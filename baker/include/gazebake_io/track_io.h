@@ -1,11 +1,13 @@
 #pragma once
-// The track file "gazebake-track" version 1 (docs/track-format.md): a public contract.
+// The track file "gazebake-track" versions 1 and 2 (docs/track-format.md): a public contract.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "gazebake/retarget.h"
+#include "gazebake/scene.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
 #include "gazebake_io/file_io.h"
@@ -21,6 +23,12 @@ struct TrackHeader {
   double start_s = 0.0;
   double duration_s = 0.0;
   double simulation_rate_hz = 1000.0;
+  // Version 2: what the gaze is on. The scene's targets (ids, kinds,
+  // saliences; layouts are not written) and conversation, and each target's
+  // trajectory hash (FNV-1a 64 of its file's bytes). A track is version 2
+  // exactly when the bake has scene channels (HasSceneChannels).
+  std::optional<Scene> scene;
+  std::vector<std::string> target_hashes;
 };
 
 // A rig bone's rotation per frame, when the head file names bones: from its

@@ -48,8 +48,11 @@ struct ConversationMeasures {
   double aversion_rate_per_min = 0.0;
   size_t utterances = 0;
   double start_aversion_share = 0.0;
-  // Mean length of complete glances at the speaker while listening, and at a
-  // listener while speaking (seconds), and how many.
+  // Mean length of glances at the speaker while listening, and at a listener
+  // while speaking (seconds), from the start of the saccade there to the end
+  // of the last fixation; the Kaplan-Meier mean, as glances that end as an
+  // utterance starts were cut short by it (those followed by a look at an
+  // object are left out: its motion may have cut them). How many complete.
   double listening_glance_s = 0.0;
   size_t listening_glances = 0;
   double speaking_glance_s = 0.0;

@@ -90,10 +90,10 @@ struct BakeFlags {
   CLI::Option* max_weight_option = nullptr;
 
   void Register(CLI::App* command, const std::string& out_help, bool out_required) {
-    command
-        ->add_option("--viewer", bake.viewer_path,
-                     "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene")
-        ->required();
+    command->add_option("--viewer", bake.viewer_path,
+                        "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene");
+    command->add_option("--scene", bake.scene_path,
+                        "Or a scene (.json): people and objects to look at, and who speaks when");
     command
         ->add_option("--viewer-convention", viewer_convention,
                      "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")

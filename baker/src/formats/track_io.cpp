@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "gazebake_io/file_io.h"
 #include "support/json_fields.h"
@@ -49,13 +51,47 @@ std::string OptionalRegion(const std::optional<Region>& region) {
   return region ? Quoted(RegionCode(*region)) : "null";
 }
 
-void AppendEvent(std::string& out, const GazeEvent& event) {
+const char* AversionName(Aversion aversion) {
+  switch (aversion) {
+    case Aversion::kUp:
+      return "up";
+    case Aversion::kSide:
+      return "side";
+    case Aversion::kDown:
+      return "down";
+    case Aversion::kNone:
+      break;
+  }
+  return "none";
+}
+
+std::string TargetId(const Scene& scene, int target) {
+  return Quoted(scene.targets[static_cast<size_t>(target)].id);
+}
+
+bool IsObject(const Scene* scene, int target) {
+  return scene != nullptr &&
+         scene->targets[static_cast<size_t>(target)].kind == TargetKind::kObject;
+}
+
+// `scene`: version 2's, whose target ids the events name; null for version 1.
+void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
   out += "    {\"type\": " + Quoted(EventTypeName(event.type));
   out += ", \"t0\": " + FormatFixed(event.t0, kTimeDecimals);
   out += ", \"t1\": " + FormatFixed(event.t1, kTimeDecimals);
   switch (event.type) {
     case EventType::kFixation:
-      out += ", \"region\": " + OptionalRegion(event.region);
+      // An object is a point: no region.
+      out += ", \"region\": " +
+             OptionalRegion(IsObject(scene, event.target) ? std::nullopt : event.region);
+      if (scene != nullptr) {
+        out += ", \"target\": " + TargetId(*scene, event.target);
+        if (event.aversion != Aversion::kNone) {
+          out += ", \"aversion\": \"";
+          out += AversionName(event.aversion);
+          out += '"';
+        }
+      }
       if (!event.region) {
         out +=
             ", \"eye_yaw_deg\": " + FormatFixed(RadToDeg(event.eye_rotation.yaw), kAngleDecimals);
@@ -64,8 +100,24 @@ void AppendEvent(std::string& out, const GazeEvent& event) {
       }
       break;
     case EventType::kSaccade:
-      out += ", \"from\": " + OptionalRegion(event.from);
-      out += ", \"to\": " + OptionalRegion(event.to);
+      out += ", \"from\": " +
+             OptionalRegion(IsObject(scene, event.from_target) ? std::nullopt : event.from);
+      out +=
+          ", \"to\": " + OptionalRegion(IsObject(scene, event.to_target) ? std::nullopt : event.to);
+      if (scene != nullptr) {
+        out += ", \"from_target\": " + TargetId(*scene, event.from_target);
+        out += ", \"to_target\": " + TargetId(*scene, event.to_target);
+        if (event.from_aversion != Aversion::kNone) {
+          out += ", \"from_aversion\": \"";
+          out += AversionName(event.from_aversion);
+          out += '"';
+        }
+        if (event.to_aversion != Aversion::kNone) {
+          out += ", \"to_aversion\": \"";
+          out += AversionName(event.to_aversion);
+          out += '"';
+        }
+      }
       break;
     case EventType::kBlink:
       out += std::string(", \"cause\": ") +
@@ -135,7 +187,7 @@ namespace {
 void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += "{\n";
   out += "  \"format\": \"gazebake-track\",\n";
-  out += "  \"version\": 1,\n";
+  out += header.scene ? "  \"version\": 2,\n" : "  \"version\": 1,\n";
   out += "  \"generator\": \"gazebake " GAZEBAKE_VERSION "\",\n";
   out += "  \"seed\": " + std::to_string(header.seed) + ",\n";
   out += "  \"model\": " + Quoted(header.model_name) + ",\n";
@@ -145,6 +197,32 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += "  \"start_s\": " + FormatFixed(header.start_s, kTimeDecimals) + ",\n";
   out += "  \"duration_s\": " + FormatFixed(header.duration_s, kTimeDecimals) + ",\n";
   out += "  \"simulation_rate_hz\": " + FormatFixed(header.simulation_rate_hz, 6) + ",\n";
+  if (!header.scene) return;
+  const Scene& scene = *header.scene;
+  out += "  \"targets\": [\n";
+  for (size_t i = 0; i < scene.targets.size(); ++i) {
+    const SceneTarget& target = scene.targets[i];
+    out += "    {\"id\": " + Quoted(target.id);
+    out += target.kind == TargetKind::kPerson ? ", \"kind\": \"person\"" : ", \"kind\": \"object\"";
+    if (target.kind == TargetKind::kObject) {
+      out += ", \"salience\": " + FormatFixed(target.salience, kScaleDecimals);
+    }
+    if (i < header.target_hashes.size()) {
+      out += ", \"trajectory_hash\": " + Quoted(header.target_hashes[i]);
+    }
+    out += i + 1 < scene.targets.size() ? "},\n" : "}\n";
+  }
+  out += "  ],\n";
+  out += "  \"conversation\": [";
+  for (size_t i = 0; i < scene.conversation.size(); ++i) {
+    const Utterance& u = scene.conversation[i];
+    out += i == 0 ? "\n" : ",\n";
+    out += "    {\"speaker\": ";
+    out += u.speaker == kCharacterSpeaks ? "\"self\"" : TargetId(scene, u.speaker);
+    out += ", \"t0\": " + FormatFixed(u.t0, kTimeDecimals);
+    out += ", \"t1\": " + FormatFixed(u.t1, kTimeDecimals) + "}";
+  }
+  out += scene.conversation.empty() ? "],\n" : "\n  ],\n";
 }
 
 // One array of "frames": numbers at a precision, or quaternions.
@@ -153,6 +231,7 @@ struct FrameColumn {
   const std::vector<double>* numbers = nullptr;
   int decimals = 0;
   const std::vector<Quat>* quaternions = nullptr;
+  const std::vector<int>* integers = nullptr;
 };
 
 // The frames' arrays in the order they are written; those of models that
@@ -180,11 +259,22 @@ std::vector<FrameColumn> FrameColumns(const TrackFrames& frames) {
   if (!frames.lid_pitch_deg.empty()) {
     columns.push_back({"lid_pitch_deg", &frames.lid_pitch_deg, kAngleDecimals});
   }
+  if (!frames.gaze_target.empty()) {
+    columns.push_back({"gaze_target", nullptr, 0, nullptr, &frames.gaze_target});
+    columns.push_back({"gaze_averted", nullptr, 0, nullptr, &frames.gaze_averted});
+  }
   return columns;
 }
 
 // A column's values, comma-separated; after earlier values (`continued`) a comma first.
 void AppendColumnValues(std::string& out, const FrameColumn& column, bool continued) {
+  if (column.integers != nullptr) {
+    for (size_t i = 0; i < column.integers->size(); ++i) {
+      if (i > 0 || continued) out += ',';
+      out += std::to_string((*column.integers)[i]);
+    }
+    return;
+  }
   if (column.numbers != nullptr) {
     for (size_t i = 0; i < column.numbers->size(); ++i) {
       if (i > 0 || continued) out += ',';
@@ -223,8 +313,9 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
   out.reserve(256 + track.events.size() * 80 + track.frames.size() * 200);
   AppendTrackOpening(out, header);
   out += "  \"events\": [\n";
+  const Scene* scene = header.scene ? &*header.scene : nullptr;
   for (size_t i = 0; i < track.events.size(); ++i) {
-    AppendEvent(out, track.events[i]);
+    AppendEvent(out, track.events[i], scene);
     out += i + 1 < track.events.size() ? ",\n" : "\n";
   }
   out += "  ],\n";
@@ -273,8 +364,17 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
 
 namespace {
 
+std::optional<Aversion> AversionFromName(const std::string& name) {
+  for (Aversion aversion : {Aversion::kUp, Aversion::kSide, Aversion::kDown}) {
+    if (name == AversionName(aversion)) return aversion;
+  }
+  return std::nullopt;
+}
+
+// `ids`: version 2's target ids by name (null for version 1).
 Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
-                       const std::string& path, GazeEvent& event) {
+                       const std::string& path, const std::map<std::string, int>* ids,
+                       GazeEvent& event) {
   if (Status s = ExpectObject(value, source, path); !s.ok()) return s;
   const JsonObject e(value, source, path);
   std::string type;
@@ -293,12 +393,36 @@ Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
     if (!out) return e.Error(key, "unknown region code '" + code + "'");
     return Status::Ok();
   };
+  auto target = [&](const char* key, int& out) -> Status {
+    if (ids == nullptr) return Status::Ok();
+    std::string id;
+    if (Status s = e.String(key, id, true); !s.ok()) return s;
+    const auto found = ids->find(id);
+    if (found == ids->end()) return e.Error(key, "\"" + id + "\" is not one of the targets");
+    out = found->second;
+    return Status::Ok();
+  };
+  auto aversion = [&](const char* key, Aversion& out) -> Status {
+    if (ids == nullptr || !e.Has(key)) return Status::Ok();
+    std::string name;
+    if (Status s = e.String(key, name, true); !s.ok()) return s;
+    const std::optional<Aversion> found = AversionFromName(name);
+    if (!found) return e.Error(key, "expected \"up\", \"side\" or \"down\"");
+    out = *found;
+    return Status::Ok();
+  };
   if (type == "fixation") {
     event.type = EventType::kFixation;
+    if (Status s = target("target", event.target); !s.ok()) return s;
+    if (Status s = aversion("aversion", event.aversion); !s.ok()) return s;
     return region("region", event.region);
   }
   if (type == "saccade") {
     event.type = EventType::kSaccade;
+    if (Status s = target("from_target", event.from_target); !s.ok()) return s;
+    if (Status s = target("to_target", event.to_target); !s.ok()) return s;
+    if (Status s = aversion("from_aversion", event.from_aversion); !s.ok()) return s;
+    if (Status s = aversion("to_aversion", event.to_aversion); !s.ok()) return s;
     if (Status s = region("from", event.from); !s.ok()) return s;
     return region("to", event.to);
   }
@@ -342,6 +466,70 @@ Status ParseQuaternionList(const nlohmann::json& list, const std::string& where,
     }
     values.push_back(rotation.normalized());
   }
+  return Status::Ok();
+}
+
+// Version 2's targets and conversation.
+Status ParseTrackScene(const JsonObject& root, TrackHeader& header,
+                       std::map<std::string, int>& ids) {
+  const nlohmann::json* targets = nullptr;
+  if (Status s = root.Array("targets", targets, true); !s.ok()) return s;
+  if (targets->empty() || targets->size() > 64) return root.Error("targets", "1 to 64 targets");
+  Scene scene;
+  for (size_t i = 0; i < targets->size(); ++i) {
+    const std::string path = "targets[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*targets)[i], root.source(), path); !s.ok()) return s;
+    const JsonObject entry((*targets)[i], root.source(), path);
+    if (Status s = entry.OnlyFields({"id", "kind", "salience", "trajectory_hash"}); !s.ok()) {
+      return s;
+    }
+    SceneTarget target;
+    if (Status s = entry.String("id", target.id, true); !s.ok()) return s;
+    std::string kind;
+    if (Status s = entry.String("kind", kind, true); !s.ok()) return s;
+    if (kind != "person" && kind != "object") {
+      return entry.Error("kind", "expected \"person\" or \"object\"");
+    }
+    target.kind = kind == "person" ? TargetKind::kPerson : TargetKind::kObject;
+    if (Status s = entry.NumberIn("salience", target.salience, 0.0, 100.0, false); !s.ok()) {
+      return s;
+    }
+    std::string hash;
+    if (Status s = entry.String("trajectory_hash", hash, false); !s.ok()) return s;
+    header.target_hashes.push_back(hash);
+    if (!ids.emplace(target.id, static_cast<int>(i)).second) {
+      return entry.Error("id", "\"" + target.id + "\" is used twice");
+    }
+    scene.targets.push_back(target);
+  }
+  const nlohmann::json* conversation = nullptr;
+  if (Status s = root.Array("conversation", conversation, true); !s.ok()) return s;
+  if (conversation->size() > kMaxBakeFrames) return root.Error("conversation", "too long");
+  for (size_t i = 0; i < conversation->size(); ++i) {
+    const std::string path = "conversation[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*conversation)[i], root.source(), path); !s.ok()) return s;
+    const JsonObject entry((*conversation)[i], root.source(), path);
+    if (Status s = entry.OnlyFields({"speaker", "t0", "t1"}); !s.ok()) return s;
+    Utterance utterance;
+    std::string speaker;
+    if (Status s = entry.String("speaker", speaker, true); !s.ok()) return s;
+    if (speaker != "self") {
+      const auto found = ids.find(speaker);
+      if (found == ids.end()) return entry.Error("speaker", "not one of the targets");
+      utterance.speaker = found->second;
+    }
+    if (Status s = entry.NumberIn("t0", utterance.t0, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
+        !s.ok())
+      return s;
+    if (Status s = entry.NumberIn("t1", utterance.t1, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
+        !s.ok())
+      return s;
+    scene.conversation.push_back(utterance);
+  }
+  if (Status s = ValidateScene(scene); !s.ok()) {
+    return Status::Error(root.source() + ": " + s.message());
+  }
+  header.scene = std::move(scene);
   return Status::Ok();
 }
 
@@ -414,11 +602,15 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
   if (Status s = root.String("format", format, true); !s.ok()) return s;
   if (format != "gazebake-track") return root.Error("format", "expected \"gazebake-track\"");
   int64_t version = 0;
-  if (Status s = root.Integer("version", version, 1, 1, true); !s.ok()) {
-    return root.Error("version", "this gazebake reads tracks of version 1");
+  if (Status s = root.Integer("version", version, 1, 2, true); !s.ok()) {
+    return root.Error("version", "this gazebake reads tracks of versions 1 and 2");
   }
   LoadedTrack loaded;
   TrackHeader& header = loaded.header;
+  std::map<std::string, int> ids;
+  if (version == 2) {
+    if (Status s = ParseTrackScene(root, header, ids); !s.ok()) return s;
+  }
   if (Status s = root.Unsigned("seed", header.seed, true); !s.ok()) return s;
   if (Status s = root.String("model", header.model_name, true); !s.ok()) return s;
   if (Status s = root.String("model_hash", header.model_hash, false); !s.ok()) return s;
@@ -438,7 +630,10 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
   for (size_t i = 0; i < events->size(); ++i) {
     const std::string path = "events[" + std::to_string(i) + "]";
     GazeEvent event;
-    if (Status s = ParseTrackEvent((*events)[i], source, path, event); !s.ok()) return s;
+    if (Status s =
+            ParseTrackEvent((*events)[i], source, path, version == 2 ? &ids : nullptr, event);
+        !s.ok())
+      return s;
     // Events lie within the bake (a millisecond of slack for rounding).
     if (event.t0 < header.start_s - 1e-3 || event.t1 > end_s + 1e-3) {
       return Status::Error(source + ": " + path + ": outside the track's time span");
@@ -491,6 +686,26 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
     if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
     if (Status s = ParseQuaternionList(*list, source + ": frames." + name, *values); !s.ok())
       return s;
+  }
+  if (version == 2) {
+    // What the gaze is on, per frame.
+    const size_t targets = header.scene->targets.size();
+    for (const auto& [name, values, high] : {std::tuple<const char*, std::vector<int>*, size_t>{
+                                                 "gaze_target", &f.gaze_target, targets - 1},
+                                             {"gaze_averted", &f.gaze_averted, 1}}) {
+      const nlohmann::json* list = nullptr;
+      if (Status s = frames.Array(name, list, true); !s.ok()) return s;
+      if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
+      values->reserve(list->size());
+      for (size_t i = 0; i < list->size(); ++i) {
+        const nlohmann::json& v = (*list)[i];
+        if (!v.is_number_unsigned() || v.get<uint64_t>() > high) {
+          return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
+                               "]: not an integer in [0, " + std::to_string(high) + "]");
+        }
+        values->push_back(static_cast<int>(v.get<uint64_t>()));
+      }
+    }
   }
   if (Status s = ParseTrackBones(root, f.t.size(), loaded.bones); !s.ok()) return s;
   for (size_t i = 0; i < f.t.size(); ++i) {
@@ -549,8 +764,9 @@ Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const Trac
     std::string text;
     AppendTrackOpening(text, header);
     text += "  \"events\": [\n";
+    const Scene* scene = header.scene ? &*header.scene : nullptr;
     for (size_t i = 0; i < events.size(); ++i) {
-      AppendEvent(text, events[i]);
+      AppendEvent(text, events[i], scene);
       text += i + 1 < events.size() ? ",\n" : "\n";
       if (text.size() >= (size_t(1) << 20)) {
         if (Status s = file.Write(text); !s.ok()) return s;

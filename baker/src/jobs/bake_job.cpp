@@ -11,6 +11,7 @@
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/model_io.h"
+#include "gazebake_io/scene_io.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
@@ -131,9 +132,9 @@ Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
 }
 
 std::vector<std::string> BakeInputs(const BakeOptions& options) {
-  std::vector<std::string> inputs = {options.viewer_path,    options.face_layout_path,
-                                     options.character_path, options.rig_path,
-                                     options.head_path,      options.character_motion_path};
+  std::vector<std::string> inputs = {
+      options.viewer_path, options.scene_path, options.face_layout_path,     options.character_path,
+      options.rig_path,    options.head_path,  options.character_motion_path};
   if (IsModelFile(options.model)) inputs.push_back(options.model);
   return inputs;
 }
@@ -149,6 +150,8 @@ Status LocateBakeError(const Status& error, const BakeOptions& options) {
     return Status::Error("--" + message);
   }
   if (starts("model: ")) return Status::Error(options.model + ": " + message.substr(7));
+  if (starts("scene: ")) return Status::Error(options.scene_path + ": " + message.substr(7));
+  if (!options.scene_path.empty()) return Status::Error(options.scene_path + ": " + message);
   if (starts("character motion: ")) {
     const std::string& file = !options.character_motion_path.empty() ? options.character_motion_path
                                                                      : options.character_path;
@@ -261,24 +264,58 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   if (!options.out_path.empty() && options.out_path.find("{seed}") == std::string::npos) {
     if (Status s = CheckOutputPath(options.out_path); !s.ok()) return s;
   }
-  ViewerSource viewer_source = options.viewer;
-  viewer_source.path = options.viewer_path;
-  if (Status s = CheckViewerSource(viewer_source); !s.ok()) return s;
-  Result<std::string> viewer_bytes = ReadTextFile(options.viewer_path);
-  if (!viewer_bytes.ok()) return viewer_bytes.status();
-  Result<RawTrajectory> raw = ParseViewerBytes(viewer_bytes.value(), viewer_source);
-  if (!raw.ok()) return raw.status();
-  Result<GazeModel> model = LoadModel(options.model);
-  if (!model.ok()) return model.status();
-
+  const bool from_scene = !options.scene_path.empty();
+  if (from_scene == !options.viewer_path.empty()) {
+    return Status::Error(
+        from_scene ? "--viewer and --scene both give what the character looks at: give one"
+                   : "give the viewer (--viewer FILE) or a scene (--scene FILE)");
+  }
   PreparedBake prepared;
   BakeSpec& spec = prepared.spec;
-  spec.model = model.value();
   if (!options.face_layout_path.empty()) {
     Result<FaceLayout> layout = LoadFaceLayout(options.face_layout_path);
     if (!layout.ok()) return layout.status();
     spec.layout = layout.value();
   }
+  // The viewer, or the scene's targets: the raw keyframes, and the time span
+  // of those that move by a file (the bake's default window).
+  std::vector<RawTrajectory> raws;
+  std::vector<std::string> target_hashes;
+  std::optional<std::pair<double, double>> moving_span;
+  if (from_scene) {
+    Result<LoadedScene> scene = LoadScene(options.scene_path, spec.layout);
+    if (!scene.ok()) return scene.status();
+    LoadedScene loaded = std::move(scene).value();
+    for (const std::string& path : loaded.trajectory_paths) {
+      if (path.empty()) continue;
+      if (Status s = CheckOutputIsNotAnInput(options.out_path, {path}); !s.ok()) return s;
+    }
+    for (size_t i = 0; i < loaded.trajectories.size(); ++i) {
+      if (!loaded.from_file[i]) continue;
+      const auto& keys = loaded.trajectories[i].keyframes;
+      const double first = keys.front().t, last = keys.back().t;
+      moving_span = moving_span ? std::pair{std::min(moving_span->first, first),
+                                            std::max(moving_span->second, last)}
+                                : std::pair{first, last};
+    }
+    raws = std::move(loaded.trajectories);
+    target_hashes = std::move(loaded.trajectory_hashes);
+    spec.scene = std::move(loaded.scene);
+  } else {
+    ViewerSource viewer_source = options.viewer;
+    viewer_source.path = options.viewer_path;
+    if (Status s = CheckViewerSource(viewer_source); !s.ok()) return s;
+    Result<std::string> viewer_bytes = ReadTextFile(options.viewer_path);
+    if (!viewer_bytes.ok()) return viewer_bytes.status();
+    Result<RawTrajectory> raw = ParseViewerBytes(viewer_bytes.value(), viewer_source);
+    if (!raw.ok()) return raw.status();
+    moving_span = std::pair{raw.value().keyframes.front().t, raw.value().keyframes.back().t};
+    raws.push_back(std::move(raw).value());
+    target_hashes.push_back(Fnv1aHex(viewer_bytes.value()));
+  }
+  Result<GazeModel> model = LoadModel(options.model);
+  if (!model.ok()) return model.status();
+  spec.model = model.value();
   if (!options.head_path.empty()) {
     if (!options.character_path.empty()) {
       return Status::Error("--head and --character both describe the character: give one");
@@ -314,19 +351,28 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     prepared.character_hash = prepared.character->file_hash;
   }
   if (Status s = PrepareBodyMotion(options, prepared); !s.ok()) return s;
-  prepared.viewer = std::make_unique<ViewerTrajectory>(raw.value());
-  const ViewerTrajectory& viewer = *prepared.viewer;
+  prepared.viewer = std::make_unique<ViewerTrajectory>(raws.front());
+  for (size_t i = 1; i < raws.size(); ++i) {
+    prepared.other_targets.push_back(std::make_unique<ViewerTrajectory>(raws[i]));
+  }
   BakeSettings& settings = spec.settings;
   settings.seed = options.seed;
   settings.fps = options.fps;
-  settings.start_s = options.start_s.value_or(viewer.StartTime());
-  settings.duration_s = options.duration_s.value_or(viewer.EndTime() - settings.start_s);
-  if (Status s = ValidateBake(spec, viewer); !s.ok()) return LocateBakeError(s, options);
+  if (!moving_span && !options.duration_s) {
+    return Status::Error(options.scene_path +
+                         ": every target stands still (no trajectory file): give --duration");
+  }
+  settings.start_s = options.start_s.value_or(moving_span ? moving_span->first : 0.0);
+  settings.duration_s = options.duration_s.value_or(moving_span->second - settings.start_s);
+  if (Status s = ValidateBake(spec, prepared.targets()); !s.ok()) {
+    return LocateBakeError(s, options);
+  }
   TrackHeader& header = prepared.header;
   header.seed = settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
-  header.viewer_hash = Fnv1aHex(viewer_bytes.value());
+  header.viewer_hash = target_hashes.front();
+  header.target_hashes = target_hashes;
   header.fps = settings.fps;
   header.start_s = settings.start_s;
   header.duration_s = settings.duration_s;
@@ -341,6 +387,16 @@ TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   header.seed = spec.settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
+  // Version 2 says what the gaze is on: the scene's targets, or the one viewer.
+  if (HasSceneChannels(spec)) {
+    if (spec.scene) {
+      header.scene = spec.scene;
+    } else {
+      Scene viewer;
+      viewer.targets.push_back({"viewer", TargetKind::kPerson, spec.layout, 1.0});
+      header.scene = viewer;
+    }
+  }
   return header;
 }
 
@@ -421,7 +477,7 @@ namespace {
 // of RenderBake).
 Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions& options) {
   constexpr size_t kChunkFrames = 4096;
-  BakeRun run(bake.spec, *bake.viewer);
+  BakeRun run(bake.spec, bake.targets());
   TrackStreamWriter writer(options.out_path);
   TrackFrames chunk;
   size_t frames = 0;
@@ -448,7 +504,7 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (OutputExtension(options.out_path) == ".json" && bake.head_bones.empty()) {
     return StreamTrackBake(bake, options);
   }
-  const GazeTrack track = RunBake(bake.spec, *bake.viewer);
+  const GazeTrack track = RunBake(bake.spec, bake.targets());
   Result<RenderedOutput> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);

@@ -266,7 +266,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.variation = DrawVariation(seeds[i], VariationSpread{});
         spec.model = ApplyVariation(spec.model, result.variation);
       }
-      const GazeTrack track = RunBake(spec, *prepared.viewer);
+      const GazeTrack track = RunBake(spec, prepared.targets());
       for (const GazeEvent& event : track.events) {
         if (event.type == EventType::kFixation && event.region)
           ++result.fixations[size_t(RegionIndex(*event.region))];

@@ -517,9 +517,58 @@ Vec3 GazeInBody(const TrackFrames& frames, size_t i) {
          YawPitchDirection({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
 }
 
+namespace {
+
+// A scene's measures (version-2 tracks), after the others.
+void AddSceneMeasures(const LoadedTrack& loaded, TrackStats& stats) {
+  const Scene& scene = *loaded.header.scene;
+  const ConversationMeasures m = MeasureConversation(loaded.track, scene);
+  auto add = [&](std::string key, std::string label, std::optional<double> value, size_t count,
+                 std::string reference, std::string note = "") {
+    stats.measures.push_back({std::move(key), std::move(label), value, count, std::move(reference),
+                              value ? "" : std::move(note)});
+  };
+  auto some = [](bool present, double value) {
+    return present ? std::optional<double>(value) : std::nullopt;
+  };
+  add("speaker_share", "share of listening time on the speaker's face",
+      some(m.listening_frames > 0, m.speaker_share), m.listening_frames,
+      "listeners look at the speaker about 75% of the time (Argyle & Cook 1976)",
+      "the character never listens to anyone in this track");
+  add("listening_glance_mean_s", "mean glance at the speaker while listening (s)",
+      some(m.listening_glances > 0, m.listening_glance_s), m.listening_glances,
+      "glances of about 3 s (Argyle & Cook 1976)", "no complete glance while listening");
+  add("speaking_glance_mean_s", "mean glance at a listener while speaking (s)",
+      some(m.speaking_glances > 0, m.speaking_glance_s), m.speaking_glances,
+      "shorter than a listener's (Argyle & Cook 1976; Kendon 1967)",
+      "no complete glance while speaking");
+  add("speaking_aversion_rate_per_min", "aversions per minute while speaking",
+      some(m.speaking_min > 0.0, m.aversion_rate_per_min), m.speaking_aversions,
+      "speakers look away more than listeners (Argyle & Cook 1976)",
+      "the character does not speak in this track");
+  add("utterance_start_aversion_share", "share of the character's utterances begun looking away",
+      some(m.utterances > 0, m.start_aversion_share), m.utterances,
+      "speakers look away as a long utterance starts (Kendon 1967)",
+      "the character does not speak in this track");
+  add("averted_share", "share of the time looking away (aversion)", m.averted_share,
+      loaded.track.frames.size(), "more for shy characters, less for confident ones (model.md)");
+  for (size_t i = 0; i < scene.targets.size(); ++i) {
+    add("target_share." + scene.targets[i].id, "share of the time on '" + scene.targets[i].id + "'",
+        m.target_share[i], loaded.track.frames.size(),
+        scene.targets[i].kind == TargetKind::kPerson ? "a person of the scene"
+                                                     : "an object of the scene");
+  }
+}
+
+}  // namespace
+
 TrackStats MeasureTrack(const LoadedTrack& track) {
   if (track.track.frames.size() == 0) return {};
-  return Measurer(track).Run();
+  TrackStats stats = Measurer(track).Run();
+  if (track.header.scene && track.track.frames.gaze_target.size() == track.track.frames.size()) {
+    AddSceneMeasures(track, stats);
+  }
+  return stats;
 }
 
 namespace {
@@ -533,6 +582,29 @@ bool Speaks(const Scene& scene, int speaker, double t) {
 
 // The person the character listens to at t (silent itself, `after` into the
 // latest utterance under way), or -2.
+// A length, and whether it ended (else it was cut short: at least this long).
+struct Observed {
+  double length = 0.0;
+  bool complete = true;
+};
+
+// The mean of lengths some of which are cut short, by the Kaplan-Meier
+// estimate of their survival (restricted to the longest observed).
+double KaplanMeierMean(std::vector<Observed> observed) {
+  std::sort(observed.begin(), observed.end(), [](const Observed& a, const Observed& b) {
+    return a.length < b.length || (a.length == b.length && a.complete && !b.complete);
+  });
+  double survival = 1.0, mean = 0.0, previous = 0.0;
+  size_t at_risk = observed.size();
+  for (const Observed& o : observed) {
+    mean += survival * (o.length - previous);
+    previous = o.length;
+    if (o.complete) survival *= 1.0 - 1.0 / static_cast<double>(at_risk);
+    --at_risk;
+  }
+  return mean;
+}
+
 int ListenedTo(const Scene& scene, double t, double after) {
   if (Speaks(scene, kCharacterSpeaks, t)) return -2;
   int speaker = -2;
@@ -581,10 +653,17 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
   for (const GazeEvent& event : track.events) {
     if (event.type == EventType::kFixation) fixations.push_back(&event);
   }
-  for (const GazeEvent* fixation : fixations) {
-    if (fixation->aversion != Aversion::kNone && Speaks(scene, kCharacterSpeaks, fixation->t0)) {
-      ++m.speaking_aversions;
-    }
+  // An aversion is one look away: its fixations (a catch-up saccade may split
+  // it) share their target and offset.
+  auto same_aversion = [](const GazeEvent& a, const GazeEvent& b) {
+    return a.aversion == b.aversion && a.target == b.target &&
+           a.eye_rotation.yaw == b.eye_rotation.yaw && a.eye_rotation.pitch == b.eye_rotation.pitch;
+  };
+  for (size_t i = 0; i < fixations.size(); ++i) {
+    const GazeEvent& fixation = *fixations[i];
+    if (fixation.aversion == Aversion::kNone) continue;
+    if (i > 0 && same_aversion(*fixations[i - 1], fixation)) continue;
+    if (Speaks(scene, kCharacterSpeaks, fixation.t0)) ++m.speaking_aversions;
   }
   if (m.speaking_min > 0.0) {
     m.aversion_rate_per_min = static_cast<double>(m.speaking_aversions) / m.speaking_min;
@@ -625,7 +704,7 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
     }
     return false;
   };
-  double listening_sum = 0.0, speaking_sum = 0.0;
+  std::vector<Observed> listening, speaking;
   for (size_t i = 0; i < fixations.size();) {
     const GazeEvent& first = *fixations[i];
     const bool face = first.aversion == Aversion::kNone && first.region.has_value() &&
@@ -644,20 +723,29 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
     const GazeEvent& last = *fixations[j - 1];
     // Complete: another look follows it (the bake's end did not cut it), and
     // it started after the bake's first fixation.
-    if (j < fixations.size() && i > 0 && !cut_by_utterance(last.t1)) {
-      const double length = last.t1 - saccade_start_before[i];
+    // (One followed by a look at an object may have been cut short by the
+    // object's motion, or not: left out.)
+    const bool object_next =
+        j < fixations.size() && fixations[j]->target >= 0 &&
+        static_cast<size_t>(fixations[j]->target) < scene.targets.size() &&
+        scene.targets[static_cast<size_t>(fixations[j]->target)].kind == TargetKind::kObject;
+    // A glance an utterance cuts is known to be at least that long: the mean
+    // comes from the Kaplan-Meier estimate of their lengths (a long glance is
+    // likelier to be cut, so leaving cut ones out would bias the mean low).
+    if (j < fixations.size() && i > 0 && !object_next) {
+      const Observed glance{last.t1 - saccade_start_before[i], !cut_by_utterance(last.t1)};
       if (ListenedTo(scene, first.t0, listen_after_s) == first.target) {
-        listening_sum += length;
-        ++m.listening_glances;
+        listening.push_back(glance);
+        m.listening_glances += glance.complete;
       } else if (Speaks(scene, kCharacterSpeaks, first.t0)) {
-        speaking_sum += length;
-        ++m.speaking_glances;
+        speaking.push_back(glance);
+        m.speaking_glances += glance.complete;
       }
     }
     i = j;
   }
-  if (m.listening_glances > 0) m.listening_glance_s = listening_sum / double(m.listening_glances);
-  if (m.speaking_glances > 0) m.speaking_glance_s = speaking_sum / double(m.speaking_glances);
+  if (m.listening_glances > 0) m.listening_glance_s = KaplanMeierMean(listening);
+  if (m.speaking_glances > 0) m.speaking_glance_s = KaplanMeierMean(speaking);
   return m;
 }
 

@@ -69,7 +69,7 @@ struct TrackFrames {
   // looked at or, in an aversion, looked away from), and whether it is an
   // aversion; gaze_face_x/y are on that target's face. Empty without a scene.
   std::vector<int> gaze_target;
-  std::vector<unsigned char> gaze_averted;
+  std::vector<int> gaze_averted;  // 1 in an aversion, else 0
 
   size_t size() const { return t.size(); }
 };

@@ -101,6 +101,15 @@ YawPitch Geometry::HeadGoal(const ViewerPose& viewer, int target, double torso_y
   return WithinNeck(FaceDirection(viewer, target), torso_yaw);
 }
 
+YawPitch Geometry::HeadGoal(const ViewerPose& viewer, const FixationTarget& target,
+                            double torso_yaw) const {
+  if (!target.averted) return HeadGoal(viewer, target.target, torso_yaw);
+  YawPitch direction = FaceDirection(viewer, target.target);
+  direction.yaw += target.away.yaw;
+  direction.pitch += target.away.pitch;
+  return WithinNeck(direction, torso_yaw);
+}
+
 double Geometry::FaceYaw(const ViewerPose& viewer, int target) const {
   return FaceDirection(viewer, target).yaw;
 }

@@ -60,6 +60,8 @@ class Geometry {
   // The head angles (relative to the body) that face the viewer, within the
   // neck's limits about the torso's yaw.
   YawPitch HeadGoal(const ViewerPose& viewer, int target, double torso_yaw = 0.0) const;
+  // The same for the eyes' target: an aversion's goal is turned away with it.
+  YawPitch HeadGoal(const ViewerPose& viewer, const FixationTarget& target, double torso_yaw) const;
   // The yaw of the viewer's face seen from the head's pivot at rest, relative
   // to the body, without limits.
   double FaceYaw(const ViewerPose& viewer, int target) const;

@@ -45,8 +45,10 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
       coordination);
 }
 
-void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer, int target) {
-  if (!graded_ || shift_active_) return;
+void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer,
+                            const FixationTarget& target) {
+  // A turn under way is replanned only for another of the scene's targets.
+  if (!graded_ || (shift_active_ && target.target == shift_target_)) return;
   const GradedHead& law = *graded_;
   const YawPitch face = geometry_.HeadGoal(viewer, target, torso_yaw_);
   const double to_face_deg =
@@ -60,6 +62,7 @@ void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer,
   share = std::max(share, (to_face_deg - reach_deg) / to_face_deg);
   if (share * to_face_deg < law.min_turn_deg) return;
   planned_ = true;
+  planned_target_ = target.target;
   planned_start_ = t + law.latency_s;
   planned_goal_ = {state_.angles.yaw + share * (face.yaw - state_.angles.yaw),
                    state_.angles.pitch + share * (face.pitch - state_.angles.pitch)};
@@ -105,18 +108,22 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
                                     const FixationTarget& eyes_target) {
   // Only what this step uses is computed: the viewer's goal where Move follows
   // it or a shift may start, the eye range only where a shift may start.
-  if (shift_active_) {
-    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, eyes_target.target, torso_yaw_);
+  // (A turn is planned while another is under way only toward another target.)
+  const bool replanned = shift_active_ && planned_ && t >= planned_start_;
+  if (shift_active_ && !replanned) {
+    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, eyes_target, torso_yaw_);
     return std::nullopt;
   }
   if (graded_ && planned_) {
     // A planned turn waits for its latency; the eyes lead.
     if (t < planned_start_) return std::nullopt;
-    // The planned share of a gaze shift, at its own speed.
+    // The planned share of a gaze shift, at its own speed (a turn under way
+    // turns on toward the new target: one head shift).
     planned_ = false;
     graded_turn_ = true;
+    if (!shift_active_) shift_start_ = planned_start_;
     shift_active_ = true;
-    shift_start_ = planned_start_;
+    shift_target_ = planned_target_;
     goal_ = planned_goal_;
     const double turn_deg =
         RadToDeg(std::hypot(goal_.yaw - state_.angles.yaw, goal_.pitch - state_.angles.pitch));
@@ -131,12 +138,13 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   const bool target_out_of_range =
       geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
   if (!tracking_ && !target_out_of_range) return std::nullopt;
-  live_goal_ = geometry_.HeadGoal(viewer, eyes_target.target, torso_yaw_);
+  live_goal_ = geometry_.HeadGoal(viewer, eyes_target, torso_yaw_);
   const double goal_distance =
       std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
   if (!(goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;
   shift_active_ = true;
   shift_start_ = t;
+  shift_target_ = eyes_target.target;
   planned_ = false;
   graded_turn_ = false;
   shift_model_ = model_;

@@ -40,7 +40,8 @@ class Head {
   // The eyes started a saccade at t of `gaze_deg` toward a target: with
   // graded coordination the head plans its share of the shift, to start after
   // its latency (the paper's head ignores this).
-  void GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer, int target);
+  void GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer,
+                        const FixationTarget& target);
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
 
@@ -96,6 +97,8 @@ class Head {
   std::optional<GradedHead> graded_;
   bool tracking_ = false;  // TrackingHead: the goal follows the viewer always
   bool planned_ = false;
+  int planned_target_ = 0;    // the scene target a planned turn goes toward
+  int shift_target_ = 0;      // and the one of the shift under way
   bool graded_turn_ = false;  // the shift under way is a planned share
   double planned_start_ = 0.0;
   YawPitch planned_goal_;

@@ -1,0 +1,31 @@
+#pragma once
+// Scene files "gazebake-scene" version 1 (docs/scene-format.md): the people and
+// things a character may look at, each with its trajectory, and who speaks when.
+#include <string>
+#include <vector>
+
+#include "gazebake/scene.h"
+#include "gazebake/status.h"
+#include "gazebake/trajectory.h"
+
+namespace gazebake::io {
+
+struct LoadedScene {
+  Scene scene;
+  // Per target, in the scene's order: its keyframes (a fixed target holds its
+  // pose over all time), whether it moves by a trajectory file, and the FNV-1a
+  // hash of that file's bytes (of the position otherwise).
+  std::vector<RawTrajectory> trajectories;
+  std::vector<bool> from_file;
+  std::vector<std::string> trajectory_hashes;
+  std::vector<std::string> trajectory_paths;  // as resolved; empty for fixed targets
+};
+
+// `source` names the file in messages; trajectory paths are relative to
+// `folder`. Persons without their own face layout get `default_layout`.
+// Reads each target's trajectory file (any viewer format).
+Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& source,
+                                   const std::string& folder, const FaceLayout& default_layout);
+Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout);
+
+}  // namespace gazebake::io

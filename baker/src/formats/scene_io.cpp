@@ -1,0 +1,212 @@
+#include "gazebake_io/scene_io.h"
+
+#include <filesystem>
+#include <map>
+
+#include "gazebake/limits.h"
+#include "gazebake_io/face_layout_io.h"
+#include "gazebake_io/file_io.h"
+#include "gazebake_io/model_io.h"
+#include "gazebake_io/track_io.h"
+#include "gazebake_io/viewer_io.h"
+#include "support/json_fields.h"
+
+namespace gazebake::io {
+namespace {
+
+constexpr size_t kMaxTargets = 64;
+constexpr size_t kMaxUtterances = 100000;
+
+// A fixed target: its pose at both ends of all the time a bake may cover.
+RawTrajectory FixedPose(const Vec3& position, const Quat& rotation) {
+  RawTrajectory raw;
+  raw.keyframes.push_back({-kMaxAbsoluteTimeS, position, rotation});
+  raw.keyframes.push_back({kMaxAbsoluteTimeS, position, rotation});
+  return raw;
+}
+
+std::string Resolve(const std::string& folder, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute() || folder.empty()) return path;
+  return (std::filesystem::path(folder) / p).string();
+}
+
+Status ParseTarget(const JsonObject& object, const std::string& folder,
+                   const FaceLayout& default_layout, SceneTarget& target, LoadedScene& loaded) {
+  if (Status s = object.OnlyFields({"id", "kind", "trajectory", "node", "convention", "position",
+                                    "rotation", "face_layout", "salience"});
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = object.String("id", target.id, true); !s.ok()) return s;
+  std::string kind;
+  if (Status s = object.String("kind", kind, true); !s.ok()) return s;
+  if (kind == "person") {
+    target.kind = TargetKind::kPerson;
+  } else if (kind == "object") {
+    target.kind = TargetKind::kObject;
+  } else {
+    return object.Error("kind", "expected \"person\" or \"object\", got \"" + kind + "\"");
+  }
+  target.layout = default_layout;
+  std::string layout_path;
+  if (Status s = object.String("face_layout", layout_path, false); !s.ok()) return s;
+  if (!layout_path.empty()) {
+    if (target.kind != TargetKind::kPerson) {
+      return object.Error("face_layout", "only a person has a face");
+    }
+    Result<FaceLayout> layout = LoadFaceLayout(Resolve(folder, layout_path));
+    if (!layout.ok()) return layout.status();
+    target.layout = layout.value();
+  }
+  if (object.Has("salience") && target.kind != TargetKind::kObject) {
+    return object.Error("salience", "only an object has a salience");
+  }
+  if (Status s = object.NumberIn("salience", target.salience, 0.0, 100.0, false); !s.ok()) {
+    return s;
+  }
+  std::string trajectory;
+  if (Status s = object.String("trajectory", trajectory, false); !s.ok()) return s;
+  const bool fixed = object.Has("position");
+  if (fixed == !trajectory.empty()) {
+    return object.Error("trajectory", "give a trajectory file or a fixed position (one of them)");
+  }
+  if (fixed) {
+    if (object.Has("node") || object.Has("convention")) {
+      return object.Error("position", "a fixed target has no node or convention");
+    }
+    Vec3 position;
+    Quat rotation = Quat::Identity();
+    if (Status s = object.Vector3("position", position, true); !s.ok()) return s;
+    if (Status s = object.UnitQuaternion("rotation", rotation, false); !s.ok()) return s;
+    loaded.trajectories.push_back(FixedPose(position, rotation));
+    loaded.from_file.push_back(false);
+    loaded.trajectory_hashes.push_back(Fnv1aHex(FormatFixed(position.x(), 6) + "," +
+                                                FormatFixed(position.y(), 6) + "," +
+                                                FormatFixed(position.z(), 6)));
+    loaded.trajectory_paths.emplace_back();
+    return Status::Ok();
+  }
+  if (object.Has("rotation")) return object.Error("rotation", "only with a fixed position");
+  ViewerSource source;
+  source.path = Resolve(folder, trajectory);
+  if (Status s = object.String("node", source.node, false); !s.ok()) return s;
+  std::string convention = "gazebake";
+  if (Status s = object.String("convention", convention, false); !s.ok()) return s;
+  if (convention == "unity") {
+    source.convention = ViewerConvention::kUnity;
+  } else if (convention != "gazebake") {
+    return object.Error("convention", "expected \"gazebake\" or \"unity\"");
+  }
+  if (Status s = CheckViewerSource(source); !s.ok()) {
+    return object.Error("trajectory", s.message());
+  }
+  Result<std::string> bytes = ReadTextFile(source.path);
+  if (!bytes.ok()) return bytes.status();
+  Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
+  if (!raw.ok()) return raw.status();
+  loaded.trajectories.push_back(std::move(raw).value());
+  loaded.from_file.push_back(true);
+  loaded.trajectory_hashes.push_back(Fnv1aHex(bytes.value()));
+  loaded.trajectory_paths.push_back(source.path);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& source,
+                                   const std::string& folder, const FaceLayout& default_layout) {
+  Result<nlohmann::json> parsed = ParseJsonText(text, source);
+  if (!parsed.ok()) return parsed.status();
+  if (Status s = ExpectObject(parsed.value(), source, ""); !s.ok()) return s;
+  const JsonObject root(parsed.value(), source, "");
+  if (Status s = root.OnlyFields({"format", "version", "description", "targets", "conversation"});
+      !s.ok()) {
+    return s;
+  }
+  std::string format;
+  if (Status s = root.String("format", format, true); !s.ok()) return s;
+  if (format != "gazebake-scene") return root.Error("format", "expected \"gazebake-scene\"");
+  int64_t version = 0;
+  if (Status s = root.Integer("version", version, 1, 1, true); !s.ok()) {
+    return root.Error("version", "this gazebake reads scene files of version 1");
+  }
+  std::string description;
+  if (Status s = root.String("description", description, false); !s.ok()) return s;
+  LoadedScene loaded;
+  const nlohmann::json* targets = nullptr;
+  if (Status s = root.Array("targets", targets, true); !s.ok()) return s;
+  if (targets->empty()) return root.Error("targets", "the scene has no targets");
+  if (targets->size() > kMaxTargets) {
+    return root.Error("targets", "more than " + std::to_string(kMaxTargets) + " targets");
+  }
+  std::map<std::string, int> index_of;
+  for (size_t i = 0; i < targets->size(); ++i) {
+    const std::string path = "targets[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*targets)[i], source, path); !s.ok()) return s;
+    const JsonObject object((*targets)[i], source, path);
+    SceneTarget target;
+    if (Status s = ParseTarget(object, folder, default_layout, target, loaded); !s.ok()) return s;
+    if (target.id == "self") return object.Error("id", "\"self\" names the character itself");
+    if (!index_of.emplace(target.id, static_cast<int>(i)).second) {
+      return object.Error("id", "\"" + target.id + "\" is used twice");
+    }
+    loaded.scene.targets.push_back(target);
+  }
+  const nlohmann::json* conversation = nullptr;
+  if (Status s = root.Array("conversation", conversation, false); !s.ok()) return s;
+  if (conversation != nullptr) {
+    if (conversation->size() > kMaxUtterances) {
+      return root.Error("conversation",
+                        "more than " + std::to_string(kMaxUtterances) + " utterances");
+    }
+    for (size_t i = 0; i < conversation->size(); ++i) {
+      const std::string path = "conversation[" + std::to_string(i) + "]";
+      if (Status s = ExpectObject((*conversation)[i], source, path); !s.ok()) return s;
+      const JsonObject object((*conversation)[i], source, path);
+      if (Status s = object.OnlyFields({"speaker", "t0", "t1"}); !s.ok()) return s;
+      std::string speaker;
+      if (Status s = object.String("speaker", speaker, true); !s.ok()) return s;
+      Utterance utterance;
+      if (speaker != "self") {
+        const auto found = index_of.find(speaker);
+        if (found == index_of.end()) {
+          return object.Error("speaker", "\"" + speaker + "\" is not a target of the scene");
+        }
+        if (loaded.scene.targets[size_t(found->second)].kind != TargetKind::kPerson) {
+          return object.Error("speaker", "\"" + speaker + "\" is an object");
+        }
+        utterance.speaker = found->second;
+      }
+      if (Status s =
+              object.NumberIn("t0", utterance.t0, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
+          !s.ok()) {
+        return s;
+      }
+      if (Status s =
+              object.NumberIn("t1", utterance.t1, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
+          !s.ok()) {
+        return s;
+      }
+      if (!(utterance.t0 < utterance.t1)) return object.Error("t1", "must be after t0");
+      if (!loaded.scene.conversation.empty() &&
+          utterance.t0 < loaded.scene.conversation.back().t0) {
+        return object.Error("t0", "before the previous utterance's; list utterances in order");
+      }
+      loaded.scene.conversation.push_back(utterance);
+    }
+  }
+  if (Status s = ValidateScene(loaded.scene); !s.ok()) {
+    return Status::Error(source + ": " + s.message());
+  }
+  return loaded;
+}
+
+Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout) {
+  Result<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return ParseSceneJson(text.value(), path, std::filesystem::path(path).parent_path().string(),
+                        default_layout);
+}
+
+}  // namespace gazebake::io
