@@ -1309,11 +1309,101 @@ std::vector<Hostile> MotionAndViewCases() {
   };
 }
 
+// A scene with `targets` and `conversation` (JSON texts), in the case's folder.
+std::string SceneWith(const std::string& targets, const std::string& conversation = "[]") {
+  return R"({"format": "gazebake-scene", "version": 1, "targets": )" + targets +
+         R"(, "conversation": )" + conversation + "}";
+}
+
+std::vector<Hostile> SceneCases() {
+  const std::vector<std::string> bake = {"bake", "--scene", "{dir}/s.json",   "--model",
+                                         "shy",  "--out",   "{dir}/keep.json"};
+  const std::string two = R"([{"id": "ann", "kind": "person", "trajectory": "still.csv"},
+                              {"id": "cup", "kind": "object", "position": [0.3, 1, 0.8]}])";
+  auto scene = [&](std::string name, std::string expected, std::string text) {
+    return Hostile(std::move(name), bake, std::move(expected), {{"s.json", std::move(text)}});
+  };
+  return {
+      scene("SceneNotJson", "s.json:1:", "{targets"),
+      scene("SceneWrongFormat", "s.json: format: expected \"gazebake-scene\"",
+            R"({"format": "gazebake-track", "version": 1, "targets": []})"),
+      scene("SceneVersion2", "s.json: version: this gazebake reads scene files of version 1",
+            R"({"format": "gazebake-scene", "version": 2, "targets": []})"),
+      scene("SceneNoTargets", "s.json: targets: the scene has no targets", SceneWith("[]")),
+      scene("SceneUnknownField", "s.json: targets[0].speed: unknown field",
+            SceneWith(R"([{"id": "a", "kind": "person", "position": [0, 1.65, 1], "speed": 2}])")),
+      scene("SceneUnknownKind", "s.json: targets[0].kind: expected \"person\" or \"object\"",
+            SceneWith(R"([{"id": "a", "kind": "robot", "position": [0, 1.65, 1]}])")),
+      scene("SceneDuplicateId", "s.json: targets[1].id: \"a\" is used twice",
+            SceneWith(R"([{"id": "a", "kind": "person", "position": [0, 1.65, 1]},
+                          {"id": "a", "kind": "object", "position": [0, 1, 1]}])")),
+      scene("SceneSelfId", "s.json: targets[0].id: \"self\" names the character itself",
+            SceneWith(R"([{"id": "self", "kind": "person", "position": [0, 1.65, 1]}])")),
+      scene("SceneFirstIsObject", "s.json: targets[0]: the first target must be a person",
+            SceneWith(R"([{"id": "cup", "kind": "object", "position": [0, 1, 1]},
+                          {"id": "a", "kind": "person", "trajectory": "still.csv"}])")),
+      scene("SceneNoTrajectoryNorPosition",
+            "s.json: targets[0].trajectory: give a trajectory file or a fixed position",
+            SceneWith(R"([{"id": "a", "kind": "person"}])")),
+      scene("SceneBothTrajectoryAndPosition",
+            "s.json: targets[0].trajectory: give a trajectory file or a fixed position",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv",
+                           "position": [0, 1.65, 1]}])")),
+      scene("SceneMissingTrajectory", "gone.csv",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "gone.csv"}])")),
+      scene("SceneTrajectoryNotAViewerFormat", "s.json: targets[0].trajectory:",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "rig.json5"}])")),
+      Hostile("SceneBadTrajectoryRow", bake, "bad.csv:3",
+              {{"s.json", SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "bad.csv"}])")},
+               {"bad.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n1,0,1.65,x,0,0,0,1\n"}}),
+      scene(
+          "SceneSalienceOnAPerson", "s.json: targets[0].salience: only an object has a salience",
+          SceneWith(R"([{"id": "a", "kind": "person", "position": [0, 1.65, 1], "salience": 2}])")),
+      scene("SceneSalienceOutOfRange", "s.json: targets[1].salience:",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
+                          {"id": "cup", "kind": "object", "position": [0, 1, 1], "salience": -1}])")),
+      scene("SceneFaceLayoutOnAnObject", "s.json: targets[1].face_layout: only a person has a face",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
+                          {"id": "cup", "kind": "object", "position": [0, 1, 1],
+                           "face_layout": "f.json"}])")),
+      scene("SceneUnknownSpeaker",
+            "s.json: conversation[0].speaker: \"bob\" is not a target of the scene",
+            SceneWith(two, R"([{"speaker": "bob", "t0": 0, "t1": 2}])")),
+      scene("SceneObjectSpeaks", "s.json: conversation[0].speaker: \"cup\" is an object",
+            SceneWith(two, R"([{"speaker": "cup", "t0": 0, "t1": 2}])")),
+      scene("SceneUtteranceBackwards", "s.json: conversation[0].t1: must be after t0",
+            SceneWith(two, R"([{"speaker": "self", "t0": 3, "t1": 2}])")),
+      scene("SceneUtterancesOutOfOrder",
+            "s.json: conversation[1].t0: before the previous utterance's",
+            SceneWith(two, R"([{"speaker": "self", "t0": 3, "t1": 4},
+                               {"speaker": "ann", "t0": 1, "t1": 2}])")),
+      scene("SceneTargetTooClose", "s.json: target 'cup' at t = 0.000000 s is 0.030000 m",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
+                          {"id": "cup", "kind": "object", "position": [0, 1.6, 0.1]}])")),
+      scene("SceneAllStillWithoutDuration",
+            "s.json: every target stands still (no trajectory file): give --duration",
+            SceneWith(R"([{"id": "a", "kind": "person", "position": [0, 1.65, 1]}])")),
+      Hostile("ScenePaperModelWithTwoTargets",
+              {"bake", "--scene", "{dir}/s.json", "--out", "{dir}/keep.json"},
+              "paper: looks at one viewer only; a scene of several targets needs a model with "
+              "conversational attention",
+              {{"s.json", SceneWith(two)}}),
+      Hostile("SceneAndViewer",
+              {"bake", "--scene", "{dir}/s.json", "--viewer", "{dir}/still.csv", "--out",
+               "{dir}/keep.json"},
+              "--viewer and --scene both give what the character looks at: give one",
+              {{"s.json", SceneWith(two)}}),
+      Hostile("SceneOutputIsATrajectory",
+              {"bake", "--scene", "{dir}/s.json", "--model", "shy", "--out", "{dir}/still.csv"},
+              "still.csv", {{"s.json", SceneWith(two)}}),
+  };
+}
+
 std::vector<Hostile> AllCases() {
   std::vector<Hostile> all;
   for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
                      RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
-                     OutputSafetyCases(), MotionAndViewCases()}) {
+                     OutputSafetyCases(), MotionAndViewCases(), SceneCases()}) {
     all.insert(all.end(), group.begin(), group.end());
   }
   return all;

@@ -10,9 +10,12 @@
 #include <optional>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
 #include "gazebake/attention.h"
 #include "gazebake/simulation.h"
+
 #include "gazebake_io/scene_io.h"
+#include "gazebake_io/track_io.h"
 #include "gazebake_io/track_stats.h"
 #include "parts/eyes.h"
 #include "test_support.h"
@@ -344,6 +347,106 @@ TEST(Conversation, EyesRestWhereTheTrackSaysTheGazeIs) {
   std::sort(aversion_ratios.begin(), aversion_ratios.end());
   EXPECT_NEAR(aversion_ratios[aversion_ratios.size() / 2], 1.0, 0.15) << "median";
   EXPECT_GT(aversion_ratios[aversion_ratios.size() / 10], 0.5) << "tenth percentile";
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+using testing::ReadFile;
+using testing::RunCli;
+using testing::SourcePath;
+using testing::TempDir;
+
+// A scene of the one viewer, as `--viewer FILE` sees it.
+std::string OneViewerScene(const std::string& trajectory) {
+  return R"({"format": "gazebake-scene", "version": 1,
+             "targets": [{"id": "viewer", "kind": "person", "trajectory": ")" +
+         trajectory + R"("}]})";
+}
+
+TEST(SceneCli, ASceneOfOnePersonBakesTheBytesOfViewer) {
+  const TempDir dir;
+  dir.Write("walk.json", ReadFile(SourcePath("examples/walkaround.json")));
+  dir.Write("scene.json", OneViewerScene("walk.json"));
+  for (const char* model : {"paper", "natural", "attentive", "shy"}) {
+    for (const char* out : {"track.json", "take.glb"}) {
+      const std::string from_viewer = dir.Path(std::string("v_") + out);
+      const std::string from_scene = dir.Path(std::string("s_") + out);
+      std::vector<std::string> common = {"--model", model, "--seed", "5", "--duration", "12"};
+      if (std::string(out) == "take.glb") {
+        common.push_back("--character");
+        common.push_back(SourcePath("examples/character/demo_head.glb"));
+      }
+      std::vector<std::string> a = {"bake", "--viewer", dir.Path("walk.json"), "--out",
+                                    from_viewer};
+      std::vector<std::string> b = {"bake", "--scene", dir.Path("scene.json"), "--out", from_scene};
+      a.insert(a.end(), common.begin(), common.end());
+      b.insert(b.end(), common.begin(), common.end());
+      ASSERT_EQ(RunCli(a).exit_code, 0) << model << " " << out;
+      ASSERT_EQ(RunCli(b).exit_code, 0) << model << " " << out;
+      EXPECT_EQ(ReadFile(from_viewer), ReadFile(from_scene)) << model << " " << out;
+    }
+    // A paper model's track stays version 1; conversational attention makes it 2.
+    const bool conversational = std::string(model) == "attentive" || std::string(model) == "shy";
+    EXPECT_NE(ReadFile(dir.Path("v_track.json"))
+                  .find(conversational ? "\"version\": 2" : "\"version\": 1"),
+              std::string::npos)
+        << model;
+  }
+}
+
+TEST(SceneCli, BakesTheBundledSceneIntoACharacterThatValidates) {
+  const TempDir dir;
+  const std::string scene = SourcePath("examples/conversation/scene.json");
+  const auto glb =
+      RunCli({"bake", "--scene", scene, "--model", "attentive", "--duration", "60", "--character",
+              SourcePath("examples/character/demo_head.glb"), "--out", dir.Path("take.glb")});
+  ASSERT_EQ(glb.exit_code, 0) << glb.err;
+  EXPECT_EQ(testing::Validate(dir.Path("take.glb")).rfind("FAILED", 0), std::string::npos)
+      << testing::Validate(dir.Path("take.glb"));
+  const auto vrma = RunCli({"bake", "--scene", scene, "--model", "tired", "--duration", "60",
+                            "--out", dir.Path("take.vrma")});
+  ASSERT_EQ(vrma.exit_code, 0) << vrma.err;
+  EXPECT_EQ(testing::Validate(dir.Path("take.vrma")).rfind("FAILED", 0), std::string::npos);
+}
+
+TEST(SceneCli, StatsMeasuresPersonalitiesApartOnTheBundledConversation) {
+  const TempDir dir;
+  const std::string scene = SourcePath("examples/conversation/scene.json");
+  std::map<std::string, nlohmann::json> measures;
+  for (const char* model : {"shy", "confident", "distracted"}) {
+    const std::string track = dir.Path(std::string(model) + ".json");
+    ASSERT_EQ(RunCli({"bake", "--scene", scene, "--model", model, "--seed", "2", "--out", track})
+                  .exit_code,
+              0);
+    const auto stats = RunCli({"stats", track, "--json"});
+    ASSERT_EQ(stats.exit_code, 0) << stats.err;
+    const nlohmann::json document = nlohmann::json::parse(stats.out);
+    for (const auto& m : document["measures"]) {
+      if (m["value"].is_number()) measures[model][m["key"].get<std::string>()] = m["value"];
+    }
+    for (const char* key :
+         {"averted_share", "speaker_share", "listening_glance_mean_s", "target_share.ball"}) {
+      ASSERT_TRUE(measures[model].contains(key)) << model << " " << key;
+    }
+  }
+  EXPECT_GT(measures["shy"]["averted_share"].get<double>(),
+            1.5 * measures["confident"]["averted_share"].get<double>());
+  EXPECT_LT(measures["shy"]["speaker_share"].get<double>(),
+            measures["confident"]["speaker_share"].get<double>());
+  EXPECT_GT(measures["confident"]["listening_glance_mean_s"].get<double>(),
+            measures["shy"]["listening_glance_mean_s"].get<double>());
+  EXPECT_GT(measures["distracted"]["target_share.ball"].get<double>(),
+            2.0 * measures["confident"]["target_share.ball"].get<double>());
+  // The track reads back with what the gaze was on.
+  const auto loaded = io::LoadTrack(dir.Path("shy.json"));
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  ASSERT_TRUE(loaded.value().header.scene.has_value());
+  EXPECT_EQ(loaded.value().header.scene->targets.size(), 3u);
+  EXPECT_EQ(loaded.value().track.frames.gaze_target.size(), loaded.value().track.frames.size());
 }
 
 }  // namespace
