@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "gazebake/attention.h"
 #include "gazebake/simulation.h"
 
+#include "gazebake_io/pictures.h"
 #include "gazebake_io/scene_io.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/track_stats.h"
@@ -447,6 +449,84 @@ TEST(SceneCli, StatsMeasuresPersonalitiesApartOnTheBundledConversation) {
   ASSERT_TRUE(loaded.value().header.scene.has_value());
   EXPECT_EQ(loaded.value().header.scene->targets.size(), 3u);
   EXPECT_EQ(loaded.value().track.frames.gaze_target.size(), loaded.value().track.frames.size());
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+TEST(SceneCli, BatchesOfAScenePlayBackFromTheManifestAndNoticeAChangedTrajectory) {
+  const testing::TempDir dir;
+  for (const char* file : {"scene.json", "ann.csv", "ben.csv", "ball.csv"}) {
+    dir.Write(file,
+              testing::ReadFile(testing::SourcePath(std::string("examples/conversation/") + file)));
+  }
+  const auto batch =
+      testing::RunCli({"batch", "--scene", dir.Path("scene.json"), "--model", "distracted",
+                       "--duration", "20", "--seeds", "1-3", "--jobs", "2", "--out",
+                       dir.Path("take_{seed}.json"), "--manifest", dir.Path("m.json")});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const std::string take = testing::ReadFile(dir.Path("take_2.json"));
+  // The same as one bake of that seed.
+  ASSERT_EQ(testing::RunCli({"bake", "--scene", dir.Path("scene.json"), "--model", "distracted",
+                             "--duration", "20", "--seed", "2", "--out", dir.Path("one.json")})
+                .exit_code,
+            0);
+  EXPECT_EQ(testing::ReadFile(dir.Path("one.json")), take);
+  std::filesystem::remove(dir.Path("take_2.json"));
+  const auto rerun = testing::RunCli({"rerun", dir.Path("m.json"), "--seeds", "2"});
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  EXPECT_EQ(testing::ReadFile(dir.Path("take_2.json")), take);
+  // A target's trajectory edited since: the manifest no longer describes the inputs.
+  dir.Write("ball.csv", testing::ReadFile(dir.Path("ball.csv")) + "601,0.35,1,0.7,0,0,0,1\n");
+  const auto stale = testing::RunCli({"rerun", dir.Path("m.json"), "--seeds", "2"});
+  EXPECT_EQ(stale.exit_code, 2);
+  EXPECT_NE(stale.err.find("has changed since the manifest was written"), std::string::npos)
+      << stale.err;
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+TEST(SceneCli, AHeatMapOfASceneIsOfThePeoplesFacesOrOnePersons) {
+  const testing::TempDir dir;
+  const std::string track = dir.Path("t.json");
+  ASSERT_EQ(
+      testing::RunCli({"bake", "--scene", testing::SourcePath("examples/conversation/scene.json"),
+                       "--model", "distracted", "--duration", "120", "--out", track})
+          .exit_code,
+      0);
+  const auto loaded = io::LoadTrack(track);
+  ASSERT_TRUE(loaded.ok());
+  const auto all = io::RegionShares(loaded.value(), io::DefaultFaceRegions());
+  const auto ann = io::RegionShares(loaded.value(), io::DefaultFaceRegions(), "ann");
+  const auto ben = io::RegionShares(loaded.value(), io::DefaultFaceRegions(), "ben");
+  double on_faces = 0.0;
+  for (size_t r = 0; r < all.size(); ++r) {
+    EXPECT_NEAR(all[r], ann[r] + ben[r], 1e-12) << "region " << r;
+    on_faces += all[r];
+  }
+  // The ball and the aversions are on no face: less than the whole time.
+  double not_averted_on_people = 0.0;
+  const TrackFrames& f = loaded.value().track.frames;
+  for (size_t i = 0; i < f.size(); ++i) {
+    not_averted_on_people += f.gaze_averted[i] == 0 && f.gaze_target[i] != 2 ? 1.0 : 0.0;
+  }
+  EXPECT_LE(on_faces, not_averted_on_people / double(f.size()) + 1e-12);
+  EXPECT_GT(on_faces, 0.2);
+  const auto picture =
+      testing::RunCli({"heatmap", track, "--target", "ben", "-o", dir.Path("h.png")});
+  EXPECT_EQ(picture.exit_code, 0) << picture.err;
+  const auto object =
+      testing::RunCli({"heatmap", track, "--target", "ball", "-o", dir.Path("b.png")});
+  EXPECT_EQ(object.exit_code, 2);
+  EXPECT_NE(object.err.find("--target: 'ball' is an object, not a face"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("b.png")));
 }
 
 }  // namespace

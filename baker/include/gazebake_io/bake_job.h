@@ -68,8 +68,10 @@ struct PreparedBake {
   }
   std::optional<GltfCharacter> character;
   std::optional<Rig> rig;
-  TrackHeader header;                // seed and model fields describe spec
-  std::string character_hash;        // of the character file's bytes, when there is one
+  TrackHeader header;          // seed and model fields describe spec
+  std::string character_hash;  // of the character file's bytes, when there is one
+  // With a scene: FNV-1a 64 of its file's hash and every target's trajectory hash.
+  std::string scene_hash;
   std::vector<HeadBone> head_bones;  // the head file's bones: tracks give their rotations
 };
 

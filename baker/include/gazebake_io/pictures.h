@@ -23,14 +23,19 @@ struct HeatmapGrid {
   double total_seconds = 0.0;   // including gaze outside the grid
 };
 
-HeatmapGrid AccumulateHeatmap(const LoadedTrack& track);
+// A scene's track (version 2) counts only frames on a person's face, not
+// averted: every person's, or with `target_id` that person's alone.
+HeatmapGrid AccumulateHeatmap(const LoadedTrack& track, const std::string& target_id = "");
 // The share of gaze time (of all the track's time) in each region's rectangle.
-std::array<double, kRegionCount> RegionShares(const LoadedTrack& track, const FaceRegions& regions);
+std::array<double, kRegionCount> RegionShares(const LoadedTrack& track, const FaceRegions& regions,
+                                              const std::string& target_id = "");
+// Fails unless `target_id` is empty or a person of the track's scene.
+Status CheckHeatmapTarget(const LoadedTrack& track, const std::string& target_id);
 
 Status WriteHeatmap(const LoadedTrack& track, const FaceRegions& regions,
-                    const std::string& out_path);
+                    const std::string& out_path, const std::string& target_id = "");
 // The heat map's bytes, of the kind `name`'s extension says (.svg, .png).
 Result<std::string> RenderHeatmap(const LoadedTrack& track, const FaceRegions& regions,
-                                  const std::string& name);
+                                  const std::string& name, const std::string& target_id = "");
 
 }  // namespace gazebake::io

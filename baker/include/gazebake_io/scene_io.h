@@ -12,6 +12,7 @@ namespace gazebake::io {
 
 struct LoadedScene {
   Scene scene;
+  std::string file_hash;  // FNV-1a 64 of the scene file's bytes
   // Per target, in the scene's order: its keyframes (a fixed target holds its
   // pose over all time), whether it moves by a trajectory file, and the FNV-1a
   // hash of that file's bytes (of the position otherwise).

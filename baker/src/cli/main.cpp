@@ -296,6 +296,9 @@ int Run(int argc, char** argv) {
   heatmap_command->add_option("track", picture_track, "Track (.json)")->required();
   heatmap_command->add_option("-o,--out", picture_out, "Picture (.png or .svg)")->required();
   heatmap_command->add_option("--regions", regions_path, "Face-region rectangles (JSON)");
+  std::string heatmap_target;
+  heatmap_command->add_option("--target", heatmap_target,
+                              "A scene's track: only this person's face (default: every person's)");
 
   std::string fit_input, fit_out, fit_regions;
   gazebake::io::FitOptions fit;
@@ -480,9 +483,10 @@ int Run(int argc, char** argv) {
       if (!loaded.ok()) return Fail(loaded.status().message());
       regions = loaded.value();
     }
-    const auto status = preview_command->parsed()
-                            ? gazebake::io::WritePreview(track.value(), picture_out)
-                            : gazebake::io::WriteHeatmap(track.value(), regions, picture_out);
+    const auto status =
+        preview_command->parsed()
+            ? gazebake::io::WritePreview(track.value(), picture_out)
+            : gazebake::io::WriteHeatmap(track.value(), regions, picture_out, heatmap_target);
     if (!status.ok()) return Fail(status.message());
     std::printf("wrote %s\n", picture_out.c_str());
     return 0;

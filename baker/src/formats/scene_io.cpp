@@ -205,8 +205,12 @@ Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& s
 Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout) {
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  return ParseSceneJson(text.value(), path, std::filesystem::path(path).parent_path().string(),
-                        default_layout);
+  Result<LoadedScene> parsed = ParseSceneJson(
+      text.value(), path, std::filesystem::path(path).parent_path().string(), default_layout);
+  if (!parsed.ok()) return parsed.status();
+  LoadedScene loaded = std::move(parsed).value();
+  loaded.file_hash = Fnv1aHex(text.value());
+  return loaded;
 }
 
 }  // namespace gazebake::io

@@ -298,6 +298,9 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
                                             std::max(moving_span->second, last)}
                                 : std::pair{first, last};
     }
+    std::string hashes = loaded.file_hash;
+    for (const std::string& hash : loaded.trajectory_hashes) hashes += hash;
+    prepared.scene_hash = Fnv1aHex(hashes);
     raws = std::move(loaded.trajectories);
     target_hashes = std::move(loaded.trajectory_hashes);
     spec.scene = std::move(loaded.scene);

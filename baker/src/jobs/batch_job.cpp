@@ -58,6 +58,11 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
   json["viewer_node"] = bake.viewer.node;
   json["viewer_animation"] = bake.viewer.animation;
   json["viewer_hash"] = prepared.header.viewer_hash;
+  // Written only for scenes: manifests of one viewer stay as they were.
+  if (!bake.scene_path.empty()) {
+    json["scene"] = bake.scene_path;
+    json["scene_hash"] = prepared.scene_hash;
+  }
   json["model"] = bake.model;
   json["model_hash"] = prepared.header.model_hash;
   json["face_layout"] = bake.face_layout_path;
@@ -373,6 +378,7 @@ namespace {
 struct ManifestOptions {
   BatchOptions options;
   std::string viewer_hash;
+  std::string scene_hash;
   std::string model_hash;
   std::string character_hash;
 };
@@ -424,7 +430,9 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   for (const auto& [key, out] : {std::pair<const char*, std::string*>{"head", &bake.head_path},
                                  {"character_motion", &bake.character_motion_path},
                                  {"character_motion_convention", &motion_convention},
-                                 {"body_animation", &bake.body_animation}}) {
+                                 {"body_animation", &bake.body_animation},
+                                 {"scene", &bake.scene_path},
+                                 {"scene_hash", &result.scene_hash}}) {
     if (Status s = o.String(key, *out, false); !s.ok()) return s;
   }
   if (motion_convention != "gazebake" && motion_convention != "unity") {
@@ -482,6 +490,10 @@ Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) 
     return check;
   }());
   if (!prepared.ok()) return Status::Error(manifest_path + ": " + prepared.status().message());
+  if (prepared.value().scene_hash != manifest.scene_hash) {
+    return Status::Error(manifest_path + ": the scene " + options.bake.scene_path +
+                         " or a trajectory it names has changed since the manifest was written");
+  }
   if (prepared.value().header.viewer_hash != manifest.viewer_hash) {
     return Status::Error(manifest_path + ": the viewer " + options.bake.viewer_path +
                          " has changed since the manifest was written");

@@ -270,13 +270,57 @@ Status WritePreview(const LoadedTrack& loaded, const std::string& out_path) {
   });
 }
 
-HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded) {
+namespace {
+
+// Whether frame i's gaze is on a face the heat map draws (see AccumulateHeatmap).
+class FaceFrames {
+ public:
+  FaceFrames(const LoadedTrack& loaded, const std::string& target_id) : loaded_(loaded) {
+    const std::optional<Scene>& scene = loaded.header.scene;
+    if (!scene || loaded.track.frames.gaze_target.size() != loaded.track.frames.size()) return;
+    scene_ = true;
+    for (const SceneTarget& target : scene->targets) {
+      drawn_.push_back(target.kind == TargetKind::kPerson &&
+                       (target_id.empty() || target.id == target_id));
+    }
+  }
+  bool operator()(size_t i) const {
+    if (!scene_) return true;
+    const TrackFrames& f = loaded_.track.frames;
+    const int target = f.gaze_target[i];
+    return f.gaze_averted[i] == 0 && target >= 0 && size_t(target) < drawn_.size() &&
+           drawn_[size_t(target)];
+  }
+
+ private:
+  const LoadedTrack& loaded_;
+  bool scene_ = false;
+  std::vector<bool> drawn_;
+};
+
+}  // namespace
+
+Status CheckHeatmapTarget(const LoadedTrack& loaded, const std::string& target_id) {
+  if (target_id.empty()) return Status::Ok();
+  if (loaded.header.scene) {
+    for (const SceneTarget& target : loaded.header.scene->targets) {
+      if (target.id != target_id) continue;
+      if (target.kind == TargetKind::kPerson) return Status::Ok();
+      return Status::Error("--target: '" + target_id + "' is an object, not a face");
+    }
+  }
+  return Status::Error("--target: '" + target_id + "' is not a person of the track's scene");
+}
+
+HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded, const std::string& target_id) {
   HeatmapGrid grid;
   grid.seconds.assign(size_t(grid.width) * size_t(grid.height), 0.0);
   const TrackFrames& f = loaded.track.frames;
   const double dt = 1.0 / loaded.header.fps;
+  const FaceFrames on_face(loaded, target_id);
   for (size_t i = 0; i < f.size(); ++i) {
     grid.total_seconds += dt;
+    if (!on_face(i)) continue;
     const int cx = int(std::floor((f.gaze_face_x[i] - grid.x0) / grid.cell));
     const int cy = int(std::floor((f.gaze_face_y[i] - grid.y0) / grid.cell));
     if (cx < 0 || cy < 0 || cx >= grid.width || cy >= grid.height) continue;
@@ -285,12 +329,14 @@ HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded) {
   return grid;
 }
 
-std::array<double, kRegionCount> RegionShares(const LoadedTrack& loaded,
-                                              const FaceRegions& regions) {
+std::array<double, kRegionCount> RegionShares(const LoadedTrack& loaded, const FaceRegions& regions,
+                                              const std::string& target_id) {
   std::array<double, kRegionCount> shares{};
   const TrackFrames& f = loaded.track.frames;
   if (f.size() == 0) return shares;
+  const FaceFrames on_face(loaded, target_id);
   for (size_t i = 0; i < f.size(); ++i) {
+    if (!on_face(i)) continue;
     if (const auto region = regions.RegionAt(f.gaze_face_x[i], f.gaze_face_y[i])) {
       shares[size_t(RegionIndex(*region))] += 1.0;
     }
@@ -300,9 +346,10 @@ std::array<double, kRegionCount> RegionShares(const LoadedTrack& loaded,
 }
 
 Result<std::string> RenderHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
-                                  const std::string& out_path) {
+                                  const std::string& out_path, const std::string& target_id) {
   if (loaded.track.frames.size() == 0) return Status::Error(out_path + ": the track has no frames");
-  HeatmapGrid grid = AccumulateHeatmap(loaded);
+  if (Status s = CheckHeatmapTarget(loaded, target_id); !s.ok()) return s;
+  HeatmapGrid grid = AccumulateHeatmap(loaded, target_id);
   // Blurred for the picture (Gaussian, sigma 3 mm); the shares use the raw points.
   const double sigma_cells = 0.003 / grid.cell;
   const int radius = int(std::ceil(3 * sigma_cells));
@@ -328,7 +375,7 @@ Result<std::string> RenderHeatmap(const LoadedTrack& loaded, const FaceRegions& 
   };
   const std::vector<double> smooth = blur(blur(grid.seconds, true), false);
   const double peak = std::max(1e-12, *std::max_element(smooth.begin(), smooth.end()));
-  const std::array<double, kRegionCount> shares = RegionShares(loaded, regions);
+  const std::array<double, kRegionCount> shares = RegionShares(loaded, regions, target_id);
 
   const int width = 760, height = 920;
   const double scale = 2500;  // pixels per metre
@@ -395,8 +442,8 @@ Result<std::string> RenderHeatmap(const LoadedTrack& loaded, const FaceRegions& 
 }
 
 Status WriteHeatmap(const LoadedTrack& loaded, const FaceRegions& regions,
-                    const std::string& out_path) {
-  Result<std::string> bytes = RenderHeatmap(loaded, regions, out_path);
+                    const std::string& out_path, const std::string& target_id) {
+  Result<std::string> bytes = RenderHeatmap(loaded, regions, out_path, target_id);
   if (!bytes.ok()) return bytes.status();
   return WriteFileAtomically(out_path, bytes.value());
 }
