@@ -95,6 +95,18 @@ TEST_P(BlenderAddon, NaturalTurnsTheChestAndMovesTheLids) {
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
 }
 
+// A scene (tests/blender/test_scene.py): the viewer and another person, a
+// ball, who speaks from timeline markers or a file; the eyes look at the
+// speaker through the rig; a target twice and a paper model are refused.
+TEST_P(BlenderAddon, BakesAConversationWithTheViewerAnotherPersonAndABall) {
+  const TempDir dir;
+  const auto blender = Run(
+      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_scene.py") +
+      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 // Keys = Your Action (tests/blender/test_key_into_action.py): keys replaced over
 // the frame range only, no new action or track, saved and reopened.
 TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {

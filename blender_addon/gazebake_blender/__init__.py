@@ -17,10 +17,11 @@ import bpy  # noqa: E402
 
 from . import operators, properties, ui  # noqa: E402
 
-_classes = (properties.GazebakeLidBone, properties.GazebakeSettings, ui.GazebakePreferences,
-            operators.GAZEBAKE_OT_bake_gaze, operators.GAZEBAKE_OT_capture_lids,
-            operators.GAZEBAKE_OT_capture_lids_from_action,
-            operators.GAZEBAKE_OT_clear_lids, ui.GAZEBAKE_PT_panel)
+_classes = (properties.GazebakeLidBone, properties.GazebakeTarget, properties.GazebakeSettings,
+            ui.GazebakePreferences, operators.GAZEBAKE_OT_bake_gaze, operators.GAZEBAKE_OT_capture_lids,
+            operators.GAZEBAKE_OT_capture_lids_from_action, operators.GAZEBAKE_OT_clear_lids,
+            operators.GAZEBAKE_OT_add_target, operators.GAZEBAKE_OT_remove_target,
+            ui.GAZEBAKE_UL_targets, ui.GAZEBAKE_PT_panel)
 
 
 def register():

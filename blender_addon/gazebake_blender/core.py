@@ -113,20 +113,91 @@ def motion_request(samples):
             "keyframes": keyframes}
 
 
+def conversation_from_markers(markers, fps, start_frame, end_frame, speakers):
+    """Utterances from timeline markers, (frame, name) pairs: a marker named
+    after a speaker (a target's name, or "self" for the character) starts its
+    utterance, which lasts until the next such marker, a marker named "-", or
+    the end of the range; other markers are left alone. Times in seconds from
+    the first frame."""
+    utterances, speaking, since = [], None, 0.0
+    for frame, name in sorted(markers):
+        t = (frame - start_frame) / fps
+        if name != "-" and name not in speakers:
+            continue
+        if speaking is not None and t > since:
+            utterances.append({"speaker": speaking, "t0": round(since, 6), "t1": round(t, 6)})
+        speaking, since = (None if name == "-" else name), max(t, 0.0)
+    end = (end_frame - start_frame) / fps
+    if speaking is not None and end > since:
+        utterances.append({"speaker": speaking, "t0": round(since, 6), "t1": round(end, 6)})
+    return [u for u in utterances if u["t1"] > 0.0]
+
+
+def conversation_from_text(text, source, speakers):
+    """Utterances from a CSV text with the header speaker,t0,t1 (seconds from
+    the bake's first frame; speaker a target's name or "self")."""
+    lines = text.splitlines()
+    if not lines or [c.strip() for c in lines[0].split(",")] != ["speaker", "t0", "t1"]:
+        raise BakeError("%s:1: expected the header speaker,t0,t1" % source)
+    utterances = []
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        cells = [c.strip() for c in line.split(",")]
+        if len(cells) != 3:
+            raise BakeError("%s:%d: expected speaker,t0,t1" % (source, number))
+        if cells[0] not in speakers:
+            raise BakeError("%s:%d: '%s' is not a target nor self" % (source, number, cells[0]))
+        try:
+            t0, t1 = float(cells[1]), float(cells[2])
+        except ValueError:
+            raise BakeError("%s:%d: t0 and t1 must be numbers" % (source, number))
+        if not (math.isfinite(t0) and math.isfinite(t1) and t0 < t1):
+            raise BakeError("%s:%d: t0 must be before t1" % (source, number))
+        utterances.append({"speaker": cells[0], "t0": t0, "t1": t1})
+    utterances.sort(key=lambda u: u["t0"])
+    return utterances
+
+
+def scene_request(targets, conversation):
+    """A scene file for the baker: targets as (id, kind "person"/"object",
+    salience), each with its trajectory in target_<index>.json beside it."""
+    entries = []
+    for index, (target_id, kind, salience) in enumerate(targets):
+        entry = {"id": target_id, "kind": kind, "trajectory": "target_%d.json" % index}
+        if kind == "object":
+            entry["salience"] = salience
+        entries.append(entry)
+    return {"format": "gazebake-scene", "version": 1,
+            "description": "sampled by the gazebake Blender add-on",
+            "targets": entries, "conversation": conversation}
+
+
 class BakerRun:
     """The baker, run on the request files written to `folder`: start() it,
     then poll() until it has an answer, or kill() it (a cancelled bake)."""
 
-    def __init__(self, baker, folder, head, viewer, model, seed, fps, duration, motion=None, key_errors=None):
+    def __init__(self, baker, folder, head, viewer, model, seed, fps, duration, motion=None, key_errors=None,
+                 scene=None, targets=()):
+        """With a scene (scene_request), `viewer` is its first target's
+        trajectory and `targets` the others', in its order."""
         if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
             raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
-        paths = {name: os.path.join(folder, name + ".json") for name in ("head", "viewer", "track", "motion")}
-        for name, document in (("head", head), ("viewer", viewer), ("motion", motion)):
+        names = ("head", "viewer", "track", "motion", "scene")
+        paths = {name: os.path.join(folder, name + ".json") for name in names}
+        if scene is not None:
+            paths["viewer"] = os.path.join(folder, "target_0.json")
+        documents = [("head", head), ("viewer", viewer), ("motion", motion), ("scene", scene)]
+        for index, document in enumerate(targets, start=1):
+            paths["target_%d" % index] = os.path.join(folder, "target_%d.json" % index)
+            documents.append(("target_%d" % index, document))
+        for name, document in documents:
             if document is not None:
                 with open(paths[name], "w") as f:
                     f.write(json.dumps(document))  # json.dump would use the slow pure-Python encoder
         self.track_path = paths["track"]
-        self.command = [baker, "bake", "--viewer", paths["viewer"], "--head", paths["head"], "--model", model,
+        looked_at = ["--scene", paths["scene"]] if scene is not None else ["--viewer", paths["viewer"]]
+        self.command = [baker, "bake"] + looked_at + ["--head", paths["head"], "--model", model,
                         "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
                         "--duration", repr(float(duration)), "--out", paths["track"]]
         if motion is not None:

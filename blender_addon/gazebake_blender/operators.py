@@ -117,6 +117,7 @@ class Plan:
         if self.end <= self.start:
             raise core.BakeError("the frame range %d-%d is empty" % (self.start, self.end))
         self.fps = scene.render.fps / scene.render.fps_base
+        self._plan_scene(scene, s)
         self.into_action = s.key_into == "ACTION"
         # None: a key on every frame; else (rotation degrees, weight).
         self.key_errors = (s.max_error_deg, s.max_weight_error) if s.reduce_keys else None
@@ -141,6 +142,40 @@ class Plan:
         top = bones[self.bones.get("torso", self.bones.get("neck", self.bones["head"]))]
         self.base_bone = top.parent.name if top.parent is not None else None
         self.rest_world = self.armature.matrix_world.copy()
+
+    def _plan_scene(self, scene, s):
+        """Other targets make a scene: the viewer is its first person, each
+        target named by its object's name; who speaks when from the markers
+        or a text file."""
+        self.targets = []  # (object, id, kind, salience) after the viewer
+        self.conversation = []
+        if len(s.targets) == 0:
+            return
+        used = {self.viewer.name}
+        for index, item in enumerate(s.targets):
+            obj = item.target
+            if obj is None:
+                raise core.BakeError("target %d has no object" % (index + 1))
+            if obj == self.armature:
+                raise core.BakeError("the character's own armature cannot be a target")
+            if obj.name in used:
+                raise core.BakeError("'%s' is listed twice (the viewer is the first target)" % obj.name)
+            if obj.name == "self":
+                raise core.BakeError("an object named 'self' cannot be a target: 'self' is the character")
+            used.add(obj.name)
+            self.targets.append((obj, obj.name, "person" if item.kind == "PERSON" else "object", item.salience))
+        speakers = {self.viewer.name, "self"} | {t[1] for t in self.targets if t[2] == "person"}
+        if s.conversation == "MARKERS":
+            markers = [(m.frame, m.name) for m in scene.timeline_markers]
+            self.conversation = core.conversation_from_markers(markers, self.fps, self.start, self.end, speakers)
+        elif s.conversation == "FILE":
+            path = bpy.path.abspath(s.conversation_file)
+            try:
+                with open(path) as f:
+                    text = f.read()
+            except OSError as error:
+                raise core.BakeError("cannot read the speaking file '%s': %s" % (path, error.strerror))
+            self.conversation = core.conversation_from_text(text, path, speakers)
 
     def head_request(self):
         world = self.armature.matrix_world
@@ -269,10 +304,12 @@ class Plan:
         else:
             rest = self.rest_world @ self.armature.data.bones[self.base_bone].matrix_local
         rest_inverse = rest.inverted()
-        from_keys = None if evaluate_everything else self._viewer_from_keys()
+        # Other targets are read from the evaluated scene.
+        from_keys = None if evaluate_everything or self.targets else self._viewer_from_keys()
         still = not evaluate_everything and self._body_is_still()
         still_body = self._base_world() @ rest_inverse if still else None
         self.viewer_samples, self.body_samples = [], []
+        self.target_samples = [[] for _ in self.targets]
         for frame in range(self.start, self.end + 1):
             if from_keys is None or not still:
                 scene.frame_set(frame)
@@ -285,15 +322,23 @@ class Plan:
                     matrix = matrix @ self.viewer.pose.bones[self.viewer_bone].matrix
             location, rotation, _ = matrix.decompose()
             self.viewer_samples.append((t, tuple(location), _wxyz(rotation)))
+            for samples, (obj, _id, _kind, _salience) in zip(self.target_samples, self.targets):
+                location, rotation, _ = obj.matrix_world.decompose()
+                samples.append((t, tuple(location), _wxyz(rotation)))
             moved = still_body if still else self._base_world() @ rest_inverse
             location, rotation, _ = moved.decompose()
             self.body_samples.append((t, tuple(location), _wxyz(rotation)))
             yield (frame - self.start + 1) / (self.end - self.start + 1)
 
     def baker_run(self, baker, folder):
+        scene = None
+        if self.targets:
+            scene = core.scene_request([(self.viewer.name, "person", 1.0)] +
+                                       [(t[1], t[2], t[3]) for t in self.targets], self.conversation)
         return core.BakerRun(baker, folder, self.head_request(), core.viewer_request(self.viewer_samples),
                              self.model, self.seed, self.fps, (self.end - self.start) / self.fps,
-                             motion=core.motion_request(self.body_samples), key_errors=self.key_errors)
+                             motion=core.motion_request(self.body_samples), key_errors=self.key_errors,
+                             scene=scene, targets=[core.viewer_request(s) for s in self.target_samples])
 
 
 def _set_keys(curve, frames, values):
@@ -774,6 +819,39 @@ class GAZEBAKE_OT_clear_lids(bpy.types.Operator):
 
     def execute(self, context):
         context.scene.gazebake.lid_bones.clear()
+        return {"FINISHED"}
+
+
+class GAZEBAKE_OT_add_target(bpy.types.Operator):
+    """Add a person or object for the character to look at (the active object, if it is not listed)"""
+
+    bl_idname = "gazebake.add_target"
+    bl_label = "Add Target"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        s = context.scene.gazebake
+        item = s.targets.add()
+        active = context.active_object
+        if active is not None and active not in (s.viewer, s.armature) and \
+                all(t.target != active for t in s.targets if t != item):
+            item.target = active
+        s.targets_index = len(s.targets) - 1
+        return {"FINISHED"}
+
+
+class GAZEBAKE_OT_remove_target(bpy.types.Operator):
+    """Remove the chosen target"""
+
+    bl_idname = "gazebake.remove_target"
+    bl_label = "Remove Target"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        s = context.scene.gazebake
+        if 0 <= s.targets_index < len(s.targets):
+            s.targets.remove(s.targets_index)
+            s.targets_index = min(s.targets_index, len(s.targets) - 1)
         return {"FINISHED"}
 
 

@@ -45,6 +45,18 @@ class GazebakeLidBone(bpy.types.PropertyGroup):
     scale: bpy.props.FloatVectorProperty(size=3, default=(1.0, 1.0, 1.0))
 
 
+class GazebakeTarget(bpy.types.PropertyGroup):
+    """Another person or thing the character may look at (a scene, with the viewer first)."""
+    target: bpy.props.PointerProperty(name="Object", type=bpy.types.Object,
+                                      description="A person's head (a camera, an empty) or an object")
+    kind: bpy.props.EnumProperty(
+        name="Kind", default="PERSON",
+        items=(("PERSON", "Person", "A face the character looks at, with its regions, like the viewer's"),
+               ("OBJECT", "Object", "A point that draws glances by its salience, and when it starts to move")))
+    salience: bpy.props.FloatProperty(name="Salience", default=1.0, min=0.0, max=100.0,
+                                      description="How strongly an object draws glances")
+
+
 class GazebakeSettings(bpy.types.PropertyGroup):
     armature: bpy.props.PointerProperty(name="Armature", type=bpy.types.Object, poll=_is_armature,
                                         update=_guess_bones)
@@ -88,8 +100,18 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     viewer: bpy.props.PointerProperty(name="Viewer", type=bpy.types.Object,
                                       description="The viewer's head: a camera, an empty or an armature")
     viewer_bone: bpy.props.StringProperty(name="Viewer Bone", description="When the viewer is an armature")
+    targets: bpy.props.CollectionProperty(type=GazebakeTarget)
+    targets_index: bpy.props.IntProperty(name="Target", default=0)
+    conversation: bpy.props.EnumProperty(
+        name="Speaking", default="MARKERS",
+        items=(("MARKERS", "Timeline Markers", "A marker named after the viewer, a target or 'self' starts "
+                "their utterance, until the next such marker or one named '-'"),
+               ("FILE", "Text File", "A CSV file: speaker,t0,t1 (seconds from the first frame)"),
+               ("NONE", "Nobody Speaks", "No conversation")))
+    conversation_file: bpy.props.StringProperty(name="Speaking File", subtype="FILE_PATH")
     model: bpy.props.StringProperty(name="Model", default="paper",
-                                    description="A preset (paper, natural, simple, face-tracking, random) or a model file")
+                                    description="A preset (paper, natural, simple, face-tracking, random; "
+                                    "for scenes attentive, shy, confident, distracted, tired) or a model file")
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
     use_scene_range: bpy.props.BoolProperty(name="Scene Frame Range", default=True)
     frame_start: bpy.props.IntProperty(name="Start", default=1)

@@ -13,6 +13,15 @@ class GazebakePreferences(bpy.types.AddonPreferences):
         self.layout.prop(self, "baker_path")
 
 
+class GAZEBAKE_UL_targets(bpy.types.UIList):
+    def draw_item(self, _context, layout, _data, item, _icon, _active_data, _active_property, _index=0):
+        row = layout.row(align=True)
+        row.prop(item, "target", text="")
+        row.prop(item, "kind", text="")
+        if item.kind == "OBJECT":
+            row.prop(item, "salience", text="")
+
+
 class GAZEBAKE_PT_panel(bpy.types.Panel):
     bl_label = "Gaze Bake"
     bl_space_type = "VIEW_3D"
@@ -69,6 +78,17 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
         layout.prop(s, "viewer")
         if s.viewer is not None and s.viewer.type == "ARMATURE":
             layout.prop_search(s, "viewer_bone", s.viewer.data, "bones")
+        layout.label(text="Others to look at (a scene, the viewer first):")
+        row = layout.row()
+        row.template_list("GAZEBAKE_UL_targets", "", s, "targets", s, "targets_index", rows=2)
+        column = row.column(align=True)
+        column.operator("gazebake.add_target", icon="ADD", text="")
+        column.operator("gazebake.remove_target", icon="REMOVE", text="")
+        if len(s.targets):
+            layout.prop(s, "conversation")
+            if s.conversation == "FILE":
+                layout.prop(s, "conversation_file")
+            layout.label(text="Scenes need a scene model: attentive, shy, confident, distracted, tired.")
         layout.prop(s, "model")
         layout.prop(s, "seed")
         layout.prop(s, "use_scene_range")
