@@ -522,6 +522,16 @@ TEST(SceneCli, AHeatMapOfASceneIsOfThePeoplesFacesOrOnePersons) {
   const auto picture =
       testing::RunCli({"heatmap", track, "--target", "ben", "-o", dir.Path("h.png")});
   EXPECT_EQ(picture.exit_code, 0) << picture.err;
+  // The preview gains a band of what the gaze is on and who speaks: the same
+  // track without its scene draws less.
+  const auto preview = testing::RunCli({"preview", track, "-o", dir.Path("p.svg")});
+  ASSERT_EQ(preview.exit_code, 0) << preview.err;
+  io::LoadedTrack without = loaded.value();
+  without.header.scene.reset();
+  ASSERT_TRUE(io::WritePreview(without, dir.Path("without.svg")).ok());
+  EXPECT_GT(testing::ReadFile(dir.Path("p.svg")).size(),
+            testing::ReadFile(dir.Path("without.svg")).size() + 10000)
+      << "no scene band drawn";
   const auto object =
       testing::RunCli({"heatmap", track, "--target", "ball", "-o", dir.Path("b.png")});
   EXPECT_EQ(object.exit_code, 2);

@@ -179,6 +179,54 @@ std::pair<double, double> Range(const std::vector<double>& a, const std::vector<
   return {low - margin, high + margin};
 }
 
+// A palette for targets (repeating past its end) and the aversions' grey.
+constexpr Colour kTargetColours[] = {{0.16, 0.47, 0.71}, {0.84, 0.37, 0.0},  {0.0, 0.62, 0.45},
+                                     {0.8, 0.47, 0.65},  {0.94, 0.89, 0.26}, {0.34, 0.71, 0.91}};
+constexpr Colour kAversionColour{0.35, 0.35, 0.35};
+
+Colour TargetColour(int target) {
+  return kTargetColours[size_t(target) % (sizeof kTargetColours / sizeof kTargetColours[0])];
+}
+
+// The gaze's target per fixation (aversions grey) in `area`, under a strip of
+// the speaker's colour (the character's black); a legend at the top right.
+void DrawSceneBands(cairo_t* cr, const LoadedTrack& loaded, const PlotArea& area) {
+  const Scene& scene = *loaded.header.scene;
+  for (const GazeEvent& e : loaded.track.events) {
+    if (e.type != EventType::kFixation) continue;
+    const Colour c = e.aversion != Aversion::kNone ? kAversionColour : TargetColour(e.target);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, area.X(e.t0), area.top + 4, std::max(0.5, area.X(e.t1) - area.X(e.t0)),
+                    area.height - 4);
+    cairo_fill(cr);
+  }
+  for (const Utterance& u : scene.conversation) {
+    const double x0 = area.X(std::max(u.t0, area.t0)), x1 = area.X(std::min(u.t1, area.t1));
+    if (!(x1 > x0)) continue;
+    const Colour c =
+        u.speaker == kCharacterSpeaks ? Colour{0.0, 0.0, 0.0} : TargetColour(u.speaker);
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, x0, area.top, x1 - x0, 3);
+    cairo_fill(cr);
+  }
+  double x = area.left + 840;
+  auto entry = [&](const Colour& c, const std::string& label) {
+    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_rectangle(cr, x, 43, 12, 12);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    Text(cr, x + 16, 53, label, 12);
+    x += 24 + 7.0 * static_cast<double>(label.size());
+  };
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  Text(cr, x, 53, "looking at (strip above: who speaks):", 12);
+  x += 230;
+  for (size_t i = 0; i < scene.targets.size(); ++i)
+    entry(TargetColour(int(i)), scene.targets[i].id);
+  entry(kAversionColour, "aversion");
+  entry({0.0, 0.0, 0.0}, "self speaks");
+}
+
 }  // namespace
 
 Status WritePreview(const LoadedTrack& loaded, const std::string& out_path) {
@@ -195,8 +243,11 @@ Status WritePreview(const LoadedTrack& loaded, const std::string& out_path) {
              std::to_string(loaded.header.seed) + ", " + Format(t1 - t0, "%.3g") + " s at " +
              Format(loaded.header.fps, "%g") + " fps",
          16);
-    // Fixations by region, in a band; legend beside.
-    const PlotArea band{left, 60, plot_width, 34, t0, t1, 0, 1};
+    // Fixations by region, in a band; legend beside. A scene's track also
+    // gets a band of what the gaze is on, under a strip of who speaks.
+    const bool scene = loaded.header.scene.has_value() && f.gaze_target.size() == f.size();
+    const PlotArea band{left, 60, plot_width, scene ? 20.0 : 34.0, t0, t1, 0, 1};
+    if (scene) DrawSceneBands(cr, loaded, PlotArea{left, 86, plot_width, 22, t0, t1, 0, 1});
     for (const GazeEvent& e : track.events) {
       if (e.type != EventType::kFixation) continue;
       const Colour c =
