@@ -1315,11 +1315,38 @@ std::string SceneWith(const std::string& targets, const std::string& conversatio
          R"(, "conversation": )" + conversation + "}";
 }
 
+// A scene track (version 2) of the bundled conversation, patched.
+std::string SceneTrackWith(const std::function<void(json&)>& patch) {
+  static const std::string track = [] {
+    const TempDir dir;
+    io::BakeOptions options;
+    options.scene_path = SourcePath("examples/conversation/scene.json");
+    options.model = "distracted";
+    options.duration_s = 3.0;
+    options.fps = 10.0;
+    options.out_path = dir.Path("t.json");
+    if (!io::RunBakeJob(options).ok()) throw std::runtime_error("cannot bake the scene track");
+    return ReadFile(dir.Path("t.json"));
+  }();
+  json document = json::parse(track);
+  patch(document);
+  return document.dump();
+}
+
+// The attentive model with one attention field set.
+std::string AttentionWith(const std::string& field, const json& value) {
+  json d = json::parse(io::ModelToJson(PresetModel("attentive").value()));
+  d["attention"][field] = value;
+  return d.dump();
+}
+
 std::vector<Hostile> SceneCases() {
   const std::vector<std::string> bake = {"bake", "--scene", "{dir}/s.json",   "--model",
                                          "shy",  "--out",   "{dir}/keep.json"};
   const std::string two = R"([{"id": "ann", "kind": "person", "trajectory": "still.csv"},
                               {"id": "cup", "kind": "object", "position": [0.3, 1, 0.8]}])";
+  const std::vector<std::string> bake_model = {
+      "bake", "--scene", "{dir}/s.json", "--model", "{dir}/m.json", "--out", "{dir}/keep.json"};
   auto scene = [&](std::string name, std::string expected, std::string text) {
     return Hostile(std::move(name), bake, std::move(expected), {{"s.json", std::move(text)}});
   };
@@ -1393,6 +1420,57 @@ std::vector<Hostile> SceneCases() {
                "{dir}/keep.json"},
               "--viewer and --scene both give what the character looks at: give one",
               {{"s.json", SceneWith(two)}}),
+      Hostile("ModelAttentionShareOne", bake_model,
+              "m.json: attention.listening_share: 1.000000 is outside",
+              {{"s.json", SceneWith(two)}, {"m.json", AttentionWith("listening_share", 1.0)}}),
+      Hostile("ModelAttentionUnknownField", bake_model, "m.json: attention.stare_s: unknown field",
+              {{"s.json", SceneWith(two)}, {"m.json", AttentionWith("stare_s", 3)}}),
+      Hostile("ModelAttentionNoDirection", bake_model,
+              "m.json: attention.social_up/side/down: all zero",
+              {{"s.json", SceneWith(two)},
+               {"m.json",
+                [] {
+                  json d = json::parse(AttentionWith("social_up", 0.0));
+                  d["attention"]["social_side"] = 0.0;
+                  d["attention"]["social_down"] = 0.0;
+                  return d.dump();
+                }()}}),
+      Hostile(
+          "ModelConversationWithRandomSequence", bake_model,
+          "m.json: attention.law: \"conversation\" moves the eyes over faces by a region sequence",
+          {{"s.json", SceneWith(two)},
+           {"m.json",
+            [] {
+              json d = json::parse(io::ModelToJson(PresetModel("random").value()));
+              d["attention"] = {{"law", "conversation"}};
+              return d.dump();
+            }()}}),
+      Hostile("TrackV2UnknownEventTarget", {"stats", "{dir}/t.json"},
+              "t.json: events[0].target: \"zoe\" is not one of the targets",
+              {{"t.json", SceneTrackWith([](json& d) { d["events"][0]["target"] = "zoe"; })}}),
+      Hostile("TrackV2GazeTargetOutOfRange", {"stats", "{dir}/t.json"},
+              "t.json: frames.gaze_target[4]: not an integer in [0, 2]",
+              {{"t.json", SceneTrackWith([](json& d) { d["frames"]["gaze_target"][4] = 3; })}}),
+      Hostile("TrackV2AvertedNotABit", {"heatmap", "{dir}/t.json", "-o", "{dir}/h.png"},
+              "t.json: frames.gaze_averted[0]: not an integer in [0, 1]",
+              {{"t.json", SceneTrackWith([](json& d) { d["frames"]["gaze_averted"][0] = 0.5; })}}),
+      Hostile("TrackV2UnknownAversion", {"stats", "{dir}/t.json"},
+              "expected \"up\", \"side\" or \"down\"", {{"t.json", SceneTrackWith([](json& d) {
+                                                           for (auto& e : d["events"]) {
+                                                             if (e["type"] == "fixation") {
+                                                               e["aversion"] = "sideways";
+                                                               break;
+                                                             }
+                                                           }
+                                                         })}}),
+      Hostile(
+          "TrackV2SpeakerUnknown", {"stats", "{dir}/t.json"},
+          "t.json: conversation[0].speaker: not one of the targets",
+          {{"t.json", SceneTrackWith([](json& d) { d["conversation"][0]["speaker"] = "zoe"; })}}),
+      Hostile("HeatmapTargetUnknown",
+              {"heatmap", "{dir}/t.json", "--target", "zoe", "-o", "{dir}/h.png"},
+              "--target: 'zoe' is not a person of the track's scene",
+              {{"t.json", SceneTrackWith([](json&) {})}}),
       Hostile("SceneOutputIsATrajectory",
               {"bake", "--scene", "{dir}/s.json", "--model", "shy", "--out", "{dir}/still.csv"},
               "still.csv", {{"s.json", SceneWith(two)}}),
