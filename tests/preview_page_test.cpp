@@ -55,11 +55,15 @@ Vec3 ToVec3(const nlohmann::json& value) {
 }
 
 // Bakes (track, and the character when given), writes the page, opens it.
-void ExpectPagePlaysTheBake(const std::string& character, const std::string& shot_name) {
+// With `scene`, the bake and the page are of that scene (and the model).
+void ExpectPagePlaysTheBake(const std::string& character, const std::string& shot_name,
+                            const std::string& scene = "", const std::string& model = "paper") {
   const TempDir dir;
   const std::string track_path = dir.Path("bake.json");
-  std::vector<std::string> bake = {"bake", "--viewer",   kWalk, "--seed",
-                                   "7",    "--duration", "20",  "--out"};
+  const std::string looked_at = scene.empty() ? "--viewer" : "--scene";
+  const std::string source = scene.empty() ? kWalk : scene;
+  std::vector<std::string> bake = {"bake",   looked_at, source,       "--model", model,
+                                   "--seed", "7",       "--duration", "20",      "--out"};
   std::vector<std::string> track_args = bake;
   track_args.push_back(track_path);
   if (!character.empty()) track_args.insert(track_args.end(), {"--character", character});
@@ -75,7 +79,7 @@ void ExpectPagePlaysTheBake(const std::string& character, const std::string& sho
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   const std::string page = dir.Path("preview.html");
-  view.insert(view.end(), {input, "-o", page, "--viewer", kWalk});
+  view.insert(view.end(), {input, "-o", page, looked_at, source});
   if (!character.empty()) view.insert(view.end(), {"--track", track_path});
   run = RunCli(view);
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -126,6 +130,12 @@ class PreviewPage : public ::testing::Test {
 };
 
 TEST_F(PreviewPage, TrackPlaysOnAStandInHead) { ExpectPagePlaysTheBake("", "preview_track.png"); }
+
+// A scene: the other people and the ball on their paths, the rays to the one looked at.
+TEST_F(PreviewPage, SceneTrackPlaysWithEveryTarget) {
+  ExpectPagePlaysTheBake("", "preview_scene.png", SourcePath("examples/conversation/scene.json"),
+                         "attentive");
+}
 
 TEST_F(PreviewPage, BakedCharacterPlaysItsOwnAnimation) {
   ExpectPagePlaysTheBake(kDemo, "preview_character.png");

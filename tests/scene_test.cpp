@@ -541,3 +541,41 @@ TEST(SceneCli, AHeatMapOfASceneIsOfThePeoplesFacesOrOnePersons) {
 
 }  // namespace
 }  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+TEST(SceneCli, ATargetCanBeANodeOfAGltfSceneAndTheLimitsHold) {
+  // Ben is the animated camera of examples/camera_orbit.gltf, circling the
+  // character; Ann stands still in front. The eyes stay within their range
+  // and the head within its limits, as in every bake.
+  const testing::TempDir dir;
+  dir.Write("orbit.gltf", testing::ReadFile(testing::SourcePath("examples/camera_orbit.gltf")));
+  dir.Write("scene.json", R"({"format": "gazebake-scene", "version": 1, "targets": [
+      {"id": "ann", "kind": "person", "position": [0, 1.65, 1.3]},
+      {"id": "ben", "kind": "person", "trajectory": "orbit.gltf", "node": "ViewerCamera"}],
+      "conversation": [{"speaker": "ben", "t0": 2, "t1": 12}, {"speaker": "ann", "t0": 12, "t1": 20}]})");
+  const auto bake = testing::RunCli({"bake", "--scene", dir.Path("scene.json"), "--model",
+                                     "attentive", "--fps", "60", "--out", dir.Path("t.json")});
+  ASSERT_EQ(bake.exit_code, 0) << bake.err;
+  const auto loaded = io::LoadTrack(dir.Path("t.json"));
+  ASSERT_TRUE(loaded.ok());
+  const GazeTrack& track = loaded.value().track;
+  EXPECT_NEAR(loaded.value().header.duration_s, 20.0, 1e-9) << "the camera's 20 s";
+  const TrackFrames& f = track.frames;
+  double eye = 0.0, head_yaw = 0.0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    // The angle from the head's forward of the direction Ry(yaw) Rx(-pitch) +Z.
+    eye = std::max(eye, RadToDeg(std::acos(std::cos(DegToRad(f.eye_yaw_deg[i])) *
+                                           std::cos(DegToRad(f.eye_pitch_deg[i])))));
+    head_yaw = std::max(head_yaw, std::fabs(f.head_yaw_deg[i] - f.torso_yaw_deg[i]));
+  }
+  EXPECT_LE(eye, 20.0 + 1e-3);
+  EXPECT_LE(head_yaw, 76.4 + 1e-3);
+  // While Ben speaks, the gaze is mostly on him, wherever the camera is.
+  const io::ConversationMeasures m = io::MeasureConversation(track, *loaded.value().header.scene);
+  EXPECT_GT(m.speaker_share, 0.5);
+}
+
+}  // namespace
+}  // namespace gazebake

@@ -159,13 +159,14 @@ class BakedCharacter {
   }
 }
 
-// The viewer: a face with its eight regions and a view frustum, along its path.
+// The viewer (or another person of a scene): a face with its eight regions
+// and a view frustum, along its path.
 class Viewer {
-  constructor(scene, data) {
-    this.data = data.viewer;
+  constructor(scene, data, trajectory = data.viewer, colour = '#9ecae1') {
+    this.data = trajectory;
     this.layout = data.layout;
     this.group = new THREE.Group();
-    const face = sphere(0.085, '#9ecae1');
+    const face = sphere(0.085, colour);
     face.scale.set(1, 1.25, 0.9);
     face.position.set(0, -0.04, -0.03);
     face.material.transparent = true;
@@ -195,6 +196,26 @@ class Viewer {
     vectorAt(this.data.position, index, fraction, this.group.position);
     quaternionAt(this.data.rotation, index, fraction, this.group.quaternion);
     this.origin.fromArray(this.layout.tracked_to_origin).applyQuaternion(this.group.quaternion).add(this.group.position);
+  }
+}
+
+// An object of a scene: a point on its path.
+class SceneObject {
+  constructor(scene, trajectory) {
+    this.data = trajectory;
+    this.marker = sphere(0.03, '#31a354');
+    scene.add(this.marker);
+    const path = [];
+    for (let i = 0; i < this.data.t.length; i += Math.max(1, Math.floor(this.data.t.length / 2000))) {
+      path.push(new THREE.Vector3().fromArray(this.data.position, i * 3));
+    }
+    scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(path), new THREE.LineBasicMaterial({ color: '#74c476' })));
+    this.origin = this.marker.position;
+  }
+
+  update(t) {
+    const [index, fraction] = frameAt(this.data.t, t);
+    vectorAt(this.data.position, index, fraction, this.marker.position);
   }
 }
 
@@ -249,6 +270,9 @@ async function start() {
 
   const subject = data.character ? await BakedCharacter.load(scene, data) : new StandInHead(scene, data);
   const viewer = data.viewer ? new Viewer(scene, data) : null;
+  // A scene's other targets, in its order after the viewer.
+  const others = (data.others ?? []).map((other) => (other.kind === 'person' ? new Viewer(scene, data, other, '#fdae6b') : new SceneObject(scene, other)));
+  const targets = viewer ? [viewer, ...others] : [];
   const rays = [line('#e41a1c'), line('#377eb8')];
   rays.forEach((ray) => scene.add(ray));
 
@@ -277,9 +301,15 @@ async function start() {
     state.time = Math.min(Math.max(t, data.start_s), data.start_s + data.duration_s);
     const local = state.time - data.start_s;
     subject.update(data.character ? local : state.time);
-    if (viewer) viewer.update(state.time);
+    targets.forEach((target) => target.update(state.time));
+    // The rays reach the target the gaze is on (a scene's track says which).
+    let looked = viewer;
+    if (data.gaze_target && targets.length > 0) {
+      const [index] = frameAt(data.gaze_target.t, state.time);
+      looked = targets[data.gaze_target.target[index]] ?? viewer;
+    }
     subject.eyeState().forEach((eye, side) => {
-      const length = viewer ? Math.max(0.2, eye.position.distanceTo(viewer.origin)) : 1.0;
+      const length = looked ? Math.max(0.2, eye.position.distanceTo(looked.origin)) : 1.0;
       setLine(rays[side], eye.position, eye.position.clone().addScaledVector(eye.direction, length));
     });
     slider.value = state.time;

@@ -21,6 +21,9 @@ struct ViewOptions {
   // The viewer, to show it on its path (optional).
   std::string viewer_path;
   ViewerSource viewer;
+  // Or the bake's scene: every target on its path, the gaze rays to the one
+  // looked at (when the track says; docs/scene-format.md).
+  std::string scene_path;
   std::string face_layout_path;  // empty: the default layout
 };
 

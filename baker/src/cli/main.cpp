@@ -359,6 +359,8 @@ int Run(int argc, char** argv) {
   view_command->add_option("--rig", view.rig_path,
                            "For a character: its rig file (default: detect)");
   view_command->add_option("--viewer", view.viewer_path, "The bake's viewer, shown on its path");
+  view_command->add_option("--scene", view.scene_path,
+                           "Or the bake's scene (.json): every target shown on its path");
   view_command
       ->add_option("--viewer-convention", view_convention,
                    "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")

@@ -12,6 +12,7 @@
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/rig.h"
+#include "gazebake_io/scene_io.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gltf/character_support.h"
@@ -175,8 +176,12 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   if (is_track && !options.track_path.empty()) {
     return Status::Error("--track: the input is a track already");
   }
-  std::vector<std::string> inputs = {options.input_path, options.track_path, options.rig_path,
-                                     options.viewer_path, options.face_layout_path};
+  std::vector<std::string> inputs = {options.input_path, options.track_path,
+                                     options.rig_path,   options.viewer_path,
+                                     options.scene_path, options.face_layout_path};
+  if (!options.viewer_path.empty() && !options.scene_path.empty()) {
+    return Status::Error("--viewer and --scene both give what the character looks at: give one");
+  }
   if (Status s = CheckOutputIsNotAnInput(options.out_path, inputs); !s.ok()) return s;
   if (Status s = CheckOutputPath(options.out_path); !s.ok()) return s;
 
@@ -272,16 +277,9 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   data["layout"] = {{"tracked_to_origin", Vec3Json(layout.tracked_to_origin)},
                     {"regions", regions}};
 
-  data["viewer"] = nullptr;
-  if (!options.viewer_path.empty()) {
-    ViewerSource source = options.viewer;
-    source.path = options.viewer_path;
-    if (Status s = CheckViewerSource(source); !s.ok()) return s;
-    Result<std::string> bytes = ReadTextFile(options.viewer_path);
-    if (!bytes.ok()) return bytes.status();
-    Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
-    if (!raw.ok()) return raw.status();
-    const ViewerTrajectory viewer(raw.value());
+  // A trajectory sampled at the frames, for the page.
+  auto sampled = [&](const RawTrajectory& raw) {
+    const ViewerTrajectory viewer(raw);
     const size_t count = static_cast<size_t>(std::floor(duration_s * fps + 1e-9)) + 1;
     ordered_json times = ordered_json::array();
     ordered_json positions = ordered_json::array();
@@ -295,8 +293,39 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
       }
       rotations.push_back(pose.rotation);
     }
-    data["viewer"] = {
+    return ordered_json{
         {"t", times}, {"position", positions}, {"rotation", QuaternionsJson(rotations)}};
+  };
+  data["viewer"] = nullptr;
+  data["others"] = ordered_json::array();
+  if (!options.viewer_path.empty()) {
+    ViewerSource source = options.viewer;
+    source.path = options.viewer_path;
+    if (Status s = CheckViewerSource(source); !s.ok()) return s;
+    Result<std::string> bytes = ReadTextFile(options.viewer_path);
+    if (!bytes.ok()) return bytes.status();
+    Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
+    if (!raw.ok()) return raw.status();
+    data["viewer"] = sampled(raw.value());
+  }
+  if (!options.scene_path.empty()) {
+    // The scene's first target is the viewer; the others beside it.
+    Result<LoadedScene> scene = LoadScene(options.scene_path, layout);
+    if (!scene.ok()) return scene.status();
+    const LoadedScene& loaded = scene.value();
+    data["viewer"] = sampled(loaded.trajectories.front());
+    for (size_t i = 1; i < loaded.trajectories.size(); ++i) {
+      ordered_json other = sampled(loaded.trajectories[i]);
+      other["id"] = loaded.scene.targets[i].id;
+      other["kind"] = loaded.scene.targets[i].kind == TargetKind::kPerson ? "person" : "object";
+      data["others"].push_back(other);
+    }
+  }
+  // What the gaze is on, per frame, for the rays' length (a scene's track).
+  data["gaze_target"] = nullptr;
+  if (track && track->track.frames.gaze_target.size() == track->track.frames.size()) {
+    data["gaze_target"] = {{"t", track->track.frames.t},
+                           {"target", track->track.frames.gaze_target}};
   }
 
   data["heatmap_svg_base64"] = nullptr;
