@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include "gazebake/attention.h"
 #include "gazebake/simulation.h"
+#include "gazebake/variation.h"
 
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/scene_io.h"
@@ -575,6 +576,68 @@ TEST(SceneCli, ATargetCanBeANodeOfAGltfSceneAndTheLimitsHold) {
   // While Ben speaks, the gaze is mostly on him, wherever the camera is.
   const io::ConversationMeasures m = io::MeasureConversation(track, *loaded.value().header.scene);
   EXPECT_GT(m.speaker_share, 0.5);
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+TEST(Personalities, VaryScalesGlancesAndKeepsShares) {
+  ModelVariation variation;
+  variation.duration_scale = 1.25;
+  for (const GazeModel& model : {ShyModel(), ConfidentModel(), TiredModel()}) {
+    const GazeModel varied = ApplyVariation(model, variation);
+    const auto& before = std::get<ConversationAttention>(model.attention);
+    const auto& after = std::get<ConversationAttention>(varied.attention);
+    EXPECT_DOUBLE_EQ(after.listening_glance_s, 1.25 * before.listening_glance_s) << model.name;
+    EXPECT_DOUBLE_EQ(after.speaking_glance_s, 1.25 * before.speaking_glance_s) << model.name;
+    EXPECT_DOUBLE_EQ(after.idle_glance_s, 1.25 * before.idle_glance_s) << model.name;
+    EXPECT_DOUBLE_EQ(after.motion_glance_s, 1.25 * before.motion_glance_s) << model.name;
+    EXPECT_EQ(after.listening_share, before.listening_share) << model.name;
+    EXPECT_EQ(after.speaking_share, before.speaking_share) << model.name;
+    EXPECT_TRUE(ValidateModel(varied).ok()) << model.name;
+  }
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+TEST(SceneCli, AnotherCharactersBakeIsAPersonWhoseEyesMoveAsItsTrackSays) {
+  // Alice is baked first, looking at a viewer 1.2 m before her; then she
+  // stands 1.5 m before Bob, facing him, and is the person of Bob's scene.
+  const testing::TempDir dir;
+  ASSERT_EQ(testing::RunCli({"bake", "--viewer", testing::SourcePath("examples/still_viewer.csv"),
+                             "--model", "natural", "--duration", "20", "--fps", "60", "--out",
+                             dir.Path("alice.json")})
+                .exit_code,
+            0);
+  dir.Write("scene.json", R"({"format": "gazebake-scene", "version": 1, "targets": [
+      {"id": "alice", "kind": "person", "bake": "alice.json", "position": [0, 0, 1.5],
+       "rotation": [0, 1, 0, 0]}]})");
+  const auto scene = io::LoadScene(dir.Path("scene.json"), DefaultFaceLayout());
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  const auto alice = io::LoadTrack(dir.Path("alice.json"));
+  ASSERT_TRUE(alice.ok());
+  const RawTrajectory& eyes = scene.value().trajectories[0];
+  ASSERT_EQ(eyes.keyframes.size(), alice.value().track.frames.size());
+  for (size_t i = 0; i < eyes.keyframes.size(); i += 97) {
+    const ViewerKeyframe& key = eyes.keyframes[i];
+    // Her eyes: 1.60 m up, 7 cm before her head's pivot, turned with her head.
+    EXPECT_NEAR(key.position.y(), 1.6, 0.05) << "t " << key.t;
+    EXPECT_NEAR((key.position - Vec3(0, 1.6, 1.43)).norm(), 0.0, 0.06) << "t " << key.t;
+    // She looks where her track says: her head's yaw, toward Bob (-Z) at rest.
+    const Vec3 forward = key.rotation * -Vec3::UnitZ();
+    const double yaw = RadToDeg(std::atan2(-forward.x(), -forward.z()));
+    EXPECT_NEAR(yaw, alice.value().track.frames.head_yaw_deg[i], 0.01) << "t " << key.t;
+  }
+  const auto bob = testing::RunCli({"bake", "--scene", dir.Path("scene.json"), "--model",
+                                    "attentive", "--out", dir.Path("bob.json")});
+  ASSERT_EQ(bob.exit_code, 0) << bob.err;
 }
 
 }  // namespace

@@ -40,8 +40,7 @@ std::vector<double> MotionOnsets(const ViewerTrajectory& trajectory, double stil
 Attention::Attention(const GazeModel& model, const Scene& scene,
                      const std::vector<std::vector<double>>& motion_onsets, double t_start,
                      uint64_t seed)
-    : model_(model),
-      law_(ConversationOf(model)),
+    : law_(ConversationOf(model)),
       scene_(&scene),
       regions_(model.sequence, seed),
       rng_(seed, RandomStream::kAttention) {

@@ -336,6 +336,16 @@ bool Simulator::StepUntil(size_t frames) {
   return k_ > steps;
 }
 
+ViewerPose CharacterEyesAsViewer(const CharacterHead& character, YawPitch head, double torso_yaw,
+                                 double roll) {
+  const GazeModel model;
+  const parts::Geometry geometry(character, DefaultFaceLayout(), model);
+  const parts::HeadPose pose = geometry.PoseFor(head, torso_yaw, roll);
+  // The character looks along its head's +Z; a viewer along its own -Z.
+  const Quat turn(Eigen::AngleAxisd(kPi, Vec3::UnitY()));
+  return {pose.cyclopean, (pose.world * turn).normalized()};
+}
+
 ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest) {
   // rest * body^-1 * viewer, as rigid transforms.
   const Quat back = rest.rotation * body.rotation.conjugate();

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "gazebake/limits.h"
+#include "gazebake/simulation.h"
 #include "gazebake_io/face_layout_io.h"
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/model_io.h"
@@ -31,10 +32,49 @@ std::string Resolve(const std::string& folder, const std::string& path) {
   return (std::filesystem::path(folder) / p).string();
 }
 
+// Another character's bake (a track) as a person: its eyes over time, the
+// character standing at `position` facing along `rotation`'s +Z.
+Status ParseBakedTarget(const JsonObject& object, const std::string& path, SceneTarget& target,
+                        LoadedScene& loaded) {
+  if (target.kind != TargetKind::kPerson) return object.Error("bake", "only a person has a bake");
+  if (object.Has("trajectory") || object.Has("node") || object.Has("convention")) {
+    return object.Error("bake", "a baked person has no trajectory, node or convention");
+  }
+  Vec3 position;
+  Quat rotation = Quat::Identity();
+  if (Status s = object.Vector3("position", position, true); !s.ok()) return s;
+  if (Status s = object.UnitQuaternion("rotation", rotation, false); !s.ok()) return s;
+  Result<std::string> bytes = ReadTextFile(path);
+  if (!bytes.ok()) return bytes.status();
+  Result<LoadedTrack> track = ParseTrackJson(bytes.value(), path);
+  if (!track.ok()) return track.status();
+  const TrackFrames& f = track.value().track.frames;
+  if (f.size() == 0) return Status::Error(path + ": the track has no frames");
+  const bool torso = f.torso_yaw_deg.size() == f.size();
+  const bool roll = f.head_roll_deg.size() == f.size();
+  RawTrajectory raw;
+  raw.keyframes.reserve(f.size());
+  for (size_t i = 0; i < f.size(); ++i) {
+    const ViewerPose eyes = CharacterEyesAsViewer(
+        DefaultCharacterHead(), {DegToRad(f.head_yaw_deg[i]), DegToRad(f.head_pitch_deg[i])},
+        torso ? DegToRad(f.torso_yaw_deg[i]) : 0.0, roll ? DegToRad(f.head_roll_deg[i]) : 0.0);
+    raw.keyframes.push_back(
+        {f.t[i], position + rotation * eyes.position, (rotation * eyes.rotation).normalized()});
+  }
+  if (Status s = ValidateTrajectory(raw); !s.ok()) return Status::Error(path + ": " + s.message());
+  // The pose is the point between the eyes: the face's origin.
+  target.layout.tracked_to_origin = Vec3::Zero();
+  loaded.trajectories.push_back(std::move(raw));
+  loaded.from_file.push_back(true);
+  loaded.trajectory_hashes.push_back(Fnv1aHex(bytes.value()));
+  loaded.trajectory_paths.push_back(path);
+  return Status::Ok();
+}
+
 Status ParseTarget(const JsonObject& object, const std::string& folder,
                    const FaceLayout& default_layout, SceneTarget& target, LoadedScene& loaded) {
   if (Status s = object.OnlyFields({"id", "kind", "trajectory", "node", "convention", "position",
-                                    "rotation", "face_layout", "salience"});
+                                    "rotation", "face_layout", "salience", "bake"});
       !s.ok()) {
     return s;
   }
@@ -67,6 +107,9 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
   }
   std::string trajectory;
   if (Status s = object.String("trajectory", trajectory, false); !s.ok()) return s;
+  std::string bake;
+  if (Status s = object.String("bake", bake, false); !s.ok()) return s;
+  if (!bake.empty()) return ParseBakedTarget(object, Resolve(folder, bake), target, loaded);
   const bool fixed = object.Has("position");
   if (fixed == !trajectory.empty()) {
     return object.Error("trajectory", "give a trajectory file or a fixed position (one of them)");

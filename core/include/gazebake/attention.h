@@ -65,7 +65,6 @@ class Attention {
   void Avert(Episode& episode, Mode mode);
   int AnyPerson();
 
-  const GazeModel& model_;
   const ConversationAttention* law_ = nullptr;  // null: the paper's one viewer
   const Scene* scene_ = nullptr;
   FixationSequence regions_;

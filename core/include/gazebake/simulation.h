@@ -65,6 +65,15 @@ using TargetTrajectories = std::vector<const ViewerTrajectory*>;
 // of more than one target, or a model with conversational attention.
 bool HasSceneChannels(const BakeSpec& spec);
 
+// Another character's eyes as a viewer: for a character (standing as
+// `character` says) whose head is at `head` (radians, relative to its body),
+// its torso turned by `torso_yaw` and its head rolled by `roll`, the point
+// between its eyes and its head's orientation turned to look along -Z (a
+// viewer's forward). A bake of one character can so be a person of another's
+// scene.
+ViewerPose CharacterEyesAsViewer(const CharacterHead& character, YawPitch head, double torso_yaw,
+                                 double roll);
+
 // The viewer as the moving body sees it: its pose carried from the body's
 // pose `body` back to the body's rest pose.
 ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const ViewerPose& rest);
