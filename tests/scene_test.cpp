@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 #include "gazebake/attention.h"
+#include "gazebake/random.h"
 #include "gazebake/simulation.h"
 #include "gazebake/variation.h"
 
@@ -638,6 +639,69 @@ TEST(SceneCli, AnotherCharactersBakeIsAPersonWhoseEyesMoveAsItsTrackSays) {
   const auto bob = testing::RunCli({"bake", "--scene", dir.Path("scene.json"), "--model",
                                     "attentive", "--out", dir.Path("bob.json")});
   ASSERT_EQ(bob.exit_code, 0) << bob.err;
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+// The definition, utterance by utterance, that the timeline answers in O(log n).
+bool CharacterSpeaksByDefinition(const std::vector<Utterance>& c, double t) {
+  for (const Utterance& u : c) {
+    if (u.speaker == kCharacterSpeaks && u.t0 <= t && t < u.t1) return true;
+  }
+  return false;
+}
+int HeardByDefinition(const std::vector<Utterance>& c, double t, double latency) {
+  int heard = -1;
+  for (const Utterance& u : c) {  // in order of t0: the last under way started last
+    if (u.speaker != kCharacterSpeaks && u.t0 + latency <= t && t < u.t1) heard = u.speaker;
+  }
+  return heard;
+}
+
+TEST(ConversationTimeline, AnswersAsTheDefinitionDoesForOverlappingUtterances) {
+  Rng rng(3, RandomStream::kAttention);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Utterance> conversation;
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i) {
+      t += rng.Uniform(0.0, 3.0);  // often before the previous one ends: overlaps
+      // Whole tenths, so that starts, ends and latencies coincide at times.
+      const double t0 = std::round(t * 10.0) / 10.0;
+      const double t1 = t0 + std::round(rng.Uniform(0.1, 8.0) * 10.0) / 10.0;
+      conversation.push_back({static_cast<int>(rng.Uniform(0.0, 4.0)) - 1, t0, t1});
+    }
+    for (const double latency : {0.0, 0.3, 1.0}) {
+      const ConversationTimeline timeline(conversation, latency);
+      for (double q = -1.0; q < t + 10.0; q += 0.05) {
+        const double at = std::round(q * 100.0) / 100.0;
+        ASSERT_EQ(timeline.CharacterSpeaks(at), CharacterSpeaksByDefinition(conversation, at))
+            << "trial " << trial << " t " << at;
+        ASSERT_EQ(timeline.Heard(at), HeardByDefinition(conversation, at, latency))
+            << "trial " << trial << " latency " << latency << " t " << at;
+      }
+    }
+  }
+}
+
+TEST(ConversationTimeline, AHundredThousandUtterancesAnswerAsTheirPattern) {
+  // Ann and the character take turns of 0.5 s (times in binary fractions, so
+  // every boundary is exact); she is heard 0.25 s into each of hers.
+  std::vector<Utterance> conversation;
+  for (int i = 0; i < 100000; ++i) {
+    conversation.push_back({i % 2 == 0 ? 0 : kCharacterSpeaks, i * 0.5, i * 0.5 + 0.5});
+  }
+  const ConversationTimeline timeline(conversation, 0.25);
+  int heard = 0, speaking = 0;
+  for (int k = 0; k < 400000; ++k) {
+    heard += timeline.Heard(k * 0.125) == 0;
+    speaking += timeline.CharacterSpeaks(k * 0.125);
+  }
+  EXPECT_EQ(heard, 2 * 50000);     // at 0.25 and 0.375 s into each of hers
+  EXPECT_EQ(speaking, 4 * 50000);  // every query in each of its own
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ Attention::Attention(const GazeModel& model, const Scene& scene,
   episode_.end_s = std::numeric_limits<double>::infinity();
   if (law_ == nullptr) return;  // the paper's: the first target's face, for ever
   const ConversationAttention& law = *law_;
+  timeline_.emplace(scene.conversation, law.speaker_latency_s);
   for (size_t i = 0; i < scene.targets.size(); ++i) {
     if (scene.targets[i].kind == TargetKind::kPerson) persons_.push_back(static_cast<int>(i));
   }
@@ -85,22 +86,11 @@ Attention::Attention(const GazeModel& model, const Scene& scene,
 }
 
 Attention::Mode Attention::ModeAt(double t) const {
-  for (const Utterance& utterance : scene_->conversation) {
-    if (utterance.t0 > t) break;
-    if (utterance.speaker == kCharacterSpeaks && t < utterance.t1) return Mode::kSpeaking;
-  }
-  return SpeakerAt(t) >= 0 ? Mode::kListening : Mode::kIdle;
+  if (timeline_->CharacterSpeaks(t)) return Mode::kSpeaking;
+  return timeline_->Heard(t) >= 0 ? Mode::kListening : Mode::kIdle;
 }
 
-int Attention::SpeakerAt(double t) const {
-  // The latest to start (seen after the latency) of the utterances under way.
-  int speaker = -1;
-  for (const Utterance& utterance : scene_->conversation) {
-    if (utterance.t0 + law_->speaker_latency_s > t) break;
-    if (utterance.speaker != kCharacterSpeaks && t < utterance.t1) speaker = utterance.speaker;
-  }
-  return speaker;
-}
+int Attention::SpeakerAt(double t) const { return timeline_->Heard(t); }
 
 double Attention::Length(double mean_s) {
   return SampleLogNormal(rng_, LogNormalFromMeanSd(mean_s, law_->glance_cv * mean_s));

@@ -573,15 +573,6 @@ TrackStats MeasureTrack(const LoadedTrack& track) {
 
 namespace {
 
-bool Speaks(const Scene& scene, int speaker, double t) {
-  for (const Utterance& u : scene.conversation) {
-    if (u.speaker == speaker && u.t0 <= t && t < u.t1) return true;
-  }
-  return false;
-}
-
-// The person the character listens to at t (silent itself, `after` into the
-// latest utterance under way), or -2.
 // A length, and whether it ended (else it was cut short: at least this long).
 struct Observed {
   double length = 0.0;
@@ -605,21 +596,16 @@ double KaplanMeierMean(std::vector<Observed> observed) {
   return mean;
 }
 
-int ListenedTo(const Scene& scene, double t, double after) {
-  if (Speaks(scene, kCharacterSpeaks, t)) return -2;
-  int speaker = -2;
-  for (const Utterance& u : scene.conversation) {
-    if (u.t0 + after > t) break;
-    if (u.speaker != kCharacterSpeaks && t < u.t1) speaker = u.speaker;
-  }
-  return speaker;
-}
-
 }  // namespace
 
 ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& scene,
                                          double listen_after_s) {
   ConversationMeasures m;
+  // Who speaks: the character while its utterances last; it listens to a
+  // person from listen_after_s into theirs, silent itself.
+  const ConversationTimeline timeline(scene.conversation, listen_after_s);
+  auto speaks = [&](double t) { return timeline.CharacterSpeaks(t); };
+  auto listened_to = [&](double t) { return speaks(t) ? -1 : timeline.Heard(t); };
   const TrackFrames& f = track.frames;
   const size_t n = f.size();
   m.target_share.assign(scene.targets.size(), 0.0);
@@ -632,8 +618,8 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
     } else if (target >= 0 && static_cast<size_t>(target) < scene.targets.size()) {
       m.target_share[static_cast<size_t>(target)] += 1.0;
     }
-    if (Speaks(scene, kCharacterSpeaks, f.t[i])) ++speaking_frames;
-    const int speaker = ListenedTo(scene, f.t[i], listen_after_s);
+    if (speaks(f.t[i])) ++speaking_frames;
+    const int speaker = listened_to(f.t[i]);
     if (speaker >= 0) {
       ++m.listening_frames;
       if (!away && target == speaker) ++on_speaker;
@@ -663,22 +649,20 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
     const GazeEvent& fixation = *fixations[i];
     if (fixation.aversion == Aversion::kNone) continue;
     if (i > 0 && same_aversion(*fixations[i - 1], fixation)) continue;
-    if (Speaks(scene, kCharacterSpeaks, fixation.t0)) ++m.speaking_aversions;
+    if (speaks(fixation.t0)) ++m.speaking_aversions;
   }
   if (m.speaking_min > 0.0) {
     m.aversion_rate_per_min = static_cast<double>(m.speaking_aversions) / m.speaking_min;
   }
   size_t start_aversions = 0;
+  auto by_start = [](const GazeEvent* e, double t) { return e->t0 < t; };
   for (const Utterance& u : scene.conversation) {
     if (u.speaker != kCharacterSpeaks) continue;
     // The first look that starts in the utterance's first moments.
-    for (const GazeEvent* fixation : fixations) {
-      if (fixation->t0 < u.t0) continue;
-      if (fixation->t0 > u.t0 + listen_after_s) break;
-      ++m.utterances;
-      if (fixation->aversion != Aversion::kNone) ++start_aversions;
-      break;
-    }
+    const auto first = std::lower_bound(fixations.begin(), fixations.end(), u.t0, by_start);
+    if (first == fixations.end() || (*first)->t0 > u.t0 + listen_after_s) continue;
+    ++m.utterances;
+    if ((*first)->aversion != Aversion::kNone) ++start_aversions;
   }
   if (m.utterances > 0) {
     m.start_aversion_share = static_cast<double>(start_aversions) / double(m.utterances);
@@ -698,11 +682,13 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
       }
     }
   }
+  std::vector<double> starts;
+  for (const Utterance& u : scene.conversation) starts.push_back(u.t0);
+  std::sort(starts.begin(), starts.end());
   auto cut_by_utterance = [&](double t) {
-    for (const Utterance& u : scene.conversation) {
-      if (t >= u.t0 - 0.2 && t <= u.t0 + listen_after_s + 0.2) return true;
-    }
-    return false;
+    // An utterance that starts from listen_after_s + 0.2 before t to 0.2 after it.
+    const auto at = std::lower_bound(starts.begin(), starts.end(), t - listen_after_s - 0.2);
+    return at != starts.end() && *at <= t + 0.2;
   };
   std::vector<Observed> listening, speaking;
   for (size_t i = 0; i < fixations.size();) {
@@ -734,10 +720,10 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
     // likelier to be cut, so leaving cut ones out would bias the mean low).
     if (j < fixations.size() && i > 0 && !object_next) {
       const Observed glance{last.t1 - saccade_start_before[i], !cut_by_utterance(last.t1)};
-      if (ListenedTo(scene, first.t0, listen_after_s) == first.target) {
+      if (listened_to(first.t0) == first.target) {
         listening.push_back(glance);
         m.listening_glances += glance.complete;
-      } else if (Speaks(scene, kCharacterSpeaks, first.t0)) {
+      } else if (speaks(first.t0)) {
         speaking.push_back(glance);
         m.speaking_glances += glance.complete;
       }

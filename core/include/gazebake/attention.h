@@ -69,6 +69,7 @@ class Attention {
   const Scene* scene_ = nullptr;
   FixationSequence regions_;
   Rng rng_;
+  std::optional<ConversationTimeline> timeline_;
   std::vector<Interrupt> interrupts_;
   size_t next_interrupt_ = 0;
   std::vector<int> persons_;

@@ -32,6 +32,27 @@ struct Scene {
   std::vector<Utterance> conversation;  // ordered by t0; may overlap
 };
 
+// Who speaks at any time, answered in O(log n) (a timeline of n utterances is
+// swept once). The character speaks while any of its utterances is under
+// way; it hears another person from `latency_s` into their utterance to its
+// end, and of several it hears the one that started last.
+class ConversationTimeline {
+ public:
+  ConversationTimeline(const std::vector<Utterance>& conversation, double latency_s);
+  bool CharacterSpeaks(double t) const { return At(t).character_speaks; }
+  // The person heard at t (their index), or -1.
+  int Heard(double t) const { return At(t).heard; }
+
+ private:
+  struct State {
+    double from = 0.0;  // the state holds from this time to the next's
+    bool character_speaks = false;
+    int heard = -1;
+  };
+  const State& At(double t) const;
+  std::vector<State> states_;  // ordered by `from`; the first from -infinity
+};
+
 // The layout an object is seen with: a point at its tracked position.
 FaceLayout PointLayout();
 
