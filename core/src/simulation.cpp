@@ -28,17 +28,6 @@ constexpr double kTimeSlack = 1e-9;
 
 std::string Seconds(double t) { return std::to_string(t) + " s"; }
 
-// The scene a bake runs: the spec's, or the one viewer as a person.
-Scene SceneOf(const BakeSpec& spec) {
-  if (spec.scene) return *spec.scene;
-  Scene scene;
-  SceneTarget viewer;
-  viewer.id = "viewer";
-  viewer.layout = spec.layout;
-  scene.targets.push_back(viewer);
-  return scene;
-}
-
 std::vector<FaceLayout> LayoutsOf(const Scene& scene) {
   std::vector<FaceLayout> layouts;
   for (const SceneTarget& target : scene.targets) {
@@ -61,6 +50,16 @@ std::vector<std::vector<double>> MotionOnsetsOf(const BakeSpec& spec, const Scen
 }
 
 }  // namespace
+
+Scene SceneOf(const BakeSpec& spec) {
+  if (spec.scene) return *spec.scene;
+  Scene scene;
+  SceneTarget viewer;
+  viewer.id = "viewer";
+  viewer.layout = spec.layout;
+  scene.targets.push_back(viewer);
+  return scene;
+}
 
 bool HasSceneChannels(const BakeSpec& spec) {
   return std::holds_alternative<ConversationAttention>(spec.model.attention) ||
@@ -446,53 +445,43 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
       character.head_pivot +
       character.body_rotation * (0.5 * (character.left_eye_offset + character.right_eye_offset));
   const double end_s = settings.start_s + settings.duration_s;
-  auto seen = [&](double t) {
-    return motion ? InBodyFrame(viewer.Sample(t), motion->Sample(t), spec.body_motion->rest)
-                  : viewer.Sample(t);
+  // The closest a target comes at the window's ends and at every key of its
+  // own and of the body's motion within it (in between it moves linearly).
+  struct Closest {
+    double t = 0.0;
+    double distance = std::numeric_limits<double>::infinity();
   };
-  auto too_close = [&](double t) { return (seen(t).position - eyes).norm() < kMinViewerDistanceM; };
-  std::vector<double> times = {settings.start_s, end_s};
-  for (const ViewerKeyframe& key : viewer.keyframes()) {
-    if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
-  }
-  if (motion) {
-    for (const ViewerKeyframe& key : motion->keyframes()) {
-      if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
-    }
-  }
-  for (double t : times) {
-    if (too_close(t)) {
-      return Status::Error("viewer: at t = " + Seconds(t) + " the viewer is " +
-                           std::to_string((seen(t).position - eyes).norm()) +
-                           " m from the character's eyes (closer than " +
-                           std::to_string(kMinViewerDistanceM) + " m)");
-    }
-  }
-  // Every other target too (each holds its end poses outside its keys).
-  for (size_t i = 1; i < targets.size(); ++i) {
-    if (targets[i] == nullptr) return Status::Error("scene: a target without a trajectory");
-    const ViewerTrajectory& other = *targets[i];
-    auto other_seen = [&](double t) {
-      return motion ? InBodyFrame(other.Sample(t), motion->Sample(t), spec.body_motion->rest)
-                    : other.Sample(t);
+  auto closest = [&](const ViewerTrajectory& target) {
+    auto seen = [&](double t) {
+      return motion ? InBodyFrame(target.Sample(t), motion->Sample(t), spec.body_motion->rest)
+                    : target.Sample(t);
     };
-    std::vector<double> other_times = {settings.start_s, end_s};
-    for (const ViewerKeyframe& key : other.keyframes()) {
-      if (key.t > settings.start_s && key.t < end_s) other_times.push_back(key.t);
+    std::vector<double> times = {settings.start_s, end_s};
+    for (const ViewerKeyframe& key : target.keyframes()) {
+      if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
     }
     if (motion) {
       for (const ViewerKeyframe& key : motion->keyframes()) {
-        if (key.t > settings.start_s && key.t < end_s) other_times.push_back(key.t);
+        if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
       }
     }
-    for (double t : other_times) {
-      const double distance = (other_seen(t).position - eyes).norm();
-      if (distance < kMinViewerDistanceM) {
-        return Status::Error("scene: target '" + scene.targets[i].id + "' at t = " + Seconds(t) +
-                             " is " + std::to_string(distance) +
-                             " m from the character's eyes (closer than " +
-                             std::to_string(kMinViewerDistanceM) + " m)");
-      }
+    for (double t : times) {
+      const double distance = (seen(t).position - eyes).norm();
+      if (distance < kMinViewerDistanceM) return Closest{t, distance};
+    }
+    return Closest{};
+  };
+  const std::string closer_than =
+      " m from the character's eyes (closer than " + std::to_string(kMinViewerDistanceM) + " m)";
+  if (const Closest c = closest(viewer); c.distance < kMinViewerDistanceM) {
+    return Status::Error("viewer: at t = " + Seconds(c.t) + " the viewer is " +
+                         std::to_string(c.distance) + closer_than);
+  }
+  // Every other target too (each holds its end poses outside its keys).
+  for (size_t i = 1; i < targets.size(); ++i) {
+    if (const Closest c = closest(*targets[i]); c.distance < kMinViewerDistanceM) {
+      return Status::Error("scene: target '" + scene.targets[i].id + "' at t = " + Seconds(c.t) +
+                           " is " + std::to_string(c.distance) + closer_than);
     }
   }
   return Status::Ok();

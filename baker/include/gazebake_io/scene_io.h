@@ -14,12 +14,12 @@ struct LoadedScene {
   Scene scene;
   std::string file_hash;  // FNV-1a 64 of the scene file's bytes
   // Per target, in the scene's order: its keyframes (a fixed target holds its
-  // pose over all time), whether it moves by a trajectory file, and the FNV-1a
-  // hash of that file's bytes (of the position otherwise).
+  // pose over all time), the FNV-1a hash of its file's bytes (of the position
+  // for a fixed target), and that file's path as resolved (empty for a fixed
+  // target: only targets with a path move).
   std::vector<RawTrajectory> trajectories;
-  std::vector<bool> from_file;
   std::vector<std::string> trajectory_hashes;
-  std::vector<std::string> trajectory_paths;  // as resolved; empty for fixed targets
+  std::vector<std::string> trajectory_paths;
 };
 
 // `source` names the file in messages; trajectory paths are relative to

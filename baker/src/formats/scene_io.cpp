@@ -32,6 +32,12 @@ std::string Resolve(const std::string& folder, const std::string& path) {
   return (std::filesystem::path(folder) / p).string();
 }
 
+void AddTrajectory(LoadedScene& loaded, RawTrajectory raw, std::string hash, std::string path) {
+  loaded.trajectories.push_back(std::move(raw));
+  loaded.trajectory_hashes.push_back(std::move(hash));
+  loaded.trajectory_paths.push_back(std::move(path));
+}
+
 // Another character's bake (a track) as a person: its eyes over time, the
 // character standing at `position` facing along `rotation`'s +Z.
 Status ParseBakedTarget(const JsonObject& object, const std::string& path, SceneTarget& target,
@@ -64,10 +70,7 @@ Status ParseBakedTarget(const JsonObject& object, const std::string& path, Scene
   if (Status s = ValidateTrajectory(raw); !s.ok()) return Status::Error(path + ": " + s.message());
   // The pose is the point between the eyes: the face's origin.
   target.layout.tracked_to_origin = Vec3::Zero();
-  loaded.trajectories.push_back(std::move(raw));
-  loaded.from_file.push_back(true);
-  loaded.trajectory_hashes.push_back(Fnv1aHex(bytes.value()));
-  loaded.trajectory_paths.push_back(path);
+  AddTrajectory(loaded, std::move(raw), Fnv1aHex(bytes.value()), path);
   return Status::Ok();
 }
 
@@ -122,12 +125,10 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
     Quat rotation = Quat::Identity();
     if (Status s = object.Vector3("position", position, true); !s.ok()) return s;
     if (Status s = object.UnitQuaternion("rotation", rotation, false); !s.ok()) return s;
-    loaded.trajectories.push_back(FixedPose(position, rotation));
-    loaded.from_file.push_back(false);
-    loaded.trajectory_hashes.push_back(Fnv1aHex(FormatFixed(position.x(), 6) + "," +
-                                                FormatFixed(position.y(), 6) + "," +
-                                                FormatFixed(position.z(), 6)));
-    loaded.trajectory_paths.emplace_back();
+    AddTrajectory(loaded, FixedPose(position, rotation),
+                  Fnv1aHex(FormatFixed(position.x(), 6) + "," + FormatFixed(position.y(), 6) + "," +
+                           FormatFixed(position.z(), 6)),
+                  "");
     return Status::Ok();
   }
   if (object.Has("rotation")) return object.Error("rotation", "only with a fixed position");
@@ -148,10 +149,7 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
   if (!bytes.ok()) return bytes.status();
   Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
   if (!raw.ok()) return raw.status();
-  loaded.trajectories.push_back(std::move(raw).value());
-  loaded.from_file.push_back(true);
-  loaded.trajectory_hashes.push_back(Fnv1aHex(bytes.value()));
-  loaded.trajectory_paths.push_back(source.path);
+  AddTrajectory(loaded, std::move(raw).value(), Fnv1aHex(bytes.value()), source.path);
   return Status::Ok();
 }
 

@@ -74,6 +74,12 @@ bool IsObject(const Scene* scene, int target) {
          scene->targets[static_cast<size_t>(target)].kind == TargetKind::kObject;
 }
 
+// `, "key": "up"` (side, down); nothing without an aversion.
+void AppendAversion(std::string& out, const char* key, Aversion aversion) {
+  if (aversion == Aversion::kNone) return;
+  out.append(", \"").append(key).append("\": \"").append(AversionName(aversion)).append("\"");
+}
+
 // `scene`: version 2's, whose target ids the events name; null for version 1.
 void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
   out += "    {\"type\": " + Quoted(EventTypeName(event.type));
@@ -86,11 +92,7 @@ void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
              OptionalRegion(IsObject(scene, event.target) ? std::nullopt : event.region);
       if (scene != nullptr) {
         out += ", \"target\": " + TargetId(*scene, event.target);
-        if (event.aversion != Aversion::kNone) {
-          out += ", \"aversion\": \"";
-          out += AversionName(event.aversion);
-          out += '"';
-        }
+        AppendAversion(out, "aversion", event.aversion);
       }
       if (!event.region) {
         out +=
@@ -107,16 +109,8 @@ void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
       if (scene != nullptr) {
         out += ", \"from_target\": " + TargetId(*scene, event.from_target);
         out += ", \"to_target\": " + TargetId(*scene, event.to_target);
-        if (event.from_aversion != Aversion::kNone) {
-          out += ", \"from_aversion\": \"";
-          out += AversionName(event.from_aversion);
-          out += '"';
-        }
-        if (event.to_aversion != Aversion::kNone) {
-          out += ", \"to_aversion\": \"";
-          out += AversionName(event.to_aversion);
-          out += '"';
-        }
+        AppendAversion(out, "from_aversion", event.from_aversion);
+        AppendAversion(out, "to_aversion", event.to_aversion);
       }
       break;
     case EventType::kBlink:

@@ -291,7 +291,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
       if (Status s = CheckOutputIsNotAnInput(options.out_path, {path}); !s.ok()) return s;
     }
     for (size_t i = 0; i < loaded.trajectories.size(); ++i) {
-      if (!loaded.from_file[i]) continue;
+      if (loaded.trajectory_paths[i].empty()) continue;  // a fixed target does not move
       const auto& keys = loaded.trajectories[i].keyframes;
       const double first = keys.front().t, last = keys.back().t;
       moving_span = moving_span ? std::pair{std::min(moving_span->first, first),
@@ -391,15 +391,7 @@ TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
   // Version 2 says what the gaze is on: the scene's targets, or the one viewer.
-  if (HasSceneChannels(spec)) {
-    if (spec.scene) {
-      header.scene = spec.scene;
-    } else {
-      Scene viewer;
-      viewer.targets.push_back({"viewer", TargetKind::kPerson, spec.layout, 1.0});
-      header.scene = viewer;
-    }
-  }
+  if (HasSceneChannels(spec)) header.scene = SceneOf(spec);
   return header;
 }
 

@@ -61,6 +61,9 @@ struct BakeSpec {
 // first and last poses outside their own.
 using TargetTrajectories = std::vector<const ViewerTrajectory*>;
 
+// The scene a bake runs: the spec's, or the one viewer as a person (id "viewer").
+Scene SceneOf(const BakeSpec& spec);
+
 // Whether the track says what the gaze is on (target ids, aversions): a scene
 // of more than one target, or a model with conversational attention.
 bool HasSceneChannels(const BakeSpec& spec);
