@@ -275,9 +275,16 @@ TEST(TrackStream, WritesTrackToJsonsBytesChunkByChunk) {
       BakeRun run(spec, viewer);
       TrackStreamWriter writer(path);
       TrackFrames frames;
+      std::vector<GazeEvent> events;
       for (bool more = true; more;) {
         more = run.NextFrames(chunk, frames);
         ASSERT_TRUE(writer.Append(frames).ok());
+        // The events too as they come (all at the end with the largest chunk).
+        if (chunk < 100000) {
+          run.TakeEvents(events);
+          ASSERT_TRUE(writer.AppendEvents(events, nullptr).ok());
+          events.clear();
+        }
       }
       StagedOutputs staged;
       ASSERT_TRUE(writer.Stage(run.Finish().events, header, staged).ok());

@@ -4,7 +4,10 @@
 // `resample` on the dense file as the baseline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -207,6 +210,60 @@ TEST(GltfKeys, EveryChannelKindOfANaturalBakeStaysWithinItsErrorAndTheErrorsAreS
   EXPECT_LE(weight.error.worst, 0.002 * kSlack);
   EXPECT_GT(weight.error.worst, 0.0005);
   EXPECT_LT(bakes.reduced.keys, bakes.dense.keys / 3);
+}
+
+TEST(GltfKeys, ABakeLongerThanAKeyWindowStaysWithinTheErrorAcrossWindows) {
+  // 40 s at 1000 fps: 40,001 frames, keyed in windows of 16,384 frames (two
+  // whole windows and a part). Every channel keeps a key where each window
+  // ends; the error holds across them, and the bake (streamed, its data in
+  // scratch files) is byte for byte what a batch (in memory) writes.
+  const TempDir dir;
+  const std::vector<std::string> args = {"bake",  "--character", kDemo,    "--viewer", kWalk,
+                                         "--fps", "1000",        "--seed", "2"};
+  const Bakes bakes = BakeBoth(dir, args);
+  const auto [rotation, weight] = MeasureReduced(bakes, 40.0);
+  EXPECT_LE(rotation.error.worst, kDefaultMaxRotationErrorDeg * kSlack);
+  // Key times are float32 (good to 2e-6 s near 40 s), and a blink's weight
+  // moves up to about 1 per 0.07 s: keys 1 ms apart play off by up to 3e-5.
+  EXPECT_LE(weight.error.worst, kDefaultMaxWeightError + 3e-5);
+  EXPECT_LT(bakes.reduced.keys, bakes.dense.keys / 20);
+  for (const double boundary : {16.384, 32.768}) {
+    for (const auto& [node, keys] : bakes.reduced.rotations) {
+      const bool kept = std::any_of(keys.t.begin(), keys.t.end(),
+                                    [&](double t) { return std::fabs(t - boundary) < 1e-5; });
+      EXPECT_TRUE(kept) << "node " << node << " has no key at " << boundary << " s";
+    }
+  }
+  const testing::CliResult batch =
+      RunCli({"batch", "--character", kDemo, "--viewer", kWalk, "--fps", "1000", "--seeds", "2",
+              "--out", dir.Path("batch_{seed}.glb")});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  EXPECT_EQ(testing::ReadFile(dir.Path("batch_2.glb")), testing::ReadFile(dir.Path("reduced.glb")));
+}
+
+TEST(GltfKeys, ALongBakesBlinkKeysKeepFloat32TimesOfTheirOwn) {
+  // Key times are float32 from the animation's start: 0.5 ms apart past
+  // 4,096 s. A blink's closed keys fall between frames, some within a float
+  // step of one; those are left out (the frame already is the key), so every
+  // sampler's times increase strictly, as glTF requires (this bake wrote 5
+  // equal times before).
+  const TempDir dir;
+  std::ofstream(dir.Path("still.csv"))
+      << "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n9000,0,1.65,1.2,0,0,0,1\n";
+  const testing::CliResult result =
+      RunCli({"bake", "--character", kDemo, "--viewer", dir.Path("still.csv"), "--seed", "1",
+              "--out", dir.Path("long.glb")});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string verdict = testing::Validate(dir.Path("long.glb"));
+  EXPECT_EQ(verdict.rfind("errors=0 warnings=0 ", 0), 0u) << verdict;
+  const GltfCharacter file = testing::LoadCharacter(dir.Path("long.glb"));
+  const ordered_json& animation = file.json["animations"].back();
+  for (const ordered_json& sampler : animation["samplers"]) {
+    const std::vector<float> times = AccessorFloats(file, sampler["input"].get<size_t>());
+    for (size_t i = 1; i < times.size(); ++i) {
+      ASSERT_LT(times[i - 1], times[i]) << "key " << i;
+    }
+  }
 }
 
 TEST(GltfKeys, GuaranteedErrorAgainstGltfTransformResample) {

@@ -248,6 +248,53 @@ TEST_P(EveryPreset, BakingInChunksChangesNoBit) {
       ASSERT_TRUE(SameEvents(whole.events, events.events)) << chunk;
       ExpectSameFrames(whole.frames, all);
     }
+    // Events taken as they become final, then Finish's: RunBake's, in order;
+    // none taken later starts before the time given for those taken earlier.
+    for (const size_t chunk : {size_t{1}, size_t{500}}) {
+      BakeRun run(spec, viewer);
+      TrackFrames piece;
+      std::vector<GazeEvent> taken;
+      std::vector<double> bounds;  // per event taken: the bound given with it
+      size_t takes_with_events = 0;
+      std::vector<double> blink_starts;
+      for (const GazeEvent& event : whole.events) {
+        if (event.type == EventType::kBlink) blink_starts.push_back(event.t0);
+      }
+      for (bool more = true; more;) {
+        more = run.NextFrames(chunk, piece);
+        // Every blink that starts by the last frame out is known, in order.
+        const std::vector<BlinkStart>& blinks = run.BlinksSoFar();
+        const size_t due = size_t(std::upper_bound(blink_starts.begin(), blink_starts.end(),
+                                                   piece.t.empty() ? -1e300 : piece.t.back()) -
+                                  blink_starts.begin());
+        ASSERT_GE(blinks.size(), due);
+        for (size_t i = 0; i < due; ++i) ASSERT_EQ(blinks[i].t0, blink_starts[i]);
+        const size_t before = taken.size();
+        const double bound = run.TakeEvents(taken);
+        for (size_t i = before; i < taken.size(); ++i) EXPECT_LT(taken[i].t0, bound);
+        takes_with_events += taken.size() > before;
+        bounds.resize(taken.size(), bound);
+        for (size_t i = 0; i < before; ++i) {
+          ASSERT_LE(bounds[i], bound) << "the bound went back";
+        }
+      }
+      const GazeTrack rest = run.Finish();
+      for (size_t i = 0; i + 1 < bounds.size(); ++i) {
+        // An event taken later starts no earlier than the earlier take's bound.
+        if (bounds[i + 1] > bounds[i]) {
+          EXPECT_GE(taken[i + 1].t0, bounds[i]) << i;
+        }
+      }
+      // They come out along the way, once the first fixation has ended
+      // (face-tracking's one fixation lasts the bake, and holds back the rest).
+      if (std::count_if(whole.events.begin(), whole.events.end(), [](const GazeEvent& event) {
+            return event.type == EventType::kFixation;
+          }) > 1) {
+        EXPECT_GT(takes_with_events, 1u) << chunk;
+      }
+      taken.insert(taken.end(), rest.events.begin(), rest.events.end());
+      ASSERT_TRUE(SameEvents(whole.events, taken)) << chunk;
+    }
   }
 }
 

@@ -51,6 +51,13 @@ RetargetJoint WithRestAxes(RetargetJoint joint, const Quat& body) {
 
 std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, const Quat& body,
                                       const TrackFrames& frames, double neck_share) {
+  return Retarget(joints, body, frames, neck_share, {});
+}
+
+std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, const Quat& body,
+                                      const TrackFrames& frames, double neck_share,
+                                      const std::vector<Quat>& previous_local) {
+  assert(previous_local.empty() || previous_local.size() == joints.size());
   const size_t n = frames.size();
   std::vector<RetargetedJoint> out(joints.size());
   for (size_t j = 0; j < joints.size(); ++j) {
@@ -74,7 +81,10 @@ std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, 
       }
       Quat q = (parent_world.conjugate() * world[i]).normalized();
       // One hemisphere throughout: no sign flips between keys.
-      if (i > 0 ? q.dot(local[i - 1]) < 0.0 : q.w() < 0.0) q.coeffs() = -q.coeffs();
+      const bool flip = i > 0                     ? q.dot(local[i - 1]) < 0.0
+                        : !previous_local.empty() ? q.dot(previous_local[j]) < 0.0
+                                                  : q.w() < 0.0;
+      if (flip) q.coeffs() = -q.coeffs();
       local[i] = q;
     }
   }

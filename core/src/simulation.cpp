@@ -96,6 +96,9 @@ class Simulator {
   size_t frames_emitted() const { return frames_.emitted(); }
   // Moves the frames out.
   void TakeFrames(TrackFrames& out) { frames_.TakeFrames(out); }
+  // BakeRun::TakeEvents.
+  double TakeEvents(std::vector<GazeEvent>& out);
+  const std::vector<BlinkStart>& blinks() const { return lids_.started(); }
   // After the last step: the events, sorted; the steps taken.
   GazeTrack Finish();
 
@@ -146,20 +149,49 @@ class Simulator {
   parts::FrameSampler frames_;
 };
 
+namespace {
+
+// A blink that would end after the bake ends at its end.
+void TruncateBlink(GazeEvent& event, double t_end) {
+  if (event.type == EventType::kBlink && event.t1 > t_end) {
+    event.t1 = t_end;
+    event.truncated = true;
+  }
+}
+
+void SortByStart(std::vector<GazeEvent>& events) {
+  std::stable_sort(events.begin(), events.end(),
+                   [](const GazeEvent& a, const GazeEvent& b) { return a.t0 < b.t0; });
+}
+
+}  // namespace
+
 GazeTrack Simulator::Finish() {
   const double t_end = t_end_;
   std::vector<GazeEvent>& events = track_.events;
   eyes_.Finish(t_end, events);
   head_.Finish(t_end, events);
-  for (GazeEvent& event : events) {
-    if (event.type == EventType::kBlink && event.t1 > t_end) {
-      event.t1 = t_end;
-      event.truncated = true;
-    }
-  }
-  std::stable_sort(events.begin(), events.end(),
-                   [](const GazeEvent& a, const GazeEvent& b) { return a.t0 < b.t0; });
+  for (GazeEvent& event : events) TruncateBlink(event, t_end);
+  SortByStart(events);
   return std::move(track_);
+}
+
+double Simulator::TakeEvents(std::vector<GazeEvent>& out) {
+  // Later steps log events that start after the last step's time (blinks at
+  // their start) or end those under way (which started at their OpenSince).
+  const double before = std::min({eyes_.OpenSince(), head_.OpenSince(), previous_t_});
+  std::vector<GazeEvent>& events = track_.events;
+  // Sorted as the whole list would be: stable, so ties keep the order logged
+  // (the rest stay in order among themselves, ahead of events logged later).
+  SortByStart(events);
+  const auto final_end = std::find_if(events.begin(), events.end(),
+                                      [&](const GazeEvent& event) { return !(event.t0 < before); });
+  for (auto event = events.begin(); event != final_end; ++event) {
+    TruncateBlink(*event, t_end_);
+    out.push_back(*event);
+  }
+  events.erase(events.begin(), final_end);
+  return before;
 }
 
 // The last step index after k before which nothing in the bake can change but
@@ -518,6 +550,10 @@ bool BakeRun::NextFrames(size_t at_least, TrackFrames& frames) {
   simulator_->TakeFrames(frames);
   return !ended_;
 }
+
+double BakeRun::TakeEvents(std::vector<GazeEvent>& out) { return simulator_->TakeEvents(out); }
+
+const std::vector<BlinkStart>& BakeRun::BlinksSoFar() const { return simulator_->blinks(); }
 
 GazeTrack BakeRun::Finish() {
   assert(ended_ && !finished_);

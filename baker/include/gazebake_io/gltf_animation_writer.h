@@ -12,6 +12,7 @@
 
 #include "gazebake/status.h"
 #include "gazebake/track.h"
+#include "gazebake_io/file_io.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/key_options.h"
 #include "gazebake_io/rig.h"
@@ -69,6 +70,12 @@ struct GltfFiles {
   std::vector<std::pair<std::string, std::string>> beside;  // relative uri, bytes
 };
 
+// Keys are chosen in windows of this many frames: every channel keeps a key
+// on each window's last frame, so a bake of any length is keyed a window at a
+// time in bounded memory, and a bake keyed whole or chunk by chunk gets the
+// same keys (4.6 minutes at 60 fps; a shorter bake is one window).
+inline constexpr size_t kKeyWindowFrames = 16384;
+
 // Adds gaze animations to a copy of a character, then gives the file's bytes.
 class GazeAnimationWriter {
  public:
@@ -77,10 +84,26 @@ class GazeAnimationWriter {
   ~GazeAnimationWriter();
   // Errors: an animation of that name exists (in the file or added) and !replace.
   Status Add(const Rig& rig, const TrackFrames& frames, const GazeAnimationOptions& options);
+  // Add in pieces, for a bake too long to hold: Begin; Append each chunk of
+  // frames in order, with the closed-blink keys learnt since the last call
+  // and the time up to which every closed key has now been given
+  // (options.blink_closed_times is not read); End. The same bytes as Add.
+  // `spill_beside`: an output path beside which the animation's data is kept
+  // in unnamed scratch files rather than in memory (empty: memory); then only
+  // WriteGlbTo can write it. Errors: as Add; a scratch file cannot be written.
+  Status Begin(const Rig& rig, const GazeAnimationOptions& options,
+               const std::string& spill_beside);
+  Status Append(const TrackFrames& frames, const std::vector<ClosedBlinkKey>& closed,
+                double closed_known_through);
+  Status End();
   // GLB or glTF JSON, as the output options say, and any files beside it.
   // Errors: a GLB over 4 GiB (its 32-bit length cannot describe it), an image
   // of unknown type to embed.
   Result<GltfFiles> Serialise() const;
+  // Whether the output is a GLB whose BIN chunk holds the animation data:
+  // then WriteGlbTo writes Serialise's main bytes piece by piece.
+  bool StreamsGlb() const;
+  Status WriteGlbTo(OutputFile& out) const;
 
  private:
   struct State;

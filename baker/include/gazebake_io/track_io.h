@@ -59,20 +59,25 @@ struct LoadedTrack {
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);
 Result<LoadedTrack> LoadTrack(const std::string& path);
 
-// A track without bones whose frames come in chunks (BakeRun), written
-// holding none of them: each chunk's arrays go to scratch files beside the
-// output, and Stage puts the file together, byte for byte what TrackToJson
-// writes for the same track.
+// A track without bones whose frames and events come in chunks (BakeRun),
+// written holding none of them: each chunk's arrays and events go to scratch
+// files beside the output, and Stage puts the file together, byte for byte
+// what TrackToJson writes for the same track.
 class TrackStreamWriter {
  public:
   explicit TrackStreamWriter(std::string out_path) : out_path_(std::move(out_path)) {}
   [[nodiscard]] Status Append(const TrackFrames& chunk);
-  // After the last chunk: the whole track, staged for `staged`'s Commit.
+  // Events in the track's order (BakeRun::TakeEvents); `scene` as the header's.
+  [[nodiscard]] Status AppendEvents(const std::vector<GazeEvent>& events, const Scene* scene);
+  // After the last chunk: the whole track with the last events, staged for
+  // `staged`'s Commit.
   [[nodiscard]] Status Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
                              StagedOutputs& staged);
 
  private:
   std::string out_path_;
+  std::optional<SpillFile> events_spill_;
+  size_t events_ = 0;
   std::vector<SpillFile> spills_;  // one per array of "frames"
   std::vector<std::string> column_names_;
   size_t frames_ = 0;

@@ -751,21 +751,33 @@ Status TrackStreamWriter::Append(const TrackFrames& chunk) {
   return Status::Ok();
 }
 
+Status TrackStreamWriter::AppendEvents(const std::vector<GazeEvent>& events, const Scene* scene) {
+  if (events.empty()) return Status::Ok();
+  if (!events_spill_) {
+    Result<SpillFile> spill = SpillFile::Create(out_path_);
+    if (!spill.ok()) return spill.status();
+    events_spill_.emplace(std::move(spill).value());
+  }
+  text_.clear();
+  for (const GazeEvent& event : events) {
+    if (events_++ > 0) text_ += ",\n";
+    AppendEvent(text_, event, scene);
+  }
+  return events_spill_->Append(text_);
+}
+
 Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
                                 StagedOutputs& staged) {
   assert(frames_ > 0);
+  if (Status s = AppendEvents(events, header.scene ? &*header.scene : nullptr); !s.ok()) return s;
   return staged.AddWritten(out_path_, [&](OutputFile& file) -> Status {
     std::string text;
     AppendTrackOpening(text, header);
     text += "  \"events\": [\n";
-    const Scene* scene = header.scene ? &*header.scene : nullptr;
-    for (size_t i = 0; i < events.size(); ++i) {
-      AppendEvent(text, events[i], scene);
-      text += i + 1 < events.size() ? ",\n" : "\n";
-      if (text.size() >= (size_t(1) << 20)) {
-        if (Status s = file.Write(text); !s.ok()) return s;
-        text.clear();
-      }
+    if (events_spill_) {
+      if (Status s = file.Write(text); !s.ok()) return s;
+      if (Status s = events_spill_->CopyTo(file); !s.ok()) return s;
+      text = "\n";
     }
     text += "  ],\n";
     text += "  \"frames\": {\n";

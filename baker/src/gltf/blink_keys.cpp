@@ -8,36 +8,49 @@ std::vector<ClosedBlinkKey> BlinkClosedTimes(const GazeTrack& track, const Blink
   std::vector<ClosedBlinkKey> closed;
   for (const GazeEvent& event : track.events) {
     if (event.type != EventType::kBlink) continue;
-    const double close = model.close_s * event.length_scale;
-    const double hold = model.closed_s * event.length_scale;
-    closed.push_back({event.t0 + close, event.closure});
-    closed.push_back({event.t0 + close + hold, event.closure});
+    AppendBlinkClosedTimes({event.t0, event.length_scale, event.closure}, model, closed);
   }
   return closed;
 }
 
-BlinkKeys MergeBlinkKeys(const TrackFrames& frames, std::vector<ClosedBlinkKey> closed) {
+void AppendBlinkClosedTimes(const BlinkStart& blink, const BlinkModel& model,
+                            std::vector<ClosedBlinkKey>& out) {
+  const double close = model.close_s * blink.length_scale;
+  const double hold = model.closed_s * blink.length_scale;
+  out.push_back({blink.t0 + close, blink.closure});
+  out.push_back({blink.t0 + close + hold, blink.closure});
+}
+
+BlinkKeys MergeBlinkKeys(const TrackFrames& frames, std::vector<ClosedBlinkKey> closed,
+                         double start_s) {
+  return MergeBlinkKeys(frames.t, frames.blink, std::move(closed), start_s);
+}
+
+BlinkKeys MergeBlinkKeys(const std::vector<double>& frame_t, const std::vector<double>& frame_blink,
+                         std::vector<ClosedBlinkKey> closed, double start_s) {
+  auto stored = [&](double t) { return static_cast<float>(t - start_s); };
   BlinkKeys keys;
-  if (frames.size() == 0) return keys;
+  if (frame_t.empty()) return keys;
   closed.erase(std::remove_if(closed.begin(), closed.end(),
                               [&](const ClosedBlinkKey& key) {
-                                return !(key.t > frames.t.front() && key.t < frames.t.back());
+                                return !(key.t > frame_t.front() && key.t < frame_t.back());
                               }),
                closed.end());
   std::stable_sort(closed.begin(), closed.end(),
                    [](const ClosedBlinkKey& a, const ClosedBlinkKey& b) { return a.t < b.t; });
   size_t next = 0;
   constexpr double kSameKey = 1e-6;  // s: a frame this close already is the key
-  for (size_t i = 0; i < frames.size(); ++i) {
-    for (; next < closed.size() && closed[next].t <= frames.t[i] + kSameKey; ++next) {
-      if (closed[next].t < frames.t[i] - kSameKey &&
-          (keys.t.empty() || closed[next].t > keys.t.back() + kSameKey)) {
+  for (size_t i = 0; i < frame_t.size(); ++i) {
+    for (; next < closed.size() && closed[next].t <= frame_t[i] + kSameKey; ++next) {
+      const double t = closed[next].t;
+      if (t < frame_t[i] - kSameKey && stored(t) < stored(frame_t[i]) &&
+          (keys.t.empty() || (t > keys.t.back() + kSameKey && stored(t) > stored(keys.t.back())))) {
         keys.t.push_back(closed[next].t);
         keys.weight.push_back(closed[next].weight);
       }
     }
-    keys.t.push_back(frames.t[i]);
-    keys.weight.push_back(frames.blink[i]);
+    keys.t.push_back(frame_t[i]);
+    keys.weight.push_back(frame_blink[i]);
   }
   return keys;
 }

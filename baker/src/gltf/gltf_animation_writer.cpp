@@ -1,9 +1,13 @@
 #include "gazebake_io/gltf_animation_writer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <memory>
 #include <optional>
+#include <string_view>
 
 #include "gazebake_io/text_fields.h"
 #include "gltf/animation_data.h"
@@ -154,6 +158,61 @@ std::optional<std::string> ImageMimeType(const std::string& uri) {
 
 }  // namespace
 
+namespace {
+
+// Blink and lid follow drive a mesh node's morph targets.
+struct MorphDrive {
+  const BlinkBind* bind;
+  enum class By { kBlink, kLidUp, kLidDown } by;
+};
+struct MeshDrive {
+  int node = 0;
+  std::vector<MorphDrive> binds;
+  std::vector<double> defaults;  // the weights of the targets nothing drives
+};
+
+// One sampler of the animation being written: its target, the keys kept so
+// far (float32 times and values), and which earlier samplers have kept the
+// same times so far (they share one time accessor).
+struct SamplerOut {
+  SamplerOut(int n, const char* p, const std::string& spill_beside)
+      : node(n), path(p), times(spill_beside), values(spill_beside) {}
+  int node;
+  const char* path;  // "rotation" or "weights"
+  ByteStore times, values;
+  float first_time = 0.0F, last_time = 0.0F;
+  size_t keys = 0;
+  std::vector<size_t> same_times_as;
+  std::vector<float> window_times;  // the current window's, to compare
+};
+
+// An animation being added a chunk of frames at a time. The frames wait in a
+// window until it spans kKeyWindowFrames frames (or the bake ends); then each
+// channel's keys are chosen in it and written out, and its last frame starts
+// the next window (a key every channel keeps).
+struct PendingAnimation {
+  GazeAnimationOptions options;
+  Rig rig;
+  int replace_index = -1;
+  std::string spill_beside;
+  bool set_up = false;
+  Quat body = Quat::Identity();
+  std::vector<RetargetJoint> joints;
+  std::vector<int> parents;           // per joint: its driven ancestor's index, or -1
+  std::vector<size_t> sampler_joint;  // per rotation sampler (node order): its joint
+  std::vector<MeshDrive> meshes;      // per weights sampler, after the rotation ones
+  std::vector<std::unique_ptr<SamplerOut>> samplers;
+  bool lids = false;
+  // The window: frame times, blink and lid values, each joint's float32 x, y, z, w.
+  std::vector<double> t, blink, lid_deg;
+  std::vector<std::vector<float>> joint_values;
+  std::vector<Quat> last_local;  // each joint's last local rotation (its hemisphere)
+  std::vector<ClosedBlinkKey> closed;
+  bool first_window = true;
+};
+
+}  // namespace
+
 struct GazeAnimationWriter::State {
   State(const GltfCharacter& c, GltfOutputOptions o)
       : character(c), output(std::move(o)), document(c.json), names(c.animation_names) {
@@ -172,6 +231,9 @@ struct GazeAnimationWriter::State {
   ContainerStart start;
   int buffer = 0;
   AnimationData data{0};
+  std::optional<PendingAnimation> pending;
+  // The samplers of animations added: `data` may point into their stores.
+  std::vector<std::unique_ptr<SamplerOut>> written;
 };
 
 GazeAnimationWriter::GazeAnimationWriter(const GltfCharacter& character)
@@ -182,23 +244,48 @@ GazeAnimationWriter::~GazeAnimationWriter() = default;
 
 Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
                                 const GazeAnimationOptions& options) {
-  const GltfCharacter& character = state_->character;
-  ordered_json& document = state_->document;
-  std::vector<std::string>& names = state_->names;
-  AnimationData& data = state_->data;
-  const int buffer = state_->buffer;
+  if (Status s = Begin(rig, options, ""); !s.ok()) return s;
+  if (Status s =
+          Append(frames, options.blink_closed_times, std::numeric_limits<double>::infinity());
+      !s.ok()) {
+    return s;
+  }
+  return End();
+}
+
+bool GazeAnimationWriter::StreamsGlb() const {
+  return state_->output.glb && state_->start.append_to_bin;
+}
+
+Status GazeAnimationWriter::Begin(const Rig& rig, const GazeAnimationOptions& options,
+                                  const std::string& spill_beside) {
+  assert(!state_->pending);
   int replace_index = -1;
-  for (size_t i = 0; i < names.size(); ++i) {
-    if (names[i] != options.name) continue;
+  for (size_t i = 0; i < state_->names.size(); ++i) {
+    if (state_->names[i] != options.name) continue;
     if (!options.replace) {
-      return Status::Error(character.path + ": already has an animation named '" + options.name +
-                           "' (use --replace to replace it, or --animation-name)");
+      return Status::Error(state_->character.path + ": already has an animation named '" +
+                           options.name + "' (use --replace to replace it, or --animation-name)");
     }
     replace_index = static_cast<int>(i);
   }
-  const size_t n = frames.size();
-  const Quat body = BodyRotation(rig.body_forward);
+  PendingAnimation& pending = state_->pending.emplace();
+  pending.options = options;
+  pending.options.blink_closed_times.clear();
+  pending.rig = rig;
+  pending.replace_index = replace_index;
+  pending.spill_beside = spill_beside;
+  return Status::Ok();
+}
 
+namespace {
+
+// The driven joints, samplers and morph drives, from the first frames (which
+// say whether the track turns a torso and moves the lids).
+Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
+                      const TrackFrames& frames, PendingAnimation& pending) {
+  const Rig& rig = pending.rig;
+  pending.body = BodyRotation(rig.body_forward);
   // The driven nodes, parents before children as the rig lists them: neck,
   // head, eyes. A parent that is not driven moves with its nearest driven ancestor.
   std::vector<std::pair<const RigNode*, RigPart>> parts;
@@ -209,7 +296,6 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
   parts.push_back({&rig.head, RigPart::kHead});
   parts.push_back({&rig.left_eye, RigPart::kLeftEye});
   parts.push_back({&rig.right_eye, RigPart::kRightEye});
-  std::vector<RetargetJoint> joints;
   std::vector<int> joint_nodes;
   for (const auto& [rig_node, part] : parts) {
     const GltfNodeInfo& info = character.nodes[size_t(rig_node->node)];
@@ -218,7 +304,7 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     joint.rest_world = info.rest_rotation;
     if (info.parent >= 0)
       joint.parent_rest_world = character.nodes[size_t(info.parent)].rest_rotation;
-    joint = WithRestAxes(joint, body);
+    joint = WithRestAxes(joint, pending.body);
     if (rig_node->forward) joint.forward = *rig_node->forward;
     if (rig_node->up) joint.up = *rig_node->up;
     for (int ancestor = info.parent; ancestor >= 0 && joint.driven_ancestor < 0;
@@ -227,13 +313,13 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
         if (joint_nodes[k] == ancestor) joint.driven_ancestor = static_cast<int>(k);
       }
     }
-    joints.push_back(joint);
+    pending.joints.push_back(joint);
+    pending.parents.push_back(joint.driven_ancestor);
     joint_nodes.push_back(rig_node->node);
   }
-  const std::vector<RetargetedJoint> retargeted =
-      Retarget(joints, body, frames, rig.neck ? rig.neck_share : 0.0);
+  pending.joint_values.resize(pending.joints.size());
   std::map<int, size_t> joint_of_node;  // ordered by node index: deterministic
-  for (size_t k = 0; k < joints.size(); ++k) joint_of_node[joint_nodes[k]] = k;
+  for (size_t k = 0; k < pending.joints.size(); ++k) joint_of_node[joint_nodes[k]] = k;
 
   // Channels cannot target a node with a matrix: it becomes translation,
   // rotation and scale (the same transform).
@@ -251,50 +337,19 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
     json_node["rotation"] = {q.x(), q.y(), q.z(), q.w()};
     json_node["scale"] = {scale.x(), scale.y(), scale.z()};
   }
-
-  // Time accessors are written where a channel first needs them, so with every
-  // key kept the file is as it was before reduction existed.
-  KeyTimes frame_times(frames.t, options.start_s);
-
-  ordered_json animation;
-  animation["name"] = options.name;
-  animation["channels"] = ordered_json::array();
-  animation["samplers"] = ordered_json::array();
-  std::vector<std::vector<float>> joint_values(joints.size());
-  std::vector<int> parents(joints.size());
-  for (size_t k = 0; k < joints.size(); ++k) {
-    std::vector<float>& values = joint_values[k];
-    values.reserve(n * 4);
-    for (const Quat& q : retargeted[k].local) {
-      // float32 components renormalised so the stored quaternion is unit.
-      Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
-      v.normalize();
-      values.insert(values.end(), {v[0], v[1], v[2], v[3]});
-    }
-    parents[k] = joints[k].driven_ancestor;
-  }
-  const std::vector<std::vector<size_t>> joint_keys =
-      JointKeysToKeep(frame_times, joint_values, parents, options.keys);
   for (const auto& [node, joint] : joint_of_node) {
-    const std::vector<size_t>& keys = joint_keys[joint];
-    const int input = frame_times.Accessor(document, buffer, data, keys);
-    AddLinearChannel(animation, size_t(input),
-                     size_t(data.AddFloats(document, buffer, KeepKeys(joint_values[joint], keys, 4),
-                                           "VEC4", 4, false)),
-                     node, "rotation");
+    pending.samplers.push_back(
+        std::make_unique<SamplerOut>(node, "rotation", pending.spill_beside));
+    pending.sampler_joint.push_back(joint);
   }
   // Blink and lid follow: one weights channel per mesh node, other targets at
   // their defaults, keyed per frame and where each blink is fully closed.
-  struct MorphDrive {
-    const BlinkBind* bind;
-    enum class By { kBlink, kLidUp, kLidDown } by;
-  };
   std::map<int, std::vector<MorphDrive>> binds_by_node;
   for (const BlinkBind& bind : rig.blinks) {
     binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kBlink});
   }
-  const bool lids = !frames.lid_pitch_deg.empty();
-  if (lids) {
+  pending.lids = !frames.lid_pitch_deg.empty();
+  if (pending.lids) {
     for (const BlinkBind& bind : rig.lid_up) {
       binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kLidUp});
     }
@@ -302,68 +357,290 @@ Status GazeAnimationWriter::Add(const Rig& rig, const TrackFrames& frames,
       binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kLidDown});
     }
   }
-  const BlinkKeys blink = MergeBlinkKeys(frames, options.blink_closed_times);
-  // The lids' offset at each blink key: the frames' values, linear between frames.
-  std::vector<double> lid_deg;
-  if (lids) {
-    lid_deg.reserve(blink.t.size());
-    size_t frame = 0;
-    for (double t : blink.t) {
-      while (frame + 1 < n && frames.t[frame + 1] <= t) ++frame;
-      const double span = frame + 1 < n ? frames.t[frame + 1] - frames.t[frame] : 0.0;
-      const double u = span > 0.0 ? std::clamp((t - frames.t[frame]) / span, 0.0, 1.0) : 0.0;
-      lid_deg.push_back(frame + 1 < n
-                            ? frames.lid_pitch_deg[frame] + u * (frames.lid_pitch_deg[frame + 1] -
-                                                                 frames.lid_pitch_deg[frame])
-                            : frames.lid_pitch_deg[frame]);
-    }
-  }
-  // The blink keys are the frames' unless a blink's closed phase falls between frames.
-  std::optional<KeyTimes> own_blink_times;
-  if (blink.t.size() != n) own_blink_times.emplace(blink.t, options.start_s);
-  KeyTimes& blink_times = own_blink_times ? *own_blink_times : frame_times;
-  for (const auto& [node, binds] : binds_by_node) {
+  for (auto& [node, binds] : binds_by_node) {
     const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(node)].mesh)];
     // The node's own weights override the mesh's (both checked against the
     // target count when the file was loaded).
     const std::vector<double>& node_weights = character.nodes[size_t(node)].weights;
-    const std::vector<double> defaults = node_weights.empty() ? mesh.default_weights : node_weights;
-    std::vector<float> values;
-    values.reserve(blink.t.size() * defaults.size());
-    for (size_t k = 0; k < blink.t.size(); ++k) {
-      std::vector<double> weights = defaults;
-      const double up = lids ? std::clamp(lid_deg[k] / rig.lid_range_deg, 0.0, 1.0) : 0.0;
-      const double down = lids ? std::clamp(-lid_deg[k] / rig.lid_range_deg, 0.0, 1.0) : 0.0;
-      for (const MorphDrive& drive : binds) {
-        const double amount = drive.by == MorphDrive::By::kBlink   ? blink.weight[k]
-                              : drive.by == MorphDrive::By::kLidUp ? up
-                                                                   : down;
-        weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
-      }
-      for (double w : weights) values.push_back(static_cast<float>(w));
-    }
-    const std::vector<size_t> keys =
-        WeightKeysToKeep(blink_times, values, defaults.size(), options.keys);
-    const int input = blink_times.Accessor(document, buffer, data, keys);
-    AddLinearChannel(
-        animation, size_t(input),
-        size_t(data.AddFloats(document, buffer, KeepKeys(values, keys, defaults.size()), "SCALAR",
-                              1, false)),
-        node, "weights");
+    pending.meshes.push_back(
+        {node, std::move(binds), node_weights.empty() ? mesh.default_weights : node_weights});
+    pending.samplers.push_back(std::make_unique<SamplerOut>(node, "weights", pending.spill_beside));
   }
-  if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
+  for (size_t k = 0; k < pending.samplers.size(); ++k) {
+    for (size_t earlier = 0; earlier < k; ++earlier) {
+      pending.samplers[k]->same_times_as.push_back(earlier);
+    }
+  }
+  pending.set_up = true;
+  return Status::Ok();
+}
 
-  if (replace_index >= 0) {
-    document["animations"][size_t(replace_index)] = animation;
-  } else {
-    if (!document.contains("animations")) document["animations"] = ordered_json::array();
-    document["animations"].push_back(animation);
-    names.push_back(options.name);
+// Writes the keys a window keeps to a sampler (a later window's first key is
+// the last one's last, written already).
+Status WriteKeys(SamplerOut& sampler, const std::vector<double>& t, const std::vector<size_t>& keys,
+                 const std::vector<float>& values, size_t width, bool first_window,
+                 double start_s) {
+  std::string times_bytes, values_bytes;
+  sampler.window_times.clear();
+  for (size_t i = first_window ? 0 : 1; i < keys.size(); ++i) {
+    const float time = static_cast<float>(t[keys[i]] - start_s);
+    if (sampler.keys == 0) sampler.first_time = time;
+    sampler.last_time = time;
+    ++sampler.keys;
+    sampler.window_times.push_back(time);
+    times_bytes.append(reinterpret_cast<const char*>(&time), sizeof(float));
+    values_bytes.append(reinterpret_cast<const char*>(&values[keys[i] * width]),
+                        width * sizeof(float));
+  }
+  if (Status s = sampler.times.Append(times_bytes); !s.ok()) return s;
+  return sampler.values.Append(values_bytes);
+}
+
+// The first `count` of a window's entries (`width` numbers each).
+template <typename T>
+std::vector<T> FirstOf(const std::vector<T>& values, size_t count, size_t width) {
+  return std::vector<T>(values.begin(), values.begin() + ptrdiff_t(count * width));
+}
+// Drops the first `count` entries.
+template <typename T>
+void DropFirst(std::vector<T>& values, size_t count, size_t width) {
+  values.erase(values.begin(), values.begin() + ptrdiff_t(count * width));
+}
+
+// Chooses and writes the keys of the window's first `frames` frames, then
+// starts the next window from the last of them.
+Status CloseWindow(PendingAnimation& pending, size_t frames) {
+  const KeyOptions& key_options = pending.options.keys;
+  const double start_s = pending.options.start_s;
+  const bool whole = frames == pending.t.size();
+  const std::vector<double> window_t =
+      whole ? std::vector<double>() : FirstOf(pending.t, frames, 1);
+  const std::vector<double>& t = whole ? pending.t : window_t;
+  std::vector<std::vector<float>> window_joint_values;
+  if (!whole) {
+    for (const std::vector<float>& values : pending.joint_values) {
+      window_joint_values.push_back(FirstOf(values, frames, 4));
+    }
+  }
+  const std::vector<std::vector<size_t>> joint_keys = JointKeysToKeep(
+      t, whole ? pending.joint_values : window_joint_values, pending.parents, key_options);
+  const size_t rotation_samplers = pending.sampler_joint.size();
+  for (size_t s = 0; s < rotation_samplers; ++s) {
+    const size_t joint = pending.sampler_joint[s];
+    if (Status status = WriteKeys(*pending.samplers[s], t, joint_keys[joint],
+                                  pending.joint_values[joint], 4, pending.first_window, start_s);
+        !status.ok()) {
+      return status;
+    }
+  }
+  if (!pending.meshes.empty()) {
+    const BlinkKeys blink = MergeBlinkKeys(
+        t, whole ? pending.blink : FirstOf(pending.blink, frames, 1), pending.closed, start_s);
+    // The lids' offset at each blink key: the frames' values, linear between frames.
+    std::vector<double> lid_deg;
+    if (pending.lids) {
+      const size_t n = t.size();
+      lid_deg.reserve(blink.t.size());
+      size_t frame = 0;
+      for (double time : blink.t) {
+        while (frame + 1 < n && t[frame + 1] <= time) ++frame;
+        const double span = frame + 1 < n ? t[frame + 1] - t[frame] : 0.0;
+        const double u = span > 0.0 ? std::clamp((time - t[frame]) / span, 0.0, 1.0) : 0.0;
+        lid_deg.push_back(frame + 1 < n ? pending.lid_deg[frame] + u * (pending.lid_deg[frame + 1] -
+                                                                        pending.lid_deg[frame])
+                                        : pending.lid_deg[frame]);
+      }
+    }
+    const double lid_range_deg = pending.rig.lid_range_deg;
+    for (size_t m = 0; m < pending.meshes.size(); ++m) {
+      const MeshDrive& mesh = pending.meshes[m];
+      std::vector<float> values;
+      values.reserve(blink.t.size() * mesh.defaults.size());
+      std::vector<double> weights;
+      for (size_t k = 0; k < blink.t.size(); ++k) {
+        weights = mesh.defaults;
+        const double up = pending.lids ? std::clamp(lid_deg[k] / lid_range_deg, 0.0, 1.0) : 0.0;
+        const double down = pending.lids ? std::clamp(-lid_deg[k] / lid_range_deg, 0.0, 1.0) : 0.0;
+        for (const MorphDrive& drive : mesh.binds) {
+          const double amount = drive.by == MorphDrive::By::kBlink   ? blink.weight[k]
+                                : drive.by == MorphDrive::By::kLidUp ? up
+                                                                     : down;
+          weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
+        }
+        for (double w : weights) values.push_back(static_cast<float>(w));
+      }
+      const std::vector<size_t> keys =
+          WeightKeysToKeep(blink.t, values, mesh.defaults.size(), key_options);
+      if (Status status = WriteKeys(*pending.samplers[rotation_samplers + m], blink.t, keys, values,
+                                    mesh.defaults.size(), pending.first_window, start_s);
+          !status.ok()) {
+        return status;
+      }
+    }
+  }
+  // Samplers share a time accessor only when every window kept the same times.
+  for (const std::unique_ptr<SamplerOut>& sampler : pending.samplers) {
+    std::vector<size_t>& same = sampler->same_times_as;
+    same.erase(std::remove_if(same.begin(), same.end(),
+                              [&](size_t earlier) {
+                                return pending.samplers[earlier]->window_times !=
+                                       sampler->window_times;
+                              }),
+               same.end());
+  }
+  const double last_t = t[frames - 1];
+  pending.closed.erase(std::remove_if(pending.closed.begin(), pending.closed.end(),
+                                      [&](const ClosedBlinkKey& key) { return key.t <= last_t; }),
+                       pending.closed.end());
+  DropFirst(pending.t, frames - 1, 1);
+  DropFirst(pending.blink, frames - 1, 1);
+  if (pending.lids) DropFirst(pending.lid_deg, frames - 1, 1);
+  for (std::vector<float>& values : pending.joint_values) DropFirst(values, frames - 1, 4);
+  pending.first_window = false;
+  return Status::Ok();
+}
+
+// Retargets a chunk of frames onto the window.
+Status AppendFrames(const GltfCharacter& character, ordered_json& document,
+                    const TrackFrames& frames, PendingAnimation& pending) {
+  if (!pending.set_up) {
+    if (Status s = SetUpAnimation(character, document, frames, pending); !s.ok()) return s;
+  }
+  const std::vector<RetargetedJoint> retargeted =
+      Retarget(pending.joints, pending.body, frames,
+               pending.rig.neck ? pending.rig.neck_share : 0.0, pending.last_local);
+  pending.last_local.resize(pending.joints.size());
+  for (size_t j = 0; j < pending.joints.size(); ++j) {
+    pending.last_local[j] = retargeted[j].local.back();
+  }
+  for (size_t i = 0; i < frames.size(); ++i) {
+    pending.t.push_back(frames.t[i]);
+    pending.blink.push_back(frames.blink[i]);
+    if (pending.lids) pending.lid_deg.push_back(frames.lid_pitch_deg[i]);
+    for (size_t j = 0; j < pending.joints.size(); ++j) {
+      const Quat& q = retargeted[j].local[i];
+      // float32 components renormalised so the stored quaternion is unit.
+      Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
+      v.normalize();
+      pending.joint_values[j].insert(pending.joint_values[j].end(), {v[0], v[1], v[2], v[3]});
+    }
   }
   return Status::Ok();
 }
 
+}  // namespace
+
+Status GazeAnimationWriter::Append(const TrackFrames& frames,
+                                   const std::vector<ClosedBlinkKey>& closed,
+                                   double closed_known_through) {
+  assert(state_->pending);
+  PendingAnimation& pending = *state_->pending;
+  pending.closed.insert(pending.closed.end(), closed.begin(), closed.end());
+  if (frames.size() > 0) {
+    if (Status s = AppendFrames(state_->character, state_->document, frames, pending); !s.ok())
+      return s;
+  }
+  // A window closes once every closed key inside it is known.
+  while (pending.t.size() > kKeyWindowFrames &&
+         pending.t[kKeyWindowFrames] <= closed_known_through) {
+    if (Status s = CloseWindow(pending, kKeyWindowFrames + 1); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+Status GazeAnimationWriter::End() {
+  assert(state_->pending);
+  PendingAnimation& pending = *state_->pending;
+  if (!pending.set_up) return Status::Error(state_->character.path + ": the bake has no frames");
+  // Every closed key is known now: the windows left, then the last one.
+  while (pending.t.size() > kKeyWindowFrames) {
+    if (Status s = CloseWindow(pending, kKeyWindowFrames + 1); !s.ok()) return s;
+  }
+  if (pending.first_window || pending.t.size() > 1) {
+    if (Status s = CloseWindow(pending, pending.t.size()); !s.ok()) return s;
+  }
+  ordered_json& document = state_->document;
+  AnimationData& data = state_->data;
+  const int buffer = state_->buffer;
+  ordered_json animation;
+  animation["name"] = pending.options.name;
+  animation["channels"] = ordered_json::array();
+  animation["samplers"] = ordered_json::array();
+  // Time accessors are written where a sampler first needs them, so with
+  // every key kept the file is as it was before reduction existed.
+  std::vector<int> time_accessor(pending.samplers.size());
+  for (size_t k = 0; k < pending.samplers.size(); ++k) {
+    SamplerOut& sampler = *pending.samplers[k];
+    time_accessor[k] = sampler.same_times_as.empty()
+                           ? data.AddStored(document, buffer, sampler.times, "SCALAR", 1,
+                                            std::pair{sampler.first_time, sampler.last_time})
+                           : time_accessor[sampler.same_times_as.front()];
+    const bool rotation = std::string_view(sampler.path) == "rotation";
+    const int output = data.AddStored(document, buffer, sampler.values,
+                                      rotation ? "VEC4" : "SCALAR", rotation ? 4 : 1, std::nullopt);
+    AddLinearChannel(animation, size_t(time_accessor[k]), size_t(output), sampler.node,
+                     sampler.path);
+  }
+  if (!pending.options.provenance.is_null()) {
+    animation["extras"] = {{"gazebake", pending.options.provenance}};
+  }
+  if (pending.replace_index >= 0) {
+    document["animations"][size_t(pending.replace_index)] = animation;
+  } else {
+    if (!document.contains("animations")) document["animations"] = ordered_json::array();
+    document["animations"].push_back(animation);
+    state_->names.push_back(pending.options.name);
+  }
+  for (std::unique_ptr<SamplerOut>& sampler : pending.samplers) {
+    state_->written.push_back(std::move(sampler));
+  }
+  state_->pending.reset();
+  return Status::Ok();
+}
+
+namespace {
+
+// An image embedded in a GLB from a .gltf: zeros to align it, then its bytes.
+struct ImagePart {
+  size_t padding = 0;
+  const std::string* bytes = nullptr;
+};
+
+// Embeds the images of a .gltf written as a GLB: buffer views at the end of
+// the BIN chunk, which is `bin_size` bytes long so far (and grows by them).
+Result<std::vector<ImagePart>> EmbedImages(const GltfCharacter& character,
+                                           const GltfOutputOptions& output, ordered_json& document,
+                                           size_t& bin_size) {
+  std::vector<ImagePart> parts;
+  if (!output.glb || character.is_glb || !document.contains("images")) return parts;
+  for (size_t i = 0; i < document["images"].size(); ++i) {
+    ordered_json& image = document["images"][i];
+    if (!image.contains("uri") || !image["uri"].is_string()) continue;
+    const std::string uri = image["uri"].get<std::string>();
+    const auto bytes = output.images.find(uri);
+    if (bytes == output.images.end()) continue;  // kept as a reference (the job warned)
+    const std::optional<std::string> mime = ImageMimeType(uri);
+    if (!mime) {
+      return Status::Error(character.path + ": images[" + std::to_string(i) + "]: cannot embed '" +
+                           uri + "' in a GLB (not .png, .jpg, .webp or .ktx2); write a .gltf");
+    }
+    const size_t padding = (4 - bin_size % 4) % 4;
+    bin_size += padding;
+    document["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", bin_size}, {"byteLength", bytes->second.size()}});
+    bin_size += bytes->second.size();
+    parts.push_back({padding, &bytes->second});
+    image.erase("uri");
+    image["bufferView"] = document["bufferViews"].size() - 1;
+    image["mimeType"] = *mime;
+  }
+  return parts;
+}
+
+}  // namespace
+
 Result<GltfFiles> GazeAnimationWriter::Serialise() const {
+  assert(!state_->pending);
   const GltfCharacter& character = state_->character;
   const GltfOutputOptions& output = state_->output;
   ordered_json document = state_->document;
@@ -375,31 +652,18 @@ Result<GltfFiles> GazeAnimationWriter::Serialise() const {
     bin->append(data.bytes());
   } else {
     ordered_json new_buffer;
-    new_buffer["byteLength"] = data.bytes().size();
-    new_buffer["uri"] = "data:application/octet-stream;base64," + Base64(data.bytes());
+    const std::string bytes = data.bytes();
+    new_buffer["byteLength"] = bytes.size();
+    new_buffer["uri"] = "data:application/octet-stream;base64," + Base64(bytes);
     document["buffers"].push_back(new_buffer);
   }
-  if (output.glb && !character.is_glb && document.contains("images")) {
-    // Embedded images: buffer views at the end of the BIN chunk.
-    for (size_t i = 0; i < document["images"].size(); ++i) {
-      ordered_json& image = document["images"][i];
-      if (!image.contains("uri") || !image["uri"].is_string()) continue;
-      const std::string uri = image["uri"].get<std::string>();
-      const auto bytes = output.images.find(uri);
-      if (bytes == output.images.end()) continue;  // kept as a reference (the job warned)
-      const std::optional<std::string> mime = ImageMimeType(uri);
-      if (!mime) {
-        return Status::Error(character.path + ": images[" + std::to_string(i) +
-                             "]: cannot embed '" + uri +
-                             "' in a GLB (not .png, .jpg, .webp or .ktx2); write a .gltf");
-      }
-      *bin = PaddedToFour(std::move(*bin));
-      document["bufferViews"].push_back(
-          {{"buffer", 0}, {"byteOffset", bin->size()}, {"byteLength", bytes->second.size()}});
-      bin->append(bytes->second);
-      image.erase("uri");
-      image["bufferView"] = document["bufferViews"].size() - 1;
-      image["mimeType"] = *mime;
+  if (bin) {
+    size_t bin_size = bin->size();
+    Result<std::vector<ImagePart>> images = EmbedImages(character, output, document, bin_size);
+    if (!images.ok()) return images.status();
+    for (const ImagePart& image : images.value()) {
+      bin->append(image.padding, '\0');
+      bin->append(*image.bytes);
     }
   }
   if (start.append_to_bin || (output.glb && bin))
@@ -420,6 +684,43 @@ Result<GltfFiles> GazeAnimationWriter::Serialise() const {
   if (!glb.ok()) return glb.status();
   files.main = std::move(glb).value();
   return files;
+}
+
+Status GazeAnimationWriter::WriteGlbTo(OutputFile& out) const {
+  assert(!state_->pending && StreamsGlb());
+  const GltfCharacter& character = state_->character;
+  ordered_json document = state_->document;
+  const AnimationData& data = state_->data;
+  size_t bin_size = data.end();
+  Result<std::vector<ImagePart>> images =
+      EmbedImages(character, state_->output, document, bin_size);
+  if (!images.ok()) return images.status();
+  document["buffers"][0]["byteLength"] = bin_size;
+  std::string json = document.dump();
+  json.append((4 - json.size() % 4) % 4, ' ');
+  const size_t bin_padding = (4 - bin_size % 4) % 4;
+  const size_t total = 12 + 8 + json.size() + 8 + bin_size + bin_padding;
+  if (total > 0xFFFFFFFFull) {
+    return Status::Error(character.path + ": the output would be " + std::to_string(total) +
+                         " bytes, more than a GLB can hold (4 GiB)");
+  }
+  std::string head;
+  for (uint32_t value : {0x46546C67U /* "glTF" */, 2U, uint32_t(total), uint32_t(json.size()),
+                         0x4E4F534AU /* JSON */}) {
+    for (int i = 0; i < 4; ++i) head.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
+  }
+  head.append(json);
+  for (uint32_t value : {uint32_t(bin_size + bin_padding), 0x004E4942U /* BIN */}) {
+    for (int i = 0; i < 4; ++i) head.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
+  }
+  head.append(*state_->start.bin);
+  if (Status s = out.Write(head); !s.ok()) return s;
+  if (Status s = data.CopyTo(out); !s.ok()) return s;
+  for (const ImagePart& image : images.value()) {
+    if (Status s = out.Write(std::string(image.padding, '\0')); !s.ok()) return s;
+    if (Status s = out.Write(*image.bytes); !s.ok()) return s;
+  }
+  return out.Write(std::string(bin_padding, '\0'));
 }
 
 Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,

@@ -351,7 +351,7 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   const bool torso_turns = torso_bone >= 0;
   // An expression's weight is its node's translation x.
   auto add_expression = [&](int node, KeyTimes& times, const std::vector<float>& weights) {
-    const std::vector<size_t> keys = WeightKeysToKeep(times, weights, 1, options.keys);
+    const std::vector<size_t> keys = WeightKeysToKeep(times.t(), weights, 1, options.keys);
     std::vector<float> values;
     values.reserve(3 * keys.size());
     for (size_t key : keys) values.insert(values.end(), {weights[key], 0.0f, 0.0f});
@@ -393,14 +393,15 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
     chain_values.push_back(values);
   }
   const std::vector<std::vector<size_t>> chain_keys =
-      JointKeysToKeep(frame_times, chain_values, parents, options.keys);
+      JointKeysToKeep(frame_times.t(), chain_values, parents, options.keys);
   for (size_t j = 0; j < chain.size(); ++j) {
     const int input = frame_times.Accessor(document, 0, data, chain_keys[j]);
     const int output =
         data.AddFloats(document, 0, KeepKeys(chain_values[j], chain_keys[j], 4), "VEC4", 4, false);
     AddLinearChannel(animation, size_t(input), size_t(output), chain[j].first, "rotation");
   }
-  const BlinkKeys blink = MergeBlinkKeys(frames, BlinkClosedTimes(track, blink_model));
+  const BlinkKeys blink =
+      MergeBlinkKeys(frames, BlinkClosedTimes(track, blink_model), options.start_s);
   std::optional<KeyTimes> own_blink_times;
   if (blink.t.size() != n) own_blink_times.emplace(blink.t, options.start_s);
   add_expression(blink_node, own_blink_times ? *own_blink_times : frame_times,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <optional>
 
 #include "gazebake/limits.h"
@@ -21,6 +22,21 @@
 
 namespace gazebake::io {
 namespace {
+
+// What a bake's summary counts of its events, counted as they come.
+struct EventCounts {
+  size_t fixations = 0, blinks = 0, head_shifts = 0;
+  void Add(const GazeEvent& event) {
+    fixations += event.type == EventType::kFixation;
+    blinks += event.type == EventType::kBlink;
+    head_shifts += event.type == EventType::kHeadShift;
+  }
+  void Into(BakeSummary& summary) const {
+    summary.fixations = fixations;
+    summary.blinks = blinks;
+    summary.head_shifts = head_shifts;
+  }
+};
 
 bool IsCharacterExtension(const std::string& extension) {
   return extension == ".glb" || extension == ".vrm" || extension == ".gltf";
@@ -395,6 +411,31 @@ TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   return header;
 }
 
+// What a glTF or VRMA output records of the bake in its extras.gazebake.
+nlohmann::ordered_json Provenance(const TrackHeader& header, const BakeOptions& options) {
+  return {{"generator", "gazebake " GAZEBAKE_VERSION},
+          {"seed", header.seed},
+          {"model", header.model_name},
+          {"model_hash", header.model_hash},
+          {"viewer_hash", header.viewer_hash},
+          {"start_s", header.start_s},
+          {"duration_s", header.duration_s},
+          {"fps", header.fps},
+          {"keys", KeysProvenance(options.keys)}};
+}
+
+// The animation a character output gets (without its closed-blink keys).
+GazeAnimationOptions AnimationOptions(const PreparedBake& prepared, const BakeSpec& spec,
+                                      const BakeOptions& options) {
+  GazeAnimationOptions animation;
+  animation.name = options.animation_name;
+  animation.replace = options.replace;
+  animation.start_s = spec.settings.start_s;
+  animation.provenance = Provenance(HeaderFor(prepared, spec), options);
+  animation.keys = options.keys;
+  return animation;
+}
+
 }  // namespace
 
 Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& spec,
@@ -407,15 +448,7 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
         track, header, BoneTracks(prepared.head_bones, spec.character, track.frames, options.keys));
     return rendered;
   }
-  const nlohmann::ordered_json provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
-                                             {"seed", header.seed},
-                                             {"model", header.model_name},
-                                             {"model_hash", header.model_hash},
-                                             {"viewer_hash", header.viewer_hash},
-                                             {"start_s", header.start_s},
-                                             {"duration_s", header.duration_s},
-                                             {"fps", header.fps},
-                                             {"keys", KeysProvenance(options.keys)}};
+  const nlohmann::ordered_json provenance = Provenance(header, options);
   if (OutputExtension(out_path) == ".vrma") {
     const VrmaSkeleton skeleton =
         prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
@@ -430,13 +463,8 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
     rendered.bytes = std::move(bytes).value();
     return rendered;
   }
-  GazeAnimationOptions animation;
-  animation.name = options.animation_name;
-  animation.replace = options.replace;
-  animation.start_s = spec.settings.start_s;
-  animation.provenance = provenance;
+  GazeAnimationOptions animation = AnimationOptions(prepared, spec, options);
   animation.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
-  animation.keys = options.keys;
   Result<GltfOutputOptions> output =
       OutputContainerFor(*prepared.character, out_path, rendered.warnings);
   if (!output.ok()) return output.status();
@@ -457,11 +485,9 @@ BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
   BakeSummary summary;
   summary.frames = track.frames.size();
   summary.duration_s = duration_s;
-  for (const GazeEvent& event : track.events) {
-    summary.fixations += event.type == EventType::kFixation;
-    summary.blinks += event.type == EventType::kBlink;
-    summary.head_shifts += event.type == EventType::kHeadShift;
-  }
+  EventCounts counts;
+  for (const GazeEvent& event : track.events) counts.Add(event);
+  counts.Into(summary);
   return summary;
 }
 
@@ -474,19 +500,106 @@ Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions&
   constexpr size_t kChunkFrames = 4096;
   BakeRun run(bake.spec, bake.targets());
   TrackStreamWriter writer(options.out_path);
+  const TrackHeader header = HeaderFor(bake, bake.spec);
+  const Scene* scene = header.scene ? &*header.scene : nullptr;
   TrackFrames chunk;
+  std::vector<GazeEvent> events;
+  EventCounts counts;
   size_t frames = 0;
   for (bool more = true; more;) {
     more = run.NextFrames(kChunkFrames, chunk);
     frames += chunk.size();
     if (Status s = writer.Append(chunk); !s.ok()) return s;
+    run.TakeEvents(events);
+    for (const GazeEvent& event : events) counts.Add(event);
+    if (Status s = writer.AppendEvents(events, scene); !s.ok()) return s;
+    events.clear();
   }
-  const GazeTrack track = run.Finish();
+  const GazeTrack rest = run.Finish();
+  for (const GazeEvent& event : rest.events) counts.Add(event);
   StagedOutputs staged;
-  if (Status s = writer.Stage(track.events, HeaderFor(bake, bake.spec), staged); !s.ok()) return s;
+  if (Status s = writer.Stage(rest.events, header, staged); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
-  BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
+  BakeSummary summary;
+  counts.Into(summary);
   summary.frames = frames;
+  summary.duration_s = bake.spec.settings.duration_s;
+  return summary;
+}
+
+// A character is baked a chunk of frames at a time, its keys chosen a window
+// at a time (kKeyWindowFrames). Into a GLB (.glb, .vrm) the animation's data
+// waits in scratch files beside the output and the file is written piece by
+// piece, so a long bake holds a window of frames, not all; a .gltf (its data
+// a base64 URI in the JSON) is put together in memory. The bytes are those of
+// RenderBake.
+Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOptions& options) {
+  constexpr size_t kChunkFrames = 4096;
+  BakeSummary summary;
+  Result<GltfOutputOptions> output =
+      OutputContainerFor(*bake.character, options.out_path, summary.warnings);
+  if (!output.ok()) return output.status();
+  GazeAnimationWriter writer(*bake.character, output.value());
+  const std::string spill_beside = writer.StreamsGlb() ? options.out_path : std::string();
+  if (Status s = writer.Begin(*bake.rig, AnimationOptions(bake, bake.spec, options), spill_beside);
+      !s.ok()) {
+    return s;
+  }
+  BakeRun run(bake.spec, bake.targets());
+  TrackFrames chunk;
+  std::vector<GazeEvent> events;
+  std::vector<ClosedBlinkKey> closed;
+  EventCounts counts;
+  size_t frames = 0, blinks_keyed = 0;
+  for (bool more = true; more;) {
+    more = run.NextFrames(kChunkFrames, chunk);
+    frames += chunk.size();
+    // Blinks are known from their start: every closed key up to the last
+    // frame out is known. Events are only counted (none is held).
+    closed.clear();
+    const std::vector<BlinkStart>& blinks = run.BlinksSoFar();
+    for (; blinks_keyed < blinks.size(); ++blinks_keyed) {
+      AppendBlinkClosedTimes(blinks[blinks_keyed], bake.spec.model.blinks, closed);
+    }
+    const double known_through =
+        chunk.size() > 0 ? chunk.t.back() : -std::numeric_limits<double>::infinity();
+    if (Status s = writer.Append(chunk, closed, known_through); !s.ok()) return s;
+    run.TakeEvents(events);
+    for (const GazeEvent& event : events) counts.Add(event);
+    events.clear();
+  }
+  for (const GazeEvent& event : run.Finish().events) counts.Add(event);
+  if (Status s = writer.End(); !s.ok()) return s;
+  // The output and the files a .gltf needs beside it appear together or not at all.
+  StagedOutputs staged;
+  if (OutputExtension(options.out_path) == ".gltf" && !bake.character->is_glb) {
+    if (Status s =
+            CopyExternalResources(*bake.character, options.out_path, summary.warnings, staged);
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (writer.StreamsGlb()) {
+    if (Status s = staged.AddWritten(options.out_path,
+                                     [&](OutputFile& file) { return writer.WriteGlbTo(file); });
+        !s.ok()) {
+      return s;
+    }
+  } else {
+    Result<GltfFiles> files = writer.Serialise();
+    if (!files.ok()) return files.status();
+    const std::filesystem::path folder = std::filesystem::path(options.out_path).parent_path();
+    for (const auto& [uri, bytes] : files.value().beside) {
+      const std::string path = (folder / uri).string();
+      if (Status s = CheckOutputIsNotAnInput(path, BakeInputs(options)); !s.ok()) return s;
+      if (Status s = staged.Add(path, bytes); !s.ok()) return s;
+    }
+    if (Status s = staged.Add(options.out_path, files.value().main); !s.ok()) return s;
+  }
+  if (Status s = staged.Commit(); !s.ok()) return s;
+  counts.Into(summary);
+  summary.frames = frames;
+  summary.duration_s = bake.spec.settings.duration_s;
   return summary;
 }
 
@@ -499,20 +612,15 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (OutputExtension(options.out_path) == ".json" && bake.head_bones.empty()) {
     return StreamTrackBake(bake, options);
   }
+  if (IsCharacterExtension(OutputExtension(options.out_path))) {
+    return StreamCharacterBake(bake, options);
+  }
   const GazeTrack track = RunBake(bake.spec, bake.targets());
   Result<RenderedOutput> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
   summary.warnings = output.value().warnings;
-  // The output and the files a .gltf needs beside it appear together or not at all.
   StagedOutputs staged;
-  if (OutputExtension(options.out_path) == ".gltf" && !bake.character->is_glb) {
-    if (Status s =
-            CopyExternalResources(*bake.character, options.out_path, summary.warnings, staged);
-        !s.ok()) {
-      return s;
-    }
-  }
   for (const auto& [path, bytes] : output.value().beside) {
     if (Status s = CheckOutputIsNotAnInput(path, BakeInputs(options)); !s.ok()) return s;
     if (Status s = staged.Add(path, bytes); !s.ok()) return s;

@@ -49,6 +49,13 @@ struct RetargetedJoint {
 // rotation that gives it under its driven ancestor's new orientation.
 std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, const Quat& body,
                                       const TrackFrames& frames, double neck_share);
+// The same for frames that continue earlier ones (a bake retargeted a chunk at
+// a time): `previous_local` holds each joint's local rotation on the frame
+// before frames[0], so the hemisphere carries on from it; the chunks then give
+// the whole's rotations to the bit. Empty: frames[0] is the first frame.
+std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, const Quat& body,
+                                      const TrackFrames& frames, double neck_share,
+                                      const std::vector<Quat>& previous_local);
 
 // A local rotation as the rotation from the joint's rest pose, in its rest
 // frame (a Blender pose bone's rotation_quaternion): rest_local^-1 * local.

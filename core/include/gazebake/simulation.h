@@ -106,8 +106,18 @@ class BakeRun {
   ~BakeRun();
   // False once the bake has ended (`frames` then holds its last frames).
   bool NextFrames(size_t at_least, TrackFrames& frames);
-  // After NextFrames returned false: the events (sorted, as RunBake's) and the
-  // steps taken; the frames are empty.
+  // Moves the events no later step can come before onto the end of `out`,
+  // sorted as RunBake's, and gives the time they are all before: events are
+  // logged when they end (a blink at its start), so those still under way
+  // and those to come start no earlier. The events taken and then Finish's,
+  // one after the other, are RunBake's events to the bit; a long bake need
+  // not hold them all.
+  double TakeEvents(std::vector<GazeEvent>& out);
+  // Every blink started so far, in order (GazeEvent's t0, length_scale and
+  // closure); every blink that starts before the last frame out is among them.
+  const std::vector<BlinkStart>& BlinksSoFar() const;
+  // After NextFrames returned false: the events (sorted, as RunBake's; those
+  // not taken by TakeEvents) and the steps taken; the frames are empty.
   GazeTrack Finish();
 
  private:

@@ -41,6 +41,13 @@ struct GazeEvent {
 };
 
 // Arrays of equal length, one entry per output frame.
+// A blink as it starts: what its shape over time follows from.
+struct BlinkStart {
+  double t0 = 0.0;
+  double length_scale = 1.0;  // GazeEvent::length_scale
+  double closure = 1.0;       // GazeEvent::closure
+};
+
 struct TrackFrames {
   std::vector<double> t;
   std::vector<double> eye_yaw_deg;  // cyclopean gaze relative to the head's forward

@@ -110,6 +110,8 @@ class Eyes {
                                       std::vector<GazeEvent>& events);
   // The fixation or saccade under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
+  // The start of the fixation or saccade under way (the event it will log).
+  double OpenSince() const { return phase_ == Phase::kFixation ? fixation_start_ : saccade_start_; }
 
   const FixationTarget& target() const { return target_; }
   // While the viewer and the head hold still, and without pursuit or

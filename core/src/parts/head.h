@@ -3,6 +3,7 @@
 // or always tracking the face), the turn toward the viewer's face, and when
 // the shift settles (MODEL.md §6).
 #include <cassert>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -44,6 +45,13 @@ class Head {
                         const FixationTarget& target);
   // A shift still under way at the end of the bake, logged as truncated.
   void Finish(double t_end, std::vector<GazeEvent>& events) const;
+  // The start of the shift under way or planned (the event it will log);
+  // infinity with none.
+  double OpenSince() const {
+    return shift_active_ ? shift_start_
+           : planned_    ? planned_start_
+                         : std::numeric_limits<double>::infinity();
+  }
 
   // Where the head is, relative to the body: its turn plus any idle sway.
   YawPitch angles() const {

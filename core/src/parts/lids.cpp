@@ -76,7 +76,7 @@ double Lids::ClosureAt(double t) {
     ++blink_cursor_;
   }
   if (blinks_.empty() || blinks_[blink_cursor_].t0 > t) return 0.0;
-  const Started& blink = blinks_[blink_cursor_];
+  const BlinkStart& blink = blinks_[blink_cursor_];
   if (!variable_) return BlinkClosure(t - blink.t0, model_);
   return blink.closure * BlinkClosure((t - blink.t0) / blink.length_scale, model_);
 }

@@ -31,13 +31,10 @@ class Lids {
   }
   // Closure (0 open, 1 closed) at t; t only increases between calls.
   double ClosureAt(double t);
+  // Every blink started so far, in order.
+  const std::vector<BlinkStart>& started() const { return blinks_; }
 
  private:
-  struct Started {
-    double t0 = 0.0;
-    double length_scale = 1.0;
-    double closure = 1.0;
-  };
   const BlinkModel& model_;
   Rng rng_;
   std::optional<VariableBlinks> variable_;
@@ -45,7 +42,7 @@ class Lids {
   std::optional<Rng> shape_rng_;
   double next_spontaneous_ = 0.0;
   double last_blink_end_ = -1e300;
-  std::vector<Started> blinks_;
+  std::vector<BlinkStart> blinks_;
   size_t blink_cursor_ = 0;
 };
 
