@@ -15,6 +15,7 @@ add_library(gazebake_io
   src/gltf/character_support.cpp
   src/gltf/glb_container.cpp
   src/gltf/gltf_animation_writer.cpp
+  src/gltf/keyed_windows.cpp
   src/gltf/gltf_character.cpp
   src/gltf/gltf_viewer.cpp
   src/gltf/inspect_report.cpp

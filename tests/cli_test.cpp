@@ -233,25 +233,39 @@ TEST(Cli, RefusesToOverwriteTheViewerFile) {
 // the test: it needs root, as CI has, and fails rather than skips without):
 // a clear error, exit 2, an existing output unchanged and no space left taken.
 TEST(Cli, ADiskThatFillsUpMidBakeLeavesNothingBehind) {
-  const TempDir dir;
-  const std::string disk = dir.Path("disk");
-  std::filesystem::create_directory(disk);
-  ASSERT_EQ(testing::RunShell("mount -t tmpfs -o size=2m tmpfs '" + disk + "' 2>&1").exit_code, 0)
-      << "needs root to mount a small tmpfs";
-  const std::string out = disk + "/take.json";
-  { std::ofstream(out) << "precious"; }
-  // The walkaround's 40 s at 250 fps: a track of several megabytes.
-  const auto result = RunCli({"bake", "--viewer", kWalk, "--fps", "250", "--out", out});
-  const std::string left = testing::RunShell("ls -A '" + disk + "'").out;
-  const std::string used = testing::RunShell("df --output=used -B1 '" + disk + "' | tail -1").out;
-  const std::string kept = ReadFile(out);
-  testing::RunShell("umount '" + disk + "'");
-  EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.err.find("No space left on device"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find(out), std::string::npos) << result.err;
-  EXPECT_EQ(left, "take.json\n");
-  EXPECT_EQ(kept, "precious");
-  EXPECT_LT(std::stoll(used), 64 * 1024) << "scratch files left their space taken";
+  // Outputs written as the bake runs, their parts in scratch files: a track,
+  // a GLB and a VRM Animation with every key (several megabytes each).
+  struct Case {
+    const char* file;
+    std::vector<std::string> args;
+  };
+  const std::string demo = testing::SourcePath("examples/character/demo_head.glb");
+  const std::vector<Case> cases = {
+      {"take.json", {"--fps", "250"}},
+      {"take.glb", {"--fps", "1000", "--keys", "all", "--character", demo}},
+      {"take.vrma", {"--fps", "1000", "--keys", "all", "--character", demo}}};
+  for (const Case& c : cases) {
+    const TempDir dir;
+    const std::string disk = dir.Path("disk");
+    std::filesystem::create_directory(disk);
+    ASSERT_EQ(testing::RunShell("mount -t tmpfs -o size=2m tmpfs '" + disk + "' 2>&1").exit_code, 0)
+        << "needs root to mount a small tmpfs";
+    const std::string out = disk + "/" + c.file;
+    { std::ofstream(out) << "precious"; }
+    std::vector<std::string> args = {"bake", "--viewer", kWalk, "--out", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto result = RunCli(args);
+    const std::string left = testing::RunShell("ls -A '" + disk + "'").out;
+    const std::string used = testing::RunShell("df --output=used -B1 '" + disk + "' | tail -1").out;
+    const std::string kept = ReadFile(out);
+    testing::RunShell("umount '" + disk + "'");
+    EXPECT_EQ(result.exit_code, 2) << c.file;
+    EXPECT_NE(result.err.find("No space left on device"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find(out), std::string::npos) << result.err;
+    EXPECT_EQ(left, std::string(c.file) + "\n");
+    EXPECT_EQ(kept, "precious") << c.file;
+    EXPECT_LT(std::stoll(used), 64 * 1024) << c.file << ": scratch files left their space taken";
+  }
 }
 
 }  // namespace

@@ -216,7 +216,8 @@ TEST(GltfKeys, ABakeLongerThanAKeyWindowStaysWithinTheErrorAcrossWindows) {
   // 40 s at 1000 fps: 40,001 frames, keyed in windows of 16,384 frames (two
   // whole windows and a part). Every channel keeps a key where each window
   // ends; the error holds across them, and the bake (streamed, its data in
-  // scratch files) is byte for byte what a batch (in memory) writes.
+  // scratch files) is byte for byte what a batch (in memory) writes, into a
+  // GLB and into a VRM Animation.
   const TempDir dir;
   const std::vector<std::string> args = {"bake",  "--character", kDemo,    "--viewer", kWalk,
                                          "--fps", "1000",        "--seed", "2"};
@@ -239,6 +240,18 @@ TEST(GltfKeys, ABakeLongerThanAKeyWindowStaysWithinTheErrorAcrossWindows) {
               "--out", dir.Path("batch_{seed}.glb")});
   ASSERT_EQ(batch.exit_code, 0) << batch.err;
   EXPECT_EQ(testing::ReadFile(dir.Path("batch_2.glb")), testing::ReadFile(dir.Path("reduced.glb")));
+  // A VRM Animation likewise: streamed, and in memory by a batch.
+  std::vector<std::string> vrma = args;
+  vrma.insert(vrma.end(), {"--out", dir.Path("take.vrma")});
+  const testing::CliResult streamed = RunCli(vrma);
+  ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+  const testing::CliResult vrma_batch =
+      RunCli({"batch", "--character", kDemo, "--viewer", kWalk, "--fps", "1000", "--seeds", "2",
+              "--out", dir.Path("batch_{seed}.vrma")});
+  ASSERT_EQ(vrma_batch.exit_code, 0) << vrma_batch.err;
+  EXPECT_EQ(testing::ReadFile(dir.Path("batch_2.vrma")), testing::ReadFile(dir.Path("take.vrma")));
+  const std::string verdict = testing::Validate(dir.Path("take.vrma"));
+  EXPECT_EQ(verdict.rfind("errors=0 warnings=0 ", 0), 0u) << verdict;
 }
 
 TEST(GltfKeys, ALongBakesBlinkKeysKeepFloat32TimesOfTheirOwn) {

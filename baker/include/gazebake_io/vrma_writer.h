@@ -9,6 +9,7 @@
 //  - the `blink` preset expression (a node's translation x is the weight).
 // VRM Animation has no eye bones and one gaze direction for both eyes: the
 // eyes' vergence is not carried (docs/characters.md says what that costs).
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -18,6 +19,7 @@
 #include "gazebake/model.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
+#include "gazebake_io/file_io.h"
 #include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/gltf_character.h"
 #include "gazebake_io/rig.h"
@@ -44,6 +46,30 @@ struct VrmaOptions {
   double start_s = 0.0;               // trajectory time of the animation's time 0
   nlohmann::ordered_json provenance;  // written to the animation's extras.gazebake
   KeyOptions keys;
+};
+
+// A .vrma written a chunk of frames at a time (a bake too long to hold):
+// Append each chunk in order, with the closed-blink keys learnt since the
+// last call and the time up to which every closed key has been given; End;
+// then Bytes (in memory) or WriteTo (with `spill_beside`: the keys kept in
+// scratch files beside that path). The same bytes as WriteVrma.
+class VrmaWriter {
+ public:
+  VrmaWriter(const VrmaSkeleton& skeleton, const VrmaOptions& options, const std::string& out_path,
+             const std::string& spill_beside);
+  ~VrmaWriter();
+  VrmaWriter(const VrmaWriter&) = delete;
+  VrmaWriter& operator=(const VrmaWriter&) = delete;
+  // Errors: a scratch file cannot be written; the skeleton has no head.
+  Status Append(const TrackFrames& frames, const std::vector<ClosedBlinkKey>& closed,
+                double closed_known_through);
+  Status End();
+  Result<std::string> Bytes() const;  // without spill_beside
+  Status WriteTo(OutputFile& out) const;
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
 };
 
 // The .vrma file's bytes. The blink track has a key per frame and keys where

@@ -78,6 +78,30 @@ Result<std::string> WriteGlb(const std::string& json, const std::optional<std::s
   return out;
 }
 
+Status WriteGlbPieces(OutputFile& out, std::string json, size_t bin_size,
+                      const std::function<Status(OutputFile&)>& write_bin,
+                      const std::string& path) {
+  while (json.size() % 4 != 0) json.push_back(' ');
+  const size_t bin_padding = (4 - bin_size % 4) % 4;
+  const size_t total = 12 + 8 + json.size() + 8 + bin_size + bin_padding;
+  if (total > 0xFFFFFFFFull) {
+    return Status::Error(path + ": the output would be " + std::to_string(total) +
+                         " bytes, more than a GLB can hold (4 GiB)");
+  }
+  std::string head;
+  AppendU32(head, kGlbMagic);
+  AppendU32(head, 2);
+  AppendU32(head, static_cast<uint32_t>(total));
+  AppendU32(head, static_cast<uint32_t>(json.size()));
+  AppendU32(head, kChunkJson);
+  head.append(json);
+  AppendU32(head, static_cast<uint32_t>(bin_size + bin_padding));
+  AppendU32(head, kChunkBin);
+  if (Status s = out.Write(head); !s.ok()) return s;
+  if (Status s = write_bin(out); !s.ok()) return s;
+  return out.Write(std::string(bin_padding, '\0'));
+}
+
 std::string Base64(const std::string& bytes) {
   static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;

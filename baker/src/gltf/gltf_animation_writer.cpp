@@ -14,6 +14,7 @@
 #include "gltf/blink_keys.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
+#include "gltf/keyed_windows.h"
 
 namespace gazebake::io {
 namespace {
@@ -171,44 +172,19 @@ struct MeshDrive {
   std::vector<double> defaults;  // the weights of the targets nothing drives
 };
 
-// One sampler of the animation being written: its target, the keys kept so
-// far (float32 times and values), and which earlier samplers have kept the
-// same times so far (they share one time accessor).
-struct SamplerOut {
-  SamplerOut(int n, const char* p, const std::string& spill_beside)
-      : node(n), path(p), times(spill_beside), values(spill_beside) {}
-  int node;
-  const char* path;  // "rotation" or "weights"
-  ByteStore times, values;
-  float first_time = 0.0F, last_time = 0.0F;
-  size_t keys = 0;
-  std::vector<size_t> same_times_as;
-  std::vector<float> window_times;  // the current window's, to compare
-};
-
-// An animation being added a chunk of frames at a time. The frames wait in a
-// window until it spans kKeyWindowFrames frames (or the bake ends); then each
-// channel's keys are chosen in it and written out, and its last frame starts
-// the next window (a key every channel keeps).
+// An animation being added a chunk of frames at a time: its driven joints,
+// retargeted chunk by chunk, and its samplers keyed a window at a time.
 struct PendingAnimation {
   GazeAnimationOptions options;
   Rig rig;
   int replace_index = -1;
   std::string spill_beside;
-  bool set_up = false;
   Quat body = Quat::Identity();
   std::vector<RetargetJoint> joints;
-  std::vector<int> parents;           // per joint: its driven ancestor's index, or -1
-  std::vector<size_t> sampler_joint;  // per rotation sampler (node order): its joint
-  std::vector<MeshDrive> meshes;      // per weights sampler, after the rotation ones
-  std::vector<std::unique_ptr<SamplerOut>> samplers;
-  bool lids = false;
-  // The window: frame times, blink and lid values, each joint's float32 x, y, z, w.
-  std::vector<double> t, blink, lid_deg;
-  std::vector<std::vector<float>> joint_values;
   std::vector<Quat> last_local;  // each joint's last local rotation (its hemisphere)
-  std::vector<ClosedBlinkKey> closed;
-  bool first_window = true;
+  bool lids = false;
+  std::unique_ptr<KeyedWindows> windows;  // once the first frames are in
+  std::vector<ClosedBlinkKey> pending_closed;
 };
 
 }  // namespace
@@ -232,8 +208,8 @@ struct GazeAnimationWriter::State {
   int buffer = 0;
   AnimationData data{0};
   std::optional<PendingAnimation> pending;
-  // The samplers of animations added: `data` may point into their stores.
-  std::vector<std::unique_ptr<SamplerOut>> written;
+  // The keys of animations added: `data` may point into their stores.
+  std::vector<std::unique_ptr<KeyedWindows>> written;
 };
 
 GazeAnimationWriter::GazeAnimationWriter(const GltfCharacter& character)
@@ -297,6 +273,7 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
   parts.push_back({&rig.left_eye, RigPart::kLeftEye});
   parts.push_back({&rig.right_eye, RigPart::kRightEye});
   std::vector<int> joint_nodes;
+  std::vector<int> parents;
   for (const auto& [rig_node, part] : parts) {
     const GltfNodeInfo& info = character.nodes[size_t(rig_node->node)];
     RetargetJoint joint;
@@ -314,10 +291,9 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
       }
     }
     pending.joints.push_back(joint);
-    pending.parents.push_back(joint.driven_ancestor);
+    parents.push_back(joint.driven_ancestor);
     joint_nodes.push_back(rig_node->node);
   }
-  pending.joint_values.resize(pending.joints.size());
   std::map<int, size_t> joint_of_node;  // ordered by node index: deterministic
   for (size_t k = 0; k < pending.joints.size(); ++k) joint_of_node[joint_nodes[k]] = k;
 
@@ -337,10 +313,12 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
     json_node["rotation"] = {q.x(), q.y(), q.z(), q.w()};
     json_node["scale"] = {scale.x(), scale.y(), scale.z()};
   }
+  std::vector<WindowSampler> samplers;
   for (const auto& [node, joint] : joint_of_node) {
-    pending.samplers.push_back(
-        std::make_unique<SamplerOut>(node, "rotation", pending.spill_beside));
-    pending.sampler_joint.push_back(joint);
+    WindowSampler sampler;
+    sampler.node = node;
+    sampler.joint = joint;
+    samplers.push_back(sampler);
   }
   // Blink and lid follow: one weights channel per mesh node, other targets at
   // their defaults, keyed per frame and where each blink is fully closed.
@@ -362,169 +340,56 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
     // The node's own weights override the mesh's (both checked against the
     // target count when the file was loaded).
     const std::vector<double>& node_weights = character.nodes[size_t(node)].weights;
-    pending.meshes.push_back(
-        {node, std::move(binds), node_weights.empty() ? mesh.default_weights : node_weights});
-    pending.samplers.push_back(std::make_unique<SamplerOut>(node, "weights", pending.spill_beside));
-  }
-  for (size_t k = 0; k < pending.samplers.size(); ++k) {
-    for (size_t earlier = 0; earlier < k; ++earlier) {
-      pending.samplers[k]->same_times_as.push_back(earlier);
-    }
-  }
-  pending.set_up = true;
-  return Status::Ok();
-}
-
-// Writes the keys a window keeps to a sampler (a later window's first key is
-// the last one's last, written already).
-Status WriteKeys(SamplerOut& sampler, const std::vector<double>& t, const std::vector<size_t>& keys,
-                 const std::vector<float>& values, size_t width, bool first_window,
-                 double start_s) {
-  std::string times_bytes, values_bytes;
-  sampler.window_times.clear();
-  for (size_t i = first_window ? 0 : 1; i < keys.size(); ++i) {
-    const float time = static_cast<float>(t[keys[i]] - start_s);
-    if (sampler.keys == 0) sampler.first_time = time;
-    sampler.last_time = time;
-    ++sampler.keys;
-    sampler.window_times.push_back(time);
-    times_bytes.append(reinterpret_cast<const char*>(&time), sizeof(float));
-    values_bytes.append(reinterpret_cast<const char*>(&values[keys[i] * width]),
-                        width * sizeof(float));
-  }
-  if (Status s = sampler.times.Append(times_bytes); !s.ok()) return s;
-  return sampler.values.Append(values_bytes);
-}
-
-// The first `count` of a window's entries (`width` numbers each).
-template <typename T>
-std::vector<T> FirstOf(const std::vector<T>& values, size_t count, size_t width) {
-  return std::vector<T>(values.begin(), values.begin() + ptrdiff_t(count * width));
-}
-// Drops the first `count` entries.
-template <typename T>
-void DropFirst(std::vector<T>& values, size_t count, size_t width) {
-  values.erase(values.begin(), values.begin() + ptrdiff_t(count * width));
-}
-
-// Chooses and writes the keys of the window's first `frames` frames, then
-// starts the next window from the last of them.
-Status CloseWindow(PendingAnimation& pending, size_t frames) {
-  const KeyOptions& key_options = pending.options.keys;
-  const double start_s = pending.options.start_s;
-  const bool whole = frames == pending.t.size();
-  const std::vector<double> window_t =
-      whole ? std::vector<double>() : FirstOf(pending.t, frames, 1);
-  const std::vector<double>& t = whole ? pending.t : window_t;
-  std::vector<std::vector<float>> window_joint_values;
-  if (!whole) {
-    for (const std::vector<float>& values : pending.joint_values) {
-      window_joint_values.push_back(FirstOf(values, frames, 4));
-    }
-  }
-  const std::vector<std::vector<size_t>> joint_keys = JointKeysToKeep(
-      t, whole ? pending.joint_values : window_joint_values, pending.parents, key_options);
-  const size_t rotation_samplers = pending.sampler_joint.size();
-  for (size_t s = 0; s < rotation_samplers; ++s) {
-    const size_t joint = pending.sampler_joint[s];
-    if (Status status = WriteKeys(*pending.samplers[s], t, joint_keys[joint],
-                                  pending.joint_values[joint], 4, pending.first_window, start_s);
-        !status.ok()) {
-      return status;
-    }
-  }
-  if (!pending.meshes.empty()) {
-    const BlinkKeys blink = MergeBlinkKeys(
-        t, whole ? pending.blink : FirstOf(pending.blink, frames, 1), pending.closed, start_s);
-    // The lids' offset at each blink key: the frames' values, linear between frames.
-    std::vector<double> lid_deg;
-    if (pending.lids) {
-      const size_t n = t.size();
-      lid_deg.reserve(blink.t.size());
-      size_t frame = 0;
-      for (double time : blink.t) {
-        while (frame + 1 < n && t[frame + 1] <= time) ++frame;
-        const double span = frame + 1 < n ? t[frame + 1] - t[frame] : 0.0;
-        const double u = span > 0.0 ? std::clamp((time - t[frame]) / span, 0.0, 1.0) : 0.0;
-        lid_deg.push_back(frame + 1 < n ? pending.lid_deg[frame] + u * (pending.lid_deg[frame + 1] -
-                                                                        pending.lid_deg[frame])
-                                        : pending.lid_deg[frame]);
+    const std::vector<double> defaults = node_weights.empty() ? mesh.default_weights : node_weights;
+    WindowSampler sampler;
+    sampler.node = node;
+    sampler.path = "weights";
+    sampler.rotation = false;
+    sampler.width = defaults.size();
+    const double lid_range_deg = rig.lid_range_deg;
+    sampler.weights = [defaults, drives = std::move(binds), lid_range_deg](
+                          double blink, double lid_deg, std::vector<float>& out) {
+      std::vector<double> weights = defaults;
+      const double up = std::clamp(lid_deg / lid_range_deg, 0.0, 1.0);
+      const double down = std::clamp(-lid_deg / lid_range_deg, 0.0, 1.0);
+      for (const MorphDrive& drive : drives) {
+        const double amount = drive.by == MorphDrive::By::kBlink   ? blink
+                              : drive.by == MorphDrive::By::kLidUp ? up
+                                                                   : down;
+        weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
       }
-    }
-    const double lid_range_deg = pending.rig.lid_range_deg;
-    for (size_t m = 0; m < pending.meshes.size(); ++m) {
-      const MeshDrive& mesh = pending.meshes[m];
-      std::vector<float> values;
-      values.reserve(blink.t.size() * mesh.defaults.size());
-      std::vector<double> weights;
-      for (size_t k = 0; k < blink.t.size(); ++k) {
-        weights = mesh.defaults;
-        const double up = pending.lids ? std::clamp(lid_deg[k] / lid_range_deg, 0.0, 1.0) : 0.0;
-        const double down = pending.lids ? std::clamp(-lid_deg[k] / lid_range_deg, 0.0, 1.0) : 0.0;
-        for (const MorphDrive& drive : mesh.binds) {
-          const double amount = drive.by == MorphDrive::By::kBlink   ? blink.weight[k]
-                                : drive.by == MorphDrive::By::kLidUp ? up
-                                                                     : down;
-          weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
-        }
-        for (double w : weights) values.push_back(static_cast<float>(w));
-      }
-      const std::vector<size_t> keys =
-          WeightKeysToKeep(blink.t, values, mesh.defaults.size(), key_options);
-      if (Status status = WriteKeys(*pending.samplers[rotation_samplers + m], blink.t, keys, values,
-                                    mesh.defaults.size(), pending.first_window, start_s);
-          !status.ok()) {
-        return status;
-      }
-    }
+      for (double w : weights) out.push_back(static_cast<float>(w));
+    };
+    samplers.push_back(std::move(sampler));
   }
-  // Samplers share a time accessor only when every window kept the same times.
-  for (const std::unique_ptr<SamplerOut>& sampler : pending.samplers) {
-    std::vector<size_t>& same = sampler->same_times_as;
-    same.erase(std::remove_if(same.begin(), same.end(),
-                              [&](size_t earlier) {
-                                return pending.samplers[earlier]->window_times !=
-                                       sampler->window_times;
-                              }),
-               same.end());
-  }
-  const double last_t = t[frames - 1];
-  pending.closed.erase(std::remove_if(pending.closed.begin(), pending.closed.end(),
-                                      [&](const ClosedBlinkKey& key) { return key.t <= last_t; }),
-                       pending.closed.end());
-  DropFirst(pending.t, frames - 1, 1);
-  DropFirst(pending.blink, frames - 1, 1);
-  if (pending.lids) DropFirst(pending.lid_deg, frames - 1, 1);
-  for (std::vector<float>& values : pending.joint_values) DropFirst(values, frames - 1, 4);
-  pending.first_window = false;
+  pending.windows = std::make_unique<KeyedWindows>(std::move(samplers), std::move(parents),
+                                                   pending.lids, pending.options.keys,
+                                                   pending.options.start_s, pending.spill_beside);
   return Status::Ok();
 }
 
 // Retargets a chunk of frames onto the window.
 Status AppendFrames(const GltfCharacter& character, ordered_json& document,
                     const TrackFrames& frames, PendingAnimation& pending) {
-  if (!pending.set_up) {
+  if (!pending.windows) {
     if (Status s = SetUpAnimation(character, document, frames, pending); !s.ok()) return s;
   }
   const std::vector<RetargetedJoint> retargeted =
       Retarget(pending.joints, pending.body, frames,
                pending.rig.neck ? pending.rig.neck_share : 0.0, pending.last_local);
   pending.last_local.resize(pending.joints.size());
+  std::vector<std::vector<float>> joint_values(pending.joints.size());
   for (size_t j = 0; j < pending.joints.size(); ++j) {
     pending.last_local[j] = retargeted[j].local.back();
-  }
-  for (size_t i = 0; i < frames.size(); ++i) {
-    pending.t.push_back(frames.t[i]);
-    pending.blink.push_back(frames.blink[i]);
-    if (pending.lids) pending.lid_deg.push_back(frames.lid_pitch_deg[i]);
-    for (size_t j = 0; j < pending.joints.size(); ++j) {
-      const Quat& q = retargeted[j].local[i];
+    joint_values[j].reserve(frames.size() * 4);
+    for (const Quat& q : retargeted[j].local) {
       // float32 components renormalised so the stored quaternion is unit.
       Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
       v.normalize();
-      pending.joint_values[j].insert(pending.joint_values[j].end(), {v[0], v[1], v[2], v[3]});
+      joint_values[j].insert(joint_values[j].end(), {v[0], v[1], v[2], v[3]});
     }
   }
+  pending.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, joint_values);
   return Status::Ok();
 }
 
@@ -535,52 +400,30 @@ Status GazeAnimationWriter::Append(const TrackFrames& frames,
                                    double closed_known_through) {
   assert(state_->pending);
   PendingAnimation& pending = *state_->pending;
-  pending.closed.insert(pending.closed.end(), closed.begin(), closed.end());
   if (frames.size() > 0) {
     if (Status s = AppendFrames(state_->character, state_->document, frames, pending); !s.ok())
       return s;
   }
-  // A window closes once every closed key inside it is known.
-  while (pending.t.size() > kKeyWindowFrames &&
-         pending.t[kKeyWindowFrames] <= closed_known_through) {
-    if (Status s = CloseWindow(pending, kKeyWindowFrames + 1); !s.ok()) return s;
-  }
-  return Status::Ok();
+  // Closed keys before the first frames wait for the windows (there are none:
+  // a blink's keys follow its start).
+  pending.pending_closed.insert(pending.pending_closed.end(), closed.begin(), closed.end());
+  if (!pending.windows) return Status::Ok();
+  pending.windows->AddClosedKeys(pending.pending_closed);
+  pending.pending_closed.clear();
+  return pending.windows->Advance(closed_known_through);
 }
 
 Status GazeAnimationWriter::End() {
   assert(state_->pending);
   PendingAnimation& pending = *state_->pending;
-  if (!pending.set_up) return Status::Error(state_->character.path + ": the bake has no frames");
-  // Every closed key is known now: the windows left, then the last one.
-  while (pending.t.size() > kKeyWindowFrames) {
-    if (Status s = CloseWindow(pending, kKeyWindowFrames + 1); !s.ok()) return s;
-  }
-  if (pending.first_window || pending.t.size() > 1) {
-    if (Status s = CloseWindow(pending, pending.t.size()); !s.ok()) return s;
-  }
+  if (!pending.windows) return Status::Error(state_->character.path + ": the bake has no frames");
+  if (Status s = pending.windows->Finish(); !s.ok()) return s;
   ordered_json& document = state_->document;
-  AnimationData& data = state_->data;
-  const int buffer = state_->buffer;
   ordered_json animation;
   animation["name"] = pending.options.name;
   animation["channels"] = ordered_json::array();
   animation["samplers"] = ordered_json::array();
-  // Time accessors are written where a sampler first needs them, so with
-  // every key kept the file is as it was before reduction existed.
-  std::vector<int> time_accessor(pending.samplers.size());
-  for (size_t k = 0; k < pending.samplers.size(); ++k) {
-    SamplerOut& sampler = *pending.samplers[k];
-    time_accessor[k] = sampler.same_times_as.empty()
-                           ? data.AddStored(document, buffer, sampler.times, "SCALAR", 1,
-                                            std::pair{sampler.first_time, sampler.last_time})
-                           : time_accessor[sampler.same_times_as.front()];
-    const bool rotation = std::string_view(sampler.path) == "rotation";
-    const int output = data.AddStored(document, buffer, sampler.values,
-                                      rotation ? "VEC4" : "SCALAR", rotation ? 4 : 1, std::nullopt);
-    AddLinearChannel(animation, size_t(time_accessor[k]), size_t(output), sampler.node,
-                     sampler.path);
-  }
+  pending.windows->Describe(document, state_->buffer, state_->data, animation);
   if (!pending.options.provenance.is_null()) {
     animation["extras"] = {{"gazebake", pending.options.provenance}};
   }
@@ -591,9 +434,7 @@ Status GazeAnimationWriter::End() {
     document["animations"].push_back(animation);
     state_->names.push_back(pending.options.name);
   }
-  for (std::unique_ptr<SamplerOut>& sampler : pending.samplers) {
-    state_->written.push_back(std::move(sampler));
-  }
+  state_->written.push_back(std::move(pending.windows));
   state_->pending.reset();
   return Status::Ok();
 }
@@ -696,31 +537,18 @@ Status GazeAnimationWriter::WriteGlbTo(OutputFile& out) const {
       EmbedImages(character, state_->output, document, bin_size);
   if (!images.ok()) return images.status();
   document["buffers"][0]["byteLength"] = bin_size;
-  std::string json = document.dump();
-  json.append((4 - json.size() % 4) % 4, ' ');
-  const size_t bin_padding = (4 - bin_size % 4) % 4;
-  const size_t total = 12 + 8 + json.size() + 8 + bin_size + bin_padding;
-  if (total > 0xFFFFFFFFull) {
-    return Status::Error(character.path + ": the output would be " + std::to_string(total) +
-                         " bytes, more than a GLB can hold (4 GiB)");
-  }
-  std::string head;
-  for (uint32_t value : {0x46546C67U /* "glTF" */, 2U, uint32_t(total), uint32_t(json.size()),
-                         0x4E4F534AU /* JSON */}) {
-    for (int i = 0; i < 4; ++i) head.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
-  }
-  head.append(json);
-  for (uint32_t value : {uint32_t(bin_size + bin_padding), 0x004E4942U /* BIN */}) {
-    for (int i = 0; i < 4; ++i) head.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
-  }
-  head.append(*state_->start.bin);
-  if (Status s = out.Write(head); !s.ok()) return s;
-  if (Status s = data.CopyTo(out); !s.ok()) return s;
-  for (const ImagePart& image : images.value()) {
-    if (Status s = out.Write(std::string(image.padding, '\0')); !s.ok()) return s;
-    if (Status s = out.Write(*image.bytes); !s.ok()) return s;
-  }
-  return out.Write(std::string(bin_padding, '\0'));
+  return WriteGlbPieces(
+      out, document.dump(), bin_size,
+      [&](OutputFile& file) -> Status {
+        if (Status s = file.Write(*state_->start.bin); !s.ok()) return s;
+        if (Status s = data.CopyTo(file); !s.ok()) return s;
+        for (const ImagePart& image : images.value()) {
+          if (Status s = file.Write(std::string(image.padding, '\0')); !s.ok()) return s;
+          if (Status s = file.Write(*image.bytes); !s.ok()) return s;
+        }
+        return Status::Ok();
+      },
+      character.path);
 }
 
 Result<std::string> BakeGazeAnimation(const GltfCharacter& character, const Rig& rig,

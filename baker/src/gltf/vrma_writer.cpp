@@ -1,14 +1,19 @@
 #include "gazebake_io/vrma_writer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 
 #include "gltf/animation_data.h"
 #include "gltf/blink_keys.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
+#include "gltf/keyed_windows.h"
 
 namespace gazebake::io {
 namespace {
@@ -212,21 +217,6 @@ std::vector<PlacedBone> PlaceBones(const VrmaSkeleton& skeleton) {
 ordered_json Vec3Json(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
 
 // float32 quaternion keys, renormalised, in one hemisphere throughout.
-std::vector<float> QuaternionKeys(const std::vector<Quat>& rotations) {
-  std::vector<float> values;
-  values.reserve(rotations.size() * 4);
-  Quat previous = Quat::Identity();
-  for (const Quat& rotation : rotations) {
-    Quat q = rotation.normalized();
-    if (q.dot(previous) < 0.0) q.coeffs() = -q.coeffs();
-    previous = q;
-    Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
-    v.normalize();
-    values.insert(values.end(), {v[0], v[1], v[2], v[3]});
-  }
-  return values;
-}
-
 }  // namespace
 
 VrmaSkeleton VrmaSkeletonFromHead(const CharacterHead& head) {
@@ -265,10 +255,118 @@ VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig
   return skeleton;
 }
 
-Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& track,
-                              const BlinkModel& blink_model, const VrmaOptions& options,
-                              const std::string& out_path) {
-  const TrackFrames& frames = track.frames;
+struct VrmaWriter::State {
+  VrmaSkeleton skeleton;
+  VrmaOptions options;
+  std::string out_path;
+  std::string spill_beside;
+  ordered_json document;
+  ordered_json animation;
+  AnimationData data{0};
+  // Set up from the first frames (which say whether the torso and lids move).
+  std::unique_ptr<KeyedWindows> windows;
+  bool neck_turns = false, torso_turns = false;
+  std::vector<Quat> previous;  // per chain joint: its last rotation's hemisphere
+  std::vector<ClosedBlinkKey> early_closed;
+  bool ended = false;
+};
+
+VrmaWriter::VrmaWriter(const VrmaSkeleton& skeleton, const VrmaOptions& options,
+                       const std::string& out_path, const std::string& spill_beside)
+    : state_(std::make_unique<State>()) {
+  state_->skeleton = skeleton;
+  state_->options = options;
+  state_->out_path = out_path;
+  state_->spill_beside = spill_beside;
+}
+VrmaWriter::~VrmaWriter() = default;
+
+namespace {
+
+// The document's skeleton, expressions and samplers, from the first frames.
+Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames);
+
+}  // namespace
+
+Status VrmaWriter::Append(const TrackFrames& frames, const std::vector<ClosedBlinkKey>& closed,
+                          double closed_known_through) {
+  State& state = *state_;
+  assert(!state.ended);
+  state.early_closed.insert(state.early_closed.end(), closed.begin(), closed.end());
+  if (frames.size() > 0) {
+    if (!state.windows) {
+      if (Status s = SetUpVrma(state, frames); !s.ok()) return s;
+    }
+    const size_t n = frames.size();
+    // The humanoid's rest rotations are all identity, so a bone's local rotation
+    // is its rotation relative to its parent in the body frame.
+    std::vector<std::vector<float>> chain(state.previous.size());
+    for (std::vector<float>& values : chain) values.reserve(n * 4);
+    auto add = [&](size_t joint, const Quat& rotation) {
+      Quat q = rotation.normalized();
+      if (q.dot(state.previous[joint]) < 0.0) q.coeffs() = -q.coeffs();
+      state.previous[joint] = q;
+      Eigen::Vector4f v(float(q.x()), float(q.y()), float(q.z()), float(q.w()));
+      v.normalize();
+      chain[joint].insert(chain[joint].end(), {v[0], v[1], v[2], v[3]});
+    };
+    for (size_t i = 0; i < n; ++i) {
+      // In the body frame: the torso's turn, the neck's share of the head's
+      // rotation relative to it, then the head; each bone keyed relative to the
+      // one above (the bones in between stay at rest).
+      const Quat torso = state.torso_turns ? frames.torso_rotation[i] : Quat::Identity();
+      const Quat head_in_torso = torso.conjugate() * frames.head_rotation[i];
+      const Quat neck = state.neck_turns
+                            ? Quat::Identity().slerp(state.skeleton.neck_share, head_in_torso)
+                            : Quat::Identity();
+      size_t joint = 0;
+      if (state.torso_turns) add(joint++, torso);
+      if (state.neck_turns) add(joint++, neck);
+      add(joint++, neck.conjugate() * head_in_torso);
+      // The cyclopean gaze relative to the head: VRM reads it as yaw (about +Y)
+      // and pitch (about +X, positive down), extrinsic Z-X-Y.
+      add(joint,
+          YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])}));
+    }
+    state.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, chain);
+  }
+  if (!state.windows) return Status::Ok();
+  state.windows->AddClosedKeys(state.early_closed);
+  state.early_closed.clear();
+  return state.windows->Advance(closed_known_through);
+}
+
+Status VrmaWriter::End() {
+  State& state = *state_;
+  if (!state.windows) return Status::Error(state.out_path + ": the bake has no frames");
+  if (Status s = state.windows->Finish(); !s.ok()) return s;
+  state.windows->Describe(state.document, 0, state.data, state.animation);
+  if (!state.options.provenance.is_null()) {
+    state.animation["extras"] = {{"gazebake", state.options.provenance}};
+  }
+  state.document["animations"] = ordered_json::array({state.animation});
+  state.document["buffers"].push_back({{"byteLength", state.data.end()}});
+  state.ended = true;
+  return Status::Ok();
+}
+
+Result<std::string> VrmaWriter::Bytes() const {
+  assert(state_->ended);
+  return WriteGlb(state_->document.dump(), state_->data.bytes(), state_->out_path);
+}
+
+Status VrmaWriter::WriteTo(OutputFile& out) const {
+  assert(state_->ended);
+  return WriteGlbPieces(
+      out, state_->document.dump(), state_->data.end(),
+      [&](OutputFile& file) { return state_->data.CopyTo(file); }, state_->out_path);
+}
+
+namespace {
+
+Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames) {
+  const VrmaSkeleton& skeleton = state.skeleton;
+  const std::string& out_path = state.out_path;
   const std::vector<PlacedBone> bones = PlaceBones(skeleton);
   int head_bone = -1;
   int neck_bone = -1;
@@ -287,7 +385,7 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   // Skeletons come from VrmaSkeletonFrom*, which always have a head.
   if (head_bone < 0) return Status::Error(out_path + ": the skeleton has no head bone");
 
-  ordered_json document;
+  ordered_json& document = state.document;
   document["asset"] = {{"version", "2.0"}, {"generator", "gazebake " GAZEBAKE_VERSION}};
   document["extensionsUsed"] = ordered_json::array({"VRMC_vrm_animation"});
   // Nodes: the humanoid bones (in the VRM T-pose: no rotations, no scales),
@@ -340,88 +438,73 @@ Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& tra
   document["bufferViews"] = ordered_json::array();
   document["accessors"] = ordered_json::array();
 
-  const size_t n = frames.size();
-  AnimationData data(0);
-  KeyTimes frame_times(frames.t, options.start_s);
-
-  ordered_json animation = {{"name", options.name},
-                            {"channels", ordered_json::array()},
-                            {"samplers", ordered_json::array()}};
-  const bool neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
-  const bool torso_turns = torso_bone >= 0;
-  // An expression's weight is its node's translation x.
-  auto add_expression = [&](int node, KeyTimes& times, const std::vector<float>& weights) {
-    const std::vector<size_t> keys = WeightKeysToKeep(times.t(), weights, 1, options.keys);
-    std::vector<float> values;
-    values.reserve(3 * keys.size());
-    for (size_t key : keys) values.insert(values.end(), {weights[key], 0.0f, 0.0f});
-    const int input = times.Accessor(document, 0, data, keys);
-    const int output = data.AddFloats(document, 0, values, "VEC3", 3, false);
-    AddLinearChannel(animation, size_t(input), size_t(output), node, "translation");
-  };
-  // The humanoid's rest rotations are all identity, so a bone's local rotation
-  // is its rotation relative to its parent in the body frame.
-  std::vector<Quat> torso(n, Quat::Identity());
-  std::vector<Quat> neck(n, Quat::Identity());
-  std::vector<Quat> head(n);
-  std::vector<Quat> look(n);
-  for (size_t i = 0; i < n; ++i) {
-    // In the body frame: the torso's turn, the neck's share of the head's
-    // rotation relative to it, then the head; each bone keyed relative to the
-    // one above (the bones in between stay at rest).
-    if (torso_turns) torso[i] = frames.torso_rotation[i];
-    const Quat head_in_torso = torso[i].conjugate() * frames.head_rotation[i];
-    if (neck_turns) neck[i] = Quat::Identity().slerp(skeleton.neck_share, head_in_torso);
-    head[i] = neck[i].conjugate() * head_in_torso;
-    // The cyclopean gaze relative to the head: VRM reads it as yaw (about +Y)
-    // and pitch (about +X, positive down), extrinsic Z-X-Y.
-    look[i] =
-        YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
-  }
+  state.animation = {{"name", state.options.name},
+                     {"channels", ordered_json::array()},
+                     {"samplers", ordered_json::array()}};
+  state.neck_turns = neck_bone >= 0 && skeleton.neck_share > 0.0;
+  state.torso_turns = torso_bone >= 0;
   // The chain torso, neck, head, lookAt, each keyed as the one above leaves
   // room (all keys without reduction): the gaze's world direction stays
   // within the error.
-  std::vector<std::pair<int, std::vector<float>>> chain;
-  if (torso_turns) chain.emplace_back(torso_bone, QuaternionKeys(torso));
-  if (neck_turns) chain.emplace_back(neck_bone, QuaternionKeys(neck));
-  chain.emplace_back(head_bone, QuaternionKeys(head));
-  chain.emplace_back(look_at_node, QuaternionKeys(look));
-  std::vector<std::vector<float>> chain_values;
+  std::vector<int> chain_nodes;
+  if (state.torso_turns) chain_nodes.push_back(torso_bone);
+  if (state.neck_turns) chain_nodes.push_back(neck_bone);
+  chain_nodes.push_back(head_bone);
+  chain_nodes.push_back(look_at_node);
+  std::vector<WindowSampler> samplers;
   std::vector<int> parents;
-  for (const auto& [node, values] : chain) {
-    parents.push_back(int(chain_values.size()) - 1);
-    chain_values.push_back(values);
+  for (size_t j = 0; j < chain_nodes.size(); ++j) {
+    WindowSampler sampler;
+    sampler.node = chain_nodes[j];
+    sampler.joint = j;
+    samplers.push_back(sampler);
+    parents.push_back(int(j) - 1);
   }
-  const std::vector<std::vector<size_t>> chain_keys =
-      JointKeysToKeep(frame_times.t(), chain_values, parents, options.keys);
-  for (size_t j = 0; j < chain.size(); ++j) {
-    const int input = frame_times.Accessor(document, 0, data, chain_keys[j]);
-    const int output =
-        data.AddFloats(document, 0, KeepKeys(chain_values[j], chain_keys[j], 4), "VEC4", 4, false);
-    AddLinearChannel(animation, size_t(input), size_t(output), chain[j].first, "rotation");
-  }
-  const BlinkKeys blink =
-      MergeBlinkKeys(frames, BlinkClosedTimes(track, blink_model), options.start_s);
-  std::optional<KeyTimes> own_blink_times;
-  if (blink.t.size() != n) own_blink_times.emplace(blink.t, options.start_s);
-  add_expression(blink_node, own_blink_times ? *own_blink_times : frame_times,
-                 std::vector<float>(blink.weight.begin(), blink.weight.end()));
+  state.previous.assign(chain_nodes.size(), Quat::Identity());
+  // An expression's weight is its node's translation x.
+  auto expression = [](int node, bool at_blink_keys,
+                       const std::function<double(double blink, double lid_deg)>& weight) {
+    WindowSampler sampler;
+    sampler.node = node;
+    sampler.path = "translation";
+    sampler.rotation = false;
+    sampler.at_blink_keys = at_blink_keys;
+    sampler.written_width = 3;
+    sampler.written_type = "VEC3";
+    sampler.weights = [weight](double blink, double lid_deg, std::vector<float>& out) {
+      out.push_back(static_cast<float>(weight(blink, lid_deg)));
+    };
+    return sampler;
+  };
+  samplers.push_back(expression(blink_node, true, [](double blink, double) { return blink; }));
   if (lids) {
     // Full at the eyes' 20° range.
-    std::vector<float> up, down;
-    up.reserve(n);
-    down.reserve(n);
-    for (double lid : frames.lid_pitch_deg) {
-      up.push_back(float(std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0)));
-      down.push_back(float(std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0)));
-    }
-    add_expression(look_up_node, frame_times, up);
-    add_expression(look_down_node, frame_times, down);
+    samplers.push_back(expression(look_up_node, false, [](double, double lid) {
+      return std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0);
+    }));
+    samplers.push_back(expression(look_down_node, false, [](double, double lid) {
+      return std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0);
+    }));
   }
-  if (!options.provenance.is_null()) animation["extras"] = {{"gazebake", options.provenance}};
-  document["animations"] = ordered_json::array({animation});
-  document["buffers"].push_back({{"byteLength", data.end()}});
-  return WriteGlb(document.dump(), data.bytes(), out_path);
+  state.windows =
+      std::make_unique<KeyedWindows>(std::move(samplers), std::move(parents), lids,
+                                     state.options.keys, state.options.start_s, state.spill_beside);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::string> WriteVrma(const VrmaSkeleton& skeleton, const GazeTrack& track,
+                              const BlinkModel& blink_model, const VrmaOptions& options,
+                              const std::string& out_path) {
+  VrmaWriter writer(skeleton, options, out_path, "");
+  if (Status s = writer.Append(track.frames, BlinkClosedTimes(track, blink_model),
+                               std::numeric_limits<double>::infinity());
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = writer.End(); !s.ok()) return s;
+  return writer.Bytes();
 }
 
 }  // namespace gazebake::io

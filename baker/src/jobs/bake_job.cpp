@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -424,6 +425,21 @@ nlohmann::ordered_json Provenance(const TrackHeader& header, const BakeOptions& 
           {"keys", KeysProvenance(options.keys)}};
 }
 
+VrmaSkeleton VrmaSkeletonOf(const PreparedBake& prepared, const BakeSpec& spec) {
+  return prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
+                            : VrmaSkeletonFromHead(spec.character);
+}
+
+VrmaOptions VrmaOptionsOf(const PreparedBake& prepared, const BakeSpec& spec,
+                          const BakeOptions& options) {
+  VrmaOptions vrma;
+  vrma.name = options.animation_name;
+  vrma.start_s = spec.settings.start_s;
+  vrma.provenance = Provenance(HeaderFor(prepared, spec), options);
+  vrma.keys = options.keys;
+  return vrma;
+}
+
 // The animation a character output gets (without its closed-blink keys).
 GazeAnimationOptions AnimationOptions(const PreparedBake& prepared, const BakeSpec& spec,
                                       const BakeOptions& options) {
@@ -448,17 +464,9 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
         track, header, BoneTracks(prepared.head_bones, spec.character, track.frames, options.keys));
     return rendered;
   }
-  const nlohmann::ordered_json provenance = Provenance(header, options);
   if (OutputExtension(out_path) == ".vrma") {
-    const VrmaSkeleton skeleton =
-        prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
-                           : VrmaSkeletonFromHead(spec.character);
-    VrmaOptions vrma;
-    vrma.name = options.animation_name;
-    vrma.start_s = spec.settings.start_s;
-    vrma.provenance = provenance;
-    vrma.keys = options.keys;
-    Result<std::string> bytes = WriteVrma(skeleton, track, spec.model.blinks, vrma, out_path);
+    Result<std::string> bytes = WriteVrma(VrmaSkeletonOf(prepared, spec), track, spec.model.blinks,
+                                          VrmaOptionsOf(prepared, spec, options), out_path);
     if (!bytes.ok()) return bytes.status();
     rendered.bytes = std::move(bytes).value();
     return rendered;
@@ -533,8 +541,67 @@ Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions&
 // piece, so a long bake holds a window of frames, not all; a .gltf (its data
 // a base64 URI in the JSON) is put together in memory. The bytes are those of
 // RenderBake.
-Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOptions& options) {
+// Runs a bake a chunk of frames at a time for an animation output:
+// `append` gets each chunk with the closed-blink keys learnt with it and the
+// time every closed key is known through (blinks are known from their
+// start); the events are only counted, none is held.
+using AppendChunk =
+    std::function<Status(const TrackFrames&, const std::vector<ClosedBlinkKey>&, double)>;
+Status RunInChunks(const PreparedBake& bake, const AppendChunk& append, BakeSummary& summary) {
   constexpr size_t kChunkFrames = 4096;
+  BakeRun run(bake.spec, bake.targets());
+  TrackFrames chunk;
+  std::vector<GazeEvent> events;
+  std::vector<ClosedBlinkKey> closed;
+  EventCounts counts;
+  size_t frames = 0, blinks_keyed = 0;
+  for (bool more = true; more;) {
+    more = run.NextFrames(kChunkFrames, chunk);
+    frames += chunk.size();
+    closed.clear();
+    const std::vector<BlinkStart>& blinks = run.BlinksSoFar();
+    for (; blinks_keyed < blinks.size(); ++blinks_keyed) {
+      AppendBlinkClosedTimes(blinks[blinks_keyed], bake.spec.model.blinks, closed);
+    }
+    const double known_through =
+        chunk.size() > 0 ? chunk.t.back() : -std::numeric_limits<double>::infinity();
+    if (Status s = append(chunk, closed, known_through); !s.ok()) return s;
+    run.TakeEvents(events);
+    for (const GazeEvent& event : events) counts.Add(event);
+    events.clear();
+  }
+  for (const GazeEvent& event : run.Finish().events) counts.Add(event);
+  counts.Into(summary);
+  summary.frames = frames;
+  summary.duration_s = bake.spec.settings.duration_s;
+  return Status::Ok();
+}
+
+// A .vrma is written as the bake runs, its keys in scratch files beside it.
+Result<BakeSummary> StreamVrmaBake(const PreparedBake& bake, const BakeOptions& options) {
+  VrmaWriter writer(VrmaSkeletonOf(bake, bake.spec), VrmaOptionsOf(bake, bake.spec, options),
+                    options.out_path, options.out_path);
+  BakeSummary summary;
+  if (Status s = RunInChunks(
+          bake,
+          [&](const TrackFrames& chunk, const std::vector<ClosedBlinkKey>& closed,
+              double known_through) { return writer.Append(chunk, closed, known_through); },
+          summary);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = writer.End(); !s.ok()) return s;
+  StagedOutputs staged;
+  if (Status s = staged.AddWritten(options.out_path,
+                                   [&](OutputFile& file) { return writer.WriteTo(file); });
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = staged.Commit(); !s.ok()) return s;
+  return summary;
+}
+
+Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOptions& options) {
   BakeSummary summary;
   Result<GltfOutputOptions> output =
       OutputContainerFor(*bake.character, options.out_path, summary.warnings);
@@ -545,30 +612,14 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
       !s.ok()) {
     return s;
   }
-  BakeRun run(bake.spec, bake.targets());
-  TrackFrames chunk;
-  std::vector<GazeEvent> events;
-  std::vector<ClosedBlinkKey> closed;
-  EventCounts counts;
-  size_t frames = 0, blinks_keyed = 0;
-  for (bool more = true; more;) {
-    more = run.NextFrames(kChunkFrames, chunk);
-    frames += chunk.size();
-    // Blinks are known from their start: every closed key up to the last
-    // frame out is known. Events are only counted (none is held).
-    closed.clear();
-    const std::vector<BlinkStart>& blinks = run.BlinksSoFar();
-    for (; blinks_keyed < blinks.size(); ++blinks_keyed) {
-      AppendBlinkClosedTimes(blinks[blinks_keyed], bake.spec.model.blinks, closed);
-    }
-    const double known_through =
-        chunk.size() > 0 ? chunk.t.back() : -std::numeric_limits<double>::infinity();
-    if (Status s = writer.Append(chunk, closed, known_through); !s.ok()) return s;
-    run.TakeEvents(events);
-    for (const GazeEvent& event : events) counts.Add(event);
-    events.clear();
+  if (Status s = RunInChunks(
+          bake,
+          [&](const TrackFrames& chunk, const std::vector<ClosedBlinkKey>& closed,
+              double known_through) { return writer.Append(chunk, closed, known_through); },
+          summary);
+      !s.ok()) {
+    return s;
   }
-  for (const GazeEvent& event : run.Finish().events) counts.Add(event);
   if (Status s = writer.End(); !s.ok()) return s;
   // The output and the files a .gltf needs beside it appear together or not at all.
   StagedOutputs staged;
@@ -597,9 +648,6 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
     if (Status s = staged.Add(options.out_path, files.value().main); !s.ok()) return s;
   }
   if (Status s = staged.Commit(); !s.ok()) return s;
-  counts.Into(summary);
-  summary.frames = frames;
-  summary.duration_s = bake.spec.settings.duration_s;
   return summary;
 }
 
@@ -615,6 +663,7 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (IsCharacterExtension(OutputExtension(options.out_path))) {
     return StreamCharacterBake(bake, options);
   }
+  if (OutputExtension(options.out_path) == ".vrma") return StreamVrmaBake(bake, options);
   const GazeTrack track = RunBake(bake.spec, bake.targets());
   Result<RenderedOutput> output = RenderBake(bake, bake.spec, track, options, options.out_path);
   if (!output.ok()) return output.status();
