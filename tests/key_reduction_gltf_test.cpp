@@ -254,6 +254,34 @@ TEST(GltfKeys, ABakeLongerThanAKeyWindowStaysWithinTheErrorAcrossWindows) {
   EXPECT_EQ(verdict.rfind("errors=0 warnings=0 ", 0), 0u) << verdict;
 }
 
+TEST(GltfKeys, TheAddOnsBoneKeysOfABakeLongerThanAWindowAreABatchsWithAKeyAtEachWindowEnd) {
+  // A track with the add-on's bones (a head file with `bones`), 40 s at
+  // 1000 fps: written as the bake runs, byte for byte what a batch writes in
+  // memory, every bone keeping the frame where each window ends.
+  const TempDir dir;
+  const std::string head = SourcePath("tests/fuzz/corpus/head/head_with_bones.json");
+  const testing::CliResult streamed = RunCli(
+      {"bake", "--head", head, "--viewer", kWalk, "--fps", "1000", "--out", dir.Path("take.json")});
+  ASSERT_EQ(streamed.exit_code, 0) << streamed.err;
+  const testing::CliResult batch =
+      RunCli({"batch", "--head", head, "--viewer", kWalk, "--fps", "1000", "--seeds", "0", "--out",
+              dir.Path("b_{seed}.json")});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const std::string track = testing::ReadFile(dir.Path("take.json"));
+  EXPECT_EQ(testing::ReadFile(dir.Path("b_0.json")), track);
+  const nlohmann::json bones = nlohmann::json::parse(track)["bones"];
+  ASSERT_EQ(bones.size(), 4u);
+  for (const nlohmann::json& bone : bones) {
+    const std::vector<size_t> keys = bone["keys"].get<std::vector<size_t>>();
+    EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end()));
+    EXPECT_EQ(std::adjacent_find(keys.begin(), keys.end()), keys.end()) << "a key twice";
+    for (const size_t boundary : {size_t{16384}, size_t{32768}}) {
+      EXPECT_TRUE(std::binary_search(keys.begin(), keys.end(), boundary)) << boundary;
+    }
+    EXPECT_EQ(keys.back(), 40000u);
+  }
+}
+
 TEST(GltfKeys, ALongBakesBlinkKeysKeepFloat32TimesOfTheirOwn) {
   // Key times are float32 from the animation's start: 0.5 ms apart past
   // 4,096 s. A blink's closed keys fall between frames, some within a float

@@ -32,8 +32,38 @@ Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& s
 Result<HeadFile> LoadHeadFile(const std::string& path);
 
 // Each bone's rotation per frame of a bake of `head` (core Retarget).
-// With `keys` reducing, each bone also says which frames an animation keeps.
+// With `keys` reducing, each bone also says which frames an animation keeps
+// (chosen a window of kKeyWindowFrames at a time, as a glTF's).
 std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
                                   const TrackFrames& frames, const KeyOptions& keys = {false});
+
+// The same a chunk of frames at a time: Append gives each bone's rotations of
+// the chunk's frames and the keys (frame indices of the whole bake) decided
+// with it; Finish the keys left. Together they are BoneTracks's.
+class BoneTrackStream {
+ public:
+  BoneTrackStream(const std::vector<HeadBone>& bones, const CharacterHead& head,
+                  const KeyOptions& keys);
+  std::vector<TrackBone> Append(const TrackFrames& chunk);
+  std::vector<TrackBone> Finish();
+
+ private:
+  std::vector<TrackBone> Empty() const;
+  // Keys the window's first `frames` frames into `out`, then starts the next window.
+  void CloseWindow(size_t frames, std::vector<TrackBone>& out);
+
+  const std::vector<HeadBone>& bones_;
+  std::vector<RetargetJoint> joints_;
+  std::vector<int> parents_;
+  CharacterHead head_;
+  KeyOptions keys_;
+  std::vector<Quat> last_local_, last_rotation_;
+  // The window: frame times and each bone's rotations, from frame `first_frame_`.
+  std::vector<double> t_;
+  std::vector<std::vector<Quat>> rotations_;
+  size_t first_frame_ = 0;
+  bool first_window_ = true;
+  bool started_ = false;
+};
 
 }  // namespace gazebake::io

@@ -70,12 +70,6 @@ struct GltfFiles {
   std::vector<std::pair<std::string, std::string>> beside;  // relative uri, bytes
 };
 
-// Keys are chosen in windows of this many frames: every channel keeps a key
-// on each window's last frame, so a bake of any length is keyed a window at a
-// time in bounded memory, and a bake keyed whole or chunk by chunk gets the
-// same keys (4.6 minutes at 60 fps; a shorter bake is one window).
-inline constexpr size_t kKeyWindowFrames = 16384;
-
 // Adds gaze animations to a copy of a character, then gives the file's bytes.
 class GazeAnimationWriter {
  public:

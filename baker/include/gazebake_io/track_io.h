@@ -69,6 +69,10 @@ class TrackStreamWriter {
   [[nodiscard]] Status Append(const TrackFrames& chunk);
   // Events in the track's order (BakeRun::TakeEvents); `scene` as the header's.
   [[nodiscard]] Status AppendEvents(const std::vector<GazeEvent>& events, const Scene* scene);
+  // The add-on's bones, a chunk at a time (BoneTrackStream): each bone's
+  // rotations of the chunk's frames and the keys decided with them; the
+  // same bones, in the same order, every time.
+  [[nodiscard]] Status AppendBones(const std::vector<TrackBone>& bones);
   // After the last chunk: the whole track with the last events, staged for
   // `staged`'s Commit.
   [[nodiscard]] Status Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
@@ -78,6 +82,14 @@ class TrackStreamWriter {
   std::string out_path_;
   std::optional<SpillFile> events_spill_;
   size_t events_ = 0;
+  struct BoneSpill {
+    std::string name;
+    RigPart drives = RigPart::kHead;
+    bool world = false;
+    size_t rows = 0, keys = 0;
+    std::optional<SpillFile> rotation, world_rotation, key_list;
+  };
+  std::vector<BoneSpill> bones_;
   std::vector<SpillFile> spills_;  // one per array of "frames"
   std::vector<std::string> column_names_;
   size_t frames_ = 0;

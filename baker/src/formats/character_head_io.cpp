@@ -149,42 +149,96 @@ Result<HeadFile> LoadHeadFile(const std::string& path) {
   return ParseHeadFileJson(text.value(), path);
 }
 
-std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
-                                  const TrackFrames& frames, const KeyOptions& keys) {
-  std::vector<TrackBone> out;
-  if (bones.empty()) return out;
-  std::vector<RetargetJoint> joints;
-  joints.reserve(bones.size());
-  for (const HeadBone& bone : bones) joints.push_back(bone.joint);
+BoneTrackStream::BoneTrackStream(const std::vector<HeadBone>& bones, const CharacterHead& head,
+                                 const KeyOptions& keys)
+    : bones_(bones), head_(head), keys_(keys), rotations_(bones.size()) {
+  for (const HeadBone& bone : bones) {
+    joints_.push_back(bone.joint);
+    parents_.push_back(bone.joint.driven_ancestor);
+  }
+}
+
+std::vector<TrackBone> BoneTrackStream::Empty() const {
+  std::vector<TrackBone> out(bones_.size());
+  for (size_t k = 0; k < bones_.size(); ++k) {
+    out[k].name = bones_[k].name;
+    out[k].drives = bones_[k].joint.part;
+  }
+  return out;
+}
+
+std::vector<TrackBone> BoneTrackStream::Append(const TrackFrames& chunk) {
+  std::vector<TrackBone> out = Empty();
+  if (bones_.empty() || chunk.size() == 0) return out;
   const std::vector<RetargetedJoint> retargeted =
-      Retarget(joints, head.body_rotation, frames, head.neck_share);
-  for (size_t k = 0; k < bones.size(); ++k) {
-    TrackBone track;
-    track.name = bones[k].name;
-    track.drives = bones[k].joint.part;
-    track.rotation.reserve(frames.size());
+      Retarget(joints_, head_.body_rotation, chunk, head_.neck_share, last_local_);
+  last_local_.resize(bones_.size());
+  last_rotation_.resize(bones_.size());
+  const bool first_chunk = !started_;
+  started_ = true;
+  for (size_t k = 0; k < bones_.size(); ++k) {
+    TrackBone& track = out[k];
+    track.rotation.reserve(chunk.size());
     for (const Quat& local : retargeted[k].local) {
-      Quat q = RestRelativeRotation(joints[k], local);
+      Quat q = RestRelativeRotation(joints_[k], local);
       // One hemisphere throughout, starting with w >= 0: no sign flips between keys.
-      const bool flip = track.rotation.empty() ? q.w() < 0.0 : q.dot(track.rotation.back()) < 0.0;
-      if (flip) q.coeffs() = -q.coeffs();
+      const bool at_start = first_chunk && track.rotation.empty();
+      const Quat& before = track.rotation.empty() ? last_rotation_[k] : track.rotation.back();
+      if (at_start ? q.w() < 0.0 : q.dot(before) < 0.0) q.coeffs() = -q.coeffs();
       track.rotation.push_back(q);
     }
-    if (bones[k].world_rotation) track.world_rotation = retargeted[k].world;
-    out.push_back(std::move(track));
+    last_local_[k] = retargeted[k].local.back();
+    last_rotation_[k] = track.rotation.back();
+    if (bones_[k].world_rotation) track.world_rotation = retargeted[k].world;
   }
-  if (keys.reduce) {
-    // Blender blends quaternion F-curves by components; each bone's world
-    // rotation stays within the error (the budget shared down the chain).
-    std::vector<std::vector<Quat>> rotations;
-    std::vector<int> parents;
-    for (size_t k = 0; k < bones.size(); ++k) {
-      rotations.push_back(out[k].rotation);
-      parents.push_back(joints[k].driven_ancestor);
+  if (keys_.reduce) {
+    t_.insert(t_.end(), chunk.t.begin(), chunk.t.end());
+    for (size_t k = 0; k < bones_.size(); ++k) {
+      rotations_[k].insert(rotations_[k].end(), out[k].rotation.begin(), out[k].rotation.end());
     }
-    std::vector<std::vector<size_t>> kept = ReduceJointKeys(
-        frames.t, rotations, parents, RotationBlend::kNlerp, keys.max_rotation_error_deg);
-    for (size_t k = 0; k < bones.size(); ++k) out[k].keys = std::move(kept[k]);
+    while (t_.size() > kKeyWindowFrames) CloseWindow(kKeyWindowFrames + 1, out);
+  }
+  return out;
+}
+
+std::vector<TrackBone> BoneTrackStream::Finish() {
+  std::vector<TrackBone> out = Empty();
+  if (keys_.reduce && !bones_.empty() && (first_window_ || t_.size() > 1)) {
+    CloseWindow(t_.size(), out);
+  }
+  return out;
+}
+
+void BoneTrackStream::CloseWindow(size_t frames, std::vector<TrackBone>& out) {
+  // Blender blends quaternion F-curves by components; each bone's world
+  // rotation stays within the error (the budget shared down the chain).
+  const std::vector<double> t(t_.begin(), t_.begin() + ptrdiff_t(frames));
+  std::vector<std::vector<Quat>> rotations;
+  for (const std::vector<Quat>& bone : rotations_) {
+    rotations.emplace_back(bone.begin(), bone.begin() + ptrdiff_t(frames));
+  }
+  const std::vector<std::vector<size_t>> kept =
+      ReduceJointKeys(t, rotations, parents_, RotationBlend::kNlerp, keys_.max_rotation_error_deg);
+  for (size_t k = 0; k < bones_.size(); ++k) {
+    // A later window's first key is the last one's last, given already.
+    for (size_t i = first_window_ ? 0 : 1; i < kept[k].size(); ++i) {
+      out[k].keys.push_back(first_frame_ + kept[k][i]);
+    }
+    rotations_[k].erase(rotations_[k].begin(), rotations_[k].begin() + ptrdiff_t(frames - 1));
+  }
+  t_.erase(t_.begin(), t_.begin() + ptrdiff_t(frames - 1));
+  first_frame_ += frames - 1;
+  first_window_ = false;
+}
+
+std::vector<TrackBone> BoneTracks(const std::vector<HeadBone>& bones, const CharacterHead& head,
+                                  const TrackFrames& frames, const KeyOptions& keys) {
+  if (bones.empty()) return {};
+  BoneTrackStream stream(bones, head, keys);
+  std::vector<TrackBone> out = stream.Append(frames);
+  const std::vector<TrackBone> rest = stream.Finish();
+  for (size_t k = 0; k < out.size(); ++k) {
+    out[k].keys.insert(out[k].keys.end(), rest[k].keys.begin(), rest[k].keys.end());
   }
   return out;
 }

@@ -766,6 +766,48 @@ Status TrackStreamWriter::AppendEvents(const std::vector<GazeEvent>& events, con
   return events_spill_->Append(text_);
 }
 
+Status TrackStreamWriter::AppendBones(const std::vector<TrackBone>& bones) {
+  auto spill = [&](std::optional<SpillFile>& file, const std::string& text) -> Status {
+    if (!file) {
+      Result<SpillFile> created = SpillFile::Create(out_path_);
+      if (!created.ok()) return created.status();
+      file.emplace(std::move(created).value());
+    }
+    return file->Append(text);
+  };
+  if (bones_.empty()) {
+    for (const TrackBone& bone : bones) {
+      BoneSpill& spilled = bones_.emplace_back();
+      spilled.name = bone.name;
+      spilled.drives = bone.drives;
+      spilled.world = !bone.world_rotation.empty();
+    }
+  }
+  assert(bones.size() == bones_.size());
+  for (size_t i = 0; i < bones.size(); ++i) {
+    BoneSpill& spilled = bones_[i];
+    const TrackBone& bone = bones[i];
+    text_.clear();
+    AppendColumnValues(text_, FrameColumn{"rotation", nullptr, 0, &bone.rotation},
+                       spilled.rows > 0);
+    if (Status s = spill(spilled.rotation, text_); !s.ok()) return s;
+    if (spilled.world) {
+      text_.clear();
+      AppendColumnValues(text_, FrameColumn{"world_rotation", nullptr, 0, &bone.world_rotation},
+                         spilled.rows > 0);
+      if (Status s = spill(spilled.world_rotation, text_); !s.ok()) return s;
+    }
+    spilled.rows += bone.rotation.size();
+    text_.clear();
+    for (size_t key : bone.keys) {
+      if (spilled.keys++ > 0) text_ += ",";
+      text_ += std::to_string(key);
+    }
+    if (Status s = spill(spilled.key_list, text_); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
 Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
                                 StagedOutputs& staged) {
   assert(frames_ > 0);
@@ -788,7 +830,38 @@ Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const Trac
       text.clear();
       AppendColumnEnd(text, i + 1 == spills_.size());
     }
-    text += "  }\n}\n";
+    text += bones_.empty() ? "  }\n" : "  },\n";
+    if (!bones_.empty()) {
+      // As TrackToJson writes them.
+      text += "  \"bones\": [\n";
+      for (size_t i = 0; i < bones_.size(); ++i) {
+        BoneSpill& bone = bones_[i];
+        text += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
+        text += "    \"drives\": \"";
+        text += PartName(bone.drives);
+        text += "\",\n";
+        if (bone.keys > 0) {
+          text += "    \"keys\": [";
+          if (Status s = file.Write(text); !s.ok()) return s;
+          if (Status s = bone.key_list->CopyTo(file); !s.ok()) return s;
+          text = "],\n";
+        }
+        const std::pair<const char*, SpillFile*> columns[] = {
+            {"rotation", &*bone.rotation},
+            {"world_rotation", bone.world ? &*bone.world_rotation : nullptr}};
+        for (const auto& [name, spill] : columns) {
+          if (spill == nullptr) continue;
+          AppendColumnStart(text, FrameColumn{name});
+          if (Status s = file.Write(text); !s.ok()) return s;
+          if (Status s = spill->CopyTo(file); !s.ok()) return s;
+          text.clear();
+          AppendColumnEnd(text, !bone.world || std::string_view(name) == "world_rotation");
+        }
+        text += i + 1 < bones_.size() ? "   },\n" : "   }\n";
+      }
+      text += "  ]\n";
+    }
+    text += "}\n";
     return file.Write(text);
   });
 }

@@ -501,9 +501,9 @@ BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
 
 namespace {
 
-// A track without bones is written as the bake runs, a chunk of frames at a
-// time, so a long bake holds one chunk of them, not all (the bytes are those
-// of RenderBake).
+// A track is written as the bake runs, a chunk of frames at a time, so a
+// long bake holds one chunk of them, not all (the bytes are those of
+// RenderBake); the add-on's bones too, their keys chosen a window at a time.
 Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions& options) {
   constexpr size_t kChunkFrames = 4096;
   BakeRun run(bake.spec, bake.targets());
@@ -513,11 +513,15 @@ Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions&
   TrackFrames chunk;
   std::vector<GazeEvent> events;
   EventCounts counts;
+  BoneTrackStream bones(bake.head_bones, bake.spec.character, options.keys);
   size_t frames = 0;
   for (bool more = true; more;) {
     more = run.NextFrames(kChunkFrames, chunk);
     frames += chunk.size();
     if (Status s = writer.Append(chunk); !s.ok()) return s;
+    if (!bake.head_bones.empty()) {
+      if (Status s = writer.AppendBones(bones.Append(chunk)); !s.ok()) return s;
+    }
     run.TakeEvents(events);
     for (const GazeEvent& event : events) counts.Add(event);
     if (Status s = writer.AppendEvents(events, scene); !s.ok()) return s;
@@ -525,6 +529,9 @@ Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions&
   }
   const GazeTrack rest = run.Finish();
   for (const GazeEvent& event : rest.events) counts.Add(event);
+  if (!bake.head_bones.empty()) {
+    if (Status s = writer.AppendBones(bones.Finish()); !s.ok()) return s;
+  }
   StagedOutputs staged;
   if (Status s = writer.Stage(rest.events, header, staged); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
@@ -657,9 +664,7 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   Result<PreparedBake> prepared = PrepareBake(options);
   if (!prepared.ok()) return prepared.status();
   const PreparedBake& bake = prepared.value();
-  if (OutputExtension(options.out_path) == ".json" && bake.head_bones.empty()) {
-    return StreamTrackBake(bake, options);
-  }
+  if (OutputExtension(options.out_path) == ".json") return StreamTrackBake(bake, options);
   if (IsCharacterExtension(OutputExtension(options.out_path))) {
     return StreamCharacterBake(bake, options);
   }
