@@ -166,11 +166,6 @@ struct MorphDrive {
   const BlinkBind* bind;
   enum class By { kBlink, kLidUp, kLidDown } by;
 };
-struct MeshDrive {
-  int node = 0;
-  std::vector<MorphDrive> binds;
-  std::vector<double> defaults;  // the weights of the targets nothing drives
-};
 
 // An animation being added a chunk of frames at a time: its driven joints,
 // retargeted chunk by chunk, and its samplers keyed a window at a time.
@@ -183,8 +178,8 @@ struct PendingAnimation {
   std::vector<RetargetJoint> joints;
   std::vector<Quat> last_local;  // each joint's last local rotation (its hemisphere)
   bool lids = false;
-  std::unique_ptr<KeyedWindows> windows;  // once the first frames are in
-  std::vector<ClosedBlinkKey> pending_closed;
+  std::unique_ptr<KeyedWindows> windows;  // made from the first frames
+  std::vector<ClosedBlinkKey> closed_before_frames;
 };
 
 }  // namespace
@@ -404,12 +399,12 @@ Status GazeAnimationWriter::Append(const TrackFrames& frames,
     if (Status s = AppendFrames(state_->character, state_->document, frames, pending); !s.ok())
       return s;
   }
-  // Closed keys before the first frames wait for the windows (there are none:
-  // a blink's keys follow its start).
-  pending.pending_closed.insert(pending.pending_closed.end(), closed.begin(), closed.end());
+  // Closed keys given before any frame wait for the windows the frames make.
+  std::vector<ClosedBlinkKey>& waiting = pending.closed_before_frames;
+  waiting.insert(waiting.end(), closed.begin(), closed.end());
   if (!pending.windows) return Status::Ok();
-  pending.windows->AddClosedKeys(pending.pending_closed);
-  pending.pending_closed.clear();
+  pending.windows->AddClosedKeys(waiting);
+  waiting.clear();
   return pending.windows->Advance(closed_known_through);
 }
 

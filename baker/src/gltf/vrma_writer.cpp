@@ -267,7 +267,7 @@ struct VrmaWriter::State {
   std::unique_ptr<KeyedWindows> windows;
   bool neck_turns = false, torso_turns = false;
   std::vector<Quat> previous;  // per chain joint: its last rotation's hemisphere
-  std::vector<ClosedBlinkKey> early_closed;
+  std::vector<ClosedBlinkKey> closed_before_frames;
   bool ended = false;
 };
 
@@ -292,7 +292,8 @@ Status VrmaWriter::Append(const TrackFrames& frames, const std::vector<ClosedBli
                           double closed_known_through) {
   State& state = *state_;
   assert(!state.ended);
-  state.early_closed.insert(state.early_closed.end(), closed.begin(), closed.end());
+  // Closed keys given before any frame wait for the windows the frames make.
+  state.closed_before_frames.insert(state.closed_before_frames.end(), closed.begin(), closed.end());
   if (frames.size() > 0) {
     if (!state.windows) {
       if (Status s = SetUpVrma(state, frames); !s.ok()) return s;
@@ -331,8 +332,8 @@ Status VrmaWriter::Append(const TrackFrames& frames, const std::vector<ClosedBli
     state.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, chain);
   }
   if (!state.windows) return Status::Ok();
-  state.windows->AddClosedKeys(state.early_closed);
-  state.early_closed.clear();
+  state.windows->AddClosedKeys(state.closed_before_frames);
+  state.closed_before_frames.clear();
   return state.windows->Advance(closed_known_through);
 }
 
