@@ -18,48 +18,23 @@ import sys
 import bpy
 import mathutils
 
-args = sys.argv[sys.argv.index("--") + 1:]
-ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
-sys.path.insert(0, ADDON_DIR)
-os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig  # noqa: E402
+
+ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
 from gazebake_blender import compat  # noqa: E402
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
-
 
 def build_scene():
+    # Inline, not new_scene(): test_addon_cancel.py and test_addon_undo.py run
+    # this file in a UI session with this line replaced.
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 120
     scene.render.fps = 24
-    data = bpy.data.armatures.new("RigData")
-    rig = bpy.data.objects.new("Rig", data)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-
-    def bone(name, head, tail, parent=None):
-        b = data.edit_bones.new(name)
-        b.head, b.tail = head, tail
-        if parent:
-            b.parent = data.edit_bones[parent]
-        return b
-
-    bone("Root", (0, 0, 0), (0, 0, 1.0))
-    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Root")
-    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
-    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # the character faces -Y
-    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
-    bone("Arm.L", (0.2, 0, 1.4), (0.5, 0, 1.4), "Root")
-    bpy.ops.object.mode_set(mode="OBJECT")
+    rig = new_rig(scene, [ROOT] + head_bones() + [("Arm.L", (0.2, 0, 1.4), (0.5, 0, 1.4), "Root")])
     # The rig's own animation: an arm that waves (off the head's chain).
     arm = rig.pose.bones["Arm.L"]
     arm.rotation_mode = "XYZ"
@@ -320,9 +295,7 @@ def main():
     check(not hasattr(bpy.types.Scene, "gazebake"), "unregister left the settings")
     gazebake_blender.register()
     gazebake_blender.unregister()
-    print("FAILED" if FAILURES else "PASS")
-    sys.stdout.flush()
-    sys.exit(1 if FAILURES else 0)
+    finish()
 
 
 main()

@@ -16,51 +16,18 @@ import sys
 import bpy
 import mathutils
 
-args = sys.argv[sys.argv.index("--") + 1:]
-ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
-sys.path.insert(0, ADDON_DIR)
-os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_test_support import LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+
+ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
 
-FAILURES = []
-
-# gazebake's default face layout (metres, the viewer's head frame: +X right, +Y up, -Z ahead).
-LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
-          "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02),
-          "PFR": (0.06, -0.04, 0.02)}
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
-
 
 def build_scene():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 120
-    scene.render.fps = 24
-    data = bpy.data.armatures.new("WalkerData")
-    rig = bpy.data.objects.new("Walker", data)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-
-    def bone(name, head, tail, parent=None):
-        b = data.edit_bones.new(name)
-        b.head, b.tail = head, tail
-        if parent:
-            b.parent = data.edit_bones[parent]
-
-    bone("Root", (0, 0, 0), (0, 0, 1.0))
-    bone("Chest", (0, 0, 1.1), (0, 0, 1.45), "Root")
-    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Chest")
-    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
-    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # faces -Y
-    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
-    bpy.ops.object.mode_set(mode="OBJECT")
+    scene = new_scene(120)
+    rig = new_rig(scene, [ROOT, ("Chest", (0, 0, 1.1), (0, 0, 1.45), "Root")] + head_bones("Chest"),
+                  name="Walker", data_name="WalkerData")
     # The user's animation: the chest twists 20 degrees about its own axis
     # (the bone's Y, pointing up), and the whole armature walks along +X.
     chest = rig.pose.bones["Chest"]
@@ -145,8 +112,4 @@ def main():
 
 
 main()
-if FAILURES:
-    print("FAILED: %d" % len(FAILURES))
-    sys.exit(1)
-print("PASS")
-sys.exit(0)
+finish()

@@ -18,47 +18,18 @@ import sys
 import bpy
 import mathutils
 
-args = sys.argv[sys.argv.index("--") + 1:]
-ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
-sys.path.insert(0, ADDON_DIR)
-os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+
+ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
 from gazebake_blender import compat, core  # noqa: E402
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
-
 
 def build_scene():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 240
-    scene.render.fps = 24
-    data = bpy.data.armatures.new("RigData")
-    rig = bpy.data.objects.new("Rig", data)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-
-    def bone(name, head, tail, parent=None):
-        b = data.edit_bones.new(name)
-        b.head, b.tail = head, tail
-        if parent:
-            b.parent = data.edit_bones[parent]
-
-    bone("Root", (0, 0, 0), (0, 0, 1.0))
-    bone("Chest", (0, 0, 1.2), (0, 0, 1.45), "Root")
-    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Chest")
-    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
-    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # the character faces -Y
-    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
-    bpy.ops.object.mode_set(mode="OBJECT")
+    scene = new_scene(240)
+    rig = new_rig(scene, [ROOT, ("Chest", (0, 0, 1.2), (0, 0, 1.45), "Root")] + head_bones("Chest"))
     mesh = bpy.data.meshes.new("FaceMesh")
     mesh.from_pydata([(-0.1, -0.05, 1.5), (0.1, -0.05, 1.5), (0.1, -0.05, 1.7), (-0.1, -0.05, 1.7)], [],
                      [(0, 1, 2, 3)])
@@ -155,10 +126,7 @@ def main():
     blink = bpy.data.actions["gaze_blink"]
     check(not curves_on(blink, 'key_blocks["LidsUp"]'), "a paper bake keyed the lids")
 
-    if FAILURES:
-        print("%d FAILURES" % len(FAILURES))
-        sys.exit(1)
-    print("\nPASS")
+    finish()
 
 
 main()

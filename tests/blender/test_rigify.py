@@ -19,24 +19,13 @@ import addon_utils
 import bpy
 import mathutils
 
-args = sys.argv[sys.argv.index("--") + 1:]
-ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
-sys.path.insert(0, ADDON_DIR)
-os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_test_support import LAYOUT, arguments, check, finish  # noqa: E402
+
+ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
 from gazebake_blender import compat  # noqa: E402
-
-FAILURES = []
-LAYOUT = {"PUP": (0, 0.06, 0.01), "PLE": (-0.032, 0, 0), "PRE": (0.032, 0, 0), "PN": (0, -0.04, -0.02),
-          "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02),
-          "PFR": (0.06, -0.04, 0.02)}
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
 
 
 def build_scene():
@@ -255,8 +244,4 @@ def main():
 
 
 main()
-if FAILURES:
-    print("FAILED: %d" % len(FAILURES))
-    sys.exit(1)
-print("PASS")
-sys.exit(0)
+finish()

@@ -13,52 +13,23 @@ model with several targets, are refused and change nothing. Prints PASS and
 exits 0 when all holds.
 """
 import json
-import math
 import os
 import sys
 
 import bpy
 import mathutils
 
-args = sys.argv[sys.argv.index("--") + 1:]
-ADDON_DIR, BAKER, WORK = args[0], args[1], args[2]
-sys.path.insert(0, ADDON_DIR)
-os.environ["PATH"] = os.path.dirname(BAKER) + os.pathsep + os.environ.get("PATH", "")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+
+ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-        print("FAIL: " + message)
-
 
 def build_scene():
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 480
-    scene.render.fps = 24
-    data = bpy.data.armatures.new("RigData")
-    rig = bpy.data.objects.new("Rig", data)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-
-    def bone(name, head, tail, parent=None):
-        b = data.edit_bones.new(name)
-        b.head, b.tail = head, tail
-        if parent:
-            b.parent = data.edit_bones[parent]
-
-    bone("Root", (0, 0, 0), (0, 0, 1.0))
-    bone("Neck", (0, 0, 1.45), (0, 0, 1.52), "Root")
-    bone("Head", (0, 0, 1.52), (0, 0, 1.75), "Neck")
-    bone("Eye.L", (0.032, -0.07, 1.60), (0.032, -0.09, 1.60), "Head")  # the character faces -Y
-    bone("Eye.R", (-0.032, -0.07, 1.60), (-0.032, -0.09, 1.60), "Head")
-    bpy.ops.object.mode_set(mode="OBJECT")
+    scene = new_scene(480)
+    rig = new_rig(scene, [ROOT] + head_bones())
     look = bpy.data.objects.new("LookTarget", None)
     look.location = (0, 0, 1.6)
     scene.collection.objects.link(look)
@@ -161,10 +132,7 @@ def main():
     check(refused("looks at one viewer only"), "a paper model baked a scene")
     check(sorted(a.name for a in bpy.data.actions) == actions, "a refused bake changed the actions")
 
-    if FAILURES:
-        print("%d FAILURES" % len(FAILURES))
-        sys.exit(1)
-    print("\nPASS")
+    finish()
 
 
 main()
