@@ -3,7 +3,6 @@
 // buffer, each array described by a buffer view and an accessor.
 #include <algorithm>
 #include <cassert>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -50,28 +49,13 @@ class ByteStore {
 };
 
 // Collects the new binary data and the JSON objects that describe it: float
-// arrays given whole, or held in a ByteStore until the file is written.
+// arrays held in ByteStores (in memory, or on disk until the file is written).
 class AnimationData {
  public:
   explicit AnimationData(size_t base_offset) : base_offset_(base_offset) {}
 
-  // Appends float data as one buffer view and accessor; returns the accessor index.
-  int AddFloats(nlohmann::ordered_json& document, int buffer, const std::vector<float>& values,
-                const char* type, int components, bool with_min_max) {
-    std::optional<std::pair<float, float>> range;
-    if (with_min_max) {
-      const auto [low, high] = std::minmax_element(values.begin(), values.end());
-      range.emplace(*low, *high);
-    }
-    const size_t offset = PadToFour();
-    pieces_.back().owned.append(reinterpret_cast<const char*>(values.data()),
-                                values.size() * sizeof(float));
-    size_ += values.size() * sizeof(float);
-    return Describe(document, buffer, offset, values.size() * sizeof(float), type, components,
-                    range);
-  }
-  // The same for float data in `store` (which must outlive this), with its
-  // extremes when given.
+  // Float data in `store` (which must outlive this) as one buffer view and
+  // accessor, with its extremes when given; returns the accessor index.
   int AddStored(nlohmann::ordered_json& document, int buffer, ByteStore& store, const char* type,
                 int components, std::optional<std::pair<float, float>> range) {
     const size_t offset = PadToFour();
@@ -138,32 +122,6 @@ class AnimationData {
   size_t size_ = 0;
   // Owned bytes, with a stored (spilled) piece between two owned ones.
   std::vector<Piece> pieces_ = std::vector<Piece>(1);
-};
-
-// The times of one set of dense keys (the frames, or the blink keys), written
-// as one accessor per distinct choice of keys: channels that keep the same
-// keys share it.
-class KeyTimes {
- public:
-  KeyTimes(std::vector<double> t, double start_s) : t_(std::move(t)), start_s_(start_s) {}
-
-  const std::vector<double>& t() const { return t_; }
-  int Accessor(nlohmann::ordered_json& document, int buffer, AnimationData& data,
-               const std::vector<size_t>& keys) {
-    const auto found = written_.find(keys);
-    if (found != written_.end()) return found->second;
-    std::vector<float> times;
-    times.reserve(keys.size());
-    for (size_t key : keys) times.push_back(static_cast<float>(t_[key] - start_s_));
-    const int accessor = data.AddFloats(document, buffer, times, "SCALAR", 1, true);
-    written_.emplace(keys, accessor);
-    return accessor;
-  }
-
- private:
-  std::vector<double> t_;
-  double start_s_;
-  std::map<std::vector<size_t>, int> written_;
 };
 
 // Every key of `count`: what a channel keeps with reduction off.

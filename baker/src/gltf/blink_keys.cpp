@@ -21,11 +21,6 @@ void AppendBlinkClosedTimes(const BlinkStart& blink, const BlinkModel& model,
   out.push_back({blink.t0 + close + hold, blink.closure});
 }
 
-BlinkKeys MergeBlinkKeys(const TrackFrames& frames, std::vector<ClosedBlinkKey> closed,
-                         double start_s) {
-  return MergeBlinkKeys(frames.t, frames.blink, std::move(closed), start_s);
-}
-
 BlinkKeys MergeBlinkKeys(const std::vector<double>& frame_t, const std::vector<double>& frame_blink,
                          std::vector<ClosedBlinkKey> closed, double start_s) {
   auto stored = [&](double t) { return static_cast<float>(t - start_s); };

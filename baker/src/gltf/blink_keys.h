@@ -27,9 +27,6 @@ struct BlinkKeys {
 // `start_s`: a closed key whose float time would equal its neighbour's (a
 // long bake's times are coarse: 1 ms apart past 8,192 s) is left out, so the
 // times stay strictly increasing.
-BlinkKeys MergeBlinkKeys(const TrackFrames& frames, std::vector<ClosedBlinkKey> closed,
-                         double start_s);
-// The same for frames given by their times and blink values.
 BlinkKeys MergeBlinkKeys(const std::vector<double>& frame_t, const std::vector<double>& frame_blink,
                          std::vector<ClosedBlinkKey> closed, double start_s);
 

@@ -51,39 +51,16 @@ Result<GlbChunks> ReadGlb(const std::string& data, const std::string& path) {
   return chunks;
 }
 
-Result<std::string> WriteGlb(const std::string& json, const std::optional<std::string>& bin,
-                             const std::string& path) {
-  std::string json_chunk = json;
-  while (json_chunk.size() % 4 != 0) json_chunk.push_back(' ');
-  std::string bin_chunk = bin.value_or(std::string());
-  while (bin_chunk.size() % 4 != 0) bin_chunk.push_back('\0');
-  const size_t total = 12 + 8 + json_chunk.size() + (bin ? 8 + bin_chunk.size() : 0);
-  if (total > 0xFFFFFFFFull) {
-    return Status::Error(path + ": the output would be " + std::to_string(total) +
-                         " bytes, more than a GLB can hold (4 GiB)");
-  }
-  std::string out;
-  out.reserve(total);
-  AppendU32(out, kGlbMagic);
-  AppendU32(out, 2);
-  AppendU32(out, static_cast<uint32_t>(total));
-  AppendU32(out, static_cast<uint32_t>(json_chunk.size()));
-  AppendU32(out, kChunkJson);
-  out.append(json_chunk);
-  if (bin) {
-    AppendU32(out, static_cast<uint32_t>(bin_chunk.size()));
-    AppendU32(out, kChunkBin);
-    out.append(bin_chunk);
-  }
-  return out;
-}
+namespace {
 
-Status WriteGlbPieces(OutputFile& out, std::string json, size_t bin_size,
-                      const std::function<Status(OutputFile&)>& write_bin,
-                      const std::string& path) {
+// The GLB's header, its JSON chunk (padded with spaces) and, with a BIN chunk
+// of `bin_size` bytes (padded with zeros after them), that chunk's header.
+// Errors: over 4 GiB (a GLB's 32-bit length cannot describe it).
+Result<std::string> GlbHead(std::string json, std::optional<size_t> bin_size,
+                            const std::string& path) {
   while (json.size() % 4 != 0) json.push_back(' ');
-  const size_t bin_padding = (4 - bin_size % 4) % 4;
-  const size_t total = 12 + 8 + json.size() + 8 + bin_size + bin_padding;
+  const size_t bin_chunk = bin_size ? *bin_size + (4 - *bin_size % 4) % 4 : 0;
+  const size_t total = 12 + 8 + json.size() + (bin_size ? 8 + bin_chunk : 0);
   if (total > 0xFFFFFFFFull) {
     return Status::Error(path + ": the output would be " + std::to_string(total) +
                          " bytes, more than a GLB can hold (4 GiB)");
@@ -95,11 +72,38 @@ Status WriteGlbPieces(OutputFile& out, std::string json, size_t bin_size,
   AppendU32(head, static_cast<uint32_t>(json.size()));
   AppendU32(head, kChunkJson);
   head.append(json);
-  AppendU32(head, static_cast<uint32_t>(bin_size + bin_padding));
-  AppendU32(head, kChunkBin);
-  if (Status s = out.Write(head); !s.ok()) return s;
+  if (bin_size) {
+    AppendU32(head, static_cast<uint32_t>(bin_chunk));
+    AppendU32(head, kChunkBin);
+  }
+  return head;
+}
+
+std::string BinPadding(size_t bin_size) { return std::string((4 - bin_size % 4) % 4, '\0'); }
+
+}  // namespace
+
+Result<std::string> WriteGlb(const std::string& json, const std::optional<std::string>& bin,
+                             const std::string& path) {
+  Result<std::string> head =
+      GlbHead(json, bin ? std::optional<size_t>(bin->size()) : std::nullopt, path);
+  if (!head.ok()) return head.status();
+  std::string out = std::move(head).value();
+  if (bin) {
+    out.append(*bin);
+    out.append(BinPadding(bin->size()));
+  }
+  return out;
+}
+
+Status WriteGlbPieces(OutputFile& out, std::string json, size_t bin_size,
+                      const std::function<Status(OutputFile&)>& write_bin,
+                      const std::string& path) {
+  Result<std::string> head = GlbHead(std::move(json), bin_size, path);
+  if (!head.ok()) return head.status();
+  if (Status s = out.Write(head.value()); !s.ok()) return s;
   if (Status s = write_bin(out); !s.ok()) return s;
-  return out.Write(std::string(bin_padding, '\0'));
+  return out.Write(BinPadding(bin_size));
 }
 
 std::string Base64(const std::string& bytes) {

@@ -501,87 +501,86 @@ BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {
 
 namespace {
 
-// A track is written as the bake runs, a chunk of frames at a time, so a
-// long bake holds one chunk of them, not all (the bytes are those of
-// RenderBake); the add-on's bones too, their keys chosen a window at a time.
-Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions& options) {
+// Runs a bake a chunk of frames at a time for an output written as it runs:
+// `frames_to` gets each chunk with every blink started so far, `events_to`
+// the events as they become final (none is held) and, last, the rest; the
+// summary counts them.
+using FramesTo = std::function<Status(const TrackFrames&, const std::vector<BlinkStart>&)>;
+using EventsTo = std::function<Status(const std::vector<GazeEvent>&)>;
+Status RunInChunks(const PreparedBake& bake, const FramesTo& frames_to, const EventsTo& events_to,
+                   BakeSummary& summary) {
   constexpr size_t kChunkFrames = 4096;
   BakeRun run(bake.spec, bake.targets());
-  TrackStreamWriter writer(options.out_path);
-  const TrackHeader header = HeaderFor(bake, bake.spec);
-  const Scene* scene = header.scene ? &*header.scene : nullptr;
   TrackFrames chunk;
   std::vector<GazeEvent> events;
   EventCounts counts;
-  BoneTrackStream bones(bake.head_bones, bake.spec.character, options.keys);
   size_t frames = 0;
+  auto take = [&](const std::vector<GazeEvent>& taken) {
+    for (const GazeEvent& event : taken) counts.Add(event);
+    return events_to ? events_to(taken) : Status::Ok();
+  };
   for (bool more = true; more;) {
     more = run.NextFrames(kChunkFrames, chunk);
     frames += chunk.size();
-    if (Status s = writer.Append(chunk); !s.ok()) return s;
-    if (!bake.head_bones.empty()) {
-      if (Status s = writer.AppendBones(bones.Append(chunk)); !s.ok()) return s;
-    }
+    if (Status s = frames_to(chunk, run.BlinksSoFar()); !s.ok()) return s;
     run.TakeEvents(events);
-    for (const GazeEvent& event : events) counts.Add(event);
-    if (Status s = writer.AppendEvents(events, scene); !s.ok()) return s;
+    if (Status s = take(events); !s.ok()) return s;
     events.clear();
   }
-  const GazeTrack rest = run.Finish();
-  for (const GazeEvent& event : rest.events) counts.Add(event);
+  if (Status s = take(run.Finish().events); !s.ok()) return s;
+  counts.Into(summary);
+  summary.frames = frames;
+  summary.duration_s = bake.spec.settings.duration_s;
+  return Status::Ok();
+}
+
+// A track is written as the bake runs, so a long bake holds one chunk of
+// frames, not all (the bytes are those of RenderBake); the add-on's bones
+// too, their keys chosen a window at a time.
+Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions& options) {
+  TrackStreamWriter writer(options.out_path);
+  const TrackHeader header = HeaderFor(bake, bake.spec);
+  const Scene* scene = header.scene ? &*header.scene : nullptr;
+  BoneTrackStream bones(bake.head_bones, bake.spec.character, options.keys);
+  BakeSummary summary;
+  if (Status s = RunInChunks(
+          bake,
+          [&](const TrackFrames& chunk, const std::vector<BlinkStart>&) -> Status {
+            if (Status appended = writer.Append(chunk); !appended.ok()) return appended;
+            return bake.head_bones.empty() ? Status::Ok() : writer.AppendBones(bones.Append(chunk));
+          },
+          [&](const std::vector<GazeEvent>& events) { return writer.AppendEvents(events, scene); },
+          summary);
+      !s.ok()) {
+    return s;
+  }
   if (!bake.head_bones.empty()) {
     if (Status s = writer.AppendBones(bones.Finish()); !s.ok()) return s;
   }
   StagedOutputs staged;
-  if (Status s = writer.Stage(rest.events, header, staged); !s.ok()) return s;
+  if (Status s = writer.Stage({}, header, staged); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
-  BakeSummary summary;
-  counts.Into(summary);
-  summary.frames = frames;
-  summary.duration_s = bake.spec.settings.duration_s;
   return summary;
 }
 
-// A character is baked a chunk of frames at a time, its keys chosen a window
-// at a time (kKeyWindowFrames). Into a GLB (.glb, .vrm) the animation's data
-// waits in scratch files beside the output and the file is written piece by
-// piece, so a long bake holds a window of frames, not all; a .gltf (its data
-// a base64 URI in the JSON) is put together in memory. The bytes are those of
-// RenderBake.
-// Runs a bake a chunk of frames at a time for an animation output:
-// `append` gets each chunk with the closed-blink keys learnt with it and the
-// time every closed key is known through (blinks are known from their
-// start); the events are only counted, none is held.
-using AppendChunk =
-    std::function<Status(const TrackFrames&, const std::vector<ClosedBlinkKey>&, double)>;
-Status RunInChunks(const PreparedBake& bake, const AppendChunk& append, BakeSummary& summary) {
-  constexpr size_t kChunkFrames = 4096;
-  BakeRun run(bake.spec, bake.targets());
-  TrackFrames chunk;
-  std::vector<GazeEvent> events;
+// Bakes into an animation writer (GazeAnimationWriter, VrmaWriter) a chunk
+// at a time: each chunk with the closed-blink keys of the blinks started
+// since the last, all known through its last frame; then End.
+template <typename Writer>
+Status AnimateInChunks(const PreparedBake& bake, Writer& writer, BakeSummary& summary) {
   std::vector<ClosedBlinkKey> closed;
-  EventCounts counts;
-  size_t frames = 0, blinks_keyed = 0;
-  for (bool more = true; more;) {
-    more = run.NextFrames(kChunkFrames, chunk);
-    frames += chunk.size();
+  size_t blinks_keyed = 0;
+  auto frames_to = [&](const TrackFrames& chunk, const std::vector<BlinkStart>& blinks) {
     closed.clear();
-    const std::vector<BlinkStart>& blinks = run.BlinksSoFar();
     for (; blinks_keyed < blinks.size(); ++blinks_keyed) {
       AppendBlinkClosedTimes(blinks[blinks_keyed], bake.spec.model.blinks, closed);
     }
     const double known_through =
         chunk.size() > 0 ? chunk.t.back() : -std::numeric_limits<double>::infinity();
-    if (Status s = append(chunk, closed, known_through); !s.ok()) return s;
-    run.TakeEvents(events);
-    for (const GazeEvent& event : events) counts.Add(event);
-    events.clear();
-  }
-  for (const GazeEvent& event : run.Finish().events) counts.Add(event);
-  counts.Into(summary);
-  summary.frames = frames;
-  summary.duration_s = bake.spec.settings.duration_s;
-  return Status::Ok();
+    return writer.Append(chunk, closed, known_through);
+  };
+  if (Status s = RunInChunks(bake, frames_to, nullptr, summary); !s.ok()) return s;
+  return writer.End();
 }
 
 // A .vrma is written as the bake runs, its keys in scratch files beside it.
@@ -589,15 +588,7 @@ Result<BakeSummary> StreamVrmaBake(const PreparedBake& bake, const BakeOptions& 
   VrmaWriter writer(VrmaSkeletonOf(bake, bake.spec), VrmaOptionsOf(bake, bake.spec, options),
                     options.out_path, options.out_path);
   BakeSummary summary;
-  if (Status s = RunInChunks(
-          bake,
-          [&](const TrackFrames& chunk, const std::vector<ClosedBlinkKey>& closed,
-              double known_through) { return writer.Append(chunk, closed, known_through); },
-          summary);
-      !s.ok()) {
-    return s;
-  }
-  if (Status s = writer.End(); !s.ok()) return s;
+  if (Status s = AnimateInChunks(bake, writer, summary); !s.ok()) return s;
   StagedOutputs staged;
   if (Status s = staged.AddWritten(options.out_path,
                                    [&](OutputFile& file) { return writer.WriteTo(file); });
@@ -608,6 +599,12 @@ Result<BakeSummary> StreamVrmaBake(const PreparedBake& bake, const BakeOptions& 
   return summary;
 }
 
+// A character is baked a chunk of frames at a time, its keys chosen a window
+// at a time (kKeyWindowFrames). Into a GLB (.glb, .vrm) the animation's data
+// waits in scratch files beside the output and the file is written piece by
+// piece, so a long bake holds a window of frames, not all; a .gltf (its data
+// a base64 URI in the JSON) is put together in memory. The bytes are those of
+// RenderBake.
 Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOptions& options) {
   BakeSummary summary;
   Result<GltfOutputOptions> output =
@@ -619,15 +616,7 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
       !s.ok()) {
     return s;
   }
-  if (Status s = RunInChunks(
-          bake,
-          [&](const TrackFrames& chunk, const std::vector<ClosedBlinkKey>& closed,
-              double known_through) { return writer.Append(chunk, closed, known_through); },
-          summary);
-      !s.ok()) {
-    return s;
-  }
-  if (Status s = writer.End(); !s.ok()) return s;
+  if (Status s = AnimateInChunks(bake, writer, summary); !s.ok()) return s;
   // The output and the files a .gltf needs beside it appear together or not at all.
   StagedOutputs staged;
   if (OutputExtension(options.out_path) == ".gltf" && !bake.character->is_glb) {
