@@ -242,12 +242,32 @@ TEST(TrackJson, FormatsNumbersAsPrintfDid) {
         << std::hexfloat << value << " " << decimals;
     ++compared;
   }
-  for (double value : {0.0, -0.0, 1e300, -1e300, 5e-324, 0.5, 1.5, 2.5, -0.5, 1e15 + 0.5}) {
-    for (int decimals : {0, 1, 6, 9}) {
+  // Exact binary ties at the last decimal (0.125 at 2 decimals: to even),
+  // and values of a track's magnitudes at its decimal counts.
+  for (int k = 0; k < 200000; ++k) {
+    const int decimals = k % 8;
+    const double value = k % 2 == 0 ? std::ldexp(std::round(rng.Uniform(-1e6, 1e6)), -(k % 12))
+                                    : rng.Uniform(-400.0, 400.0);
+    ASSERT_EQ(FormatFixed(value, decimals), printf_fixed(value, decimals))
+        << std::hexfloat << value << " " << decimals;
+    ++compared;
+  }
+  // Around 2^52 after scaling, where the digits stop coming from a 52-bit
+  // integer; the limits of double.
+  for (int decimals : {0, 3, 6, 9}) {
+    const double edge = std::ldexp(1.0, 52) / std::pow(10.0, decimals);
+    for (double value : {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e300), -edge}) {
+      ASSERT_EQ(FormatFixed(value, decimals), printf_fixed(value, decimals))
+          << std::hexfloat << value << " " << decimals;
+    }
+  }
+  for (double value : {0.0, -0.0, 1e300, -1e300, 5e-324, -5e-324, 0.5, 1.5, 2.5, -0.5, -2.5, 0.125,
+                       -0.375, 1e15 + 0.5, 4503599627370495.5, 0.9999999999}) {
+    for (int decimals : {0, 1, 2, 6, 9, 20}) {
       ASSERT_EQ(FormatFixed(value, decimals), printf_fixed(value, decimals)) << value;
     }
   }
-  EXPECT_EQ(compared, 100000);
+  EXPECT_EQ(compared, 300000);
 }
 
 // A track streamed chunk by chunk is TrackToJson's bytes, for models with and

@@ -292,6 +292,28 @@ TEST(Conversation, ASceneBakeIsTheSameForTheSameSeedInChunksAndAtAnyFrameRate) {
   }
 }
 
+// A scene's variants sharing their steps (each person's and object's pose per
+// step and their faces' directions): the same track to the bit, for each of
+// the conversation presets, whatever the seed.
+TEST(Conversation, SharedStepsChangeNoBitOfASceneBake) {
+  const BundledConversation& example = Conversation();
+  BakeSpec spec;
+  spec.scene = example.loaded.scene;
+  spec.settings.duration_s = 40.0;
+  spec.settings.fps = 60.0;
+  const SharedSteps shared(spec, example.targets);
+  for (const GazeModel& model :
+       {AttentiveModel(), ShyModel(), ConfidentModel(), DistractedModel(), TiredModel()}) {
+    spec.model = model;
+    spec.settings.seed = 3;
+    ASSERT_TRUE(shared.Fits(spec, example.targets));
+    const GazeTrack alone = RunBake(spec, example.targets);
+    const GazeTrack sharing = RunBake(spec, example.targets, shared);
+    ASSERT_TRUE(testing::SameEvents(alone.events, sharing.events)) << model.name;
+    testing::ExpectSameFrames(alone.frames, sharing.frames);
+  }
+}
+
 TEST(Conversation, EyesRestWhereTheTrackSaysTheGazeIs) {
   // Where the track says the gaze is (a face region, the ball, an aversion),
   // the eyes aim there: on a target's face the gaze point is the region's

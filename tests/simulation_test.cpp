@@ -12,6 +12,8 @@ namespace gazebake {
 namespace {
 
 using testing::Bake;
+using testing::ExpectSameFrames;
+using testing::SameEvents;
 using testing::StillViewer;
 using testing::Walkaround;
 
@@ -21,18 +23,6 @@ std::vector<GazeEvent> EventsOf(const GazeTrack& track, EventType type) {
     if (e.type == type) out.push_back(e);
   }
   return out;
-}
-
-bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].type != b[i].type || a[i].t0 != b[i].t0 || a[i].t1 != b[i].t1 ||
-        a[i].region != b[i].region || a[i].from != b[i].from || a[i].to != b[i].to ||
-        a[i].cause != b[i].cause || a[i].truncated != b[i].truncated) {
-      return false;
-    }
-  }
-  return true;
 }
 
 // The aim error (ACL-style named metric): the angle between where an eye points
@@ -90,25 +80,6 @@ AimError MeasureAimError(const GazeTrack& track, const RawTrajectory& raw, doubl
     }
   }
   return result;
-}
-
-// Every channel of every frame, to the bit.
-void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto member :
-       {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
-        &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
-        &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
-        &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
-    EXPECT_TRUE(a.*member == b.*member);
-  }
-  for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
-                            &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
-    const auto& x = a.*member;
-    const auto& y = b.*member;
-    ASSERT_EQ(x.size(), y.size());
-    for (size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(x[i].coeffs() == y[i].coeffs()) << i;
-  }
 }
 
 void AppendFrames(const TrackFrames& piece, TrackFrames& all) {
@@ -294,6 +265,66 @@ TEST_P(EveryPreset, BakingInChunksChangesNoBit) {
       }
       taken.insert(taken.end(), rest.events.begin(), rest.events.end());
       ASSERT_TRUE(SameEvents(whole.events, taken)) << chunk;
+    }
+  }
+}
+
+// Steps taken from a SharedSteps (a batch's variants share one) give RunBake's
+// frames and events to the bit: still and walking viewers, a walking body;
+// seeds and models differing from the spec it was made for. One that does not
+// fit the bake (another window, head pivot, layout or body motion) is not
+// used, and the bake is the same.
+TEST_P(EveryPreset, SharedStepsChangeNoBit) {
+  const GazeModel model = PresetModel(GetParam()).value();
+  const RawTrajectory still = StillViewer(20.0);
+  const RawTrajectory walkaround = Walkaround();
+  BodyMotion walking;
+  walking.rest = {Vec3(0, 1.45, 0), Quat::Identity()};
+  for (double t : {0.0, 6.0, 12.0, 30.0}) {
+    walking.poses.keyframes.push_back(
+        {t, Vec3(0.05 * t, 1.45, 0.0), Quat(Eigen::AngleAxisd(0.02 * t, Vec3::UnitY()))});
+  }
+  for (const RawTrajectory* raw :
+       std::initializer_list<const RawTrajectory*>{&still, &walkaround}) {
+    const ViewerTrajectory viewer(*raw);
+    const TargetTrajectories targets{&viewer};
+    for (const bool body_moves : {false, true}) {
+      BakeSpec made_for;
+      made_for.model = PaperModel();
+      made_for.settings.seed = 1;
+      made_for.settings.fps = 60.0;
+      made_for.settings.duration_s = std::min(viewer.EndTime(), 20.0);
+      if (body_moves) made_for.body_motion = walking;
+      ASSERT_TRUE(ValidateBake(made_for, targets).ok());
+      const SharedSteps shared(made_for, targets);
+      BakeSpec spec = made_for;
+      spec.model = model;
+      spec.settings.seed = 9;
+      ASSERT_TRUE(shared.Fits(spec, targets));
+      const GazeTrack alone = RunBake(spec, targets);
+      const GazeTrack sharing = RunBake(spec, targets, shared);
+      ASSERT_TRUE(SameEvents(alone.events, sharing.events)) << body_moves;
+      ExpectSameFrames(alone.frames, sharing.frames);
+      EXPECT_EQ(alone.simulated_steps, sharing.simulated_steps);
+
+      std::vector<BakeSpec> misfits(4, spec);
+      misfits[0].settings.duration_s -= 0.5;
+      misfits[1].character.head_pivot.y() += 0.01;
+      misfits[2].layout.region_offsets[RegionIndex(Region::kPN)].z() += 0.001;
+      if (body_moves) {
+        misfits[3].body_motion->poses.keyframes[1].position.x() += 0.01;
+      } else {
+        misfits[3].body_motion = walking;
+      }
+      for (const BakeSpec& misfit : misfits) {
+        EXPECT_FALSE(shared.Fits(misfit, targets));
+        const GazeTrack expected = RunBake(misfit, targets);
+        const GazeTrack got = RunBake(misfit, targets, shared);
+        ASSERT_TRUE(SameEvents(expected.events, got.events));
+        ExpectSameFrames(expected.frames, got.frames);
+      }
+      const ViewerTrajectory copy(*raw);
+      EXPECT_FALSE(shared.Fits(spec, TargetTrajectories{&copy}));
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -180,6 +182,36 @@ std::string CopyVrmCube(const TempDir& dir) {
       0x3D, 0x1D, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4E, 0x44, 0xAE, 0x42, 0x60, 0x82};
   dir.Write("thumbnail.png", std::string(reinterpret_cast<const char*>(png), sizeof(png)));
   return dir.Path("cube.gltf");
+}
+
+bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].type != b[i].type || a[i].t0 != b[i].t0 || a[i].t1 != b[i].t1 ||
+        a[i].region != b[i].region || a[i].from != b[i].from || a[i].to != b[i].to ||
+        a[i].cause != b[i].cause || a[i].truncated != b[i].truncated) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto member :
+       {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
+        &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
+        &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
+        &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
+    EXPECT_TRUE(a.*member == b.*member);
+  }
+  for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
+                            &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
+    const auto& x = a.*member;
+    const auto& y = b.*member;
+    ASSERT_EQ(x.size(), y.size());
+    for (size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(x[i].coeffs() == y[i].coeffs()) << i;
+  }
 }
 
 }  // namespace gazebake::testing

@@ -68,4 +68,9 @@ std::vector<std::string> InDir(const std::vector<std::string>& args, const TempD
 // Regular files in `folder` and below.
 size_t CountFiles(const std::string& folder);
 
+// Two bakes' events, field for field to the bit.
+bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b);
+// Every channel of every frame, to the bit (gtest failures where not).
+void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b);
+
 }  // namespace gazebake::testing

@@ -49,6 +49,29 @@ std::vector<std::vector<double>> MotionOnsetsOf(const BakeSpec& spec, const Scen
   return onsets;
 }
 
+// The bake's internal steps: step k is at t_start + k * dt (from the index,
+// not accumulated, so rounding does not drift), the last at the end.
+struct StepClock {
+  double t_start = 0.0;
+  double t_end = 0.0;
+  double dt = 0.0;
+  long long steps = 0;
+  double At(long long k) const {
+    return k == steps ? t_end : t_start + static_cast<double>(k) * dt;
+  }
+};
+
+StepClock ClockOf(const BakeSettings& settings) {
+  StepClock clock;
+  clock.t_start = settings.start_s;
+  clock.t_end = settings.start_s + settings.duration_s;
+  clock.dt = 1.0 / settings.simulation_rate_hz;
+  clock.steps = std::max(
+      1LL,
+      static_cast<long long>(std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
+  return clock;
+}
+
 }  // namespace
 
 Scene SceneOf(const BakeSpec& spec) {
@@ -74,8 +97,11 @@ bool HasSceneChannels(const BakeSpec& spec) {
 class Simulator {
  public:
   // Frames are reserved for the whole bake, or left to grow chunk by chunk.
-  Simulator(const BakeSpec& spec, const TargetTrajectories& targets, bool reserve_all_frames)
+  // Steps are taken from `shared` where it is given and fits.
+  Simulator(const BakeSpec& spec, const TargetTrajectories& targets, bool reserve_all_frames,
+            const SharedSteps* shared = nullptr)
       : spec_(spec),
+        shared_(shared != nullptr && shared->Fits(spec, targets) ? shared : nullptr),
         scene_(SceneOf(spec)),
         geometry_(spec.character, LayoutsOf(scene_), spec.model),
         targets_(targets, spec.body_motion),
@@ -129,14 +155,12 @@ class Simulator {
   double TargetInRangeUntil(double t, const ViewerPose& viewer) const;
 
   const BakeSpec& spec_;
+  const SharedSteps* const shared_;  // or null
   const Scene scene_;
   GazeTrack track_;
   // Where the stepping is: the next step's index, the last computed sample and its step's time.
   long long k_ = 1;
-  long long steps_ = 0;
-  double t_start_ = 0.0;
-  double t_end_ = 0.0;
-  double dt_ = 0.0;
+  StepClock clock_;
   parts::StepSample previous_;
   double previous_t_ = 0.0;
   const parts::Geometry geometry_;
@@ -167,7 +191,7 @@ void SortByStart(std::vector<GazeEvent>& events) {
 }  // namespace
 
 GazeTrack Simulator::Finish() {
-  const double t_end = t_end_;
+  const double t_end = clock_.t_end;
   std::vector<GazeEvent>& events = track_.events;
   eyes_.Finish(t_end, events);
   head_.Finish(t_end, events);
@@ -187,7 +211,7 @@ double Simulator::TakeEvents(std::vector<GazeEvent>& out) {
   const auto final_end = std::find_if(events.begin(), events.end(),
                                       [&](const GazeEvent& event) { return !(event.t0 < before); });
   for (auto event = events.begin(); event != final_end; ++event) {
-    TruncateBlink(*event, t_end_);
+    TruncateBlink(*event, clock_.t_end);
     out.push_back(*event);
   }
   events.erase(events.begin(), final_end);
@@ -289,37 +313,31 @@ parts::StepSample Simulator::SkipStillSteps(const parts::StepSample& previous,
 }
 
 void Simulator::Begin() {
-  const BakeSettings& settings = spec_.settings;
-  t_start_ = settings.start_s;
-  t_end_ = settings.start_s + settings.duration_s;
-  dt_ = 1.0 / settings.simulation_rate_hz;
-  steps_ = std::max(1LL, static_cast<long long>(
-                             std::ceil(settings.duration_s * settings.simulation_rate_hz - 1e-9)));
+  clock_ = ClockOf(spec_.settings);
+  const double t_start = clock_.t_start;
   // Start settled: the head faces the viewer (within its limits), the eyes rest
   // on the first target.
   const int initial = attention_.initial_target();
-  const ViewerPose first = targets_[initial].StepAt(t_start_);
+  const ViewerPose first =
+      shared_ != nullptr ? shared_->Pose(initial, 0) : targets_[initial].StepAt(t_start);
   torso_.Start(first, initial);
   head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
-  head_.Start(t_start_, first, initial);
-  eyes_.Start(t_start_, first, head_.pose());
-  lids_.Start(t_start_);
-  previous_ = Sample(t_start_);
+  head_.Start(t_start, first, initial);
+  eyes_.Start(t_start, first, head_.pose());
+  lids_.Start(t_start);
+  previous_ = Sample(t_start);
   frames_.Emit(previous_, previous_, false);
-  previous_t_ = t_start_;
+  previous_t_ = t_start;
   k_ = 1;
 }
 
 bool Simulator::StepUntil(size_t frames) {
   const BakeSettings& settings = spec_.settings;
-  const double t_start = t_start_;
-  const double dt = dt_;
-  const long long steps = steps_;
+  const double t_start = clock_.t_start;
+  const double dt = clock_.dt;
+  const long long steps = clock_.steps;
   std::vector<GazeEvent>& events = track_.events;
-  auto step_time = [&](long long k) {
-    // Times from the step index, not accumulated, so rounding does not drift.
-    return k == steps ? t_end_ : t_start + static_cast<double>(k) * dt;
-  };
+  auto step_time = [&](long long k) { return clock_.At(k); };
   for (; k_ <= steps && frames_.emitted() < frames; ++k_) {
     const long long k = k_;
     const double t = step_time(k);
@@ -334,11 +352,13 @@ bool Simulator::StepUntil(size_t frames) {
                        frames_.NextFrameTime() > step_time(k + 1) &&
                        eyes_.StillUntil(t) > step_time(k + 1);
     const int attended_at_start = attended();
-    const ViewerPose viewer = targets_[attended_at_start].StepAt(t);
+    const ViewerPose viewer = shared_ != nullptr ? shared_->Pose(attended_at_start, k)
+                                                 : targets_[attended_at_start].StepAt(t);
+    const YawPitch* face = shared_ != nullptr ? &shared_->Face(attended_at_start, k) : nullptr;
     lids_.Advance(t, events);
-    torso_.Move(t - previous_t_, viewer, attended_at_start);
+    torso_.Move(t - previous_t_, viewer, attended_at_start, face);
     head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
-    const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target());
+    const std::optional<double> gaze_shift = head_.Trigger(t, viewer, eyes_.target(), face);
     if (gaze_shift && spec_.model.blinks.on_gaze_shift) lids_.GazeShift(t, *gaze_shift, events);
     head_.Move(t, t - previous_t_, !light, events);
     previous_t_ = t;
@@ -528,6 +548,88 @@ GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets) {
   simulator.Begin();
   simulator.StepUntil(std::numeric_limits<size_t>::max());
   return simulator.Finish();
+}
+
+GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets,
+                  const SharedSteps& shared) {
+  Simulator simulator(spec, targets, /*reserve_all_frames=*/true, &shared);
+  simulator.Begin();
+  simulator.StepUntil(std::numeric_limits<size_t>::max());
+  return simulator.Finish();
+}
+
+namespace {
+
+bool SamePose(const ViewerPose& a, const ViewerPose& b) {
+  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
+}
+
+bool SameMotion(const std::optional<BodyMotion>& a, const std::optional<BodyMotion>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  if (!SamePose(a->rest, b->rest) || a->poses.keyframes.size() != b->poses.keyframes.size())
+    return false;
+  for (size_t i = 0; i < a->poses.keyframes.size(); ++i) {
+    const ViewerKeyframe& ka = a->poses.keyframes[i];
+    const ViewerKeyframe& kb = b->poses.keyframes[i];
+    if (ka.t != kb.t || !SamePose({ka.position, ka.rotation}, {kb.position, kb.rotation}))
+      return false;
+  }
+  return true;
+}
+
+// What FaceDirection reads of a layout.
+bool SameFace(const FaceLayout& a, const FaceLayout& b) {
+  return a.tracked_to_origin == b.tracked_to_origin &&
+         a.Offset(Region::kPN) == b.Offset(Region::kPN);
+}
+
+}  // namespace
+
+size_t SharedSteps::BytesFor(const BakeSpec& spec, const TargetTrajectories& targets) {
+  const StepClock clock = ClockOf(spec.settings);
+  return targets.size() * static_cast<size_t>(clock.steps + 1) *
+         (sizeof(ViewerPose) + sizeof(YawPitch));
+}
+
+SharedSteps::SharedSteps(const BakeSpec& spec, const TargetTrajectories& targets)
+    : targets_(targets),
+      body_motion_(spec.body_motion),
+      settings_(spec.settings),
+      character_(spec.character),
+      layouts_(LayoutsOf(SceneOf(spec))) {
+  const StepClock clock = ClockOf(spec.settings);
+  steps_ = clock.steps;
+  const parts::Geometry geometry(spec.character, layouts_, spec.model);
+  const size_t size = targets.size() * static_cast<size_t>(steps_ + 1);
+  poses_.reserve(size);
+  faces_.reserve(size);
+  // Each target as a bake's steps sample it (ViewerInBody::StepAt), at the steps' times.
+  parts::TargetsInBody in_body(targets, body_motion_);
+  for (size_t i = 0; i < targets.size(); ++i) {
+    parts::ViewerInBody& target = in_body[static_cast<int>(i)];
+    for (long long k = 0; k <= steps_; ++k) {
+      poses_.push_back(target.StepAt(clock.At(k)));
+      faces_.push_back(geometry.FaceDirection(poses_.back(), static_cast<int>(i)));
+    }
+  }
+}
+
+bool SharedSteps::Fits(const BakeSpec& spec, const TargetTrajectories& targets) const {
+  const BakeSettings& s = spec.settings;
+  if (targets != targets_ || s.start_s != settings_.start_s ||
+      s.duration_s != settings_.duration_s || s.simulation_rate_hz != settings_.simulation_rate_hz)
+    return false;
+  if (spec.character.body_rotation.coeffs() != character_.body_rotation.coeffs() ||
+      spec.character.head_pivot != character_.head_pivot ||
+      !SameMotion(spec.body_motion, body_motion_))
+    return false;
+  const std::vector<FaceLayout> layouts = LayoutsOf(SceneOf(spec));
+  if (layouts.size() != layouts_.size()) return false;
+  for (size_t i = 0; i < layouts.size(); ++i) {
+    if (!SameFace(layouts[i], layouts_[i])) return false;
+  }
+  return true;
 }
 
 BakeRun::BakeRun(const BakeSpec& spec, const ViewerTrajectory& viewer)

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -132,10 +133,58 @@ void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
 
 }  // namespace
 
+namespace {
+
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9, 1e10,
+                                   1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20};
+
+// |value| * 10^decimals rounded to the nearest integer, ties to even, as
+// printf rounds the exact binary value; false where the scaled value is too
+// large for this (then to_chars writes it). The product is exact as hi + lo
+// (fma), and below 2^52 the halves are representable, so lo decides only an
+// exact half.
+bool RoundScaledMagnitude(double magnitude, int decimals, uint64_t& rounded) {
+  const double scale = kPowersOfTen[decimals];
+  const double hi = magnitude * scale;
+  if (!(hi < 0x1p52)) return false;  // also NaN and infinity
+  const double lo = std::fma(magnitude, scale, -hi);
+  const double whole = std::floor(hi);
+  const double fraction = hi - whole;  // exact (Sterbenz, or whole == 0)
+  bool up = fraction > 0.5;
+  if (fraction == 0.5) up = lo > 0.0 || (lo == 0.0 && std::fmod(whole, 2.0) != 0.0);
+  rounded = static_cast<uint64_t>(whole) + (up ? 1 : 0);
+  return true;
+}
+
+}  // namespace
+
 void AppendFixed(std::string& out, double value, int decimals) {
   assert(decimals >= 0 && decimals <= 20);
-  // std::to_chars writes what printf's "%.*f" does (C++17 [charconv.to.chars]),
-  // without the locale and the format parsing: the track's hot loop.
+  // The track's hot loop: the digits of the rounded integer where it fits in
+  // 52 bits (every value a track holds), else std::to_chars, which writes what
+  // printf's "%.*f" does (C++17 [charconv.to.chars]). Tested against printf.
+  uint64_t rounded = 0;
+  if (RoundScaledMagnitude(std::fabs(value), decimals, rounded)) {
+    if (rounded == 0) {
+      out.push_back('0');  // also for what rounds to -0
+      return;
+    }
+    char digits[24];
+    char* end = digits + sizeof digits;
+    char* first = end;
+    int places = decimals;
+    // Trailing zeros of the decimals are not written.
+    while (places > 0 && rounded % 10 == 0) rounded /= 10, --places;
+    for (; places > 0; --places, rounded /= 10) *--first = static_cast<char>('0' + rounded % 10);
+    if (first != end) *--first = '.';
+    do {
+      *--first = static_cast<char>('0' + rounded % 10);
+      rounded /= 10;
+    } while (rounded != 0);
+    if (std::signbit(value)) *--first = '-';
+    out.append(first, end);
+    return;
+  }
   char buffer[350];  // 309 integer digits at most, a sign, a point, the decimals
   const std::to_chars_result written =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);

@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -26,6 +27,9 @@ namespace {
 using nlohmann::ordered_json;
 
 constexpr int kManifestVersion = 1;
+// A batch's shared steps take at most this much memory (about 15 minutes of
+// bake at 1 kHz); longer bakes compute their steps each (the same bytes).
+constexpr size_t kSharedStepsBudgetBytes = size_t(64) << 20;
 
 bool ParseU64(std::string_view text, uint64_t& out) {
   if (text.empty()) return false;
@@ -250,6 +254,14 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
                          std::to_string(kMaxSingleFileFrames) + " in all)");
   }
 
+  // What every variant's steps compute first (the viewer's pose, the face's
+  // direction) is the same for all: computed once where it fits the budget.
+  std::optional<SharedSteps> shared;
+  if (seeds.size() > 1 &&
+      SharedSteps::BytesFor(prepared.spec, prepared.targets()) <= kSharedStepsBudgetBytes) {
+    shared.emplace(prepared.spec, prepared.targets());
+  }
+
   // Workers take variants in order; results land at their index, so the
   // outputs and the manifest do not depend on the number of threads.
   std::vector<VariantResult> results(seeds.size());
@@ -271,7 +283,8 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.variation = DrawVariation(seeds[i], VariationSpread{});
         spec.model = ApplyVariation(spec.model, result.variation);
       }
-      const GazeTrack track = RunBake(spec, prepared.targets());
+      const GazeTrack track =
+          shared ? RunBake(spec, prepared.targets(), *shared) : RunBake(spec, prepared.targets());
       for (const GazeEvent& event : track.events) {
         if (event.type == EventType::kFixation && event.region)
           ++result.fixations[size_t(RegionIndex(*event.region))];
@@ -284,6 +297,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
       } else {
         Result<RenderedOutput> rendered = RenderBake(prepared, spec, track, bake, outputs[i]);
+        if (rendered.ok()) result.output_hash = Fnv1aHex(rendered.value().bytes);
         std::lock_guard<std::mutex> lock(mutex);
         Status status =
             rendered.ok() ? staged.Add(outputs[i], rendered.value().bytes) : rendered.status();
@@ -298,7 +312,6 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
           return;
         }
         result.output = outputs[i];
-        result.output_hash = Fnv1aHex(rendered.value().bytes);
       }
       std::lock_guard<std::mutex> lock(mutex);
       ++done;

@@ -85,9 +85,48 @@ ViewerPose InBodyFrame(const ViewerPose& viewer, const ViewerPose& body, const V
 Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets);
 Status ValidateBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
 
+// What every internal step of a bake computes first, whatever the seed and
+// the model: each target's pose (as the body sees it) at the step's time, and
+// the direction from the head's pivot to its face centre. Bakes that differ
+// only in seed and model (a batch's variants) take it from one SharedSteps,
+// made once and then only read (from any number of threads), instead of each
+// computing it; the output is the same bit for bit either way.
+class SharedSteps {
+ public:
+  // Precondition: ValidateBake(spec, targets).ok().
+  SharedSteps(const BakeSpec& spec, const TargetTrajectories& targets);
+  // The memory one would take, in bytes, for deciding whether to make it.
+  static size_t BytesFor(const BakeSpec& spec, const TargetTrajectories& targets);
+  // Whether a bake of `spec` over `targets` can take its steps from here: the
+  // same trajectories (by address), body motion, time window, step rate,
+  // character placement and face layouts. A bake it does not fit computes
+  // its steps itself.
+  bool Fits(const BakeSpec& spec, const TargetTrajectories& targets) const;
+
+  const ViewerPose& Pose(int target, long long step) const { return poses_[Index(target, step)]; }
+  const YawPitch& Face(int target, long long step) const { return faces_[Index(target, step)]; }
+
+ private:
+  size_t Index(int target, long long step) const {
+    return static_cast<size_t>(target) * static_cast<size_t>(steps_ + 1) +
+           static_cast<size_t>(step);
+  }
+  TargetTrajectories targets_;
+  std::optional<BodyMotion> body_motion_;
+  BakeSettings settings_;
+  CharacterHead character_;
+  std::vector<FaceLayout> layouts_;
+  long long steps_ = 0;
+  std::vector<ViewerPose> poses_;  // target by target, steps 0 through steps_
+  std::vector<YawPitch> faces_;
+};
+
 // Precondition: ValidateBake(spec, targets).ok().
 GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets);
 GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer);
+// The same, taking the steps from `shared` where it fits (SharedSteps::Fits).
+GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets,
+                  const SharedSteps& shared);
 
 class Simulator;
 

@@ -103,11 +103,16 @@ YawPitch Geometry::HeadGoal(const ViewerPose& viewer, int target, double torso_y
 
 YawPitch Geometry::HeadGoal(const ViewerPose& viewer, const FixationTarget& target,
                             double torso_yaw) const {
-  if (!target.averted) return HeadGoal(viewer, target.target, torso_yaw);
-  YawPitch direction = FaceDirection(viewer, target.target);
-  direction.yaw += target.away.yaw;
-  direction.pitch += target.away.pitch;
-  return WithinNeck(direction, torso_yaw);
+  return HeadGoalFrom(FaceDirection(viewer, target.target), target, torso_yaw);
+}
+
+YawPitch Geometry::HeadGoalFrom(YawPitch face_direction, const FixationTarget& target,
+                                double torso_yaw) const {
+  if (target.averted) {
+    face_direction.yaw += target.away.yaw;
+    face_direction.pitch += target.away.pitch;
+  }
+  return WithinNeck(face_direction, torso_yaw);
 }
 
 double Geometry::FaceYaw(const ViewerPose& viewer, int target) const {

@@ -62,14 +62,16 @@ class Geometry {
   YawPitch HeadGoal(const ViewerPose& viewer, int target, double torso_yaw = 0.0) const;
   // The same for the eyes' target: an aversion's goal is turned away with it.
   YawPitch HeadGoal(const ViewerPose& viewer, const FixationTarget& target, double torso_yaw) const;
+  // The same, from the FaceDirection of the target's pose.
+  YawPitch HeadGoalFrom(YawPitch face_direction, const FixationTarget& target,
+                        double torso_yaw) const;
   // The yaw of the viewer's face seen from the head's pivot at rest, relative
   // to the body, without limits.
   double FaceYaw(const ViewerPose& viewer, int target) const;
-
- private:
   // The viewer's face seen from the head's pivot at rest, relative to the body.
   YawPitch FaceDirection(const ViewerPose& viewer, int target) const;
 
+ private:
   const CharacterHead& character_;
   const std::vector<FaceLayout> layouts_;
   const HeadModel& head_model_;

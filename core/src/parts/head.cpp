@@ -105,13 +105,17 @@ void Head::Start(double t, const ViewerPose& viewer, int target) {
 }
 
 std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
-                                    const FixationTarget& eyes_target) {
+                                    const FixationTarget& eyes_target, const YawPitch* face) {
+  auto goal = [&] {
+    return face != nullptr ? geometry_.HeadGoalFrom(*face, eyes_target, torso_yaw_)
+                           : geometry_.HeadGoal(viewer, eyes_target, torso_yaw_);
+  };
   // Only what this step uses is computed: the viewer's goal where Move follows
   // it or a shift may start, the eye range only where a shift may start.
   // (A turn is planned while another is under way only toward another target.)
   const bool replanned = shift_active_ && planned_ && t >= planned_start_;
   if (shift_active_ && !replanned) {
-    if (!graded_turn_) live_goal_ = geometry_.HeadGoal(viewer, eyes_target, torso_yaw_);
+    if (!graded_turn_) live_goal_ = goal();
     return std::nullopt;
   }
   if (graded_ && planned_) {
@@ -138,7 +142,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   const bool target_out_of_range =
       geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
   if (!tracking_ && !target_out_of_range) return std::nullopt;
-  live_goal_ = geometry_.HeadGoal(viewer, eyes_target, torso_yaw_);
+  live_goal_ = goal();
   const double goal_distance =
       std::hypot(live_goal_.yaw - state_.angles.yaw, live_goal_.pitch - state_.angles.pitch);
   if (!(goal_distance > DegToRad(model_.retarget_deg))) return std::nullopt;

@@ -30,9 +30,11 @@ class Head {
   void Start(double t, const ViewerPose& viewer, int target);
   // The first half of a step: checks whether a head shift starts at t, given
   // where the eyes' target is. When one starts because the target left the
-  // eye range (a gaze shift, which may bring a blink): the shift's size in degrees.
+  // eye range (a gaze shift, which may bring a blink): the shift's size in
+  // degrees. `face`, where not null, is the Geometry::FaceDirection of the
+  // eyes' target at `viewer`, computed before.
   std::optional<double> Trigger(double t, const ViewerPose& viewer,
-                                const FixationTarget& eyes_target);
+                                const FixationTarget& eyes_target, const YawPitch* face = nullptr);
   // The second half: turns the head over dt; a shift that settles is logged.
   // Its pose is computed where wanted (frames, the eyes) and where the next
   // step's trigger reads it (no shift under way); elsewhere angles() and

@@ -26,8 +26,7 @@ Torso::Torso(const Geometry& geometry, const TorsoLaw& law) : geometry_(geometry
 
 double Torso::yaw_limit() const { return law_ ? DegToRad(law_->yaw_limit_deg) : 0.0; }
 
-double Torso::Goal(const ViewerPose& viewer, int target) const {
-  const double face = geometry_.FaceYaw(viewer, target);
+double Torso::Goal(double face) const {
   const double onset = DegToRad(law_->onset_yaw_deg);
   const double excess = std::max(0.0, std::fabs(face) - onset);
   return std::copysign(std::min(excess, yaw_limit()), face);
@@ -35,14 +34,14 @@ double Torso::Goal(const ViewerPose& viewer, int target) const {
 
 void Torso::Start(const ViewerPose& viewer, int target) {
   if (!law_) return;
-  goal_ = Goal(viewer, target);
+  goal_ = Goal(geometry_.FaceYaw(viewer, target));
   state_.angles = {goal_, 0.0};
   state_.velocity = {};
 }
 
-void Torso::Move(double dt, const ViewerPose& viewer, int target) {
+void Torso::Move(double dt, const ViewerPose& viewer, int target, const YawPitch* face) {
   if (!law_) return;
-  const double goal = Goal(viewer, target);
+  const double goal = Goal(face != nullptr ? face->yaw : geometry_.FaceYaw(viewer, target));
   if (!turning_ && std::fabs(goal - state_.angles.yaw) > DegToRad(law_->retarget_deg)) {
     turning_ = true;
   }

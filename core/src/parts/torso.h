@@ -19,7 +19,8 @@ class Torso {
   void Start(const ViewerPose& viewer, int target);
   // Over dt toward the goal for the viewer; a turn starts when the goal is
   // more than the law's retarget angle away and ends within its settle angle.
-  void Move(double dt, const ViewerPose& viewer, int target);
+  // `face`, where not null, is the Geometry::FaceDirection of `target` at `viewer`.
+  void Move(double dt, const ViewerPose& viewer, int target, const YawPitch* face = nullptr);
   // The torso's yaw relative to the body (radians; + toward the character's left).
   double yaw() const { return state_.angles.yaw; }
   // Its yaw limit (radians; 0 when it does not turn).
@@ -27,7 +28,7 @@ class Torso {
 
  private:
   // The yaw the torso takes for the viewer: the face's yaw beyond the onset, within the limit.
-  double Goal(const ViewerPose& viewer, int target) const;
+  double Goal(double face_yaw) const;
 
   const Geometry& geometry_;
   std::optional<TurningTorso> law_;
