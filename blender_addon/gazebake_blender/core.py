@@ -290,6 +290,16 @@ def lid_weights(lid_pitch_deg, range_deg):
     return up, down
 
 
+def key_target_tolerance(max_error_deg, reach):
+    """How far each location channel of an aim target may move from its key on
+    every frame while the eye aimed at it turns by at most `max_error_deg`:
+    `reach` is the least, over the frames, of the eye's distance to the
+    target divided by how much the target's frame lengthens a location
+    (so a location error e moves the target by at most e * sqrt(3) / reach of
+    the distance, and the eye by at most the asin of that)."""
+    return math.sin(math.radians(max_error_deg)) * reach / math.sqrt(3.0)
+
+
 def reduce_linear_keys(values, max_error):
     """The frames (indices) a linearly interpolated channel keeps to play
     within `max_error` of a key on every frame, as the baker chooses them for

@@ -1,4 +1,5 @@
 """The Bake Gaze operator: samples the scene, runs the baker, writes Actions."""
+import math
 import os
 import shutil
 import time
@@ -121,6 +122,11 @@ class Plan:
         self.into_action = s.key_into == "ACTION"
         # None: a key on every frame; else (rotation degrees, weight).
         self.key_errors = (s.max_error_deg, s.max_weight_error) if s.reduce_keys else None
+        # Aim targets: an eye's error is its target's plus the head's under
+        # it, so each gets half the rotation error (the baker the head's).
+        self.baker_key_errors = self.key_errors
+        if self.aim and self.key_errors is not None:
+            self.baker_key_errors = (self.key_errors[0] / 2.0, self.key_errors[1])
         if not s.action_name:
             raise core.BakeError("name the action to write")
         self.action_name = s.action_name
@@ -337,7 +343,7 @@ class Plan:
                                        [(t[1], t[2], t[3]) for t in self.targets], self.conversation)
         return core.BakerRun(baker, folder, self.head_request(), core.viewer_request(self.viewer_samples),
                              self.model, self.seed, self.fps, (self.end - self.start) / self.fps,
-                             motion=core.motion_request(self.body_samples), key_errors=self.key_errors,
+                             motion=core.motion_request(self.body_samples), key_errors=self.baker_key_errors,
                              scene=scene, targets=[core.viewer_request(s) for s in self.target_samples])
 
 
@@ -415,13 +421,10 @@ def write_actions(plan, track, viewer_samples=None):
                 set_keys(curve, [frames[k] for k in kept], [rotations[k][index] for k in kept])
                 curves[key].append(curve)
         if plan.aim:
+            # Keyed once placed (below); made here, with the other curves.
             for key in ("left_eye", "right_eye"):
                 path = 'pose.bones["%s"].location' % plan.bones[key]
-                curves[key] = []
-                for index in range(3):
-                    curve = new_curve(action, plan.armature, path, index)
-                    set_keys(curve, frames, [0.0] * len(frames))
-                    curves[key].append(curve)
+                curves[key] = [new_curve(action, plan.armature, path, index) for index in range(3)]
         _key_lids(plan, action, frames, track["frames"]["blink"], new_curve, set_keys)
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
@@ -431,7 +434,14 @@ def write_actions(plan, track, viewer_samples=None):
                           for q in baked[name]["world_rotation"]]
                     for key, name in (("head", plan.bones["head"]), ("left_eye", plan.pivots["left_eye"]),
                                       ("right_eye", plan.pivots["right_eye"]))}
-        _aim(plan, frames, oriented, curves, viewer_samples, keyed)
+        located = _aim(plan, frames, oriented, curves, viewer_samples, keyed)
+        for key in ("left_eye", "right_eye"):
+            values, tolerance = located[key]
+            for index in range(3):
+                kept = range(len(frames))
+                if plan.key_errors is not None:
+                    kept = core.reduce_linear_keys(values[index], tolerance)
+                set_keys(curves[key][index], [frames[k] for k in kept], [values[index][k] for k in kept])
     if plan.shape:
         keys, shape = plan.shape
         name = plan.action_name + "_blink"
@@ -534,7 +544,9 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
     """Aim-target rigs (Rigify, Auto-Rig Pro): the head is corrected for the
     parent it really has (Rigify's head follows its own MCH chain, not the
     neck), then each eye target is placed on the eye's gaze line at the
-    viewer's distance.
+    viewer's distance. Gives per eye target its locations per frame (three
+    lists, in its parent's frame) and the largest change of any one that
+    keeps the eye within half the rotation error (key_target_tolerance).
 
     Through the evaluated rig: frame by frame in general; when nothing but the
     gaze animates the armature, the rig is evaluated at five probe frames
@@ -628,6 +640,7 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
 
         # The eye targets on the gaze lines.
         values = {key: [[], [], []] for key in eyes}
+        reach = {key: math.inf for key in eyes}  # the least gaze distance per unit of location
         world_inverse = armature.matrix_world.inverted()
         for k, frame in enumerate(frames):
             if riding is None:
@@ -652,15 +665,21 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
                     relation, offset = riding[2][key]
                     centre = head_now @ offset
                     frame_of_target = head_now @ relation
-                target = centre + forward * max(0.05, (viewer - centre).length)
+                distance = max(0.05, (viewer - centre).length)
+                target = centre + forward * distance
                 location = frame_of_target.inverted() @ target
                 for index in range(3):
                     values[key][index].append(location[index])
-        for key in eyes:
-            for index in range(3):
-                _replace_keys(curves[key][index], frames, values[key][index])
+                reach[key] = min(reach[key], distance / _frobenius(frame_of_target.to_3x3()))
     finally:
         scene.frame_set(original)
+    error = plan.key_errors[0] / 2.0 if plan.key_errors is not None else 0.0
+    return {key: (values[key], core.key_target_tolerance(error, reach[key])) for key in eyes}
+
+
+def _frobenius(matrix):
+    """At least the most the 3x3 `matrix` lengthens any vector."""
+    return math.sqrt(sum(matrix[i][j] ** 2 for i in range(3) for j in range(3)))
 
 
 GAZE_TRACK = "gazebake"

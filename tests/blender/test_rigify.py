@@ -106,6 +106,65 @@ def bake(scene, rig, camera, name):
         return json.load(f)
 
 
+def eye_directions(scene, rig):
+    """Each ORG eye's evaluated world axis at every frame and half frame."""
+    directions = []
+    for frame in range(scene.frame_start, scene.frame_end + 1):
+        for subframe in (0.0, 0.5):
+            if frame == scene.frame_end and subframe > 0.0:
+                break
+            scene.frame_set(frame, subframe=subframe)
+            directions.append((frame + subframe, [
+                (rig.matrix_world @ rig.pose.bones[b].matrix).to_3x3() @ mathutils.Vector((0, 1, 0))
+                for b in ("ORG-eye.L", "ORG-eye.R")]))
+    return directions
+
+
+def location_keys(rig, bone, last_frame):
+    """How many keys each location curve of `bone` has, in all and up to `last_frame`."""
+    action = rig.animation_data.nla_tracks["gazebake"].strips[0].action
+    curves = [c for c in compat.fcurves(action, rig) if c.data_path == 'pose.bones["%s"].location' % bone]
+    check(len(curves) == 3, "%s: %d location curves" % (bone, len(curves)))
+    return ([len(c.keyframe_points) for c in curves],
+            [sum(1 for p in c.keyframe_points if p.co[0] <= last_frame) for c in curves])
+
+
+def reduced_aim_targets(scene, rig, camera):
+    """Reduced keys on the aim targets (and on the head and neck under them):
+    the eyes, as the rig's constraints turn them, stay within the rotation
+    error of the bake with a key on every frame, at every frame and half frame,
+    with far fewer target keys."""
+    s = scene.gazebake
+    s.overwrite = True
+    still_until = 60  # the camera stands still over frames 1-60
+    s.reduce_keys = False
+    bake(scene, rig, camera, "gaze_rig")
+    dense = eye_directions(scene, rig)
+    dense_keys, _ = location_keys(rig, "eye.L", still_until)
+    s.reduce_keys = True
+    bake(scene, rig, camera, "gaze_rig")
+    reduced = eye_directions(scene, rig)
+    reduced_keys, while_still = location_keys(rig, "eye.L", still_until)
+    worst, where = 0.0, None
+    for (frame, a), (_, b) in zip(dense, reduced):
+        for eye in range(2):
+            error = math.degrees(a[eye].angle(b[eye]))
+            if error > worst:
+                worst, where = error, (frame, ("left", "right")[eye])
+    frames = scene.frame_end - scene.frame_start + 1
+    print("aim targets, reduced keys: eye.L location keys %s of %s (%s of the %d frames the viewer stands "
+          "still); eyes' worst error %.4f degrees at %s" % (reduced_keys, dense_keys, while_still, still_until,
+                                                            worst, where))
+    check(dense_keys == [frames] * 3, "a key on every frame: %s" % dense_keys)
+    # A moving viewer moves the targets on most frames (VOR); a still one
+    # leaves them held through each fixation.
+    check(max(reduced_keys) < 0.9 * frames, "aim targets keep %s keys of %d frames" % (reduced_keys, frames))
+    check(max(while_still) <= still_until / 2, "aim targets keep %s keys of the %d frames the viewer stands "
+          "still" % (while_still, still_until))
+    check(worst <= s.max_error_deg, "the eyes are %.4f degrees off the dense bake at %s (error %.3f)"
+          % (worst, where, s.max_error_deg))
+
+
 def main():
     gazebake_blender.register()
     scene, metarig, rig, camera = build_scene()
@@ -142,6 +201,7 @@ def main():
     check(checked > 100, "generated rig: too few fixation frames checked: %d" % checked)
     check(worst < 0.5, "generated rig: eyes miss the fixated region by up to %.4f degrees" % worst)
     check(turned > 30.0, "generated rig: the head turned only %.1f degrees toward the viewer behind" % turned)
+    reduced_aim_targets(scene, rig, camera)
 
     # Bone lids on the generated rig: pose the upper lids closed (each upper
     # control onto its lower partner), capture, bake, and watch the deforming
