@@ -224,9 +224,11 @@ TEST(GltfKeys, ABakeLongerThanAKeyWindowStaysWithinTheErrorAcrossWindows) {
   const Bakes bakes = BakeBoth(dir, args);
   const auto [rotation, weight] = MeasureReduced(bakes, 40.0);
   EXPECT_LE(rotation.error.worst, kDefaultMaxRotationErrorDeg * kSlack);
-  // Key times are float32 (good to 2e-6 s near 40 s), and a blink's weight
-  // moves up to about 1 per 0.07 s: keys 1 ms apart play off by up to 3e-5.
-  EXPECT_LE(weight.error.worst, kDefaultMaxWeightError + 3e-5);
+  // Key times are float32 (good to 2e-6 s near 40 s): keys are chosen at the
+  // times the file keeps, so the error holds as they play (a blink's weight
+  // moves up to about 1 per 0.07 s: chosen at exact times, keys 1 ms apart
+  // played off by up to 3e-5).
+  EXPECT_LE(weight.error.worst, kDefaultMaxWeightError * kSlack);
   EXPECT_LT(bakes.reduced.keys, bakes.dense.keys / 20);
   for (const double boundary : {16.384, 32.768}) {
     for (const auto& [node, keys] : bakes.reduced.rotations) {

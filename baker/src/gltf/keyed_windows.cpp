@@ -84,6 +84,13 @@ namespace {
 
 // Appends the keys a window keeps (a later window's first key is the last
 // one's last, kept already).
+// Times as the file keeps them: float32, from the animation's start.
+std::vector<double> StoredTimes(const std::vector<double>& t, double start_s) {
+  std::vector<double> stored(t.size());
+  for (size_t k = 0; k < t.size(); ++k) stored[k] = static_cast<float>(t[k] - start_s);
+  return stored;
+}
+
 Status KeepKeys(ByteStore& times, ByteStore& values_out, float& first_time, float& last_time,
                 size_t& count, std::vector<float>& window_times, const std::vector<double>& t,
                 const std::vector<size_t>& keys, const std::vector<float>& values, size_t width,
@@ -119,7 +126,10 @@ Status KeyedWindows::CloseWindow(size_t frames) {
     }
   }
   const std::vector<std::vector<float>>& joints = whole ? joint_values_ : window_joints;
-  const std::vector<std::vector<size_t>> joint_keys = JointKeysToKeep(t, joints, parents_, keys_);
+  // Keys are chosen at the times the file keeps (float32, from the
+  // animation's start), so the error is bounded as the keys play.
+  const std::vector<std::vector<size_t>> joint_keys =
+      JointKeysToKeep(StoredTimes(t, start_s_), joints, parents_, keys_);
   // The blink's keys: the frames, and the closed keys between them.
   BlinkKeys blink;
   std::vector<double> blink_lid_deg;  // the lids' offset at each blink key
@@ -159,7 +169,8 @@ Status KeyedWindows::CloseWindow(size_t frames) {
         const double lid = !lids_ ? 0.0 : sampler.at_blink_keys ? blink_lid_deg[k] : lid_deg_[k];
         sampler.weights(weight, lid, values);
       }
-      const std::vector<size_t> keys = WeightKeysToKeep(key_t, values, sampler.width, keys_);
+      const std::vector<size_t> keys =
+          WeightKeysToKeep(StoredTimes(key_t, start_s_), values, sampler.width, keys_);
       status = KeepKeys(kept.times, kept.values, kept.first_time, kept.last_time, kept.keys,
                         kept.window_times, key_t, keys, values, sampler.width,
                         sampler.written_width, first_window_, start_s_);
