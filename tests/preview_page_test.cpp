@@ -93,8 +93,10 @@ void ExpectPagePlaysTheBake(const std::string& character, const std::string& sho
   for (const Scrubbed& s : scrubbed) {
     times += (times.empty() ? "" : ",") + nlohmann::json(s.t).dump();
   }
-  // Kept in the build tree for a look; the test checks it is not blank.
-  const std::string shot = std::filesystem::absolute(shot_name).string();
+  // Kept in the build tree for a look (wherever the test runs from); the
+  // test checks it is not blank.
+  const std::string shot =
+      (std::filesystem::path(GAZEBAKE_CLI).parent_path().parent_path() / shot_name).string();
   const CliResult browser =
       RunShell("node '" + SourcePath("tests/browser/preview.mjs") + "' --page '" + page +
                "' --times " + times + " --screenshot '" + shot + "'");
