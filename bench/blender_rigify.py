@@ -73,8 +73,9 @@ original_aim = operators._aim
 
 def timed_aim(*args, **kwargs):
     start = time.perf_counter()
-    original_aim(*args, **kwargs)
+    placed = original_aim(*args, **kwargs)
     timings["aim passes"] = time.perf_counter() - start
+    return placed
 
 
 operators._aim = timed_aim
