@@ -125,8 +125,10 @@ class Plan:
         # Aim targets: an eye's error is its target's plus the head's under
         # it, so each gets half the rotation error (the baker the head's).
         self.baker_key_errors = self.key_errors
+        self.target_error_deg = None  # the targets' half; None: a key on every frame
         if self.aim and self.key_errors is not None:
-            self.baker_key_errors = (self.key_errors[0] / 2.0, self.key_errors[1])
+            self.target_error_deg = self.key_errors[0] / 2.0
+            self.baker_key_errors = (self.target_error_deg, self.key_errors[1])
         if not s.action_name:
             raise core.BakeError("name the action to write")
         self.action_name = s.action_name
@@ -438,10 +440,7 @@ def write_actions(plan, track, viewer_samples=None):
         for key in ("left_eye", "right_eye"):
             values, tolerance = located[key]
             for index in range(3):
-                kept = range(len(frames))
-                if plan.key_errors is not None:
-                    kept = core.reduce_linear_keys(values[index], tolerance)
-                set_keys(curves[key][index], [frames[k] for k in kept], [values[index][k] for k in kept])
+                set_keys(curves[key][index], *_kept_keys(frames, values[index], tolerance))
     if plan.shape:
         keys, shape = plan.shape
         name = plan.action_name + "_blink"
@@ -464,22 +463,31 @@ def write_actions(plan, track, viewer_samples=None):
     return action
 
 
+def _kept_keys(frames, values, max_error):
+    """(frames, values) of the keys a LINEAR channel keeps within `max_error`
+    (holds exact); every frame where max_error is None (no reduction)."""
+    if max_error is None:
+        return frames, values
+    kept = core.reduce_linear_keys(values, max_error)
+    return [frames[k] for k in kept], [values[k] for k in kept]
+
+
+def _weight_error(plan):
+    return plan.key_errors[1] if plan.key_errors is not None else None
+
+
 def _weight_keys(plan, curve, frames, values):
     """(curve, frames, values) of a weight channel: the keys within the weight
     error (holds exact), or every frame."""
-    if plan.key_errors is None:
-        return curve, frames, values
-    kept = core.reduce_linear_keys(values, plan.key_errors[1])
-    return curve, [frames[k] for k in kept], [values[k] for k in kept]
+    return (curve,) + _kept_keys(frames, values, _weight_error(plan))
 
 
 def _key_lids(plan, action, frames, blink, new_curve, set_keys):
     """Lid bones blend from their rest pose to the captured closed pose by the
     blink curve: location and scale linearly, rotation by slerp; keyed where the
     blink keeps keys (its weight error bounds the blend's)."""
-    if plan.key_errors is not None and plan.lids:
-        kept = core.reduce_linear_keys(blink, plan.key_errors[1])
-        frames, blink = [frames[k] for k in kept], [blink[k] for k in kept]
+    if plan.lids:
+        frames, blink = _kept_keys(frames, blink, _weight_error(plan))
     for name, location, rotation, scale in plan.lids:
         pose_bone = plan.armature.pose.bones[name]
         pose_bone.rotation_mode = "QUATERNION"
@@ -546,7 +554,8 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
     neck), then each eye target is placed on the eye's gaze line at the
     viewer's distance. Gives per eye target its locations per frame (three
     lists, in its parent's frame) and the largest change of any one that
-    keeps the eye within half the rotation error (key_target_tolerance).
+    keeps the eye within plan.target_error_deg (key_target_tolerance; None
+    without key reduction).
 
     Through the evaluated rig: frame by frame in general; when nothing but the
     gaze animates the armature, the rig is evaluated at five probe frames
@@ -673,8 +682,9 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
                 reach[key] = min(reach[key], distance / _frobenius(frame_of_target.to_3x3()))
     finally:
         scene.frame_set(original)
-    error = plan.key_errors[0] / 2.0 if plan.key_errors is not None else 0.0
-    return {key: (values[key], core.key_target_tolerance(error, reach[key])) for key in eyes}
+    if plan.target_error_deg is None:
+        return {key: (values[key], None) for key in eyes}
+    return {key: (values[key], core.key_target_tolerance(plan.target_error_deg, reach[key])) for key in eyes}
 
 
 def _frobenius(matrix):

@@ -337,10 +337,9 @@ bool Simulator::StepUntil(size_t frames) {
   const double dt = clock_.dt;
   const long long steps = clock_.steps;
   std::vector<GazeEvent>& events = track_.events;
-  auto step_time = [&](long long k) { return clock_.At(k); };
   for (; k_ <= steps && frames_.emitted() < frames; ++k_) {
     const long long k = k_;
-    const double t = step_time(k);
+    const double t = clock_.At(k);
     ++track_.simulated_steps;
     // A light step computes only what later steps read: no frame is due in
     // it or the next (whose frames interpolate from this step), and the eyes
@@ -349,8 +348,8 @@ bool Simulator::StepUntil(size_t frames) {
     // them. Every bit comes out as with every step computed in full. Only
     // while the head turns: a head at rest may let the steps be skipped.
     const bool light = settings.skip_still_steps && head_.shifting() && k + 1 < steps &&
-                       frames_.NextFrameTime() > step_time(k + 1) &&
-                       eyes_.StillUntil(t) > step_time(k + 1);
+                       frames_.NextFrameTime() > clock_.At(k + 1) &&
+                       eyes_.StillUntil(t) > clock_.At(k + 1);
     const int attended_at_start = attended();
     const ViewerPose viewer = shared_ != nullptr ? shared_->Pose(attended_at_start, k)
                                                  : targets_[attended_at_start].StepAt(t);
@@ -543,19 +542,25 @@ GazeTrack RunBake(const BakeSpec& spec, const ViewerTrajectory& viewer) {
   return RunBake(spec, TargetTrajectories{&viewer});
 }
 
-GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets) {
-  Simulator simulator(spec, targets, /*reserve_all_frames=*/true);
+namespace {
+
+GazeTrack RunWholeBake(const BakeSpec& spec, const TargetTrajectories& targets,
+                       const SharedSteps* shared) {
+  Simulator simulator(spec, targets, /*reserve_all_frames=*/true, shared);
   simulator.Begin();
   simulator.StepUntil(std::numeric_limits<size_t>::max());
   return simulator.Finish();
 }
 
+}  // namespace
+
+GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets) {
+  return RunWholeBake(spec, targets, nullptr);
+}
+
 GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets,
                   const SharedSteps& shared) {
-  Simulator simulator(spec, targets, /*reserve_all_frames=*/true, &shared);
-  simulator.Begin();
-  simulator.StepUntil(std::numeric_limits<size_t>::max());
-  return simulator.Finish();
+  return RunWholeBake(spec, targets, &shared);
 }
 
 namespace {

@@ -82,8 +82,6 @@ Status KeyedWindows::Finish() {
 
 namespace {
 
-// Appends the keys a window keeps (a later window's first key is the last
-// one's last, kept already).
 // Times as the file keeps them: float32, from the animation's start.
 std::vector<double> StoredTimes(const std::vector<double>& t, double start_s) {
   std::vector<double> stored(t.size());
@@ -91,15 +89,18 @@ std::vector<double> StoredTimes(const std::vector<double>& t, double start_s) {
   return stored;
 }
 
+// Appends the keys a window keeps (a later window's first key is the last
+// one's last, kept already), at their StoredTimes `stored_t`.
 Status KeepKeys(ByteStore& times, ByteStore& values_out, float& first_time, float& last_time,
-                size_t& count, std::vector<float>& window_times, const std::vector<double>& t,
-                const std::vector<size_t>& keys, const std::vector<float>& values, size_t width,
-                size_t written_width, bool first_window, double start_s) {
+                size_t& count, std::vector<float>& window_times,
+                const std::vector<double>& stored_t, const std::vector<size_t>& keys,
+                const std::vector<float>& values, size_t width, size_t written_width,
+                bool first_window) {
   std::string times_bytes, values_bytes;
   window_times.clear();
   const std::vector<float> zeros(written_width > width ? written_width - width : 0, 0.0F);
   for (size_t i = first_window ? 0 : 1; i < keys.size(); ++i) {
-    const float time = static_cast<float>(t[keys[i]] - start_s);
+    const float time = static_cast<float>(stored_t[keys[i]]);
     if (count == 0) first_time = time;
     last_time = time;
     ++count;
@@ -128,16 +129,19 @@ Status KeyedWindows::CloseWindow(size_t frames) {
   const std::vector<std::vector<float>>& joints = whole ? joint_values_ : window_joints;
   // Keys are chosen at the times the file keeps (float32, from the
   // animation's start), so the error is bounded as the keys play.
+  const std::vector<double> stored_t = StoredTimes(t, start_s_);
   const std::vector<std::vector<size_t>> joint_keys =
-      JointKeysToKeep(StoredTimes(t, start_s_), joints, parents_, keys_);
+      JointKeysToKeep(stored_t, joints, parents_, keys_);
   // The blink's keys: the frames, and the closed keys between them.
   BlinkKeys blink;
-  std::vector<double> blink_lid_deg;  // the lids' offset at each blink key
+  std::vector<double> stored_blink_t;  // blink.t's StoredTimes
+  std::vector<double> blink_lid_deg;   // the lids' offset at each blink key
   const bool any_at_blink_keys = std::any_of(
       samplers_.begin(), samplers_.end(),
       [](const WindowSampler& sampler) { return !sampler.rotation && sampler.at_blink_keys; });
   if (any_at_blink_keys) {
     blink = MergeBlinkKeys(t, whole ? blink_ : FirstOf(blink_, frames, 1), closed_, start_s_);
+    stored_blink_t = StoredTimes(blink.t, start_s_);
     if (lids_) {
       // The frames' values, linear between frames.
       blink_lid_deg.reserve(blink.t.size());
@@ -158,10 +162,10 @@ Status KeyedWindows::CloseWindow(size_t frames) {
     Status status = Status::Ok();
     if (sampler.rotation) {
       status = KeepKeys(kept.times, kept.values, kept.first_time, kept.last_time, kept.keys,
-                        kept.window_times, t, joint_keys[sampler.joint], joints[sampler.joint], 4,
-                        4, first_window_, start_s_);
+                        kept.window_times, stored_t, joint_keys[sampler.joint],
+                        joints[sampler.joint], 4, 4, first_window_);
     } else {
-      const std::vector<double>& key_t = sampler.at_blink_keys ? blink.t : t;
+      const std::vector<double>& key_t = sampler.at_blink_keys ? stored_blink_t : stored_t;
       std::vector<float> values;
       values.reserve(key_t.size() * sampler.width);
       for (size_t k = 0; k < key_t.size(); ++k) {
@@ -169,11 +173,10 @@ Status KeyedWindows::CloseWindow(size_t frames) {
         const double lid = !lids_ ? 0.0 : sampler.at_blink_keys ? blink_lid_deg[k] : lid_deg_[k];
         sampler.weights(weight, lid, values);
       }
-      const std::vector<size_t> keys =
-          WeightKeysToKeep(StoredTimes(key_t, start_s_), values, sampler.width, keys_);
+      const std::vector<size_t> keys = WeightKeysToKeep(key_t, values, sampler.width, keys_);
       status = KeepKeys(kept.times, kept.values, kept.first_time, kept.last_time, kept.keys,
                         kept.window_times, key_t, keys, values, sampler.width,
-                        sampler.written_width, first_window_, start_s_);
+                        sampler.written_width, first_window_);
     }
     if (!status.ok()) return status;
   }
