@@ -48,24 +48,37 @@ mount_into() {
     fi
   done
 }
-echo "Blender chroots in $root (first run: a few minutes each)" >&2
-for suite in "${suites[@]}"; do
-  dir="$root/$suite"
-  if [ -x "$dir/usr/bin/blender" ] && [ -f "$dir/.gazebake-ready" ]; then
-    echo "$suite: $dir ($(cat "$dir/.gazebake-ready"))" >&2
-    mount_into "$dir"
-    echo "$dir"
-    continue
-  fi
+echo "Blender chroots in $root (first run: a few minutes, the suites side by side)" >&2
+ready() { [ -x "$1/usr/bin/blender" ] && [ -f "$1/.gazebake-ready" ]; }
+make_chroot() {
+  local suite="$1" dir="$root/$1"
   if [ ! -x "$dir/usr/bin/apt-get" ]; then
     $sudo debootstrap --variant=minbase "$suite" "$dir" http://deb.debian.org/debian >"$root/$suite.log" 2>&1
   fi
   $sudo chroot "$dir" apt-get -o Acquire::Check-Valid-Until=false update -qq >>"$root/$suite.log" 2>&1
   DEBIAN_FRONTEND=noninteractive $sudo chroot "$dir" apt-get install -y -qq --no-install-recommends \
     blender python3-numpy libcairo2 libstdc++6 xvfb xauth >>"$root/$suite.log" 2>&1
+  local version
   version="$($sudo chroot "$dir" blender --version 2>/dev/null | head -n 1)"
+  [ -n "$version" ] || return 1
   echo "$version" | $sudo tee "$dir/.gazebake-ready" >/dev/null
-  echo "$suite: $dir ($version)" >&2
+}
+# Made side by side: each waits mostly on the network and the disk.
+pids=()
+for suite in "${suites[@]}"; do
+  ready "$root/$suite" || { make_chroot "$suite" & pids+=("$!"); }
+done
+failed=0
+for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
+for suite in "${suites[@]}"; do
+  dir="$root/$suite"
+  if ! ready "$dir"; then
+    echo "$suite: could not be made (see $root/$suite.log)" >&2
+    failed=1
+    continue
+  fi
+  echo "$suite: $dir ($(cat "$dir/.gazebake-ready"))" >&2
   mount_into "$dir"
   echo "$dir"
 done
+exit $failed

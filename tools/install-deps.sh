@@ -2,7 +2,8 @@
 # Installs what gazebake builds with, if anything is missing; with --test, also
 # what its tests use (Blender and numpy for Blender's glTF importer and the
 # add-on, Xvfb for the add-on's undo test, glTF models from assimp-testmodels,
-# Chromium and playwright-core for the preview page,
+# Chromium and playwright-core for the preview page, debootstrap for the
+# Blender chroots,
 # Node.js and the Khronos glTF-Validator, gltf-transform, three.js and
 # three-vrm from npm, Slurm and munge for the farm test, clang-tidy, and
 # Clang's libFuzzer runtime).
@@ -14,7 +15,7 @@ packages=(cmake ninja-build g++ clang clang-format
           libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
   packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev
-             assimp-testmodels chromium slurm-wlm munge)
+             assimp-testmodels chromium slurm-wlm munge debootstrap)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
