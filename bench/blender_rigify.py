@@ -3,9 +3,11 @@
 instead: the rig's eye target and head aimed at the camera by constraints,
 baked with Blender's Bake Action (visual keying).
 
-    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES]
+    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES] [--addon-only [KEEP]]
 
-FRAMES defaults to 10,000. The camera is moved by keys alone (no constraints),
+FRAMES defaults to 10,000; --addon-only times the add-on alone (for profiling
+it: no ratio), keeping the baker's request and answer in the folder KEEP if
+given. The camera is moved by keys alone (no constraints),
 as a recorded or hand-keyed viewer is. Prints both times, where the add-on's
 time goes, and the ratio (docs/performance.md).
 """
@@ -19,13 +21,19 @@ import bpy
 
 ARGS = sys.argv[sys.argv.index("--") + 1:]
 BAKER = ARGS[0]
+ADDON_ONLY = "--addon-only" in ARGS
+KEEP = ""
+if ADDON_ONLY:
+    where = ARGS.index("--addon-only")
+    KEEP = ARGS[where + 1] if where + 1 < len(ARGS) else ""
+    ARGS = ARGS[:where]
 FRAMES = int(ARGS[1]) if len(ARGS) > 1 else 10000
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
 os.environ["PATH"] = os.path.dirname(os.path.abspath(BAKER)) + os.pathsep + os.environ.get("PATH", "")
 
 import gazebake_blender  # noqa: E402
-from gazebake_blender import operators  # noqa: E402
+from gazebake_blender import core, operators  # noqa: E402
 
 
 def build():
@@ -79,10 +87,33 @@ def timed_aim(*args, **kwargs):
 
 
 operators._aim = timed_aim
+original_start, original_answer = core.BakerRun.start, core.BakerRun._answer
+
+
+def timed_start(self):
+    timings["baker started"] = time.perf_counter()
+    return original_start(self)
+
+
+def timed_answer(self, stderr):
+    # The baker has ended when its answer is read (the add-on waits on its pipes).
+    start = time.perf_counter()
+    timings["baker"] = start - timings["baker started"]
+    answer = original_answer(self, stderr)
+    timings["reading the answer"] = time.perf_counter() - start
+    return answer
+
+
+core.BakerRun.start, core.BakerRun._answer = timed_start, timed_answer
 start = time.perf_counter()
-result = bpy.ops.gazebake.bake_gaze()
+result = bpy.ops.gazebake.bake_gaze(keep_files=KEEP)
 addon_seconds = time.perf_counter() - start
 assert result == {"FINISHED"}, result
+breakdown = ", ".join("%s %.2f s" % (name, timings[name])
+                      for name in ("sampling", "baker", "reading the answer", "aim passes") if name in timings)
+if ADDON_ONLY:
+    print("add-on Bake Gaze (aim targets), %d frames: %.2f s (%s)" % (FRAMES, addon_seconds, breakdown))
+    sys.exit(0)
 
 scene, rig, camera = build()
 bpy.context.view_layer.objects.active = rig
@@ -101,7 +132,6 @@ bpy.ops.nla.bake(frame_start=1, frame_end=FRAMES, only_selected=True, visual_key
                  clear_constraints=True, bake_types={"POSE"})
 reference_seconds = time.perf_counter() - start
 print("Blender %s, %d frames, generated Rigify rig (%d bones)" % (bpy.app.version_string, FRAMES, len(rig.data.bones)))
-print("add-on Bake Gaze (aim targets): %.2f s (sampling %.2f s, aim passes %.2f s)"
-      % (addon_seconds, timings.get("sampling", 0.0), timings.get("aim passes", 0.0)))
+print("add-on Bake Gaze (aim targets): %.2f s (%s)" % (addon_seconds, breakdown))
 print("constraints + Bake Action: %.2f s" % reference_seconds)
 print("ratio (Bake Action / add-on): %.2f" % (reference_seconds / addon_seconds))

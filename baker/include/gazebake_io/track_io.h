@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,12 @@ struct TrackHeader {
   std::optional<Scene> scene;
   std::vector<std::string> target_hashes;
 };
+
+// The names the track format (and the head file) give event types and rig
+// parts; RigPartNamed is RigPartName's inverse (nullopt for another name).
+const char* EventTypeName(EventType type);
+const char* RigPartName(RigPart part);
+std::optional<RigPart> RigPartNamed(std::string_view name);
 
 // A rig bone's rotation per frame, when the head file names bones: from its
 // rest pose in its own rest frame (a Blender pose bone's rotation), and, when

@@ -9,15 +9,6 @@ namespace gazebake::io {
 
 namespace {
 
-std::optional<RigPart> PartNamed(const std::string& name) {
-  if (name == "torso") return RigPart::kTorso;
-  if (name == "neck") return RigPart::kNeck;
-  if (name == "head") return RigPart::kHead;
-  if (name == "left_eye") return RigPart::kLeftEye;
-  if (name == "right_eye") return RigPart::kRightEye;
-  return std::nullopt;
-}
-
 Status ParseBones(const JsonObject& root, const nlohmann::json& list, const CharacterHead& head,
                   std::vector<HeadBone>& bones) {
   if (list.size() > 5) {
@@ -38,7 +29,7 @@ Status ParseBones(const JsonObject& root, const nlohmann::json& list, const Char
     if (bone.name.empty()) return entry.Error("name", "is empty");
     std::string drives;
     if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
-    const std::optional<RigPart> part = PartNamed(drives);
+    const std::optional<RigPart> part = RigPartNamed(drives);
     if (!part) {
       return entry.Error("drives",
                          "expected \"torso\", \"neck\", \"head\", \"left_eye\" or \"right_eye\"");

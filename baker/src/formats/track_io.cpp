@@ -34,20 +34,6 @@ std::string Quoted(std::string_view text) {
   return out;
 }
 
-std::string EventTypeName(EventType type) {
-  switch (type) {
-    case EventType::kFixation:
-      return "fixation";
-    case EventType::kSaccade:
-      return "saccade";
-    case EventType::kBlink:
-      return "blink";
-    case EventType::kHeadShift:
-      return "head_shift";
-  }
-  return "unknown";
-}
-
 std::string OptionalRegion(const std::optional<Region>& region) {
   return region ? Quoted(RegionCode(*region)) : "null";
 }
@@ -204,9 +190,21 @@ std::string FormatFixed(double value, int decimals) {
   return text;
 }
 
-namespace {
+const char* EventTypeName(EventType type) {
+  switch (type) {
+    case EventType::kFixation:
+      return "fixation";
+    case EventType::kSaccade:
+      return "saccade";
+    case EventType::kBlink:
+      return "blink";
+    case EventType::kHeadShift:
+      return "head_shift";
+  }
+  return "unknown";
+}
 
-const char* PartName(RigPart part) {
+const char* RigPartName(RigPart part) {
   switch (part) {
     case RigPart::kTorso:
       return "torso";
@@ -222,7 +220,13 @@ const char* PartName(RigPart part) {
   return "head";
 }
 
-}  // namespace
+std::optional<RigPart> RigPartNamed(std::string_view name) {
+  for (RigPart part :
+       {RigPart::kTorso, RigPart::kNeck, RigPart::kHead, RigPart::kLeftEye, RigPart::kRightEye}) {
+    if (name == RigPartName(part)) return part;
+  }
+  return std::nullopt;
+}
 
 namespace {
 
@@ -376,7 +380,7 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
       const TrackBone& bone = bones[i];
       out += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
       out += "    \"drives\": \"";
-      out += PartName(bone.drives);
+      out += RigPartName(bone.drives);
       out += "\",\n";
       const bool world = !bone.world_rotation.empty();
       if (!bone.keys.empty()) {
@@ -593,12 +597,9 @@ Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<T
     if (Status s = entry.String("name", bone.name, true); !s.ok()) return s;
     std::string drives;
     if (Status s = entry.String("drives", drives, true); !s.ok()) return s;
-    bool known = false;
-    for (RigPart part :
-         {RigPart::kTorso, RigPart::kNeck, RigPart::kHead, RigPart::kLeftEye, RigPart::kRightEye}) {
-      if (drives == PartName(part)) bone.drives = part, known = true;
-    }
-    if (!known) return entry.Error("drives", "unknown part '" + drives + "'");
+    const std::optional<RigPart> part = RigPartNamed(drives);
+    if (!part) return entry.Error("drives", "unknown part '" + drives + "'");
+    bone.drives = *part;
     for (const auto& [key, values] :
          {std::pair<const char*, std::vector<Quat>*>{"rotation", &bone.rotation},
           {"world_rotation", &bone.world_rotation}}) {
@@ -887,7 +888,7 @@ Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const Trac
         BoneSpill& bone = bones_[i];
         text += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
         text += "    \"drives\": \"";
-        text += PartName(bone.drives);
+        text += RigPartName(bone.drives);
         text += "\",\n";
         if (bone.keys > 0) {
           text += "    \"keys\": [";

@@ -38,24 +38,10 @@ ordered_json QuaternionsJson(const std::vector<Quat>& rotations) {
   return flat;
 }
 
-const char* EventName(EventType type) {
-  switch (type) {
-    case EventType::kFixation:
-      return "fixation";
-    case EventType::kSaccade:
-      return "saccade";
-    case EventType::kBlink:
-      return "blink";
-    case EventType::kHeadShift:
-      return "head_shift";
-  }
-  return "event";
-}
-
 ordered_json EventsJson(const GazeTrack& track) {
   ordered_json events = ordered_json::array();
   for (const GazeEvent& event : track.events) {
-    ordered_json item = {{"type", EventName(event.type)}, {"t0", event.t0}, {"t1", event.t1}};
+    ordered_json item = {{"type", EventTypeName(event.type)}, {"t0", event.t0}, {"t1", event.t1}};
     if (event.region) item["region"] = std::string(RegionCode(*event.region));
     events.push_back(item);
   }
