@@ -11,10 +11,6 @@ namespace {
 // interrupt or its end cuts shorter goes to the next.
 constexpr double kShortestLookS = 0.15;
 
-bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
-  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
-}
-
 // The singleton law the attention holds when the model has one, else null.
 const ConversationAttention* ConversationOf(const GazeModel& model) {
   return std::get_if<ConversationAttention>(&model.attention);

@@ -565,10 +565,6 @@ GazeTrack RunBake(const BakeSpec& spec, const TargetTrajectories& targets,
 
 namespace {
 
-bool SamePose(const ViewerPose& a, const ViewerPose& b) {
-  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
-}
-
 bool SameMotion(const std::optional<BodyMotion>& a, const std::optional<BodyMotion>& b) {
   if (a.has_value() != b.has_value()) return false;
   if (!a) return true;
@@ -577,8 +573,7 @@ bool SameMotion(const std::optional<BodyMotion>& a, const std::optional<BodyMoti
   for (size_t i = 0; i < a->poses.keyframes.size(); ++i) {
     const ViewerKeyframe& ka = a->poses.keyframes[i];
     const ViewerKeyframe& kb = b->poses.keyframes[i];
-    if (ka.t != kb.t || !SamePose({ka.position, ka.rotation}, {kb.position, kb.rotation}))
-      return false;
+    if (ka.t != kb.t || !SamePose(ka, kb)) return false;
   }
   return true;
 }

@@ -62,12 +62,6 @@ ViewerTrajectory::ViewerTrajectory(const RawTrajectory& raw) : keyframes_(raw.ke
   }
 }
 
-namespace {
-bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
-  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
-}
-}  // namespace
-
 ViewerPose ViewerTrajectory::Interpolate(size_t segment, double t) const {
   if (segment + 1 >= keyframes_.size()) return Interpolate(segment, t, SlerpSetup{});
   return Interpolate(segment, t,

@@ -21,6 +21,15 @@ struct ViewerPose {
   Quat rotation;
 };
 
+// The same place and orientation, bit for bit (a keyframe's time aside): the
+// viewer holds exactly still between two such keyframes.
+inline bool SamePose(const ViewerPose& a, const ViewerPose& b) {
+  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
+}
+inline bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
+  return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
+}
+
 // Raw keyframes as read. `source_lines[i]`, when present, names where keyframe i
 // came from (e.g. "walk.csv:12") so errors can point there.
 struct RawTrajectory {
