@@ -40,9 +40,11 @@ void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel&
   spec.settings.fps = 30;
   spec.settings.skip_still_steps = state.range(0) != 0;
   size_t frames = 0;
+  size_t events = 0;
   for (auto _ : state) {
     const GazeTrack track = RunBake(spec, viewer);
     frames = track.frames.size();
+    events = track.events.size();
     benchmark::DoNotOptimize(track.events.data());
   }
   const double steps = kTenMinutes * spec.settings.simulation_rate_hz;
@@ -50,6 +52,7 @@ void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel&
       benchmark::Counter(steps * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["events"] = static_cast<double>(events);
 }
 
 void BM_CoreStillViewer10Min(benchmark::State& state) {
@@ -64,6 +67,43 @@ void BM_CoreCirclingViewer10Min(benchmark::State& state) {
   RunCore(state, CirclingViewer(kTenMinutes), PaperModel());
 }
 BENCHMARK(BM_CoreCirclingViewer10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The core as `gazebake bake` runs it: a BakeRun handing out chunks of 4,096
+// frames and the events as they become final, into buffers used again
+// (RunBake above builds the whole track: its time includes the first touch
+// of every page of it). Arg: 0 the still viewer, 1 the circling one.
+void BM_CoreStreamed10Min(benchmark::State& state) {
+  RawTrajectory raw;
+  if (state.range(0) == 0) {
+    raw.keyframes.push_back({0.0, Vec3(0, 1.65, 1.2), Quat::Identity()});
+    raw.keyframes.push_back({kTenMinutes, Vec3(0, 1.65, 1.2), Quat::Identity()});
+  } else {
+    raw = CirclingViewer(kTenMinutes);
+  }
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec;
+  spec.model = PaperModel();
+  spec.settings.duration_s = kTenMinutes;
+  spec.settings.fps = 30;
+  TrackFrames chunk;
+  std::vector<GazeEvent> events;
+  size_t frames = 0;
+  for (auto _ : state) {
+    BakeRun run(spec, viewer);
+    frames = 0;
+    for (bool more = true; more;) {
+      more = run.NextFrames(4096, chunk);
+      frames += chunk.size();
+      run.TakeEvents(events);
+      benchmark::DoNotOptimize(events.data());
+      events.clear();
+    }
+    benchmark::DoNotOptimize(run.Finish().events.data());
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CoreStreamed10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // A viewer who stands for 20 s, then walks for 10 s, in turn (a cutscene's
 // camera holding between moves), natural and paper.

@@ -26,6 +26,8 @@ using testing::SourcePath;
 using testing::TempDir;
 
 constexpr double kCaseTimeLimitS = 10.0;
+// Debian's assimp-testmodels' glTF 1.0 files.
+constexpr const char* kAssimpGltf1 = "/usr/share/assimp/models/glTF";
 
 struct Hostile {
   Hostile(std::string name_, std::vector<std::string> args_, std::string expected_,
@@ -471,6 +473,15 @@ std::vector<Hostile> GltfViewerCases() {
         "dance", "--out", "{dir}/out.json"},
        "cam.gltf: no animation named 'dance'"},
       {"GltfViewerSyntax", bake("{dir}/v.gltf"), "v.gltf", {{"v.gltf", R"({"asset":)"}}},
+      {"GltfViewerGltf1", bake(std::string(kAssimpGltf1) + "/TwoBoxes/TwoBoxes.gltf", "a"),
+       "TwoBoxes.gltf: asset.version is 1.0: gazebake reads glTF 2.0 files"},
+      {"GltfViewerGlb1",
+       bake(std::string(kAssimpGltf1) + "/BoxTextured-glTF-Binary/BoxTextured.glb", "a"),
+       "BoxTextured.glb: GLB version 1 (glTF 1.0)"},
+      {"GltfViewerMinVersion",
+       bake("{dir}/v.gltf"),
+       "v.gltf: asset.minVersion is 2.1",
+       {{"v.gltf", CameraWith([](json& d) { d["asset"]["minVersion"] = "2.1"; })}}},
       {"GltfViewerAccessorViewOutOfRange",
        bake("{dir}/v.gltf"),
        "v.gltf: accessors[1].bufferView: 42 is out of range (the file has 3)",
@@ -585,13 +596,36 @@ std::vector<Hostile> CharacterCases() {
        {{"c.glb", ReadFile(SourcePath("examples/character/demo_head.glb")).substr(0, 2000)}}},
       {"CharacterGlbVersion1",
        bake("{dir}/c.glb"),
-       "c.glb: GLB version is not 2",
+       "c.glb: GLB version 1 (glTF 1.0): gazebake reads GLB version 2",
        {{"c.glb",
          [] {
            std::string glb = ReadFile(SourcePath("examples/character/demo_head.glb"));
            glb[4] = 1;
            return glb;
          }()}}},
+      // glTF 1.0 files from Debian's assimp-testmodels (not ours): their nodes
+      // are an object, which must not be what the message is about.
+      {"CharacterGltf1", bake(std::string(kAssimpGltf1) + "/TwoBoxes/TwoBoxes.gltf"),
+       "TwoBoxes.gltf: asset.version is 1.0: gazebake reads glTF 2.0 files"},
+      {"CharacterGlb1",
+       bake(std::string(kAssimpGltf1) + "/BoxTextured-glTF-Binary/BoxTextured.glb"),
+       "BoxTextured.glb: GLB version 1 (glTF 1.0)"},
+      {"CharacterGltfVersion3",
+       bake("{dir}/c.glb"),
+       "c.glb: asset.version is 3.0: gazebake reads glTF 2.0 files",
+       {{"c.glb", DemoWith([](json& d) { d["asset"]["version"] = "3.0"; })}}},
+      {"CharacterGltfMinVersion",
+       bake("{dir}/c.glb"),
+       "c.glb: asset.minVersion is 2.1: the file needs a reader of a later glTF",
+       {{"c.glb", DemoWith([](json& d) { d["asset"]["minVersion"] = "2.1"; })}}},
+      {"CharacterGltfVersionNotAString",
+       bake("{dir}/c.glb"),
+       "c.glb: asset.version: expected a string",
+       {{"c.glb", DemoWith([](json& d) { d["asset"]["version"] = 2; })}}},
+      {"CharacterGltfVersionNotMajorMinor",
+       bake("{dir}/c.glb"),
+       "c.glb: asset.version: expected <major>.<minor>",
+       {{"c.glb", DemoWith([](json& d) { d["asset"]["version"] = "two"; })}}},
       {"CharacterNodeMeshOutOfRange",
        bake("{dir}/c.glb"),
        "c.glb: nodes[6].mesh: 99 is out of range (the file has 4)",

@@ -9,6 +9,7 @@
 #include "gazebake_io/text_fields.h"
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
+#include "support/gltf_version.h"
 #include "support/json_fields.h"
 #include "support/tinygltf_support.h"
 
@@ -52,6 +53,24 @@ Status CheckNodeJson(const ordered_json& document, const std::string& path) {
   return Status::Ok();
 }
 
+// Before the node checks: a glTF 1.0 file's nodes are an object, and "not
+// glTF 2.0" says what is wrong where "nodes: expected an array" would not.
+Status CheckAssetVersion(const ordered_json& document, const std::string& path) {
+  const auto asset = document.find("asset");
+  if (asset == document.end() || !asset->is_object()) return Status::Ok();
+  std::string versions[2];
+  const char* keys[2] = {"version", "minVersion"};
+  for (int i = 0; i < 2; ++i) {
+    const auto it = asset->find(keys[i]);
+    if (it == asset->end()) continue;
+    if (!it->is_string()) {
+      return Status::Error(path + ": asset." + keys[i] + ": expected a string (e.g. \"2.0\")");
+    }
+    versions[i] = it->get<std::string>();
+  }
+  return CheckGltfVersion(versions[0], versions[1], path);
+}
+
 }  // namespace
 
 Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
@@ -89,6 +108,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   if (!document.ok()) return document.status();
   character.json = std::move(document).value();
   if (!character.json.is_object()) return Status::Error(path + ": the glTF JSON is not an object");
+  if (Status s = CheckAssetVersion(character.json, path); !s.ok()) return s;
   if (Status s = CheckNodeJson(character.json, path); !s.ok()) return s;
 
   // tinygltf checks the rest: structure, indices, buffers present and long enough.

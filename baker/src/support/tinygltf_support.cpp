@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "gazebake/limits.h"
+#include "support/gltf_version.h"
 #include "support/json_depth.h"
 
 namespace gazebake::io {
@@ -436,6 +437,12 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   // tinygltf converts extras and extensions recursively: bound the nesting first.
   if (Status s = CheckJsonDepth(GltfJsonText(bytes, glb), path); !s.ok()) return s;
   if (bytes.size() > 0xFFFFFFFFull) return Status::Error(path + ": larger than 4 GiB");
+  if (glb && bytes.size() >= 8) {
+    const auto* header = reinterpret_cast<const unsigned char*>(bytes.data());
+    const uint32_t version = uint32_t(header[4]) | uint32_t(header[5]) << 8 |
+                             uint32_t(header[6]) << 16 | uint32_t(header[7]) << 24;
+    if (Status s = CheckGlbVersion(version, path); !s.ok()) return s;
+  }
   bool loaded = false;
   try {
     loaded = glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
@@ -451,6 +458,8 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   if (!loaded) {
     return Status::Error(path + ": not a valid glTF file: " + error.substr(0, error.find('\n')));
   }
+  if (Status s = CheckGltfVersion(model.asset.version, model.asset.minVersion, path); !s.ok())
+    return s;
   if (Status s = ValidateTinyGltf(model, path); !s.ok()) return s;
   return model;
 }

@@ -1,0 +1,18 @@
+#pragma once
+// Which glTF a file is (private to baker/): gazebake reads glTF 2.0.
+#include <cstdint>
+#include <string>
+
+#include "gazebake/status.h"
+
+namespace gazebake::io {
+
+// A file's asset.version and asset.minVersion (either may be empty: not
+// given) are glTF 2.0's: another major version, or a minimum above 2.0, is
+// refused by name (glTF 1.0 files parse, but mean other things).
+Status CheckGltfVersion(const std::string& version, const std::string& min_version,
+                        const std::string& path);
+// A GLB header's version field (12-byte header: magic, version, length) is 2.
+Status CheckGlbVersion(uint32_t version, const std::string& path);
+
+}  // namespace gazebake::io
