@@ -307,7 +307,8 @@ TEST(TrackStream, WritesTrackToJsonsBytesChunkByChunk) {
         }
       }
       StagedOutputs staged;
-      ASSERT_TRUE(writer.Stage(run.Finish().events, header, staged).ok());
+      ASSERT_TRUE(writer.AppendEvents(run.Finish().events, nullptr).ok());
+      ASSERT_TRUE(writer.Stage(header, staged).ok());
       ASSERT_TRUE(staged.Commit().ok());
       EXPECT_EQ(ReadTextFile(path).value(), expected) << preset << ", chunks of " << chunk;
       EXPECT_EQ(testing::CountFiles(dir.Path("")), 1u);

@@ -80,10 +80,9 @@ class TrackStreamWriter {
   // rotations of the chunk's frames and the keys decided with them; the
   // same bones, in the same order, every time.
   [[nodiscard]] Status AppendBones(const std::vector<TrackBone>& bones);
-  // After the last chunk: the whole track with the last events, staged for
+  // After the last chunk and the last events: the whole track, staged for
   // `staged`'s Commit.
-  [[nodiscard]] Status Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
-                             StagedOutputs& staged);
+  [[nodiscard]] Status Stage(const TrackHeader& header, StagedOutputs& staged);
 
  private:
   std::string out_path_;

@@ -858,10 +858,8 @@ Status TrackStreamWriter::AppendBones(const std::vector<TrackBone>& bones) {
   return Status::Ok();
 }
 
-Status TrackStreamWriter::Stage(const std::vector<GazeEvent>& events, const TrackHeader& header,
-                                StagedOutputs& staged) {
+Status TrackStreamWriter::Stage(const TrackHeader& header, StagedOutputs& staged) {
   assert(frames_ > 0);
-  if (Status s = AppendEvents(events, header.scene ? &*header.scene : nullptr); !s.ok()) return s;
   return staged.AddWritten(out_path_, [&](OutputFile& file) -> Status {
     std::string text;
     AppendTrackOpening(text, header);

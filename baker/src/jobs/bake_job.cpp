@@ -558,7 +558,7 @@ Result<BakeSummary> StreamTrackBake(const PreparedBake& bake, const BakeOptions&
     if (Status s = writer.AppendBones(bones.Finish()); !s.ok()) return s;
   }
   StagedOutputs staged;
-  if (Status s = writer.Stage({}, header, staged); !s.ok()) return s;
+  if (Status s = writer.Stage(header, staged); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;
 }
