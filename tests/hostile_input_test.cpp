@@ -252,6 +252,15 @@ std::vector<Hostile> CommandLineCases() {
       {"FpsNotANumber", with({"--fps", "abc"}), "--fps: 'abc' is not a finite number"},
       {"FpsNan", with({"--fps", "nan"}), "--fps: 'nan' is not a finite number"},
       {"FpsZero", with({"--fps", "0"}), "--fps: 0 is outside [1, 1000]"},
+      // No --duration: "to the end" from the end leaves nothing, and the
+      // message is about the --start given, not a --duration that was not.
+      {"StartAtTheViewersEnd",
+       {"bake", "--viewer", "{dir}/walk.json", "--start", "40", "--out", "{dir}/out.json"},
+       "--start: 40 s is at or after the end of {dir}/walk.json (40 s): nothing is left to bake"},
+      {"StartPastTheViewersEnd",
+       {"batch", "--viewer", "{dir}/walk.json", "--start", "55.5", "--seeds", "1-2", "--out",
+        "{dir}/t_{seed}.json"},
+       "--start: 55.5 s is at or after the end of {dir}/walk.json (40 s)"},
       {"KeysUnknown", with({"--keys", "some"}), "--keys: some not in {reduced,all}"},
       {"MaxErrorNotANumber", with({"--max-error-deg", "nan"}),
        "--max-error-deg: 'nan' is not a finite number"},

@@ -384,6 +384,15 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   }
   settings.start_s = options.start_s.value_or(moving_span ? moving_span->first : 0.0);
   settings.duration_s = options.duration_s.value_or(moving_span->second - settings.start_s);
+  // "To the end" from a start at or past the end: the start is what is wrong.
+  if (!options.duration_s && !(settings.duration_s > 0.0)) {
+    const std::string& source =
+        options.scene_path.empty() ? options.viewer_path : options.scene_path;
+    return Status::Error("--start: " + FormatSetting(settings.start_s) +
+                         " s is at or after the end of " + source + " (" +
+                         FormatSetting(moving_span->second) +
+                         " s): nothing is left to bake (give an earlier --start)");
+  }
   if (Status s = ValidateBake(spec, prepared.targets()); !s.ok()) {
     return LocateBakeError(s, options);
   }
