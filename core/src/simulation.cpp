@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -140,6 +141,21 @@ class Simulator {
   }
   // The scene target the eyes are on (or averted from): the one the parts see.
   int attended() const { return eyes_.target().target; }
+  // Geometry::FaceDirection, kept while the viewer holds still (the same
+  // bits in, the same bits out: a still viewer's step skips two atan2).
+  const YawPitch& FaceOf(const ViewerPose& viewer, int target) {
+    auto same_bits = [](const double* a, const double* b, size_t n) {
+      return std::memcmp(a, b, n * sizeof(double)) == 0;
+    };
+    if (target != face_target_ ||
+        !same_bits(viewer.position.data(), face_viewer_.position.data(), 3) ||
+        !same_bits(viewer.rotation.coeffs().data(), face_viewer_.rotation.coeffs().data(), 4)) {
+      face_target_ = target;
+      face_viewer_ = viewer;
+      face_ = geometry_.FaceDirection(viewer, target);
+    }
+    return face_;
+  }
   // The steps from k + 1 through `last` can be skipped (last == k: none), the
   // viewer holding still through them or not.
   struct StillSteps {
@@ -171,6 +187,10 @@ class Simulator {
   parts::Head head_;
   parts::Eyes eyes_;
   parts::FrameSampler frames_;
+  // FaceOf's last answer.
+  int face_target_ = -1;
+  ViewerPose face_viewer_;
+  YawPitch face_;
 };
 
 namespace {
@@ -353,7 +373,11 @@ bool Simulator::StepUntil(size_t frames) {
     const int attended_at_start = attended();
     const ViewerPose viewer = shared_ != nullptr ? shared_->Pose(attended_at_start, k)
                                                  : targets_[attended_at_start].StepAt(t);
-    const YawPitch* face = shared_ != nullptr ? &shared_->Face(attended_at_start, k) : nullptr;
+    // A turning torso reads the face's direction every step: computed once
+    // for it and the head's trigger (which computes the same otherwise).
+    const YawPitch* face = shared_ != nullptr ? &shared_->Face(attended_at_start, k)
+                           : torso_.turns()   ? &FaceOf(viewer, attended_at_start)
+                                              : nullptr;
     lids_.Advance(t, events);
     torso_.Move(t - previous_t_, viewer, attended_at_start, face);
     head_.SetTorso(torso_.yaw(), torso_.yaw_limit());
