@@ -616,6 +616,18 @@ std::vector<Hostile> CharacterCases() {
       // are an object, which must not be what the message is about.
       {"CharacterGltf1", bake(std::string(kAssimpGltf1) + "/TwoBoxes/TwoBoxes.gltf"),
        "TwoBoxes.gltf: asset.version is 1.0: gazebake reads glTF 2.0 files"},
+      {"CharacterGltf1NumberVersion",
+       bake(std::string(kAssimpGltf1) + "/CesiumMilkTruck/CesiumMilkTruck.gltf"),
+       "CesiumMilkTruck.gltf: asset.version is the number 1, not a string like \"2.0\" (a glTF "
+       "1.0 file?)"},
+      {"CharacterGltfWithoutAsset",
+       bake("{dir}/c.glb"),
+       "c.glb: asset: missing (every glTF 2.0 file has one",
+       {{"c.glb", DemoWith([](json& d) { d.erase("asset"); })}}},
+      {"CharacterGltfAssetNotAnObject",
+       bake("{dir}/c.glb"),
+       "c.glb: asset: expected a JSON object",
+       {{"c.glb", DemoWith([](json& d) { d["asset"] = "2.0"; })}}},
       {"CharacterGlb1",
        bake(std::string(kAssimpGltf1) + "/BoxTextured-glTF-Binary/BoxTextured.glb"),
        "BoxTextured.glb: GLB version 1 (glTF 1.0)"},
@@ -630,7 +642,9 @@ std::vector<Hostile> CharacterCases() {
       {"CharacterGltfVersionNotAString",
        bake("{dir}/c.glb"),
        "c.glb: asset.version: expected a string",
-       {{"c.glb", DemoWith([](json& d) { d["asset"]["version"] = 2; })}}},
+       {{"c.glb", DemoWith([](json& d) {
+           d["asset"]["version"] = json::array({2, 0});
+         })}}},
       {"CharacterGltfVersionNotMajorMinor",
        bake("{dir}/c.glb"),
        "c.glb: asset.version: expected <major>.<minor>",

@@ -57,12 +57,24 @@ Status CheckNodeJson(const ordered_json& document, const std::string& path) {
 // glTF 2.0" says what is wrong where "nodes: expected an array" would not.
 Status CheckAssetVersion(const ordered_json& document, const std::string& path) {
   const auto asset = document.find("asset");
-  if (asset == document.end() || !asset->is_object()) return Status::Ok();
+  // Required by glTF 2.0 (tinygltf refuses a file without it too); glTF 1.0
+  // files may lack it.
+  if (asset == document.end() || !asset->is_object()) {
+    return Status::Error(
+        path + ": asset: " + (asset == document.end() ? "missing" : "expected a JSON object") +
+        " (every glTF 2.0 file has one, with its version)");
+  }
   std::string versions[2];
   const char* keys[2] = {"version", "minVersion"};
   for (int i = 0; i < 2; ++i) {
     const auto it = asset->find(keys[i]);
     if (it == asset->end()) continue;
+    if (it->is_number()) {
+      // Early glTF 1.0 files (collada2gltf's) wrote the version as a number.
+      return Status::Error(path + ": asset." + keys[i] + " is the number " + it->dump() +
+                           ", not a string like \"2.0\" (a glTF 1.0 file?): gazebake reads "
+                           "glTF 2.0 files");
+    }
     if (!it->is_string()) {
       return Status::Error(path + ": asset." + keys[i] + ": expected a string (e.g. \"2.0\")");
     }
