@@ -30,14 +30,28 @@ RawTrajectory CirclingViewer(double duration_s) {
   return raw;
 }
 
-// Arg 0 (where given): 1 skips the steps in which nothing can change (the
-// default), 0 takes every step, as before that existed.
-void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel& model) {
-  const ViewerTrajectory viewer(raw);
+// A viewer standing still for `duration_s`.
+RawTrajectory StillViewer(double duration_s) {
+  RawTrajectory raw;
+  raw.keyframes.push_back({0.0, Vec3(0, 1.65, 1.2), Quat::Identity()});
+  raw.keyframes.push_back({duration_s, Vec3(0, 1.65, 1.2), Quat::Identity()});
+  return raw;
+}
+
+// The core benchmarks' bake: 10 minutes at 30 fps.
+BakeSpec TenMinuteSpec(const GazeModel& model) {
   BakeSpec spec;
   spec.model = model;
   spec.settings.duration_s = kTenMinutes;
   spec.settings.fps = 30;
+  return spec;
+}
+
+// Arg 0 (where given): 1 skips the steps in which nothing can change (the
+// default), 0 takes every step, as before that existed.
+void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel& model) {
+  const ViewerTrajectory viewer(raw);
+  BakeSpec spec = TenMinuteSpec(model);
   spec.settings.skip_still_steps = state.range(0) != 0;
   size_t frames = 0;
   size_t events = 0;
@@ -56,10 +70,7 @@ void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel&
 }
 
 void BM_CoreStillViewer10Min(benchmark::State& state) {
-  RawTrajectory raw;
-  raw.keyframes.push_back({0.0, Vec3(0, 1.65, 1.2), Quat::Identity()});
-  raw.keyframes.push_back({kTenMinutes, Vec3(0, 1.65, 1.2), Quat::Identity()});
-  RunCore(state, raw, PaperModel());
+  RunCore(state, StillViewer(kTenMinutes), PaperModel());
 }
 BENCHMARK(BM_CoreStillViewer10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -73,18 +84,9 @@ BENCHMARK(BM_CoreCirclingViewer10Min)->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 // (RunBake above builds the whole track: its time includes the first touch
 // of every page of it). Arg: 0 the still viewer, 1 the circling one.
 void BM_CoreStreamed10Min(benchmark::State& state) {
-  RawTrajectory raw;
-  if (state.range(0) == 0) {
-    raw.keyframes.push_back({0.0, Vec3(0, 1.65, 1.2), Quat::Identity()});
-    raw.keyframes.push_back({kTenMinutes, Vec3(0, 1.65, 1.2), Quat::Identity()});
-  } else {
-    raw = CirclingViewer(kTenMinutes);
-  }
-  const ViewerTrajectory viewer(raw);
-  BakeSpec spec;
-  spec.model = PaperModel();
-  spec.settings.duration_s = kTenMinutes;
-  spec.settings.fps = 30;
+  const ViewerTrajectory viewer(state.range(0) == 0 ? StillViewer(kTenMinutes)
+                                                    : CirclingViewer(kTenMinutes));
+  const BakeSpec spec = TenMinuteSpec(PaperModel());
   TrackFrames chunk;
   std::vector<GazeEvent> events;
   size_t frames = 0;

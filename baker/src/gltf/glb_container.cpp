@@ -25,7 +25,7 @@ Result<GlbChunks> ReadGlb(const std::string& data, const std::string& path) {
   if (data.size() < 20 || ReadU32(p) != kGlbMagic) {
     return Status::Error(path + ": not a GLB file (no glTF binary header)");
   }
-  if (Status s = CheckGlbVersion(ReadU32(p + 4), path); !s.ok()) return s;
+  if (Status s = CheckGlbVersion(data, path); !s.ok()) return s;
   const uint32_t total = ReadU32(p + 8);
   if (total > data.size()) {
     return Status::Error(path + ": truncated: the header says " + std::to_string(total) +

@@ -1,6 +1,5 @@
 #pragma once
 // Which glTF a file is (private to baker/): gazebake reads glTF 2.0.
-#include <cstdint>
 #include <string>
 
 #include "gazebake/status.h"
@@ -12,7 +11,9 @@ namespace gazebake::io {
 // refused by name (glTF 1.0 files parse, but mean other things).
 Status CheckGltfVersion(const std::string& version, const std::string& min_version,
                         const std::string& path);
-// A GLB header's version field (12-byte header: magic, version, length) is 2.
-Status CheckGlbVersion(uint32_t version, const std::string& path);
+// A GLB file's header (magic, version, length: little-endian 32-bit each)
+// says version 2. A file too short to hold the field passes: its reader
+// reports the truncation.
+Status CheckGlbVersion(const std::string& glb_bytes, const std::string& path);
 
 }  // namespace gazebake::io

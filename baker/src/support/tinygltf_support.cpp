@@ -437,11 +437,9 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   // tinygltf converts extras and extensions recursively: bound the nesting first.
   if (Status s = CheckJsonDepth(GltfJsonText(bytes, glb), path); !s.ok()) return s;
   if (bytes.size() > 0xFFFFFFFFull) return Status::Error(path + ": larger than 4 GiB");
-  if (glb && bytes.size() >= 8) {
-    const auto* header = reinterpret_cast<const unsigned char*>(bytes.data());
-    const uint32_t version = uint32_t(header[4]) | uint32_t(header[5]) << 8 |
-                             uint32_t(header[6]) << 16 | uint32_t(header[7]) << 24;
-    if (Status s = CheckGlbVersion(version, path); !s.ok()) return s;
+  // (A character's ReadGlb checked it already; a glTF viewer comes here first.)
+  if (glb) {
+    if (Status s = CheckGlbVersion(bytes, path); !s.ok()) return s;
   }
   bool loaded = false;
   try {
