@@ -14,6 +14,7 @@ add_executable(gazebake_tests
   blink_test.cpp
   fixation_sequence_test.cpp
   cli_test.cpp
+  compressed_character_test.cpp
   farm_test.cpp
   fit_test.cpp
   gaze_math_test.cpp

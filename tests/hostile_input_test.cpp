@@ -620,6 +620,81 @@ std::vector<Hostile> CharacterCases() {
        bake(std::string(kAssimpGltf1) + "/CesiumMilkTruck/CesiumMilkTruck.gltf"),
        "CesiumMilkTruck.gltf: asset.version is the number 1, not a string like \"2.0\" (a glTF "
        "1.0 file?)"},
+      // Compressed data passed through undecoded (EXT_meshopt_compression,
+      // KHR_draco_mesh_compression): what cannot be checked by decoding is
+      // checked by its indices and ranges.
+      {"CharacterMeshoptFallbackLength",
+       bake("{dir}/c.glb"),
+       "c.glb: buffers[1].byteLength: expected a positive integer (an EXT_meshopt_compression "
+       "fallback buffer)",
+       {{"c.glb", DemoWith([](json& d) {
+           d["buffers"].push_back(
+               {{"byteLength", -5},
+                {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+         })}}},
+      {"CharacterMeshoptSourcePastItsBuffer",
+       bake("{dir}/c.glb"),
+       "c.glb: bufferViews[" + std::to_string(Demo().document["bufferViews"].size()) +
+           "].extensions.EXT_meshopt_compression.byteLength: missing, or runs past the end of "
+           "buffer 0",
+       {{"c.glb", DemoWith([](json& d) {
+           d["buffers"].push_back(
+               {{"byteLength", 100},
+                {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+           d["bufferViews"].push_back({{"buffer", 1},
+                                       {"byteLength", 100},
+                                       {"extensions",
+                                        {{"EXT_meshopt_compression",
+                                          {{"buffer", 0},
+                                           {"byteLength", 4000000000LL},
+                                           {"mode", "ATTRIBUTES"},
+                                           {"byteStride", 4},
+                                           {"count", 25}}}}}});
+         })}}},
+      {"CharacterMeshoptSourceIsTheFallback",
+       bake("{dir}/c.glb"),
+       ".extensions.EXT_meshopt_compression.buffer: is a fallback buffer, which holds no data",
+       {{"c.glb", DemoWith([](json& d) {
+           d["buffers"].push_back(
+               {{"byteLength", 100},
+                {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+           d["bufferViews"].push_back({{"buffer", 1},
+                                       {"byteLength", 100},
+                                       {"extensions",
+                                        {{"EXT_meshopt_compression",
+                                          {{"buffer", 1},
+                                           {"byteLength", 10},
+                                           {"mode", "ATTRIBUTES"},
+                                           {"byteStride", 4},
+                                           {"count", 25}}}}}});
+         })}}},
+      {"CharacterViewOnFallbackWithoutSource",
+       bake("{dir}/c.glb"),
+       ".buffer: is an EXT_meshopt_compression fallback buffer (no data), but the view has no "
+       "EXT_meshopt_compression source",
+       {{"c.glb", DemoWith([](json& d) {
+           d["buffers"].push_back(
+               {{"byteLength", 100},
+                {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+           d["bufferViews"].push_back({{"buffer", 1}, {"byteLength", 100}});
+         })}}},
+      {"CharacterDracoBufferViewOutOfRange",
+       bake("{dir}/c.glb"),
+       "c.glb: meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.bufferView: missing "
+       "or out of range",
+       {{"c.glb", DemoWith([](json& d) {
+           d["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {
+               {"bufferView", 999}, {"attributes", json::object()}};
+         })}}},
+      {"CharacterDracoIndicesOutOfRange",
+       bake("{dir}/c.glb"),
+       "c.glb: meshes[0].primitives[0].indices: 99999 is out of range (the file has",
+       {{"c.glb", DemoWith([](json& d) {
+           json& primitive = d["meshes"][0]["primitives"][0];
+           primitive["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", 0},
+                                                                    {"attributes", json::object()}};
+           primitive["indices"] = 99999;
+         })}}},
       {"CharacterGltfWithoutAsset",
        bake("{dir}/c.glb"),
        "c.glb: asset: missing (every glTF 2.0 file has one",

@@ -84,6 +84,17 @@ GltfOutputOptions SameContainer(const GltfCharacter& character) {
 
 namespace {
 
+// A buffer without bytes of its own: EXT_meshopt_compression's fallback,
+// which loaders that decode the extension never read.
+bool IsMeshoptFallbackBuffer(const ordered_json& buffer) {
+  if (!buffer.is_object() || buffer.contains("uri")) return false;
+  const auto extensions = buffer.find("extensions");
+  if (extensions == buffer.end() || !extensions->is_object()) return false;
+  const auto meshopt = extensions->find("EXT_meshopt_compression");
+  return meshopt != extensions->end() && meshopt->is_object() &&
+         meshopt->value("fallback", ordered_json()) == true;
+}
+
 std::string PaddedToFour(std::string bytes) {
   while (bytes.size() % 4 != 0) bytes.push_back('\0');
   return bytes;
@@ -108,12 +119,27 @@ ContainerStart StartContainer(const GltfCharacter& character, const GltfOutputOp
   } else if (output.glb) {
     // From a .gltf: every buffer's bytes go into the BIN chunk, one after the
     // other, and the buffer views follow them (the validator warns of URIs in
-    // a GLB, data: ones included), so the GLB needs nothing beside it.
+    // a GLB, data: ones included), so the GLB needs nothing beside it. An
+    // EXT_meshopt_compression fallback buffer has no bytes: it stays a buffer
+    // of its own (buffers 1, 2, ...), as in the input.
     std::string merged;
-    std::vector<size_t> offsets;
+    std::vector<size_t> offsets(buffers.size(), 0);
+    std::vector<size_t> new_index(buffers.size(), 0);
+    ordered_json kept = ordered_json::array({ordered_json::object()});
+    bool first_found = false;
     for (size_t i = 0; i < buffers.size(); ++i) {
+      if (IsMeshoptFallbackBuffer(buffers[i])) {
+        new_index[i] = kept.size();
+        kept.push_back(buffers[i]);
+        continue;
+      }
+      if (!first_found) {
+        kept[0] = buffers[i];
+        kept[0].erase("uri");
+        first_found = true;
+      }
       merged = PaddedToFour(std::move(merged));
-      offsets.push_back(merged.size());
+      offsets[i] = merged.size();
       merged.append(character.buffer_bytes[i]);
     }
     auto repoint = [&](ordered_json& holder) {
@@ -121,8 +147,10 @@ ContainerStart StartContainer(const GltfCharacter& character, const GltfOutputOp
       if (buffer == holder.end() || !buffer->is_number_unsigned()) return;
       const size_t index = buffer->get<size_t>();
       if (index >= offsets.size()) return;
-      holder["buffer"] = 0;
-      holder["byteOffset"] = holder.value("byteOffset", size_t{0}) + offsets[index];
+      holder["buffer"] = new_index[index];
+      if (new_index[index] == 0) {
+        holder["byteOffset"] = holder.value("byteOffset", size_t{0}) + offsets[index];
+      }
     };
     for (ordered_json& view : document["bufferViews"]) {
       repoint(view);
@@ -131,9 +159,7 @@ ContainerStart StartContainer(const GltfCharacter& character, const GltfOutputOp
         repoint(view["extensions"]["EXT_meshopt_compression"]);
       }
     }
-    ordered_json first = buffers.empty() ? ordered_json::object() : buffers[0];
-    first.erase("uri");
-    buffers = ordered_json::array({first});
+    buffers = std::move(kept);
     start.bin = std::move(merged);
     start.append_to_bin = true;
   } else if (character.is_glb && character.has_bin_chunk && !buffers.empty()) {

@@ -31,6 +31,11 @@ Result<std::vector<float>> ReadAccessor(const tinygltf::Model& model, int index,
   if (accessor.bufferView < 0 || components <= 0 || component_size <= 0) {
     return Status::Error(where + ": accessor " + std::to_string(index) + " has no usable data");
   }
+  if (!ViewHasBytes(model, accessor.bufferView)) {
+    return Status::Error(where + ": accessor " + std::to_string(index) +
+                         " is compressed (EXT_meshopt_compression), which gazebake does not "
+                         "decode in a viewer file (save the camera's animation uncompressed)");
+  }
   const tinygltf::BufferView& view = model.bufferViews[size_t(accessor.bufferView)];
   const tinygltf::Buffer& buffer = model.buffers[size_t(view.buffer)];
   const size_t element = size_t(components) * size_t(component_size);

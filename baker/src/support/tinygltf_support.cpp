@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "gazebake/limits.h"
+#include "gltf/glb_container.h"
 #include "support/gltf_version.h"
 #include "support/json_depth.h"
 
@@ -31,8 +32,9 @@ std::string Field(const char* array, size_t index, const std::string& member) {
 // most of them unchecked.
 class ModelChecker {
  public:
-  ModelChecker(const tinygltf::Model& model, const std::string& path)
-      : model_(model), path_(path) {}
+  ModelChecker(const tinygltf::Model& model, const std::string& path,
+               const std::vector<size_t>& fallback_lengths)
+      : model_(model), path_(path), fallback_lengths_(fallback_lengths) {}
 
   Status Run() {
     if (Status s = Buffers(); !s.ok()) return s;
@@ -61,9 +63,18 @@ class ModelChecker {
     return Status::Ok();
   }
 
+  // A meshopt fallback buffer has no bytes by design: its byteLength is what
+  // its buffer views are checked against.
+  bool IsFallback(size_t buffer) const {
+    return buffer < fallback_lengths_.size() && fallback_lengths_[buffer] != 0;
+  }
+  size_t BufferSize(size_t buffer) const {
+    return IsFallback(buffer) ? fallback_lengths_[buffer] : model_.buffers[buffer].data.size();
+  }
+
   Status Buffers() const {
     for (size_t i = 0; i < model_.buffers.size(); ++i) {
-      if (model_.buffers[i].data.empty()) {
+      if (model_.buffers[i].data.empty() && !IsFallback(i)) {
         return Error(Field("buffers", i, "byteLength"), "the buffer is empty (minimum 1 byte)");
       }
     }
@@ -77,7 +88,7 @@ class ModelChecker {
               Index(Field("bufferViews", i, "buffer"), view.buffer, model_.buffers.size(), false);
           !s.ok())
         return s;
-      const size_t size = model_.buffers[size_t(view.buffer)].data.size();
+      const size_t size = BufferSize(size_t(view.buffer));
       if (view.byteLength == 0) return Error(Field("bufferViews", i, "byteLength"), "is 0");
       if (view.byteOffset > size || view.byteLength > size - view.byteOffset) {
         return Error(Field("bufferViews", i, "byteLength"), "runs past the end of buffer " +
@@ -88,6 +99,53 @@ class ModelChecker {
           (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
         return Error(Field("bufferViews", i, "byteStride"), "must be 4 to 252, a multiple of 4");
       }
+      if (Status s = MeshoptSource(i); !s.ok()) return s;
+    }
+    return Status::Ok();
+  }
+
+  // EXT_meshopt_compression: the compressed bytes lie within a buffer that has
+  // them; a view on a fallback buffer has nothing else to be read from.
+  Status MeshoptSource(size_t i) const {
+    const tinygltf::BufferView& view = model_.bufferViews[i];
+    const auto extension = view.extensions.find("EXT_meshopt_compression");
+    if (extension == view.extensions.end()) {
+      if (IsFallback(size_t(view.buffer))) {
+        return Error(Field("bufferViews", i, "buffer"),
+                     "is an EXT_meshopt_compression fallback buffer (no data), but the view has "
+                     "no EXT_meshopt_compression source");
+      }
+      return Status::Ok();
+    }
+    const std::string field = Field("bufferViews", i, "extensions.EXT_meshopt_compression");
+    const tinygltf::Value& source = extension->second;
+    auto integer = [&](const char* key) -> int64_t {
+      if (!source.IsObject() || !source.Has(key)) return -1;
+      const tinygltf::Value& value = source.Get(key);
+      if (value.IsInt()) return value.Get<int>();
+      // tinygltf keeps integers beyond int as real numbers.
+      if (value.IsReal() && value.Get<double>() >= 0 && value.Get<double>() < 9.0e15 &&
+          std::floor(value.Get<double>()) == value.Get<double>()) {
+        return static_cast<int64_t>(value.Get<double>());
+      }
+      return -1;
+    };
+    const int64_t buffer = integer("buffer");
+    if (buffer < 0 || size_t(buffer) >= model_.buffers.size()) {
+      return Error(field + ".buffer", "missing or out of range (the file has " +
+                                          std::to_string(model_.buffers.size()) + " buffers)");
+    }
+    if (IsFallback(size_t(buffer))) {
+      return Error(field + ".buffer", "is a fallback buffer, which holds no data");
+    }
+    const int64_t offset = source.Has("byteOffset") ? integer("byteOffset") : 0;
+    const int64_t length = integer("byteLength");
+    const size_t size = model_.buffers[size_t(buffer)].data.size();
+    if (offset < 0 || length <= 0 || size_t(offset) > size ||
+        size_t(length) > size - size_t(offset)) {
+      return Error(field + ".byteLength", "missing, or runs past the end of buffer " +
+                                              std::to_string(buffer) + " (" + std::to_string(size) +
+                                              " bytes)");
     }
     return Status::Ok();
   }
@@ -400,6 +458,7 @@ class ModelChecker {
 
   const tinygltf::Model& model_;
   const std::string& path_;
+  const std::vector<size_t>& fallback_lengths_;
 };
 
 // The JSON text of a .gltf file or of a GLB's first chunk (empty if there is none).
@@ -412,10 +471,140 @@ std::string_view GltfJsonText(const std::string& bytes, bool glb) {
   return std::string_view(bytes).substr(20, length);
 }
 
+// Compressed data gazebake passes through undecoded. tinygltf 2.7 cannot load
+// two valid layouts: it reads an EXT_meshopt_compression fallback buffer (no
+// uri and, by design, no bytes) from a GLB's BIN chunk and refuses its length,
+// and it refuses a KHR_draco_mesh_compression primitive whose indices
+// accessor has no buffer view. So it is handed a copy of the document in which
+// each fallback buffer is one byte and those primitives have no indices; the
+// loaded model then gets them back (fallback buffers empty, indices restored)
+// and the checker measures views on a fallback buffer by its byteLength.
+// Nothing here decodes geometry: gazebake reads none (eye centres are nodes).
+struct UndecodedParts {
+  std::vector<size_t> fallback_lengths;  // per buffer; 0: not a fallback buffer
+  struct DracoIndices {
+    size_t mesh;
+    size_t primitive;
+    int accessor;
+  };
+  std::vector<DracoIndices> draco_indices;
+  std::optional<std::string> loadable_bytes;  // the copy, as a .gltf's text or a GLB
+};
+
+// A JSON integer index within [0, count), else -1.
+int64_t IndexIn(const nlohmann::ordered_json& value, size_t count) {
+  if (!value.is_number_integer()) return -1;
+  if (value.is_number_unsigned()) {
+    return value.get<uint64_t>() < count ? static_cast<int64_t>(value.get<uint64_t>()) : -1;
+  }
+  const int64_t index = value.get<int64_t>();
+  return index >= 0 && uint64_t(index) < count ? index : -1;
+}
+
+Result<UndecodedParts> FindUndecodedParts(const std::string& bytes, bool glb,
+                                          std::string_view json_text, const std::string& path) {
+  UndecodedParts parts;
+  if (json_text.find("EXT_meshopt_compression") == std::string_view::npos &&
+      json_text.find("KHR_draco_mesh_compression") == std::string_view::npos) {
+    return parts;
+  }
+  // (CheckJsonDepth bounded its nesting.) Malformed JSON: tinygltf's load says so.
+  nlohmann::ordered_json copy =
+      nlohmann::ordered_json::parse(json_text.begin(), json_text.end(), nullptr, false);
+  if (copy.is_discarded() || !copy.is_object()) return parts;
+  bool changed = false;
+  if (copy.contains("buffers") && copy["buffers"].is_array()) {
+    nlohmann::ordered_json& buffers = copy["buffers"];
+    parts.fallback_lengths.assign(buffers.size(), 0);
+    for (size_t i = 0; i < buffers.size(); ++i) {
+      nlohmann::ordered_json& buffer = buffers[i];
+      if (!buffer.is_object() || buffer.contains("uri")) continue;
+      const auto extensions = buffer.find("extensions");
+      if (extensions == buffer.end() || !extensions->is_object()) continue;
+      const auto meshopt = extensions->find("EXT_meshopt_compression");
+      if (meshopt == extensions->end() || !meshopt->is_object() ||
+          meshopt->value("fallback", nlohmann::ordered_json()) != true) {
+        continue;
+      }
+      const auto length = buffer.find("byteLength");
+      // Never allocated: any length JSON numbers hold exactly will do.
+      constexpr size_t kMaxFallbackBytes = size_t{1} << 53;
+      if (length == buffer.end() || IndexIn(*length, kMaxFallbackBytes) <= 0) {
+        return Status::Error(path + ": " + Field("buffers", i, "byteLength") +
+                             ": expected a positive integer (an EXT_meshopt_compression "
+                             "fallback buffer)");
+      }
+      parts.fallback_lengths[i] = length->get<size_t>();
+      buffer["uri"] = "data:application/octet-stream;base64,AA==";
+      buffer["byteLength"] = 1;
+      changed = true;
+    }
+  }
+  const size_t accessor_count =
+      copy.contains("accessors") && copy["accessors"].is_array() ? copy["accessors"].size() : 0;
+  const size_t view_count = copy.contains("bufferViews") && copy["bufferViews"].is_array()
+                                ? copy["bufferViews"].size()
+                                : 0;
+  if (copy.contains("meshes") && copy["meshes"].is_array()) {
+    for (size_t m = 0; m < copy["meshes"].size(); ++m) {
+      nlohmann::ordered_json& mesh = copy["meshes"][m];
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) {
+        continue;
+      }
+      for (size_t p = 0; p < mesh["primitives"].size(); ++p) {
+        nlohmann::ordered_json& primitive = mesh["primitives"][p];
+        if (!primitive.is_object() || !primitive.contains("extensions") ||
+            !primitive["extensions"].is_object() ||
+            !primitive["extensions"].contains("KHR_draco_mesh_compression")) {
+          continue;
+        }
+        const std::string field = Field("meshes", m, "") + "." + Field("primitives", p, "");
+        const nlohmann::ordered_json& draco = primitive["extensions"]["KHR_draco_mesh_compression"];
+        if (!draco.is_object() || !draco.contains("bufferView") ||
+            IndexIn(draco["bufferView"], view_count) < 0) {
+          return Status::Error(path + ": " + field +
+                               ".extensions.KHR_draco_mesh_compression.bufferView: missing or "
+                               "out of range (the file has " +
+                               std::to_string(view_count) + " buffer views)");
+        }
+        if (!primitive.contains("indices")) continue;
+        const int64_t indices = IndexIn(primitive["indices"], accessor_count);
+        if (indices < 0) {
+          return Status::Error(path + ": " + field + ".indices: " + primitive["indices"].dump() +
+                               " is out of range (the file has " + std::to_string(accessor_count) +
+                               " accessors)");
+        }
+        parts.draco_indices.push_back({m, p, static_cast<int>(indices)});
+        primitive.erase("indices");
+        changed = true;
+      }
+    }
+  }
+  if (!changed) return parts;
+  if (!glb) {
+    parts.loadable_bytes = copy.dump();
+    return parts;
+  }
+  Result<GlbChunks> chunks = ReadGlb(bytes, path);
+  if (!chunks.ok()) return chunks.status();
+  Result<std::string> rebuilt = WriteGlb(copy.dump(), chunks.value().bin, path);
+  if (!rebuilt.ok()) return rebuilt.status();
+  parts.loadable_bytes = std::move(rebuilt).value();
+  return parts;
+}
+
 }  // namespace
 
-Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path) {
-  return ModelChecker(model, path).Run();
+Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path,
+                        const std::vector<size_t>& fallback_lengths) {
+  return ModelChecker(model, path, fallback_lengths).Run();
+}
+
+bool ViewHasBytes(const tinygltf::Model& model, int view) {
+  const tinygltf::BufferView& buffer_view = model.bufferViews[size_t(view)];
+  const tinygltf::Buffer& buffer = model.buffers[size_t(buffer_view.buffer)];
+  return buffer_view.byteOffset <= buffer.data.size() &&
+         buffer_view.byteLength <= buffer.data.size() - buffer_view.byteOffset;
 }
 
 std::vector<int> NodeParents(const tinygltf::Model& model) {
@@ -441,13 +630,18 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   if (glb) {
     if (Status s = CheckGlbVersion(bytes, path); !s.ok()) return s;
   }
+  Result<UndecodedParts> undecoded = FindUndecodedParts(bytes, glb, GltfJsonText(bytes, glb), path);
+  if (!undecoded.ok()) return undecoded.status();
+  const UndecodedParts& parts = undecoded.value();
+  const std::string& loadable = parts.loadable_bytes ? *parts.loadable_bytes : bytes;
   bool loaded = false;
   try {
-    loaded = glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
-                                               reinterpret_cast<const unsigned char*>(bytes.data()),
-                                               static_cast<unsigned int>(bytes.size()), base_dir)
-                 : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(),
-                                              static_cast<unsigned int>(bytes.size()), base_dir);
+    loaded =
+        glb ? loader.LoadBinaryFromMemory(&model, &error, &warning,
+                                          reinterpret_cast<const unsigned char*>(loadable.data()),
+                                          static_cast<unsigned int>(loadable.size()), base_dir)
+            : loader.LoadASCIIFromString(&model, &error, &warning, loadable.data(),
+                                         static_cast<unsigned int>(loadable.size()), base_dir);
   } catch (const std::exception& exception) {
     // tinygltf indexes some arrays with at() (e.g. an empty buffer's data).
     error = exception.what();
@@ -458,7 +652,21 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   }
   if (Status s = CheckGltfVersion(model.asset.version, model.asset.minVersion, path); !s.ok())
     return s;
-  if (Status s = ValidateTinyGltf(model, path); !s.ok()) return s;
+  // The model as the file says it: fallback buffers without bytes, Draco
+  // primitives with their indices.
+  for (size_t i = 0; i < parts.fallback_lengths.size() && i < model.buffers.size(); ++i) {
+    if (parts.fallback_lengths[i] == 0) continue;
+    model.buffers[i].data.clear();
+    model.buffers[i].data.shrink_to_fit();
+    model.buffers[i].uri.clear();
+  }
+  for (const UndecodedParts::DracoIndices& draco : parts.draco_indices) {
+    if (draco.mesh < model.meshes.size() &&
+        draco.primitive < model.meshes[draco.mesh].primitives.size()) {
+      model.meshes[draco.mesh].primitives[draco.primitive].indices = draco.accessor;
+    }
+  }
+  if (Status s = ValidateTinyGltf(model, path, parts.fallback_lengths); !s.ok()) return s;
   return model;
 }
 

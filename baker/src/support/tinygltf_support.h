@@ -21,7 +21,15 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
 // Every index, count and size in `model` is in range (messages name the field).
 // LoadTinyGltf runs it; readers may then follow indices without checks.
 // The hierarchy is a forest (one parent at most, no cycles).
-Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path);
+// `fallback_lengths` (per buffer, 0 for most) gives the byteLength of each
+// EXT_meshopt_compression fallback buffer, which has no bytes: views on it are
+// checked against that length, and their data must be read by decoding the
+// view's extension (ViewHasBytes says whether a view can be read directly).
+Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path,
+                        const std::vector<size_t>& fallback_lengths = {});
+// Whether buffer view `view`'s bytes are in its buffer (not compressed into an
+// extension's). Precondition: ValidateTinyGltf passed.
+bool ViewHasBytes(const tinygltf::Model& model, int view);
 // Each node's parent, -1 for roots. Precondition: ValidateTinyGltf passed.
 std::vector<int> NodeParents(const tinygltf::Model& model);
 
