@@ -30,6 +30,7 @@ add_executable(gazebake_tests
   parts_test.cpp
   random_test.cpp
   retarget_test.cpp
+  rig_file_test.cpp
   scene_test.cpp
   rig_names_test.cpp
   simulation_statistics_test.cpp

@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   frames.blink = {0.0, 1.0};
   frames.left_eye_rotation = frames.right_eye_rotation =
       frames.head_rotation = {gazebake::Quat::Identity(), gazebake::Quat::Identity()};
-  (void)gazebake::io::CharacterHeadFromRig(DemoCharacter(), rig.value());
-  (void)gazebake::io::BakeGazeAnimation(DemoCharacter(), rig.value(), frames, {});
+  (void)gazebake::io::CharacterHeadFromRig(DemoCharacter(), rig.value().rig);
+  (void)gazebake::io::BakeGazeAnimation(DemoCharacter(), rig.value().rig, frames, {});
   return 0;
 }

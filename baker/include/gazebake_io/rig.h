@@ -25,8 +25,23 @@ struct BlinkBind {
   double weight = 1.0;
 };
 
+// Where each part of a rig came from ("VRM 1.0 humanoid", "node names",
+// "morph target names", "rig file r.json", ...), for `gazebake inspect`;
+// empty for a part the rig does not have.
+struct RigSources {
+  std::string left_eye;
+  std::string right_eye;
+  std::string head;
+  std::string neck;
+  std::string torso;
+  std::string blink;
+  std::string lids;
+  std::string facing;
+};
+
 struct Rig {
   std::string source;  // how it was found: "VRM 1.0", "VRM 0.x", "node names", or the rig file
+  RigSources from;     // part by part
   RigNode left_eye;
   RigNode right_eye;
   RigNode head;
@@ -55,10 +70,13 @@ struct RigDetection {
 };
 
 RigDetection DetectRig(const GltfCharacter& character);
-// The rig file format "gazebake-rig" (docs/characters.md).
-Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
-                         const GltfCharacter& character);
-Result<Rig> LoadRig(const std::string& path, const GltfCharacter& character);
+// The rig file format "gazebake-rig" (docs/characters.md). Version 2 adds to
+// detection (the parts it names replace the detected ones), version 1
+// replaces it. The result is complete (missing is empty); its notes say what
+// detection found that the file displaced.
+Result<RigDetection> ParseRigJson(const std::string& text, const std::string& source,
+                                  const GltfCharacter& character);
+Result<RigDetection> LoadRig(const std::string& path, const GltfCharacter& character);
 // A human-readable report of the file and its rig.
 std::string InspectReport(const GltfCharacter& character, const RigDetection& detection);
 

@@ -526,7 +526,7 @@ int Run(int argc, char** argv) {
     } else {
       auto loaded = gazebake::io::LoadRig(inspect_rig, character.value());
       if (!loaded.ok()) return Fail(loaded.status().message());
-      rig.rig = loaded.value();
+      rig = loaded.value();
     }
     std::cout << gazebake::io::InspectReport(character.value(), rig);
     return 0;

@@ -18,29 +18,34 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
         << "\n";
   }
   out << "rig found from: " << rig.source << "\n";
-  auto describe = [&](const char* what, int node) {
+  // Each part says where it came from: a rig file adds to detection, so a
+  // part can come from either.
+  auto from = [](const std::string& source) {
+    return source.empty() ? std::string() : " [" + source + "]";
+  };
+  auto describe = [&](const char* what, int node, const std::string& source) {
     out << "  " << what << ": ";
     if (node < 0) {
       out << "MISSING\n";
       return;
     }
     const Vec3& p = character.nodes[size_t(node)].rest_position;
-    out << NodeLabel(character, node) << " at (" << p.x() << ", " << p.y() << ", " << p.z()
-        << ")\n";
+    out << NodeLabel(character, node) << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ")"
+        << from(source) << "\n";
   };
-  describe("left eye", rig.left_eye.node);
-  describe("right eye", rig.right_eye.node);
-  describe("head", rig.head.node);
+  describe("left eye", rig.left_eye.node, rig.from.left_eye);
+  describe("right eye", rig.right_eye.node, rig.from.right_eye);
+  describe("head", rig.head.node, rig.from.head);
   if (rig.neck) {
-    describe("neck", rig.neck->node);
+    describe("neck", rig.neck->node, rig.from.neck);
     out << "    takes " << rig.neck_share << " of the head's rotation\n";
   }
   if (rig.torso) {
-    describe("torso", rig.torso->node);
+    describe("torso", rig.torso->node, rig.from.torso);
     out << "    turns for models whose torso turns (natural)\n";
   }
   out << "  body forward: (" << rig.body_forward.x() << ", " << rig.body_forward.y() << ", "
-      << rig.body_forward.z() << ")\n";
+      << rig.body_forward.z() << ")" << from(rig.from.facing) << "\n";
   for (const auto& [what, binds] :
        {std::pair<const char*, const std::vector<BlinkBind>*>{"blink", &rig.blinks},
         {"lids up", &rig.lid_up},
@@ -51,7 +56,8 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
                                           ? " '" + mesh.target_names[size_t(bind.target)] + "'"
                                           : "";
       out << "  " << what << ": " << NodeLabel(character, bind.node) << " morph target "
-          << bind.target << target_name << " weight " << bind.weight << "\n";
+          << bind.target << target_name << " weight " << bind.weight
+          << from(std::string(what) == "blink" ? rig.from.blink : rig.from.lids) << "\n";
     }
   }
   if (!rig.lid_up.empty() || !rig.lid_down.empty()) {

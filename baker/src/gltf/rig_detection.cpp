@@ -289,14 +289,43 @@ void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
   }
 }
 
+// Names the source of each part found since `before` (parts found earlier keep theirs).
+void NameNewParts(const Rig& before, const std::string& bones, const std::string& morphs,
+                  Rig& rig) {
+  RigSources& from = rig.from;
+  if (before.left_eye.node < 0 && rig.left_eye.node >= 0) from.left_eye = bones;
+  if (before.right_eye.node < 0 && rig.right_eye.node >= 0) from.right_eye = bones;
+  if (before.head.node < 0 && rig.head.node >= 0) from.head = bones;
+  if (!before.neck && rig.neck) from.neck = bones;
+  if (!before.torso && rig.torso) from.torso = bones;
+  if (before.blinks.empty() && !rig.blinks.empty()) from.blink = morphs;
+  if (before.lid_up.empty() && before.lid_down.empty() &&
+      (!rig.lid_up.empty() || !rig.lid_down.empty())) {
+    from.lids = morphs;
+  }
+}
+
 }  // namespace
 
 RigDetection DetectRig(const GltfCharacter& character) {
   RigDetection detection;
-  if (!DetectVrm1(character, detection)) DetectVrm0(character, detection);
+  if (DetectVrm1(character, detection)) {
+    NameNewParts(Rig{}, "VRM 1.0 humanoid", "VRM 1.0 expressions", detection.rig);
+    detection.rig.from.facing = "VRM 1.0 (faces +Z)";
+  } else if (DetectVrm0(character, detection)) {
+    NameNewParts(Rig{}, "VRM 0.x humanoid", "VRM 0.x blend shape groups", detection.rig);
+    detection.rig.from.facing = "VRM 0.x (faces -Z)";
+  }
   const bool from_vrm = !detection.rig.source.empty();
+  const Rig before_names = detection.rig;
   DetectByNames(character, detection);  // fills what VRM left out
+  // (Without VRM, the source names the known rig the names matched, if any.)
+  const std::string& found_by = detection.rig.source;
+  NameNewParts(before_names,
+               from_vrm || found_by.rfind("node names", 0) != 0 ? "node names" : found_by,
+               "morph target names", detection.rig);
   Rig& rig = detection.rig;
+  if (rig.from.facing.empty()) rig.from.facing = "glTF (faces +Z)";
   if (rig.neck) rig.neck_share = 0.3;
   // A found chest that no rotation channel can drive is left out (it is
   // optional); a rig file that names one is refused instead.
@@ -305,6 +334,7 @@ RigDetection DetectRig(const GltfCharacter& character) {
     detection.notes.push_back(NodeLabel(character, rig.torso->node) +
                               " has a matrix with shear: the torso is not driven");
     rig.torso.reset();
+    rig.from.torso.clear();
   }
   if (rig.left_eye.node < 0) detection.missing.push_back("left eye");
   if (rig.right_eye.node < 0) detection.missing.push_back("right eye");

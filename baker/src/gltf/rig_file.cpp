@@ -123,8 +123,82 @@ Status ParseMorphBinds(const JsonObject& root, const char* key, const GltfCharac
 
 }  // namespace
 
-Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
-                         const GltfCharacter& character) {
+namespace {
+
+// The parts that animate a node, by their rig-file key.
+struct NodePart {
+  const char* key;
+  int* node;  // -1: the rig has none
+};
+
+std::vector<NodePart> NodeParts(Rig& rig) {
+  return {{"left_eye", &rig.left_eye.node},
+          {"right_eye", &rig.right_eye.node},
+          {"head", &rig.head.node},
+          {"neck", rig.neck ? &rig.neck->node : nullptr},
+          {"torso", rig.torso ? &rig.torso->node : nullptr}};
+}
+
+std::string* PartSource(Rig& rig, const std::string& key) {
+  if (key == "left_eye") return &rig.from.left_eye;
+  if (key == "right_eye") return &rig.from.right_eye;
+  if (key == "head") return &rig.from.head;
+  if (key == "neck") return &rig.from.neck;
+  return &rig.from.torso;
+}
+
+void DropPart(Rig& rig, const std::string& key) {
+  if (key == "left_eye") rig.left_eye.node = -1;
+  if (key == "right_eye") rig.right_eye.node = -1;
+  if (key == "head") rig.head.node = -1;
+  if (key == "neck") rig.neck.reset();
+  if (key == "torso") rig.torso.reset();
+  PartSource(rig, key)->clear();
+}
+
+// Each part drives its own node: two parts on one node would write two
+// rotations to it, and the second would silently win. Two the file names are
+// refused; a detected part on a node the file gave another part is dropped
+// (the file is what the user said), with a note.
+Status CheckDistinctNodes(Rig& rig, const std::set<std::string>& named, const std::string& source,
+                          const GltfCharacter& character, std::vector<std::string>& notes) {
+  for (bool again = true; again;) {
+    again = false;
+    const std::vector<NodePart> parts = NodeParts(rig);
+    for (size_t i = 0; i < parts.size() && !again; ++i) {
+      for (size_t j = i + 1; j < parts.size() && !again; ++j) {
+        if (parts[i].node == nullptr || parts[j].node == nullptr || *parts[i].node < 0 ||
+            *parts[i].node != *parts[j].node) {
+          continue;
+        }
+        const bool named_i = named.contains(parts[i].key);
+        const bool named_j = named.contains(parts[j].key);
+        const std::string node = NodeLabel(character, *parts[i].node);
+        if (named_i == named_j) {
+          return Status::Error(source + ": " + parts[i].key + " and " + parts[j].key +
+                               " both name " + node + " (each part needs a node of its own)");
+        }
+        const std::string dropped = named_i ? parts[j].key : parts[i].key;
+        const std::string kept = named_i ? parts[i].key : parts[j].key;
+        if (dropped != "neck" && dropped != "torso") {
+          return Status::Error(source + ": " + kept + " names " + node +
+                               ", which is the detected " + dropped + ": name the " + dropped +
+                               "'s node too (each part needs a node of its own)");
+        }
+        notes.push_back("the detected " + dropped + " (" + node + ") is the rig file's " + kept +
+                        ": the " + dropped + " is left out");
+        DropPart(rig, dropped);
+        again = true;
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<RigDetection> ParseRigJson(const std::string& text, const std::string& source,
+                                  const GltfCharacter& character) {
   Result<nlohmann::json> parsed = ParseJsonText(text, source);
   if (!parsed.ok()) return parsed.status();
   const nlohmann::json& document = parsed.value();
@@ -141,16 +215,38 @@ Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
   if (format != "gazebake-rig") return root.Error("format", "expected \"gazebake-rig\"");
   double version = 0;
   if (Status s = root.Number("version", version, true); !s.ok()) return s;
-  if (version != 1) return root.Error("version", "this gazebake reads rig files of version 1");
-  Rig rig;
-  rig.source = source;
+  if (version != 1 && version != 2) {
+    return root.Error("version", "this gazebake reads rig files of version 1 and 2");
+  }
+  // Version 2 starts from what detection finds; version 1 from nothing (as it
+  // always has, so that bakes with version 1 files keep their bytes).
+  const bool adds_to_detection = version == 2;
+  RigDetection result;
+  if (adds_to_detection) {
+    result = DetectRig(character);
+    result.missing.clear();
+    // A problem in what detection read matters only where the file leaves it.
+    if (!result.problems.empty() &&
+        !(root.Has("blink") && root.Has("lid_up") && root.Has("lid_down"))) {
+      return Status::Error(result.problems.front());
+    }
+    result.problems.clear();
+  }
+  Rig& rig = result.rig;
+  const std::string by_file = "rig file " + source;
+  rig.source = adds_to_detection ? by_file + " over " + rig.source : source;
+  std::set<std::string> named;
   for (auto [key, target] : {std::pair<const char*, RigNode*>{"left_eye", &rig.left_eye},
                              {"right_eye", &rig.right_eye},
                              {"head", &rig.head}}) {
-    if (!root.Has(key)) return root.Error(key, "missing");
+    if (!root.Has(key)) {
+      if (!adds_to_detection) return root.Error(key, "missing");
+      continue;
+    }
     Result<RigNode> node = ParseRigNode(document[key], key, source, character, nullptr);
     if (!node.ok()) return node.status();
     *target = node.value();
+    named.insert(key);
   }
   if (root.Has("neck")) {
     rig.neck_share = 0.3;
@@ -158,29 +254,50 @@ Result<Rig> ParseRigJson(const std::string& text, const std::string& source,
         ParseRigNode(document["neck"], "neck", source, character, &rig.neck_share);
     if (!node.ok()) return node.status();
     rig.neck = node.value();
+    named.insert("neck");
   }
   if (root.Has("torso")) {
     Result<RigNode> node = ParseRigNode(document["torso"], "torso", source, character, nullptr);
     if (!node.ok()) return node.status();
     rig.torso = node.value();
+    named.insert("torso");
   }
+  for (const std::string& key : named) *PartSource(rig, key) = by_file;
+  if (!adds_to_detection) rig.from.facing = by_file + " (default +Z)";
   if (root.Has("body_forward")) {
     if (Status s = root.Vector3("body_forward", rig.body_forward, true); !s.ok()) return s;
     const Vec3 horizontal(rig.body_forward.x(), 0.0, rig.body_forward.z());
     if (horizontal.norm() < 1e-6) return root.Error("body_forward", "must not be vertical");
     rig.body_forward = horizontal.normalized();
+    rig.from.facing = by_file;
   }
   for (auto [key, out] : {std::pair<const char*, std::vector<BlinkBind>*>{"blink", &rig.blinks},
                           {"lid_up", &rig.lid_up},
                           {"lid_down", &rig.lid_down}}) {
+    if (!root.Has(key)) continue;
+    out->clear();
     if (Status s = ParseMorphBinds(root, key, character, *out); !s.ok()) return s;
+    *(std::string(key) == "blink" ? &rig.from.blink : &rig.from.lids) = by_file;
   }
-  if (Status s = root.NumberIn("lid_range_deg", rig.lid_range_deg, 1.0, 90.0, false); !s.ok())
+  if (root.Has("lid_range_deg")) {
+    if (Status s = root.NumberIn("lid_range_deg", rig.lid_range_deg, 1.0, 90.0, true); !s.ok())
+      return s;
+  }
+  if (Status s = CheckDistinctNodes(rig, named, source, character, result.notes); !s.ok()) {
     return s;
-  return rig;
+  }
+  for (auto [key, node] : {std::pair<const char*, int>{"left_eye", rig.left_eye.node},
+                           {"right_eye", rig.right_eye.node},
+                           {"head", rig.head.node}}) {
+    if (node < 0) {
+      return root.Error(
+          key, "missing, and detection found none in " + character.path + " (name the node here)");
+    }
+  }
+  return result;
 }
 
-Result<Rig> LoadRig(const std::string& path, const GltfCharacter& character) {
+Result<RigDetection> LoadRig(const std::string& path, const GltfCharacter& character) {
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   return ParseRigJson(text.value(), path, character);

@@ -45,7 +45,11 @@ bool IsCharacterExtension(const std::string& extension) {
 
 // The rig of a character: from the rig file, or detected; complete or an error.
 Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_path) {
-  if (!rig_path.empty()) return LoadRig(rig_path, character);
+  if (!rig_path.empty()) {
+    Result<RigDetection> from_file = LoadRig(rig_path, character);
+    if (!from_file.ok()) return from_file.status();
+    return from_file.value().rig;
+  }
   const RigDetection detection = DetectRig(character);
   if (!detection.problems.empty()) return Status::Error(detection.problems.front());
   if (!detection.missing.empty()) {

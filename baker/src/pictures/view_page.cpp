@@ -214,9 +214,9 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
     fps = provenance.value()["fps"].get<double>();
     Rig rig;
     if (!options.rig_path.empty()) {
-      Result<Rig> from_file = LoadRig(options.rig_path, character);
+      Result<RigDetection> from_file = LoadRig(options.rig_path, character);
       if (!from_file.ok()) return from_file.status();
-      rig = from_file.value();
+      rig = from_file.value().rig;
     } else {
       const RigDetection detection = DetectRig(character);
       if (!detection.problems.empty()) return Status::Error(detection.problems.front());
