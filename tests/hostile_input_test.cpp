@@ -126,6 +126,31 @@ std::string DemoVrm1WithBlinkBind(const json& bind) {
   });
 }
 
+// The demo character as a VRM 1.0 avatar without eye bones (its eye nodes
+// renamed) whose lookAt is of
+// type expression (lookLeft bound to the eyelids' morph 0), `patch` applied to
+// its lookAt.
+std::string DemoVrm1ExpressionLookAt(const std::function<void(json&)>& patch) {
+  return DemoWith([&](json& d) {
+    d["extensionsUsed"] = {"VRMC_vrm"};
+    // No eye bones, by VRM or by name.
+    d["nodes"][4]["name"] = "BallL";
+    d["nodes"][5]["name"] = "BallR";
+    json look_at = {{"type", "expression"}, {"offsetFromHeadBone", {0, 0.08, 0.07}}};
+    patch(look_at);
+    d["extensions"]["VRMC_vrm"] = {
+        {"specVersion", "1.0"},
+        {"humanoid", {{"humanBones", {{"head", {{"node", 3}}}}}}},
+        {"lookAt", look_at},
+        {"expressions",
+         {{"preset",
+           {{"lookLeft",
+             {{"morphTargetBinds",
+               json::array({{{"node", 6}, {"index", look_at.value("bind_index", 0)}}})}}}}}}}};
+    d["extensions"]["VRMC_vrm"]["lookAt"].erase("bind_index");
+  });
+}
+
 const json& Camera() {
   static const json camera = json::parse(ReadFile(SourcePath("examples/camera_orbit.gltf")));
   return camera;
@@ -694,6 +719,51 @@ std::vector<Hostile> CharacterCases() {
            primitive["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", 0},
                                                                     {"attributes", json::object()}};
            primitive["indices"] = 99999;
+         })}}},
+      // Blend-shape eyes (a VRM lookAt of type expression, no eye bones).
+      {"CharacterLookAtRangeZero",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.rangeMapHorizontalOuter.inputMaxValue: must be a number "
+       "of degrees above 0",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["rangeMapHorizontalOuter"] = {{"inputMaxValue", 0}, {"outputScale", 1}};
+         })}}},
+      {"CharacterLookAtRangeNegative",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.rangeMapVerticalUp.inputMaxValue: must be a number of "
+       "degrees above 0",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["rangeMapVerticalUp"] = {{"inputMaxValue", -20}};
+         })}}},
+      {"CharacterLookAtScaleHuge",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.rangeMapVerticalDown.outputScale: must be within "
+       "[-10, 10]",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["rangeMapVerticalDown"] = {{"outputScale", 1e9}};
+         })}}},
+      {"CharacterLookAtOffsetHuge",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: farther than 1 m from the head",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["offsetFromHeadBone"] = {0, 1e30, 0};
+         })}}},
+      {"CharacterLookAtOffsetNotNumbers",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: expected three numbers",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["offsetFromHeadBone"] = {0, "up", 0};
+         })}}},
+      {"CharacterLookExpressionMorphPastTheMesh",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.expressions.preset.lookLeft.morphTargetBinds: morph target 7 "
+       "is out of range",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) { l["bind_index"] = 7; })}}},
+      {"InspectLookAtRangeZero",
+       {"inspect", "{dir}/c.vrm"},
+       "c.vrm: extensions.VRMC_vrm.lookAt.rangeMapHorizontalOuter.inputMaxValue",
+       {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
+           l["rangeMapHorizontalOuter"] = {{"inputMaxValue", 0}};
          })}}},
       {"CharacterGltfWithoutAsset",
        bake("{dir}/c.glb"),

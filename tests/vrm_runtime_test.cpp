@@ -10,9 +10,11 @@
 // and linear range maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "gazebake/blink.h"
@@ -348,6 +350,159 @@ TEST_F(VrmRuntime, DefaultHumanoidTakePlaysOnAnAvatar) {
   EXPECT_TRUE(played.report["messages"].empty()) << played.report["messages"].dump();
   ExpectHeadFollowsBake(played, checks);
   ExpectBlinks(played, checks);
+}
+
+// A VRM 1.0 avatar we did not make whose lookAt is of type expression and
+// which has no eye bones (vrm-specification's isBinary sample,
+// tests/data/third_party): it bakes without a rig file, the eyes aiming from
+// its lookAt origin, and three-vrm's lookAt lands on the fixated region.
+TEST_F(VrmRuntime, ExpressionLookAtAvatarWithoutEyeBonesLooksAtTheFixatedRegion) {
+  const std::string avatar = SourcePath("tests/data/third_party/expression_lookat_vrm1.vrm");
+  GazeTrack track;
+  ASSERT_NO_FATAL_FAILURE(Bake(avatar, "expression", track));
+  const Checks checks = MakeChecks(track);
+  Played played;
+  ASSERT_TRUE(Play(avatar, dir_.Path("expression.vrma"), checks, dir_, played));
+  ExpectHeadFollowsBake(played, checks);
+  std::vector<double> errors;
+  for (const Checks::Fixation& fixation : checks.fixations) {
+    const nlohmann::json& sample = At(played, fixation.t);
+    if (!WithinEyeRange(sample, fixation.target)) continue;
+    errors.push_back(Degrees(ToVec3(sample["look_at_direction"]),
+                             fixation.target - ToVec3(sample["look_at_origin"])));
+  }
+  ASSERT_GT(errors.size(), 40u);
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  EXPECT_LT(median, 3.0) << "the lookAt misses the fixated region";
+  std::printf("expression lookAt avatar: %zu fixations, lookAt median %.3f deg, worst %.3f deg\n",
+              errors.size(), median, errors.back());
+  // Into its own container too: the validator adds nothing.
+  const std::string out = dir_.Path("expression_out.vrm");
+  const CliResult run = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                "--character", avatar, "--out", out});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string before = testing::Validate(avatar);
+  const std::string after = testing::Validate(out);
+  EXPECT_EQ(after.substr(0, after.find('\n')), before.substr(0, before.find('\n')));
+}
+
+// Runs play_gltf.mjs; the report, or a failure with what Node printed.
+::testing::AssertionResult PlayGltf(const std::string& file, const nlohmann::json& checks,
+                                    const TempDir& dir, nlohmann::json& report) {
+  dir.Write("gltf_checks.json", checks.dump());
+  const CliResult run =
+      RunShell("node '" + SourcePath("tests/vrm_runtime/play_gltf.mjs") + "' --gltf '" + file +
+               "' --checks '" + dir.Path("gltf_checks.json") + "'");
+  if (run.exit_code != 0) {
+    return ::testing::AssertionFailure() << "play_gltf.mjs exited " << run.exit_code << ":\n"
+                                         << run.out;
+  }
+  const size_t start = run.out.rfind("\n{");
+  report = nlohmann::json::parse(run.out.substr(start == std::string::npos ? 0 : start + 1));
+  return ::testing::AssertionSuccess();
+}
+
+// An eye's yaw (+ toward the character's left) and pitch (+ up) in degrees
+// from its rotation relative to the head (rest looking along +Z).
+std::pair<double, double> YawPitchDeg(const Quat& rotation) {
+  const Vec3 f = rotation * Vec3::UnitZ();
+  return {RadToDeg(std::atan2(f.x(), f.z())),
+          RadToDeg(std::atan2(f.y(), std::hypot(f.x(), f.z())))};
+}
+
+// A Ready Player Me avatar (its SDK's template, MIT; textures removed and
+// meshopt-compressed with glTF-Transform: tests/data/third_party) with eye
+// bones and ARKit's 52 shapes, played as a plain glTF in three.js: the eye
+// bones look at the fixated region, the skin's eyeLook shapes follow each
+// eye's angle (full at 45 degrees, the rule written out here), and the
+// eyeballs' own eyeLook shapes stay at rest (the bones turn them).
+TEST(GltfRuntime, ReadyPlayerMeAvatarEyesAndArkitShapesFollowTheBake) {
+  const TempDir dir;
+  const std::string avatar = SourcePath("tests/data/third_party/rpm_avatar_arkit_meshopt.glb");
+  const std::string out = dir.Path("rpm.glb");
+  const std::string track_path = dir.Path("rpm.json");
+  for (const std::string& path : {out, track_path}) {
+    const CliResult run = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                  "--seed", "7", "--character", avatar, "--out", path});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  const std::string before = testing::Validate(avatar);
+  const std::string after = testing::Validate(out);
+  EXPECT_EQ(after.substr(0, after.find(" infos")), before.substr(0, before.find(" infos")));
+  // Into a .vrma too (the humanoid found by name).
+  const std::string take = dir.Path("rpm.vrma");
+  const CliResult vrma = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                 "--character", avatar, "--out", take});
+  ASSERT_EQ(vrma.exit_code, 0) << vrma.err;
+  EXPECT_EQ(testing::Validate(take).rfind("errors=0 warnings=0", 0), 0u);
+  auto loaded = io::LoadTrack(track_path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const GazeTrack& track = loaded.value().track;
+  const Checks checks = MakeChecks(track);
+
+  const std::vector<std::string> shapes = {"eyeLookOutLeft",  "eyeLookInLeft",   "eyeLookUpLeft",
+                                           "eyeLookDownLeft", "eyeLookOutRight", "eyeLookInRight",
+                                           "eyeLookUpRight",  "eyeLookDownRight"};
+  nlohmann::json request = {{"clip", "gaze"},
+                            {"times", checks.times},
+                            {"nodes", {"LeftEye", "RightEye", "Head"}},
+                            {"morphs", nlohmann::json::array()}};
+  for (const std::string& shape : shapes) {
+    request["morphs"].push_back({{"node", "Wolf3D_Head"}, {"target", shape}});
+  }
+  request["morphs"].push_back({{"node", "EyeLeft"}, {"target", "eyeLookOutLeft"}});
+  nlohmann::json report;
+  ASSERT_TRUE(PlayGltf(out, request, dir, report));
+  std::map<double, const nlohmann::json*> at;
+  for (const nlohmann::json& sample : report["samples"]) at[sample["t"].get<double>()] = &sample;
+
+  // The shapes at every 5th frame against the rule applied to the track's eyes.
+  double worst = 0.0;
+  double worst_t = 0.0;
+  double most = 0.0;
+  for (size_t i = 0; i < track.frames.size(); i += 5) {
+    const nlohmann::json& sample = *at.at(track.frames.t[i]);
+    const auto [left_yaw, left_pitch] = YawPitchDeg(track.frames.left_eye_rotation[i]);
+    const auto [right_yaw, right_pitch] = YawPitchDeg(track.frames.right_eye_rotation[i]);
+    auto full_at_45 = [](double deg) { return std::clamp(deg / 45.0, 0.0, 1.0); };
+    const double expected[8] = {full_at_45(left_yaw),    full_at_45(-left_yaw),
+                                full_at_45(left_pitch),  full_at_45(-left_pitch),
+                                full_at_45(-right_yaw),  full_at_45(right_yaw),
+                                full_at_45(right_pitch), full_at_45(-right_pitch)};
+    for (size_t k = 0; k < 8; ++k) {
+      const double error = std::fabs(sample["morphs"][k].get<double>() - expected[k]);
+      if (error > worst) std::tie(worst, worst_t) = std::pair(error, track.frames.t[i]);
+      most = std::max(most, expected[k]);
+    }
+    EXPECT_EQ(sample["morphs"][8].get<double>(), 0.0) << "the eyeball's own shape moved";
+  }
+  EXPECT_GT(most, 0.3) << "the eyes never turned far enough to test the shapes";
+  EXPECT_LT(worst, 0.01) << "an eye shape is off the rule by " << worst << " at t=" << worst_t;
+
+  // The eye bones on the fixated region (where it is within the eyes' range).
+  std::vector<double> errors;
+  for (const Checks::Fixation& fixation : checks.fixations) {
+    const nlohmann::json& sample = *at.at(fixation.t);
+    const nlohmann::json& head = sample["nodes"]["Head"]["since_rest"];
+    const Quat head_since(head[3].get<double>(), head[0].get<double>(), head[1].get<double>(),
+                          head[2].get<double>());
+    for (const char* eye : {"LeftEye", "RightEye"}) {
+      const nlohmann::json& q = sample["nodes"][eye]["since_rest"];
+      const Quat since(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                       q[2].get<double>());
+      const Vec3 position = ToVec3(sample["nodes"][eye]["position"]);
+      if (Degrees(head_since * Vec3::UnitZ(), fixation.target - position) > 19.5) continue;
+      errors.push_back(Degrees(since * Vec3::UnitZ(), fixation.target - position));
+    }
+  }
+  ASSERT_GT(errors.size(), 40u);
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 3.0) << "the eyes miss the fixated region";
+  std::printf(
+      "Ready Player Me avatar: eyes median %.3f deg (p95 %.3f) from the region; shapes "
+      "worst %.4f off the rule (at t=%.3f s)\n",
+      errors[errors.size() / 2], errors[errors.size() * 95 / 100], worst, worst_t);
 }
 
 }  // namespace

@@ -13,19 +13,10 @@
 // lookAt origin and direction (vrm.lookAt), and the blink expression's value.
 // The caller (tests/vrm_runtime_test.cpp) decides what is right.
 import fs from 'node:fs';
-import path from 'node:path';
 import * as THREE from 'three';
-import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { load } from './load.mjs';
 import { VRMLoaderPlugin } from '@pixiv/three-vrm';
 import { VRMAnimationLoaderPlugin, createVRMAnimationClip, VRMLookAtQuaternionProxy } from '@pixiv/three-vrm-animation';
-
-// three's FileLoader reports progress with the browser's ProgressEvent (data: URIs too).
-globalThis.ProgressEvent ??= class ProgressEvent extends Event {
-  constructor(type, init = {}) {
-    super(type);
-    Object.assign(this, init);
-  }
-};
 
 function fail(message) {
   process.stderr.write(`play.mjs: ${message}\n`);
@@ -39,57 +30,6 @@ function argument(name, required) {
     return null;
   }
   return process.argv[index + 1];
-}
-
-// Node has no image decoder: textures are dropped (the motion is what is
-// measured), from the JSON and from every material and extension that names one.
-function dropTextures(value) {
-  if (Array.isArray(value)) {
-    value.forEach(dropTextures);
-  } else if (value && typeof value === 'object') {
-    for (const key of Object.keys(value)) {
-      if (/Texture$/.test(key)) delete value[key];
-      else dropTextures(value[key]);
-    }
-  }
-}
-
-// The loader gets one GLB or glTF JSON with every buffer inlined: GLTFLoader
-// fetches external files, and Node's fetch has no file: URLs.
-function readForLoader(file) {
-  const bytes = fs.readFileSync(file);
-  let json;
-  let bin = null;
-  if (bytes.readUInt32LE(0) === 0x46546c67) {
-    const jsonLength = bytes.readUInt32LE(12);
-    json = JSON.parse(bytes.subarray(20, 20 + jsonLength).toString('utf8'));
-    const binStart = 20 + jsonLength;
-    if (binStart + 8 <= bytes.length) {
-      bin = bytes.subarray(binStart + 8, binStart + 8 + bytes.readUInt32LE(binStart));
-    }
-  } else {
-    json = JSON.parse(bytes.toString('utf8'));
-  }
-  (json.buffers ?? []).forEach((buffer, index) => {
-    let data = null;
-    if (buffer.uri === undefined && index === 0 && bin) data = bin;
-    else if (buffer.uri && !buffer.uri.startsWith('data:')) {
-      data = fs.readFileSync(path.join(path.dirname(file), decodeURIComponent(buffer.uri)));
-    }
-    if (data) buffer.uri = `data:application/octet-stream;base64,${data.toString('base64')}`;
-  });
-  delete json.images;
-  delete json.textures;
-  delete json.samplers;
-  dropTextures(json.materials ?? []);
-  dropTextures(json.extensions ?? {});
-  return JSON.stringify(json);
-}
-
-function load(file, plugin) {
-  const loader = new GLTFLoader();
-  loader.register(plugin);
-  return new Promise((resolve, reject) => loader.parse(readForLoader(file), '', resolve, reject));
 }
 
 const messages = [];
@@ -113,10 +53,12 @@ vrm.scene.updateMatrixWorld(true);
 // Rest world rotations: a bone's forward now is its rest forward (+Z, the
 // VRM 1.0 model's forward) turned by its rotation since rest.
 const restRotation = new Map();
+// (An avatar whose lookAt moves the eyes by expressions may have no eye bones:
+// their states are then null.)
 for (const bone of ['head', 'leftEye', 'rightEye']) {
   const node = vrm.humanoid.getRawBoneNode(bone);
-  if (!node) fail(`${vrmPath}: the avatar has no ${bone} bone`);
-  restRotation.set(bone, node.getWorldQuaternion(new THREE.Quaternion()));
+  if (!node && bone === 'head') fail(`${vrmPath}: the avatar has no head bone`);
+  if (node) restRotation.set(bone, node.getWorldQuaternion(new THREE.Quaternion()));
 }
 
 let clip;
@@ -149,6 +91,7 @@ function sinceRest(bone) {
 
 function boneState(bone) {
   const node = vrm.humanoid.getRawBoneNode(bone);
+  if (!node) return null;
   return {
     position: vector(node.getWorldPosition(new THREE.Vector3())),
     forward: vector(new THREE.Vector3(0, 0, 1).applyQuaternion(sinceRest(bone))),

@@ -25,6 +25,28 @@ struct BlinkBind {
   double weight = 1.0;
 };
 
+// Eyes moved by morph targets: ARKit-style shapes per eye (eyeLookOutLeft,
+// ...), or the four shapes of a VRM lookAt of type expression (VRM 1.0) or
+// BlendShape (VRM 0.x), which read the cyclopean gaze through the file's range
+// maps. A shape's weight is min(angle, input_max_deg) / input_max_deg *
+// output_scale, times the bind's weight, added to the target's default.
+enum class LookDirection { kLeft, kRight, kUp, kDown };  // the character's left, right, up, down
+enum class LookEye { kBoth, kLeft, kRight };             // kBoth: the cyclopean gaze
+struct LookShape {
+  BlinkBind bind;
+  LookDirection direction = LookDirection::kLeft;
+  LookEye eye = LookEye::kBoth;
+  double input_max_deg = 90.0;
+  double output_scale = 1.0;
+};
+// The angle at which an ARKit eye shape reaches full weight: about the eye's
+// mechanical range (people move the eyes up to some 45-55° from the
+// primary position, Guitton & Volle 1987), so a shape at 1 is an eye at its limit.
+inline constexpr double kArkitEyeShapeRangeDeg = 45.0;
+// Eyes without nodes: the model's two eyes stand this far apart about the
+// gaze origin (an adult's interpupillary distance, about 63 mm: Dodgson 2004).
+inline constexpr double kEyesWithoutNodesApartM = 0.064;
+
 // Where each part of a rig came from ("VRM 1.0 humanoid", "node names",
 // "morph target names", "rig file r.json", ...), for `gazebake inspect`;
 // empty for a part the rig does not have.
@@ -36,12 +58,17 @@ struct RigSources {
   std::string torso;
   std::string blink;
   std::string lids;
+  std::string look_shapes;
   std::string facing;
 };
 
 struct Rig {
   std::string source;  // how it was found: "VRM 1.0", "VRM 0.x", "node names", or the rig file
   RigSources from;     // part by part
+  // The eyes, when they have no nodes (blend-shape eyes): where they aim from
+  // (world, rest pose; VRM's head + lookAt offset). Eye shapes move them.
+  std::optional<Vec3> gaze_origin;
+  std::vector<LookShape> look_shapes;
   RigNode left_eye;
   RigNode right_eye;
   RigNode head;

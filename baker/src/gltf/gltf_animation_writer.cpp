@@ -22,7 +22,10 @@ namespace {
 using nlohmann::ordered_json;
 
 std::vector<int> RigNodes(const Rig& rig) {
-  std::vector<int> nodes = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
+  std::vector<int> nodes = {rig.head.node};
+  // (Eyes without nodes are moved by shapes, or not at all.)
+  if (rig.left_eye.node >= 0) nodes.push_back(rig.left_eye.node);
+  if (rig.right_eye.node >= 0) nodes.push_back(rig.right_eye.node);
   if (rig.neck && rig.neck_share > 0.0) nodes.push_back(rig.neck->node);
   if (rig.torso) nodes.push_back(rig.torso->node);
   return nodes;
@@ -187,11 +190,33 @@ std::optional<std::string> ImageMimeType(const std::string& uri) {
 
 namespace {
 
-// Blink and lid follow drive a mesh node's morph targets.
+// Blink, lid follow and eye shapes drive a mesh node's morph targets.
 struct MorphDrive {
   const BlinkBind* bind;
-  enum class By { kBlink, kLidUp, kLidDown } by;
+  enum class By { kBlink, kLidUp, kLidDown, kLook } by;
+  const LookShape* look = nullptr;  // with kLook
 };
+
+// How far an eye shape is on: its angle in its direction through its range
+// map (a VRM range map; ARKit's shapes full at their range).
+double LookAmount(const LookShape& shape, const MorphInputs& inputs) {
+  const size_t eye = shape.eye == LookEye::kBoth ? 0 : shape.eye == LookEye::kLeft ? 2 : 4;
+  const double yaw = inputs.eye_deg[eye];
+  const double pitch = inputs.eye_deg[eye + 1];
+  const double angle = shape.direction == LookDirection::kLeft    ? yaw
+                       : shape.direction == LookDirection::kRight ? -yaw
+                       : shape.direction == LookDirection::kUp    ? pitch
+                                                                  : -pitch;
+  return shape.output_scale * std::clamp(angle / shape.input_max_deg, 0.0, 1.0);
+}
+
+// An eye's rotation relative to the head as yaw (+ toward the character's
+// left) and pitch (+ up), degrees: its forward's direction.
+std::pair<double, double> EyeYawPitchDeg(const Quat& rotation) {
+  const Vec3 forward = rotation * Vec3::UnitZ();
+  return {RadToDeg(std::atan2(forward.x(), forward.z())),
+          RadToDeg(std::atan2(forward.y(), std::hypot(forward.x(), forward.z())))};
+}
 
 // An animation being added a chunk of frames at a time: its driven joints,
 // retargeted chunk by chunk, and its samplers keyed a window at a time.
@@ -204,6 +229,7 @@ struct PendingAnimation {
   std::vector<RetargetJoint> joints;
   std::vector<Quat> last_local;  // each joint's last local rotation (its hemisphere)
   bool lids = false;
+  bool eyes = false;                      // eye shapes read the eyes' angles
   std::unique_ptr<KeyedWindows> windows;  // made from the first frames
   std::vector<ClosedBlinkKey> closed_before_frames;
 };
@@ -291,8 +317,8 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
   if (rig.torso && !frames.torso_rotation.empty()) parts.push_back({&*rig.torso, RigPart::kTorso});
   if (rig.neck && rig.neck_share > 0.0) parts.push_back({&*rig.neck, RigPart::kNeck});
   parts.push_back({&rig.head, RigPart::kHead});
-  parts.push_back({&rig.left_eye, RigPart::kLeftEye});
-  parts.push_back({&rig.right_eye, RigPart::kRightEye});
+  if (rig.left_eye.node >= 0) parts.push_back({&rig.left_eye, RigPart::kLeftEye});
+  if (rig.right_eye.node >= 0) parts.push_back({&rig.right_eye, RigPart::kRightEye});
   std::vector<int> joint_nodes;
   std::vector<int> parents;
   for (const auto& [rig_node, part] : parts) {
@@ -356,6 +382,10 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
       binds_by_node[bind.node].push_back({&bind, MorphDrive::By::kLidDown});
     }
   }
+  for (const LookShape& shape : rig.look_shapes) {
+    binds_by_node[shape.bind.node].push_back({&shape.bind, MorphDrive::By::kLook, &shape});
+  }
+  pending.eyes = !rig.look_shapes.empty();
   for (auto& [node, binds] : binds_by_node) {
     const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(node)].mesh)];
     // The node's own weights override the mesh's (both checked against the
@@ -369,13 +399,14 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
     sampler.width = defaults.size();
     const double lid_range_deg = rig.lid_range_deg;
     sampler.weights = [defaults, drives = std::move(binds), lid_range_deg](
-                          double blink, double lid_deg, std::vector<float>& out) {
+                          const MorphInputs& inputs, std::vector<float>& out) {
       std::vector<double> weights = defaults;
-      const double up = std::clamp(lid_deg / lid_range_deg, 0.0, 1.0);
-      const double down = std::clamp(-lid_deg / lid_range_deg, 0.0, 1.0);
+      const double up = std::clamp(inputs.lid_deg / lid_range_deg, 0.0, 1.0);
+      const double down = std::clamp(-inputs.lid_deg / lid_range_deg, 0.0, 1.0);
       for (const MorphDrive& drive : drives) {
-        const double amount = drive.by == MorphDrive::By::kBlink   ? blink
+        const double amount = drive.by == MorphDrive::By::kBlink   ? inputs.blink
                               : drive.by == MorphDrive::By::kLidUp ? up
+                              : drive.by == MorphDrive::By::kLook  ? LookAmount(*drive.look, inputs)
                                                                    : down;
         weights[size_t(drive.bind->target)] += amount * drive.bind->weight;
       }
@@ -384,7 +415,7 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
     samplers.push_back(std::move(sampler));
   }
   pending.windows = std::make_unique<KeyedWindows>(std::move(samplers), std::move(parents),
-                                                   pending.lids, pending.options.keys,
+                                                   pending.lids, pending.eyes, pending.options.keys,
                                                    pending.options.start_s, pending.spill_beside);
   return Status::Ok();
 }
@@ -410,7 +441,17 @@ Status AppendFrames(const GltfCharacter& character, ordered_json& document,
       joint_values[j].insert(joint_values[j].end(), {v[0], v[1], v[2], v[3]});
     }
   }
-  pending.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, joint_values);
+  std::vector<double> eye_deg;
+  if (pending.eyes) {
+    eye_deg.reserve(frames.size() * kEyeAngles);
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const auto [left_yaw, left_pitch] = EyeYawPitchDeg(frames.left_eye_rotation[i]);
+      const auto [right_yaw, right_pitch] = EyeYawPitchDeg(frames.right_eye_rotation[i]);
+      eye_deg.insert(eye_deg.end(), {frames.eye_yaw_deg[i], frames.eye_pitch_deg[i], left_yaw,
+                                     left_pitch, right_yaw, right_pitch});
+    }
+  }
+  pending.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, eye_deg, joint_values);
   return Status::Ok();
 }
 

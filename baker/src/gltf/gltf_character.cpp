@@ -1,6 +1,7 @@
 #include "gazebake_io/gltf_character.h"
 
 #include <algorithm>
+#include <cassert>
 #include <filesystem>
 
 #include "gazebake_io/file_io.h"
@@ -200,10 +201,20 @@ CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& ri
   head.body_rotation = BodyRotation(rig.body_forward);
   const Quat to_body = head.body_rotation.conjugate();
   head.head_pivot = character.nodes[size_t(rig.head.node)].rest_position;
-  head.left_eye_offset =
-      to_body * (character.nodes[size_t(rig.left_eye.node)].rest_position - head.head_pivot);
-  head.right_eye_offset =
-      to_body * (character.nodes[size_t(rig.right_eye.node)].rest_position - head.head_pivot);
+  if (rig.left_eye.node >= 0 && rig.right_eye.node >= 0) {
+    head.left_eye_offset =
+        to_body * (character.nodes[size_t(rig.left_eye.node)].rest_position - head.head_pivot);
+    head.right_eye_offset =
+        to_body * (character.nodes[size_t(rig.right_eye.node)].rest_position - head.head_pivot);
+  } else {
+    // Eyes without nodes aim from the gaze origin: two eyes kEyesWithoutNodesApartM
+    // apart about it, level in the body (so their cyclopean gaze is the origin's).
+    assert(rig.gaze_origin);
+    const Vec3 origin = to_body * (*rig.gaze_origin - head.head_pivot);
+    const Vec3 half(0.5 * kEyesWithoutNodesApartM, 0.0, 0.0);
+    head.left_eye_offset = origin + half;
+    head.right_eye_offset = origin - half;
+  }
   if (rig.neck) {
     head.neck_pivot = character.nodes[size_t(rig.neck->node)].rest_position;
     head.neck_share = rig.neck_share;

@@ -25,6 +25,12 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
   };
   auto describe = [&](const char* what, int node, const std::string& source) {
     out << "  " << what << ": ";
+    if (node < 0 && rig.gaze_origin) {
+      const Vec3& o = *rig.gaze_origin;
+      out << "no node: aims from (" << o.x() << ", " << o.y() << ", " << o.z() << ")"
+          << from(source) << "\n";
+      return;
+    }
     if (node < 0) {
       out << "MISSING\n";
       return;
@@ -60,11 +66,31 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
           << from(std::string(what) == "blink" ? rig.from.blink : rig.from.lids) << "\n";
     }
   }
+  for (const LookShape& shape : rig.look_shapes) {
+    const BlinkBind& bind = shape.bind;
+    const GltfMeshInfo& mesh = character.meshes[size_t(character.nodes[size_t(bind.node)].mesh)];
+    const std::string target_name = size_t(bind.target) < mesh.target_names.size()
+                                        ? " '" + mesh.target_names[size_t(bind.target)] + "'"
+                                        : "";
+    const char* direction = shape.direction == LookDirection::kLeft    ? "left"
+                            : shape.direction == LookDirection::kRight ? "right"
+                            : shape.direction == LookDirection::kUp    ? "up"
+                                                                       : "down";
+    const char* eye = shape.eye == LookEye::kBoth   ? "the gaze"
+                      : shape.eye == LookEye::kLeft ? "the left eye"
+                                                    : "the right eye";
+    out << "  eye shape: " << NodeLabel(character, bind.node) << " morph target " << bind.target
+        << target_name << ": " << eye << " looking " << direction << ", "
+        << shape.output_scale * bind.weight << " at " << shape.input_max_deg << " degrees"
+        << from(rig.from.look_shapes) << "\n";
+  }
   if (!rig.lid_up.empty() || !rig.lid_down.empty()) {
     out << "    the lids' morphs reach full weight at " << rig.lid_range_deg << " degrees\n";
   }
   for (const std::string& note : detection.notes) out << "note: " << note << "\n";
-  std::vector<int> driven = {rig.left_eye.node, rig.right_eye.node, rig.head.node};
+  std::vector<int> driven = {rig.head.node};
+  if (rig.left_eye.node >= 0) driven.push_back(rig.left_eye.node);
+  if (rig.right_eye.node >= 0) driven.push_back(rig.right_eye.node);
   if (rig.neck) driven.push_back(rig.neck->node);
   if (rig.torso) driven.push_back(rig.torso->node);
   for (int node : driven) {

@@ -36,10 +36,12 @@ void DropFirst(std::vector<T>& values, size_t count, size_t width) {
 }  // namespace
 
 KeyedWindows::KeyedWindows(std::vector<WindowSampler> samplers, std::vector<int> parents, bool lids,
-                           KeyOptions keys, double start_s, const std::string& spill_beside)
+                           bool eyes, KeyOptions keys, double start_s,
+                           const std::string& spill_beside)
     : samplers_(std::move(samplers)),
       parents_(std::move(parents)),
       lids_(lids),
+      eyes_(eyes),
       keys_(keys),
       start_s_(start_s),
       joint_values_(parents_.size()) {
@@ -52,12 +54,14 @@ KeyedWindows::KeyedWindows(std::vector<WindowSampler> samplers, std::vector<int>
 KeyedWindows::~KeyedWindows() = default;
 
 void KeyedWindows::AddFrames(const std::vector<double>& t, const std::vector<double>& blink,
-                             const std::vector<double>& lid_deg,
+                             const std::vector<double>& lid_deg, const std::vector<double>& eye_deg,
                              const std::vector<std::vector<float>>& joint_values) {
   assert(joint_values.size() == joint_values_.size());
+  assert(!eyes_ || eye_deg.size() == t.size() * kEyeAngles);
   t_.insert(t_.end(), t.begin(), t.end());
   blink_.insert(blink_.end(), blink.begin(), blink.end());
   if (lids_) lid_deg_.insert(lid_deg_.end(), lid_deg.begin(), lid_deg.end());
+  if (eyes_) eye_deg_.insert(eye_deg_.end(), eye_deg.begin(), eye_deg.end());
   for (size_t j = 0; j < joint_values.size(); ++j) {
     joint_values_[j].insert(joint_values_[j].end(), joint_values[j].begin(), joint_values[j].end());
   }
@@ -135,27 +139,33 @@ Status KeyedWindows::CloseWindow(size_t frames) {
   // The blink's keys: the frames, and the closed keys between them.
   BlinkKeys blink;
   std::vector<double> stored_blink_t;  // blink.t's StoredTimes
-  std::vector<double> blink_lid_deg;   // the lids' offset at each blink key
+  // Per blink key: the frame it falls in and how far into it (the lids'
+  // offset and the eyes' angles are linear between frames).
+  std::vector<std::pair<size_t, double>> blink_at;
   const bool any_at_blink_keys = std::any_of(
       samplers_.begin(), samplers_.end(),
       [](const WindowSampler& sampler) { return !sampler.rotation && sampler.at_blink_keys; });
   if (any_at_blink_keys) {
     blink = MergeBlinkKeys(t, whole ? blink_ : FirstOf(blink_, frames, 1), closed_, start_s_);
     stored_blink_t = StoredTimes(blink.t, start_s_);
-    if (lids_) {
-      // The frames' values, linear between frames.
-      blink_lid_deg.reserve(blink.t.size());
+    if (lids_ || eyes_) {
+      blink_at.reserve(blink.t.size());
       size_t frame = 0;
       for (double time : blink.t) {
         while (frame + 1 < frames && t[frame + 1] <= time) ++frame;
         const double span = frame + 1 < frames ? t[frame + 1] - t[frame] : 0.0;
         const double u = span > 0.0 ? std::clamp((time - t[frame]) / span, 0.0, 1.0) : 0.0;
-        blink_lid_deg.push_back(frame + 1 < frames
-                                    ? lid_deg_[frame] + u * (lid_deg_[frame + 1] - lid_deg_[frame])
-                                    : lid_deg_[frame]);
+        blink_at.emplace_back(frame, u);
       }
     }
   }
+  // A frame's value, or the value linear between frames at a blink key.
+  auto between = [&](const std::vector<double>& values, size_t width, size_t index,
+                     const std::pair<size_t, double>& at) {
+    const auto [frame, u] = at;
+    const double here = values[frame * width + index];
+    return frame + 1 < frames ? here + u * (values[(frame + 1) * width + index] - here) : here;
+  };
   for (size_t s = 0; s < samplers_.size(); ++s) {
     const WindowSampler& sampler = samplers_[s];
     Kept& kept = *kept_[s];
@@ -169,9 +179,20 @@ Status KeyedWindows::CloseWindow(size_t frames) {
       std::vector<float> values;
       values.reserve(key_t.size() * sampler.width);
       for (size_t k = 0; k < key_t.size(); ++k) {
-        const double weight = sampler.at_blink_keys ? blink.weight[k] : blink_[k];
-        const double lid = !lids_ ? 0.0 : sampler.at_blink_keys ? blink_lid_deg[k] : lid_deg_[k];
-        sampler.weights(weight, lid, values);
+        MorphInputs inputs;
+        inputs.blink = sampler.at_blink_keys ? blink.weight[k] : blink_[k];
+        if (lids_) {
+          inputs.lid_deg =
+              sampler.at_blink_keys ? between(lid_deg_, 1, 0, blink_at[k]) : lid_deg_[k];
+        }
+        if (eyes_) {
+          for (size_t a = 0; a < kEyeAngles; ++a) {
+            inputs.eye_deg[a] = sampler.at_blink_keys
+                                    ? between(eye_deg_, kEyeAngles, a, blink_at[k])
+                                    : eye_deg_[k * kEyeAngles + a];
+          }
+        }
+        sampler.weights(inputs, values);
       }
       const std::vector<size_t> keys = WeightKeysToKeep(key_t, values, sampler.width, keys_);
       status = KeepKeys(kept.times, kept.values, kept.first_time, kept.last_time, kept.keys,
@@ -196,6 +217,7 @@ Status KeyedWindows::CloseWindow(size_t frames) {
   DropFirst(t_, frames - 1, 1);
   DropFirst(blink_, frames - 1, 1);
   if (lids_) DropFirst(lid_deg_, frames - 1, 1);
+  if (eyes_) DropFirst(eye_deg_, frames - 1, kEyeAngles);
   for (std::vector<float>& values : joint_values_) DropFirst(values, frames - 1, 4);
   first_window_ = false;
   return Status::Ok();

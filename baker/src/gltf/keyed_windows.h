@@ -5,6 +5,7 @@
 // inside is known), then each sampler's keys are chosen in the window and
 // kept, in memory or in scratch files, and the window's last frame starts the
 // next (a key every sampler keeps). Shared by the glTF and VRMA writers.
+#include <array>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,19 @@
 
 namespace gazebake::io {
 
+// The eye angles a weights sampler may read: yaw and pitch of three gazes.
+inline constexpr size_t kEyeAngles = 6;
+
+// What a weights sampler computes its numbers from, at a key.
+struct MorphInputs {
+  double blink = 0.0;    // 0 open, 1 closed
+  double lid_deg = 0.0;  // the upper lids' offset from rest, + up
+  // The eyes relative to the head (degrees; yaw + toward the character's
+  // left, pitch + up), each as yaw then pitch: the cyclopean gaze, the left
+  // eye, the right eye.
+  std::array<double, kEyeAngles> eye_deg{};
+};
+
 // What one sampler keys, and how its keys are written.
 struct WindowSampler {
   int node = 0;
@@ -24,12 +38,12 @@ struct WindowSampler {
   // A rotation: the joint whose float32 x, y, z, w per frame it keys.
   bool rotation = true;
   size_t joint = 0;
-  // Otherwise weights: `width` numbers per key, from the blink's weight and
-  // the lids' offset (degrees) there, appended to `out`; keyed at the blink's
-  // keys (the frames, and where each blink is fully closed) or at the frames.
+  // Otherwise weights: `width` numbers per key, from the MorphInputs there,
+  // appended to `out`; keyed at the blink's keys (the frames, and where each
+  // blink is fully closed) or at the frames.
   size_t width = 1;
   bool at_blink_keys = true;
-  std::function<void(double blink, double lid_deg, std::vector<float>& out)> weights;
+  std::function<void(const MorphInputs& inputs, std::vector<float>& out)> weights;
   // Each kept weight is written as `written_width` floats (the weight, then
   // zeros: a VRMA expression's translation) of accessor type `written_type`.
   size_t written_width = 1;
@@ -39,18 +53,20 @@ struct WindowSampler {
 class KeyedWindows {
  public:
   // `parents`: per joint, the index of the driven joint it hangs from (-1:
-  // none); `spill_beside`: an output path to keep the kept keys beside in
-  // scratch files (empty: in memory).
-  KeyedWindows(std::vector<WindowSampler> samplers, std::vector<int> parents, bool lids,
+  // none); `lids`, `eyes`: whether weights read the lids' offset and the
+  // eyes' angles (else they read 0); `spill_beside`: an output path to keep
+  // the kept keys beside in scratch files (empty: in memory).
+  KeyedWindows(std::vector<WindowSampler> samplers, std::vector<int> parents, bool lids, bool eyes,
                KeyOptions keys, double start_s, const std::string& spill_beside);
   ~KeyedWindows();
   KeyedWindows(const KeyedWindows&) = delete;
   KeyedWindows& operator=(const KeyedWindows&) = delete;
 
   // A chunk of frames: times, blink weights, lid offsets (read with lids),
-  // and per joint its float32 x, y, z, w per frame.
+  // kEyeAngles eye angles per frame (read with eyes; see MorphInputs), and
+  // per joint its float32 x, y, z, w per frame.
   void AddFrames(const std::vector<double>& t, const std::vector<double>& blink,
-                 const std::vector<double>& lid_deg,
+                 const std::vector<double>& lid_deg, const std::vector<double>& eye_deg,
                  const std::vector<std::vector<float>>& joint_values);
   void AddClosedKeys(const std::vector<ClosedBlinkKey>& closed);
   // Keys every whole window whose closed keys are all known (those at or
@@ -72,10 +88,11 @@ class KeyedWindows {
   std::vector<std::unique_ptr<Kept>> kept_;  // per sampler
   std::vector<int> parents_;
   bool lids_;
+  bool eyes_;
   KeyOptions keys_;
   double start_s_;
-  // The window: frame times, blink weights, lid offsets, joints' values.
-  std::vector<double> t_, blink_, lid_deg_;
+  // The window: frame times, blink weights, lid offsets, eye angles, joints' values.
+  std::vector<double> t_, blink_, lid_deg_, eye_deg_;
   std::vector<std::vector<float>> joint_values_;
   std::vector<ClosedBlinkKey> closed_;
   bool first_window_ = true;

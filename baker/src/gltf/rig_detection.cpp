@@ -74,7 +74,63 @@ Status CheckBlinkBind(const GltfCharacter& character, int node, int target, doub
   return Status::Ok();
 }
 
-bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
+// A VRM lookAt whose eyes are blend shapes: where it aims from, relative to
+// the head bone (in its space), as runtimes read it.
+struct ShapeLookAt {
+  bool expression = false;  // VRM 1.0 "expression", VRM 0.x "BlendShape"
+  Vec3 offset_from_head = Vec3(0.0, 0.06, 0.0);
+  std::string field;   // the offset's field, for messages
+  std::string source;  // where the shapes come from, for inspect
+};
+
+// A range map (VRM 1.0 inputMaxValue/outputScale, VRM 0.x xRange/yRange):
+// absent fields take the runtimes' defaults (90 degrees, scale 1).
+Status ReadRangeMap(const ordered_json& parent, const char* key, const char* input_key,
+                    const char* output_key, const std::string& field, double& input_max,
+                    double& output_scale) {
+  input_max = 90.0;
+  output_scale = 1.0;
+  const auto map = parent.find(key);
+  if (map == parent.end()) return Status::Ok();
+  if (!map->is_object()) return Status::Error(field + "." + key + ": expected a JSON object");
+  const auto input = map->find(input_key);
+  if (input != map->end()) {
+    if (!input->is_number() || !(input->get<double>() > 0.0) || input->get<double>() > 360.0) {
+      return Status::Error(field + "." + key + "." + input_key +
+                           ": must be a number of degrees above 0, up to 360 (a range of " +
+                           input->dump() + " maps no angle to a weight)");
+    }
+    input_max = input->get<double>();
+  }
+  const auto output = map->find(output_key);
+  if (output != map->end()) {
+    if (!output->is_number() || !std::isfinite(output->get<double>()) ||
+        std::fabs(output->get<double>()) > 10.0) {
+      return Status::Error(field + "." + key + "." + output_key + ": must be within [-10, 10]");
+    }
+    output_scale = output->get<double>();
+  }
+  return Status::Ok();
+}
+
+// The lookAt offset from the head, checked where it is used (eyes without bones).
+Status CheckLookAtOffset(const ShapeLookAt& look_at, const std::string& path) {
+  if (!look_at.offset_from_head.allFinite() || look_at.offset_from_head.norm() > 1.0) {
+    return Status::Error(path + ": " + look_at.field +
+                         ": farther than 1 m from the head (the point the eyes aim from)");
+  }
+  return Status::Ok();
+}
+
+// The four look expressions' binds as shapes of the cyclopean gaze.
+void AddLookShapes(const std::vector<BlinkBind>& binds, LookDirection direction, double input_max,
+                   double output_scale, std::vector<LookShape>& out) {
+  for (const BlinkBind& bind : binds) {
+    out.push_back({bind, direction, LookEye::kBoth, input_max, output_scale});
+  }
+}
+
+bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLookAt& look_at) {
   const auto extensions = character.json.find("extensions");
   if (extensions == character.json.end() || !extensions->contains("VRMC_vrm")) return false;
   const ordered_json& vrm = (*extensions)["VRMC_vrm"];
@@ -126,10 +182,55 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection) {
   binds("blink", rig.blinks);
   binds("lookUp", rig.lid_up);
   binds("lookDown", rig.lid_down);
+  // A lookAt of type expression moves the eyes by the look expressions'
+  // morphs, through its range maps (VRM 1.0 lookAt.md; three-vrm's
+  // VRMLookAtExpressionApplier: lookLeft/Right by the horizontal outer map).
+  if (vrm.contains("lookAt") && vrm["lookAt"].is_object() &&
+      vrm["lookAt"].value("type", ordered_json()) == "expression") {
+    const ordered_json& json = vrm["lookAt"];
+    const std::string field = "extensions.VRMC_vrm.lookAt";
+    look_at.expression = true;
+    look_at.source = "VRM 1.0 lookAt expressions";
+    look_at.field = field + ".offsetFromHeadBone";
+    if (json.contains("offsetFromHeadBone")) {
+      const ordered_json& offset = json["offsetFromHeadBone"];
+      if (!offset.is_array() || offset.size() != 3 ||
+          !std::all_of(offset.begin(), offset.end(),
+                       [](const ordered_json& v) { return v.is_number(); })) {
+        detection.problems.push_back(character.path + ": " + look_at.field +
+                                     ": expected three numbers");
+      } else {
+        look_at.offset_from_head =
+            Vec3(offset[0].get<double>(), offset[1].get<double>(), offset[2].get<double>());
+      }
+    }
+    std::vector<LookShape> shapes;
+    for (auto [preset, map, direction] :
+         {std::tuple{"lookLeft", "rangeMapHorizontalOuter", LookDirection::kLeft},
+          std::tuple{"lookRight", "rangeMapHorizontalOuter", LookDirection::kRight},
+          std::tuple{"lookUp", "rangeMapVerticalUp", LookDirection::kUp},
+          std::tuple{"lookDown", "rangeMapVerticalDown", LookDirection::kDown}}) {
+      double input_max = 90.0;
+      double output_scale = 1.0;
+      if (Status s = ReadRangeMap(json, map, "inputMaxValue", "outputScale",
+                                  character.path + ": " + field, input_max, output_scale);
+          !s.ok()) {
+        detection.problems.push_back(s.message());
+        continue;
+      }
+      std::vector<BlinkBind> look_binds;
+      binds(preset, look_binds);
+      AddLookShapes(look_binds, direction, input_max, output_scale, shapes);
+    }
+    rig.look_shapes = std::move(shapes);
+    // lookUp and lookDown are the eyes' own shapes here, not lids that follow.
+    rig.lid_up.clear();
+    rig.lid_down.clear();
+  }
   return true;
 }
 
-bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
+bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLookAt& look_at) {
   const auto extensions = character.json.find("extensions");
   if (extensions == character.json.end() || !extensions->contains("VRM")) return false;
   const ordered_json& vrm = (*extensions)["VRM"];
@@ -162,14 +263,18 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
       }
     }
   }
+  // The look groups' binds (lookup and lookdown also raise and lower the lids).
+  std::vector<BlinkBind> look_left, look_right;
   if (vrm.contains("blendShapeMaster") && vrm["blendShapeMaster"].contains("blendShapeGroups")) {
     for (const ordered_json& group : vrm["blendShapeMaster"]["blendShapeGroups"]) {
       if (!group.contains("presetName") || !group["presetName"].is_string()) continue;
       const std::string preset = group["presetName"].get<std::string>();
-      std::vector<BlinkBind>* out = preset == "blink"      ? &rig.blinks
-                                    : preset == "lookup"   ? &rig.lid_up
-                                    : preset == "lookdown" ? &rig.lid_down
-                                                           : nullptr;
+      std::vector<BlinkBind>* out = preset == "blink"       ? &rig.blinks
+                                    : preset == "lookup"    ? &rig.lid_up
+                                    : preset == "lookdown"  ? &rig.lid_down
+                                    : preset == "lookleft"  ? &look_left
+                                    : preset == "lookright" ? &look_right
+                                                            : nullptr;
       if (out == nullptr) continue;
       if (!group.contains("binds") || !group["binds"].is_array()) continue;
       for (const ordered_json& bind : group["binds"]) {
@@ -199,6 +304,46 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection) {
       }
     }
   }
+  // A BlendShape lookAt moves the eyes by those groups through its degree
+  // maps (their curves are not read, as three-vrm reads them: linear).
+  const auto first_person = vrm.find("firstPerson");
+  if (first_person != vrm.end() && first_person->is_object() &&
+      first_person->value("lookAtTypeName", ordered_json()) == "BlendShape") {
+    const std::string field = "extensions.VRM.firstPerson";
+    look_at.expression = true;
+    look_at.source = "VRM 0.x lookAt blend shape groups";
+    look_at.field = field + ".firstPersonBoneOffset";
+    if (first_person->contains("firstPersonBoneOffset")) {
+      const ordered_json& offset = (*first_person)["firstPersonBoneOffset"];
+      auto axis = [&](const char* key, double fallback) {
+        return offset.is_object() && offset.contains(key) && offset[key].is_number()
+                   ? offset[key].get<double>()
+                   : fallback;
+      };
+      // VRM 0.x's offset is in Unity's axes: its z is glTF's -z (three-vrm reads it so).
+      look_at.offset_from_head = Vec3(axis("x", 0.0), axis("y", 0.06), -axis("z", 0.0));
+    }
+    std::vector<LookShape> shapes;
+    for (auto [binds, map, direction] :
+         {std::tuple{&look_left, "lookAtHorizontalOuter", LookDirection::kLeft},
+          std::tuple{&look_right, "lookAtHorizontalOuter", LookDirection::kRight},
+          std::tuple{&rig.lid_up, "lookAtVerticalUp", LookDirection::kUp},
+          std::tuple{&rig.lid_down, "lookAtVerticalDown", LookDirection::kDown}}) {
+      double input_max = 90.0;
+      double output_scale = 1.0;
+      if (Status s = ReadRangeMap(*first_person, map, "xRange", "yRange",
+                                  character.path + ": " + field, input_max, output_scale);
+          !s.ok()) {
+        detection.problems.push_back(s.message());
+        continue;
+      }
+      AddLookShapes(*binds, direction, input_max, output_scale, shapes);
+    }
+    rig.look_shapes = std::move(shapes);
+    // The lookup and lookdown groups are the eyes' own shapes here, not lids.
+    rig.lid_up.clear();
+    rig.lid_down.clear();
+  }
   return true;
 }
 
@@ -218,6 +363,53 @@ const RigProfile* MatchProfile(const GltfCharacter& character, const RigNames& n
     if (all) return &profile;
   }
   return nullptr;
+}
+
+// ARKit's eye shapes (eyeLook{In,Out,Up,Down}{Left,Right}, as Ready Player Me,
+// VRM "Perfect Sync" avatars and Live Link Face name them; camelCase,
+// PascalCase and _L/_R spellings): each eye's own, full at kArkitEyeShapeRangeDeg.
+// "Out" is away from the nose: the left eye's out is toward the character's left.
+// Shapes on a mesh named as an eye (EyeLeft, Eye_R, ...) turn that eyeball
+// itself: where eye bones turn it already, those are left at rest (driving
+// both would turn it twice), and the skin's shapes (lids, brows) follow.
+void DetectArkitEyeShapes(const GltfCharacter& character, const RigNames& names,
+                          RigDetection& detection) {
+  Rig& rig = detection.rig;
+  const bool eye_bones = rig.left_eye.node >= 0 && rig.right_eye.node >= 0;
+  std::set<std::string> eyeballs_at_rest;
+  struct Eye {
+    LookEye eye;
+    const char* long_name;
+    const char* short_name;
+    LookDirection out;
+    LookDirection in;
+  };
+  for (const Eye& eye :
+       {Eye{LookEye::kLeft, "left", "l", LookDirection::kLeft, LookDirection::kRight},
+        Eye{LookEye::kRight, "right", "r", LookDirection::kRight, LookDirection::kLeft}}) {
+    for (auto [name, direction] :
+         {std::pair{"out", eye.out}, std::pair{"in", eye.in}, std::pair{"up", LookDirection::kUp},
+          std::pair{"down", LookDirection::kDown}}) {
+      const std::string base = std::string("eyelook") + name;
+      for (const MorphMatch& match :
+           FindMorphs(character, {base + eye.long_name, base + eye.short_name})) {
+        const std::string node_name = NormalisedName(character.nodes[size_t(match.node)].name);
+        if (eye_bones &&
+            (names.left_eye.contains(node_name) || names.right_eye.contains(node_name))) {
+          eyeballs_at_rest.insert(NodeLabel(character, match.node));
+          continue;
+        }
+        rig.look_shapes.push_back(
+            {{match.node, match.target, 1.0}, direction, eye.eye, kArkitEyeShapeRangeDeg, 1.0});
+      }
+    }
+  }
+  if (!eyeballs_at_rest.empty()) {
+    std::string list;
+    for (const std::string& label : eyeballs_at_rest) list += (list.empty() ? "" : ", ") + label;
+    detection.notes.push_back("the ARKit eye shapes of " + list +
+                              " (the eyeballs' own) stay at rest: the eye bones turn the eyes");
+  }
 }
 
 void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
@@ -287,6 +479,7 @@ void DetectByNames(const GltfCharacter& character, RigDetection& detection) {
     if (both.empty()) both = FindMorphs(character, names.blink_pair);
     for (const MorphMatch& match : both) rig.blinks.push_back({match.node, match.target, 1.0});
   }
+  if (rig.look_shapes.empty()) DetectArkitEyeShapes(character, names, detection);
 }
 
 // Names the source of each part found since `before` (parts found earlier keep theirs).
@@ -309,10 +502,11 @@ void NameNewParts(const Rig& before, const std::string& bones, const std::string
 
 RigDetection DetectRig(const GltfCharacter& character) {
   RigDetection detection;
-  if (DetectVrm1(character, detection)) {
+  ShapeLookAt look_at;
+  if (DetectVrm1(character, detection, look_at)) {
     NameNewParts(Rig{}, "VRM 1.0 humanoid", "VRM 1.0 expressions", detection.rig);
     detection.rig.from.facing = "VRM 1.0 (faces +Z)";
-  } else if (DetectVrm0(character, detection)) {
+  } else if (DetectVrm0(character, detection, look_at)) {
     NameNewParts(Rig{}, "VRM 0.x humanoid", "VRM 0.x blend shape groups", detection.rig);
     detection.rig.from.facing = "VRM 0.x (faces -Z)";
   }
@@ -336,8 +530,23 @@ RigDetection DetectRig(const GltfCharacter& character) {
     rig.torso.reset();
     rig.from.torso.clear();
   }
-  if (rig.left_eye.node < 0) detection.missing.push_back("left eye");
-  if (rig.right_eye.node < 0) detection.missing.push_back("right eye");
+  if (!rig.look_shapes.empty()) {
+    rig.from.look_shapes = look_at.expression ? look_at.source : "ARKit shape names";
+  }
+  // A VRM whose lookAt moves the eyes by blend shapes needs no eye bones: the
+  // eyes aim from the runtime's lookAt origin (head + its offset), and the
+  // shapes (if any) move them.
+  if (look_at.expression && rig.left_eye.node < 0 && rig.right_eye.node < 0 && rig.head.node >= 0) {
+    if (Status s = CheckLookAtOffset(look_at, character.path); !s.ok()) {
+      detection.problems.push_back(s.message());
+    } else {
+      const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
+      rig.gaze_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
+      rig.from.left_eye = rig.from.right_eye = "the VRM lookAt's origin (no eye bones)";
+    }
+  }
+  if (rig.left_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("left eye");
+  if (rig.right_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("right eye");
   if (rig.head.node < 0) detection.missing.push_back("head");
   if (rig.blinks.empty()) {
     detection.notes.push_back("no blink morph target found: the bake will have no blinks");

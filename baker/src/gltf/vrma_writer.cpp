@@ -329,7 +329,7 @@ Status VrmaWriter::Append(const TrackFrames& frames, const std::vector<ClosedBli
       add(joint,
           YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])}));
     }
-    state.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, chain);
+    state.windows->AddFrames(frames.t, frames.blink, frames.lid_pitch_deg, {}, chain);
   }
   if (!state.windows) return Status::Ok();
   state.windows->AddClosedKeys(state.closed_before_frames);
@@ -472,8 +472,8 @@ Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames) {
     sampler.at_blink_keys = at_blink_keys;
     sampler.written_width = 3;
     sampler.written_type = "VEC3";
-    sampler.weights = [weight](double blink, double lid_deg, std::vector<float>& out) {
-      out.push_back(static_cast<float>(weight(blink, lid_deg)));
+    sampler.weights = [weight](const MorphInputs& inputs, std::vector<float>& out) {
+      out.push_back(static_cast<float>(weight(inputs.blink, inputs.lid_deg)));
     };
     return sampler;
   };
@@ -488,7 +488,7 @@ Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames) {
     }));
   }
   state.windows =
-      std::make_unique<KeyedWindows>(std::move(samplers), std::move(parents), lids,
+      std::make_unique<KeyedWindows>(std::move(samplers), std::move(parents), lids, false,
                                      state.options.keys, state.options.start_s, state.spill_beside);
   return Status::Ok();
 }
