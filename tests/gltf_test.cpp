@@ -372,7 +372,8 @@ TEST(GltfBake, InspectReportsTheRigAndWhatIsMissing) {
   EXPECT_NE(demo.out.find("blink: node 6 'Eyelids' morph target 0 'Blink'"), std::string::npos);
   EXPECT_EQ(demo.out.find("missing"), std::string::npos);
 
-  // A file with no eyes: inspect says what to map, bake refuses and says so too.
+  // A file with no eyes: the head carries the gaze (inspect and the track say
+  // so); with no head either, inspect says what to map and bake refuses.
   const TempDir dir;
   std::string text = ReadFile(kDemo);
   for (const std::string from : {"LeftEye", "RightEye"}) {
@@ -382,11 +383,27 @@ TEST(GltfBake, InspectReportsTheRigAndWhatIsMissing) {
   }
   dir.Write("noeyes.glb", text);
   const auto report = RunCli({"inspect", dir.Path("noeyes.glb")});
-  EXPECT_NE(report.out.find("missing: left eye, right eye"), std::string::npos) << report.out;
-  const auto bake = RunCli({"bake", "--character", dir.Path("noeyes.glb"), "--viewer", kWalk,
+  EXPECT_NE(report.out.find(
+                "eyes: none: the head carries the gaze, aimed from (0, 1.6, 0.07) [8 cm above"),
+            std::string::npos)
+      << report.out;
+  EXPECT_EQ(report.out.find("missing"), std::string::npos) << report.out;
+  const auto eyeless = RunCli({"bake", "--character", dir.Path("noeyes.glb"), "--viewer", kWalk,
+                               "--out", dir.Path("eyeless.json")});
+  ASSERT_EQ(eyeless.exit_code, 0) << eyeless.err;
+  EXPECT_NE(ReadFile(dir.Path("eyeless.json")).find("\"head_carries_gaze\": true"),
+            std::string::npos);
+  const size_t head_at = text.find("\"Head\"");
+  ASSERT_NE(head_at, std::string::npos);
+  text.replace(head_at + 1, 4, "Hat_");
+  dir.Write("nohead.glb", text);
+  const auto headless = RunCli({"inspect", dir.Path("nohead.glb")});
+  EXPECT_NE(headless.out.find("missing: left eye, right eye, head"), std::string::npos)
+      << headless.out;
+  const auto bake = RunCli({"bake", "--character", dir.Path("nohead.glb"), "--viewer", kWalk,
                             "--out", dir.Path("out.glb")});
   EXPECT_EQ(bake.exit_code, 2);
-  EXPECT_NE(bake.err.find("found no left eye, right eye"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("found no left eye, right eye, head"), std::string::npos) << bake.err;
   EXPECT_NE(bake.err.find("--rig"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir.Path("out.glb")));
 }

@@ -895,10 +895,11 @@ std::vector<Hostile> CharacterCases() {
                   {{{"presetName", "blink"},
                     {"binds", {{{"mesh", 12}, {"index", 0}, {"weight", 100}}}}}}}}}};
          })}}},
-      {"CharacterNoEyes",
+      {"CharacterNoEyesOrHead",
        bake("{dir}/c.glb"),
-       "c.glb: found no left eye, right eye",
+       "c.glb: found no left eye, right eye, head",
        {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][3]["name"] = "C";
            d["nodes"][4]["name"] = "A";
            d["nodes"][5]["name"] = "B";
          })}}},
@@ -972,6 +973,31 @@ std::vector<Hostile> RigCases() {
        "r.json: head names node 4 'LeftEye', which is the detected left_eye: name the "
        "left_eye's node too",
        {{"r.json", R"({"format":"gazebake-rig","version":2,"head":{"node":"LeftEye"}})"}}},
+      {"RigGazeOriginWithEyes",
+       bake("{dir}/r.json"),
+       "r.json: gaze_origin: the rig has eye nodes, which the gaze starts from",
+       {{"r.json", R"({"format":"gazebake-rig","version":2,)"
+                   R"("gaze_origin":{"node":"Head","offset":[0,0.1,0.1]}})"}}},
+      {"RigGazeOriginFar",
+       bake("{dir}/r.json"),
+       "r.json: gaze_origin.offset: farther than 1 m from the node",
+       {{"r.json", R"({"format":"gazebake-rig","version":1,"head":{"node":"Head"},)"
+                   R"("gaze_origin":{"node":"Head","offset":[0,5,0]}})"}}},
+      {"RigGazeOriginHuge",
+       bake("{dir}/r.json"),
+       "r.json: gaze_origin.offset: a component is beyond",
+       {{"r.json", R"({"format":"gazebake-rig","version":1,"head":{"node":"Head"},)"
+                   R"("gaze_origin":{"node":"Head","offset":[0,1e30,0]}})"}}},
+      {"RigGazeOriginUnknownNode",
+       bake("{dir}/r.json"),
+       "r.json: gaze_origin.node: no node named 'Nose'",
+       {{"r.json", R"({"format":"gazebake-rig","version":1,"head":{"node":"Head"},)"
+                   R"("gaze_origin":{"node":"Nose"}})"}}},
+      {"RigOneEye",
+       bake("{dir}/r.json"),
+       "r.json: right_eye: missing",
+       {{"r.json", R"({"format":"gazebake-rig","version":1,"head":{"node":"Head"},)"
+                   R"("left_eye":{"node":"LeftEye"}})"}}},
       {"RigVersion3",
        bake("{dir}/r.json"),
        "r.json: version: this gazebake reads rig files of version 1 and 2",

@@ -94,5 +94,31 @@ TEST(RigFile, Version2HeadOnTheDetectedNeckLeavesTheNeckOutWithANote) {
       << report;
 }
 
+// A character without eye nodes: the rig file names where the gaze starts,
+// and the head carries it from there.
+TEST(RigFile, AGazeOriginPlacesTheFaceOfAnEyelessHead) {
+  const TempDir dir;
+  std::string glb = ReadFile(kDemo);
+  for (const std::string from : {"LeftEye", "RightEye"}) {
+    const size_t at = glb.find("\"" + from + "\"");
+    ASSERT_NE(at, std::string::npos);
+    glb.replace(at + 1, from.size(), from == "LeftEye" ? "LeftOrb" : "RightOrb");  // same length
+  }
+  dir.Write("eyeless.glb", glb);
+  dir.Write("rig.json", R"({"format": "gazebake-rig", "version": 2,
+                             "gaze_origin": {"node": "Head", "offset": [0, 0.1, 0.12]}})");
+  const std::string report = Inspect(dir.Path("eyeless.glb"), dir.Path("rig.json"));
+  // The head's pivot is at (0, 1.52, 0), the body faces +Z.
+  EXPECT_NE(
+      report.find("eyes: none: the head carries the gaze, aimed from (0, 1.62, 0.12) [rig file "),
+      std::string::npos)
+      << report;
+  const testing::CliResult run =
+      RunCli({"bake", "--viewer", kWalk, "--character", dir.Path("eyeless.glb"), "--rig",
+              dir.Path("rig.json"), "--out", dir.Path("out.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(ReadFile(dir.Path("out.json")).find("\"head_carries_gaze\": true"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace gazebake

@@ -505,5 +505,53 @@ TEST(GltfRuntime, ReadyPlayerMeAvatarEyesAndArkitShapesFollowTheBake) {
       errors[errors.size() / 2], errors[errors.size() * 95 / 100], worst, worst_t);
 }
 
+// A Mixamo-rigged figure without eyes (Ready Player Me's headwear sample,
+// MIT; textures removed: tests/data/third_party), played as a plain glTF in
+// three.js: it bakes without a rig file, its head carries the gaze, and the
+// face (from the point 8 cm above and 7 cm in front of the head's pivot, as
+// inspect states) points at the fixated region.
+TEST(GltfRuntime, EyelessMixamoFiguresHeadLooksAtTheFixatedRegion) {
+  const TempDir dir;
+  const std::string figure = SourcePath("tests/data/third_party/rpm_headwear_mixamo_eyeless.glb");
+  const std::string out = dir.Path("eyeless.glb");
+  const std::string track_path = dir.Path("eyeless.json");
+  for (const std::string& path : {out, track_path, dir.Path("eyeless.vrma")}) {
+    const CliResult run = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                  "--seed", "7", "--character", figure, "--out", path});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  const std::string before = testing::Validate(figure);
+  const std::string after = testing::Validate(out);
+  EXPECT_EQ(after.substr(0, after.find(" infos")), before.substr(0, before.find(" infos")));
+  EXPECT_EQ(testing::Validate(dir.Path("eyeless.vrma")).rfind("errors=0 warnings=0", 0), 0u);
+  EXPECT_NE(ReadFile(track_path).find("\"head_carries_gaze\": true"), std::string::npos);
+  auto loaded = io::LoadTrack(track_path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const Checks checks = MakeChecks(loaded.value().track);
+  nlohmann::json request = {{"clip", "gaze"},
+                            {"times", checks.times},
+                            {"nodes", {"mixamorig:Head"}},
+                            {"morphs", nlohmann::json::array()}};
+  nlohmann::json report;
+  ASSERT_TRUE(PlayGltf(out, request, dir, report));
+  std::map<double, const nlohmann::json*> at;
+  for (const nlohmann::json& sample : report["samples"]) at[sample["t"].get<double>()] = &sample;
+  const Vec3 face_from_head(0.0, 0.08, 0.07);  // the figure faces +Z at rest
+  std::vector<double> errors;
+  for (const Checks::Fixation& fixation : checks.fixations) {
+    const nlohmann::json& head = (*at.at(fixation.t))["nodes"]["mixamorig:Head"];
+    const nlohmann::json& q = head["since_rest"];
+    const Quat since(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
+                     q[2].get<double>());
+    const Vec3 face = ToVec3(head["position"]) + since * face_from_head;
+    errors.push_back(Degrees(since * Vec3::UnitZ(), fixation.target - face));
+  }
+  ASSERT_GT(errors.size(), 40u);
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 3.0) << "the face misses the fixated region";
+  std::printf("eyeless figure: %zu fixations, face median %.3f deg (p90 %.3f) from the region\n",
+              errors.size(), errors[errors.size() / 2], errors[errors.size() * 9 / 10]);
+}
+
 }  // namespace
 }  // namespace gazebake

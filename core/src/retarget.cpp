@@ -91,6 +91,20 @@ std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, 
   return out;
 }
 
+TrackFrames WithGazeOnHead(const TrackFrames& frames) {
+  TrackFrames carried = frames;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Quat gaze =
+        YawPitchRotation({DegToRad(frames.eye_yaw_deg[i]), DegToRad(frames.eye_pitch_deg[i])});
+    carried.head_rotation[i] = (frames.head_rotation[i] * gaze).normalized();
+    carried.left_eye_rotation[i] = Quat::Identity();
+    carried.right_eye_rotation[i] = Quat::Identity();
+    carried.eye_yaw_deg[i] = 0.0;
+    carried.eye_pitch_deg[i] = 0.0;
+  }
+  return carried;
+}
+
 Quat RestRelativeRotation(const RetargetJoint& joint, const Quat& local) {
   // rest_local = parent_rest^-1 * rest, so rest_local^-1 * local = rest^-1 * parent_rest * local.
   return (joint.rest_world.conjugate() * joint.parent_rest_world * local).normalized();

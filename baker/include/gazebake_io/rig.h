@@ -46,6 +46,12 @@ inline constexpr double kArkitEyeShapeRangeDeg = 45.0;
 // Eyes without nodes: the model's two eyes stand this far apart about the
 // gaze origin (an adult's interpupillary distance, about 63 mm: Dodgson 2004).
 inline constexpr double kEyesWithoutNodesApartM = 0.064;
+// A VRM lookAt origin farther than this from the eye bones' midpoint gets a
+// notice: 2 cm is about 1 degree of parallax at 1 m.
+inline constexpr double kLookAtOriginNoticeM = 0.02;
+// Where a head without eyes looks from, relative to its pivot in the body's
+// frame (up, forward): where the default character's eyes are.
+inline const Vec3 kFacePointFromHeadPivot = Vec3(0.0, 0.08, 0.07);
 
 // Where each part of a rig came from ("VRM 1.0 humanoid", "node names",
 // "morph target names", "rig file r.json", ...), for `gazebake inspect`;
@@ -59,6 +65,7 @@ struct RigSources {
   std::string blink;
   std::string lids;
   std::string look_shapes;
+  std::string gaze_origin;
   std::string facing;
 };
 
@@ -69,6 +76,14 @@ struct Rig {
   // (world, rest pose; VRM's head + lookAt offset). Eye shapes move them.
   std::optional<Vec3> gaze_origin;
   std::vector<LookShape> look_shapes;
+  // No eyes at all (no nodes, no shapes, not a VRM whose lookAt moves them):
+  // the head carries the gaze (WithGazeOnHead), aimed from gaze_origin.
+  bool head_carries_gaze = false;
+  // A VRM whose lookAt moves the eyes by shapes and has no eye bones: the
+  // runtime's lookAt (a .vrma's) or the shapes move the eyes from gaze_origin.
+  bool eyes_by_look_at = false;
+  // One-line notices a bake prints (e.g. a VRM lookAt origin far from the eyes).
+  std::vector<std::string> notices;
   RigNode left_eye;
   RigNode right_eye;
   RigNode head;

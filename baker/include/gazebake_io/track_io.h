@@ -24,6 +24,10 @@ struct TrackHeader {
   double start_s = 0.0;
   double duration_s = 0.0;
   double simulation_rate_hz = 1000.0;
+  // The character has no eyes: its head carries the gaze (the frames keep the
+  // gaze as eyes would make it; WithGazeOnHead gives what the head does).
+  // Written only when true.
+  bool head_carries_gaze = false;
   // Version 2: what the gaze is on. The scene's targets (ids, kinds,
   // saliences; layouts are not written) and conversation, and each target's
   // trajectory hash (FNV-1a 64 of its file's bytes). A track is version 2

@@ -33,6 +33,9 @@ struct VrmaSkeleton {
   std::vector<std::pair<std::string, Vec3>> bones;
   Vec3 look_at_offset = Vec3::Zero();
   double neck_share = 0.0;  // of the head's rotation the neck bone takes
+  // A character without eyes: the head carries the gaze (WithGazeOnHead) and
+  // the lookAt stays at rest.
+  bool head_carries_gaze = false;
 };
 
 // The humanoid of a VRM 1.0 or 0.x character (its bones' rest positions), or,

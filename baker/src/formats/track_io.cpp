@@ -244,6 +244,7 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += "  \"start_s\": " + FormatFixed(header.start_s, kTimeDecimals) + ",\n";
   out += "  \"duration_s\": " + FormatFixed(header.duration_s, kTimeDecimals) + ",\n";
   out += "  \"simulation_rate_hz\": " + FormatFixed(header.simulation_rate_hz, 6) + ",\n";
+  if (header.head_carries_gaze) out += "  \"head_carries_gaze\": true,\n";
   if (!header.scene) return;
   const Scene& scene = *header.scene;
   out += "  \"targets\": [\n";
@@ -660,6 +661,8 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
   if (Status s = root.String("model_hash", header.model_hash, false); !s.ok()) return s;
   if (Status s = root.String("viewer_hash", header.viewer_hash, false); !s.ok()) return s;
   if (Status s = root.NumberIn("fps", header.fps, 1.0, 1000.0, true); !s.ok()) return s;
+  if (Status s = root.Boolean("head_carries_gaze", header.head_carries_gaze, false); !s.ok())
+    return s;
   if (Status s =
           root.NumberIn("start_s", header.start_s, -kMaxAbsoluteTimeS, kMaxAbsoluteTimeS, true);
       !s.ok())

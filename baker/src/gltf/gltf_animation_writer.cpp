@@ -422,7 +422,11 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
 
 // Retargets a chunk of frames onto the window.
 Status AppendFrames(const GltfCharacter& character, ordered_json& document,
-                    const TrackFrames& frames, PendingAnimation& pending) {
+                    const TrackFrames& baked, PendingAnimation& pending) {
+  // A character without eyes: its head carries the gaze.
+  const std::optional<TrackFrames> carried =
+      pending.rig.head_carries_gaze ? std::optional(WithGazeOnHead(baked)) : std::nullopt;
+  const TrackFrames& frames = carried ? *carried : baked;
   if (!pending.windows) {
     if (Status s = SetUpAnimation(character, document, frames, pending); !s.ok()) return s;
   }

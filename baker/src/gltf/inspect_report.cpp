@@ -27,8 +27,8 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     out << "  " << what << ": ";
     if (node < 0 && rig.gaze_origin) {
       const Vec3& o = *rig.gaze_origin;
-      out << "no node: aims from (" << o.x() << ", " << o.y() << ", " << o.z() << ")"
-          << from(source) << "\n";
+      out << "no node: moved by shapes, aiming from (" << o.x() << ", " << o.y() << ", " << o.z()
+          << ")" << from(source) << "\n";
       return;
     }
     if (node < 0) {
@@ -39,8 +39,14 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     out << NodeLabel(character, node) << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ")"
         << from(source) << "\n";
   };
-  describe("left eye", rig.left_eye.node, rig.from.left_eye);
-  describe("right eye", rig.right_eye.node, rig.from.right_eye);
+  if (rig.head_carries_gaze) {
+    const Vec3& o = *rig.gaze_origin;
+    out << "  eyes: none: the head carries the gaze, aimed from (" << o.x() << ", " << o.y() << ", "
+        << o.z() << ")" << from(rig.from.gaze_origin) << "\n";
+  } else {
+    describe("left eye", rig.left_eye.node, rig.from.left_eye);
+    describe("right eye", rig.right_eye.node, rig.from.right_eye);
+  }
   describe("head", rig.head.node, rig.from.head);
   if (rig.neck) {
     describe("neck", rig.neck->node, rig.from.neck);

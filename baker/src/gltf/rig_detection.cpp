@@ -1,5 +1,6 @@
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "gazebake_io/gltf_animation_writer.h"
 #include "gazebake_io/rig.h"
@@ -79,8 +80,10 @@ Status CheckBlinkBind(const GltfCharacter& character, int node, int target, doub
 struct ShapeLookAt {
   bool expression = false;  // VRM 1.0 "expression", VRM 0.x "BlendShape"
   Vec3 offset_from_head = Vec3(0.0, 0.06, 0.0);
-  std::string field;   // the offset's field, for messages
-  std::string source;  // where the shapes come from, for inspect
+  std::string field;          // the offset's field, for messages
+  std::string source;         // where the shapes come from, for inspect
+  bool offset_usable = true;  // false: the file's offset is malformed
+  bool vrm = false;           // the character is a VRM (1.0 or 0.x)
 };
 
 // A range map (VRM 1.0 inputMaxValue/outputScale, VRM 0.x xRange/yRange):
@@ -185,24 +188,34 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
   // A lookAt of type expression moves the eyes by the look expressions'
   // morphs, through its range maps (VRM 1.0 lookAt.md; three-vrm's
   // VRMLookAtExpressionApplier: lookLeft/Right by the horizontal outer map).
+  // Where the runtime's lookAt aims from, whatever its type: the head and
+  // offsetFromHeadBone (three-vrm's default 0.06 m up).
+  look_at.vrm = true;
+  const std::string look_at_field = "extensions.VRMC_vrm.lookAt";
+  look_at.field = look_at_field + ".offsetFromHeadBone";
+  bool offset_malformed = false;
+  if (vrm.contains("lookAt") && vrm["lookAt"].is_object() &&
+      vrm["lookAt"].contains("offsetFromHeadBone")) {
+    const ordered_json& offset = vrm["lookAt"]["offsetFromHeadBone"];
+    if (!offset.is_array() || offset.size() != 3 ||
+        !std::all_of(offset.begin(), offset.end(),
+                     [](const ordered_json& v) { return v.is_number(); })) {
+      offset_malformed = true;
+      look_at.offset_usable = false;
+    } else {
+      look_at.offset_from_head =
+          Vec3(offset[0].get<double>(), offset[1].get<double>(), offset[2].get<double>());
+    }
+  }
   if (vrm.contains("lookAt") && vrm["lookAt"].is_object() &&
       vrm["lookAt"].value("type", ordered_json()) == "expression") {
     const ordered_json& json = vrm["lookAt"];
-    const std::string field = "extensions.VRMC_vrm.lookAt";
+    const std::string field = look_at_field;
     look_at.expression = true;
     look_at.source = "VRM 1.0 lookAt expressions";
-    look_at.field = field + ".offsetFromHeadBone";
-    if (json.contains("offsetFromHeadBone")) {
-      const ordered_json& offset = json["offsetFromHeadBone"];
-      if (!offset.is_array() || offset.size() != 3 ||
-          !std::all_of(offset.begin(), offset.end(),
-                       [](const ordered_json& v) { return v.is_number(); })) {
-        detection.problems.push_back(character.path + ": " + look_at.field +
-                                     ": expected three numbers");
-      } else {
-        look_at.offset_from_head =
-            Vec3(offset[0].get<double>(), offset[1].get<double>(), offset[2].get<double>());
-      }
+    if (offset_malformed) {
+      detection.problems.push_back(character.path + ": " + look_at.field +
+                                   ": expected three numbers");
     }
     std::vector<LookShape> shapes;
     for (auto [preset, map, direction] :
@@ -306,13 +319,10 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
   }
   // A BlendShape lookAt moves the eyes by those groups through its degree
   // maps (their curves are not read, as three-vrm reads them: linear).
+  look_at.vrm = true;
   const auto first_person = vrm.find("firstPerson");
-  if (first_person != vrm.end() && first_person->is_object() &&
-      first_person->value("lookAtTypeName", ordered_json()) == "BlendShape") {
-    const std::string field = "extensions.VRM.firstPerson";
-    look_at.expression = true;
-    look_at.source = "VRM 0.x lookAt blend shape groups";
-    look_at.field = field + ".firstPersonBoneOffset";
+  if (first_person != vrm.end() && first_person->is_object()) {
+    look_at.field = "extensions.VRM.firstPerson.firstPersonBoneOffset";
     if (first_person->contains("firstPersonBoneOffset")) {
       const ordered_json& offset = (*first_person)["firstPersonBoneOffset"];
       auto axis = [&](const char* key, double fallback) {
@@ -323,6 +333,12 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
       // VRM 0.x's offset is in Unity's axes: its z is glTF's -z (three-vrm reads it so).
       look_at.offset_from_head = Vec3(axis("x", 0.0), axis("y", 0.06), -axis("z", 0.0));
     }
+  }
+  if (first_person != vrm.end() && first_person->is_object() &&
+      first_person->value("lookAtTypeName", ordered_json()) == "BlendShape") {
+    const std::string field = "extensions.VRM.firstPerson";
+    look_at.expression = true;
+    look_at.source = "VRM 0.x lookAt blend shape groups";
     std::vector<LookShape> shapes;
     for (auto [binds, map, direction] :
          {std::tuple{&look_left, "lookAtHorizontalOuter", LookDirection::kLeft},
@@ -542,8 +558,41 @@ RigDetection DetectRig(const GltfCharacter& character) {
     } else {
       const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
       rig.gaze_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
+      rig.eyes_by_look_at = true;
+      rig.from.gaze_origin = look_at.source.substr(0, 7) + " lookAt origin";
       rig.from.left_eye = rig.from.right_eye = "the VRM lookAt's origin (no eye bones)";
     }
+  }
+  // A VRM runtime aims its lookAt (a .vrma's) from the head + offset, the bake
+  // from the eye bones: far apart, the runtime's gaze misses by the parallax.
+  if (look_at.vrm && look_at.offset_usable && rig.left_eye.node >= 0 && rig.right_eye.node >= 0 &&
+      rig.head.node >= 0) {
+    const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
+    const Vec3 runtime_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
+    const Vec3 eyes = 0.5 * (character.nodes[size_t(rig.left_eye.node)].rest_position +
+                             character.nodes[size_t(rig.right_eye.node)].rest_position);
+    const double apart_m = (runtime_origin - eyes).norm();
+    if (apart_m > kLookAtOriginNoticeM && std::isfinite(apart_m)) {
+      std::ostringstream notice;
+      notice.precision(3);
+      notice << "the VRM lookAt aims from the head + "
+             << look_at.field.substr(look_at.field.rfind('.') + 1) << ", " << 100.0 * apart_m
+             << " cm from the eye bones' midpoint, which the bake aims from: where a runtime aims "
+                "the eyes by the lookAt (a .vrma), the gaze is off by up to "
+             << RadToDeg(std::atan(apart_m)) << " degrees for a viewer 1 m away";
+      rig.notices.push_back(notice.str());
+      detection.notes.push_back(notice.str());
+    }
+  }
+  // No eyes at all, but a head: the head carries the gaze from a face point.
+  if (rig.left_eye.node < 0 && rig.right_eye.node < 0 && !rig.gaze_origin &&
+      rig.look_shapes.empty() && rig.head.node >= 0 && detection.problems.empty()) {
+    rig.head_carries_gaze = true;
+    rig.gaze_origin = character.nodes[size_t(rig.head.node)].rest_position +
+                      BodyRotation(rig.body_forward) * kFacePointFromHeadPivot;
+    rig.from.left_eye = rig.from.right_eye = "none found: the head carries the gaze";
+    rig.from.gaze_origin =
+        "8 cm above and 7 cm in front of the head's pivot; a rig file's gaze_origin moves it";
   }
   if (rig.left_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("left eye");
   if (rig.right_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("right eye");

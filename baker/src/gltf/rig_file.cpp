@@ -195,6 +195,43 @@ Status CheckDistinctNodes(Rig& rig, const std::set<std::string>& named, const st
   return Status::Ok();
 }
 
+// "gaze_origin": {"node": N, "offset": [x, y, z]}: where a character without
+// eye nodes looks from, the node's rest position plus an offset in the body's
+// frame (+Y up, +Z forward, metres). With no eyes and no eye shapes the head
+// carries the gaze, from there or from kFacePointFromHeadPivot.
+Status GazeOrigin(const JsonObject& root, const nlohmann::json& document,
+                  const GltfCharacter& character, Rig& rig) {
+  const bool eyes = rig.left_eye.node >= 0 || rig.right_eye.node >= 0;
+  const Quat body = BodyRotation(rig.body_forward);
+  if (root.Has("gaze_origin")) {
+    if (eyes) {
+      return root.Error("gaze_origin",
+                        "the rig has eye nodes, which the gaze starts from: a gaze origin is for "
+                        "characters without them");
+    }
+    const nlohmann::json& value = document["gaze_origin"];
+    if (Status s = ExpectObject(value, root.source(), "gaze_origin"); !s.ok()) return s;
+    const JsonObject object(value, root.source(), "gaze_origin");
+    if (Status s = object.OnlyFields({"node", "offset"}); !s.ok()) return s;
+    if (!object.Has("node")) return object.Error("node", "missing");
+    Result<int> node = ResolveNode(value["node"], "gaze_origin.node", root.source(), character);
+    if (!node.ok()) return node.status();
+    Vec3 offset = Vec3::Zero();
+    if (Status s = object.Vector3("offset", offset, false); !s.ok()) return s;
+    if (offset.norm() > 1.0) return object.Error("offset", "farther than 1 m from the node");
+    rig.gaze_origin = character.nodes[size_t(node.value())].rest_position + body * offset;
+    rig.from.gaze_origin = "rig file " + root.source();
+  }
+  rig.head_carries_gaze = !eyes && !rig.eyes_by_look_at && rig.look_shapes.empty();
+  if (rig.head_carries_gaze && rig.head.node >= 0 &&
+      (!root.Has("gaze_origin") && (!rig.gaze_origin || root.Has("head")))) {
+    rig.gaze_origin =
+        character.nodes[size_t(rig.head.node)].rest_position + body * kFacePointFromHeadPivot;
+    rig.from.gaze_origin = "8 cm above and 7 cm in front of the head's pivot";
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<RigDetection> ParseRigJson(const std::string& text, const std::string& source,
@@ -204,9 +241,9 @@ Result<RigDetection> ParseRigJson(const std::string& text, const std::string& so
   const nlohmann::json& document = parsed.value();
   if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
   const JsonObject root(document, source, "");
-  if (Status s =
-          root.OnlyFields({"format", "version", "left_eye", "right_eye", "head", "neck", "torso",
-                           "blink", "lid_up", "lid_down", "lid_range_deg", "body_forward"});
+  if (Status s = root.OnlyFields({"format", "version", "left_eye", "right_eye", "head", "neck",
+                                  "torso", "blink", "lid_up", "lid_down", "lid_range_deg",
+                                  "body_forward", "gaze_origin"});
       !s.ok()) {
     return s;
   }
@@ -236,11 +273,15 @@ Result<RigDetection> ParseRigJson(const std::string& text, const std::string& so
   const std::string by_file = "rig file " + source;
   rig.source = adds_to_detection ? by_file + " over " + rig.source : source;
   std::set<std::string> named;
+  // Without eye nodes a gaze origin says where the gaze starts (the head then
+  // carries it, unless shapes move the eyes).
+  const bool origin_named = root.Has("gaze_origin");
   for (auto [key, target] : {std::pair<const char*, RigNode*>{"left_eye", &rig.left_eye},
                              {"right_eye", &rig.right_eye},
                              {"head", &rig.head}}) {
     if (!root.Has(key)) {
-      if (!adds_to_detection) return root.Error(key, "missing");
+      const bool eye = std::string(key) != "head";
+      if (!adds_to_detection && !(eye && origin_named)) return root.Error(key, "missing");
       continue;
     }
     Result<RigNode> node = ParseRigNode(document[key], key, source, character, nullptr);
@@ -286,12 +327,20 @@ Result<RigDetection> ParseRigJson(const std::string& text, const std::string& so
   if (Status s = CheckDistinctNodes(rig, named, source, character, result.notes); !s.ok()) {
     return s;
   }
-  for (auto [key, node] : {std::pair<const char*, int>{"left_eye", rig.left_eye.node},
-                           {"right_eye", rig.right_eye.node},
-                           {"head", rig.head.node}}) {
-    if (node < 0) {
-      return root.Error(
-          key, "missing, and detection found none in " + character.path + " (name the node here)");
+  if (Status s = GazeOrigin(root, document, character, rig); !s.ok()) return s;
+  if (rig.head.node < 0) {
+    return root.Error(
+        "head", "missing, and detection found none in " + character.path + " (name the node here)");
+  }
+  const bool eyes = rig.left_eye.node >= 0 || rig.right_eye.node >= 0;
+  if (eyes) {
+    for (auto [key, node] : {std::pair<const char*, int>{"left_eye", rig.left_eye.node},
+                             {"right_eye", rig.right_eye.node}}) {
+      if (node < 0) {
+        return root.Error(key, "missing, and detection found none in " + character.path +
+                                   " (name the node here, or both eyes' nodes none and a "
+                                   "gaze_origin)");
+      }
     }
   }
   return result;

@@ -288,9 +288,12 @@ Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames);
 
 }  // namespace
 
-Status VrmaWriter::Append(const TrackFrames& frames, const std::vector<ClosedBlinkKey>& closed,
+Status VrmaWriter::Append(const TrackFrames& baked, const std::vector<ClosedBlinkKey>& closed,
                           double closed_known_through) {
   State& state = *state_;
+  const std::optional<TrackFrames> carried =
+      state.skeleton.head_carries_gaze ? std::optional(WithGazeOnHead(baked)) : std::nullopt;
+  const TrackFrames& frames = carried ? *carried : baked;
   assert(!state.ended);
   // Closed keys given before any frame wait for the windows the frames make.
   state.closed_before_frames.insert(state.closed_before_frames.end(), closed.begin(), closed.end());

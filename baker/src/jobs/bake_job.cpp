@@ -420,6 +420,7 @@ TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   header.seed = spec.settings.seed;
   header.model_name = spec.model.name;
   header.model_hash = ModelHash(spec.model);
+  header.head_carries_gaze = prepared.rig && prepared.rig->head_carries_gaze;
   // Version 2 says what the gaze is on: the scene's targets, or the one viewer.
   if (HasSceneChannels(spec)) header.scene = SceneOf(spec);
   return header;
@@ -439,8 +440,10 @@ nlohmann::ordered_json Provenance(const TrackHeader& header, const BakeOptions& 
 }
 
 VrmaSkeleton VrmaSkeletonOf(const PreparedBake& prepared, const BakeSpec& spec) {
-  return prepared.character ? VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig)
-                            : VrmaSkeletonFromHead(spec.character);
+  if (!prepared.character) return VrmaSkeletonFromHead(spec.character);
+  VrmaSkeleton skeleton = VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig);
+  skeleton.head_carries_gaze = prepared.rig->head_carries_gaze;
+  return skeleton;
 }
 
 VrmaOptions VrmaOptionsOf(const PreparedBake& prepared, const BakeSpec& spec,
@@ -660,12 +663,8 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
   return summary;
 }
 
-}  // namespace
-
-Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
-  Result<PreparedBake> prepared = PrepareBake(options);
-  if (!prepared.ok()) return prepared.status();
-  const PreparedBake& bake = prepared.value();
+// The bake of a prepared job into its output.
+Result<BakeSummary> RunPreparedBake(const PreparedBake& bake, const BakeOptions& options) {
   if (OutputExtension(options.out_path) == ".json") return StreamTrackBake(bake, options);
   if (IsCharacterExtension(OutputExtension(options.out_path))) {
     return StreamCharacterBake(bake, options);
@@ -684,6 +683,19 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   if (Status s = staged.Add(options.out_path, output.value().bytes); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;
+}
+
+}  // namespace
+
+Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
+  Result<PreparedBake> prepared = PrepareBake(options);
+  if (!prepared.ok()) return prepared.status();
+  Result<BakeSummary> summary = RunPreparedBake(prepared.value(), options);
+  if (!summary.ok() || !prepared.value().rig) return summary;
+  BakeSummary result = std::move(summary).value();
+  const std::vector<std::string>& notices = prepared.value().rig->notices;
+  result.warnings.insert(result.warnings.begin(), notices.begin(), notices.end());
+  return result;
 }
 
 }  // namespace gazebake::io

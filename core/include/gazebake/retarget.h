@@ -25,6 +25,14 @@ Quat BodyRotation(const Vec3& body_forward);
 Quat PartGazeOrientation(RigPart part, const Quat& body, const TrackFrames& frames, size_t i,
                          double neck_share);
 
+// For a character without eyes (head-only gaze): the frames with the head
+// carrying the gaze. Each frame's head rotation becomes the head's turn
+// composed with the cyclopean gaze relative to it (so the face points where
+// the eyes would look, from where they would look: the head keeps its own law,
+// shifts and VOR, and the eyes' saccades and pursuit ride on it); the eyes are
+// then at rest in the head (their rotations identity, their angles 0).
+TrackFrames WithGazeOnHead(const TrackFrames& frames);
+
 struct RetargetJoint {
   RigPart part = RigPart::kHead;
   Quat rest_world = Quat::Identity();         // the joint's rest orientation, local to world
