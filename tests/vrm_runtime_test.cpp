@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -387,7 +388,196 @@ TEST_F(VrmRuntime, ExpressionLookAtAvatarWithoutEyeBonesLooksAtTheFixatedRegion)
   EXPECT_EQ(after.substr(0, after.find('\n')), before.substr(0, before.find('\n')));
 }
 
-// Runs play_gltf.mjs; the report, or a failure with what Node printed.
+// A GLB's JSON and BIN chunk.
+struct GlbParts {
+  nlohmann::json json;
+  std::string bin;
+};
+
+GlbParts ReadGlbParts(const std::string& bytes) {
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  GlbParts parts;
+  parts.json = nlohmann::json::parse(bytes.substr(20, json_length));
+  const size_t bin_at = 20 + json_length;
+  uint32_t bin_length = 0;
+  if (bin_at + 8 <= bytes.size()) std::memcpy(&bin_length, bytes.data() + bin_at, 4);
+  if (bin_at + 8 <= bytes.size()) parts.bin = bytes.substr(bin_at + 8, bin_length);
+  return parts;
+}
+
+std::string GlbBytes(const GlbParts& parts) {
+  std::string text = parts.json.dump();
+  while (text.size() % 4 != 0) text.push_back(' ');
+  std::string bin = parts.bin;
+  while (bin.size() % 4 != 0) bin.push_back('\0');
+  std::string out;
+  auto u32 = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(0x46546C67);
+  u32(2);
+  u32(uint32_t(12 + 8 + text.size() + 8 + bin.size()));
+  u32(uint32_t(text.size()));
+  u32(0x4E4F534A);
+  out += text;
+  u32(uint32_t(bin.size()));
+  u32(0x004E4942);
+  out += bin;
+  return out;
+}
+
+// The look expressions' range maps the derived avatars carry (degrees, scale).
+struct RangeMap {
+  double input_max;
+  double scale;
+  double operator()(double deg) const { return scale * std::clamp(deg / input_max, 0.0, 1.0); }
+};
+constexpr RangeMap kHorizontal{30.0, 0.8};
+constexpr RangeMap kUp{20.0, 0.6};
+constexpr RangeMap kDown{25.0, 0.7};
+
+// The Ready Player Me avatar made a VRM whose lookAt is of type expression
+// (VRM 1.0) or BlendShape (VRM 0.x): its humanoid (no eye bones), its look
+// expressions bound to its own ARKit shapes (lookLeft: eyeLookOutLeft and
+// eyeLookInRight, ...), blink to eyeBlinkLeft/Right, and the range maps above.
+// No public VRM 0.x avatar with a BlendShape lookAt was found to test on;
+// this one is the avatar a VRoid or UniVRM user would make from it. A VRM 0.x
+// avatar faces -Z: its root is turned half round.
+std::string RpmAsExpressionVrm(bool vrm0) {
+  GlbParts glb =
+      ReadGlbParts(ReadFile(SourcePath("tests/data/third_party/rpm_avatar_arkit_meshopt.glb")));
+  nlohmann::json& j = glb.json;
+  auto node = [&](const std::string& name) {
+    for (size_t i = 0; i < j["nodes"].size(); ++i) {
+      if (j["nodes"][i].value("name", "") == name) return int(i);
+    }
+    throw std::runtime_error("no node " + name);
+  };
+  auto target = [&](const std::string& mesh_node, const std::string& name) {
+    const nlohmann::json& names =
+        j["meshes"][j["nodes"][node(mesh_node)]["mesh"].get<int>()]["extras"]["targetNames"];
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == name) return int(i);
+    }
+    throw std::runtime_error("no morph " + name);
+  };
+  const std::vector<std::pair<const char*, const char*>> bones = {{"hips", "Hips"},
+                                                                  {"spine", "Spine"},
+                                                                  {"chest", "Spine1"},
+                                                                  {"upperChest", "Spine2"},
+                                                                  {"neck", "Neck"},
+                                                                  {"head", "Head"},
+                                                                  {"leftUpperArm", "LeftArm"},
+                                                                  {"leftLowerArm", "LeftForeArm"},
+                                                                  {"leftHand", "LeftHand"},
+                                                                  {"rightUpperArm", "RightArm"},
+                                                                  {"rightLowerArm", "RightForeArm"},
+                                                                  {"rightHand", "RightHand"},
+                                                                  {"leftUpperLeg", "LeftUpLeg"},
+                                                                  {"leftLowerLeg", "LeftLeg"},
+                                                                  {"leftFoot", "LeftFoot"},
+                                                                  {"rightUpperLeg", "RightUpLeg"},
+                                                                  {"rightLowerLeg", "RightLeg"},
+                                                                  {"rightFoot", "RightFoot"}};
+  // Each look expression's shapes: on the face and on the eyeball it turns.
+  const std::vector<std::pair<const char*, std::vector<std::pair<const char*, const char*>>>>
+      looks = {{"lookLeft",
+                {{"Wolf3D_Head", "eyeLookOutLeft"},
+                 {"Wolf3D_Head", "eyeLookInRight"},
+                 {"EyeLeft", "eyeLookOutLeft"},
+                 {"EyeRight", "eyeLookInRight"}}},
+               {"lookRight",
+                {{"Wolf3D_Head", "eyeLookInLeft"},
+                 {"Wolf3D_Head", "eyeLookOutRight"},
+                 {"EyeLeft", "eyeLookInLeft"},
+                 {"EyeRight", "eyeLookOutRight"}}},
+               {"lookUp",
+                {{"Wolf3D_Head", "eyeLookUpLeft"},
+                 {"Wolf3D_Head", "eyeLookUpRight"},
+                 {"EyeLeft", "eyeLookUpLeft"},
+                 {"EyeRight", "eyeLookUpRight"}}},
+               {"lookDown",
+                {{"Wolf3D_Head", "eyeLookDownLeft"},
+                 {"Wolf3D_Head", "eyeLookDownRight"},
+                 {"EyeLeft", "eyeLookDownLeft"},
+                 {"EyeRight", "eyeLookDownRight"}}},
+               {"blink", {{"Wolf3D_Head", "eyeBlinkLeft"}, {"Wolf3D_Head", "eyeBlinkRight"}}}};
+  if (!vrm0) {
+    nlohmann::json human = nlohmann::json::object();
+    for (const auto& [bone, name] : bones) human[bone] = {{"node", node(name)}};
+    nlohmann::json presets = nlohmann::json::object();
+    for (const auto& [preset, binds] : looks) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& [mesh_node, shape] : binds) {
+        list.push_back(
+            {{"node", node(mesh_node)}, {"index", target(mesh_node, shape)}, {"weight", 1.0}});
+      }
+      presets[preset] = {{"morphTargetBinds", list}};
+    }
+    auto map = [](const RangeMap& m) {
+      return nlohmann::json{{"inputMaxValue", m.input_max}, {"outputScale", m.scale}};
+    };
+    j["extensionsUsed"].push_back("VRMC_vrm");
+    j["extensions"]["VRMC_vrm"] = {{"specVersion", "1.0"},
+                                   {"meta",
+                                    {{"name", "rpm"},
+                                     {"authors", {"Ready Player Me"}},
+                                     {"licenseUrl", "https://vrm.dev/licenses/1.0/"},
+                                     {"otherLicenseUrl", "https://opensource.org/licenses/MIT"}}},
+                                   {"humanoid", {{"humanBones", human}}},
+                                   {"lookAt",
+                                    {{"type", "expression"},
+                                     {"offsetFromHeadBone", {0.0, 0.06, 0.08}},
+                                     {"rangeMapHorizontalInner", map(kHorizontal)},
+                                     {"rangeMapHorizontalOuter", map(kHorizontal)},
+                                     {"rangeMapVerticalUp", map(kUp)},
+                                     {"rangeMapVerticalDown", map(kDown)}}},
+                                   {"expressions", {{"preset", presets}}}};
+  } else {
+    nlohmann::json human = nlohmann::json::array();
+    for (const auto& [bone, name] : bones) human.push_back({{"bone", bone}, {"node", node(name)}});
+    nlohmann::json groups = nlohmann::json::array();
+    for (const auto& [preset, binds] : looks) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& [mesh_node, shape] : binds) {
+        list.push_back({{"mesh", j["nodes"][node(mesh_node)]["mesh"]},
+                        {"index", target(mesh_node, shape)},
+                        {"weight", 100}});
+      }
+      std::string lower = preset;
+      std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+      groups.push_back({{"name", preset}, {"presetName", lower}, {"binds", list}});
+    }
+    auto map = [](const RangeMap& m) {
+      return nlohmann::json{
+          {"curve", {0, 0, 0, 1, 1, 1, 1, 0}}, {"xRange", m.input_max}, {"yRange", m.scale}};
+    };
+    j["extensionsUsed"].push_back("VRM");
+    j["extensions"]["VRM"] = {{"exporterVersion", "gazebake test"},
+                              {"specVersion", "0.0"},
+                              {"meta", {{"title", "rpm"}, {"author", "Ready Player Me"}}},
+                              {"humanoid", {{"humanBones", human}}},
+                              {"firstPerson",
+                               {{"firstPersonBone", node("Head")},
+                                {"firstPersonBoneOffset", {{"x", 0.0}, {"y", 0.06}, {"z", -0.08}}},
+                                {"lookAtTypeName", "BlendShape"},
+                                {"lookAtHorizontalInner", map(kHorizontal)},
+                                {"lookAtHorizontalOuter", map(kHorizontal)},
+                                {"lookAtVerticalUp", map(kUp)},
+                                {"lookAtVerticalDown", map(kDown)}}},
+                              {"blendShapeMaster", {{"blendShapeGroups", groups}}}};
+    j["nodes"][node("Armature")]["rotation"] = {0.0, 1.0, 0.0, 0.0};
+  }
+  return GlbBytes(glb);
+}
+
+// The look expressions a lookAt of type expression sets from the cyclopean
+// gaze (VRM 1.0 lookAt.md; three-vrm's VRMLookAtExpressionApplier), written out.
+std::array<double, 4> LookExpressions(double yaw_deg, double pitch_deg) {
+  return {kHorizontal(yaw_deg), kHorizontal(-yaw_deg), kUp(pitch_deg), kDown(-pitch_deg)};
+}
+
+// Runs play_gltf.mjs; the report, or a failure with what Node printed.// Runs play_gltf.mjs; the
+// report, or a failure with what Node printed.
 ::testing::AssertionResult PlayGltf(const std::string& file, const nlohmann::json& checks,
                                     const TempDir& dir, nlohmann::json& report) {
   dir.Write("gltf_checks.json", checks.dump());
@@ -503,6 +693,104 @@ TEST(GltfRuntime, ReadyPlayerMeAvatarEyesAndArkitShapesFollowTheBake) {
       "Ready Player Me avatar: eyes median %.3f deg (p95 %.3f) from the region; shapes "
       "worst %.4f off the rule (at t=%.3f s)\n",
       errors[errors.size() / 2], errors[errors.size() * 95 / 100], worst, worst_t);
+}
+
+// Both derived avatars: into a .vrma played by three-vrm, the lookAt lands on
+// the fixated region and the look expressions three-vrm sets are the range
+// maps of the baked gaze; into their own container (.vrm) played as a plain
+// glTF, the baked morph weights are the same range maps; the eye bones stay
+// at rest (the lookAt moves the eyes by shapes).
+void ExpectExpressionLookAtAvatarFollowsTheRangeMaps(bool vrm0) {
+  const TempDir dir;
+  dir.Write("avatar.vrm", RpmAsExpressionVrm(vrm0));
+  const std::string avatar = dir.Path("avatar.vrm");
+  const std::string inspect = RunCli({"inspect", avatar}).out;
+  EXPECT_NE(inspect.find("are not animated"), std::string::npos) << inspect;
+  for (const char* out : {"take.vrma", "take.json", "baked.vrm"}) {
+    const CliResult run = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"),
+                                  "--seed", "7", "--character", avatar, "--out", dir.Path(out)});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  const std::string before = testing::Validate(avatar);
+  const std::string after = testing::Validate(dir.Path("baked.vrm"));
+  EXPECT_EQ(after.substr(0, after.find(" infos")), before.substr(0, before.find(" infos")));
+  auto loaded = io::LoadTrack(dir.Path("take.json"));
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const GazeTrack& track = loaded.value().track;
+  const Checks checks = MakeChecks(track);
+
+  Played played;
+  ASSERT_TRUE(Play(avatar, dir.Path("take.vrma"), checks, dir, played));
+  std::vector<double> aim;
+  for (const Checks::Fixation& fixation : checks.fixations) {
+    const nlohmann::json& sample = At(played, fixation.t);
+    if (!WithinEyeRange(sample, fixation.target)) continue;
+    aim.push_back(Degrees(ToVec3(sample["look_at_direction"]),
+                          fixation.target - ToVec3(sample["look_at_origin"])));
+  }
+  // (The walkaround circles a character facing +Z; a VRM 0.x one faces -Z, so
+  // fewer of its fixations are within the eyes' range.)
+  ASSERT_GT(aim.size(), vrm0 ? 10u : 40u);
+  std::sort(aim.begin(), aim.end());
+  EXPECT_LT(aim[aim.size() / 2], 3.0) << "the lookAt misses the fixated region";
+  double worst_runtime = 0.0;
+  for (size_t i = 0; i < track.frames.size(); i += 5) {
+    const nlohmann::json& look = At(played, track.frames.t[i])["look"];
+    const std::array<double, 4> expected =
+        LookExpressions(track.frames.eye_yaw_deg[i], track.frames.eye_pitch_deg[i]);
+    const char* names[4] = {"lookLeft", "lookRight", "lookUp", "lookDown"};
+    for (size_t k = 0; k < 4; ++k) {
+      worst_runtime =
+          std::max(worst_runtime, std::fabs(look[names[k]].get<double>() - expected[k]));
+    }
+  }
+  EXPECT_LT(worst_runtime, 0.01) << "three-vrm's look expressions are off the range maps";
+
+  // The .vrm's own animation: each face shape is its one look expression's weight.
+  nlohmann::json request = {{"clip", "gaze"},
+                            {"times", nlohmann::json::array()},
+                            {"nodes", {"LeftEye", "Head"}},
+                            {"morphs",
+                             {{{"node", "Wolf3D_Head"}, {"target", "eyeLookOutLeft"}},
+                              {{"node", "Wolf3D_Head"}, {"target", "eyeLookOutRight"}},
+                              {{"node", "Wolf3D_Head"}, {"target", "eyeLookUpLeft"}},
+                              {{"node", "Wolf3D_Head"}, {"target", "eyeLookDownLeft"}}}}};
+  for (size_t i = 0; i < track.frames.size(); i += 5) request["times"].push_back(track.frames.t[i]);
+  nlohmann::json report;
+  ASSERT_TRUE(PlayGltf(dir.Path("baked.vrm"), request, dir, report));
+  double worst_baked = 0.0;
+  double most = 0.0;
+  for (size_t k = 0; k < report["samples"].size(); ++k) {
+    const nlohmann::json& sample = report["samples"][k];
+    const size_t i = k * 5;
+    const std::array<double, 4> expected =
+        LookExpressions(track.frames.eye_yaw_deg[i], track.frames.eye_pitch_deg[i]);
+    for (size_t m = 0; m < 4; ++m) {
+      worst_baked =
+          std::max(worst_baked, std::fabs(sample["morphs"][m].get<double>() - expected[m]));
+      most = std::max(most, expected[m]);
+    }
+    // The eye bone turns only with the head (its rotation since rest is the head's).
+    auto since = [&](const char* name) {
+      const nlohmann::json& q = sample["nodes"][name]["since_rest"];
+      return Quat(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+    };
+    EXPECT_LT(since("LeftEye").angularDistance(since("Head")), 1e-4) << "the eye bone moved";
+  }
+  EXPECT_GT(most, 0.2) << "the gaze never turned far enough to test the maps";
+  EXPECT_LT(worst_baked, 0.01) << "the baked shapes are off the range maps";
+  std::printf(
+      "%s expression lookAt: lookAt median %.3f deg; three-vrm's expressions within %.4f, "
+      "the baked shapes within %.4f of the range maps\n",
+      vrm0 ? "VRM 0.x" : "VRM 1.0", aim[aim.size() / 2], worst_runtime, worst_baked);
+}
+
+TEST(GltfRuntime, Vrm1ExpressionLookAtAvatarFollowsItsRangeMaps) {
+  ExpectExpressionLookAtAvatarFollowsTheRangeMaps(false);
+}
+
+TEST(GltfRuntime, Vrm0BlendShapeLookAtAvatarFollowsItsRangeMaps) {
+  ExpectExpressionLookAtAvatarFollowsTheRangeMaps(true);
 }
 
 // A Mixamo-rigged figure without eyes (Ready Player Me's headwear sample,

@@ -84,6 +84,11 @@ action.clampWhenFinished = true;
 action.play();
 
 const vector = (v) => [v.x, v.y, v.z];
+// The avatar's forward: +Z for VRM 1.0, -Z for VRM 0.x (three-vrm's faceFront);
+// forwards below are +Z turned by this, then by each bone's rotation since rest.
+const faceFront = vrm.lookAt ? vrm.lookAt.faceFront : new THREE.Vector3(0, 0, 1);
+const faceFrontRotation = new THREE.Quaternion().setFromAxisAngle(
+  new THREE.Vector3(0, 1, 0), Math.atan2(faceFront.x, faceFront.z));
 function sinceRest(bone) {
   const rotation = vrm.humanoid.getRawBoneNode(bone).getWorldQuaternion(new THREE.Quaternion());
   return rotation.multiply(restRotation.get(bone).clone().invert());
@@ -94,7 +99,7 @@ function boneState(bone) {
   if (!node) return null;
   return {
     position: vector(node.getWorldPosition(new THREE.Vector3())),
-    forward: vector(new THREE.Vector3(0, 0, 1).applyQuaternion(sinceRest(bone))),
+    forward: vector(new THREE.Vector3(0, 0, 1).applyQuaternion(faceFrontRotation).applyQuaternion(sinceRest(bone))),
   };
 }
 
@@ -119,11 +124,16 @@ for (const t of [...checks.times].sort((a, b) => a - b)) {
     look_at_direction: vector(
       new THREE.Vector3(0, 0, 1)
         .applyEuler(new THREE.Euler(vrm.lookAt.pitch * THREE.MathUtils.DEG2RAD, vrm.lookAt.yaw * THREE.MathUtils.DEG2RAD, 0, 'YXZ'))
+        .applyQuaternion(faceFrontRotation)
         .applyQuaternion(sinceRest('head')),
     ),
     look_at_yaw: vrm.lookAt.yaw,
     look_at_pitch: vrm.lookAt.pitch,
     blink: vrm.expressionManager ? vrm.expressionManager.getValue('blink') : null,
+    // The look expressions (a lookAt of type expression sets them).
+    look: vrm.expressionManager
+      ? Object.fromEntries(['lookLeft', 'lookRight', 'lookUp', 'lookDown'].map((name) => [name, vrm.expressionManager.getValue(name) ?? null]))
+      : null,
   });
 }
 

@@ -549,6 +549,21 @@ RigDetection DetectRig(const GltfCharacter& character) {
   if (!rig.look_shapes.empty()) {
     rig.from.look_shapes = look_at.expression ? look_at.source : "ARKit shape names";
   }
+  // A VRM whose lookAt is of type expression (BlendShape) moves its eyes by
+  // those shapes, and runtimes leave its eye bones alone: a bake keys them
+  // neither (turning both would turn the eyes twice).
+  if (look_at.expression && (rig.left_eye.node >= 0 || rig.right_eye.node >= 0)) {
+    detection.notes.push_back(
+        "the VRM lookAt moves the eyes by expressions: the eye bones (" +
+        NodeLabel(character, rig.left_eye.node >= 0 ? rig.left_eye.node : rig.right_eye.node) +
+        (rig.left_eye.node >= 0 && rig.right_eye.node >= 0
+             ? ", " + NodeLabel(character, rig.right_eye.node)
+             : std::string()) +
+        ") are not animated");
+    rig.left_eye.node = rig.right_eye.node = -1;
+    rig.from.left_eye.clear();
+    rig.from.right_eye.clear();
+  }
   // A VRM whose lookAt moves the eyes by blend shapes needs no eye bones: the
   // eyes aim from the runtime's lookAt origin (head + its offset), and the
   // shapes (if any) move them.
