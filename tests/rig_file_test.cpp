@@ -5,6 +5,7 @@
 // armature, tests/data/third_party) and on the demo head.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "test_support.h"
@@ -118,6 +119,19 @@ TEST(RigFile, AGazeOriginPlacesTheFaceOfAnEyelessHead) {
               dir.Path("rig.json"), "--out", dir.Path("out.json")});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(ReadFile(dir.Path("out.json")).find("\"head_carries_gaze\": true"), std::string::npos);
+  // The page draws gaze rays from eye nodes: an eyeless bake is refused by
+  // name (its track views), nothing written.
+  const testing::CliResult baked =
+      RunCli({"bake", "--viewer", kWalk, "--character", dir.Path("eyeless.glb"), "--rig",
+              dir.Path("rig.json"), "--out", dir.Path("out.glb")});
+  ASSERT_EQ(baked.exit_code, 0) << baked.err;
+  const testing::CliResult view =
+      RunCli({"view", dir.Path("out.glb"), "--rig", dir.Path("rig.json"), "--viewer", kWalk, "-o",
+              dir.Path("page.html")});
+  EXPECT_EQ(view.exit_code, 2);
+  EXPECT_NE(view.err.find("out.glb: has no eyes (its head carries the gaze)"), std::string::npos)
+      << view.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("page.html")));
 }
 
 }  // namespace

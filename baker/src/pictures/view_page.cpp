@@ -226,6 +226,14 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
       }
       rig = detection.rig;
     }
+    // The page draws the gaze from the eye nodes as the file plays.
+    if (rig.left_eye.node < 0 || rig.right_eye.node < 0) {
+      return Status::Error(options.input_path + ": " +
+                           (rig.head_carries_gaze ? "has no eyes (its head carries the gaze)"
+                                                  : "has no eye nodes (blend-shape eyes)") +
+                           ": the page draws the gaze from eye nodes; view the bake's track "
+                           "instead (gazebake view TRACK.json --viewer FILE)");
+    }
     head = CharacterHeadFromRig(character, rig);
     // The page loads the file as a GLB; a .gltf's buffers would need its folder.
     if (!character.is_glb) {
