@@ -7,8 +7,10 @@
 // bake is the uncompressed character's, byte for byte.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -183,6 +185,42 @@ TEST_P(CompressedCharacters, BakesIntoEveryContainerChangingNothingElse) {
   const std::string plain_track = dir_->Path(name + "_plain_track.json");
   bake(input, compressed_track);
   bake(Uncompressed(name, *dir_), plain_track);
+
+  // Played in three.js (GLTFLoader decoding meshopt; Draco needs a decoder
+  // three.js loads in a browser, so those copies are not played here), the
+  // compressed bake moves the eyes and head exactly as the uncompressed one.
+  if (name.ends_with("draco")) return;
+  const std::string plain_glb = dir_->Path(name + "_plain.glb");
+  bake(Uncompressed(name, *dir_), plain_glb);
+  nlohmann::json request = {{"clip", "gaze"},
+                            {"times", nlohmann::json::array()},
+                            {"nodes", {"LeftEye", "RightEye", "Head"}},
+                            {"morphs", nlohmann::json::array()}};
+  for (int k = 1; k <= 40; ++k) request["times"].push_back(k * 0.97);
+  const std::string checks = dir_->Path(name + "_checks.json");
+  std::ofstream(checks) << request.dump();
+  auto play = [&](const std::string& file) {
+    const testing::CliResult run =
+        RunShell("node '" + SourcePath("tests/vrm_runtime/play_gltf.mjs") + "' --gltf '" + file +
+                 "' --checks '" + checks + "'");
+    EXPECT_EQ(run.exit_code, 0) << run.out;
+    return ordered_json::parse(run.out.substr(run.out.rfind('{', run.out.find("\"samples\""))));
+  };
+  const ordered_json compressed = play(dir_->Path(name + "_out.glb"));
+  const ordered_json plain = play(plain_glb);
+  double worst = 0.0;
+  for (size_t k = 0; k < plain["samples"].size(); ++k) {
+    for (const char* node : {"LeftEye", "RightEye", "Head"}) {
+      for (const char* what : {"since_rest", "position"}) {
+        const ordered_json& a = compressed["samples"][k]["nodes"][node][what];
+        const ordered_json& b = plain["samples"][k]["nodes"][node][what];
+        for (size_t c = 0; c < a.size(); ++c) {
+          worst = std::max(worst, std::fabs(a[c].get<double>() - b[c].get<double>()));
+        }
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-6) << "the compressed bake plays differently in three.js";
   EXPECT_TRUE(ReadFile(compressed_track) == ReadFile(plain_track))
       << compressed_track << " differs from the uncompressed character's bake";
 }
