@@ -32,6 +32,7 @@ add_library(gazebake_io
   ${CMAKE_CURRENT_BINARY_DIR}/preview_bundle.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/rig_names.cpp
   src/support/file_io.cpp
+  src/support/gltf_extensions.cpp
   src/support/gltf_version.cpp
   src/support/json_fields.cpp
   src/support/progress_line.cpp

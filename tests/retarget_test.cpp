@@ -164,3 +164,30 @@ TEST(TrackBones, TracksWithoutBonesAreUnchanged) {
 
 }  // namespace
 }  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+// A head without eyes carries the gaze: its rotation is the head's turn, then
+// the cyclopean gaze relative to it; the eyes rest. (A break of the order, or
+// of the pitch's sign, fails: the head's forward is checked against the gaze's.)
+TEST(WithGazeOnHead, TheHeadPointsWhereTheEyesWouldLook) {
+  TrackFrames frames;
+  frames.t = {0.0};
+  frames.head_rotation = {YawPitchRotation({DegToRad(30.0), DegToRad(-10.0)})};
+  frames.eye_yaw_deg = {12.0};
+  frames.eye_pitch_deg = {8.0};
+  const Quat eye = YawPitchRotation({DegToRad(12.0), DegToRad(8.0)});
+  frames.left_eye_rotation = frames.right_eye_rotation = {eye};
+  const TrackFrames carried = WithGazeOnHead(frames);
+  const Vec3 gaze = frames.head_rotation[0] * eye * Vec3::UnitZ();
+  EXPECT_LT(RadToDeg(AngleBetween(carried.head_rotation[0] * Vec3::UnitZ(), gaze)), 1e-9);
+  EXPECT_EQ(carried.left_eye_rotation[0].coeffs(), Quat::Identity().coeffs());
+  EXPECT_EQ(carried.right_eye_rotation[0].coeffs(), Quat::Identity().coeffs());
+  EXPECT_EQ(carried.eye_yaw_deg[0], 0.0);
+  EXPECT_EQ(carried.eye_pitch_deg[0], 0.0);
+  EXPECT_EQ(carried.t, frames.t);
+}
+
+}  // namespace
+}  // namespace gazebake

@@ -15,6 +15,7 @@
 #include "gltf/character_support.h"
 #include "gltf/glb_container.h"
 #include "gltf/keyed_windows.h"
+#include "support/gltf_extensions.h"
 
 namespace gazebake::io {
 namespace {
@@ -86,17 +87,6 @@ GltfOutputOptions SameContainer(const GltfCharacter& character) {
 }
 
 namespace {
-
-// A buffer without bytes of its own: EXT_meshopt_compression's fallback,
-// which loaders that decode the extension never read.
-bool IsMeshoptFallbackBuffer(const ordered_json& buffer) {
-  if (!buffer.is_object() || buffer.contains("uri")) return false;
-  const auto extensions = buffer.find("extensions");
-  if (extensions == buffer.end() || !extensions->is_object()) return false;
-  const auto meshopt = extensions->find("EXT_meshopt_compression");
-  return meshopt != extensions->end() && meshopt->is_object() &&
-         meshopt->value("fallback", ordered_json()) == true;
-}
 
 std::string PaddedToFour(std::string bytes) {
   while (bytes.size() % 4 != 0) bytes.push_back('\0');

@@ -82,6 +82,7 @@ struct ShapeLookAt {
   Vec3 offset_from_head = Vec3(0.0, 0.06, 0.0);
   std::string field;          // the offset's field, for messages
   std::string source;         // where the shapes come from, for inspect
+  std::string version;        // "VRM 1.0" or "VRM 0.x"
   bool offset_usable = true;  // false: the file's offset is malformed
   bool vrm = false;           // the character is a VRM (1.0 or 0.x)
 };
@@ -213,6 +214,7 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
     const std::string field = look_at_field;
     look_at.expression = true;
     look_at.source = "VRM 1.0 lookAt expressions";
+    look_at.version = "VRM 1.0";
     if (offset_malformed) {
       detection.problems.push_back(character.path + ": " + look_at.field +
                                    ": expected three numbers");
@@ -339,6 +341,7 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
     const std::string field = "extensions.VRM.firstPerson";
     look_at.expression = true;
     look_at.source = "VRM 0.x lookAt blend shape groups";
+    look_at.version = "VRM 0.x";
     std::vector<LookShape> shapes;
     for (auto [binds, map, direction] :
          {std::tuple{&look_left, "lookAtHorizontalOuter", LookDirection::kLeft},
@@ -574,7 +577,7 @@ RigDetection DetectRig(const GltfCharacter& character) {
       const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
       rig.gaze_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
       rig.eyes_by_look_at = true;
-      rig.from.gaze_origin = look_at.source.substr(0, 7) + " lookAt origin";
+      rig.from.gaze_origin = look_at.version + " lookAt origin";
       rig.from.left_eye = rig.from.right_eye = "the VRM lookAt's origin (no eye bones)";
     }
   }

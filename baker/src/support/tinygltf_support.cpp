@@ -10,6 +10,7 @@
 
 #include "gazebake/limits.h"
 #include "gltf/glb_container.h"
+#include "support/gltf_extensions.h"
 #include "support/gltf_version.h"
 #include "support/json_depth.h"
 
@@ -518,14 +519,7 @@ Result<UndecodedParts> FindUndecodedParts(const std::string& bytes, bool glb,
     parts.fallback_lengths.assign(buffers.size(), 0);
     for (size_t i = 0; i < buffers.size(); ++i) {
       nlohmann::ordered_json& buffer = buffers[i];
-      if (!buffer.is_object() || buffer.contains("uri")) continue;
-      const auto extensions = buffer.find("extensions");
-      if (extensions == buffer.end() || !extensions->is_object()) continue;
-      const auto meshopt = extensions->find("EXT_meshopt_compression");
-      if (meshopt == extensions->end() || !meshopt->is_object() ||
-          meshopt->value("fallback", nlohmann::ordered_json()) != true) {
-        continue;
-      }
+      if (!IsMeshoptFallbackBuffer(buffer)) continue;
       const auto length = buffer.find("byteLength");
       // Never allocated: any length JSON numbers hold exactly will do.
       constexpr size_t kMaxFallbackBytes = size_t{1} << 53;
