@@ -211,7 +211,7 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
   if (vrm.contains("lookAt") && vrm["lookAt"].is_object() &&
       vrm["lookAt"].value("type", ordered_json()) == "expression") {
     const ordered_json& json = vrm["lookAt"];
-    const std::string field = look_at_field;
+    const std::string& field = look_at_field;
     look_at.expression = true;
     look_at.source = "VRM 1.0 lookAt expressions";
     look_at.version = "VRM 1.0";
