@@ -695,6 +695,59 @@ TEST(GltfRuntime, ReadyPlayerMeAvatarEyesAndArkitShapesFollowTheBake) {
       errors[errors.size() / 2], errors[errors.size() * 95 / 100], worst, worst_t);
 }
 
+// The same avatar without eye bones (renamed: a face rig with ARKit shapes
+// alone, as Live Link Face drives one): the shapes carry the eyes, the
+// eyeballs' own included, each eye's by the rule, full at 45 degrees.
+TEST(GltfRuntime, ArkitShapesAloneCarryTheEyes) {
+  const TempDir dir;
+  GlbParts glb =
+      ReadGlbParts(ReadFile(SourcePath("tests/data/third_party/rpm_avatar_arkit_meshopt.glb")));
+  for (nlohmann::json& node : glb.json["nodes"]) {
+    if (node.value("name", "") == "LeftEye") node["name"] = "LeftEyeSocket";
+    if (node.value("name", "") == "RightEye") node["name"] = "RightEyeSocket";
+  }
+  dir.Write("face.glb", GlbBytes(glb));
+  const std::string inspect = RunCli({"inspect", dir.Path("face.glb")}).out;
+  EXPECT_NE(inspect.find("left eye: no node: moved by shapes"), std::string::npos) << inspect;
+  for (const char* out : {"face_out.glb", "face.json"}) {
+    const CliResult run =
+        RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"), "--seed", "7",
+                "--character", dir.Path("face.glb"), "--out", dir.Path(out)});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+  }
+  auto loaded = io::LoadTrack(dir.Path("face.json"));
+  ASSERT_TRUE(loaded.ok()) << loaded.status().message();
+  const GazeTrack& track = loaded.value().track;
+  nlohmann::json request = {{"clip", "gaze"},
+                            {"times", nlohmann::json::array()},
+                            {"nodes", {"Head"}},
+                            {"morphs",
+                             {{{"node", "EyeLeft"}, {"target", "eyeLookOutLeft"}},
+                              {{"node", "EyeLeft"}, {"target", "eyeLookInLeft"}},
+                              {{"node", "EyeRight"}, {"target", "eyeLookUpRight"}},
+                              {{"node", "EyeRight"}, {"target", "eyeLookDownRight"}}}}};
+  for (size_t i = 0; i < track.frames.size(); i += 5) request["times"].push_back(track.frames.t[i]);
+  nlohmann::json report;
+  ASSERT_TRUE(PlayGltf(dir.Path("face_out.glb"), request, dir, report));
+  double worst = 0.0;
+  double most = 0.0;
+  for (size_t k = 0; k < report["samples"].size(); ++k) {
+    const size_t i = k * 5;
+    const auto [left_yaw, left_pitch] = YawPitchDeg(track.frames.left_eye_rotation[i]);
+    const auto [right_yaw, right_pitch] = YawPitchDeg(track.frames.right_eye_rotation[i]);
+    auto full_at_45 = [](double deg) { return std::clamp(deg / 45.0, 0.0, 1.0); };
+    const double expected[4] = {full_at_45(left_yaw), full_at_45(-left_yaw),
+                                full_at_45(right_pitch), full_at_45(-right_pitch)};
+    for (size_t m = 0; m < 4; ++m) {
+      worst =
+          std::max(worst, std::fabs(report["samples"][k]["morphs"][m].get<double>() - expected[m]));
+      most = std::max(most, expected[m]);
+    }
+  }
+  EXPECT_GT(most, 0.3);
+  EXPECT_LT(worst, 0.01) << "an eyeball's shape is off the rule";
+}
+
 // Both derived avatars: into a .vrma played by three-vrm, the lookAt lands on
 // the fixated region and the look expressions three-vrm sets are the range
 // maps of the baked gaze; into their own container (.vrm) played as a plain

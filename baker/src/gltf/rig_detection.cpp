@@ -612,6 +612,16 @@ RigDetection DetectRig(const GltfCharacter& character) {
     rig.from.gaze_origin =
         "8 cm above and 7 cm in front of the head's pivot; a rig file's gaze_origin moves it";
   }
+  // ARKit eye shapes without eye bones (a face rig such as Live Link Face's):
+  // the shapes move the eyes, which aim from the same face point.
+  if (rig.left_eye.node < 0 && rig.right_eye.node < 0 && !rig.gaze_origin &&
+      !rig.look_shapes.empty() && rig.head.node >= 0) {
+    rig.gaze_origin = character.nodes[size_t(rig.head.node)].rest_position +
+                      BodyRotation(rig.body_forward) * kFacePointFromHeadPivot;
+    rig.from.left_eye = rig.from.right_eye = "no eye bones: the eye shapes move them";
+    rig.from.gaze_origin =
+        "8 cm above and 7 cm in front of the head's pivot; a rig file's gaze_origin moves it";
+  }
   if (rig.left_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("left eye");
   if (rig.right_eye.node < 0 && !rig.gaze_origin) detection.missing.push_back("right eye");
   if (rig.head.node < 0) detection.missing.push_back("head");
