@@ -186,10 +186,9 @@ TEST_P(CompressedCharacters, BakesIntoEveryContainerChangingNothingElse) {
   bake(input, compressed_track);
   bake(Uncompressed(name, *dir_), plain_track);
 
-  // Played in three.js (GLTFLoader decoding meshopt; Draco needs a decoder
-  // three.js loads in a browser, so those copies are not played here), the
-  // compressed bake moves the eyes and head exactly as the uncompressed one.
-  if (name.ends_with("draco")) return;
+  // Played in three.js (GLTFLoader decoding meshopt, and Draco through
+  // Google's decoder: tests/vrm_runtime/draco_node.mjs), the compressed bake
+  // moves the eyes and head exactly as the uncompressed one.
   const std::string plain_glb = dir_->Path(name + "_plain.glb");
   bake(Uncompressed(name, *dir_), plain_glb);
   nlohmann::json request = {{"clip", "gaze"},

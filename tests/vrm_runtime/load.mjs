@@ -1,9 +1,10 @@
 // Loading glTF files in Node as the runtime tests need them (shared by play.mjs
-// and play_gltf.mjs): every buffer inlined, textures dropped, meshopt decoded.
+// and play_gltf.mjs): every buffer inlined, textures dropped, meshopt and Draco decoded.
 import fs from 'node:fs';
 import path from 'node:path';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
+import { NodeDracoLoader } from './draco_node.mjs';
 
 // three's FileLoader reports progress with the browser's ProgressEvent (data: URIs too).
 globalThis.ProgressEvent ??= class ProgressEvent extends Event {
@@ -60,8 +61,10 @@ export function readForLoader(file) {
 
 export function load(file, plugin = null) {
   const loader = new GLTFLoader();
-  // Compressed files (EXT_meshopt_compression) decode as runtimes decode them.
+  // Compressed files (EXT_meshopt_compression, KHR_draco_mesh_compression)
+  // decode as runtimes decode them.
   loader.setMeshoptDecoder(MeshoptDecoder);
+  loader.setDRACOLoader(NodeDracoLoader);
   if (plugin) loader.register(plugin);
   return new Promise((resolve, reject) => loader.parse(readForLoader(file), '', resolve, reject));
 }
