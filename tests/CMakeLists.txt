@@ -21,6 +21,7 @@ add_executable(gazebake_tests
   gltf_container_test.cpp
   gltf_test.cpp
   hostile_input_test.cpp
+  gaze_shift_test.cpp
   head_motion_test.cpp
   io_test.cpp
   key_reduction_gltf_test.cpp

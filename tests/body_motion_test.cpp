@@ -159,9 +159,9 @@ TEST(BodyMotion, BodyAnimationKeepsTheEyesOnTheViewer) {
   const std::string walking = WalkingDemo(dir);
   for (const char* out : {"moving.glb", "moving.json", "still.glb", "still.json"}) {
     // Every frame keyed: the aim is compared frame by frame with the track.
-    std::vector<std::string> args = {"bake", "--character", walking,      "--viewer",
-                                     kWalk,  "--seed",      "8",          "--keys",
-                                     "all",  "--out",       dir.Path(out)};
+    std::vector<std::string> args = {"bake",     "--model", "paper",      "--character", walking,
+                                     "--viewer", kWalk,     "--seed",     "8",           "--keys",
+                                     "all",      "--out",   dir.Path(out)};
     if (std::string(out).rfind("moving", 0) == 0)
       args.insert(args.end(), {"--body-animation", "walk"});
     const auto run = RunCli(args);
@@ -192,9 +192,9 @@ TEST(BodyMotion, CharacterMotionFileKeepsTheEyesOnTheViewer) {
   }
   dir.Write("motion.json", ordered_json{{"keyframes", keys}}.dump());
   for (const char* out : {"file.glb", "file.json"}) {
-    const auto run =
-        RunCli({"bake", "--character", walking, "--viewer", kWalk, "--seed", "8", "--keys", "all",
-                "--character-motion", dir.Path("motion.json"), "--out", dir.Path(out)});
+    const auto run = RunCli({"bake", "--model", "paper", "--character", walking, "--viewer", kWalk,
+                             "--seed", "8", "--keys", "all", "--character-motion",
+                             dir.Path("motion.json"), "--out", dir.Path(out)});
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   size_t checked = 0;
@@ -212,8 +212,8 @@ TEST(BodyMotion, BadMotionIsAnErrorNamingTheFile) {
       {{"--character-motion", dir.Path("motion.json")}, "motion.json"},
       {{"--character-motion", dir.Path("motion.json"), "--body-animation", "walk"}, "give one"}};
   for (const auto& [extra, expected] : cases) {
-    std::vector<std::string> args = {"bake",  "--character",      walking, "--viewer", kWalk,
-                                     "--out", dir.Path("out.glb")};
+    std::vector<std::string> args = {"bake",     "--model", "paper", "--character",      walking,
+                                     "--viewer", kWalk,     "--out", dir.Path("out.glb")};
     args.insert(args.end(), extra.begin(), extra.end());
     const auto run = RunCli(args);
     EXPECT_EQ(run.exit_code, 2);

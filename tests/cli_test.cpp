@@ -21,7 +21,8 @@ const std::string kWalk = SourcePath("examples/walkaround.json");
 TEST(Cli, BakesATrackAndSaysWhere) {
   const TempDir dir;
   const std::string out = dir.Path("track.json");
-  const auto result = RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--out", out});
+  const auto result =
+      RunCli({"bake", "--model", "paper", "--viewer", kWalk, "--seed", "3", "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("wrote " + out), std::string::npos) << result.out;
   const auto track = nlohmann::json::parse(ReadFile(out));
@@ -55,8 +56,8 @@ TEST(Cli, SameSeedGivesByteIdenticalFiles) {
 // Regenerate deliberately with tools/update-golden.sh and explain why in the commit.
 TEST(Cli, MatchesTheGoldenTrack) {
   const TempDir dir;
-  const auto result = RunCli({"bake", "--viewer", kWalk, "--seed", "7", "--duration", "10", "--fps",
-                              "24", "--out", dir.Path("golden.json")});
+  const auto result = RunCli({"bake", "--model", "paper", "--viewer", kWalk, "--seed", "7",
+                              "--duration", "10", "--fps", "24", "--out", dir.Path("golden.json")});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string expected = ReadFile(SourcePath("tests/golden/walkaround_seed7_10s_24fps.json"));
   ASSERT_FALSE(expected.empty());
@@ -96,8 +97,9 @@ TEST(Cli, AHeadFileDescribesTheCharacter) {
   dir.Write("head.json",
             R"({"format":"gazebake-head","version":1,"head_pivot":[0,1.52,0],)"
             R"("left_eye":[0.032,1.6,0.07],"right_eye":[-0.032,1.6,0.07],"body_forward":[0,0,1]})");
-  const auto result = RunCli({"bake", "--viewer", kWalk, "--head", dir.Path("head.json"), "--seed",
-                              "7", "--duration", "10", "--fps", "24", "--out", dir.Path("t.json")});
+  const auto result =
+      RunCli({"bake", "--model", "paper", "--viewer", kWalk, "--head", dir.Path("head.json"),
+              "--seed", "7", "--duration", "10", "--fps", "24", "--out", dir.Path("t.json")});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_TRUE(ReadFile(dir.Path("t.json")) ==
               ReadFile(SourcePath("tests/golden/walkaround_seed7_10s_24fps.json")));

@@ -153,9 +153,12 @@ TEST_P(CompressedCharacters, BakesIntoEveryContainerChangingNothingElse) {
   ASSERT_TRUE(in.json.contains("extensionsRequired"));
   EXPECT_NE(in.json["extensionsRequired"].dump().find(extension), std::string::npos);
 
+  // paper: glTF-Transform drops the cube's VRMC_vrm, so its spine is found by
+  // name and a turning torso would be retargeted differently; paper's torso
+  // stays still, so the two bakes can be compared to the float.
   auto bake = [&](const std::string& character, const std::string& out) {
-    const testing::CliResult run =
-        RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--character", character, "--out", out});
+    const testing::CliResult run = RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--model",
+                                           "paper", "--character", character, "--out", out});
     EXPECT_EQ(run.exit_code, 0) << run.err;
   };
   for (const char* container : {".glb", ".gltf"}) {

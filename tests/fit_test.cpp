@@ -89,8 +89,8 @@ TEST(Fit, TheFittedModelIsAModelFileBakeAccepts) {
 TEST(Fit, ABakedTracksFixationsGiveBackTheModel) {
   const TempDir dir;
   dir.Write("still.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n1800,0,1.65,1.2,0,0,0,1\n");
-  ASSERT_EQ(RunCli({"bake", "--viewer", dir.Path("still.csv"), "--seed", "31", "--fps", "10",
-                    "--out", dir.Path("track.json")})
+  ASSERT_EQ(RunCli({"bake", "--model", "paper", "--viewer", dir.Path("still.csv"), "--seed", "31",
+                    "--fps", "10", "--out", dir.Path("track.json")})
                 .exit_code,
             0);
   const auto fit = RunCli({"fit", dir.Path("track.json"), "-o", dir.Path("fitted.json")});
@@ -214,10 +214,10 @@ TEST(Pictures, PreviewAndHeatmapOpenAsSvgAndPng) {
     const std::string track = dir.Path(std::string("t") + duration + ".json");
     dir.Write("still.csv",
               "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n600,0,1.65,1.2,0,0,0,1\n");
-    ASSERT_EQ(
-        RunCli({"bake", "--viewer", dir.Path("still.csv"), "--duration", duration, "--out", track})
-            .exit_code,
-        0);
+    ASSERT_EQ(RunCli({"bake", "--model", "paper", "--viewer", dir.Path("still.csv"), "--duration",
+                      duration, "--out", track})
+                  .exit_code,
+              0);
     for (const char* kind : {"preview", "heatmap"}) {
       const std::string png = dir.Path(std::string(kind) + duration + ".png");
       const std::string svg = dir.Path(std::string(kind) + duration + ".svg");

@@ -1,6 +1,8 @@
 // Any container in, any container out (.gltf, .glb, .vrm), nodes with a
 // `matrix`, and what `inspect` says about them: validated by the Khronos
 // glTF-Validator, and the output's JSON compared with the input's.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -93,6 +95,10 @@ std::string Bake(const std::string& character, const std::string& out,
   std::vector<std::string> args = {"bake",       "--character", character, "--viewer", kWalk,
                                    "--duration", "5",           "--out",   out};
   args.insert(args.end(), more.begin(), more.end());
+  // The paper's model unless the test names another.
+  if (std::find(more.begin(), more.end(), "--model") == more.end()) {
+    args.insert(args.end(), {"--model", "paper"});
+  }
   const testing::CliResult run = RunCli(args);
   return run.exit_code == 0 ? "" : run.err;
 }
@@ -251,8 +257,8 @@ namespace {
 TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
   const TempDir dir;
   for (const char* out : {"b.glb", "b.json"}) {
-    ASSERT_EQ(RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--fps", "24", "--seed", "3",
-                      "--out", dir.Path(out)})
+    ASSERT_EQ(RunCli({"bake", "--model", "paper", "--character", kDemo, "--viewer", kWalk, "--fps",
+                      "24", "--seed", "3", "--out", dir.Path(out)})
                   .exit_code,
               0);
   }

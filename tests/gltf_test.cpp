@@ -56,8 +56,8 @@ ordered_json WithoutGazeAnimation(ordered_json document, const ordered_json& inp
 TEST(GltfBake, DemoHeadIsDetectedAndBakesAValidGlbThatPreservesEverything) {
   const TempDir dir;
   const std::string out = dir.Path("demo_gaze.glb");
-  const auto result =
-      RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--seed", "4", "--out", out});
+  const auto result = RunCli({"bake", "--model", "paper", "--character", kDemo, "--viewer", kWalk,
+                              "--seed", "4", "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(Validate(out), "errors=0 warnings=0 infos=0 hints=0\n");
 
@@ -111,8 +111,8 @@ TEST(GltfBake, EyesInTheFilePointAtTheFixatedRegion) {
   const std::string track_path = dir.Path("demo.json");
   for (const std::string& out : {glb, track_path}) {
     // Every frame keyed: the aim is compared frame by frame with the track.
-    const auto r = RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--seed", "8", "--keys",
-                           "all", "--out", out});
+    const auto r = RunCli({"bake", "--model", "paper", "--character", kDemo, "--viewer", kWalk,
+                           "--seed", "8", "--keys", "all", "--out", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   EXPECT_EQ(Validate(glb), "errors=0 warnings=0 infos=0 hints=0\n");
@@ -209,7 +209,8 @@ TEST(GltfBake, VrmCubeIsDetectedAndKeepsItsVrmExtension) {
   EXPECT_EQ(detection.rig.blinks[0].target, 1);
 
   const std::string out = out_dir.Path("cube_gaze.gltf");
-  const auto result = RunCli({"bake", "--character", cube, "--viewer", kWalk, "--out", out});
+  const auto result =
+      RunCli({"bake", "--model", "paper", "--character", cube, "--viewer", kWalk, "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   // Written elsewhere, the .gltf gets its external files beside it.
   EXPECT_EQ(ReadFile(out_dir.Path("cube_mesh.bin")), ReadFile(in_dir.Path("cube_mesh.bin")));
@@ -303,7 +304,10 @@ TEST(GltfBake, NaturalDrivesTheTorsoAndTheLidMorphsOfAVrmAndThePaperDrivesNeithe
   EXPECT_TRUE(face_keyed);
 
   const std::string paper = out_dir.Path("paper.gltf");
-  ASSERT_EQ(RunCli({"bake", "--character", cube, "--viewer", kWalk, "--out", paper}).exit_code, 0);
+  ASSERT_EQ(
+      RunCli({"bake", "--model", "paper", "--character", cube, "--viewer", kWalk, "--out", paper})
+          .exit_code,
+      0);
   const GltfCharacter paper_output = testing::LoadCharacter(paper);
   for (const ordered_json& channel : paper_output.json["animations"].back()["channels"]) {
     EXPECT_NE(channel["target"]["node"], spine);

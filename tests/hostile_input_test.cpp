@@ -1659,7 +1659,7 @@ std::vector<Hostile> SceneCases() {
             "s.json: every target stands still (no trajectory file): give --duration",
             SceneWith(R"([{"id": "a", "kind": "person", "position": [0, 1.65, 1]}])")),
       Hostile("ScenePaperModelWithTwoTargets",
-              {"bake", "--scene", "{dir}/s.json", "--out", "{dir}/keep.json"},
+              {"bake", "--scene", "{dir}/s.json", "--model", "paper", "--out", "{dir}/keep.json"},
               "paper: looks at one viewer only; a scene of several targets needs a model with "
               "conversational attention",
               {{"s.json", SceneWith(two)}}),

@@ -179,6 +179,53 @@ TEST(ModelFile, RejectsInvalidModelsNamingTheField) {
             std::string::npos);
 }
 
+// The attentive preset's text with one substitution applied.
+std::string AttentiveWith(const std::string& from, const std::string& to) {
+  std::string text = ModelToJson(AttentiveModel());
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(ModelFile, RejectsBadGazeShiftPursuitAndTurnTakingFieldsNamingThem) {
+  const std::vector<BadInput> cases = {
+      {AttentiveWith("\"oculomotor_range_deg\": 45.0", "\"oculomotor_range_deg\": 10.0"),
+       "head_coordination.oculomotor_range_deg: smaller than eyes.range_deg"},
+      {AttentiveWith("\"oculomotor_range_deg\": 45.0", "\"oculomotor_range_deg\": 90.0"),
+       "head_coordination.oculomotor_range_deg"},
+      {AttentiveWith("\"follow_deg\": 15.0", "\"follow_deg\": -1.0"),
+       "head_coordination.follow_deg"},
+      {AttentiveWith("\"latency_cv\": 0.5", "\"latency_cv\": \"wide\""),
+       "head_coordination.latency_cv"},
+      {AttentiveWith("\"head_free_per_deg_s\": 0.0025", "\"head_free_per_deg_s\": 1.0"),
+       "saccade.head_free_per_deg_s"},
+      {AttentiveWith("\"duration_cv\": 0.1", "\"duration_cv\": -0.1"), "saccade.duration_cv"},
+      {AttentiveWith("\"saturation_deg_s\": 150.0", "\"saturation_deg_s\": 5000.0"),
+       "pursuit.saturation_deg_s"},
+      {AttentiveWith("\"speaking_rate_factor\": 1.5", "\"speaking_rate_factor\": -2"),
+       "blinks.speaking_rate_factor"},
+      {AttentiveWith("\"anticipation_share\": 0.4", "\"anticipation_share\": 1.5"),
+       "anticipation_share"},
+      {AttentiveWith("\"end_look_s\": 1.0", "\"end_look_s\": -1.0"), "end_look_s"},
+      {AttentiveWith("\"speaker_latency_cv\": 0.4", "\"speaker_latency_cv\": 50"),
+       "speaker_latency_cv"},
+  };
+  for (const BadInput& c : cases) {
+    const auto parsed = ParseModelJson(c.text, "m.json");
+    ASSERT_FALSE(parsed.ok()) << c.expected;
+    EXPECT_NE(parsed.status().message().find(c.expected), std::string::npos)
+        << "got: " << parsed.status().message() << "\nwanted: " << c.expected;
+  }
+  // Every new field round-trips, and paper's file has none of them.
+  const auto attentive = ParseModelJson(ModelToJson(AttentiveModel()), "m.json");
+  ASSERT_TRUE(attentive.ok()) << attentive.status().message();
+  EXPECT_EQ(ModelToJson(attentive.value()), ModelToJson(AttentiveModel()));
+  for (const char* field : {"oculomotor_range_deg", "follow_deg", "head_free_from_deg",
+                            "saturation_deg_s", "speaking_rate_factor", "anticipation_share"}) {
+    EXPECT_EQ(ModelToJson(PaperModel()).find(field), std::string::npos) << field;
+  }
+}
+
 TEST(ModelFile, LoadModelFindsPresetsAndFiles) {
   EXPECT_EQ(LoadModel("simple").value().name, "simple");
   EXPECT_NE(ErrorOf(LoadModel("no-such-model").status()).find("unknown model 'no-such-model'"),

@@ -185,8 +185,9 @@ TEST(GltfKeys, ARealHeadsetSessionStaysWithinTheStatedErrorAtEveryInstant) {
   // 60 s of a recorded headset session at 60 fps, the paper model, into the
   // demo head (neck, head, two eyes, a blink morph).
   const TempDir dir;
-  const Bakes bakes = BakeBoth(dir, {"bake", "--character", kDemo, "--viewer", kSession,
-                                     "--duration", "60", "--fps", "60", "--seed", "1"});
+  const Bakes bakes =
+      BakeBoth(dir, {"bake", "--character", kDemo, "--viewer", kSession, "--duration", "60",
+                     "--fps", "60", "--seed", "1", "--model", "paper"});
   const auto [rotation, weight] = MeasureReduced(bakes, 60.0);
   EXPECT_LE(rotation.error.worst, kDefaultMaxRotationErrorDeg * kSlack);
   EXPECT_GT(rotation.error.worst, 0.5 * kDefaultMaxRotationErrorDeg);  // the budget is used
@@ -201,7 +202,7 @@ TEST(GltfKeys, EveryChannelKindOfANaturalBakeStaysWithinItsErrorAndTheErrorsAreS
   const TempDir dir;
   const std::string cube = testing::CopyVrmCube(dir);
   const Bakes bakes = BakeBoth(
-      dir, {"bake", "--character", cube, "--viewer", kWalk, "--model", "natural", "--seed", "3"},
+      dir, {"bake", "--character", cube, "--viewer", kWalk, "--model", "natural", "--seed", "6"},
       {"--max-error-deg", "0.02", "--max-weight-error", "0.002"});
   EXPECT_EQ(bakes.reduced.rotations.size(), 4u);  // chest, head, eyes (the cube has no neck)
   const auto [rotation, weight] = MeasureReduced(bakes, 40.0);
@@ -318,7 +319,7 @@ TEST(GltfKeys, GuaranteedErrorAgainstGltfTransformResample) {
        {std::pair<std::string, double>{kSession, 60.0}, {kWalk, 40.0}}) {
     const Bakes bakes =
         BakeBoth(dir, {"bake", "--character", kDemo, "--viewer", viewer, "--duration",
-                       std::to_string(duration), "--fps", "60", "--seed", "1"});
+                       std::to_string(duration), "--fps", "60", "--seed", "1", "--model", "paper"});
     const testing::CliResult resampled = testing::RunShell(
         "'" + SourcePath("tools/validator/node_modules/.bin/gltf-transform") + "' resample '" +
         dir.Path("dense.glb") + "' '" + dir.Path("resampled.glb") + "'");

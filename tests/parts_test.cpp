@@ -114,7 +114,7 @@ TEST(ExponentialSaccade, EndsWhenWhatRemainsReachesTheThreshold) {
 
 TEST(MainSequenceSaccade, DurationPeakSpeedAndPeakTimeFollowTheLaw) {
   const MainSequenceSaccadeLaw law;
-  parts::MainSequenceSaccade saccade(law);
+  parts::MainSequenceSaccade saccade(law, 1);
   double worst_peak_error = 0.0, worst_at = 0.0;
   for (double degrees : {0.5, 2.0, 5.0, 10.0, 20.0, 40.0}) {
     const double end = saccade.Start(1.0, DegToRad(degrees));

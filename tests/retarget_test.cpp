@@ -126,9 +126,9 @@ TEST(TrackBones, HeadFileBonesGetRotationsMatchingTheBake) {
       R"("world_rotation":true},)"
       R"({"name":"Eye.L","drives":"left_eye","rest_rotation":[0,0,0,1],"driven_parent":"Head"}]})");
   const std::string out = dir.Path("t.json");
-  const auto result =
-      RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"), "--head",
-              dir.Path("head.json"), "--seed", "3", "--duration", "10", "--out", out});
+  const auto result = RunCli({"bake", "--viewer", SourcePath("examples/walkaround.json"), "--head",
+                              dir.Path("head.json"), "--seed", "3", "--duration", "10", "--model",
+                              "paper", "--out", out});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   Result<io::LoadedTrack> loaded = io::LoadTrack(out);
   ASSERT_TRUE(loaded.ok()) << loaded.status().message();

@@ -38,8 +38,11 @@ struct BundledConversation {
     for (const ViewerTrajectory& trajectory : trajectories) targets.push_back(&trajectory);
   }
   GazeTrack Bake(const std::string& model, uint64_t seed, double fps = 60.0) const {
+    return Bake(PresetModel(model).value(), seed, fps);
+  }
+  GazeTrack Bake(const GazeModel& model, uint64_t seed, double fps = 60.0) const {
     BakeSpec spec;
-    spec.model = PresetModel(model).value();
+    spec.model = model;
     spec.scene = loaded.scene;
     spec.settings.duration_s = 600.0;
     spec.settings.fps = fps;
@@ -56,6 +59,18 @@ struct BundledConversation {
 const BundledConversation& Conversation() {
   static const BundledConversation conversation;
   return conversation;
+}
+
+// attentive with its turn-taking rules off (no anticipation, no end-of-utterance
+// look, a fixed latency): the glance and aversion laws alone, as stated
+// (turn-taking is measured in gaze_shift_test.cpp).
+GazeModel AttentiveWithoutTurnTaking() {
+  GazeModel model = AttentiveModel();
+  ConversationAttention& law = std::get<ConversationAttention>(model.attention);
+  law.anticipation_share = 0.0;
+  law.end_look_share = 0.0;
+  law.speaker_latency_cv = 0.0;
+  return model;
 }
 
 // Within `tolerance` (relative) of `stated`, with the measured value in the message.
@@ -96,7 +111,8 @@ double StatedSpeakingAversions(const ConversationAttention& law, const Scene& sc
 TEST(Conversation, TheBundledExampleShowsTheStatedShareGlancesAndAversionRate) {
   const BundledConversation& example = Conversation();
   const Scene& scene = example.loaded.scene;
-  const ConversationAttention law = std::get<ConversationAttention>(AttentiveModel().attention);
+  const ConversationAttention law =
+      std::get<ConversationAttention>(AttentiveWithoutTurnTaking().attention);
   // 24 seeds of the ten-minute example, pooled (weighted by what each measure
   // counts): about 1,000 aversions and 1,600 glances, so that chance is a few
   // percent of each figure.
@@ -106,7 +122,7 @@ TEST(Conversation, TheBundledExampleShowsTheStatedShareGlancesAndAversionRate) {
   constexpr int kSeeds = 24;
   for (uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const io::ConversationMeasures m =
-        io::MeasureConversation(example.Bake("attentive", seed), scene);
+        io::MeasureConversation(example.Bake(AttentiveWithoutTurnTaking(), seed), scene);
     share += m.speaker_share * double(m.listening_frames);
     share_n += m.listening_frames;
     listening_glance += m.listening_glance_s * double(m.listening_glances);
@@ -131,11 +147,11 @@ TEST(Conversation, AttentionReachesEachNewSpeakerWithinTheLatency) {
   const BundledConversation& example = Conversation();
   const Scene& scene = example.loaded.scene;
   const double latency =
-      std::get<ConversationAttention>(AttentiveModel().attention).speaker_latency_s;
+      std::get<ConversationAttention>(AttentiveWithoutTurnTaking().attention).speaker_latency_s;
   size_t checked = 0;
   double latest = 0.0;  // the latest turn to a new speaker after its utterance starts
   for (uint64_t seed = 1; seed <= 3; ++seed) {
-    const GazeTrack track = example.Bake("attentive", seed);
+    const GazeTrack track = example.Bake(AttentiveWithoutTurnTaking(), seed);
     for (const Utterance& u : scene.conversation) {
       if (u.speaker == kCharacterSpeaks) continue;
       // On the speaker's face by the latency, plus a saccade under way then and
@@ -254,8 +270,8 @@ TEST(Conversation, TiredBlinksMoreWithHeavierLidsAndSlowerSaccades) {
   }
   // Slower saccades: the same amplitudes take longer.
   const GazeModel attentive_model = AttentiveModel(), tired_model = TiredModel();
-  parts::MainSequenceSaccade rested(std::get<MainSequenceSaccadeLaw>(attentive_model.saccade));
-  parts::MainSequenceSaccade slow(std::get<MainSequenceSaccadeLaw>(tired_model.saccade));
+  parts::MainSequenceSaccade rested(std::get<MainSequenceSaccadeLaw>(attentive_model.saccade), 1);
+  parts::MainSequenceSaccade slow(std::get<MainSequenceSaccadeLaw>(tired_model.saccade), 1);
   EXPECT_GT(slow.Start(0.0, DegToRad(15.0)), 1.1 * rested.Start(0.0, DegToRad(15.0)));
 }
 
@@ -594,7 +610,8 @@ TEST(SceneCli, ATargetCanBeANodeOfAGltfSceneAndTheLimitsHold) {
                                            std::cos(DegToRad(f.eye_pitch_deg[i])))));
     head_yaw = std::max(head_yaw, std::fabs(f.head_yaw_deg[i] - f.torso_yaw_deg[i]));
   }
-  EXPECT_LE(eye, 20.0 + 1e-3);
+  // attentive's eyes may reach their 45 deg oculomotor range in a large shift.
+  EXPECT_LE(eye, 45.0 + 1e-3);
   EXPECT_LE(head_yaw, 76.4 + 1e-3);
   // While Ben speaks, the gaze is mostly on him, wherever the camera is.
   const io::ConversationMeasures m = io::MeasureConversation(track, *loaded.value().header.scene);

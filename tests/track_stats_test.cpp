@@ -127,7 +127,8 @@ TEST(TrackStats, CommandMeasuresABakeAndPrintsJson) {
   testing::TempDir dir;
   const std::string track = dir.Path("t.json");
   ASSERT_EQ(testing::RunCli({"bake", "--viewer", testing::SourcePath("examples/walkaround.json"),
-                             "--seed", "7", "--fps", "500", "--duration", "20", "--out", track})
+                             "--seed", "7", "--fps", "500", "--duration", "20", "--model", "paper",
+                             "--out", track})
                 .exit_code,
             0);
   const auto text = testing::RunCli({"stats", track});

@@ -270,7 +270,8 @@ BONE_KEYS = ("left_eye", "right_eye", "head", "neck", "torso")
 
 def model_turns_torso(model):
     """Whether a model (a preset name or a model file) turns the torso."""
-    if model == "natural":
+    # natural and the scene presets built on it (docs/model.md, "Personalities").
+    if model in ("natural", "attentive", "shy", "confident", "distracted", "tired"):
         return True
     if not model.lower().endswith(".json") or not os.path.isfile(model):
         return False

@@ -139,7 +139,8 @@ class Plan:
             if self.shape and bpy.data.actions.get(s.action_name + "_blink") is not None and not s.overwrite:
                 raise core.BakeError("an action named '%s_blink' exists (tick Overwrite to replace it)"
                                      % s.action_name)
-        self.model = s.model or "paper"
+        # As the baker's own default: natural, or attentive for a scene.
+        self.model = s.model or ("attentive" if self.targets else "natural")
         self.seed = s.seed
         # The torso bone only for models that turn the torso: otherwise it is
         # the user's to animate, and part of the body's motion.

@@ -109,9 +109,10 @@ class GazebakeSettings(bpy.types.PropertyGroup):
                ("FILE", "Text File", "A CSV file: speaker,t0,t1 (seconds from the first frame)"),
                ("NONE", "Nobody Speaks", "No conversation")))
     conversation_file: bpy.props.StringProperty(name="Speaking File", subtype="FILE_PATH")
-    model: bpy.props.StringProperty(name="Model", default="paper",
-                                    description="A preset (paper, natural, simple, face-tracking, random; "
-                                    "for scenes attentive, shy, confident, distracted, tired) or a model file")
+    model: bpy.props.StringProperty(name="Model", default="",
+                                    description="A preset (natural, paper, simple, face-tracking, random; "
+                                    "for scenes attentive, shy, confident, distracted, tired) or a model file; "
+                                    "empty: natural, or attentive with other targets (a scene)")
     seed: bpy.props.IntProperty(name="Seed", default=0, min=0)
     use_scene_range: bpy.props.BoolProperty(name="Scene Frame Range", default=True)
     frame_start: bpy.props.IntProperty(name="Start", default=1)

@@ -88,7 +88,7 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
             layout.prop(s, "conversation")
             if s.conversation == "FILE":
                 layout.prop(s, "conversation_file")
-            layout.label(text="Scenes need a scene model: attentive, shy, confident, distracted, tired.")
+            layout.label(text="Scenes need a scene model: attentive (empty), shy, confident, distracted, tired.")
         layout.prop(s, "model")
         layout.prop(s, "seed")
         layout.prop(s, "use_scene_range")

@@ -49,9 +49,57 @@ Attention::Attention(const GazeModel& model, const Scene& scene,
   }
   // Every interrupt is known from the timeline and the trajectories, and only
   // those that change what the character attends to are kept.
-  for (const Utterance& utterance : scene.conversation) {
+  turn_taking_ =
+      law.anticipation_share > 0.0 || law.speaker_latency_cv > 0.0 || law.end_look_share > 0.0;
+  // Turn-taking's draws, one set per utterance in order, on their own stream.
+  Rng turn_rng(seed, RandomStream::kTurnTaking);
+  const std::vector<Utterance>& conversation = scene.conversation;
+  for (size_t u = 0; u < conversation.size(); ++u) {
+    const Utterance& utterance = conversation[u];
     if (utterance.speaker == kCharacterSpeaks) {
       if (utterance.t0 > t_start) interrupts_.push_back({utterance.t0, Cause::kOwnUtterance, 0});
+      if (law.end_look_share > 0.0 && turn_rng.Uniform01() < law.end_look_share) {
+        // The look at a listener as the utterance ends: at the next speaker
+        // if a person starts within 2 s of its end, else at anyone.
+        const double t = utterance.t1 - law.end_look_s;
+        int next = -1;
+        for (size_t v = u + 1; v < conversation.size(); ++v) {
+          if (conversation[v].t0 > utterance.t1 + 2.0) break;
+          if (conversation[v].speaker != kCharacterSpeaks && conversation[v].t0 > t) {
+            next = conversation[v].speaker;
+            break;
+          }
+        }
+        if (t > t_start && t > utterance.t0 + law.end_look_s) {
+          interrupts_.push_back({t, Cause::kUtteranceEnd, next});
+        }
+      }
+      continue;
+    }
+    if (turn_taking_) {
+      // Looked at before the turn starts (anticipation: while the character
+      // does not speak and someone else is heard, or no one), or else after a
+      // latency that varies, once this speaker is the one heard. Both draws
+      // are made for every utterance, so each keeps its own.
+      const bool anticipate =
+          law.anticipation_share > 0.0 && turn_rng.Uniform01() < law.anticipation_share;
+      const double lead = law.anticipation_max_s * (1.0 - turn_rng.Uniform01());
+      const double factor =
+          law.speaker_latency_cv > 0.0
+              ? SampleLogNormal(turn_rng, LogNormalFromMeanSd(1.0, law.speaker_latency_cv))
+              : 1.0;
+      const double early = utterance.t0 - lead;
+      const double heard_at = utterance.t0 + law.speaker_latency_s;
+      const double late = utterance.t0 + law.speaker_latency_s * factor;
+      const bool hears_them = heard_at < utterance.t1 && ModeAt(heard_at) == Mode::kListening &&
+                              SpeakerAt(heard_at) == utterance.speaker;
+      if (anticipate && early > t_start && !timeline_->CharacterSpeaks(early) &&
+          SpeakerAt(early) != utterance.speaker && hears_them) {
+        interrupts_.push_back({early, Cause::kNewSpeaker, utterance.speaker});
+      } else if (late > t_start && late < utterance.t1 && !timeline_->CharacterSpeaks(late) &&
+                 hears_them) {
+        interrupts_.push_back({late, Cause::kNewSpeaker, utterance.speaker});
+      }
       continue;
     }
     const double t = utterance.t0 + law.speaker_latency_s;
@@ -147,12 +195,24 @@ void Attention::StartEpisode(double t, const Interrupt* cause) {
     partner_ = mode == Mode::kListening                         ? SpeakerAt(decided_at)
                : mode == Mode::kSpeaking || persons_.size() > 1 ? AnyPerson()
                                                                 : persons_.front();
+    // With turn-taking, a new speaker's glance goes to them, heard yet or not.
+    if (turn_taking_ && cause != nullptr && cause->cause == Cause::kNewSpeaker) {
+      partner_ = cause->target;
+    }
     next.look = Look::kFace;
     next.target = partner_;
     next.on_partner = true;
     length = Length(GlanceMean(mode));
   };
-  if (cause != nullptr && cause->cause == Cause::kObjectMotion) {
+  if (cause != nullptr && cause->cause == Cause::kUtteranceEnd) {
+    // The speaker looks up at a listener to end the utterance, and holds the
+    // look into the turn that follows.
+    partner_ = cause->target >= 0 ? cause->target : AnyPerson();
+    next.look = Look::kFace;
+    next.target = partner_;
+    next.on_partner = true;
+    length = law.end_look_s + Length(GlanceMean(mode));
+  } else if (cause != nullptr && cause->cause == Cause::kObjectMotion) {
     next.look = Look::kObject;
     next.target = cause->target;
     next.on_partner = false;

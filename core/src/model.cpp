@@ -100,6 +100,8 @@ Status ValidatePursuit(const SmoothPursuit& law) {
     return s;
   if (Status s = CheckRange("pursuit.max_speed_deg_s", law.max_speed_deg_s, 0.0, 1000.0); !s.ok())
     return s;
+  if (Status s = CheckRange("pursuit.saturation_deg_s", law.saturation_deg_s, 0.0, 1000.0); !s.ok())
+    return s;
   return CheckRange("pursuit.latency_s", law.latency_s, 0.0, 1.0);
 }
 
@@ -129,6 +131,21 @@ Status ValidateHeadCoordination(const GradedHead& law) {
     return s;
   if (Status s = CheckRange("head_coordination.idle_roll_deg", law.idle_roll_deg, 0.0, 5.0);
       !s.ok())
+    return s;
+  if (Status s =
+          CheckRange("head_coordination.oculomotor_range_deg", law.oculomotor_range_deg, 0.0, 80.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.eye_rest_max_deg", law.eye_rest_max_deg, 0.0, 60.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.follow_deg", law.follow_deg, 0.0, 80.0); !s.ok())
+    return s;
+  if (Status s =
+          CheckRange("head_coordination.latency_per_deg_s", law.latency_per_deg_s, 0.0, 0.02);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("head_coordination.latency_cv", law.latency_cv, 0.0, 2.0); !s.ok())
     return s;
   return CheckRange("head_coordination.idle_period_s", law.idle_period_s, 0.5, 60.0);
 }
@@ -206,6 +223,11 @@ Status ValidateAttention(const ConversationAttention& law) {
       {"motion_latency_s", law.motion_latency_s, 0.0, 5.0},
       {"motion_glance_s", law.motion_glance_s, 0.1, 60.0},
       {"motion_still_s", law.motion_still_s, 0.05, 60.0},
+      {"anticipation_share", law.anticipation_share, 0.0, 1.0},
+      {"anticipation_max_s", law.anticipation_max_s, 0.0, 5.0},
+      {"speaker_latency_cv", law.speaker_latency_cv, 0.0, 2.0},
+      {"end_look_share", law.end_look_share, 0.0, 1.0},
+      {"end_look_s", law.end_look_s, 0.0, 10.0},
   };
   for (const Check& check : checks) {
     if (Status s =
@@ -270,6 +292,13 @@ Status ValidateSaccadeLaw(const MainSequenceSaccadeLaw& law) {
   if (Status s = CheckRange("saccade.peak_time_fraction", law.peak_time_fraction, 0.05, 0.95);
       !s.ok())
     return s;
+  if (Status s = CheckRange("saccade.head_free_from_deg", law.head_free_from_deg, 0.0, 180.0);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.head_free_per_deg_s", law.head_free_per_deg_s, 0.0, 0.05);
+      !s.ok())
+    return s;
+  if (Status s = CheckRange("saccade.duration_cv", law.duration_cv, 0.0, 0.5); !s.ok()) return s;
   // A bell peaks above its mean speed: at every amplitude the peak speed must
   // exceed amplitude / duration, or no profile has that duration and peak.
   for (int k = 1; k <= 1800; ++k) {
@@ -339,6 +368,12 @@ Status ValidateModel(const GazeModel& model) {
         "(\"markov\" or \"fixed\"), not by this sequence type");
   }
   if (Status s = CheckRange("eyes.range_deg", model.eye_range_deg, 1.0, 60.0); !s.ok()) return s;
+  if (const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
+      graded != nullptr && graded->oculomotor_range_deg != 0.0 &&
+      graded->oculomotor_range_deg < model.eye_range_deg) {
+    return Status::Error(
+        "head_coordination.oculomotor_range_deg: smaller than eyes.range_deg (0 for none)");
+  }
   if (const auto* random = std::get_if<RandomRotationSequence>(&model.sequence);
       random != nullptr && random->range_deg > model.eye_range_deg) {
     return Status::Error("sequence.range_deg: larger than eyes.range_deg");
@@ -373,6 +408,10 @@ Status ValidateModel(const GazeModel& model) {
   if (Status s = CheckRange("blinks.closed_s", blinks.closed_s, 0.0, 2.0); !s.ok()) return s;
   if (Status s = CheckRange("blinks.open_s", blinks.open_s, 0.001, 2.0); !s.ok()) return s;
   if (Status s = CheckRange("blinks.refractory_s", blinks.refractory_s, 0.0, 60.0); !s.ok()) {
+    return s;
+  }
+  if (Status s = CheckRange("blinks.speaking_rate_factor", blinks.speaking_rate_factor, 0.0, 10.0);
+      !s.ok()) {
     return s;
   }
   return Status::Ok();
@@ -429,15 +468,42 @@ GazeModel NaturalModel() {
     duration.mean_s *= 2.5;
     duration.sd_s = 0.45 * duration.mean_s;
   }
-  model.saccade = MainSequenceSaccadeLaw{};
+  // Gaze shifts as people make them (docs/model.md, "Gaze shifts").
+  MainSequenceSaccadeLaw saccade;
+  saccade.head_free_from_deg = 25.0;  // shifts the head joins: slower beyond this
+  saccade.head_free_per_deg_s = 0.0025;
+  saccade.duration_cv = 0.1;
+  model.saccade = saccade;
   model.fixational = MicrosaccadeFixation{};
-  model.pursuit = SmoothPursuit{};
-  model.blinks.interval_mean_s = 3.0;  // 20 a minute, between rest and conversation
-  model.blinks.interval_sd_s = 2.0;    // irregular: CV about 0.67
+  SmoothPursuit pursuit;
+  pursuit.velocity_gain = 0.95;
+  pursuit.max_speed_deg_s = 400.0;  // faster is a jump, not a move
+  pursuit.saturation_deg_s = 150.0;
+  model.pursuit = pursuit;
+  // 17 a minute at rest, 26 while the character speaks (Bentivoglio et al.
+  // 1997); gaze-evoked blinks come on top. Irregular: CV about 0.66.
+  model.blinks.interval_mean_s = 3.5;
+  model.blinks.interval_sd_s = 2.3;
+  model.blinks.speaking_rate_factor = 1.5;
   model.blink_variation = VariableBlinks{};
+  model.head.max_speed_deg_s = 300.0;
+  model.head.max_acceleration_deg_s2 = 2500.0;
+  model.head.gain_per_s = 10.0;
   GradedHead head;
   head.idle_amplitude_deg = 0.3;  // a living head is never quite still
   head.idle_roll_deg = 0.5;       // and tilts a little
+  // The head's share grows past 10 deg and carries most of a large shift
+  // (Freedman & Sparks 1997; Stahl 1999).
+  head.share_onset_deg = 10.0;
+  head.share_full_deg = 50.0;
+  head.share_max = 0.9;
+  head.speed_per_deg_s = 5.0;
+  head.latency_s = 0.025;
+  head.latency_per_deg_s = 0.0005;
+  head.latency_cv = 0.5;
+  head.oculomotor_range_deg = 45.0;
+  head.eye_rest_max_deg = 12.0;
+  head.follow_deg = 15.0;
   model.head_coordination = head;
   model.torso = TurningTorso{};
   model.lid_follow = FollowingLids{};
@@ -483,7 +549,13 @@ GazeModel AttentiveModel() {
       "docs/model.md, 'Personalities': the natural preset in a scene, with conversational "
       "attention at the figures of Argyle & Cook (1976): listeners look at the speaker 75% of "
       "the time, speakers at the listeners 41%, looking away at the start of an utterance.";
-  model.attention = ConversationAttention{};
+  ConversationAttention attention;
+  attention.anticipation_share = 0.4;
+  attention.anticipation_max_s = 0.6;
+  attention.speaker_latency_cv = 0.4;
+  attention.end_look_share = 0.7;
+  attention.end_look_s = 1.0;
+  model.attention = attention;
   return model;
 }
 
@@ -555,12 +627,11 @@ GazeModel TiredModel() {
   model.description =
       "docs/model.md, 'Personalities': slower saccades and head, more frequent and longer "
       "blinks, heavy lids, and more looks away.";
-  MainSequenceSaccadeLaw saccade;
+  MainSequenceSaccadeLaw& saccade = std::get<MainSequenceSaccadeLaw>(model.saccade);
   saccade.peak_speed_max_deg_s = 380.0;  // about 80% of the rested main sequence
   saccade.duration_per_deg_s = 0.0027;
-  model.saccade = saccade;
-  model.head.max_speed_deg_s = 100.0;
-  model.head.max_acceleration_deg_s2 = 400.0;
+  model.head.max_speed_deg_s = 150.0;  // about half the rested head's
+  model.head.max_acceleration_deg_s2 = 1200.0;
   model.blinks.interval_mean_s = 2.0;  // 30 a minute
   model.blinks.interval_sd_s = 1.2;
   model.blinks.close_s = 0.08;

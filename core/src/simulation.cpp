@@ -108,7 +108,8 @@ class Simulator {
         targets_(targets, spec.body_motion),
         attention_(spec.model, scene_, MotionOnsetsOf(spec, scene_, targets), spec.settings.start_s,
                    spec.settings.seed),
-        lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed),
+        lids_(spec.model.blinks, spec.model.blink_variation, spec.settings.seed,
+              scene_.conversation),
         torso_(geometry_, spec.model.torso),
         head_(geometry_, spec.model.head, spec.model.head_coordination, spec.settings.seed),
         eyes_(geometry_, spec.model, spec.settings.seed, attention_, targets_),
@@ -281,7 +282,7 @@ double Simulator::TargetInRangeUntil(double t, const ViewerPose& viewer) const {
   const double distance = to_target.norm();
   const Vec3 in_head = head.world.conjugate() * (to_target / distance);
   const double margin =
-      geometry_.eye_range().half_angle - std::atan2(in_head.head<2>().norm(), in_head.z());
+      geometry_.head_trigger().half_angle - std::atan2(in_head.head<2>().norm(), in_head.z());
   if (!(margin > 0.0)) return t;
   // The target point moves at most `speed`; seen from the eyes, its direction
   // turns by at most speed * h / (distance - speed * h) in h seconds.

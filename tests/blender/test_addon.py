@@ -109,6 +109,9 @@ def main():
     check(s.blink_shape == "Blink", "guessed shape key: %s" % s.blink_shape)
     s.viewer = camera
     s.seed = 5
+    # paper: its gaze holds the fixated point exactly (no microsaccades or
+    # pursuit lag), which these checks measure to a fraction of a degree.
+    s.model = "paper"
     before = user_action_state()
     pose_before = undriven_pose(scene, rig)
 
@@ -226,7 +229,7 @@ def main():
     cli_track = os.path.join(WORK, "cli_track.json")
     subprocess.run([BAKER, "bake", "--viewer", os.path.join(kept, "viewer.json"), "--head",
                     os.path.join(kept, "head.json"), "--character-motion", os.path.join(kept, "motion.json"),
-                    "--seed", "5", "--fps", "24.0", "--start", "0",
+                    "--seed", "5", "--model", "paper", "--fps", "24.0", "--start", "0",
                     "--duration", repr((frames - 1) / 24.0), "--out", cli_track], check=True,
                    capture_output=True)
     with open(cli_track) as a, open(os.path.join(kept, "track.json")) as b:

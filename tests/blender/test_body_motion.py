@@ -93,6 +93,9 @@ def main():
           "guessed bones: %s" % [s.left_eye, s.right_eye, s.head, s.neck])
     s.viewer = camera
     s.seed = 3
+    # paper: its gaze holds the fixated point exactly (no microsaccades or
+    # pursuit lag), which these checks measure to a fraction of a degree.
+    s.model = "paper"
     kept = os.path.join(WORK, "kept")
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
     check(result == {"FINISHED"}, "bake returned %s" % result)

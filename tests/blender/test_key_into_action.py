@@ -65,6 +65,9 @@ def main():
     s.armature = rig
     s.viewer = camera
     s.seed = 2
+    # paper: its gaze holds the fixated point exactly (no microsaccades or
+    # pursuit lag), which these checks measure to a fraction of a degree.
+    s.model = "paper"
     s.use_scene_range = False
     s.frame_start, s.frame_end = 30, 90
     s.key_into = "ACTION"

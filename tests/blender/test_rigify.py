@@ -98,6 +98,9 @@ def bake(scene, rig, camera, name):
         s.armature = rig
     s.viewer = camera
     s.seed = 4
+    # paper: its gaze holds the fixated point exactly (no microsaccades or
+    # pursuit lag), which these checks measure to a fraction of a degree.
+    s.model = "paper"
     s.action_name = name
     kept = os.path.join(WORK, name)
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)

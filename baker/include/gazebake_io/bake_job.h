@@ -23,7 +23,9 @@ struct BakeOptions {
   // Or a scene (docs/scene-format.md): several people and things to look at,
   // and who speaks when. One of viewer_path and scene_path is given.
   std::string scene_path;
-  std::string model = "paper";   // preset name or model file
+  // Preset name or model file. (The command line's default is natural, or
+  // attentive for a scene; this library's stays the paper's.)
+  std::string model = "paper";
   std::string face_layout_path;  // empty: the default layout
   uint64_t seed = 0;
   double fps = 30.0;

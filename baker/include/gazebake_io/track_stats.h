@@ -61,6 +61,21 @@ struct ConversationMeasures {
   // scene's order) the share of frames on it (averted frames on none).
   double averted_share = 0.0;
   std::vector<double> target_share;
+  // Turn-taking (docs/stats.md, "Scenes"). Blinks started per minute while the
+  // character speaks, and while it listens (another person speaking, the
+  // character silent); a blink starts where the lids pass 0.2 closed.
+  double speaking_blinks_per_min = 0.0;
+  double listening_blinks_per_min = 0.0;
+  size_t speaking_blinks = 0, listening_blinks = 0;
+  // The share of the last second of the character's utterances spent on a
+  // person's face (the speaker's look at a listener as it ends).
+  double end_look_share = 0.0;
+  size_t end_look_frames = 0;
+  // Of the turns passed from one person to another while the character is
+  // silent (not already on the new speaker 0.65 s before the turn), the share
+  // whose gaze reaches the new speaker before the turn starts.
+  double anticipated_turn_share = 0.0;
+  size_t turns = 0;
 };
 // Precondition: the frames have the scene channels (gaze_target, gaze_averted).
 ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& scene,

@@ -86,6 +86,7 @@ struct BakeFlags {
   std::string keys = "reduced";
   CLI::Option* start_option = nullptr;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* model_option = nullptr;
   CLI::Option* max_error_option = nullptr;
   CLI::Option* max_weight_option = nullptr;
 
@@ -108,11 +109,11 @@ struct BakeFlags {
                         "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
     command->add_option("--viewer-animation", bake.viewer.animation,
                         "For a .glb/.gltf viewer: the animation (default: the first moving it)");
-    command
-        ->add_option("--model", bake.model,
-                     "Model preset (paper, natural, simple, face-tracking, random; for scenes "
-                     "attentive, shy, confident, distracted, tired) or model file")
-        ->capture_default_str();
+    model_option = command->add_option(
+        "--model", bake.model,
+        "Model preset (paper, natural, simple, face-tracking, random; for scenes attentive, "
+        "shy, confident, distracted, tired) or model file; default natural, for a scene "
+        "attentive");
     command->add_option("--fps", bake.fps, "Output frames per second (1 to 1000)")
         ->capture_default_str()
         ->check(kDecimal);
@@ -166,6 +167,9 @@ struct BakeFlags {
       return std::string(*max_error_option ? "--max-error-deg" : "--max-weight-error") +
              " has no effect with --keys all (every frame is keyed)";
     }
+    // A new user's first bake is the most natural one: `natural`, and for a
+    // scene (several people, a conversation) its conversational `attentive`.
+    if (!*model_option) bake.model = bake.scene_path.empty() ? "natural" : "attentive";
     if (*start_option) bake.start_s = start_s;
     if (*duration_option) bake.duration_s = duration_s;
     if (viewer_convention == "unity")

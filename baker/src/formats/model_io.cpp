@@ -231,7 +231,10 @@ std::vector<NumberField> LawFields(MainSequenceSaccadeLaw& law) {
           {"duration_per_deg_s", &law.duration_per_deg_s},
           {"peak_speed_max_deg_s", &law.peak_speed_max_deg_s},
           {"peak_speed_scale_deg", &law.peak_speed_scale_deg},
-          {"peak_time_fraction", &law.peak_time_fraction}};
+          {"peak_time_fraction", &law.peak_time_fraction},
+          {"head_free_from_deg", &law.head_free_from_deg, false},
+          {"head_free_per_deg_s", &law.head_free_per_deg_s, false},
+          {"duration_cv", &law.duration_cv, false}};
 }
 std::vector<NumberField> LawFields(StillFixation&) { return {}; }
 std::vector<NumberField> LawFields(MicrosaccadeFixation& law) {
@@ -245,7 +248,8 @@ std::vector<NumberField> LawFields(SmoothPursuit& law) {
           {"catch_up_deg", &law.catch_up_deg},
           {"latency_s", &law.latency_s},
           {"velocity_gain", &law.velocity_gain},
-          {"max_speed_deg_s", &law.max_speed_deg_s}};
+          {"max_speed_deg_s", &law.max_speed_deg_s},
+          {"saturation_deg_s", &law.saturation_deg_s, false}};
 }
 std::vector<NumberField> LawFields(TriggeredHead&) { return {}; }
 std::vector<NumberField> LawFields(TrackingHead&) { return {}; }
@@ -258,7 +262,12 @@ std::vector<NumberField> LawFields(GradedHead& law) {
           {"min_turn_deg", &law.min_turn_deg},
           {"idle_amplitude_deg", &law.idle_amplitude_deg},
           {"idle_period_s", &law.idle_period_s},
-          {"idle_roll_deg", &law.idle_roll_deg}};
+          {"idle_roll_deg", &law.idle_roll_deg},
+          {"oculomotor_range_deg", &law.oculomotor_range_deg, false},
+          {"eye_rest_max_deg", &law.eye_rest_max_deg, false},
+          {"follow_deg", &law.follow_deg, false},
+          {"latency_per_deg_s", &law.latency_per_deg_s, false},
+          {"latency_cv", &law.latency_cv, false}};
 }
 std::vector<NumberField> LawFields(StillTorso&) { return {}; }
 std::vector<NumberField> LawFields(TurningTorso& law) {
@@ -298,7 +307,12 @@ std::vector<NumberField> LawFields(ConversationAttention& law) {
           {"motion_probability", &law.motion_probability},
           {"motion_latency_s", &law.motion_latency_s},
           {"motion_glance_s", &law.motion_glance_s},
-          {"motion_still_s", &law.motion_still_s}};
+          {"motion_still_s", &law.motion_still_s},
+          {"anticipation_share", &law.anticipation_share, false},
+          {"anticipation_max_s", &law.anticipation_max_s, false},
+          {"speaker_latency_cv", &law.speaker_latency_cv, false},
+          {"end_look_share", &law.end_look_share, false},
+          {"end_look_s", &law.end_look_s, false}};
 }
 std::vector<NumberField> LawFields(FixedBlinks&) { return {}; }
 std::vector<NumberField> LawFields(VariableBlinks& law) {
@@ -514,7 +528,8 @@ Result<GazeModel> ParseModelJson(const std::string& text, const std::string& sou
            {"close_s", &blinks.close_s},
            {"closed_s", &blinks.closed_s},
            {"open_s", &blinks.open_s},
-           {"refractory_s", &blinks.refractory_s}},
+           {"refractory_s", &blinks.refractory_s},
+           {"speaking_rate_factor", &blinks.speaking_rate_factor}},
           {{"spontaneous", &blinks.spontaneous}, {"on_gaze_shift", &blinks.on_gaze_shift}});
       !s.ok()) {
     return s;
@@ -553,6 +568,10 @@ std::string ModelToJson(const GazeModel& model) {
                         {"closed_s", blinks.closed_s},
                         {"open_s", blinks.open_s},
                         {"refractory_s", blinks.refractory_s}};
+  // Added after files had the section: written only when set (the older text and hash stay).
+  if (blinks.speaking_rate_factor != 0.0) {
+    document["blinks"]["speaking_rate_factor"] = blinks.speaking_rate_factor;
+  }
   WriteLawSection(document, "pursuit", model.pursuit);
   // A tracking head is head.mode (as version-1 files always said it), not a section.
   if (!std::holds_alternative<TrackingHead>(model.head_coordination)) {

@@ -25,6 +25,11 @@ constexpr double kNominalDistanceM = 1.2;
 // A head shift that starts this soon after a saccade started is that gaze
 // shift's head movement (head lags are tens of milliseconds).
 constexpr double kHeadLagWindowS = 0.1;
+// Gaze movement: faster than this in the body's frame (the usual velocity
+// threshold; Salvucci & Goldberg 2000); movements closer than kStallS going
+// the same way are one gaze shift that stalled.
+constexpr double kGazeMovingDegS = 30.0;
+constexpr double kStallS = 0.25;
 // A leap of the gaze point on the viewer's face this large within one frame,
 // during a fixation, is the viewer jumping (degrees at the nominal distance).
 constexpr double kViewerJumpDeg = 2.0;
@@ -127,6 +132,7 @@ class Measurer {
     Saccades();
     Fixations();
     HeadCoordination();
+    GazeShifts();
     Blinks();
     JumpLatency();
     Lids();
@@ -308,6 +314,14 @@ class Measurer {
     Add("head_lag_ms", "head start after the eyes (ms)",
         lags.empty() ? std::nullopt : std::optional<double>(Mean(lags)), lags.size(),
         "20-50 ms later", lags.empty() ? "no head shift within 100 ms after a saccade" : "");
+    const double lag_mean = lags.empty() ? 0.0 : Mean(lags);
+    double lag_squares = 0.0;
+    for (double lag : lags) lag_squares += (lag - lag_mean) * (lag - lag_mean);
+    Add("head_lag_sd_ms", "head start after the eyes, standard deviation (ms)",
+        lags.size() > 1 ? std::optional<double>(std::sqrt(lag_squares / double(lags.size() - 1)))
+                        : std::nullopt,
+        lags.size(), "tens of ms: human latencies vary (Freedman & Sparks 1997)",
+        lags.size() > 1 ? "" : "fewer than two head shifts after a saccade");
     // Head motion between shifts, the merged spans passed by a cursor as the frames go.
     const std::vector<std::pair<double, double>>& merged = head_spans;
     double squares = 0.0;
@@ -324,6 +338,73 @@ class Measurer {
     Add("head_speed_between_shifts_deg_s", "head speed between shifts, RMS (deg/s)",
         samples ? std::optional<double>(std::sqrt(squares / double(samples))) : std::nullopt,
         samples, "small continuous motion (above 0)");
+  }
+
+  // Large gaze shifts seen in the frames alone (dense tracks): movements of
+  // the gaze in the body's frame faster than 30 deg/s and of 1 deg or more;
+  // those less than 250 ms apart going the same way are one shift that
+  // stalled on the way (as when the eyes wait at the edge of their range for
+  // the head). A fast pursuit counts as movement too.
+  void GazeShifts() {
+    const char* one_ref = "one gaze saccade: eyes lead, the head carries on (Guitton & Volle 1987)";
+    const char* land_ref = "130-180 ms (Guitton & Volle 1987; Freedman & Sparks 1997)";
+    if (!dense_) {
+      Add("large_shift_one_saccade_share", "share of gaze shifts over 25 deg made in one saccade",
+          std::nullopt, 0, one_ref, SparseNote());
+      Add("gaze_shift_duration_ms_40_50deg", "gaze shift duration at 40-50 deg (ms)", std::nullopt,
+          0, land_ref, SparseNote());
+      return;
+    }
+    struct Run {
+      size_t a, b;
+    };
+    std::vector<Run> runs;
+    for (size_t i = 0; i + 1 < f_.size();) {
+      auto speed = [&](size_t k) {
+        return AngleDeg(GazeInBody(f_, k), GazeInBody(f_, k + 1)) / (f_.t[k + 1] - f_.t[k]);
+      };
+      if (speed(i) <= kGazeMovingDegS) {
+        ++i;
+        continue;
+      }
+      size_t b = i + 1;
+      while (b + 1 < f_.size() && speed(b) > kGazeMovingDegS) ++b;
+      if (AngleDeg(GazeInBody(f_, i), GazeInBody(f_, b)) >= 1.0) runs.push_back({i, b});
+      i = b;
+    }
+    size_t large = 0, single = 0;
+    std::vector<double> durations;
+    auto amplitude_of = [&](size_t a, size_t b) {
+      return AngleDeg(GazeInBody(f_, a), GazeInBody(f_, b));
+    };
+    for (size_t r = 0; r < runs.size();) {
+      size_t last = r;
+      // A later movement at least a fifth of the shift so far continues it (a
+      // stall); a smaller one is a correction or a look within the face.
+      while (last + 1 < runs.size() && f_.t[runs[last + 1].a] - f_.t[runs[last].b] < kStallS &&
+             amplitude_of(runs[last + 1].a, runs[last + 1].b) >=
+                 0.2 * amplitude_of(runs[r].a, runs[last].b) &&
+             (GazeInBody(f_, runs[last + 1].b) - GazeInBody(f_, runs[last + 1].a))
+                     .dot(GazeInBody(f_, runs[last].b) - GazeInBody(f_, runs[last].a)) > 0.0) {
+        ++last;
+      }
+      const double amplitude = AngleDeg(GazeInBody(f_, runs[r].a), GazeInBody(f_, runs[last].b));
+      if (amplitude > 25.0) {
+        ++large;
+        single += last == r;
+      }
+      if (amplitude >= 40.0 && amplitude <= 50.0) {
+        durations.push_back(1000.0 * (f_.t[runs[last].b] - f_.t[runs[r].a]));
+      }
+      r = last + 1;
+    }
+    Add("large_shift_one_saccade_share", "share of gaze shifts over 25 deg made in one saccade",
+        large ? std::optional<double>(double(single) / double(large)) : std::nullopt, large,
+        one_ref, large ? "" : "no gaze shift over 25 deg");
+    Add("gaze_shift_duration_ms_40_50deg", "gaze shift duration at 40-50 deg (ms)",
+        durations.empty() ? std::nullopt : std::optional<double>(Median(durations)),
+        durations.size(), land_ref,
+        durations.empty() ? "no gaze shift of 40-50 deg" : "the median, start to end of movement");
   }
 
   // The events' start times, sorted (for binary search).
@@ -483,7 +564,17 @@ class Measurer {
     }
     const size_t n = f_.size();
     Add("eye_angle_max_deg", "largest eye rotation from the head's forward (deg)", eye, n,
-        "within the model's eye range (20 deg in the presets)");
+        "within the model's eye range (20 deg; 45 deg in a gaze shift with oculomotor_range_deg)");
+    size_t off_centre = 0;
+    for (size_t i = 0; i < n; ++i) {
+      off_centre +=
+          RadToDeg(AngleBetween(
+              YawPitchDirection({DegToRad(f_.eye_yaw_deg[i]), DegToRad(f_.eye_pitch_deg[i])}),
+              Vec3::UnitZ())) > 15.0;
+    }
+    Add("eyes_off_centre_over_15deg_share", "share of the time the eyes are over 15 deg off centre",
+        n ? std::optional<double>(double(off_centre) / double(n)) : std::nullopt, n,
+        "under 0.10: the head carries large shifts, the eyes stay central (Stahl 1999)");
     Add("head_yaw_in_torso_max_deg", "largest head yaw relative to the torso (deg)", head_in_torso,
         n, "within the model's head yaw limit (76.4 deg in the presets)");
     const bool has_roll = f_.head_roll_deg.size() == f_.size();
@@ -550,6 +641,22 @@ void AddSceneMeasures(const LoadedTrack& loaded, TrackStats& stats) {
       some(m.utterances > 0, m.start_aversion_share), m.utterances,
       "speakers look away as a long utterance starts (Kendon 1967)",
       "the character does not speak in this track");
+  add("speaking_blinks_per_min", "blink rate while speaking (per minute)",
+      some(m.speaking_blinks > 0, m.speaking_blinks_per_min), m.speaking_blinks,
+      "about 26 talking (Bentivoglio et al. 1997), above the listening rate",
+      "the character does not speak (or blink) in this track");
+  add("listening_blinks_per_min", "blink rate while listening (per minute)",
+      some(m.listening_blinks > 0, m.listening_blinks_per_min), m.listening_blinks,
+      "about 17 at rest (Bentivoglio et al. 1997)",
+      "the character never listens (or blinks) in this track");
+  add("utterance_end_look_share", "share of the last second of utterances on a listener",
+      some(m.end_look_frames > 0, m.end_look_share), m.end_look_frames,
+      "above the speaking average: speakers look up as they finish (Kendon 1967)",
+      "the character does not finish an utterance in this track");
+  add("anticipated_turn_share", "share of turns whose new speaker is looked at before they start",
+      some(m.turns > 0, m.anticipated_turn_share), m.turns,
+      "listeners often look to the next speaker before the turn (Holler & Kendrick 2015)",
+      "no turn between two other people with the character silent");
   add("averted_share", "share of the time looking away (aversion)", m.averted_share,
       loaded.track.frames.size(), "more for shy characters, less for confident ones (model.md)");
   for (size_t i = 0; i < scene.targets.size(); ++i) {
@@ -594,6 +701,79 @@ double KaplanMeierMean(std::vector<Observed> observed) {
     --at_risk;
   }
   return mean;
+}
+
+bool IsPersonTarget(const Scene& scene, int target) {
+  return target >= 0 && static_cast<size_t>(target) < scene.targets.size() &&
+         scene.targets[static_cast<size_t>(target)].kind == TargetKind::kPerson;
+}
+
+// Blinks by speaking and listening, the end-of-utterance look and anticipated
+// turns, from the frames (ConversationMeasures says what each is).
+void MeasureTurnTaking(const TrackFrames& f, const Scene& scene,
+                       const ConversationTimeline& timeline, ConversationMeasures& m) {
+  const size_t n = f.size();
+  if (n < 2) return;
+  const double fps = 1.0 / (f.t[1] - f.t[0]);
+  double speaking_frames = 0.0, listening_frames = 0.0;
+  size_t end_on = 0;
+  const std::vector<Utterance>& conversation = scene.conversation;
+  auto someone_else_speaks = [&](double t) {
+    for (const Utterance& u : conversation) {
+      if (u.speaker != kCharacterSpeaks && u.t0 <= t && t < u.t1) return true;
+    }
+    return false;
+  };
+  for (size_t i = 1; i < n; ++i) {
+    const bool speaking = timeline.CharacterSpeaks(f.t[i]);
+    const bool listening = !speaking && someone_else_speaks(f.t[i]);
+    const bool onset = f.blink[i - 1] < 0.2 && f.blink[i] >= 0.2;
+    if (speaking) speaking_frames += 1.0, m.speaking_blinks += onset;
+    if (listening) listening_frames += 1.0, m.listening_blinks += onset;
+  }
+  if (speaking_frames > 0.0) {
+    m.speaking_blinks_per_min = 60.0 * fps * double(m.speaking_blinks) / speaking_frames;
+  }
+  if (listening_frames > 0.0) {
+    m.listening_blinks_per_min = 60.0 * fps * double(m.listening_blinks) / listening_frames;
+  }
+  auto frame = [&](double t) {
+    return std::min(n - 1, static_cast<size_t>(std::max(0.0, t - f.t[0]) * fps));
+  };
+  for (const Utterance& u : conversation) {
+    if (u.speaker != kCharacterSpeaks || u.t1 > f.t.back()) continue;
+    for (size_t i = frame(std::max(u.t0, u.t1 - 1.0)); i < n && f.t[i] < u.t1; ++i) {
+      end_on += IsPersonTarget(scene, f.gaze_target[i]) && f.gaze_averted[i] == 0;
+      ++m.end_look_frames;
+    }
+  }
+  if (m.end_look_frames > 0) m.end_look_share = double(end_on) / double(m.end_look_frames);
+  // Turns: the window opens 0.65 s before (past any anticipation).
+  constexpr double kWindowS = 0.65;
+  size_t anticipated = 0;
+  for (size_t u = 1; u < conversation.size(); ++u) {
+    const Utterance& turn = conversation[u];
+    const Utterance& before = conversation[u - 1];
+    if (turn.speaker == kCharacterSpeaks || before.speaker == kCharacterSpeaks ||
+        before.speaker == turn.speaker || turn.t0 - kWindowS < f.t[0] ||
+        turn.t0 + 2.0 > f.t.back()) {
+      continue;
+    }
+    bool silent = true;
+    for (double t = turn.t0 - kWindowS; t < turn.t0 + 1.0 && silent; t += 0.01) {
+      silent = !timeline.CharacterSpeaks(t);
+    }
+    const size_t open = frame(turn.t0 - kWindowS);
+    if (!silent || (f.gaze_target[open] == turn.speaker && f.gaze_averted[open] == 0)) continue;
+    for (size_t i = open; i < frame(turn.t0 + 2.0); ++i) {
+      if (f.gaze_target[i] == turn.speaker && f.gaze_averted[i] == 0) {
+        ++m.turns;
+        anticipated += f.t[i] < turn.t0;
+        break;
+      }
+    }
+  }
+  if (m.turns > 0) m.anticipated_turn_share = double(anticipated) / double(m.turns);
 }
 
 }  // namespace
@@ -732,6 +912,7 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
   }
   if (m.listening_glances > 0) m.listening_glance_s = KaplanMeierMean(listening);
   if (m.speaking_glances > 0) m.speaking_glance_s = KaplanMeierMean(speaking);
+  MeasureTurnTaking(f, scene, timeline, m);
   return m;
 }
 

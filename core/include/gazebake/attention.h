@@ -47,11 +47,12 @@ class Attention {
   };
   // What can cut a glance short: attention moves to a new speaker, the
   // character starts to speak, or a moving object draws a glance.
-  enum class Cause { kNewSpeaker, kOwnUtterance, kObjectMotion };
+  // (kUtteranceEnd: the character's look at a listener as it ends an utterance.)
+  enum class Cause { kNewSpeaker, kOwnUtterance, kObjectMotion, kUtteranceEnd };
   struct Interrupt {
     double t = 0.0;
     Cause cause = Cause::kNewSpeaker;
-    int target = 0;
+    int target = 0;  // kUtteranceEnd: -1 for any listener
   };
   enum class Mode { kListening, kSpeaking, kIdle };
 
@@ -75,6 +76,9 @@ class Attention {
   std::vector<int> persons_;
   Episode episode_;
   int partner_ = 0;
+  // Any of the law's turn-taking rules is on: a new speaker's interrupt names
+  // whom to look at (it may come before the timeline hears them).
+  bool turn_taking_ = false;
 };
 
 }  // namespace gazebake

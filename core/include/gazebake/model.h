@@ -72,12 +72,23 @@ struct ExponentialSaccadeLaw {
 // peak_speed_max_deg_s * (1 - exp(-A / peak_speed_scale_deg)), with a
 // skewed bell speed profile peaking at peak_time_fraction of the duration
 // (docs/model.md, "Saccade laws").
+//
+// Two additions, off at 0 (docs/model.md, "Gaze shifts"): a saccade larger
+// than head_free_from_deg (a gaze shift the head joins) takes
+// head_free_per_deg_s more per degree beyond it (gaze saccades with the head
+// free are slower than the eyes' alone: Freedman & Sparks 1997); and each
+// saccade's duration is scaled by a log-normal factor of mean 1 and
+// coefficient of variation duration_cv, its peak speed divided by it (the
+// main sequence's scatter: Bahill et al. 1975).
 struct MainSequenceSaccadeLaw {
   double duration_base_s = 0.021;
   double duration_per_deg_s = 0.0022;
   double peak_speed_max_deg_s = 473.0;
   double peak_speed_scale_deg = 7.8;
   double peak_time_fraction = 0.4;
+  double head_free_from_deg = 0.0;
+  double head_free_per_deg_s = 0.0;
+  double duration_cv = 0.0;
 };
 
 // How a saccade moves the eyes; each law validates its own fields.
@@ -121,6 +132,10 @@ struct BlinkModel {
   double closed_s = 0.03;
   double open_s = 0.12;
   double refractory_s = 0.4;  // no blink starts this soon after another ended
+  // In a scene, spontaneous blinks come this many times as often while the
+  // character speaks (Bentivoglio et al. 1997: about 26 a minute talking, 17
+  // at rest); 0 (or 1): the same rate throughout.
+  double speaking_rate_factor = 0.0;
 };
 
 // How the eyes follow a target that moves during a fixation. The paper's
@@ -132,13 +147,17 @@ struct LockedGaze {};
 // max_speed_deg_s; a faster move, such as a jump, is not pursued), closes what
 // remains with a first-order lag, and when it has been more than catch_up_deg
 // behind for latency_s, a saccade catches up (a viewer who jumps is seen after
-// that latency).
+// that latency). With saturation_deg_s above 0 the pursuit's speed saturates
+// instead: the eyes turn at g v / (1 + (g v / saturation)^4)^(1/4) for a
+// target at v (g the velocity gain), so the gain falls smoothly with speed
+// and catch-up saccades keep the gaze on a fast target (Lisberger et al. 1987).
 struct SmoothPursuit {
   double time_constant_s = 0.08;
   double catch_up_deg = 1.0;
   double latency_s = 0.2;
   double velocity_gain = 0.9;
   double max_speed_deg_s = 40.0;
+  double saturation_deg_s = 0.0;
 };
 
 using PursuitLaw = std::variant<LockedGaze, SmoothPursuit>;
@@ -169,6 +188,22 @@ struct GradedHead {
   double idle_period_s = 4.0;
   // The sway's roll about the head's forward (RMS, same periods); 0 for none.
   double idle_roll_deg = 0.0;
+  // Combined eye-head gaze shifts (docs/model.md, "Gaze shifts"), each off at
+  // 0. oculomotor_range_deg: the eyes may turn this far in the head during a
+  // gaze shift and while the head catches up (one gaze saccade to a target
+  // beyond the eye range; the vestibulo-ocular reflex then brings the eyes
+  // back toward centre as the head arrives). eye_rest_max_deg: a planned turn
+  // leaves the eyes at most this far off centre once the head has arrived.
+  // follow_deg: a target this far off the head's forward (not the eye range)
+  // starts a head turn to it, as a viewer walks away from the eyes' centre.
+  // latency_per_deg_s: the head's latency grows this much per degree of the
+  // gaze shift; latency_cv: each latency is log-normal about its mean with
+  // this coefficient of variation.
+  double oculomotor_range_deg = 0.0;
+  double eye_rest_max_deg = 0.0;
+  double follow_deg = 0.0;
+  double latency_per_deg_s = 0.0;
+  double latency_cv = 0.0;
 };
 
 using HeadCoordination = std::variant<TriggeredHead, GradedHead, TrackingHead>;
@@ -274,6 +309,19 @@ struct ConversationAttention {
   double motion_latency_s = 0.25;
   double motion_glance_s = 0.8;
   double motion_still_s = 0.5;
+  // Turn-taking (docs/model.md, "Turn-taking"), each off at 0. A listener's
+  // look to the next speaker starts, with probability anticipation_share,
+  // before the turn does, by a lead uniform in (0, anticipation_max_s]
+  // (Holler & Kendrick 2015); otherwise speaker_latency_s after it, log-normal
+  // with coefficient of variation speaker_latency_cv. While the character
+  // speaks, with probability end_look_share it looks at a listener (the next
+  // speaker where one follows within 2 s) for the last end_look_s of the
+  // utterance (Kendon 1967).
+  double anticipation_share = 0.0;
+  double anticipation_max_s = 0.0;
+  double speaker_latency_cv = 0.0;
+  double end_look_share = 0.0;
+  double end_look_s = 0.0;
 };
 
 using AttentionLaw = std::variant<SingleViewerAttention, ConversationAttention>;

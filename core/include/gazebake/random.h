@@ -10,17 +10,20 @@ namespace gazebake {
 // one sub-process's settings (say, blinks) leaves the others' draws unchanged.
 // The numeric values are part of the reproducibility promise: never renumber.
 enum class RandomStream : uint64_t {
-  kRegion = 1,         // which region next
-  kDuration = 2,       // how long each fixation lasts
-  kBlink = 3,          // spontaneous blink intervals
-  kRandomTarget = 4,   // the comparison model "random": jump targets and intervals
-  kVariation = 5,      // batch variants' model variation
-  kBootstrap = 6,      // gazebake fit's bootstrap resamples
-  kFixational = 7,     // microsaccades and drift within fixations
-  kBlinkShape = 8,     // variable blinks: lengths, completeness, gaze-shift coin flips
-  kHeadIdle = 9,       // the graded head's idle sway
-  kAttention = 10,     // scenes: glances, looks away, aversion directions
-  kMotionGlance = 11,  // scenes: whether an object's sudden motion draws a glance
+  kRegion = 1,           // which region next
+  kDuration = 2,         // how long each fixation lasts
+  kBlink = 3,            // spontaneous blink intervals
+  kRandomTarget = 4,     // the comparison model "random": jump targets and intervals
+  kVariation = 5,        // batch variants' model variation
+  kBootstrap = 6,        // gazebake fit's bootstrap resamples
+  kFixational = 7,       // microsaccades and drift within fixations
+  kBlinkShape = 8,       // variable blinks: lengths, completeness, gaze-shift coin flips
+  kHeadIdle = 9,         // the graded head's idle sway
+  kAttention = 10,       // scenes: glances, looks away, aversion directions
+  kMotionGlance = 11,    // scenes: whether an object's sudden motion draws a glance
+  kHeadLatency = 12,     // the graded head's latency after the eyes
+  kSaccadeScatter = 13,  // main-sequence saccades: each one's duration factor
+  kTurnTaking = 14,      // scenes: anticipated turns, latencies, end-of-utterance looks
 };
 
 // xoshiro256** (Blackman & Vigna), seeded through SplitMix64.

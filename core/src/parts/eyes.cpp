@@ -21,8 +21,19 @@ double LogPeakOfBeta(double n, double f) {
 double MainSequenceSaccade::Start(double t, double remaining) {
   const double amplitude_deg = RadToDeg(remaining);
   duration_ = law_.duration_base_s + law_.duration_per_deg_s * amplitude_deg;
-  const double peak_deg_s =
+  double peak_deg_s =
       law_.peak_speed_max_deg_s * -std::expm1(-amplitude_deg / law_.peak_speed_scale_deg);
+  // A gaze shift the head joins is slower than the eyes' own saccade.
+  if (law_.head_free_per_deg_s > 0.0 && amplitude_deg > law_.head_free_from_deg) {
+    duration_ += law_.head_free_per_deg_s * (amplitude_deg - law_.head_free_from_deg);
+  }
+  // Scatter about the main sequence: longer saccades peak lower (the profile keeps its shape).
+  if (scatter_rng_) {
+    const double factor =
+        SampleLogNormal(*scatter_rng_, LogNormalFromMeanSd(1.0, law_.duration_cv));
+    duration_ *= factor;
+    peak_deg_s /= factor;
+  }
   // The profile's peak over its mean speed; above 1 (ValidateModel checks it).
   const double ratio = std::max(1.0, peak_deg_s * duration_ / std::max(amplitude_deg, 1e-12));
   const double f = law_.peak_time_fraction;
@@ -56,14 +67,14 @@ double MainSequenceSaccade::Left(double elapsed) const {
   return 1.0 - (position_[k] + u * (position_[k + 1] - position_[k]));
 }
 
-SaccadeMotion::SaccadeMotion(const SaccadeLaw& law)
+SaccadeMotion::SaccadeMotion(const SaccadeLaw& law, uint64_t seed)
     : motion_(std::visit(
-          [](const auto& l) -> std::variant<ExponentialSaccade, MainSequenceSaccade> {
+          [seed](const auto& l) -> std::variant<ExponentialSaccade, MainSequenceSaccade> {
             using Law = std::decay_t<decltype(l)>;
             if constexpr (std::is_same_v<Law, ExponentialSaccadeLaw>) {
               return ExponentialSaccade(l);
             } else {
-              return MainSequenceSaccade(l);
+              return MainSequenceSaccade(l, seed);
             }
           },
           law)) {}
@@ -97,11 +108,17 @@ void Eyes::StartSaccade(double t, const HeadPose& head) {
   pursuit_time_ = t;
 }
 
-Vec3 Eyes::FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain) const {
+Vec3 Eyes::FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain,
+                        bool saturate) const {
   // The target's turn since the last step, when it is a smooth move (not faster
   // than the pursuit's top speed: a jump is not followed).
   const double moved = AngleBetween(pursuit_goal_, target_now);
   if (!(moved > 0.0 && dt > 0.0 && RadToDeg(moved) <= pursuit_->max_speed_deg_s * dt)) return from;
+  if (saturate && pursuit_->saturation_deg_s > 0.0) {
+    // The eyes' speed g v / (1 + (g v / saturation)^4)^(1/4): the gain falls with speed.
+    const double ratio = gain * RadToDeg(moved) / dt / pursuit_->saturation_deg_s;
+    gain /= std::sqrt(std::sqrt(1.0 + ratio * ratio * ratio * ratio));
+  }
   const Quat turn = Quat::FromTwoVectors(pursuit_goal_, target_now);
   return (Quat::Identity().slerp(gain, turn) * from).normalized();
 }
@@ -156,7 +173,7 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
     } else {
       const double dt = t_end - pursuit_time_;
       pursuit_direction_ =
-          FollowTarget(pursuit_direction_, goal.direction, dt, pursuit_->velocity_gain);
+          FollowTarget(pursuit_direction_, goal.direction, dt, pursuit_->velocity_gain, true);
       // Small position errors are closed smoothly; larger ones are left to a
       // catch-up saccade.
       if (RadToDeg(AngleBetween(pursuit_direction_, goal.direction)) <= pursuit_->catch_up_deg) {
@@ -184,7 +201,7 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
   if (phase_ == Phase::kFixation) {
     const Vec3 on_target = pursuit_ ? pursuit_direction_ : goal.direction;
     direction_ = pursuit_ ? head.world * ClampToCone(head.world.conjugate() * on_target,
-                                                     geometry_.eye_range())
+                                                     geometry_.eye_limit())
                           : goal.direction;
     distance_ = goal.distance;
     if (const std::optional<Eigen::Vector2d> offset = fixational_.OffsetAt(t_end)) {
@@ -192,7 +209,7 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
       YawPitch in_head = DirectionYawPitch(head.world.conjugate() * on_target);
       in_head.yaw += DegToRad(offset->x());
       in_head.pitch += DegToRad(offset->y());
-      direction_ = head.world * ClampToCone(YawPitchDirection(in_head), geometry_.eye_range());
+      direction_ = head.world * ClampToCone(YawPitchDirection(in_head), geometry_.eye_limit());
     }
     return started;
   }
@@ -200,7 +217,8 @@ std::optional<Eyes::SaccadeStart> Eyes::Advance(double t_end, const ViewerPose& 
   // not with a jump during it (a later catch-up saccade takes that).
   Vec3 aim = goal.direction;
   if (pursuit_) {
-    saccade_target_ = FollowTarget(saccade_target_, goal.direction, t_end - pursuit_time_, 1.0);
+    saccade_target_ =
+        FollowTarget(saccade_target_, goal.direction, t_end - pursuit_time_, 1.0, false);
     pursuit_goal_ = goal.direction;
     pursuit_time_ = t_end;
     aim = saccade_target_;
@@ -215,7 +233,7 @@ void Eyes::SaccadeGaze(double t, const AimGoal& goal, const Vec3& aim, const Hea
   const Quat offset = Quat::Identity().slerp(left, saccade_offset_);
   // Limited to the eye range: the head may have turned under the eyes.
   direction =
-      head.world * ClampToCone(head.world.conjugate() * (offset * aim), geometry_.eye_range());
+      head.world * ClampToCone(head.world.conjugate() * (offset * aim), geometry_.eye_limit());
   distance = goal.distance + saccade_distance_offset_ * left;
 }
 

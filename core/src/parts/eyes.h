@@ -11,6 +11,7 @@
 #include "gazebake/attention.h"
 #include "gazebake/fixation_sequence.h"
 #include "gazebake/model.h"
+#include "gazebake/random.h"
 #include "gazebake/track.h"
 #include "parts/fixational.h"
 #include "parts/geometry.h"
@@ -46,7 +47,9 @@ class ExponentialSaccade {
 // density's integral, tabulated when the saccade starts.
 class MainSequenceSaccade {
  public:
-  explicit MainSequenceSaccade(const MainSequenceSaccadeLaw& law) : law_(law) {}
+  MainSequenceSaccade(const MainSequenceSaccadeLaw& law, uint64_t seed) : law_(law) {
+    if (law.duration_cv > 0.0) scatter_rng_.emplace(seed, RandomStream::kSaccadeScatter);
+  }
   double Start(double t, double remaining);
   double Left(double elapsed) const;
 
@@ -56,6 +59,7 @@ class MainSequenceSaccade {
  private:
   static constexpr int kTableIntervals = 512;
   const MainSequenceSaccadeLaw& law_;
+  std::optional<Rng> scatter_rng_;  // each saccade's duration factor (duration_cv above 0)
   double duration_ = 0.0;
   std::vector<double> position_;  // covered fraction at k / kTableIntervals of the duration
 };
@@ -63,7 +67,7 @@ class MainSequenceSaccade {
 // The saccade law a model names, as one type for the eyes.
 class SaccadeMotion {
  public:
-  explicit SaccadeMotion(const SaccadeLaw& law);
+  SaccadeMotion(const SaccadeLaw& law, uint64_t seed);
   double Start(double t, double remaining) {
     return std::visit([&](auto& motion) { return motion.Start(t, remaining); }, motion_);
   }
@@ -80,7 +84,7 @@ class Eyes {
   Eyes(const Geometry& geometry, const GazeModel& model, uint64_t seed, Attention& attention,
        TargetsInBody& targets)
       : geometry_(geometry),
-        saccade_(model.saccade),
+        saccade_(model.saccade, seed),
         fixational_(model.fixational, seed),
         pursuit_(std::visit(
             [](const auto& law) -> std::optional<SmoothPursuit> {
@@ -158,8 +162,10 @@ class Eyes {
   void SaccadeGaze(double t, const AimGoal& goal, const Vec3& aim, const HeadPose& head,
                    Vec3& direction, double& distance) const;
   // `from` turned with the target's smooth motion since the last step (by
-  // `gain` of it); a jump (faster than the pursuit's top speed) is not followed.
-  Vec3 FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain) const;
+  // `gain` of it, saturating with speed where the law says so and `saturate`);
+  // a jump (faster than the pursuit's top speed) is not followed.
+  Vec3 FollowTarget(const Vec3& from, const Vec3& target_now, double dt, double gain,
+                    bool saturate) const;
   void LogFixation(double t1, bool truncated, std::vector<GazeEvent>& events) const;
   void LogSaccade(double t1, bool truncated, std::vector<GazeEvent>& events) const;
 

@@ -120,7 +120,7 @@ void FrameSampler::EmitFrame(double t, YawPitch head, double roll, double torso_
   const HeadPose pose = geometry_.PoseFor(head, torso_yaw, roll);
   const Quat to_head = pose.world.conjugate();
   auto eye_direction = [&](const Vec3& eye) {
-    return ClampToCone((to_head * (gaze_point - eye)).normalized(), geometry_.eye_range());
+    return ClampToCone((to_head * (gaze_point - eye)).normalized(), geometry_.eye_limit());
   };
   const YawPitch cyclopean = DirectionYawPitch(eye_direction(pose.cyclopean));
   TrackFrames& frames = frames_;

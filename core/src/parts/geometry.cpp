@@ -74,7 +74,7 @@ AimGoal Geometry::Aim(const Vec3& point, const HeadPose& pose) const {
   AimGoal goal;
   goal.distance = std::max(offset.norm(), 1e-3);
   const Vec3 in_head = pose.world.conjugate() * (offset / goal.distance);
-  goal.direction = pose.world * ClampToCone(in_head, eye_range_);
+  goal.direction = pose.world * ClampToCone(in_head, eye_limit_);
   return goal;
 }
 

@@ -36,12 +36,21 @@ class Geometry {
       : character_(character),
         layouts_(std::move(layouts)),
         head_model_(model.head),
-        eye_range_(DegToRad(model.eye_range_deg)) {}
+        eye_range_(DegToRad(model.eye_range_deg)),
+        eye_limit_(DegToRad(EyeLimitDeg(model))),
+        head_trigger_(DegToRad(HeadTriggerDeg(model))) {}
   // A single viewer.
   Geometry(const CharacterHead& character, const FaceLayout& layout, const GazeModel& model)
       : Geometry(character, std::vector<FaceLayout>{layout}, model) {}
 
+  // The eyes' comfortable range (MODEL.md §6: 20 degrees).
   const Cone& eye_range() const { return eye_range_; }
+  // How far the eyes can turn in the head: the eye range, or with combined
+  // gaze shifts (GradedHead::oculomotor_range_deg) the oculomotor range.
+  const Cone& eye_limit() const { return eye_limit_; }
+  // A target outside this cone about the head's forward starts a head shift:
+  // the eye range, or GradedHead::follow_deg.
+  const Cone& head_trigger() const { return head_trigger_; }
   const FaceLayout& layout(int target) const { return layouts_[static_cast<size_t>(target)]; }
 
   // The head at `head` (relative to the body) rolled by `roll` about its
@@ -75,7 +84,18 @@ class Geometry {
   const CharacterHead& character_;
   const std::vector<FaceLayout> layouts_;
   const HeadModel& head_model_;
+  static double EyeLimitDeg(const GazeModel& model) {
+    const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
+    return graded != nullptr && graded->oculomotor_range_deg > 0.0 ? graded->oculomotor_range_deg
+                                                                   : model.eye_range_deg;
+  }
+  static double HeadTriggerDeg(const GazeModel& model) {
+    const auto* graded = std::get_if<GradedHead>(&model.head_coordination);
+    return graded != nullptr && graded->follow_deg > 0.0 ? graded->follow_deg : model.eye_range_deg;
+  }
   const Cone eye_range_;
+  const Cone eye_limit_;
+  const Cone head_trigger_;
 };
 
 }  // namespace gazebake::parts

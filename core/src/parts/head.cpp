@@ -14,6 +14,7 @@ Head::Head(const Geometry& geometry, const HeadModel& model, const HeadCoordinat
         using Law = std::decay_t<decltype(law)>;
         if constexpr (std::is_same_v<Law, GradedHead>) {
           graded_ = law;
+          if (law.latency_cv > 0.0) latency_rng_.emplace(seed, RandomStream::kHeadLatency);
           if (law.idle_amplitude_deg > 0.0) {
             // Periods at ratios 1 : 0.61 : 0.37 (no common beat), random phases;
             // three equal sinusoids of amplitude a have an RMS of a * sqrt(1.5).
@@ -57,13 +58,20 @@ void Head::GazeShiftStarted(double t, double gaze_deg, const ViewerPose& viewer,
   double share = law.share_max * std::clamp((gaze_deg - law.share_onset_deg) /
                                                 (law.share_full_deg - law.share_onset_deg),
                                             0.0, 1.0);
-  // At least enough that the face comes within the eyes' reach (with a margin).
-  const double reach_deg = 0.9 * RadToDeg(geometry_.eye_range().half_angle);
+  // At least enough that the face comes within the eyes' reach (with a
+  // margin), or within their resting range where the law has one.
+  const double reach_deg = law.eye_rest_max_deg > 0.0
+                               ? law.eye_rest_max_deg
+                               : 0.9 * RadToDeg(geometry_.eye_range().half_angle);
   share = std::max(share, (to_face_deg - reach_deg) / to_face_deg);
   if (share * to_face_deg < law.min_turn_deg) return;
   planned_ = true;
   planned_target_ = target.target;
-  planned_start_ = t + law.latency_s;
+  double latency = law.latency_s + law.latency_per_deg_s * gaze_deg;
+  if (latency_rng_) {
+    latency *= SampleLogNormal(*latency_rng_, LogNormalFromMeanSd(1.0, law.latency_cv));
+  }
+  planned_start_ = t + latency;
   planned_goal_ = {state_.angles.yaw + share * (face.yaw - state_.angles.yaw),
                    state_.angles.pitch + share * (face.pitch - state_.angles.pitch)};
 }
@@ -140,7 +148,7 @@ std::optional<double> Head::Trigger(double t, const ViewerPose& viewer,
   const Vec3 to_target =
       (geometry_.TargetPoint(eyes_target, viewer, pose_) - pose_.cyclopean).normalized();
   const bool target_out_of_range =
-      geometry_.eye_range().Excludes(pose_.world.conjugate() * to_target);
+      geometry_.head_trigger().Excludes(pose_.world.conjugate() * to_target);
   if (!tracking_ && !target_out_of_range) return std::nullopt;
   live_goal_ = goal();
   const double goal_distance =

@@ -9,6 +9,7 @@
 
 #include "gazebake/head_motion.h"
 #include "gazebake/model.h"
+#include "gazebake/random.h"
 #include "gazebake/track.h"
 #include "parts/geometry.h"
 
@@ -105,6 +106,8 @@ class Head {
   double shift_start_ = 0.0;
   // Graded coordination: the law, a planned turn and the limits of the one under way.
   std::optional<GradedHead> graded_;
+  // Each planned turn's latency factor (GradedHead::latency_cv above 0).
+  std::optional<Rng> latency_rng_;
   bool tracking_ = false;  // TrackingHead: the goal follows the viewer always
   bool planned_ = false;
   int planned_target_ = 0;    // the scene target a planned turn goes toward

@@ -8,8 +8,13 @@
 
 namespace gazebake::parts {
 
-Lids::Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t seed)
+Lids::Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t seed,
+           const std::vector<Utterance>& conversation)
     : model_(model), rng_(seed, RandomStream::kBlink) {
+  if (model.speaking_rate_factor > 0.0 && model.speaking_rate_factor != 1.0 &&
+      !conversation.empty()) {
+    timeline_.emplace(conversation, 0.0);
+  }
   std::visit(
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
@@ -23,8 +28,14 @@ Lids::Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t se
       variation);
 }
 
+double Lids::NextInterval(double t) {
+  const double interval = SampleBlinkInterval(rng_, model_);
+  return timeline_ && timeline_->CharacterSpeaks(t) ? interval / model_.speaking_rate_factor
+                                                    : interval;
+}
+
 void Lids::Start(double t) {
-  if (model_.spontaneous) next_spontaneous_ = t + SampleBlinkInterval(rng_, model_);
+  if (model_.spontaneous) next_spontaneous_ = t + NextInterval(t);
 }
 
 void Lids::Blink(double t, BlinkCause cause, std::vector<GazeEvent>& events) {
@@ -49,8 +60,7 @@ void Lids::Blink(double t, BlinkCause cause, std::vector<GazeEvent>& events) {
   last_blink_end_ = event.t1;
   // Any blink restarts the spontaneous clock.
   if (model_.spontaneous) {
-    next_spontaneous_ =
-        std::max(t + SampleBlinkInterval(rng_, model_), last_blink_end_ + model_.refractory_s);
+    next_spontaneous_ = std::max(t + NextInterval(t), last_blink_end_ + model_.refractory_s);
   }
 }
 

@@ -8,13 +8,17 @@
 
 #include "gazebake/model.h"
 #include "gazebake/random.h"
+#include "gazebake/scene.h"
 #include "gazebake/track.h"
 
 namespace gazebake::parts {
 
 class Lids {
  public:
-  Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t seed);
+  // `conversation`: the scene's, for a rate that changes while the character
+  // speaks (BlinkModel::speaking_rate_factor).
+  Lids(const BlinkModel& model, const BlinkVariation& variation, uint64_t seed,
+       const std::vector<Utterance>& conversation = {});
 
   void Start(double t);
   // Spontaneous blinks due by the end of a step, each logged as an event.
@@ -40,6 +44,10 @@ class Lids {
   std::optional<VariableBlinks> variable_;
   // Variable blinks' own draws, so the intervals' stream stays as it was.
   std::optional<Rng> shape_rng_;
+  // With a speaking rate: who speaks when.
+  std::optional<ConversationTimeline> timeline_;
+  // The interval to the next spontaneous blink, drawn at t.
+  double NextInterval(double t);
   double next_spontaneous_ = 0.0;
   double last_blink_end_ = -1e300;
   std::vector<BlinkStart> blinks_;
