@@ -37,6 +37,7 @@ add_executable(gazebake_tests
   simulation_statistics_test.cpp
   simulation_test.cpp
   test_support.cpp
+  text_escape_test.cpp
   track_stats_test.cpp
   trajectory_test.cpp
   vrm_runtime_test.cpp

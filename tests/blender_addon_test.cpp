@@ -48,6 +48,17 @@ class BlenderAddon : public ::testing::TestWithParam<Blender> {
   std::string Version() const { return Run("blender --version").out; }
 };
 
+// The add-on's reading of the baker's answers (tests/blender/test_baker_answers.py,
+// fake bakers): every bad answer one BakeError, a chatty baker never blocking.
+TEST_P(BlenderAddon, TurnsEveryBadAnswerOfTheBakerIntoOneError) {
+  const TempDir dir;
+  const auto blender = Run("blender -b --factory-startup --python '" +
+                           SourcePath("tests/blender/test_baker_answers.py") + "' -- '" +
+                           SourcePath("blender_addon") + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 // Headless (tests/blender/test_addon.py): curves on the chosen bones, the eyes'
 // aim, blinks, nothing of the user's animation lost (NLA track, push-down, save
 // and reopen), the add-on's track equal to the CLI's, the error paths.

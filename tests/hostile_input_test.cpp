@@ -1663,6 +1663,28 @@ std::vector<Hostile> SceneCases() {
               "paper: looks at one viewer only; a scene of several targets needs a model with "
               "conversational attention",
               {{"s.json", SceneWith(two)}}),
+      // Text from the inputs reaches the terminal escaped; arguments that are
+      // not UTF-8 are refused by position (they would go into JSON).
+      Hostile("ArgumentNotUtf8",
+              {"bake", "--viewer", "{dir}/still\xff.csv", "--out", "{dir}/keep.json"},
+              "argument 3 ('{dir}/still\\xff.csv') is not UTF-8"),
+      Hostile("OutputNameNotUtf8",
+              {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/out\xc0\xaf.json"},
+              "argument 5 ('{dir}/out\\xc0\\xaf.json') is not UTF-8"),
+      Hostile("TerminalControlsInAPathShownEscaped",
+              {"bake", "--viewer", "{dir}/a\x1b]0;title\x07.csv", "--out", "{dir}/keep.json"},
+              "a\\x1b]0;title\\x07.csv: cannot open"),
+      Hostile("TerminalControlsInACsvCellShownEscaped",
+              {"bake", "--viewer", "{dir}/esc.csv", "--out", "{dir}/keep.json"},
+              "esc.csv:3: column t: '0.5\\x1b[2J' is not a number",
+              {{"esc.csv",
+                "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n0.5\x1b[2J,0,1.6,1.2,0,0,0,1\n"}}),
+      Hostile("C1ControlInAModelNameShownEscaped",
+              {"bake", "--viewer", "{dir}/still.csv", "--model",
+               "\xc2\x9b"
+               "31mno-such",
+               "--out", "{dir}/keep.json"},
+              "unknown model '\\xc2\\x9b31mno-such'"),
       Hostile("SceneAndViewer",
               {"bake", "--scene", "{dir}/s.json", "--viewer", "{dir}/still.csv", "--out",
                "{dir}/keep.json"},

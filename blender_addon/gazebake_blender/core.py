@@ -196,6 +196,9 @@ class BakerRun:
                 with open(paths[name], "w") as f:
                     f.write(json.dumps(document))  # json.dump would use the slow pure-Python encoder
         self.track_path = paths["track"]
+        # The baker's messages go to a file, not a pipe: a pipe that nobody
+        # drains while the modal bake polls would block a baker that says much.
+        self.stderr_path = os.path.join(folder, "baker_stderr.txt")
         looked_at = ["--scene", paths["scene"]] if scene is not None else ["--viewer", paths["viewer"]]
         self.command = [baker, "bake"] + looked_at + ["--head", paths["head"], "--model", model,
                         "--seed", str(seed), "--fps", repr(float(fps)), "--start", "0",
@@ -213,7 +216,9 @@ class BakerRun:
 
     def start(self):
         try:
-            self.process = subprocess.Popen(self.command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            with open(self.stderr_path, "wb") as stderr:
+                self.process = subprocess.Popen(self.command, stdin=subprocess.DEVNULL,
+                                                stdout=subprocess.DEVNULL, stderr=stderr)
         except OSError as error:
             raise BakeError("could not run the baker: %s" % error)
 
@@ -221,29 +226,48 @@ class BakerRun:
         """None while the baker runs; then the track (or a BakeError)."""
         if self.process.poll() is None:
             return None
-        _, stderr = self.process.communicate()
-        return self._answer(stderr)
+        return self._answer()
 
-    def _answer(self, stderr):
+    def _baker_said(self):
+        """The baker's last line on stderr, as text (undecodable bytes replaced)."""
+        try:
+            with open(self.stderr_path, "rb") as f:
+                f.seek(0, os.SEEK_END)
+                f.seek(max(0, f.tell() - 65536))  # the last line is all that is shown
+                text = f.read().decode("utf-8", errors="replace")
+        except OSError:
+            return ""
+        lines = [line for line in text.strip().splitlines() if line.strip()]
+        # Control characters would reach Blender's status bar raw.
+        return "".join(c if c.isprintable() else "\\x%02x" % ord(c) for c in lines[-1]) if lines else ""
+
+    def _answer(self):
         if self.process.returncode != 0:
-            message = stderr.strip().splitlines()
-            raise BakeError(message[-1] if message else "the baker failed (status %d)" % self.process.returncode)
-        with open(self.track_path) as f:
-            return json.load(f)
+            message = self._baker_said()
+            raise BakeError(message or "the baker failed (status %d)" % self.process.returncode)
+        # The answer is read as untrusted: whatever is wrong with it becomes one error.
+        try:
+            with open(self.track_path, encoding="utf-8") as f:
+                track = json.load(f)
+        except (OSError, UnicodeDecodeError, ValueError, RecursionError) as error:
+            raise BakeError("the baker's answer %s cannot be read: %s"
+                            % (self.track_path, str(error).splitlines()[0][:200]))
+        if not isinstance(track, dict) or not isinstance(track.get("frames"), (dict, list)):
+            raise BakeError("the baker's answer %s is not a gazebake track" % self.track_path)
+        return track
 
     def wait(self, timeout=600):
         try:
-            # communicate() wakes when the pipes close; wait(timeout) would poll with sleeps.
-            _, stderr = self.process.communicate(timeout=timeout)
+            self.process.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
             self.kill()
             raise BakeError("the baker took longer than %d s" % timeout)
-        return self._answer(stderr)
+        return self._answer()
 
     def kill(self):
         if self.process is not None and self.process.poll() is None:
             self.process.kill()
-            self.process.communicate()
+            self.process.wait()
 
 
 def new_request_folder():

@@ -3,7 +3,7 @@
 # libraries (AddressSanitizer, UndefinedBehaviorSanitizer, coverage).
 set(GAZEBAKE_FUZZ_TARGETS
   character corbillon face_layout face_regions fit gltf_viewer head manifest model rig scene track
-  viewer_csv viewer_json)
+  text_escape viewer_csv viewer_json)
 foreach(name IN LISTS GAZEBAKE_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE gazebake_io)

@@ -19,6 +19,7 @@
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/progress_line.h"
+#include "gazebake_io/text_escape.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/track_stats.h"
@@ -38,7 +39,8 @@ std::string OneLine(std::string message) {
 }
 
 int Fail(const std::string& message) {
-  std::cerr << "gazebake: error: " << OneLine(message) << "\n";
+  // Text from the inputs may hold terminal controls (ESC, BEL): shown as escapes.
+  std::cerr << "gazebake: error: " << gazebake::io::TerminalSafe(OneLine(message)) << "\n";
   return kExitBadInput;
 }
 
@@ -233,13 +235,22 @@ gazebake::Status RunFit(const std::string& input, const std::string& out,
   if (!result.ok()) return gazebake::Status::Error(input + ": " + result.status().message());
   if (auto s = io::WriteFileAtomically(out, io::ModelToJson(result.value().model)); !s.ok())
     return s;
-  std::cout << io::FitReport(result.value(), options) << "wrote " << out << "\n";
+  std::cout << io::TerminalSafe(io::FitReport(result.value(), options) + "wrote " + out + "\n");
   return gazebake::Status::Ok();
 }
 
 }  // namespace
 
 int Run(int argc, char** argv) {
+  // Names and paths go into JSON (tracks, manifests, provenance), which holds
+  // UTF-8 only: an argument that is not is refused by position, shown escaped.
+  for (int i = 1; i < argc; ++i) {
+    if (!gazebake::io::IsUtf8(argv[i])) {
+      return Fail("argument " + std::to_string(i) + " ('" + std::string(argv[i]) +
+                  "') is not UTF-8: gazebake records names and paths in JSON, which holds "
+                  "UTF-8 only (rename the file, or give another path)");
+    }
+  }
   CLI::App app{"gazebake: bakes natural, reproducible gaze (eyes, head, blinks) from a seed"};
   app.set_version_flag("--version", "gazebake " GAZEBAKE_VERSION);
   app.require_subcommand(1);
@@ -420,7 +431,7 @@ int Run(int argc, char** argv) {
     if (!summary.ok()) return Fail(summary.status().message());
     const auto& s = summary.value();
     for (const std::string& warning : s.warnings) {
-      std::cerr << "gazebake: warning: " << warning << "\n";
+      std::cerr << "gazebake: warning: " << gazebake::io::TerminalSafe(warning) << "\n";
     }
     std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
                 bake_flags.bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
@@ -516,8 +527,10 @@ int Run(int argc, char** argv) {
     const auto track = gazebake::io::LoadTrack(stats_track);
     if (!track.ok()) return Fail(track.status().message());
     const gazebake::io::TrackStats stats = gazebake::io::MeasureTrack(track.value());
+    // The table names the scene's targets as the file spells them: terminal-safe.
     std::cout << (stats_json ? gazebake::io::StatsJson(stats, stats_track)
-                             : gazebake::io::StatsText(stats, track.value(), stats_track));
+                             : gazebake::io::TerminalSafe(
+                                   gazebake::io::StatsText(stats, track.value(), stats_track)));
     return 0;
   }
   if (inspect_command->parsed()) {
@@ -532,7 +545,7 @@ int Run(int argc, char** argv) {
       if (!loaded.ok()) return Fail(loaded.status().message());
       rig = loaded.value();
     }
-    std::cout << gazebake::io::InspectReport(character.value(), rig);
+    std::cout << gazebake::io::TerminalSafe(gazebake::io::InspectReport(character.value(), rig));
     return 0;
   }
   if (model_show->parsed()) {

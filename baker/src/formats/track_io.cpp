@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "gazebake_io/file_io.h"
+#include "gazebake_io/text_escape.h"
 #include "support/json_fields.h"
 
 namespace gazebake::io {
@@ -26,13 +27,8 @@ constexpr int kScaleDecimals = 6;
 constexpr int kQuaternionDecimals = 7;
 constexpr int kFaceDecimals = 5;  // 10 micrometres
 
-// Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on "\"" + text.
-std::string Quoted(std::string_view text) {
-  std::string out = "\"";
-  out.append(text);
-  out.push_back('"');
-  return out;
-}
+// Every string a track carries, escaped (support/text_escape.cpp).
+std::string Quoted(std::string_view text) { return JsonQuoted(text); }
 
 std::string OptionalRegion(const std::optional<Region>& region) {
   return region ? Quoted(RegionCode(*region)) : "null";

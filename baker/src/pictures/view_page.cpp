@@ -13,6 +13,7 @@
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/rig.h"
 #include "gazebake_io/scene_io.h"
+#include "gazebake_io/text_escape.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
 #include "gltf/character_support.h"
@@ -46,36 +47,6 @@ ordered_json EventsJson(const GazeTrack& track) {
     events.push_back(item);
   }
   return events;
-}
-
-// JSON inside a <script>: "</" would end the script early.
-std::string ScriptSafe(const std::string& json) {
-  std::string out;
-  out.reserve(json.size());
-  for (size_t i = 0; i < json.size(); ++i) {
-    if (json[i] == '<' && i + 1 < json.size() && json[i + 1] == '/') {
-      out += "<\\/";
-      ++i;
-    } else {
-      out += json[i];
-    }
-  }
-  return out;
-}
-
-std::string HtmlEscaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 // The baked character's animation: its provenance gives the bake's time span.
@@ -336,7 +307,7 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   page += "</style>\n</head>\n<body>\n<header id=\"title\"></header>";
   page += kPageBody;
   page += "<script>window.GAZEBAKE_DATA = ";
-  page += ScriptSafe(data.dump());
+  page += ScriptSafeJson(data.dump());
   page += ";</script>\n<script>\n";
   page.append(reinterpret_cast<const char*>(kPreviewBundle), kPreviewBundleSize);
   page += "\n</script>\n</body>\n</html>\n";
