@@ -92,6 +92,8 @@ std::vector<RetargetedJoint> Retarget(const std::vector<RetargetJoint>& joints, 
 }
 
 TrackFrames WithGazeOnHead(const TrackFrames& frames) {
+  assert(frames.eye_yaw_deg.size() == frames.size() &&
+         frames.eye_pitch_deg.size() == frames.size());
   TrackFrames carried = frames;
   for (size_t i = 0; i < frames.size(); ++i) {
     const Quat gaze =

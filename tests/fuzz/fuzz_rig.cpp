@@ -28,6 +28,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gazebake::TrackFrames frames;
   frames.t = {0.0, 0.5};
   frames.blink = {0.0, 1.0};
+  // Every channel a track always has (a head that carries the gaze reads the
+  // eyes' angles).
+  frames.eye_yaw_deg = {0.0, 10.0};
+  frames.eye_pitch_deg = {0.0, -5.0};
+  frames.head_yaw_deg = {0.0, 20.0};
+  frames.head_pitch_deg = {0.0, 0.0};
   frames.left_eye_rotation = frames.right_eye_rotation =
       frames.head_rotation = {gazebake::Quat::Identity(), gazebake::Quat::Identity()};
   (void)gazebake::io::CharacterHeadFromRig(DemoCharacter(), rig.value().rig);

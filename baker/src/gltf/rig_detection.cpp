@@ -44,9 +44,14 @@ int FindNodeByNames(const GltfCharacter& character, const std::set<std::string>&
 }
 
 int JsonNodeIndex(const ordered_json& value, const GltfCharacter& character) {
+  // Read as the 64-bit integer it is checked as: 4294967299 is not node 3.
   if (!value.is_number_integer()) return -1;
-  const int index = value.get<int>();
-  return index >= 0 && size_t(index) < character.nodes.size() ? index : -1;
+  if (value.is_number_unsigned()) {
+    const uint64_t index = value.get<uint64_t>();
+    return index < character.nodes.size() ? static_cast<int>(index) : -1;
+  }
+  const int64_t index = value.get<int64_t>();
+  return index >= 0 && uint64_t(index) < character.nodes.size() ? static_cast<int>(index) : -1;
 }
 
 // A JSON integer within [0, 65536), else false.
