@@ -27,11 +27,8 @@ constexpr int kScaleDecimals = 6;
 constexpr int kQuaternionDecimals = 7;
 constexpr int kFaceDecimals = 5;  // 10 micrometres
 
-// Every string a track carries, escaped (support/text_escape.cpp).
-std::string Quoted(std::string_view text) { return JsonQuoted(text); }
-
 std::string OptionalRegion(const std::optional<Region>& region) {
-  return region ? Quoted(RegionCode(*region)) : "null";
+  return region ? JsonQuoted(RegionCode(*region)) : "null";
 }
 
 const char* AversionName(Aversion aversion) {
@@ -49,7 +46,7 @@ const char* AversionName(Aversion aversion) {
 }
 
 std::string TargetId(const Scene& scene, int target) {
-  return Quoted(scene.targets[static_cast<size_t>(target)].id);
+  return JsonQuoted(scene.targets[static_cast<size_t>(target)].id);
 }
 
 bool IsObject(const Scene* scene, int target) {
@@ -65,7 +62,7 @@ void AppendAversion(std::string& out, const char* key, Aversion aversion) {
 
 // `scene`: version 2's, whose target ids the events name; null for version 1.
 void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
-  out += "    {\"type\": " + Quoted(EventTypeName(event.type));
+  out += "    {\"type\": " + JsonQuoted(EventTypeName(event.type));
   out += ", \"t0\": " + FormatFixed(event.t0, kTimeDecimals);
   out += ", \"t1\": " + FormatFixed(event.t1, kTimeDecimals);
   switch (event.type) {
@@ -233,9 +230,9 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += header.scene ? "  \"version\": 2,\n" : "  \"version\": 1,\n";
   out += "  \"generator\": \"gazebake " GAZEBAKE_VERSION "\",\n";
   out += "  \"seed\": " + std::to_string(header.seed) + ",\n";
-  out += "  \"model\": " + Quoted(header.model_name) + ",\n";
-  out += "  \"model_hash\": " + Quoted(header.model_hash) + ",\n";
-  out += "  \"viewer_hash\": " + Quoted(header.viewer_hash) + ",\n";
+  out += "  \"model\": " + JsonQuoted(header.model_name) + ",\n";
+  out += "  \"model_hash\": " + JsonQuoted(header.model_hash) + ",\n";
+  out += "  \"viewer_hash\": " + JsonQuoted(header.viewer_hash) + ",\n";
   out += "  \"fps\": " + FormatFixed(header.fps, 6) + ",\n";
   out += "  \"start_s\": " + FormatFixed(header.start_s, kTimeDecimals) + ",\n";
   out += "  \"duration_s\": " + FormatFixed(header.duration_s, kTimeDecimals) + ",\n";
@@ -246,13 +243,13 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
   out += "  \"targets\": [\n";
   for (size_t i = 0; i < scene.targets.size(); ++i) {
     const SceneTarget& target = scene.targets[i];
-    out += "    {\"id\": " + Quoted(target.id);
+    out += "    {\"id\": " + JsonQuoted(target.id);
     out += target.kind == TargetKind::kPerson ? ", \"kind\": \"person\"" : ", \"kind\": \"object\"";
     if (target.kind == TargetKind::kObject) {
       out += ", \"salience\": " + FormatFixed(target.salience, kScaleDecimals);
     }
     if (i < header.target_hashes.size()) {
-      out += ", \"trajectory_hash\": " + Quoted(header.target_hashes[i]);
+      out += ", \"trajectory_hash\": " + JsonQuoted(header.target_hashes[i]);
     }
     out += i + 1 < scene.targets.size() ? "},\n" : "}\n";
   }
@@ -375,7 +372,7 @@ std::string TrackToJson(const GazeTrack& track, const TrackHeader& header,
     out += "  \"bones\": [\n";
     for (size_t i = 0; i < bones.size(); ++i) {
       const TrackBone& bone = bones[i];
-      out += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
+      out += "   {\n    \"name\": " + JsonQuoted(bone.name) + ",\n";
       out += "    \"drives\": \"";
       out += RigPartName(bone.drives);
       out += "\",\n";
@@ -883,7 +880,7 @@ Status TrackStreamWriter::Stage(const TrackHeader& header, StagedOutputs& staged
       text += "  \"bones\": [\n";
       for (size_t i = 0; i < bones_.size(); ++i) {
         BoneSpill& bone = bones_[i];
-        text += "   {\n    \"name\": " + Quoted(bone.name) + ",\n";
+        text += "   {\n    \"name\": " + JsonQuoted(bone.name) + ",\n";
         text += "    \"drives\": \"";
         text += RigPartName(bone.drives);
         text += "\",\n";

@@ -22,4 +22,26 @@ std::string NodeLabel(const GltfCharacter& character, int node) {
   return "node " + std::to_string(node) + (name.empty() ? "" : " '" + name + "'");
 }
 
+namespace {
+
+template <typename Json>
+std::optional<int> IndexBelowOf(const Json& value, size_t count) {
+  if (!value.is_number_integer()) return std::nullopt;
+  const bool in_range =
+      value.is_number_unsigned()
+          ? value.template get<uint64_t>() < count
+          : value.template get<int64_t>() >= 0 && uint64_t(value.template get<int64_t>()) < count;
+  if (!in_range) return std::nullopt;
+  return static_cast<int>(value.template get<int64_t>());
+}
+
+}  // namespace
+
+std::optional<int> IndexBelow(const nlohmann::json& value, size_t count) {
+  return IndexBelowOf(value, count);
+}
+std::optional<int> IndexBelow(const nlohmann::ordered_json& value, size_t count) {
+  return IndexBelowOf(value, count);
+}
+
 }  // namespace gazebake::io

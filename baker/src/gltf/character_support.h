@@ -1,6 +1,8 @@
 #pragma once
 // Small helpers the glTF character code shares: names and labels.
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gazebake/character.h"
@@ -14,5 +16,10 @@ std::string NormalisedName(const std::string& name);
 
 // "node 3 'Head'", for messages and reports.
 std::string NodeLabel(const GltfCharacter& character, int node);
+
+// A JSON integer as an index below `count`, checked as the 64-bit integer it
+// is (4294967299 is not 3); empty for anything else.
+std::optional<int> IndexBelow(const nlohmann::json& value, size_t count);
+std::optional<int> IndexBelow(const nlohmann::ordered_json& value, size_t count);
 
 }  // namespace gazebake::io

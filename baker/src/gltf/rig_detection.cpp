@@ -44,20 +44,11 @@ int FindNodeByNames(const GltfCharacter& character, const std::set<std::string>&
 }
 
 int JsonNodeIndex(const ordered_json& value, const GltfCharacter& character) {
-  // Read as the 64-bit integer it is checked as: 4294967299 is not node 3.
-  if (!value.is_number_integer()) return -1;
-  if (value.is_number_unsigned()) {
-    const uint64_t index = value.get<uint64_t>();
-    return index < character.nodes.size() ? static_cast<int>(index) : -1;
-  }
-  const int64_t index = value.get<int64_t>();
-  return index >= 0 && uint64_t(index) < character.nodes.size() ? static_cast<int>(index) : -1;
+  return IndexBelow(value, character.nodes.size()).value_or(-1);
 }
 
-// A JSON integer within [0, 65536), else false.
-bool SmallIndex(const ordered_json& value) {
-  return value.is_number_integer() && value.get<int64_t>() >= 0 && value.get<int64_t>() < 65536;
-}
+// A JSON integer within [0, 65536) (a mesh or morph-target index), else -1.
+int SmallIndex(const ordered_json& value) { return IndexBelow(value, 65536).value_or(-1); }
 
 // A blink bound to a morph target that exists, with a usable weight.
 Status CheckBlinkBind(const GltfCharacter& character, int node, int target, double weight,
@@ -178,7 +169,7 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
       const double weight = bind.contains("weight") && bind["weight"].is_number()
                                 ? bind["weight"].get<double>()
                                 : 1.0;
-      const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
+      const int index = SmallIndex(bind["index"]);
       const std::string field =
           std::string("extensions.VRMC_vrm.expressions.preset.") + preset + ".morphTargetBinds";
       if (Status s = CheckBlinkBind(character, node, index, weight, field); !s.ok()) {
@@ -304,8 +295,8 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
         const double weight = bind.contains("weight") && bind["weight"].is_number()
                                   ? bind["weight"].get<double>() / 100.0
                                   : 1.0;
-        const int mesh = SmallIndex(bind["mesh"]) ? bind["mesh"].get<int>() : -1;
-        const int index = SmallIndex(bind["index"]) ? bind["index"].get<int>() : -1;
+        const int mesh = SmallIndex(bind["mesh"]);
+        const int index = SmallIndex(bind["index"]);
         const std::string field =
             "extensions.VRM.blendShapeMaster.blendShapeGroups (" + preset + ")";
         if (mesh < 0 || size_t(mesh) >= character.meshes.size()) {

@@ -13,16 +13,13 @@ Result<int> ResolveNode(const nlohmann::json& value, const std::string& field,
                         const std::string& source, const GltfCharacter& character) {
   if (value.is_number_integer()) {
     // Checked as the integer it is (4294967299 is not node 3), shown as written.
-    const bool in_range =
-        value.is_number_unsigned()
-            ? value.get<uint64_t>() < character.nodes.size()
-            : value.get<int64_t>() >= 0 && uint64_t(value.get<int64_t>()) < character.nodes.size();
-    if (!in_range) {
+    const std::optional<int> index = IndexBelow(value, character.nodes.size());
+    if (!index) {
       return Status::Error(source + ": " + field + ": node index " + value.dump() +
                            " is out of range (the file has " +
                            std::to_string(character.nodes.size()) + " nodes)");
     }
-    return static_cast<int>(value.get<int64_t>());
+    return *index;
   }
   if (value.is_string()) {
     const std::string name = value.get<std::string>();
@@ -100,12 +97,10 @@ Status ParseMorphBinds(const JsonObject& root, const char* key, const GltfCharac
       if (!object.Has("target")) return object.Error("target", "missing");
       const nlohmann::json& target = value["target"];
       if (target.is_number_integer()) {
-        const bool in_range =
-            target.is_number_unsigned()
-                ? target.get<uint64_t>() < uint64_t(std::max(info.target_count, 0))
-                : target.get<int64_t>() >= 0 && target.get<int64_t>() < int64_t(info.target_count);
-        bind.target = in_range ? static_cast<int>(target.get<int64_t>()) : -1;
-        if (!in_range) {
+        const std::optional<int> index =
+            IndexBelow(target, static_cast<size_t>(std::max(info.target_count, 0)));
+        bind.target = index.value_or(-1);
+        if (!index) {
           return object.Error("target", "morph target " + target.dump() +
                                             " is out of range (the mesh of " +
                                             NodeLabel(character, bind.node) + " has " +

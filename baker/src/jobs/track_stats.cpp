@@ -47,12 +47,15 @@ double Median(std::vector<double> values) {
 }
 
 // Coefficient of variation with the sample standard deviation.
-double Cv(const std::vector<double>& values) {
+// The sample standard deviation (at least two values).
+double Sd(const std::vector<double>& values) {
   const double mean = Mean(values);
   double squares = 0.0;
   for (double v : values) squares += (v - mean) * (v - mean);
-  return std::sqrt(squares / double(values.size() - 1)) / mean;
+  return std::sqrt(squares / double(values.size() - 1));
 }
+
+double Cv(const std::vector<double>& values) { return Sd(values) / Mean(values); }
 
 // The head's roll about its forward (degrees, as the track's head_roll_deg).
 Quat Roll(double roll_deg) { return Quat(Eigen::AngleAxisd(DegToRad(roll_deg), Vec3::UnitZ())); }
@@ -314,13 +317,9 @@ class Measurer {
     Add("head_lag_ms", "head start after the eyes (ms)",
         lags.empty() ? std::nullopt : std::optional<double>(Mean(lags)), lags.size(),
         "20-50 ms later", lags.empty() ? "no head shift within 100 ms after a saccade" : "");
-    const double lag_mean = lags.empty() ? 0.0 : Mean(lags);
-    double lag_squares = 0.0;
-    for (double lag : lags) lag_squares += (lag - lag_mean) * (lag - lag_mean);
     Add("head_lag_sd_ms", "head start after the eyes, standard deviation (ms)",
-        lags.size() > 1 ? std::optional<double>(std::sqrt(lag_squares / double(lags.size() - 1)))
-                        : std::nullopt,
-        lags.size(), "tens of ms: human latencies vary (Freedman & Sparks 1997)",
+        lags.size() > 1 ? std::optional<double>(Sd(lags)) : std::nullopt, lags.size(),
+        "tens of ms: human latencies vary (Freedman & Sparks 1997)",
         lags.size() > 1 ? "" : "fewer than two head shifts after a saccade");
     // Head motion between shifts, the merged spans passed by a cursor as the frames go.
     const std::vector<std::pair<double, double>>& merged = head_spans;
@@ -358,25 +357,24 @@ class Measurer {
     struct Run {
       size_t a, b;
     };
+    // The gaze in the body's frame, once per frame.
+    std::vector<Vec3> gaze(f_.size());
+    for (size_t i = 0; i < f_.size(); ++i) gaze[i] = GazeInBody(f_, i);
+    auto speed = [&](size_t k) { return AngleDeg(gaze[k], gaze[k + 1]) / (f_.t[k + 1] - f_.t[k]); };
+    auto amplitude_of = [&](size_t a, size_t b) { return AngleDeg(gaze[a], gaze[b]); };
     std::vector<Run> runs;
     for (size_t i = 0; i + 1 < f_.size();) {
-      auto speed = [&](size_t k) {
-        return AngleDeg(GazeInBody(f_, k), GazeInBody(f_, k + 1)) / (f_.t[k + 1] - f_.t[k]);
-      };
       if (speed(i) <= kGazeMovingDegS) {
         ++i;
         continue;
       }
       size_t b = i + 1;
       while (b + 1 < f_.size() && speed(b) > kGazeMovingDegS) ++b;
-      if (AngleDeg(GazeInBody(f_, i), GazeInBody(f_, b)) >= 1.0) runs.push_back({i, b});
+      if (amplitude_of(i, b) >= 1.0) runs.push_back({i, b});
       i = b;
     }
     size_t large = 0, single = 0;
     std::vector<double> durations;
-    auto amplitude_of = [&](size_t a, size_t b) {
-      return AngleDeg(GazeInBody(f_, a), GazeInBody(f_, b));
-    };
     for (size_t r = 0; r < runs.size();) {
       size_t last = r;
       // A later movement at least a fifth of the shift so far continues it (a
@@ -384,11 +382,11 @@ class Measurer {
       while (last + 1 < runs.size() && f_.t[runs[last + 1].a] - f_.t[runs[last].b] < kStallS &&
              amplitude_of(runs[last + 1].a, runs[last + 1].b) >=
                  0.2 * amplitude_of(runs[r].a, runs[last].b) &&
-             (GazeInBody(f_, runs[last + 1].b) - GazeInBody(f_, runs[last + 1].a))
-                     .dot(GazeInBody(f_, runs[last].b) - GazeInBody(f_, runs[last].a)) > 0.0) {
+             (gaze[runs[last + 1].b] - gaze[runs[last + 1].a])
+                     .dot(gaze[runs[last].b] - gaze[runs[last].a]) > 0.0) {
         ++last;
       }
-      const double amplitude = AngleDeg(GazeInBody(f_, runs[r].a), GazeInBody(f_, runs[last].b));
+      const double amplitude = amplitude_of(runs[r].a, runs[last].b);
       if (amplitude > 25.0) {
         ++large;
         single += last == r;
@@ -553,11 +551,14 @@ class Measurer {
   // The largest angles in the track, against the limits of the model that made it.
   void Limits() {
     double eye = 0.0, head_in_torso = 0.0, torso = 0.0;
+    size_t off_centre = 0;
     const bool has_torso = f_.torso_yaw_deg.size() == f_.size();
     for (size_t i = 0; i < f_.size(); ++i) {
-      eye = std::max(eye, RadToDeg(AngleBetween(YawPitchDirection({DegToRad(f_.eye_yaw_deg[i]),
-                                                                   DegToRad(f_.eye_pitch_deg[i])}),
-                                                Vec3::UnitZ())));
+      const double eye_deg = RadToDeg(AngleBetween(
+          YawPitchDirection({DegToRad(f_.eye_yaw_deg[i]), DegToRad(f_.eye_pitch_deg[i])}),
+          Vec3::UnitZ()));
+      eye = std::max(eye, eye_deg);
+      off_centre += eye_deg > 15.0;
       const double torso_yaw = has_torso ? f_.torso_yaw_deg[i] : 0.0;
       head_in_torso = std::max(head_in_torso, std::fabs(f_.head_yaw_deg[i] - torso_yaw));
       torso = std::max(torso, std::fabs(torso_yaw));
@@ -565,13 +566,6 @@ class Measurer {
     const size_t n = f_.size();
     Add("eye_angle_max_deg", "largest eye rotation from the head's forward (deg)", eye, n,
         "within the model's eye range (20 deg; 45 deg in a gaze shift with oculomotor_range_deg)");
-    size_t off_centre = 0;
-    for (size_t i = 0; i < n; ++i) {
-      off_centre +=
-          RadToDeg(AngleBetween(
-              YawPitchDirection({DegToRad(f_.eye_yaw_deg[i]), DegToRad(f_.eye_pitch_deg[i])}),
-              Vec3::UnitZ())) > 15.0;
-    }
     Add("eyes_off_centre_over_15deg_share", "share of the time the eyes are over 15 deg off centre",
         n ? std::optional<double>(double(off_centre) / double(n)) : std::nullopt, n,
         "under 0.10: the head carries large shifts, the eyes stay central (Stahl 1999)");
@@ -874,9 +868,7 @@ ConversationMeasures MeasureConversation(const GazeTrack& track, const Scene& sc
   for (size_t i = 0; i < fixations.size();) {
     const GazeEvent& first = *fixations[i];
     const bool face = first.aversion == Aversion::kNone && first.region.has_value() &&
-                      first.target >= 0 &&
-                      static_cast<size_t>(first.target) < scene.targets.size() &&
-                      scene.targets[static_cast<size_t>(first.target)].kind == TargetKind::kPerson;
+                      IsPersonTarget(scene, first.target);
     size_t j = i + 1;
     if (!face) {
       i = j;
