@@ -155,13 +155,14 @@ TEST(GltfContainers, VrmToGltfKeepsTheVrmExtension) {
   ExpectSameOutsideTheBake(testing::LoadCharacter(vrm), output);
 }
 
-// 2CylinderEngine: every node has a `matrix`; a rig file maps three of them.
+// 2CylinderEngine: every node has a `matrix`; a rig file maps three of them
+// (node 1 and its two children, as a head holds its eyes).
 TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
   ASSERT_TRUE(std::filesystem::exists(kEngine)) << "install assimp-testmodels";
   const TempDir dir;
   dir.Write("rig.json",
             R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": 2},
-                "right_eye": {"node": 5}, "head": {"node": 1}})");
+                "right_eye": {"node": 3}, "head": {"node": 1}})");
   const auto inspect = RunCli({"inspect", kEngine, "--rig", dir.Path("rig.json")});
   ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
   EXPECT_NE(inspect.out.find("rig found from: " + dir.Path("rig.json")), std::string::npos);
@@ -175,7 +176,7 @@ TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
   ExpectValid(out);
   const GltfCharacter input = testing::LoadCharacter(kEngine);
   const GltfCharacter output = testing::LoadCharacter(out);
-  for (int node : {1, 2, 5}) {
+  for (int node : {1, 2, 3}) {
     const ordered_json& written = output.json["nodes"][size_t(node)];
     EXPECT_FALSE(written.contains("matrix")) << node;
     // The same transform: T * R * S is the input's matrix.
@@ -194,7 +195,7 @@ TEST(GltfContainers, MatrixNodesAreWrittenAsTranslationRotationScale) {
     }
   }
   // Nodes the bake does not drive keep their matrices.
-  EXPECT_TRUE(output.json["nodes"][3].contains("matrix"));
+  EXPECT_TRUE(output.json["nodes"][5].contains("matrix"));
 }
 
 // The engine again, baked with the `natural` model and reduced keys, and with
@@ -204,7 +205,7 @@ TEST(GltfContainers, NaturalAndReducedBakesOfAModelWeDidNotWriteValidate) {
   const TempDir dir;
   dir.Write("rig.json",
             R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": 3},
-                "right_eye": {"node": 5}, "head": {"node": 1}, "neck": {"node": 0}})");
+                "right_eye": {"node": 2}, "head": {"node": 1}, "neck": {"node": 0}})");
   for (const char* keys : {"reduced", "all"}) {
     const std::string out = dir.Path(std::string("natural_") + keys + ".glb");
     ASSERT_EQ(
@@ -301,3 +302,73 @@ TEST(GltfBlinks, EveryBlinkClosesFullyAtAnyFrameRate) {
 
 }  // namespace
 }  // namespace gazebake
+
+namespace gazebake::io {
+namespace {
+
+// The demo character as a .gltf whose buffer is at `uri`, written into `dir`.
+void WriteDemoGltf(const testing::TempDir& dir, const std::string& name, const std::string& uri) {
+  const std::string glb =
+      testing::ReadFile(testing::SourcePath("examples/character/demo_head.glb"));
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  nlohmann::json document = nlohmann::json::parse(glb.substr(20, json_length));
+  document["buffers"][0]["uri"] = uri;
+  dir.Write(name, document.dump());
+  uint32_t bin_length = 0;
+  std::memcpy(&bin_length, glb.data() + 20 + json_length, 4);
+  const std::string bin = glb.substr(20 + json_length + 8, bin_length);
+  dir.Write("demo.bin", bin);
+}
+
+// Inside the folder is read, below it too (the control for the refusals).
+TEST(ContainedUris, ABufferBesideOrBelowTheFileIsRead) {
+  const testing::TempDir dir;
+  WriteDemoGltf(dir, "c.gltf", "demo.bin");
+  ASSERT_TRUE(LoadGltfCharacter(dir.Path("c.gltf")).ok());
+  std::filesystem::create_directories(dir.Path("assets"));
+  WriteDemoGltf(dir, "below.gltf", "assets/d%65mo.bin");  // percent-encoded "e"
+  std::filesystem::rename(dir.Path("demo.bin"), dir.Path("assets/demo.bin"));
+  const auto below = LoadGltfCharacter(dir.Path("below.gltf"));
+  EXPECT_TRUE(below.ok()) << below.status().message();
+}
+
+// A symbolic link in the folder that points out of it is refused by name;
+// the same file reached directly is read.
+TEST(ContainedUris, ASymbolicLinkOutOfTheFolderIsRefused) {
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir.Path("character"));
+  WriteDemoGltf(dir, "character/c.gltf", "link.bin");
+  std::filesystem::create_symlink("../demo.bin", dir.Path("character/link.bin"));
+  const auto loaded = LoadGltfCharacter(dir.Path("character/c.gltf"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().message(),
+            dir.Path("character/c.gltf") +
+                ": buffers[0].uri: 'link.bin' resolves outside the file's folder (a symbolic "
+                "link); gazebake reads only files in the folder of the glTF file or below it "
+                "(copy the file there, or pack the character as a GLB)");
+  std::filesystem::remove(dir.Path("character/link.bin"));
+  std::filesystem::create_symlink(dir.Path("demo.bin"), dir.Path("character/link.bin"));
+  EXPECT_FALSE(LoadGltfCharacter(dir.Path("character/c.gltf")).ok());
+  std::filesystem::remove(dir.Path("character/link.bin"));
+  std::filesystem::copy_file(dir.Path("demo.bin"), dir.Path("character/link.bin"));
+  EXPECT_TRUE(LoadGltfCharacter(dir.Path("character/c.gltf")).ok());
+}
+
+// tinygltf also looks for a buffer in the working folder; that is outside too.
+TEST(ContainedUris, AMissingBufferIsNotLookedForInTheWorkingFolder) {
+  const testing::TempDir dir;
+  const testing::TempDir elsewhere;
+  std::filesystem::create_directories(dir.Path("c"));
+  WriteDemoGltf(dir, "c/c.gltf", "demo.bin");  // demo.bin lands in dir, not dir/c
+  const std::filesystem::path was = std::filesystem::current_path();
+  std::filesystem::current_path(dir.Path(""));
+  const auto loaded = LoadGltfCharacter(dir.Path("c/c.gltf"));
+  std::filesystem::current_path(was);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.status().message().find("demo.bin"), std::string::npos)
+      << loaded.status().message();
+}
+
+}  // namespace
+}  // namespace gazebake::io

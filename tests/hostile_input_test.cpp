@@ -45,7 +45,14 @@ struct Hostile {
   std::vector<std::pair<std::string, std::string>> files;  // written for this case
   std::vector<std::string> directories;                    // created for this case
   std::vector<std::string> fifos;                          // named pipes
+  std::vector<std::string> read_only;                      // made write-protected (0444)
 };
+
+// `c` with `names` (files of the case, or common files) write-protected.
+Hostile WithReadOnly(Hostile c, std::vector<std::string> names) {
+  c.read_only = std::move(names);
+  return c;
+}
 
 void PrintTo(const Hostile& c, std::ostream* os) { *os << c.name; }
 
@@ -952,6 +959,45 @@ std::vector<Hostile> RigCases() {
                                     rig,           "--out",          out};
   };
   return {
+      {"RigEyeNotBelowTheHead",
+       bake("{dir}/r.json"),
+       "r.json: the left eye (node 1 'Body') is not below the head (node 3 'Head'): turning the "
+       "head would leave it behind",
+       {{"r.json", RigWith(R"("left_eye":{"node":"LeftEye"})", R"("left_eye":{"node":"Body"})")}}},
+      {"RigHeadBelowAnEye",
+       bake("{dir}/r.json"),
+       "r.json: the left eye (node 4 'LeftEye') is not below the head (node 6 'Eyelids')",
+       {{"r.json", RigWith(R"("head":{"node":"Head"})", R"("head":{"node":"Eyelids"})")}}},
+      {"RigHeadOnTheRoot",
+       bake("{dir}/r.json"),
+       "r.json: the head (node 3 'Head') is not below the neck (node 1 'Body')",
+       {{"r.json", RigWith(R"("head":{"node":"Head"})",
+                           R"("head":{"node":"Head"},"neck":{"node":"Body","share":0.3})")}}},
+      {"RigNeckBelowTheHead",
+       bake("{dir}/r.json"),
+       "r.json: the head (node 3 'Head') is not below the neck (node 6 'Eyelids')",
+       {{"r.json", RigWith(R"("head":{"node":"Head"})",
+                           R"("head":{"node":"Head"},"neck":{"node":"Eyelids","share":0.3})")}}},
+      {"RigTorsoBesideTheNeck",
+       bake("{dir}/r.json"),
+       "r.json: the neck (node 2 'Neck') is not below the torso (node 1 'Body')",
+       {{"r.json", RigWith(R"("head":{"node":"Head"})",
+                           R"("head":{"node":"Head"},"neck":{"node":"Neck","share":0.3},)"
+                           R"("torso":{"node":"Body"})")}}},
+      {"RigTorsoOnAnEyelid",
+       bake("{dir}/r.json"),
+       "r.json: the neck (node 2 'Neck') is not below the torso (node 6 'Eyelids')",
+       {{"r.json", RigWith(R"("head":{"node":"Head"})",
+                           R"("head":{"node":"Head"},"neck":{"node":"Neck","share":0.3},)"
+                           R"("torso":{"node":"Eyelids"})")}}},
+      {"DetectedEyeNotBelowTheHead",
+       {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.glb", "--out",
+        "{dir}/out.glb"},
+       "c.glb: the left eye (node 4 'LeftEye') is not below the head (node 3 'Head')",
+       {{"c.glb", DemoWith([](json& d) {
+           d["nodes"][3]["children"] = {5, 6};
+           d["nodes"][0]["children"] = {1, 2, 4};
+         })}}},
       {"RigMissing", bake("{dir}/none.json"), "none.json: cannot open"},
       {"RigSyntax", bake("{dir}/r.json"), "r.json:1:", {{"r.json", "{\"format\":"}}},
       {"RigWrongFormat",
@@ -1119,6 +1165,26 @@ std::vector<Hostile> ModelAndLayoutCases() {
        bake("--head", "{dir}/h.json"),
        "h.json: right_eye: at the same place",
        {{"h.json", head_with("-0.032,1.6", "0.032,1.6")}}},
+      {"HeadEyesSwapped",
+       bake("--head", "{dir}/h.json"),
+       "h.json: left_eye: on the character's right of right_eye (facing body_forward): the eyes "
+       "are swapped",
+       {{"h.json", head_with(R"("left_eye":[0.032,1.6,0.07],"right_eye":[-0.032,1.6,0.07])",
+                             R"("left_eye":[-0.032,1.6,0.07],"right_eye":[0.032,1.6,0.07])")}}},
+      {"HeadEyesSwappedForABodyFacingMinusZ",
+       bake("--head", "{dir}/h.json"),
+       "h.json: left_eye: on the character's right of right_eye",
+       {{"h.json", head_with(R"("body_forward":[0,0,1])", R"("body_forward":[0,0,-1])")}}},
+      {"HeadEyesStackedVertically",
+       bake("--head", "{dir}/h.json"),
+       "h.json: right_eye: not beside left_eye across body_forward (the eyes are stacked",
+       {{"h.json",
+         head_with(R"("right_eye":[-0.032,1.6,0.07])", R"("right_eye":[0.032,1.55,0.07])")}}},
+      {"HeadEyesOneInFrontOfTheOther",
+       bake("--head", "{dir}/h.json"),
+       "h.json: right_eye: not beside left_eye across body_forward",
+       {{"h.json",
+         head_with(R"("right_eye":[-0.032,1.6,0.07])", R"("right_eye":[0.03,1.6,0.12])")}}},
       {"HeadMissingField",
        bake("--head", "{dir}/h.json"),
        "h.json: head_pivot: missing",
@@ -1357,6 +1423,50 @@ std::vector<Hostile> ManifestCases() {
        rerun("{dir}/m.json"),
        "m.json:1:",
        {{"m.json", Nested(100000, "[", "]")}}},
+      {"RerunSeedNotInTheManifest",
+       {"rerun", "{dir}/m.json", "--seeds", "99"},
+       "--seeds: seed 99 is not a variant of {dir}/m.json (its seeds: 1-4)",
+       {{"m.json", good}}},
+      {"RerunSeedOfAnotherShard",
+       {"rerun", "{dir}/m.json", "--seeds", "2"},
+       "--seeds: seed 2 is not a variant of {dir}/m.json",
+       {{"m.json", good}}},
+      {"RerunSeedsPartlyOutside",
+       {"rerun", "{dir}/m.json", "--seeds", "1,3,5"},
+       "--seeds: seed 5 is not a variant of {dir}/m.json",
+       {{"m.json", good}}},
+      {"RerunSeedRangeBeyondTheManifest",
+       {"rerun", "{dir}/m.json", "--seeds", "1-3"},
+       "--seeds: seed 2 is not a variant of {dir}/m.json",
+       {{"m.json", good}}},
+      {"RerunSeedsMalformed",
+       {"rerun", "{dir}/m.json", "--seeds", "1,,3"},
+       "--seeds '1,,3': '' is not a whole number",
+       {{"m.json", good}}},
+      {"RerunOutInTheParentFolder",
+       rerun("{dir}/m.json"),
+       "m.json: options.out: '{dir}/../escaped_{seed}.json' is outside the manifest's folder; "
+       "rerun writes only beside the manifest unless --out says where",
+       {{"m.json",
+         ManifestWith([](json& d) { d["options"]["out"] = "{dir}/../escaped_{seed}.json"; })}}},
+      {"RerunOutAbsoluteElsewhere",
+       rerun("{dir}/m.json"),
+       "m.json: options.out: '/var/tmp/gazebake-escaped_{seed}.json' is outside the manifest's "
+       "folder",
+       {{"m.json", ManifestWith([](json& d) {
+           d["options"]["out"] = "/var/tmp/gazebake-escaped_{seed}.json";
+         })}}},
+      {"RerunOutUpThroughASubfolder",
+       rerun("{dir}/m.json"),
+       "m.json: options.out: '{dir}/sub/../../escaped_{seed}.json' is outside",
+       {{"m.json", ManifestWith([](json& d) {
+           d["options"]["out"] = "{dir}/sub/../../escaped_{seed}.json";
+         })}},
+       {"sub"}},
+      WithReadOnly(Hostile("RerunOutOverAWriteProtectedTake", rerun("{dir}/m.json"),
+                           "t_3.json: is write-protected",
+                           {{"m.json", good}, {"t_3.json", "a protected take\n"}}),
+                   {"t_3.json"}),
       {"MergeOutIsAnInput",
        merge({"{dir}/a.json", "{dir}/b.json", "--out", "{dir}/a.json"}),
        "a.json: is an input of this run",
@@ -1765,11 +1875,285 @@ std::vector<Hostile> SceneCases() {
   };
 }
 
+// ---- Trust: files named by untrusted files stay in their folder; outputs
+// are written all or nothing, never over a write-protected file, an input's
+// own buffer, or an unrelated file beside a .gltf output; a manifest writes
+// only beside itself. ----
+
+// The camera viewer with its buffer in an external file at `uri`.
+std::string CameraWithBufferAt(const std::string& uri) {
+  return CameraWith([&](json& d) { d["buffers"][0]["uri"] = uri; });
+}
+
+// The camera's buffer bytes (its data: URI decoded).
+std::string CameraBufferBytes() {
+  const std::string uri = Camera()["buffers"][0]["uri"].get<std::string>();
+  const std::string base64 = uri.substr(uri.find(',') + 1);
+  std::string bytes;
+  int bits = 0;
+  uint32_t accumulated = 0;
+  for (const char c : base64) {
+    const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char* at = std::strchr(alphabet, c);
+    if (c == '=' || at == nullptr) break;
+    accumulated = (accumulated << 6) | uint32_t(at - alphabet);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<char>((accumulated >> bits) & 0xFF));
+    }
+  }
+  return bytes;
+}
+
+// The demo character as a .gltf whose buffer is the file at `uri`.
+std::string DemoGltfWithBufferAt(const std::string& uri, const json& images = nullptr) {
+  json document = Demo().document;
+  document["buffers"][0]["uri"] = uri;
+  if (!images.is_null()) document["images"] = images;
+  return document.dump();
+}
+
+// The demo character baked for 1 s (a GLB with the gaze animation and its
+// extras.gazebake provenance), made once.
+const Glb& BakedDemo() {
+  static const Glb baked = [] {
+    const TempDir dir;
+    dir.Write("walk.json", ReadFile(SourcePath("examples/walkaround.json")));
+    io::BakeOptions options;
+    options.viewer_path = dir.Path("walk.json");
+    options.character_path = SourcePath("examples/character/demo_head.glb");
+    options.duration_s = 1.0;
+    options.out_path = dir.Path("baked.glb");
+    if (!io::RunBakeJob(options).ok()) throw std::runtime_error("cannot bake the view fixture");
+    return ReadGlb(ReadFile(dir.Path("baked.glb")));
+  }();
+  return baked;
+}
+
+// The baked demo with its gaze animation's provenance changed by `patch`.
+std::string BakedDemoWithProvenance(const std::function<void(json&)>& patch) {
+  json document = BakedDemo().document;
+  for (json& animation : document["animations"]) {
+    if (animation.contains("extras") && animation["extras"].contains("gazebake")) {
+      patch(animation["extras"]["gazebake"]);
+    }
+  }
+  return WriteGlb(document, BakedDemo().bin);
+}
+
+std::vector<Hostile> TrustCases() {
+  auto viewer_bake = [](const std::string& viewer, const std::string& out = "{dir}/out.json") {
+    return std::vector<std::string>{"bake",         "--viewer", viewer, "--viewer-node",
+                                    "ViewerCamera", "--out",    out};
+  };
+  auto character_bake = [](const std::string& character, const std::string& out = "{dir}/o.glb") {
+    return std::vector<std::string>{"bake",        "--viewer", "{dir}/walk.json",
+                                    "--character", character,  "--duration",
+                                    "1",           "--out",    out};
+  };
+  const std::string outside = "; gazebake reads only files in the folder of the glTF file";
+  auto viewer_uri = [&](std::string name, const std::string& uri, const std::string& why) {
+    return Hostile(std::move(name), viewer_bake("{dir}/v.gltf"),
+                   "v.gltf: buffers[0].uri: '" + uri + "' " + why + outside,
+                   {{"v.gltf", CameraWithBufferAt(uri)}});
+  };
+  auto character_uri = [&](std::string name, const std::string& uri, const std::string& why) {
+    return Hostile(std::move(name), character_bake("{dir}/c.gltf"),
+                   "c.gltf: buffers[0].uri: '" + uri + "' " + why + outside,
+                   {{"c.gltf", DemoGltfWithBufferAt(uri)}, {"demo.bin", Demo().bin}});
+  };
+  auto character_image = [&](std::string name, const std::string& uri, const std::string& why) {
+    return Hostile(std::move(name), character_bake("{dir}/c.gltf"),
+                   "c.gltf: images[0].uri: '" + uri + "' " + why + outside,
+                   {{"c.gltf", DemoGltfWithBufferAt("demo.bin", json::array({{{"uri", uri}}}))},
+                    {"demo.bin", Demo().bin}});
+  };
+  const std::string parent = "leaves the file's folder (..)";
+  const std::string absolute = "is an absolute path";
+  const std::string scheme = "is not a relative file reference (it has a scheme)";
+  const std::string gltf_beside_glb = "{dir}/take.gltf";
+  std::vector<Hostile> cases = {
+      viewer_uri("GltfViewerBufferInTheParentFolder", "../cam.bin", parent),
+      viewer_uri("GltfViewerBufferTwoFoldersUp", "../../etc/passwd", parent),
+      viewer_uri("GltfViewerBufferUpThroughASubfolder", "sub/../../cam.bin", parent),
+      viewer_uri("GltfViewerBufferPercentEncodedParent", "%2e%2e/cam.bin", parent),
+      viewer_uri("GltfViewerBufferPercentEncodedSlash", "..%2fcam.bin", parent),
+      viewer_uri("GltfViewerBufferAbsolute", "/etc/passwd", absolute),
+      viewer_uri("GltfViewerBufferPercentEncodedAbsolute", "%2fetc/passwd", absolute),
+      viewer_uri("GltfViewerBufferFileScheme", "file:///etc/passwd", scheme),
+      viewer_uri("GltfViewerBufferHttpScheme", "http://example.com/cam.bin", scheme),
+      viewer_uri("GltfViewerBufferNulByte", "cam.bin%00.png", "holds a NUL byte"),
+      viewer_uri("GltfViewerBufferDeviceFile", "/dev/zero", absolute),
+      viewer_uri("GltfViewerBufferProcFile", "/proc/self/environ", absolute),
+      character_uri("CharacterBufferInTheParentFolder", "../demo.bin", parent),
+      character_uri("CharacterBufferAbsolute", "/etc/hostname", absolute),
+      character_uri("CharacterBufferPercentEncodedParent", "%2E%2E/demo.bin", parent),
+      character_uri("CharacterBufferFileScheme", "file:demo.bin", scheme),
+      character_image("CharacterImageInTheParentFolder", "../skin.png", parent),
+      character_image("CharacterImageAbsolute", "/usr/share/pixmaps/debian-logo.png", absolute),
+      character_image("CharacterImageUpThroughASubfolder", "tex/../../skin.png", parent),
+      character_image("CharacterImageHttpScheme", "https://example.com/skin.png", scheme),
+      Hostile("InspectCharacterBufferOutside", {"inspect", "{dir}/c.gltf"},
+              "c.gltf: buffers[0].uri: '../demo.bin' " + parent,
+              {{"c.gltf", DemoGltfWithBufferAt("../demo.bin")}}),
+      Hostile(
+          "InspectRigCharacterImageOutside", {"inspect", "--rig", "{dir}/rig.json", "{dir}/c.gltf"},
+          "c.gltf: images[0].uri: '/etc/hostname' " + absolute,
+          {{"c.gltf", DemoGltfWithBufferAt("demo.bin", json::array({{{"uri", "/etc/hostname"}}}))},
+           {"demo.bin", Demo().bin}}),
+      Hostile("SceneTrajectoryGltfBufferOutside",
+              {"bake", "--scene", "{dir}/s.json", "--model", "shy", "--out", "{dir}/keep.json"},
+              "t.gltf: buffers[0].uri: '/etc/passwd' " + absolute,
+              {{"s.json", R"({"format": "gazebake-scene", "version": 1, "targets": [
+                   {"id": "a", "kind": "person", "trajectory": "t.gltf",
+                    "node": "ViewerCamera"}]})"},
+               {"t.gltf", CameraWithBufferAt("/etc/passwd")}}),
+      // The buffer beside a .gltf output (OUT.bin) is an output too.
+      Hostile("GltfOutputBinIsTheViewersBuffer",
+              {"bake", "--viewer", "{dir}/v.gltf", "--viewer-node", "ViewerCamera", "--character",
+               "{dir}/demo.glb", "--duration", "1", "--out", gltf_beside_glb},
+              "take.bin: is an input of this run",
+              {{"v.gltf", CameraWithBufferAt("take.bin")}, {"take.bin", CameraBufferBytes()}}),
+      Hostile("GltfOutputBinIsAnUnrelatedFile", character_bake("{dir}/demo.glb", gltf_beside_glb),
+              "take.bin: exists and is not a buffer of {dir}/take.gltf; gazebake does not "
+              "replace it",
+              {{"take.bin", "someone's own data\n"}}),
+      Hostile("GltfOutputBinBesideAnotherGltf", character_bake("{dir}/demo.glb", gltf_beside_glb),
+              "take.bin: exists and is not a buffer of {dir}/take.gltf",
+              {{"take.bin", "another file's buffer\n"},
+               {"take.gltf", R"({"asset": {"version": "2.0"}, "buffers": [
+                  {"uri": "other.bin", "byteLength": 4}]})"}}),
+      Hostile("BatchGltfOutputBinIsAnUnrelatedFile",
+              {"batch", "--viewer", "{dir}/walk.json", "--character", "{dir}/demo.glb",
+               "--duration", "1", "--seeds", "1-2", "--out", "{dir}/take_{seed}.gltf"},
+              "take_2.bin: exists and is not a buffer of {dir}/take_2.gltf",
+              {{"take_2.bin", "someone's own data\n"}}),
+      // Write-protected outputs are refused, not replaced (root included).
+      WithReadOnly(Hostile("BakeOutputWriteProtected",
+                           {"bake", "--viewer", "{dir}/still.csv", "--out", "{dir}/keep.json"},
+                           "keep.json: is write-protected; gazebake does not replace it"),
+                   {"keep.json"}),
+      WithReadOnly(Hostile("BakeCharacterOutputWriteProtected",
+                           character_bake("{dir}/demo.glb", "{dir}/keep.glb"),
+                           "keep.glb: is write-protected"),
+                   {"keep.glb"}),
+      WithReadOnly(
+          Hostile("BakeVrmaOutputWriteProtected", character_bake("{dir}/demo.glb", "{dir}/k.vrma"),
+                  "k.vrma: is write-protected", {{"k.vrma", "an older animation\n"}}),
+          {"k.vrma"}),
+      WithReadOnly(Hostile("BatchLateVariantWriteProtected",
+                           {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds",
+                            "1-3", "--out", "{dir}/take_{seed}.json"},
+                           "take_3.json: is write-protected",
+                           {{"take_1.json", "an older take that must survive\n"},
+                            {"take_3.json", "a protected take\n"}}),
+                   {"take_3.json"}),
+      WithReadOnly(Hostile("BatchManifestWriteProtected",
+                           {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds",
+                            "1-2", "--out", "{dir}/take_{seed}.json", "--manifest", "{dir}/m.json"},
+                           "m.json: is write-protected", {{"m.json", "{}\n"}}),
+                   {"m.json"}),
+      WithReadOnly(Hostile("BatchSingleFileWriteProtected",
+                           {"batch", "--viewer", "{dir}/walk.json", "--character", "{dir}/demo.glb",
+                            "--duration", "1", "--seeds", "1-2", "--single-file", "{dir}/keep.glb"},
+                           "keep.glb: is write-protected"),
+                   {"keep.glb"}),
+      WithReadOnly(Hostile("PreviewOutputWriteProtected",
+                           {"preview", "{dir}/track.json", "-o", "{dir}/p.svg"},
+                           "p.svg: is write-protected", {{"p.svg", "<svg/>\n"}}),
+                   {"p.svg"}),
+      WithReadOnly(Hostile("HeatmapOutputWriteProtected",
+                           {"heatmap", "{dir}/track.json", "-o", "{dir}/h.png"},
+                           "h.png: is write-protected", {{"h.png", "png\n"}}),
+                   {"h.png"}),
+      WithReadOnly(
+          Hostile("ViewOutputWriteProtected", {"view", "{dir}/track.json", "-o", "{dir}/v.html"},
+                  "v.html: is write-protected", {{"v.html", "<p>mine</p>\n"}}),
+          {"v.html"}),
+      WithReadOnly(
+          Hostile("FitOutputWriteProtected", {"fit", "{dir}/fix.csv", "-o", "{dir}/fitted.json"},
+                  "fitted.json: is write-protected", {{"fitted.json", "{}\n"}}),
+          {"fitted.json"}),
+      WithReadOnly(
+          Hostile("GltfOutputBinWriteProtected", character_bake("{dir}/demo.glb", gltf_beside_glb),
+                  "take.bin: is write-protected",
+                  {{"take.gltf", R"({"asset": {"version": "2.0"}, "buffers": [
+                               {"uri": "take.bin", "byteLength": 4}]})"},
+                   {"take.bin", "abcd"}}),
+          {"take.bin"}),
+  };
+  // A bake's provenance sizes the page: limits checked before anything is allocated.
+  auto view_provenance = [](std::string name, const std::string& expected,
+                            const std::function<void(json&)>& patch) {
+    return Hostile(std::move(name), {"view", "{dir}/b.glb", "-o", "{dir}/v.html"},
+                   "b.glb: animation 'gaze': extras.gazebake." + expected,
+                   {{"b.glb", BakedDemoWithProvenance(patch)}});
+  };
+  for (Hostile c : {
+           view_provenance("ViewProvenanceDurationTenMillionSeconds",
+                           "duration_s: 1e+07 is outside (0, 86400] s",
+                           [](json& p) { p["duration_s"] = 1e7; }),
+           view_provenance("ViewProvenanceDuration1e300", "duration_s: 1e+300 is outside",
+                           [](json& p) { p["duration_s"] = 1e300; }),
+           view_provenance("ViewProvenanceFps1e300", "fps: 1e+300 is outside [1, 1000]",
+                           [](json& p) { p["fps"] = 1e300; }),
+           view_provenance("ViewProvenanceFpsBelowOne", "fps: 0.5 is outside [1, 1000]",
+                           [](json& p) { p["fps"] = 0.5; }),
+           view_provenance("ViewProvenanceMoreFramesThanABake",
+                           "duration_s: 86400 s at 1000 fps is more than 4000000 frames",
+                           [](json& p) {
+                             p["duration_s"] = 86400;
+                             p["fps"] = 1000;
+                           }),
+           view_provenance("ViewProvenanceStartFarAway", "start_s: 1e+300 is outside [-1e6, 1e6] s",
+                           [](json& p) { p["start_s"] = 1e300; }),
+           view_provenance("ViewProvenanceStartNegativeFarAway", "start_s: -2e+06 is outside",
+                           [](json& p) { p["start_s"] = -2e6; }),
+       }) {
+    cases.push_back(std::move(c));
+  }
+  // Lines and numbers of the text formats.
+  const std::string long_cell(70000, '1');
+  for (Hostile c : {
+           Hostile("CsvPlusMinusNumber",
+                   {"bake", "--viewer", "{dir}/v.csv", "--out", "{dir}/keep.json"},
+                   "v.csv:3: column px: '+-1' is not a number",
+                   {{"v.csv",
+                     "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n1,+-1,1.65,1.2,0,0,0,1\n"}}),
+           Hostile(
+               "CsvPlusPlusNumber", {"bake", "--viewer", "{dir}/v.csv", "--out", "{dir}/keep.json"},
+               "v.csv:3: column pz: '++1' is not a number",
+               {{"v.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n1,0,1.65,++1,0,0,0,1\n"}}),
+           Hostile("CsvLineLongerThan64KiB",
+                   {"bake", "--viewer", "{dir}/v.csv", "--out", "{dir}/keep.json"},
+                   "v.csv:2: the line is longer than 65536 bytes",
+                   {{"v.csv", "t,px,py,pz,qx,qy,qz,qw\n0," + long_cell + ",1.65,1.2,0,0,0,1\n"}}),
+           Hostile("CsvHeaderLongerThan64KiB",
+                   {"bake", "--viewer", "{dir}/v.csv", "--out", "{dir}/keep.json"},
+                   "v.csv:1: the line is longer than 65536 bytes",
+                   {{"v.csv", std::string(70000, ',') + "\n"}}),
+           Hostile("CorbillonLineLongerThan64KiB",
+                   {"bake", "--viewer", "{dir}/u.txt", "--viewer-position", "0", "1.6", "1",
+                    "--out", "{dir}/keep.json"},
+                   "u.txt:2: the line is longer than 65536 bytes",
+                   {{"u.txt", "timestamp viewpoint w x y z\n0 0 " + long_cell + " 0 0 0\n"}}),
+           Hostile("FitLineLongerThan64KiB", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"},
+                   "f.csv:2: the line is longer than 65536 bytes",
+                   {{"f.csv", "session,t0,t1,region\na,0," + long_cell + ",PLE\n"}}),
+           Hostile("FitPlusMinusTime", {"fit", "{dir}/f.csv", "-o", "{dir}/m.json"}, "f.csv:2:",
+                   {{"f.csv", "session,t0,t1,region\na,+-0.1,0.3,PLE\na,0.4,0.7,PRE\n"}}),
+       }) {
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
 std::vector<Hostile> AllCases() {
   std::vector<Hostile> all;
   for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
                      RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
-                     OutputSafetyCases(), MotionAndViewCases(), SceneCases()}) {
+                     OutputSafetyCases(), MotionAndViewCases(), SceneCases(), TrustCases()}) {
     all.insert(all.end(), group.begin(), group.end());
   }
   return all;
@@ -1800,6 +2184,7 @@ TEST_P(HostileInput, ExitsWithTwoOneLineNamingTheProblemAndChangesNoFile) {
     std::filesystem::create_directories(dir.Path(folder));
   for (const std::string& fifo : c.fifos) ASSERT_EQ(mkfifo(dir.Path(fifo).c_str(), 0644), 0);
   for (const auto& [name, content] : c.files) dir.Write(name, ReplaceDir(content, root));
+  for (const std::string& name : c.read_only) ASSERT_EQ(::chmod(dir.Path(name).c_str(), 0444), 0);
   const auto before = Snapshot(root);
 
   std::vector<std::string> args;
@@ -1823,7 +2208,7 @@ INSTANTIATE_TEST_SUITE_P(Cli, HostileInput, ::testing::ValuesIn(AllCases()),
                            return param_info.param.name;
                          });
 
-TEST(HostileInput, CoversAtLeast120Cases) { EXPECT_GE(AllCases().size(), 120u); }
+TEST(HostileInput, CoversAtLeast390Cases) { EXPECT_GE(AllCases().size(), 390u); }
 
 }  // namespace
 }  // namespace gazebake

@@ -1,3 +1,5 @@
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -516,6 +518,99 @@ TEST(GltfViewer, RejectsMissingNodesAndAnimations) {
   unity.convention = ViewerConvention::kUnity;
   EXPECT_NE(ErrorOf(ReadViewer(unity).status()).find("Unity convention applies to .csv and .json"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace gazebake::io
+
+namespace gazebake::io {
+namespace {
+
+// The hidden temporary files StagedOutputs keeps beside `name` until Commit.
+std::vector<std::string> TemporariesOf(const std::string& folder, const std::string& name) {
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().filename().string().rfind("." + name + ".tmp-", 0) == 0) {
+      found.push_back(entry.path().string());
+    }
+  }
+  return found;
+}
+
+// A rename failing part-way (here: the last output's finished file deleted
+// under the run) puts back every output already renamed: replaced files hold
+// their old bytes, new ones are gone, and nothing hidden is left.
+TEST(StagedOutputs, ARenameFailingPartWayPutsBackWhatWasThere) {
+  const testing::TempDir dir;
+  dir.Write("a.json", "old a");
+  dir.Write("c.json", "old c");
+  StagedOutputs staged;
+  for (const char* name : {"a.json", "b.json", "c.json"}) {
+    ASSERT_TRUE(staged.Add(dir.Path(name), std::string("new ") + name).ok());
+  }
+  const std::vector<std::string> last = TemporariesOf(dir.Path(""), "c.json");
+  ASSERT_EQ(last.size(), 1u);
+  std::filesystem::remove(last.front());
+  const Status committed = staged.Commit();
+  ASSERT_FALSE(committed.ok());
+  EXPECT_NE(committed.message().find("c.json: cannot rename the finished file into place"),
+            std::string::npos)
+      << committed.message();
+  EXPECT_NE(committed.message().find("the 2 outputs already in place were put back"),
+            std::string::npos)
+      << committed.message();
+  EXPECT_EQ(testing::ReadFile(dir.Path("a.json")), "old a");
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("b.json")));
+  EXPECT_EQ(testing::ReadFile(dir.Path("c.json")), "old c");
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 2u);
+}
+
+// The same run without the failure replaces all three (the control).
+TEST(StagedOutputs, ACommitReplacesEveryOutputAndKeepsNoSecondName) {
+  const testing::TempDir dir;
+  dir.Write("a.json", "old a");
+  StagedOutputs staged;
+  for (const char* name : {"a.json", "b.json"}) {
+    ASSERT_TRUE(staged.Add(dir.Path(name), std::string("new ") + name).ok());
+  }
+  ASSERT_TRUE(staged.Commit().ok());
+  EXPECT_EQ(testing::ReadFile(dir.Path("a.json")), "new a.json");
+  EXPECT_EQ(testing::ReadFile(dir.Path("b.json")), "new b.json");
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 2u);
+  struct stat info {};
+  ASSERT_EQ(::stat(dir.Path("a.json").c_str(), &info), 0);
+  EXPECT_EQ(info.st_nlink, 1u);
+}
+
+// A target made write-protected after it was staged stops the whole commit
+// before any output is touched.
+TEST(StagedOutputs, AWriteProtectedTargetStopsTheCommitBeforeAnyRename) {
+  const testing::TempDir dir;
+  dir.Write("a.json", "old a");
+  dir.Write("b.json", "old b");
+  StagedOutputs staged;
+  ASSERT_TRUE(staged.Add(dir.Path("a.json"), "new a").ok());
+  ASSERT_TRUE(staged.Add(dir.Path("b.json"), "new b").ok());
+  ASSERT_EQ(::chmod(dir.Path("b.json").c_str(), 0444), 0);
+  const Status committed = staged.Commit();
+  ASSERT_FALSE(committed.ok());
+  EXPECT_NE(committed.message().find("b.json: is write-protected"), std::string::npos)
+      << committed.message();
+  EXPECT_EQ(testing::ReadFile(dir.Path("a.json")), "old a");
+  EXPECT_EQ(testing::ReadFile(dir.Path("b.json")), "old b");
+  EXPECT_EQ(testing::CountFiles(dir.Path("")), 2u);
+}
+
+TEST(CheckOutputPath, RefusesAWriteProtectedFileEvenForRoot) {
+  const testing::TempDir dir;
+  dir.Write("kept.json", "x");
+  EXPECT_TRUE(CheckOutputPath(dir.Path("kept.json")).ok());
+  ASSERT_EQ(::chmod(dir.Path("kept.json").c_str(), 0444), 0);
+  const Status checked = CheckOutputPath(dir.Path("kept.json"));
+  ASSERT_FALSE(checked.ok());
+  EXPECT_EQ(checked.message(), dir.Path("kept.json") +
+                                   ": is write-protected; gazebake does not "
+                                   "replace it");
 }
 
 }  // namespace

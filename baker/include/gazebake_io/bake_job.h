@@ -90,6 +90,11 @@ Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
 
 // The files a bake reads (a preset name for the model is not one of them).
 std::vector<std::string> BakeInputs(const BakeOptions& options);
+// A file written beside the .gltf output `out_path` (its OUT.bin): not one of
+// `inputs`, and if it exists, a buffer that output already names, so an
+// unrelated file of that name is never replaced.
+Status CheckBesideFile(const std::string& beside, const std::string& out_path,
+                       const std::vector<std::string>& inputs);
 
 // Reads and validates every input. `out_path` is checked for kind and clashes only.
 Result<PreparedBake> PrepareBake(const BakeOptions& options);

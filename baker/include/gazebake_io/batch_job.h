@@ -59,6 +59,12 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
 
 // The options recorded in a manifest, to bake its variants again.
 Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path);
+// The options of `gazebake rerun`: the manifest's, with only `seeds` (each a
+// variant of the manifest) and outputs at `out` (a pattern, or the single
+// file) when given. Without `out`, the manifest's outputs must lie in its
+// folder or below it: a manifest from elsewhere cannot write anywhere.
+Result<BatchOptions> RerunOptions(const std::string& manifest_path, const std::string& seeds,
+                                  const std::string& out);
 // A manifest read without touching the files it names (for merging and fuzzing).
 struct ParsedManifest {
   BatchOptions options;

@@ -52,8 +52,10 @@ class StagedOutputs {
   // large to hold); an error from it stages nothing.
   [[nodiscard]] Status AddWritten(const std::string& path,
                                   const std::function<Status(OutputFile&)>& write);
-  // Renames every staged file into place, in the order added. If a rename fails,
-  // the files already renamed stay (they are complete) and the rest are removed.
+  // Renames every staged file into place, in the order added, all or none:
+  // every target is checked first (CheckOutputPath), and if a rename still
+  // fails part-way, the outputs already renamed are put back as they were
+  // (replaced files restored, new ones removed) and the rest are removed.
   [[nodiscard]] Status Commit();
 
  private:
@@ -89,8 +91,13 @@ class SpillFile {
 };
 
 // Checks that `path` can be created or replaced: its directory exists and is
-// writable, and it is not itself a directory. Creates nothing.
+// writable, it is not itself a directory, and an existing file there is not
+// write-protected (nor another user's in a sticky folder). Creates nothing.
 Status CheckOutputPath(const std::string& path);
+
+// Whether `path` (existing or not; symbolic links followed as far as they
+// exist) lies in `folder` or below it.
+bool IsInsideFolder(const std::string& path, const std::string& folder);
 
 // An error when `output` is, or would replace, any of `inputs` (compared by device
 // and inode when both exist, else by their resolved absolute paths).

@@ -62,6 +62,12 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path);
 // .gltf's external buffers. Every index and size is checked (ValidateTinyGltf).
 Result<GltfCharacter> ParseGltfCharacter(const std::string& bytes, const std::string& path);
 
+// The external files (buffers, images) a glTF or GLB file at `path` names, as
+// paths; none for other files, or a file that cannot be read or parsed (its
+// loader reports that). Outputs are checked against them as inputs.
+// (Defined beside the loader's URI checks, in support/tinygltf_support.cpp.)
+std::vector<std::string> ExternalFilesOf(const std::string& path);
+
 // Relative URIs (buffers, images) a .gltf file needs beside it.
 std::vector<std::string> ExternalResourceUris(const GltfCharacter& character);
 

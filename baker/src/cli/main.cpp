@@ -445,18 +445,10 @@ int Run(int argc, char** argv) {
       if (batch.seeds.empty()) return Fail("--seeds is required");
     } else {
       const unsigned jobs = batch.jobs;
-      auto from_manifest = gazebake::io::BatchOptionsFromManifest(rerun_manifest);
-      if (!from_manifest.ok()) return Fail(from_manifest.status().message());
-      batch = from_manifest.value();
+      auto rerun = gazebake::io::RerunOptions(rerun_manifest, rerun_seeds, rerun_out);
+      if (!rerun.ok()) return Fail(rerun.status().message());
+      batch = std::move(rerun).value();
       batch.jobs = jobs;
-      batch.input_paths.push_back(rerun_manifest);
-      if (!rerun_seeds.empty()) batch.seeds = rerun_seeds;
-      if (!rerun_out.empty()) {
-        if (!batch.single_file.empty())
-          batch.single_file = rerun_out;
-        else
-          batch.bake.out_path = rerun_out;
-      }
     }
     // A progress line on a terminal only (a log or a farm's capture stays
     // clean), redrawn at most ten times a second and at the end.

@@ -1,5 +1,6 @@
 #include "gazebake_io/character_head_io.h"
 
+#include <cmath>
 #include <optional>
 
 #include "gazebake_io/file_io.h"
@@ -110,6 +111,19 @@ Result<HeadFile> ParseHeadFileJson(const std::string& text, const std::string& s
   head.head_pivot = pivot;
   head.left_eye_offset = head.body_rotation.conjugate() * (left - pivot);
   head.right_eye_offset = head.body_rotation.conjugate() * (right - pivot);
+  // Side by side across the body, the left eye on the character's left (+X
+  // of the body frame): stacked or swapped eyes would aim crossed or apart.
+  const Vec3 across = head.left_eye_offset - head.right_eye_offset;
+  if (std::abs(across.x()) < 0.5 * across.norm()) {
+    return root.Error("right_eye",
+                      "not beside left_eye across body_forward (the eyes are "
+                      "stacked, one above or in front of the other)");
+  }
+  if (across.x() < 0.0) {
+    return root.Error("left_eye",
+                      "on the character's right of right_eye (facing body_forward): "
+                      "the eyes are swapped");
+  }
   if (root.Has("neck_pivot")) {
     if (Status s = root.Vector3("neck_pivot", head.neck_pivot, true); !s.ok()) return s;
     head.neck_share = 0.3;

@@ -30,13 +30,11 @@ Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string&
   size_t position = 0;
   int line_number = 0;
   bool header_seen = false;
-  while (position < text.size()) {
-    size_t end = text.find('\n', position);
-    if (end == std::string::npos) end = text.size();
-    const std::string_view line = Trim(std::string_view(text).substr(position, end - position));
-    position = end + 1;
+  for (std::string_view raw_line; NextLine(text, position, raw_line);) {
     ++line_number;
     const std::string where = source + ":" + std::to_string(line_number);
+    if (raw_line.size() > kMaxLineBytes) return Status::Error(LineTooLong(where));
+    const std::string_view line = Trim(raw_line);
     if (line.empty()) continue;
     std::array<std::string_view, 8> fields;
     size_t count = 0;
@@ -160,10 +158,11 @@ Quat FromCorbillonEuler(double a, double b, double c) {
 
 Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::string& source,
                                           const Vec3& position) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) return Status::Error(source + ": empty file");
-  std::istringstream header_stream(line);
+  size_t at = 0;
+  std::string_view header_line;
+  if (!NextLine(text, at, header_line)) return Status::Error(source + ": empty file");
+  if (header_line.size() > kMaxLineBytes) return Status::Error(LineTooLong(source + ":1"));
+  std::istringstream header_stream{std::string(header_line)};
   std::vector<std::string> header;
   for (std::string word; header_stream >> word;) header.push_back(word);
   const bool euler =
@@ -178,10 +177,11 @@ Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::st
   const size_t columns = header.size();
   RawTrajectory raw;
   int line_number = 1;
-  while (std::getline(in, line)) {
+  for (std::string_view line; NextLine(text, at, line);) {
     ++line_number;
     const std::string where = source + ":" + std::to_string(line_number);
-    std::istringstream fields(line);
+    if (line.size() > kMaxLineBytes) return Status::Error(LineTooLong(where));
+    std::istringstream fields{std::string(line)};
     std::vector<std::string> words;
     for (std::string word; fields >> word;) words.push_back(word);
     if (words.empty()) continue;

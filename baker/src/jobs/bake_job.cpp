@@ -43,11 +43,55 @@ bool IsCharacterExtension(const std::string& extension) {
   return extension == ".glb" || extension == ".vrm" || extension == ".gltf";
 }
 
+// Whether `ancestor` is `node` or above it in the character's hierarchy.
+bool IsAncestorOrSelf(const GltfCharacter& character, int ancestor, int node) {
+  for (int n = node; n >= 0; n = character.nodes[size_t(n)].parent) {
+    if (n == ancestor) return true;
+  }
+  return false;
+}
+
+// The parts as a body holds them: each eye below the head, the head below the
+// neck, and those below the torso; otherwise turning one part would leave the
+// next behind (an eye that stays put while the head turns away from it).
+Status CheckRigHierarchy(const Rig& rig, const GltfCharacter& character,
+                         const std::string& source) {
+  auto label = [&](const char* part, int node) {
+    return std::string(part) + " (node " + std::to_string(node) + " '" +
+           character.nodes[size_t(node)].name + "')";
+  };
+  auto below = [&](const char* part, int node, const char* above, int above_node) -> Status {
+    if (IsAncestorOrSelf(character, above_node, node)) return Status::Ok();
+    return Status::Error(source + ": the " + label(part, node) + " is not below the " +
+                         label(above, above_node) + ": turning the " + above +
+                         " would leave it behind");
+  };
+  const int head = rig.head.node;
+  for (const auto& [part, eye] :
+       {std::pair{"left eye", rig.left_eye.node}, std::pair{"right eye", rig.right_eye.node}}) {
+    if (eye < 0) continue;
+    if (Status s = below(part, eye, "head", head); !s.ok()) return s;
+  }
+  if (rig.neck) {
+    if (Status s = below("head", head, "neck", rig.neck->node); !s.ok()) return s;
+  }
+  if (rig.torso) {
+    const bool neck = rig.neck.has_value();
+    if (Status s =
+            below(neck ? "neck" : "head", neck ? rig.neck->node : head, "torso", rig.torso->node);
+        !s.ok()) {
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
 // The rig of a character: from the rig file, or detected; complete or an error.
 Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_path) {
   if (!rig_path.empty()) {
     Result<RigDetection> from_file = LoadRig(rig_path, character);
     if (!from_file.ok()) return from_file.status();
+    if (Status s = CheckRigHierarchy(from_file.value().rig, character, rig_path); !s.ok()) return s;
     return from_file.value().rig;
   }
   const RigDetection detection = DetectRig(character);
@@ -62,6 +106,7 @@ Result<Rig> CharacterRig(const GltfCharacter& character, const std::string& rig_
                          "what was found with: gazebake inspect " +
                          character.path);
   }
+  if (Status s = CheckRigHierarchy(detection.rig, character, character.path); !s.ok()) return s;
   return detection.rig;
 }
 
@@ -101,6 +146,17 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
                            " does not exist; create it, or write the output next to the input");
     }
     if (Status s = staged.Add(target.string(), bytes.value()); !s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+// The files written beside a .gltf output, staged after the checks of CheckBesideFile.
+Status StageBesideFiles(const std::vector<std::pair<std::string, std::string>>& beside,
+                        const BakeOptions& options, StagedOutputs& staged) {
+  const std::vector<std::string> inputs = BakeInputs(options);
+  for (const auto& [path, bytes] : beside) {
+    if (Status s = CheckBesideFile(path, options.out_path, inputs); !s.ok()) return s;
+    if (Status s = staged.Add(path, bytes); !s.ok()) return s;
   }
   return Status::Ok();
 }
@@ -152,11 +208,29 @@ Result<GltfOutputOptions> OutputContainerFor(const GltfCharacter& character,
   return output;
 }
 
+Status CheckBesideFile(const std::string& beside, const std::string& out_path,
+                       const std::vector<std::string>& inputs) {
+  if (Status s = CheckOutputIsNotAnInput(beside, inputs); !s.ok()) return s;
+  std::error_code error;
+  if (!std::filesystem::exists(beside, error)) return Status::Ok();
+  for (const std::string& file : ExternalFilesOf(out_path)) {
+    if (std::filesystem::equivalent(file, beside, error) && !error) return Status::Ok();
+  }
+  return Status::Error(beside + ": exists and is not a buffer of " + out_path +
+                       "; gazebake does not replace it (move it, or name the output otherwise)");
+}
+
 std::vector<std::string> BakeInputs(const BakeOptions& options) {
   std::vector<std::string> inputs = {
       options.viewer_path, options.scene_path, options.face_layout_path,     options.character_path,
       options.rig_path,    options.head_path,  options.character_motion_path};
   if (IsModelFile(options.model)) inputs.push_back(options.model);
+  // A glTF viewer's or character's own buffers and images are inputs too.
+  for (const std::string& gltf :
+       {options.viewer_path, options.character_path, options.character_motion_path}) {
+    if (gltf.empty()) continue;
+    for (std::string& file : ExternalFilesOf(gltf)) inputs.push_back(std::move(file));
+  }
   return inputs;
 }
 
@@ -652,11 +726,11 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
     Result<GltfFiles> files = writer.Serialise();
     if (!files.ok()) return files.status();
     const std::filesystem::path folder = std::filesystem::path(options.out_path).parent_path();
+    std::vector<std::pair<std::string, std::string>> beside;
     for (const auto& [uri, bytes] : files.value().beside) {
-      const std::string path = (folder / uri).string();
-      if (Status s = CheckOutputIsNotAnInput(path, BakeInputs(options)); !s.ok()) return s;
-      if (Status s = staged.Add(path, bytes); !s.ok()) return s;
+      beside.emplace_back((folder / uri).string(), bytes);
     }
+    if (Status s = StageBesideFiles(beside, options, staged); !s.ok()) return s;
     if (Status s = staged.Add(options.out_path, files.value().main); !s.ok()) return s;
   }
   if (Status s = staged.Commit(); !s.ok()) return s;
@@ -676,10 +750,7 @@ Result<BakeSummary> RunPreparedBake(const PreparedBake& bake, const BakeOptions&
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
   summary.warnings = output.value().warnings;
   StagedOutputs staged;
-  for (const auto& [path, bytes] : output.value().beside) {
-    if (Status s = CheckOutputIsNotAnInput(path, BakeInputs(options)); !s.ok()) return s;
-    if (Status s = staged.Add(path, bytes); !s.ok()) return s;
-  }
+  if (Status s = StageBesideFiles(output.value().beside, options, staged); !s.ok()) return s;
   if (Status s = staged.Add(options.out_path, output.value().bytes); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;

@@ -303,6 +303,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
             rendered.ok() ? staged.Add(outputs[i], rendered.value().bytes) : rendered.status();
         if (status.ok()) {
           for (const auto& [path, bytes] : rendered.value().beside) {
+            if (status.ok()) status = CheckBesideFile(path, outputs[i], inputs);
             if (status.ok()) status = staged.Add(path, bytes);
           }
         }
@@ -519,6 +520,45 @@ Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) 
                          " has changed");
   }
   return options;
+}
+
+Result<BatchOptions> RerunOptions(const std::string& manifest_path, const std::string& seeds,
+                                  const std::string& out) {
+  Result<BatchOptions> from_manifest = BatchOptionsFromManifest(manifest_path);
+  if (!from_manifest.ok()) return from_manifest.status();
+  BatchOptions batch = std::move(from_manifest).value();
+  batch.input_paths.push_back(manifest_path);
+  if (!seeds.empty()) {
+    Result<std::vector<uint64_t>> wanted = ParseSeeds(seeds);
+    if (!wanted.ok()) return wanted.status();
+    Result<std::string> text = ReadTextFile(manifest_path);
+    if (!text.ok()) return text.status();
+    Result<ParsedManifest> parsed = ParseManifestJson(text.value(), manifest_path);
+    if (!parsed.ok()) return parsed.status();
+    const std::set<uint64_t> had(parsed.value().variant_seeds.begin(),
+                                 parsed.value().variant_seeds.end());
+    for (uint64_t seed : wanted.value()) {
+      if (!had.contains(seed)) {
+        return Status::Error("--seeds: seed " + std::to_string(seed) + " is not a variant of " +
+                             manifest_path + " (its seeds: " + batch.seeds + ")");
+      }
+    }
+    batch.seeds = seeds;
+  }
+  std::string& target = batch.single_file.empty() ? batch.bake.out_path : batch.single_file;
+  if (!out.empty()) {
+    target = out;
+    return batch;
+  }
+  // A manifest is data: without --out, its outputs go beside it or below.
+  const std::string folder = std::filesystem::path(manifest_path).parent_path().string();
+  if (!IsInsideFolder(OutputPathForSeed(target, 0), folder)) {
+    return Status::Error(manifest_path + ": options." +
+                         (batch.single_file.empty() ? "out" : "single_file") + ": '" + target +
+                         "' is outside the manifest's folder; rerun writes only beside the "
+                         "manifest unless --out says where");
+  }
+  return batch;
 }
 
 Result<ParsedManifest> ParseManifestJson(const std::string& text, const std::string& source) {

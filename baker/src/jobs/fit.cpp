@@ -24,14 +24,14 @@ bool ParseNumber(std::string_view text, double& out) {
 template <typename Row>
 Status ForEachCsvRow(const std::string& text, const std::string& source,
                      const std::vector<std::string>& header, Row row) {
-  std::istringstream in(text);
-  std::string line;
+  size_t position = 0;
   int number = 0;
   bool header_seen = false;
-  while (std::getline(in, line)) {
+  for (std::string_view line; NextLine(text, position, line);) {
     ++number;
     const std::string where = source + ":" + std::to_string(number);
     if (number > 10'000'000) return Status::Error(where + ": more than 10,000,000 lines");
+    if (line.size() > kMaxLineBytes) return Status::Error(LineTooLong(where));
     std::string_view trimmed = Trim(line);
     if (trimmed.empty()) continue;
     std::vector<std::string_view> fields;

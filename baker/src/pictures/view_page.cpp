@@ -5,6 +5,7 @@
 
 #include "gazebake/character.h"
 #include "gazebake/face_layout.h"
+#include "gazebake/limits.h"
 #include "gazebake/regions.h"
 #include "gazebake/trajectory.h"
 #include "gazebake_io/bake_job.h"
@@ -73,6 +74,28 @@ Result<ordered_json> GazeProvenance(const GltfCharacter& character, const std::s
           !(provenance["fps"].get<double>() > 0.0)) {
         return Status::Error(character.path + ": animation '" + name +
                              "': extras.gazebake: duration and fps must be positive");
+      }
+      // The page samples duration × fps frames: the bake's own limits, checked
+      // before anything is allocated.
+      const double start_s = provenance["start_s"].get<double>();
+      const double duration_s = provenance["duration_s"].get<double>();
+      const double fps = provenance["fps"].get<double>();
+      const std::string field = character.path + ": animation '" + name + "': extras.gazebake.";
+      if (std::abs(start_s) > kMaxAbsoluteTimeS) {
+        return Status::Error(field + "start_s: " + FormatSetting(start_s) +
+                             " is outside [-1e6, 1e6] s");
+      }
+      if (duration_s > kMaxBakeDurationS) {
+        return Status::Error(field + "duration_s: " + FormatSetting(duration_s) +
+                             " is outside (0, 86400] s");
+      }
+      if (fps < 1.0 || fps > 1000.0) {
+        return Status::Error(field + "fps: " + FormatSetting(fps) + " is outside [1, 1000]");
+      }
+      if (duration_s * fps + 1.0 > double(kMaxBakeFrames)) {
+        return Status::Error(field + "duration_s: " + FormatSetting(duration_s) + " s at " +
+                             FormatSetting(fps) + " fps is more than " +
+                             std::to_string(kMaxBakeFrames) + " frames");
       }
       return provenance;
     }

@@ -89,6 +89,24 @@ bool SameFile(const std::string& a, const std::string& b) {
   return std::filesystem::equivalent(a, b, error) && !error;
 }
 
+// An existing output that may be replaced: not write-protected (by its mode
+// bits, which root's access() would ignore), and not another user's file in a
+// sticky folder (where the rename would fail half-way through a commit).
+Status CheckReplaceable(const std::string& path, const std::filesystem::path& directory) {
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0) return Status::Ok();  // created, not replaced
+  if ((info.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0 || ::access(path.c_str(), W_OK) != 0) {
+    return Status::Error(path + ": is write-protected; gazebake does not replace it");
+  }
+  struct stat folder {};
+  const uid_t me = ::geteuid();
+  if (::stat(directory.c_str(), &folder) == 0 && (folder.st_mode & S_ISVTX) != 0 && me != 0 &&
+      info.st_uid != me && folder.st_uid != me) {
+    return Status::Error(path + ": belongs to another user in a shared folder; not replaced");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<std::string> ReadTextFile(const std::string& path) {
@@ -156,7 +174,7 @@ Status CheckOutputPath(const std::string& path) {
   if (::access(directory.c_str(), W_OK) != 0) {
     return Status::Error(path + ": the directory " + directory.string() + " is not writable");
   }
-  return Status::Ok();
+  return CheckReplaceable(path, directory);
 }
 
 Status WriteFileAtomically(const std::string& path, const std::string& content) {
@@ -241,6 +259,17 @@ Status SpillFile::CopyTo(OutputFile& out) {
 
 Status StagedOutputs::Commit() {
   committed_ = true;
+  auto remove_temporaries = [&](size_t from) {
+    for (size_t j = from; j < staged_.size(); ++j) std::remove(staged_[j].temporary.c_str());
+  };
+  // Every target checked again before any is touched: a run whose last output
+  // cannot be replaced changes none.
+  for (const Staged& staged : staged_) {
+    if (Status s = CheckOutputPath(staged.path); !s.ok()) {
+      remove_temporaries(0);
+      return s;
+    }
+  }
   // Durable before visible: every staged file's data reaches the disk (one
   // syncfs per folder's file system flushes them all at once, where an fsync
   // per file made many-file batches wait on the disk for each), then the
@@ -262,25 +291,75 @@ Status StagedOutputs::Commit() {
       const std::string reason = Reason();
       if (fd >= 0) ::close(fd);
       close_folders();
-      for (const Staged& staged : staged_) std::remove(staged.temporary.c_str());
+      remove_temporaries(0);
       return Status::Error(staged_.front().path + ": cannot flush " + folder + " to disk (" +
                            reason + ")");
     }
     folder_fds.push_back(fd);
   }
-  for (size_t i = 0; i < staged_.size(); ++i) {
-    if (std::rename(staged_[i].temporary.c_str(), staged_[i].path.c_str()) != 0) {
-      const std::string reason = Reason();
-      for (size_t j = i; j < staged_.size(); ++j) std::remove(staged_[j].temporary.c_str());
-      close_folders();
-      return Status::Error(staged_[i].path + ": cannot rename the finished file into place (" +
-                           reason + ")");
+  // Of several outputs, each file about to be replaced keeps a second name
+  // (a hard link) until all are in place, so a rename failing part-way can put
+  // back what was there. One output needs none: its rename is all or nothing.
+  std::vector<std::string> kept(staged_.size());
+  auto drop_kept = [&] {
+    for (const std::string& name : kept) {
+      if (!name.empty()) std::remove(name.c_str());
+    }
+  };
+  if (staged_.size() > 1) {
+    for (size_t i = 0; i < staged_.size(); ++i) {
+      if (::access(staged_[i].path.c_str(), F_OK) != 0) continue;
+      kept[i] = staged_[i].temporary + ".kept";
+      if (::link(staged_[i].path.c_str(), kept[i].c_str()) != 0) {
+        const std::string reason = Reason();
+        kept[i].clear();
+        drop_kept();
+        close_folders();
+        remove_temporaries(0);
+        return Status::Error(staged_[i].path +
+                             ": cannot keep the file to restore it if the run fails part-way (" +
+                             reason + "); nothing was replaced");
+      }
     }
   }
+  for (size_t i = 0; i < staged_.size(); ++i) {
+    if (std::rename(staged_[i].temporary.c_str(), staged_[i].path.c_str()) == 0) continue;
+    const std::string reason = Reason();
+    remove_temporaries(i);
+    // Put back the files already replaced, and remove those that are new.
+    for (size_t j = 0; j < i; ++j) {
+      if (!kept[j].empty()) {
+        std::rename(kept[j].c_str(), staged_[j].path.c_str());
+        kept[j].clear();
+      } else {
+        std::remove(staged_[j].path.c_str());
+      }
+    }
+    drop_kept();
+    for (int fd : folder_fds) ::fsync(fd);
+    close_folders();
+    return Status::Error(
+        staged_[i].path + ": cannot rename the finished file into place (" + reason + ")" +
+        (i > 0
+             ? "; the " + std::to_string(i) + " outputs already in place were put back as they were"
+             : std::string()));
+  }
+  drop_kept();
   // The renames themselves (a folder that cannot be flushed still holds them).
   for (int fd : folder_fds) ::fsync(fd);
   close_folders();
   return Status::Ok();
+}
+
+bool IsInsideFolder(const std::string& path, const std::string& folder) {
+  std::error_code error;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+  if (error) return false;
+  const std::filesystem::path root =
+      std::filesystem::weakly_canonical(folder.empty() ? "." : folder, error);
+  if (error) return false;
+  const auto mismatch = std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end());
+  return mismatch.first == root.end();
 }
 
 Status CheckOutputIsNotAnInput(const std::string& output, const std::vector<std::string>& inputs) {

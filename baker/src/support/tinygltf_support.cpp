@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "gazebake/limits.h"
+#include "gazebake_io/file_io.h"
 #include "gltf/glb_container.h"
 #include "support/gltf_extensions.h"
 #include "support/gltf_version.h"
@@ -20,6 +21,35 @@ namespace {
 bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                         const unsigned char*, int, void*) {
   return true;
+}
+
+struct ContainedFiles {
+  std::filesystem::path folder;
+};
+
+bool ContainedFileExists(const std::string& file, void* user_data) {
+  const auto* contained = static_cast<const ContainedFiles*>(user_data);
+  std::error_code error;
+  return IsInsideFolder(file, contained->folder.string()) &&
+         std::filesystem::is_regular_file(file, error);
+}
+
+std::string UnexpandedPath(const std::string& path, void*) { return path; }
+
+bool ReadContainedFile(std::vector<unsigned char>* out, std::string* error, const std::string& file,
+                       void*) {
+  Result<std::string> bytes = ReadTextFile(file);
+  if (!bytes.ok()) {
+    if (error) *error = bytes.status().message();
+    return false;
+  }
+  out->assign(bytes.value().begin(), bytes.value().end());
+  return true;
+}
+
+bool WriteNoFile(std::string* error, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (error) *error = "gazebake writes no file through tinygltf";
+  return false;
 }
 
 // "accessors[3].bufferView" and friends, for messages.
@@ -589,6 +619,78 @@ Result<UndecodedParts> FindUndecodedParts(const std::string& bytes, bool glb,
 
 }  // namespace
 
+namespace {
+
+// RFC 3986 percent-decoding, as tinygltf decodes a URI before it opens the file.
+std::string PercentDecoded(const std::string& uri) {
+  std::string decoded;
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && hex(uri[i + 1]) >= 0 && hex(uri[i + 2]) >= 0) {
+      decoded.push_back(static_cast<char>(hex(uri[i + 1]) * 16 + hex(uri[i + 2])));
+      i += 2;
+    } else {
+      decoded.push_back(uri[i]);
+    }
+  }
+  return decoded;
+}
+
+// Why a (decoded) external URI does not name a file inside `folder`, or "".
+std::string OutsideReason(const std::string& decoded, const std::filesystem::path& folder) {
+  namespace fs = std::filesystem;
+  if (decoded.find('\0') != std::string::npos) return "holds a NUL byte";
+  const size_t colon = decoded.find(':');
+  if (colon != std::string::npos && decoded.find('/') > colon) {
+    return "is not a relative file reference (it has a scheme)";
+  }
+  if (!decoded.empty() && decoded[0] == '/') return "is an absolute path";
+  for (const fs::path& part : fs::path(decoded)) {
+    if (part == "..") return "leaves the file's folder (..)";
+  }
+  // A symbolic link inside the folder may still point out of it.
+  if (!IsInsideFolder((folder / decoded).string(), folder.string())) {
+    return "resolves outside the file's folder (a symbolic link)";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::filesystem::path ResourceFolderOf(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path) {
+  if (!document.is_object()) return Status::Ok();
+  const std::filesystem::path folder = ResourceFolderOf(path);
+  for (const char* array : {"buffers", "images"}) {
+    const auto items = document.find(array);
+    if (items == document.end() || !items->is_array()) continue;
+    for (size_t i = 0; i < items->size(); ++i) {
+      const nlohmann::ordered_json& item = (*items)[i];
+      if (!item.is_object()) continue;
+      const auto uri = item.find("uri");
+      if (uri == item.end() || !uri->is_string()) continue;
+      const std::string& text = uri->get_ref<const std::string&>();
+      if (text.rfind("data:", 0) == 0) continue;
+      const std::string reason = OutsideReason(PercentDecoded(text), folder);
+      if (!reason.empty()) {
+        return Status::Error(path + ": " + Field(array, i, "uri") + ": '" + text + "' " + reason +
+                             "; gazebake reads only files in the folder of the glTF file or "
+                             "below it (copy the file there, or pack the character as a GLB)");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 Status ValidateTinyGltf(const tinygltf::Model& model, const std::string& path,
                         const std::vector<size_t>& fallback_lengths) {
   return ModelChecker(model, path, fallback_lengths).Run();
@@ -609,9 +711,60 @@ std::vector<int> NodeParents(const tinygltf::Model& model) {
   return parent;
 }
 
+namespace {
+
+// CheckUrisContained on a document not yet parsed; one without a "uri" key
+// (most GLBs) is not parsed again. Malformed JSON is tinygltf's to report.
+Status CheckUrisContainedInText(std::string_view json_text, const std::string& path) {
+  if (json_text.find("uri") == std::string_view::npos &&
+      json_text.find("\\u") == std::string_view::npos) {
+    return Status::Ok();
+  }
+  const nlohmann::ordered_json document =
+      nlohmann::ordered_json::parse(json_text.begin(), json_text.end(), nullptr, false);
+  if (document.is_discarded()) return Status::Ok();
+  return CheckUrisContained(document, path);
+}
+
+}  // namespace
+
+std::vector<std::string> ExternalFilesOf(const std::string& path) {
+  std::vector<std::string> files;
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".gltf" && extension != ".glb" && extension != ".vrm") return files;
+  Result<std::string> bytes = ReadTextFile(path);
+  if (!bytes.ok()) return files;
+  const bool glb = bytes.value().size() >= 4 && bytes.value().compare(0, 4, "glTF") == 0;
+  const std::string_view text = GltfJsonText(bytes.value(), glb);
+  if (text.find("uri") == std::string_view::npos) return files;
+  const nlohmann::ordered_json document =
+      nlohmann::ordered_json::parse(text.begin(), text.end(), nullptr, false);
+  if (!document.is_object()) return files;
+  const std::filesystem::path folder = ResourceFolderOf(path);
+  for (const char* array : {"buffers", "images"}) {
+    const auto items = document.find(array);
+    if (items == document.end() || !items->is_array()) continue;
+    for (const nlohmann::ordered_json& item : *items) {
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string& uri = item["uri"].get_ref<const std::string&>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      files.push_back((folder / PercentDecoded(uri)).string());
+    }
+  }
+  return files;
+}
+
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(KeepImageUndecoded, nullptr);
+  // tinygltf's own file access, bounded: only files inside the folder (it also
+  // looks in the working folder), read as gazebake reads (no FIFO, no device,
+  // within kMaxInputBytes), never written.
+  ContainedFiles contained{ResourceFolderOf(path)};
+  loader.SetFsCallbacks(
+      {&ContainedFileExists, &UnexpandedPath, &ReadContainedFile, &WriteNoFile, &contained});
   tinygltf::Model model;
   std::string error;
   std::string warning;
@@ -624,6 +777,7 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   if (glb) {
     if (Status s = CheckGlbVersion(bytes, path); !s.ok()) return s;
   }
+  if (Status s = CheckUrisContainedInText(GltfJsonText(bytes, glb), path); !s.ok()) return s;
   Result<UndecodedParts> undecoded = FindUndecodedParts(bytes, glb, GltfJsonText(bytes, glb), path);
   if (!undecoded.ok()) return undecoded.status();
   const UndecodedParts& parts = undecoded.value();

@@ -6,6 +6,8 @@
 #define TINYGLTF_NO_EXTERNAL_IMAGE
 #include <tiny_gltf.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -15,8 +17,16 @@
 namespace gazebake::io {
 
 // A .gltf (JSON) or GLB file's bytes; `path` names it in errors and places its
-// external buffers. Images are kept as bytes, never decoded.
+// external buffers. Images are kept as bytes, never decoded. External files
+// are read only inside the file's folder (CheckUrisContained).
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path);
+
+// The folder a glTF file's relative URIs resolve in ("." for a bare name).
+std::filesystem::path ResourceFolderOf(const std::string& path);
+// Every external URI of buffers and images (percent-decoded, as tinygltf
+// opens them) names a file in the folder of `path` or below it: no scheme, no
+// absolute path, no "..", no symbolic link out. An error names the field.
+Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path);
 
 // Every index, count and size in `model` is in range (messages name the field).
 // LoadTinyGltf runs it; readers may then follow indices without checks.
