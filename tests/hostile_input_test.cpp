@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -1942,6 +1943,22 @@ std::string BakedDemoWithProvenance(const std::function<void(json&)>& patch) {
   return WriteGlb(document, BakedDemo().bin);
 }
 
+// The camera with its rotation keys (41 VEC4 floats, bufferView 2) in a file
+// rot.bin of their own, after `patch` changed them.
+std::vector<std::pair<std::string, std::string>> CameraWithRotationKeys(
+    const std::function<void(std::vector<float>&)>& patch) {
+  const std::string bytes = CameraBufferBytes();
+  std::vector<float> keys(41 * 4);
+  std::memcpy(keys.data(), bytes.data() + 656, keys.size() * sizeof(float));
+  patch(keys);
+  const std::string camera = CameraWith([](json& d) {
+    d["buffers"].push_back({{"uri", "rot.bin"}, {"byteLength", 656}});
+    d["bufferViews"][2] = {{"buffer", 1}, {"byteOffset", 0}, {"byteLength", 656}};
+  });
+  return {{"v.gltf", camera},
+          {"rot.bin", std::string(reinterpret_cast<const char*>(keys.data()), 656)}};
+}
+
 std::vector<Hostile> TrustCases() {
   auto viewer_bake = [](const std::string& viewer, const std::string& out = "{dir}/out.json") {
     return std::vector<std::string>{"bake",         "--viewer", viewer, "--viewer-node",
@@ -2110,6 +2127,133 @@ std::vector<Hostile> TrustCases() {
                            [](json& p) { p["start_s"] = 1e300; }),
            view_provenance("ViewProvenanceStartNegativeFarAway", "start_s: -2e+06 is outside",
                            [](json& p) { p["start_s"] = -2e6; }),
+       }) {
+    cases.push_back(std::move(c));
+  }
+  // Viewers without an orientation, or passing through the head between keys.
+  const std::vector<std::string> gltf_bake = {"bake",           "--viewer",     "{dir}/v.gltf",
+                                              "--viewer-node",  "ViewerCamera", "--out",
+                                              "{dir}/keep.json"};
+  for (Hostile c : {
+           Hostile("GltfViewerZeroRotationKey", gltf_bake,
+                   "v.gltf: animations[0].channels[1]: rotation key 5 is not a unit quaternion "
+                   "(length 0.000000)",
+                   CameraWithRotationKeys([](std::vector<float>& q) {
+                     for (int i = 0; i < 4; ++i) q[5 * 4 + i] = 0.0f;
+                   })),
+           Hostile("GltfViewerHalfLengthRotationKey", gltf_bake,
+                   "v.gltf: animations[0].channels[1]: rotation key 0 is not a unit quaternion "
+                   "(length 0.500000)",
+                   CameraWithRotationKeys([](std::vector<float>& q) {
+                     for (int i = 0; i < 4; ++i) q[size_t(i)] *= 0.5f;
+                   })),
+           Hostile("GltfViewerNaNRotationKey", gltf_bake,
+                   "v.gltf: animations[0].channels[1]: rotation key 40 is not a unit quaternion",
+                   CameraWithRotationKeys([](std::vector<float>& q) {
+                     q[40 * 4 + 3] = std::numeric_limits<float>::quiet_NaN();
+                   })),
+           Hostile("GltfViewerZeroScale", gltf_bake,
+                   "v.gltf: node 'ViewerCamera' at t = 0.000000 s: its transform has no "
+                   "orientation (a zero scale)",
+                   {{"v.gltf", CameraWith([](json& d) {
+                       d["nodes"][0]["scale"] = {0, 0, 0};
+                     })}}),
+           Hostile(
+               "GltfViewerParentWithAZeroScaleAxis", gltf_bake,
+               "v.gltf: node 'ViewerCamera' at t = 0.000000 s: its transform has no "
+               "orientation (a zero scale)",
+               {{"v.gltf", CameraWith([](json& d) {
+                   d["nodes"].push_back({{"name", "Rig"}, {"children", {0}}, {"scale", {1, 0, 1}}});
+                   d["scenes"][0]["nodes"] = {1};
+                 })}}),
+           Hostile("ViewerPassesThroughTheHeadBetweenKeys",
+                   {"bake", "--viewer", "{dir}/v.csv", "--out", "{dir}/keep.json"},
+                   "v.csv: viewer: at t = 4.708333 s the viewer is 0.050000 m from the "
+                   "character's eyes (closer than 0.150000 m)",
+                   {{"v.csv",
+                     "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n"
+                     "10,0,1.65,-1.2,0,0,0,1\n"}}),
+           Hostile("ViewerGrazesTheEyesBetweenKeys",
+                   {"bake", "--viewer", "{dir}/v.csv", "--character", "{dir}/demo.glb", "--out",
+                    "{dir}/keep.glb"},
+                   "v.csv: viewer: at t = ",
+                   {{"v.csv",
+                     "t,px,py,pz,qx,qy,qz,qw\n0,-1,1.65,0.1,0,0,0,1\n"
+                     "10,1,1.65,0.1,0,0,0,1\n"}}),
+           Hostile(
+               "SceneTargetPassesThroughTheHeadBetweenKeys",
+               {"bake", "--scene", "{dir}/s.json", "--model", "shy", "--out", "{dir}/keep.json"},
+               "s.json: target 'b' at t = 4.708333 s is 0.050000 m from the character's eyes",
+               {{"s.json", R"({"format": "gazebake-scene", "version": 1, "targets": [
+                        {"id": "a", "kind": "person", "trajectory": "still.csv"},
+                        {"id": "b", "kind": "person", "trajectory": "b.csv"}]})"},
+                {"b.csv",
+                 "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n"
+                 "10,0,1.65,-1.2,0,0,0,1\n"}}),
+       }) {
+    cases.push_back(std::move(c));
+  }
+  // VRM humanoid bones name nodes by index: checked as the integers they are.
+  auto vrm1_bones = [](const json& bones) {
+    return DemoWith([&](json& d) {
+      d["extensionsUsed"] = {"VRMC_vrm"};
+      d["extensions"]["VRMC_vrm"] = {{"specVersion", "1.0"}, {"humanoid", {{"humanBones", bones}}}};
+    });
+  };
+  auto vrm0_bones = [](const json& bones) {
+    return DemoWith([&](json& d) {
+      d["extensionsUsed"] = {"VRM"};
+      d["extensions"]["VRM"] = {{"humanoid", {{"humanBones", bones}}}};
+    });
+  };
+  const json vrm1_good = {
+      {"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}};
+  auto vrm1_with = [&](const char* bone, const json& node) {
+    json bones = vrm1_good;
+    bones[bone] = {{"node", node}};
+    return vrm1_bones(bones);
+  };
+  auto vrm0_with = [&](const char* bone, const json& node) {
+    json bones = json::array({{{"bone", "head"}, {"node", 3}},
+                              {{"bone", "leftEye"}, {"node", 4}},
+                              {{"bone", "rightEye"}, {"node", 5}}});
+    for (json& b : bones) {
+      if (b["bone"] == bone) b["node"] = node;
+    }
+    return vrm0_bones(bones);
+  };
+  const std::string not_a_node = " is not a node index (the file has 7 nodes)";
+  for (Hostile c : {
+           Hostile(
+               "Vrm1HumanoidHeadIndexWrapsPast32Bits", character_bake("{dir}/c.vrm"),
+               "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.head.node: 4294967299" + not_a_node,
+               {{"c.vrm", vrm1_with("head", 4294967299u)}}),
+           Hostile("Vrm1HumanoidEyeIndexNegative", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.leftEye.node: -1" + not_a_node,
+                   {{"c.vrm", vrm1_with("leftEye", -1)}}),
+           Hostile("Vrm1HumanoidEyeIndexPastTheNodes", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.rightEye.node: 7" + not_a_node,
+                   {{"c.vrm", vrm1_with("rightEye", 7)}}),
+           Hostile("Vrm1HumanoidNeckIndexAsString", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.neck.node: \"2\"" + not_a_node,
+                   {{"c.vrm", vrm1_with("neck", "2")}}),
+           Hostile("Vrm1HumanoidHeadIndexFractional", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.head.node: 3.5" + not_a_node,
+                   {{"c.vrm", vrm1_with("head", 3.5)}}),
+           Hostile(
+               "InspectVrm1HumanoidIndexWraps", {"inspect", "{dir}/c.vrm"},
+               "c.vrm: extensions.VRMC_vrm.humanoid.humanBones.head.node: 4294967299" + not_a_node,
+               {{"c.vrm", vrm1_with("head", 4294967299u)}}),
+           Hostile("Vrm0HumanoidHeadIndexWrapsPast32Bits", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRM.humanoid.humanBones (head).node: 4294967299" + not_a_node,
+                   {{"c.vrm", vrm0_with("head", 4294967299u)}}),
+           Hostile(
+               "Vrm0HumanoidEyeIndexNegativeWraps", character_bake("{dir}/c.vrm"),
+               "c.vrm: extensions.VRM.humanoid.humanBones (leftEye).node: -4294967292" + not_a_node,
+               {{"c.vrm", vrm0_with("leftEye", -4294967292LL)}}),
+           Hostile("Vrm0HumanoidEyeIndexPastTheNodes", character_bake("{dir}/c.vrm"),
+                   "c.vrm: extensions.VRM.humanoid.humanBones (rightEye).node: 9" + not_a_node,
+                   {{"c.vrm", vrm0_with("rightEye", 9)}}),
        }) {
     cases.push_back(std::move(c));
   }

@@ -114,6 +114,15 @@ size_t CountFiles(const std::string& folder) {
 }
 
 TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double timeout_s) {
+  return RunProgramWithTimeout(GAZEBAKE_CLI, args, timeout_s);
+}
+
+CliResult RunProgram(const std::string& program, const std::vector<std::string>& args) {
+  return RunProgramWithTimeout(program, args, 86400.0);
+}
+
+TimedCliResult RunProgramWithTimeout(const std::string& program,
+                                     const std::vector<std::string>& args, double timeout_s) {
   const TempDir capture;
   const std::string out_path = capture.Path("stdout");
   const std::string err_path = capture.Path("stderr");
@@ -123,7 +132,7 @@ TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double ti
                                    0644);
   posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
                                    0644);
-  std::vector<std::string> argv_storage = {GAZEBAKE_CLI};
+  std::vector<std::string> argv_storage = {program};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& arg : argv_storage) argv.push_back(arg.data());
@@ -131,9 +140,9 @@ TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double ti
   pid_t pid = 0;
   TimedCliResult result;
   const auto start = std::chrono::steady_clock::now();
-  if (posix_spawn(&pid, GAZEBAKE_CLI, &actions, nullptr, argv.data(), environ) != 0) {
+  if (posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) {
     posix_spawn_file_actions_destroy(&actions);
-    throw std::runtime_error("cannot start " GAZEBAKE_CLI);
+    throw std::runtime_error("cannot start " + program);
   }
   posix_spawn_file_actions_destroy(&actions);
   int status = 0;

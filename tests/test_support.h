@@ -46,6 +46,10 @@ struct TimedCliResult : CliResult {
   double elapsed_s = 0.0;
 };
 TimedCliResult RunCliWithTimeout(const std::vector<std::string>& args, double timeout_s);
+// Any program (an absolute path), as RunCli runs the CLI.
+CliResult RunProgram(const std::string& program, const std::vector<std::string>& args);
+TimedCliResult RunProgramWithTimeout(const std::string& program,
+                                     const std::vector<std::string>& args, double timeout_s);
 
 std::string ReadFile(const std::string& path);
 

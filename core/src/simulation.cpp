@@ -521,8 +521,10 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
       character.head_pivot +
       character.body_rotation * (0.5 * (character.left_eye_offset + character.right_eye_offset));
   const double end_s = settings.start_s + settings.duration_s;
-  // The closest a target comes at the window's ends and at every key of its
-  // own and of the body's motion within it (in between it moves linearly).
+  // The closest a target comes over the window: at its ends, at every key of
+  // its own and of the body's motion within it, and in between, where a
+  // target moves in a straight line (exact for a still body; with body motion
+  // the path between two keys is taken as the straight line joining them).
   struct Closest {
     double t = 0.0;
     double distance = std::numeric_limits<double>::infinity();
@@ -541,9 +543,21 @@ Status ValidateBake(const BakeSpec& spec, const TargetTrajectories& targets) {
         if (key.t > settings.start_s && key.t < end_s) times.push_back(key.t);
       }
     }
-    for (double t : times) {
-      const double distance = (seen(t).position - eyes).norm();
-      if (distance < kMinViewerDistanceM) return Closest{t, distance};
+    std::sort(times.begin(), times.end());
+    for (size_t i = 0; i < times.size(); ++i) {
+      const Vec3 from = seen(times[i]).position;
+      if (const double distance = (from - eyes).norm(); distance < kMinViewerDistanceM) {
+        return Closest{times[i], distance};
+      }
+      if (i + 1 == times.size() || !(times[i + 1] > times[i])) continue;
+      const Vec3 step = seen(times[i + 1]).position - from;
+      const double length2 = step.squaredNorm();
+      if (!(length2 > 0.0)) continue;
+      const double u = std::clamp((eyes - from).dot(step) / length2, 0.0, 1.0);
+      const double distance = (from + u * step - eyes).norm();
+      if (distance < kMinViewerDistanceM) {
+        return Closest{times[i] + u * (times[i + 1] - times[i]), distance};
+      }
     }
     return Closest{};
   };

@@ -1,4 +1,5 @@
 // gazebake: the command line. Exit status 0 on success, 2 on bad input or usage.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <thread>
 
 #include "gazebake/model.h"
@@ -553,13 +555,52 @@ int Run(int argc, char** argv) {
   return 0;
 }
 
+// Memory held back from the start and given up when an allocation first
+// fails: unwinding from that failure frees as it goes but may itself allocate
+// (nlohmann's destruction of a large document moves an array's elements into
+// a vector), and an allocation failing in a destructor would end the process
+// (std::terminate) instead of printing the error. Virtual only: never touched.
+// 64 MiB holds the destruction of a 4-million-element array; under a smaller
+// address-space limit, what can be had.
+constexpr size_t kMemoryReserveBytes[] = {size_t(64) << 20, size_t(16) << 20, size_t(4) << 20};
+char* memory_reserve = nullptr;  // the CLI's own; the library holds no state
+
+// The failing allocation is not retried into the reserve: the reserve is for
+// the unwinding that follows.
+void GiveUpMemoryReserve() {
+  delete[] memory_reserve;
+  memory_reserve = nullptr;
+  std::set_new_handler(nullptr);
+  throw std::bad_alloc();
+}
+
+// The arguments that name existing files (the run's inputs, and outputs
+// being replaced), for a message that has no better place to point.
+std::string FilesNamed(int argc, char** argv) {
+  std::string files;
+  for (int i = 2; i < argc; ++i) {
+    struct stat info {};
+    if (::stat(argv[i], &info) != 0 || !S_ISREG(info.st_mode)) continue;
+    files += (files.empty() ? "" : ", ") + std::string(argv[i]);
+  }
+  return files.empty() ? "the command line's settings" : files;
+}
+
 int main(int argc, char** argv) {
   // Every bad input is reported through Status; an exception reaching here is a
   // defect, reported on one line all the same (and never as an abort).
+  for (size_t bytes : kMemoryReserveBytes) {
+    memory_reserve = new (std::nothrow) char[bytes];
+    if (memory_reserve != nullptr) break;
+  }
+  std::set_new_handler(GiveUpMemoryReserve);
   try {
     return Run(argc, argv);
   } catch (const std::bad_alloc&) {
-    return Fail("out of memory");
+    // Limits bound what an input may ask for; an input within them may still
+    // need more memory than the machine lets this process have.
+    return Fail("out of memory working on " + FilesNamed(argc, argv) +
+                " (see docs/development.md, \"Limits\")");
   } catch (const std::exception& error) {
     return Fail(std::string("internal error: ") + error.what());
   }

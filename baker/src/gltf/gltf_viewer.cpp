@@ -88,6 +88,26 @@ struct Channel {
   int width = 3;  // components per element
 };
 
+// glTF rotation keys are unit quaternions; a zero or unnormalised one would be
+// interpolated into an orientation the file never gave. (The tolerance admits
+// keys quantised to normalised 8-bit integers, about 1/127 off.)
+Status CheckUnitRotationKeys(const Channel& channel, const std::string& where) {
+  if (channel.path != "rotation") return Status::Ok();
+  const bool cubic = channel.interpolation == "CUBICSPLINE";
+  const size_t stride = cubic ? 12 : 4;
+  const size_t value_at = cubic ? 4 : 0;  // a cubic key is in-tangent, value, out-tangent
+  for (size_t k = 0; k * stride + value_at + 4 <= channel.values.size(); ++k) {
+    const float* q = channel.values.data() + k * stride + value_at;
+    const double norm = std::sqrt(double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] +
+                                  double(q[3]) * q[3]);
+    if (!(std::fabs(norm - 1.0) <= 0.02)) {
+      return Status::Error(where + ": rotation key " + std::to_string(k) +
+                           " is not a unit quaternion (length " + std::to_string(norm) + ")");
+    }
+  }
+  return Status::Ok();
+}
+
 // Value of a channel at time t (clamped to its keys), as a 4-vector for rotations.
 Eigen::Vector4d Evaluate(const Channel& channel, double t) {
   const auto& times = channel.times;
@@ -212,6 +232,7 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
         return Status::Error(where + ": key times do not increase at key " + std::to_string(k));
       }
     }
+    if (Status s = CheckUnitRotationKeys(channel, where); !s.ok()) return s;
     channels.push_back(std::move(channel));
   }
   if (!(end > start)) return Status::Error(source.path + ": the animation has no duration");
@@ -261,6 +282,13 @@ Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSour
       // Stop at the first bad sample rather than after sampling everything.
       return Status::Error(source.path + ": node '" + source.node +
                            "' at t = " + std::to_string(t) + " s: its transform is not finite");
+    }
+    // A zero scale (or a zero rotation) anywhere up the chain leaves the
+    // viewer without an orientation: world.rotation() would make one up.
+    if (std::fabs(world.linear().determinant()) < 1e-12) {
+      return Status::Error(source.path + ": node '" + source.node +
+                           "' at t = " + std::to_string(t) +
+                           " s: its transform has no orientation (a zero scale)");
     }
     key.rotation = Quat(world.rotation());
     raw.keyframes.push_back(key);

@@ -47,6 +47,14 @@ int JsonNodeIndex(const ordered_json& value, const GltfCharacter& character) {
   return IndexBelow(value, character.nodes.size()).value_or(-1);
 }
 
+// A humanoid bone's node that is not one of the file's nodes: the VRM says
+// something impossible (never read as another node, nor as "no bone").
+std::string BadHumanoidIndex(const GltfCharacter& character, const std::string& field,
+                             const ordered_json& value) {
+  return character.path + ": " + field + ": " + value.dump() +
+         " is not a node index (the file has " + std::to_string(character.nodes.size()) + " nodes)";
+}
+
 // A JSON integer within [0, 65536) (a mesh or morph-target index), else -1.
 int SmallIndex(const ordered_json& value) { return IndexBelow(value, 65536).value_or(-1); }
 
@@ -143,7 +151,13 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
       bones = &vrm["humanoid"]["humanBones"];
     }
     if (bones == nullptr || !bones->contains(name) || !(*bones)[name].contains("node")) return -1;
-    return JsonNodeIndex((*bones)[name]["node"], character);
+    const int node = JsonNodeIndex((*bones)[name]["node"], character);
+    if (node < 0) {
+      detection.problems.push_back(BadHumanoidIndex(
+          character, std::string("extensions.VRMC_vrm.humanoid.humanBones.") + name + ".node",
+          (*bones)[name]["node"]));
+    }
+    return node;
   };
   rig.left_eye.node = bone("leftEye");
   rig.right_eye.node = bone("rightEye");
@@ -256,6 +270,10 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
       if (!bone.contains("bone") || !bone["bone"].is_string() || !bone.contains("node")) continue;
       const std::string name = bone["bone"].get<std::string>();
       const int node = JsonNodeIndex(bone["node"], character);
+      if (node < 0) {
+        detection.problems.push_back(BadHumanoidIndex(
+            character, "extensions.VRM.humanoid.humanBones (" + name + ").node", bone["node"]));
+      }
       if (name == "leftEye") rig.left_eye.node = node;
       if (name == "rightEye") rig.right_eye.node = node;
       if (name == "head") rig.head.node = node;

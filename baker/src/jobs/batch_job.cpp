@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -322,7 +323,21 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   std::vector<std::thread> threads;
   const unsigned thread_count =
       std::max(1u, std::min<unsigned>(options.jobs, unsigned(seeds.size())));
-  for (unsigned t = 0; t < thread_count; ++t) threads.emplace_back(work);
+  // An exception leaving a thread would end the process (std::terminate): out
+  // of memory in a variant is the batch's one error, naming the variant.
+  auto guarded_work = [&] {
+    try {
+      work();
+    } catch (const std::bad_alloc&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (first_error.ok()) {
+        first_error = Status::Error("out of memory baking " + std::to_string(seeds.size()) +
+                                    " variants (docs/development.md, \"Limits\")");
+      }
+      failed = true;
+    }
+  };
+  for (unsigned t = 0; t < thread_count; ++t) threads.emplace_back(guarded_work);
   for (std::thread& thread : threads) thread.join();
 
   if (!first_error.ok()) return first_error;  // `staged` removes what was written
