@@ -55,15 +55,22 @@ void RunCore(benchmark::State& state, const RawTrajectory& raw, const GazeModel&
   spec.settings.skip_still_steps = state.range(0) != 0;
   size_t frames = 0;
   size_t events = 0;
+  long long simulated = 0;
   for (auto _ : state) {
     const GazeTrack track = RunBake(spec, viewer);
     frames = track.frames.size();
     events = track.events.size();
+    simulated = track.simulated_steps;
     benchmark::DoNotOptimize(track.events.data());
   }
-  const double steps = kTenMinutes * spec.settings.simulation_rate_hz;
-  state.counters["sim_steps_per_s"] =
-      benchmark::Counter(steps * state.iterations(), benchmark::Counter::kIsRate);
+  // Steps of the nominal rate covered per second, and those actually taken
+  // (fewer where still steps are skipped).
+  const double nominal = kTenMinutes * spec.settings.simulation_rate_hz;
+  state.counters["nominal_steps_per_s"] =
+      benchmark::Counter(nominal * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["sim_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(simulated) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["simulated_share"] = static_cast<double>(simulated) / nominal;
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(frames) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["events"] = static_cast<double>(events);

@@ -57,3 +57,19 @@ target_compile_definitions(gazebake_tests PRIVATE
   GAZEBAKE_BLENDER_CHROOTS="${GAZEBAKE_BLENDER_CHROOT_PATHS}")
 add_dependencies(gazebake_tests gazebake)
 gtest_discover_tests(gazebake_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Every fuzz target replayed, without libFuzzer, over its corpus and the
+# regression inputs the fuzzers found: under ctest in every build (the
+# sanitizer builds too), not only by tools/fuzz.sh.
+include(${CMAKE_CURRENT_LIST_DIR}/fuzz/targets.cmake)
+foreach(name IN LISTS GAZEBAKE_FUZZ_TARGETS)
+  add_executable(fuzz_replay_${name} fuzz/fuzz_${name}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${name} PRIVATE gazebake_io)
+  target_compile_definitions(fuzz_replay_${name} PRIVATE GAZEBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(replay_inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+    list(APPEND replay_inputs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${name})
+  endif()
+  add_test(NAME FuzzReplay.${name} COMMAND fuzz_replay_${name} ${replay_inputs})
+  set_tests_properties(FuzzReplay.${name} PROPERTIES TIMEOUT 300)
+endforeach()

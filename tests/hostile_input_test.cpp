@@ -47,7 +47,14 @@ struct Hostile {
   std::vector<std::string> directories;                    // created for this case
   std::vector<std::string> fifos;                          // named pipes
   std::vector<std::string> read_only;                      // made write-protected (0444)
+  std::vector<std::pair<std::string, std::string>> links;  // symbolic link, its target
 };
+
+// `c` with symbolic links (name, target) in its folder.
+Hostile WithLinks(Hostile c, std::vector<std::pair<std::string, std::string>> links) {
+  c.links = std::move(links);
+  return c;
+}
 
 // `c` with `names` (files of the case, or common files) write-protected.
 Hostile WithReadOnly(Hostile c, std::vector<std::string> names) {
@@ -392,7 +399,10 @@ std::vector<Hostile> ViewerCases() {
        {},
        {},
        {"pipe.csv"}},
-      {"ViewerUnknownExtension", bake("{dir}/v.xyz"), "v.xyz", {{"v.xyz", "hello"}}},
+      {"ViewerUnknownExtension",
+       bake("{dir}/v.xyz"),
+       "v.xyz: unknown viewer format '.xyz'",
+       {{"v.xyz", "hello"}}},
       {"CsvEmpty", bake("{dir}/v.csv"), "v.csv: empty file", {{"v.csv", ""}}},
       {"CsvBadHeader",
        bake("{dir}/v.csv"),
@@ -480,7 +490,10 @@ std::vector<Hostile> ViewerCases() {
        bake("{dir}/v.json"),
        "v.json: keyframes[0].position: a component is beyond ±10000",
        {{"v.json", R"({"keyframes":[{"t":0,"position":[0,1e300,0],"rotation":[0,0,0,1]}]})"}}},
-      {"CorbillonBadHeader", bake("{dir}/u.txt"), "u.txt", {{"u.txt", "when where\n0 0\n"}}},
+      {"CorbillonBadHeader",
+       bake("{dir}/u.txt"),
+       "u.txt:1: expected the header 'timestamp viewpoint yaw pitch roll'",
+       {{"u.txt", "when where\n0 0\n"}}},
       {"CorbillonNotANumber",
        bake("{dir}/u.txt"),
        "u.txt:2",
@@ -514,7 +527,10 @@ std::vector<Hostile> GltfViewerCases() {
        {"bake", "--viewer", "{dir}/cam.gltf", "--viewer-node", "ViewerCamera", "--viewer-animation",
         "dance", "--out", "{dir}/out.json"},
        "cam.gltf: no animation named 'dance'"},
-      {"GltfViewerSyntax", bake("{dir}/v.gltf"), "v.gltf", {{"v.gltf", R"({"asset":)"}}},
+      {"GltfViewerSyntax",
+       bake("{dir}/v.gltf"),
+       "v.gltf: not a valid glTF file:",
+       {{"v.gltf", R"({"asset":)"}}},
       {"GltfViewerGltf1", bake(std::string(kAssimpGltf1) + "/TwoBoxes/TwoBoxes.gltf", "a"),
        "TwoBoxes.gltf: asset.version is 1.0: gazebake reads glTF 2.0 files"},
       {"GltfViewerGlb1",
@@ -854,7 +870,7 @@ std::vector<Hostile> CharacterCases() {
          })}}},
       {"CharacterMatrixNotFinite",
        bake("{dir}/c.glb"),
-       "c.glb",
+       "c.glb: a number is out of range (beyond ±1.8e308)",
        {{"c.glb",
          [] {
            json d = Demo().document;
@@ -1132,7 +1148,10 @@ std::vector<Hostile> ModelAndLayoutCases() {
        bake("--model", "{dir}/m.json"),
        "m.json: a number is out of range",
        {{"m.json", ModelWith("\"PUP\": 0.1,", "\"PUP\": 1e400,")}}},
-      {"ModelNotAnObject", bake("--model", "{dir}/m.json"), "m.json", {{"m.json", "\"paper\""}}},
+      {"ModelNotAnObject",
+       bake("--model", "{dir}/m.json"),
+       "m.json: the document: expected a JSON object",
+       {{"m.json", "\"paper\""}}},
       {"ModelDeeplyNested",
        bake("--model", "{dir}/m.json"),
        "m.json:1:",
@@ -1341,7 +1360,8 @@ std::vector<Hostile> TrackCases() {
          })}}},
       {"PreviewOutputIsTheTrack", preview("{dir}/track.json", "{dir}/track.json"),
        "track.json: is an input of this run"},
-      {"PreviewUnknownPictureKind", preview("{dir}/track.json", "{dir}/p.bmp"), "p.bmp"},
+      {"PreviewUnknownPictureKind", preview("{dir}/track.json", "{dir}/p.bmp"),
+       "p.bmp: the picture must be .svg or .png"},
       {"PreviewOutputIsADirectory",
        preview("{dir}/track.json", "{dir}/pdir.svg"),
        "pdir.svg: is a directory",
@@ -1536,7 +1556,7 @@ std::vector<Hostile> OutputSafetyCases() {
       {"GltfOutputIntoADirectory",
        {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--duration", "1",
         "--out", "{dir}/elsewhere/out.gltf"},
-       "c.gltf",
+       "c.gltf: buffers[0].uri: '../escape.bin' leaves the file's folder",
        {{"c.gltf",
          R"({"asset":{"version":"2.0"},"buffers":[{"uri":"../escape.bin","byteLength":4}]})"},
         {"escape.bin", "abcd"}},
@@ -1561,7 +1581,35 @@ std::vector<Hostile> OutputSafetyCases() {
        {"batch", "--viewer", "{dir}/still.csv", "--duration", "1", "--seeds", "1", "--out",
         "{dir}/t_{seed}.json", "--manifest", "{dir}/still.csv"},
        "still.csv: is an input of this run"},
-      {"FitOutputIsTheInput", {"fit", "{dir}/fix.csv", "-o", "{dir}/fix.csv"}, "fix.csv"},
+      // Over the input by its own name a fit stops at the extension; through
+      // a link named .json the identity check is what refuses it.
+      {"FitOutputIsTheInputNotJson",
+       {"fit", "{dir}/fix.csv", "-o", "{dir}/fix.csv"},
+       "fix.csv: the model file must end in .json"},
+      WithLinks(Hostile("FitOutputIsTheInputThroughALink",
+                        {"fit", "{dir}/fix.csv", "-o", "{dir}/link.json"},
+                        "link.json: is an input of this run ({dir}/fix.csv)"),
+                {{"link.json", "fix.csv"}}),
+      WithLinks(Hostile("ViewOutputIsTheTrackThroughALink",
+                        {"view", "{dir}/track.json", "-o", "{dir}/page.html"},
+                        "page.html: is an input of this run ({dir}/track.json)"),
+                {{"page.html", "track.json"}}),
+      WithLinks(Hostile("PreviewOutputIsTheTrackThroughALink",
+                        {"preview", "{dir}/track.json", "-o", "{dir}/p.svg"},
+                        "p.svg: is an input of this run ({dir}/track.json)"),
+                {{"p.svg", "track.json"}}),
+      WithLinks(Hostile("BakeOutputIsTheViewerThroughALink",
+                        {"bake", "--viewer", "{dir}/walk.json", "--out", "{dir}/take.json"},
+                        "take.json: is an input of this run ({dir}/walk.json)"),
+                {{"take.json", "walk.json"}}),
+      WithLinks(Hostile("BakeCharacterOutputIsTheCharacterThroughALink",
+                        {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/demo.glb",
+                         "--out", "{dir}/o.glb"},
+                        "o.glb: is an input of this run ({dir}/demo.glb)"),
+                {{"o.glb", "demo.glb"}}),
+      {"ViewOutputIsTheViewerHtml",
+       {"view", "{dir}/track.json", "--viewer", "{dir}/v.html", "-o", "{dir}/v.html"},
+       "v.html: is an input of this run"},
       {"FitOutputNotJson",
        {"fit", "{dir}/fix.csv", "-o", "{dir}/m.txt"},
        "m.txt: the model file must end in .json"},
@@ -1633,7 +1681,7 @@ std::vector<Hostile> MotionAndViewCases() {
        {{"m.json", "{"}}},
       {"MotionZeroRotation",
        bake({"--character-motion", "{dir}/m.json"}),
-       "m.json",
+       "m.json: keyframes[0]: rotation is a zero quaternion",
        {{"m.json", zero_rotation}}},
       {"MotionCsvBadNumber",
        bake({"--character-motion", "{dir}/m.csv"}),
@@ -1744,9 +1792,9 @@ std::vector<Hostile> SceneCases() {
             "s.json: targets[0].trajectory: give a trajectory file or a fixed position",
             SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv",
                            "position": [0, 1.65, 1]}])")),
-      scene("SceneMissingTrajectory", "gone.csv",
+      scene("SceneMissingTrajectory", "gone.csv: cannot open",
             SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "gone.csv"}])")),
-      scene("SceneTrajectoryNotAViewerFormat", "s.json: targets[0].trajectory:",
+      scene("SceneTrajectoryNotAViewerFormat", "rig.json5: unknown viewer format '.json5'",
             SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "rig.json5"}])")),
       Hostile("SceneBadTrajectoryRow", bake, "bad.csv:3",
               {{"s.json", SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "bad.csv"}])")},
@@ -1835,6 +1883,15 @@ std::vector<Hostile> SceneCases() {
               d["attention"] = {{"law", "conversation"}};
               return d.dump();
             }()}}),
+      Hostile("TrackV2TorsoRotationWithoutItsYaw", {"stats", "{dir}/t.json"},
+              "t.json: frames.torso_rotation: given without frames.torso_yaw_deg",
+              {{"t.json", SceneTrackWith([](json& d) {
+                  const size_t n = d["frames"]["t"].size();
+                  d["frames"].erase("torso_yaw_deg");
+                  d["frames"]["torso_rotation"] = json::array();
+                  for (size_t i = 0; i < n; ++i)
+                    d["frames"]["torso_rotation"].push_back({0, 0, 0, 1});
+                })}}),
       Hostile("TrackV2UnknownEventTarget", {"stats", "{dir}/t.json"},
               "t.json: events[0].target: \"zoe\" is not one of the targets",
               {{"t.json", SceneTrackWith([](json& d) { d["events"][0]["target"] = "zoe"; })}}),
@@ -1867,12 +1924,12 @@ std::vector<Hostile> SceneCases() {
       scene("SceneBakeWithoutPosition", "s.json: targets[1].position:",
             SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
                           {"id": "b", "kind": "person", "bake": "track.json"}])")),
-      scene("SceneBakeNotATrack",
-            "still.csv:1:", SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
+      scene("SceneBakeNotATrack", "still.csv:1:2: invalid JSON",
+            SceneWith(R"([{"id": "a", "kind": "person", "trajectory": "still.csv"},
                           {"id": "b", "kind": "person", "bake": "still.csv", "position": [0, 0, 1]}])")),
       Hostile("SceneOutputIsATrajectory",
               {"bake", "--scene", "{dir}/s.json", "--model", "shy", "--out", "{dir}/still.csv"},
-              "still.csv", {{"s.json", SceneWith(two)}}),
+              "still.csv: the output must be a track (.json)", {{"s.json", SceneWith(two)}}),
   };
 }
 
@@ -2329,6 +2386,9 @@ TEST_P(HostileInput, ExitsWithTwoOneLineNamingTheProblemAndChangesNoFile) {
   for (const std::string& fifo : c.fifos) ASSERT_EQ(mkfifo(dir.Path(fifo).c_str(), 0644), 0);
   for (const auto& [name, content] : c.files) dir.Write(name, ReplaceDir(content, root));
   for (const std::string& name : c.read_only) ASSERT_EQ(::chmod(dir.Path(name).c_str(), 0444), 0);
+  for (const auto& [link, target] : c.links) {
+    std::filesystem::create_symlink(target, dir.Path(link));
+  }
   const auto before = Snapshot(root);
 
   std::vector<std::string> args;

@@ -341,12 +341,18 @@ TEST(GltfKeys, GuaranteedErrorAgainstGltfTransformResample) {
     std::snprintf(allowed, sizeof allowed, "%.4f", theirs.error.worst);
     const testing::CliResult same_error =
         RunCli({"bake", "--character", kDemo, "--viewer", viewer, "--duration",
-                std::to_string(duration), "--fps", "60", "--seed", "1", "--max-error-deg", allowed,
-                "--out", dir.Path("same_error.glb")});
+                std::to_string(duration), "--fps", "60", "--seed", "1", "--model", "paper",
+                "--max-error-deg", allowed, "--out", dir.Path("same_error.glb")});
     ASSERT_EQ(same_error.exit_code, 0) << same_error.err;
     const PlayedAnimation at_their_error = ReadAnimation(dir.Path("same_error.glb"));
-    std::printf("  at resample's error (%s deg): %zu keys, %.2f of resample's\n", allowed,
-                at_their_error.keys, double(at_their_error.keys) / double(resample.keys));
+    const ChannelError ours_there = WorstRotationError(bakes.dense, at_their_error, duration);
+    std::printf("  at resample's error (%s deg): %zu keys, %.2f of resample's, worst %.4f deg\n",
+                allowed, at_their_error.keys, double(at_their_error.keys) / double(resample.keys),
+                ours_there.error.worst);
+    // The same bake (paper, seed 1) held to the error resample reached (as
+    // given, to 4 decimals): within it, with fewer keys than resample kept.
+    EXPECT_LE(ours_there.error.worst, std::stod(allowed) * kSlack);
+    EXPECT_LT(at_their_error.keys, resample.keys);
   }
 }
 

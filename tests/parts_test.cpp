@@ -161,9 +161,15 @@ TEST(Microsaccades, JumpAtTheirRateWithinTheirSizeAndKeepTheGazeNearTheTarget) {
   }
   EXPECT_NEAR(double(jumps) / 120.0, law.rate_hz, 0.15 * law.rate_hz);
   EXPECT_LE(worst_offset, law.max_offset_deg + 1e-12);
+  // Sizes are uniform on [min, max]: their mean is (min + max) / 2 with a
+  // standard error of (max - min) / sqrt(12 n). Within 4 of them (0.3 ± 0.04
+  // for about 180 jumps); a size law that drew only the minimum, or half the
+  // size, fails (mean 0.1 or 0.15, beyond 15 standard errors).
   const double mean_size = size_sum / double(jumps);
-  EXPECT_GT(mean_size, 0.8 * law.size_min_deg);
-  EXPECT_LT(mean_size, law.size_max_deg);
+  const double expected_size = 0.5 * (law.size_min_deg + law.size_max_deg);
+  const double standard_error =
+      (law.size_max_deg - law.size_min_deg) / std::sqrt(12.0 * double(jumps));
+  EXPECT_NEAR(mean_size, expected_size, 4.0 * standard_error) << jumps << " jumps";
   // A new fixation starts on the target.
   micro.StartFixation(200.0);
   EXPECT_EQ(micro.OffsetAt(200.0).norm(), 0.0);

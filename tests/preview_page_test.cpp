@@ -177,6 +177,7 @@ TEST_P(PreviewBadInput, ExitsWithTwoSaysWhyAndWritesNothing) {
                     dir.Path("d.gltf")})
                 .exit_code,
             0);
+  std::filesystem::create_symlink("t.json", dir.Path("t_link.html"));
   const size_t before = testing::CountFiles(dir.Path(""));
   const CliResult run = RunCli(testing::InDir(GetParam().args, dir));
   EXPECT_EQ(run.exit_code, 2);
@@ -206,9 +207,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadView{"TrackTwice",
                 {"view", "{dir}/t.json", "--track", "{dir}/t.json", "-o", "{dir}/page.html"},
                 "--track: the input is a track already"},
-        BadView{"OutputIsInput",
+        // Over the track by its own name the extension check refuses it; an
+        // .html name that is the track (a link) reaches the identity check.
+        BadView{"OutputIsInputNotHtml",
                 {"view", "{dir}/t.json", "-o", "{dir}/t.json"},
-                "the page must be .html"}),
+                "t.json: the page must be .html"},
+        BadView{"OutputIsInputThroughALink",
+                {"view", "{dir}/t.json", "-o", "{dir}/t_link.html"},
+                "t_link.html: is an input of this run"}),
     [](const ::testing::TestParamInfo<BadView>& param_info) { return param_info.param.name; });
 
 }  // namespace

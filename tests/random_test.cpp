@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <vector>
 
@@ -25,19 +27,58 @@ TEST(Rng, FirstValuesAreFixedForever) {
   EXPECT_EQ(first, 17154914556750032435ull);
 }
 
+// Two generators are independent when neither repeats the other's outputs (as
+// sets: a stream that is another shifted by a few steps shares almost all
+// of them) and their uniforms are uncorrelated, also one step apart: |r| below
+// 4/sqrt(n) (4 standard errors of a correlation of independent uniforms).
+// A generator whose streams were the same sequence offset by one draw, or
+// whose seeds 7 and 8 started one step apart, fails both.
 TEST(Rng, StreamsAndSeedsAreIndependent) {
-  Rng region(7, RandomStream::kRegion);
-  Rng blink(7, RandomStream::kBlink);
-  Rng other_seed(8, RandomStream::kRegion);
-  int equal_streams = 0;
-  int equal_seeds = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const uint64_t r = region.NextU64();
-    equal_streams += r == blink.NextU64();
-    equal_seeds += r == other_seed.NextU64();
+  constexpr int kDraws = 100000;
+  auto draws = [&](uint64_t seed, RandomStream stream) {
+    Rng rng(seed, stream);
+    std::vector<uint64_t> out(kDraws);
+    for (uint64_t& value : out) value = rng.NextU64();
+    return out;
+  };
+  auto correlation = [](const std::vector<uint64_t>& a, const std::vector<uint64_t>& b,
+                        size_t shift) {
+    const size_t n = a.size() - shift;
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double x = double(a[i] >> 11) * 0x1.0p-53;
+      const double y = double(b[i + shift] >> 11) * 0x1.0p-53;
+      sa += x, sb += y, saa += x * x, sbb += y * y, sab += x * y;
+    }
+    const double cov = sab / double(n) - (sa / double(n)) * (sb / double(n));
+    const double va = saa / double(n) - (sa / double(n)) * (sa / double(n));
+    const double vb = sbb / double(n) - (sb / double(n)) * (sb / double(n));
+    return cov / std::sqrt(va * vb);
+  };
+  const std::vector<uint64_t> region = draws(7, RandomStream::kRegion);
+  const std::vector<uint64_t> blink = draws(7, RandomStream::kBlink);
+  const std::vector<uint64_t> other_seed = draws(8, RandomStream::kRegion);
+  const double bound = 4.0 / std::sqrt(double(kDraws));
+  for (const auto& [name, other] :
+       {std::pair<const char*, const std::vector<uint64_t>*>{"another stream", &blink},
+        {"another seed", &other_seed}}) {
+    const std::set<uint64_t> seen(region.begin(), region.end());
+    size_t shared = 0;
+    for (uint64_t value : *other) shared += seen.count(value);
+    EXPECT_EQ(shared, 0u) << name;
+    for (size_t shift : {0u, 1u}) {
+      EXPECT_LT(std::fabs(correlation(region, *other, shift)), bound)
+          << name << ", shift " << shift;
+      EXPECT_LT(std::fabs(correlation(*other, region, shift)), bound)
+          << name << ", shift " << shift;
+    }
   }
-  EXPECT_EQ(equal_streams, 0);
-  EXPECT_EQ(equal_seeds, 0);
+  // The control: a stream against itself one step on shares all but one value.
+  std::vector<uint64_t> shifted(region.begin() + 1, region.end());
+  const std::set<uint64_t> seen(region.begin(), region.end());
+  size_t shared = 0;
+  for (uint64_t value : shifted) shared += seen.count(value);
+  EXPECT_EQ(shared, shifted.size());
 }
 
 TEST(Rng, Uniform01StaysInRangeWithTheRightMoments) {

@@ -310,7 +310,7 @@ TEST(Conversation, ASceneBakeIsTheSameForTheSameSeedInChunksAndAtAnyFrameRate) {
 
 // A scene's variants sharing their steps (each person's and object's pose per
 // step and their faces' directions): the same track to the bit, for each of
-// the conversation presets, whatever the seed.
+// the conversation presets, for several seeds (one SharedSteps serves them all).
 TEST(Conversation, SharedStepsChangeNoBitOfASceneBake) {
   const BundledConversation& example = Conversation();
   BakeSpec spec;
@@ -321,12 +321,14 @@ TEST(Conversation, SharedStepsChangeNoBitOfASceneBake) {
   for (const GazeModel& model :
        {AttentiveModel(), ShyModel(), ConfidentModel(), DistractedModel(), TiredModel()}) {
     spec.model = model;
-    spec.settings.seed = 3;
-    ASSERT_TRUE(shared.Fits(spec, example.targets));
-    const GazeTrack alone = RunBake(spec, example.targets);
-    const GazeTrack sharing = RunBake(spec, example.targets, shared);
-    ASSERT_TRUE(testing::SameEvents(alone.events, sharing.events)) << model.name;
-    testing::ExpectSameFrames(alone.frames, sharing.frames);
+    for (const uint64_t seed : {3u, 17u, 2026u}) {
+      spec.settings.seed = seed;
+      ASSERT_TRUE(shared.Fits(spec, example.targets));
+      const GazeTrack alone = RunBake(spec, example.targets);
+      const GazeTrack sharing = RunBake(spec, example.targets, shared);
+      ASSERT_TRUE(testing::SameEvents(alone.events, sharing.events)) << model.name << " " << seed;
+      testing::ExpectSameFrames(alone.frames, sharing.frames);
+    }
   }
 }
 

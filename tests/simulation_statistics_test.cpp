@@ -39,16 +39,23 @@ TEST_F(PaperModelStatistics, FirstFixationIsPFR) {
   EXPECT_EQ(Fixations().front().t0, 0.0);
 }
 
+// Durations are log-normal with Table 1's mean and SD: ln d is normal with
+// mu and sigma, so its sample mean has a standard error of sigma / sqrt(n)
+// and its sample SD one of sigma / sqrt(2 n). Each within 4 of them, per
+// region. (The SD of d itself had a band of 120-290% of the SD for a
+// log-normal this skewed, so an SD of 0 passed. On ln d, the model's SDs
+// scaled by 1.2 fail 5 of these 16 checks, by 1.3 eleven, by 0.8 ten: tried.)
 TEST_F(PaperModelStatistics, DurationsPerRegionMatchTable1) {
   const GazeModel model = PaperModel();
-  std::array<double, kRegionCount> sum{}, sum_squares{};
+  std::array<double, kRegionCount> sum{}, log_sum{}, log_sum_squares{};
   std::array<int, kRegionCount> count{};
   for (const GazeEvent& e : Fixations()) {
     if (e.truncated) continue;
     const int r = RegionIndex(*e.region);
     const double d = e.t1 - e.t0;
     sum[r] += d;
-    sum_squares[r] += d * d;
+    log_sum[r] += std::log(d);
+    log_sum_squares[r] += std::log(d) * std::log(d);
     ++count[r];
   }
   for (Region region : kAllRegions) {
@@ -56,14 +63,13 @@ TEST_F(PaperModelStatistics, DurationsPerRegionMatchTable1) {
     const DurationModel& expected = std::get<MarkovSequence>(model.sequence).durations[r];
     ASSERT_GT(count[r], 200) << RegionCode(region);
     const double n = count[r];
-    const double mean = sum[r] / n;
-    const double sd = std::sqrt(sum_squares[r] / n - mean * mean);
     const LogNormalParameters p = LogNormalFromMeanSd(expected.mean_s, expected.sd_s);
-    const double s2 = p.sigma * p.sigma;
-    const double kurtosis = std::exp(4 * s2) + 2 * std::exp(3 * s2) + 3 * std::exp(2 * s2) - 3;
-    EXPECT_NEAR(mean, expected.mean_s, 4 * expected.sd_s / std::sqrt(n))
+    EXPECT_NEAR(sum[r] / n, expected.mean_s, 4 * expected.sd_s / std::sqrt(n))
         << RegionCode(region) << " n=" << n;
-    EXPECT_NEAR(sd, expected.sd_s, 4 * expected.sd_s * std::sqrt((kurtosis - 1) / (4 * n)))
+    const double log_mean = log_sum[r] / n;
+    const double log_sd = std::sqrt(log_sum_squares[r] / n - log_mean * log_mean);
+    EXPECT_NEAR(log_mean, p.mu, 4 * p.sigma / std::sqrt(n)) << RegionCode(region) << " n=" << n;
+    EXPECT_NEAR(log_sd, p.sigma, 4 * p.sigma / std::sqrt(2 * n))
         << RegionCode(region) << " n=" << n;
   }
 }

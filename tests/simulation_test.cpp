@@ -1,6 +1,9 @@
 #include "gazebake/simulation.h"
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include <algorithm>
 #include <cmath>
@@ -164,10 +167,12 @@ TEST_P(EveryPreset, SkippingStillStepsChangesNoBit) {
     EXPECT_EQ(every.simulated_steps, std::llround(viewer.EndTime() * 1000.0));
     EXPECT_EQ(every.events.size(), skipped.events.size());
     // Models whose eyes hold a fixation exactly skip most steps while the
-    // head rests, fewer while the viewer walks round and the head turns
-    // (natural's fixational motion and idle sway move on every step).
+    // head rests, fewer while the viewer walks round and the head turns.
+    // natural's fixational drift and idle sway move on every step, so it
+    // skips none: a change that makes it skip (or skip wrongly) shows here,
+    // and the frames below say whether the skipping kept the bits.
     if (std::string(GetParam()) == "natural") {
-      EXPECT_LE(skipped.simulated_steps, every.simulated_steps);
+      EXPECT_EQ(skipped.simulated_steps, every.simulated_steps);
     } else if (raw == &walkaround) {
       EXPECT_LT(skipped.simulated_steps, every.simulated_steps * 9 / 10);
     } else {
@@ -621,6 +626,70 @@ TEST(RandomModel, HeadAlwaysFacesTheViewer) {
     const YawPitch wanted = DirectionYawPitch(face - DefaultCharacterHead().head_pivot);
     ASSERT_NEAR(track.frames.head_yaw_deg[i], RadToDeg(wanted.yaw), 6.0) << track.frames.t[i];
   }
+}
+
+}  // namespace
+}  // namespace gazebake
+
+namespace gazebake {
+namespace {
+
+// The comparisons behind the "changes no bit" tests see every field: each
+// mutation below, of one field, makes two tracks differ.
+TEST(TestSupport, SameEventsSeesEveryFieldOfAnEvent) {
+  const GazeEvent base;
+  std::vector<std::function<void(GazeEvent&)>> mutations = {
+      [](GazeEvent& e) { e.type = EventType::kBlink; },
+      [](GazeEvent& e) { e.t0 = -0.0; },
+      [](GazeEvent& e) { e.t1 = 1e-300; },
+      [](GazeEvent& e) { e.truncated = true; },
+      [](GazeEvent& e) { e.region = Region::kPN; },
+      [](GazeEvent& e) { e.eye_rotation.yaw = 1e-9; },
+      [](GazeEvent& e) { e.eye_rotation.pitch = -1e-9; },
+      [](GazeEvent& e) { e.from = Region::kPLE; },
+      [](GazeEvent& e) { e.to = Region::kPRE; },
+      [](GazeEvent& e) { e.cause = BlinkCause::kGazeShift; },
+      [](GazeEvent& e) { e.length_scale = std::nextafter(1.0, 2.0); },
+      [](GazeEvent& e) { e.closure = 0.5; },
+      [](GazeEvent& e) { e.target = 1; },
+      [](GazeEvent& e) { e.aversion = Aversion::kUp; },
+      [](GazeEvent& e) { e.from_target = 2; },
+      [](GazeEvent& e) { e.to_target = 3; },
+      [](GazeEvent& e) { e.from_aversion = Aversion::kSide; },
+      [](GazeEvent& e) { e.to_aversion = Aversion::kDown; },
+  };
+  EXPECT_TRUE(testing::SameEvents({base}, {base}));
+  for (size_t i = 0; i < mutations.size(); ++i) {
+    GazeEvent changed = base;
+    mutations[i](changed);
+    EXPECT_FALSE(testing::SameEvents({base}, {changed})) << "mutation " << i;
+  }
+}
+
+TEST(TestSupport, ExpectSameFramesSeesEveryChannelToTheBit) {
+  TrackFrames frames;
+  frames.t = {0.0};
+  EXPECT_NONFATAL_FAILURE(
+      {
+        TrackFrames changed = frames;
+        changed.t = {-0.0};
+        testing::ExpectSameFrames(frames, changed);
+      },
+      "t");
+  EXPECT_NONFATAL_FAILURE(
+      {
+        TrackFrames changed = frames;
+        changed.gaze_target = {1};
+        testing::ExpectSameFrames(frames, changed);
+      },
+      "gaze_target");
+  EXPECT_NONFATAL_FAILURE(
+      {
+        TrackFrames changed = frames;
+        changed.torso_rotation = {Quat::Identity()};
+        testing::ExpectSameFrames(frames, changed);
+      },
+      "torso_rotation");
 }
 
 }  // namespace

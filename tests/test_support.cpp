@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -193,12 +194,47 @@ std::string CopyVrmCube(const TempDir& dir) {
   return dir.Path("cube.gltf");
 }
 
+namespace {
+
+// The same bits (so -0.0 differs from 0.0, and a NaN equals itself).
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+template <typename T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+bool SameBits(const std::vector<Quat>& a, const std::vector<Quat>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (std::memcmp(a[i].coeffs().data(), b[i].coeffs().data(), 4 * sizeof(double)) != 0)
+      return false;
+  }
+  return true;
+}
+
+// A field added to GazeEvent or TrackFrames must be added to the comparisons
+// below: these sizes change with it.
+static_assert(sizeof(GazeEvent) == 120, "compare the new GazeEvent field in SameEvents");
+static_assert(sizeof(TrackFrames) == 17 * sizeof(std::vector<double>),
+              "compare the new TrackFrames channel in ExpectSameFrames");
+
+}  // namespace
+
 bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i].type != b[i].type || a[i].t0 != b[i].t0 || a[i].t1 != b[i].t1 ||
-        a[i].region != b[i].region || a[i].from != b[i].from || a[i].to != b[i].to ||
-        a[i].cause != b[i].cause || a[i].truncated != b[i].truncated) {
+    const GazeEvent& x = a[i];
+    const GazeEvent& y = b[i];
+    if (x.type != y.type || !SameBits(x.t0, y.t0) || !SameBits(x.t1, y.t1) ||
+        x.truncated != y.truncated || x.region != y.region ||
+        !SameBits(x.eye_rotation.yaw, y.eye_rotation.yaw) ||
+        !SameBits(x.eye_rotation.pitch, y.eye_rotation.pitch) || x.from != y.from || x.to != y.to ||
+        x.cause != y.cause || !SameBits(x.length_scale, y.length_scale) ||
+        !SameBits(x.closure, y.closure) || x.target != y.target || x.aversion != y.aversion ||
+        x.from_target != y.from_target || x.to_target != y.to_target ||
+        x.from_aversion != y.from_aversion || x.to_aversion != y.to_aversion) {
       return false;
     }
   }
@@ -207,20 +243,27 @@ bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b
 
 void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b) {
   ASSERT_EQ(a.size(), b.size());
-  for (const auto member :
-       {&TrackFrames::t, &TrackFrames::eye_yaw_deg, &TrackFrames::eye_pitch_deg,
-        &TrackFrames::head_yaw_deg, &TrackFrames::head_pitch_deg, &TrackFrames::blink,
-        &TrackFrames::gaze_face_x, &TrackFrames::gaze_face_y, &TrackFrames::torso_yaw_deg,
-        &TrackFrames::lid_pitch_deg, &TrackFrames::head_roll_deg}) {
-    EXPECT_TRUE(a.*member == b.*member);
-  }
-  for (const auto member : {&TrackFrames::left_eye_rotation, &TrackFrames::right_eye_rotation,
-                            &TrackFrames::head_rotation, &TrackFrames::torso_rotation}) {
-    const auto& x = a.*member;
-    const auto& y = b.*member;
-    ASSERT_EQ(x.size(), y.size());
-    for (size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(x[i].coeffs() == y[i].coeffs()) << i;
-  }
+  const std::pair<const char*, std::vector<double> TrackFrames::*> doubles[] = {
+      {"t", &TrackFrames::t},
+      {"eye_yaw_deg", &TrackFrames::eye_yaw_deg},
+      {"eye_pitch_deg", &TrackFrames::eye_pitch_deg},
+      {"head_yaw_deg", &TrackFrames::head_yaw_deg},
+      {"head_pitch_deg", &TrackFrames::head_pitch_deg},
+      {"blink", &TrackFrames::blink},
+      {"gaze_face_x", &TrackFrames::gaze_face_x},
+      {"gaze_face_y", &TrackFrames::gaze_face_y},
+      {"torso_yaw_deg", &TrackFrames::torso_yaw_deg},
+      {"lid_pitch_deg", &TrackFrames::lid_pitch_deg},
+      {"head_roll_deg", &TrackFrames::head_roll_deg}};
+  for (const auto& [name, member] : doubles) EXPECT_TRUE(SameBits(a.*member, b.*member)) << name;
+  const std::pair<const char*, std::vector<Quat> TrackFrames::*> rotations[] = {
+      {"left_eye_rotation", &TrackFrames::left_eye_rotation},
+      {"right_eye_rotation", &TrackFrames::right_eye_rotation},
+      {"head_rotation", &TrackFrames::head_rotation},
+      {"torso_rotation", &TrackFrames::torso_rotation}};
+  for (const auto& [name, member] : rotations) EXPECT_TRUE(SameBits(a.*member, b.*member)) << name;
+  EXPECT_TRUE(SameBits(a.gaze_target, b.gaze_target)) << "gaze_target";
+  EXPECT_TRUE(SameBits(a.gaze_averted, b.gaze_averted)) << "gaze_averted";
 }
 
 }  // namespace gazebake::testing

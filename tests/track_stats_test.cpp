@@ -3,6 +3,7 @@
 #include "gazebake_io/track_stats.h"
 
 #include <gtest/gtest.h>
+#include <cmath>
 
 #include <nlohmann/json.hpp>
 
@@ -194,10 +195,14 @@ TEST(TrackStats, MicrosaccadesMoveTheGazeWithinTheRegion) {
   ASSERT_TRUE(rate.value);
   EXPECT_GT(*rate.value, 0.5);
   EXPECT_LT(*rate.value, 2.0);
+  // Their mean size within 4 standard errors of the law's uniform [0.1, 0.5]
+  // (0.3; the error for the jumps of 60 s at the measured rate), as measured
+  // on the face from the baked frames.
   const StatsMeasure& size = Find(stats, "microsaccade_size_deg");
   ASSERT_TRUE(size.value);
-  EXPECT_GT(*size.value, 0.08);
-  EXPECT_LT(*size.value, 0.5);
+  const double jumps = *rate.value * 60.0;
+  const double standard_error = 0.4 / std::sqrt(12.0 * jumps);
+  EXPECT_NEAR(*size.value, 0.3, 4.0 * standard_error) << jumps << " jumps";
   // Within 0.5 degrees of the region's centre at the viewer's 1.2 m: 10.5 mm.
   const TrackFrames& f = loaded.track.frames;
   double worst_mm = 0.0;

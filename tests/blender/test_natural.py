@@ -24,7 +24,7 @@ from addon_test_support import ROOT, arguments, check, finish, head_bones, new_r
 ADDON_DIR, BAKER, WORK = arguments()
 
 import gazebake_blender  # noqa: E402
-from gazebake_blender import compat, core  # noqa: E402
+from gazebake_blender import compat  # noqa: E402
 
 
 def build_scene():
@@ -104,7 +104,10 @@ def main():
     check(worst_chest < 0.05, "the chest is %.3f deg off the track's torso yaw" % worst_chest)
     check(worst_head < 0.05, "the head is %.3f deg off the track's head yaw" % worst_head)
     blink = bpy.data.actions["gaze_blink"]
-    up, down = core.lid_weights(frames["lid_pitch_deg"], s.lid_range_deg)
+    # The rule written out here, not taken from the add-on (docs/characters.md,
+    # lid_up / lid_down): the lids' offset up (down) over the range, within [0, 1].
+    up = [min(max(v / s.lid_range_deg, 0.0), 1.0) for v in frames["lid_pitch_deg"]]
+    down = [min(max(-v / s.lid_range_deg, 0.0), 1.0) for v in frames["lid_pitch_deg"]]
     for name, wanted in (("LidsUp", up), ("LidsDown", down)):
         curves = curves_on(blink, 'key_blocks["%s"].value' % name)
         check(len(curves) == 1, "no %s curve" % name)

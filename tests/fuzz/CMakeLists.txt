@@ -1,9 +1,7 @@
 # libFuzzer targets, one per reader (docs/development.md, "Fuzzing"). Built by
 # tools/fuzz.sh with Clang and -DGAZEBAKE_FUZZ=ON, which also instruments the
 # libraries (AddressSanitizer, UndefinedBehaviorSanitizer, coverage).
-set(GAZEBAKE_FUZZ_TARGETS
-  character corbillon face_layout face_regions fit gltf_viewer head manifest model rig scene track
-  text_escape viewer_csv viewer_json)
+include(${CMAKE_CURRENT_LIST_DIR}/targets.cmake)
 foreach(name IN LISTS GAZEBAKE_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE gazebake_io)

@@ -727,6 +727,11 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
     if (Status s = ParseQuaternionList(*list, source + ": frames." + name, *values); !s.ok())
       return s;
   }
+  // A turning torso's rotation goes with its yaw (the rotation alone would be
+  // a channel no reader of the angles sees, and no writer writes).
+  if (!f.torso_rotation.empty() && f.torso_yaw_deg.empty()) {
+    return frames.Error("torso_rotation", "given without frames.torso_yaw_deg");
+  }
   if (version == 2) {
     // What the gaze is on, per frame.
     const size_t targets = header.scene->targets.size();

@@ -739,6 +739,8 @@ std::vector<std::string> ExternalFilesOf(const std::string& path) {
   const bool glb = bytes.value().size() >= 4 && bytes.value().compare(0, 4, "glTF") == 0;
   const std::string_view text = GltfJsonText(bytes.value(), glb);
   if (text.find("uri") == std::string_view::npos) return files;
+  // Bounded first: nlohmann parses recursively (the loader reports the depth).
+  if (!CheckJsonDepth(text, path).ok()) return files;
   const nlohmann::ordered_json document =
       nlohmann::ordered_json::parse(text.begin(), text.end(), nullptr, false);
   if (!document.is_object()) return files;
