@@ -2314,6 +2314,22 @@ std::vector<Hostile> TrustCases() {
        }) {
     cases.push_back(std::move(c));
   }
+  // One --single-file holds every variant until it is written: bounded.
+  for (Hostile c : {
+           Hostile("BatchSingleFileOfAMillionSeeds",
+                   {"batch", "--viewer", "{dir}/still.csv", "--character", "{dir}/demo.glb",
+                    "--duration", "0.05", "--seeds", "1-1000000", "--single-file", "{dir}/all.glb"},
+                   "all.glb: 1000000 variants are more animations than one file holds (at most "
+                   "10000); bake them as files of their own with --out PATTERN"),
+           Hostile(
+               "BatchSingleFileOfTooManyFrames",
+               {"batch", "--viewer", "{dir}/still.csv", "--character", "{dir}/demo.glb", "--fps",
+                "400", "--duration", "600", "--seeds", "1-10", "--single-file", "{dir}/all.glb"},
+               "all.glb: 10 variants are more frames than one file holds (at most 2000000 "
+               "in all)"),
+       }) {
+    cases.push_back(std::move(c));
+  }
   // Lines and numbers of the text formats.
   const std::string long_cell(70000, '1');
   for (Hostile c : {

@@ -143,6 +143,51 @@ TEST_F(PreviewPage, BakedCharacterPlaysItsOwnAnimation) {
   ExpectPagePlaysTheBake(kDemo, "preview_character.png");
 }
 
+// Names from the inputs reach the page as text, never as markup: a track file
+// named like an <img> element with a handler, in a scene whose person is
+// "</script><!--<script>..." and whose object is another <img>. The page
+// runs (no error, it plays), shows the file name as the title's text, and
+// has no element with a handler, no image but its own, and no global the
+// names tried to set.
+TEST_F(PreviewPage, HostileNamesShowAsText) {
+  const TempDir dir;
+  const std::string person = "</script><!--<script>window.injected=1//";
+  const std::string object = "<img src=x onerror=window.injected=2>";
+  const nlohmann::json scene = {
+      {"format", "gazebake-scene"},
+      {"version", 1},
+      {"targets",
+       {{{"id", person}, {"kind", "person"}, {"position", {0, 1.65, 1.2}}},
+        {{"id", object}, {"kind", "object"}, {"position", {0.3, 1.0, 0.8}}}}},
+      {"conversation", {{{"speaker", person}, {"t0", 1.0}, {"t1", 5.0}}}}};
+  dir.Write("scene.json", scene.dump());
+  const std::string name = "take<img src=x onerror=window.injected=3>.json";
+  const std::string track = dir.Path(name);
+  CliResult run = RunCli({"bake", "--scene", dir.Path("scene.json"), "--model", "attentive",
+                          "--duration", "20", "--out", track});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string page = dir.Path("page.html");
+  run = RunCli({"view", track, "--scene", dir.Path("scene.json"), "-o", page});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string shot =
+      (std::filesystem::path(GAZEBAKE_CLI).parent_path().parent_path() / "preview_hostile.png")
+          .string();
+  const CliResult browser =
+      RunShell("node '" + SourcePath("tests/browser/preview.mjs") + "' --page '" + page +
+               "' --times 2,6,12 --screenshot '" + shot + "'");
+  ASSERT_EQ(browser.exit_code, 0) << browser.out;
+  const nlohmann::json report = nlohmann::json::parse(browser.out.substr(
+      browser.out.rfind("\n{") == std::string::npos ? 0 : browser.out.rfind("\n{") + 1));
+  EXPECT_TRUE(report["page_errors"].empty()) << report["page_errors"].dump();
+  EXPECT_TRUE(report["errors"].empty()) << report["errors"].dump();
+  EXPECT_GT(report["played"].get<double>(), 0.1) << "the page does not play";
+  EXPECT_EQ(report["title_text"], "gazebake: " + name);
+  EXPECT_EQ(report["document_title"], "gazebake: " + name);
+  EXPECT_EQ(report["handlers"], 0);      // no element with an event handler
+  EXPECT_EQ(report["stray_images"], 0);  // the heat map is the page's one image, a data: URI
+  EXPECT_EQ(report["injected"], false);
+}
+
 // The committed bundle (compiled into gazebake) is what build.sh makes from
 // viewer.js and the pinned three.js: nobody edits it by hand.
 TEST(PreviewBundle, IsBuiltFromThePinnedSources) {

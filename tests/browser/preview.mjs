@@ -44,6 +44,13 @@ try {
   await page.goto(pathToFileURL(page_path).href);
   await page.waitForFunction(() => window.gazebakePreview && (window.gazebakePreview.ready || window.gazebakePreview.errors.length > 0), null, { timeout: 30000 });
   report.errors = await page.evaluate(() => window.gazebakePreview.errors);
+  // What a hostile name could have become: the title as text, elements made
+  // of it, a global it set.
+  report.title_text = await page.evaluate(() => document.getElementById('title').textContent);
+  report.document_title = await page.evaluate(() => document.title);
+  report.handlers = await page.evaluate(() => document.querySelectorAll('[onerror], [onload], [onclick]').length);
+  report.stray_images = await page.evaluate(() => [...document.images].filter((image) => !image.src.startsWith('data:')).length);
+  report.injected = await page.evaluate(() => window.injected !== undefined);
   report.duration = await page.evaluate(() => window.gazebakePreview.duration);
   for (const t of times) {
     const sample = await page.evaluate((time) => {

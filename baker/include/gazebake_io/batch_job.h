@@ -21,8 +21,12 @@ struct Shard {
 // The most variants one batch (or shard) bakes, and the most threads it starts.
 constexpr size_t kMaxBatchVariants = 1'000'000;
 constexpr unsigned kMaxBatchJobs = 256;
-// The most frames, over all variants, that --single-file gathers in one GLB.
-constexpr size_t kMaxSingleFileFrames = 20'000'000;
+// The most frames, over all variants, and the most variants that
+// --single-file gathers in one GLB: it holds them all until the file is put
+// together (about 600 bytes a frame and 30 KB a variant), so these bound its
+// memory to about 1.2 GB and 300 MB.
+constexpr size_t kMaxSingleFileFrames = 2'000'000;
+constexpr size_t kMaxSingleFileVariants = 10'000;
 
 // "A-B" (inclusive, A <= B) or "a,b,c" (distinct); at most kMaxBatchVariants
 // seeds. Errors name the text.

@@ -248,8 +248,15 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
     if (Status s = CheckOutputIsNotAnInput(options.manifest_path, inputs); !s.ok()) return s;
     if (Status s = CheckOutputPath(options.manifest_path); !s.ok()) return s;
   }
-  if (single && seeds.size() * prepared.spec.settings.duration_s * prepared.spec.settings.fps >
-                    double(kMaxSingleFileFrames)) {
+  if (single && seeds.size() > kMaxSingleFileVariants) {
+    return Status::Error(options.single_file + ": " + std::to_string(seeds.size()) +
+                         " variants are more animations than one file holds (at most " +
+                         std::to_string(kMaxSingleFileVariants) +
+                         "); bake them as files of their own with --out PATTERN");
+  }
+  if (single &&
+      double(seeds.size()) * prepared.spec.settings.duration_s * prepared.spec.settings.fps >
+          double(kMaxSingleFileFrames)) {
     return Status::Error(options.single_file + ": " + std::to_string(seeds.size()) +
                          " variants are more frames than one file holds (at most " +
                          std::to_string(kMaxSingleFileFrames) + " in all)");
