@@ -54,6 +54,23 @@ Vec3 ToVec3(const nlohmann::json& value) {
   return Vec3(value[0].get<double>(), value[1].get<double>(), value[2].get<double>()).normalized();
 }
 
+// Opens `page` with tests/browser/preview.mjs, scrubbed to `times` (comma-
+// separated seconds), and returns its report; null (and a failure) if the
+// script failed. The screenshot goes into the build tree for a look
+// (wherever the test runs from), as `shot_name`.
+nlohmann::json OpenInChromium(const std::string& page, const std::string& times,
+                              const std::string& shot_name) {
+  const std::string shot =
+      (std::filesystem::path(GAZEBAKE_CLI).parent_path().parent_path() / shot_name).string();
+  const CliResult browser =
+      RunShell("node '" + SourcePath("tests/browser/preview.mjs") + "' --page '" + page +
+               "' --times " + times + " --screenshot '" + shot + "'");
+  EXPECT_EQ(browser.exit_code, 0) << browser.out;
+  if (browser.exit_code != 0) return nullptr;
+  return nlohmann::json::parse(browser.out.substr(
+      browser.out.rfind("\n{") == std::string::npos ? 0 : browser.out.rfind("\n{") + 1));
+}
+
 // Bakes (track, and the character when given), writes the page, opens it.
 // With `scene`, the bake and the page are of that scene (and the model).
 void ExpectPagePlaysTheBake(const std::string& character, const std::string& shot_name,
@@ -93,16 +110,9 @@ void ExpectPagePlaysTheBake(const std::string& character, const std::string& sho
   for (const Scrubbed& s : scrubbed) {
     times += (times.empty() ? "" : ",") + nlohmann::json(s.t).dump();
   }
-  // Kept in the build tree for a look (wherever the test runs from); the
-  // test checks it is not blank.
-  const std::string shot =
-      (std::filesystem::path(GAZEBAKE_CLI).parent_path().parent_path() / shot_name).string();
-  const CliResult browser =
-      RunShell("node '" + SourcePath("tests/browser/preview.mjs") + "' --page '" + page +
-               "' --times " + times + " --screenshot '" + shot + "'");
-  ASSERT_EQ(browser.exit_code, 0) << browser.out;
-  const nlohmann::json report = nlohmann::json::parse(browser.out.substr(
-      browser.out.rfind("\n{") == std::string::npos ? 0 : browser.out.rfind("\n{") + 1));
+  // The screenshot is kept in the build tree; the test checks it is not blank.
+  const nlohmann::json report = OpenInChromium(page, times, shot_name);
+  ASSERT_FALSE(report.is_null());
   EXPECT_TRUE(report["console_errors"].empty()) << report["console_errors"].dump();
   EXPECT_TRUE(report["page_errors"].empty()) << report["page_errors"].dump();
   EXPECT_TRUE(report["errors"].empty()) << report["errors"].dump();
@@ -169,15 +179,8 @@ TEST_F(PreviewPage, HostileNamesShowAsText) {
   const std::string page = dir.Path("page.html");
   run = RunCli({"view", track, "--scene", dir.Path("scene.json"), "-o", page});
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string shot =
-      (std::filesystem::path(GAZEBAKE_CLI).parent_path().parent_path() / "preview_hostile.png")
-          .string();
-  const CliResult browser =
-      RunShell("node '" + SourcePath("tests/browser/preview.mjs") + "' --page '" + page +
-               "' --times 2,6,12 --screenshot '" + shot + "'");
-  ASSERT_EQ(browser.exit_code, 0) << browser.out;
-  const nlohmann::json report = nlohmann::json::parse(browser.out.substr(
-      browser.out.rfind("\n{") == std::string::npos ? 0 : browser.out.rfind("\n{") + 1));
+  const nlohmann::json report = OpenInChromium(page, "2,6,12", "preview_hostile.png");
+  ASSERT_FALSE(report.is_null());
   EXPECT_TRUE(report["page_errors"].empty()) << report["page_errors"].dump();
   EXPECT_TRUE(report["errors"].empty()) << report["errors"].dump();
   EXPECT_GT(report["played"].get<double>(), 0.1) << "the page does not play";

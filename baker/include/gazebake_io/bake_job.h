@@ -75,6 +75,8 @@ struct PreparedBake {
   // With a scene: FNV-1a 64 of its file's hash and every target's trajectory hash.
   std::string scene_hash;
   std::vector<HeadBone> head_bones;  // the head file's bones: tracks give their rotations
+  // Every file the bake reads (BakeInputs, read once): no output may be one.
+  std::vector<std::string> inputs;
 };
 
 // The output kind an --out path names: ".json" or a character extension, lower case.

@@ -226,16 +226,8 @@ CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& ri
 
 std::vector<std::string> ExternalResourceUris(const GltfCharacter& character) {
   std::vector<std::string> uris;
-  for (const char* array : {"buffers", "images"}) {
-    const auto it = character.json.find(array);
-    if (it == character.json.end() || !it->is_array()) continue;
-    for (const ordered_json& item : *it) {
-      if (!item.contains("uri") || !item["uri"].is_string()) continue;
-      const std::string uri = item["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) == 0) continue;
-      uris.push_back(uri);
-    }
-  }
+  for (ExternalUri& external : ExternalUrisOf(character.json))
+    uris.push_back(std::move(external.uri));
   return uris;
 }
 

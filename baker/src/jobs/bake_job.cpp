@@ -152,10 +152,10 @@ Status CopyExternalResources(const GltfCharacter& character, const std::string& 
 
 // The files written beside a .gltf output, staged after the checks of CheckBesideFile.
 Status StageBesideFiles(const std::vector<std::pair<std::string, std::string>>& beside,
-                        const BakeOptions& options, StagedOutputs& staged) {
-  const std::vector<std::string> inputs = BakeInputs(options);
+                        const PreparedBake& bake, const BakeOptions& options,
+                        StagedOutputs& staged) {
   for (const auto& [path, bytes] : beside) {
-    if (Status s = CheckBesideFile(path, options.out_path, inputs); !s.ok()) return s;
+    if (Status s = CheckBesideFile(path, options.out_path, bake.inputs); !s.ok()) return s;
     if (Status s = staged.Add(path, bytes); !s.ok()) return s;
   }
   return Status::Ok();
@@ -347,7 +347,8 @@ Status CheckBakeSettings(const BakeOptions& options) {
 Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   if (Status s = CheckBakeSettings(options); !s.ok()) return s;
   const std::string extension = OutputExtension(options.out_path);
-  if (Status s = CheckOutputIsNotAnInput(options.out_path, BakeInputs(options)); !s.ok()) return s;
+  std::vector<std::string> inputs = BakeInputs(options);
+  if (Status s = CheckOutputIsNotAnInput(options.out_path, inputs); !s.ok()) return s;
   if (options.character_path.empty() && IsCharacterExtension(extension)) {
     return Status::Error(options.out_path + ": baking into a character needs --character");
   }
@@ -366,6 +367,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
                    : "give the viewer (--viewer FILE) or a scene (--scene FILE)");
   }
   PreparedBake prepared;
+  prepared.inputs = std::move(inputs);
   BakeSpec& spec = prepared.spec;
   if (!options.face_layout_path.empty()) {
     Result<FaceLayout> layout = LoadFaceLayout(options.face_layout_path);
@@ -730,7 +732,7 @@ Result<BakeSummary> StreamCharacterBake(const PreparedBake& bake, const BakeOpti
     for (const auto& [uri, bytes] : files.value().beside) {
       beside.emplace_back((folder / uri).string(), bytes);
     }
-    if (Status s = StageBesideFiles(beside, options, staged); !s.ok()) return s;
+    if (Status s = StageBesideFiles(beside, bake, options, staged); !s.ok()) return s;
     if (Status s = staged.Add(options.out_path, files.value().main); !s.ok()) return s;
   }
   if (Status s = staged.Commit(); !s.ok()) return s;
@@ -750,7 +752,7 @@ Result<BakeSummary> RunPreparedBake(const PreparedBake& bake, const BakeOptions&
   BakeSummary summary = SummariseTrack(track, bake.spec.settings.duration_s);
   summary.warnings = output.value().warnings;
   StagedOutputs staged;
-  if (Status s = StageBesideFiles(output.value().beside, options, staged); !s.ok()) return s;
+  if (Status s = StageBesideFiles(output.value().beside, bake, options, staged); !s.ok()) return s;
   if (Status s = staged.Add(options.out_path, output.value().bytes); !s.ok()) return s;
   if (Status s = staged.Commit(); !s.ok()) return s;
   return summary;

@@ -227,7 +227,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   if (!prepared_result.ok()) return prepared_result.status();
   const PreparedBake& prepared = prepared_result.value();
 
-  std::vector<std::string> inputs = BakeInputs(bake);
+  std::vector<std::string> inputs = prepared.inputs;
   inputs.insert(inputs.end(), options.input_paths.begin(), options.input_paths.end());
   std::vector<std::string> outputs;
   std::set<std::string> distinct;
@@ -507,9 +507,44 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   return result;
 }
 
-}  // namespace
+// The manifest read from its parsed document: options, shard and variants.
+Result<ParsedManifest> ParseManifestDocument(const nlohmann::json& document,
+                                             const std::string& source) {
+  Result<ManifestOptions> read = ParseManifestOptions(document, source);
+  if (!read.ok()) return read.status();
+  ParsedManifest manifest;
+  manifest.options = read.value().options;
+  const JsonObject root(document, source, "");
+  const nlohmann::json* shard = nullptr;
+  if (Status s = root.Object("shard", shard, false); !s.ok()) return s;
+  if (shard != nullptr) {
+    const JsonObject shard_object(*shard, source, "shard");
+    int64_t index = 0, count = 0;
+    if (Status s = shard_object.Integer("count", count, 1, 100000, true); !s.ok()) return s;
+    if (Status s = shard_object.Integer("index", index, 1, count, true); !s.ok()) return s;
+    manifest.shard = Shard{int(index), int(count)};
+  }
+  const nlohmann::json* variants = nullptr;
+  if (Status s = root.Array("variants", variants, true); !s.ok()) return s;
+  for (size_t i = 0; i < variants->size(); ++i) {
+    const std::string path = "variants[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*variants)[i], source, path); !s.ok()) return s;
+    uint64_t seed = 0;
+    if (Status s = JsonObject((*variants)[i], source, path).Unsigned("seed", seed, true); !s.ok())
+      return s;
+    manifest.variant_seeds.push_back(seed);
+  }
+  return manifest;
+}
 
-Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) {
+// A manifest's options, its inputs checked against the hashes it records, and
+// the document they were read from (for what else a caller reads of it).
+struct CheckedManifest {
+  BatchOptions options;
+  nlohmann::json document;
+};
+
+Result<CheckedManifest> ReadCheckedManifest(const std::string& manifest_path) {
   Result<std::string> text = ReadTextFile(manifest_path);
   if (!text.ok()) return text.status();
   Result<nlohmann::json> parsed = ParseJsonText(text.value(), manifest_path);
@@ -541,21 +576,27 @@ Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) 
     return Status::Error(manifest_path + ": the character " + options.bake.character_path +
                          " has changed");
   }
-  return options;
+  return CheckedManifest{options, std::move(parsed).value()};
+}
+
+}  // namespace
+
+Result<BatchOptions> BatchOptionsFromManifest(const std::string& manifest_path) {
+  Result<CheckedManifest> read = ReadCheckedManifest(manifest_path);
+  if (!read.ok()) return read.status();
+  return std::move(read).value().options;
 }
 
 Result<BatchOptions> RerunOptions(const std::string& manifest_path, const std::string& seeds,
                                   const std::string& out) {
-  Result<BatchOptions> from_manifest = BatchOptionsFromManifest(manifest_path);
-  if (!from_manifest.ok()) return from_manifest.status();
-  BatchOptions batch = std::move(from_manifest).value();
+  Result<CheckedManifest> read = ReadCheckedManifest(manifest_path);
+  if (!read.ok()) return read.status();
+  BatchOptions batch = read.value().options;
   batch.input_paths.push_back(manifest_path);
   if (!seeds.empty()) {
     Result<std::vector<uint64_t>> wanted = ParseSeeds(seeds);
     if (!wanted.ok()) return wanted.status();
-    Result<std::string> text = ReadTextFile(manifest_path);
-    if (!text.ok()) return text.status();
-    Result<ParsedManifest> parsed = ParseManifestJson(text.value(), manifest_path);
+    Result<ParsedManifest> parsed = ParseManifestDocument(read.value().document, manifest_path);
     if (!parsed.ok()) return parsed.status();
     const std::set<uint64_t> had(parsed.value().variant_seeds.begin(),
                                  parsed.value().variant_seeds.end());
@@ -586,31 +627,7 @@ Result<BatchOptions> RerunOptions(const std::string& manifest_path, const std::s
 Result<ParsedManifest> ParseManifestJson(const std::string& text, const std::string& source) {
   Result<nlohmann::json> parsed = ParseJsonText(text, source);
   if (!parsed.ok()) return parsed.status();
-  Result<ManifestOptions> read = ParseManifestOptions(parsed.value(), source);
-  if (!read.ok()) return read.status();
-  ParsedManifest manifest;
-  manifest.options = read.value().options;
-  const JsonObject root(parsed.value(), source, "");
-  const nlohmann::json* shard = nullptr;
-  if (Status s = root.Object("shard", shard, false); !s.ok()) return s;
-  if (shard != nullptr) {
-    const JsonObject shard_object(*shard, source, "shard");
-    int64_t index = 0, count = 0;
-    if (Status s = shard_object.Integer("count", count, 1, 100000, true); !s.ok()) return s;
-    if (Status s = shard_object.Integer("index", index, 1, count, true); !s.ok()) return s;
-    manifest.shard = Shard{int(index), int(count)};
-  }
-  const nlohmann::json* variants = nullptr;
-  if (Status s = root.Array("variants", variants, true); !s.ok()) return s;
-  for (size_t i = 0; i < variants->size(); ++i) {
-    const std::string path = "variants[" + std::to_string(i) + "]";
-    if (Status s = ExpectObject((*variants)[i], source, path); !s.ok()) return s;
-    uint64_t seed = 0;
-    if (Status s = JsonObject((*variants)[i], source, path).Unsigned("seed", seed, true); !s.ok())
-      return s;
-    manifest.variant_seeds.push_back(seed);
-  }
-  return manifest;
+  return ParseManifestDocument(parsed.value(), source);
 }
 
 Status MergeManifests(const std::vector<std::string>& shard_manifests,

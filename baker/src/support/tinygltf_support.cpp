@@ -662,14 +662,9 @@ std::string OutsideReason(const std::string& decoded, const std::filesystem::pat
 
 }  // namespace
 
-std::filesystem::path ResourceFolderOf(const std::string& path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  return parent.empty() ? std::filesystem::path(".") : parent;
-}
-
-Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path) {
-  if (!document.is_object()) return Status::Ok();
-  const std::filesystem::path folder = ResourceFolderOf(path);
+std::vector<ExternalUri> ExternalUrisOf(const nlohmann::ordered_json& document) {
+  std::vector<ExternalUri> uris;
+  if (!document.is_object()) return uris;
   for (const char* array : {"buffers", "images"}) {
     const auto items = document.find(array);
     if (items == document.end() || !items->is_array()) continue;
@@ -680,12 +675,26 @@ Status CheckUrisContained(const nlohmann::ordered_json& document, const std::str
       if (uri == item.end() || !uri->is_string()) continue;
       const std::string& text = uri->get_ref<const std::string&>();
       if (text.rfind("data:", 0) == 0) continue;
-      const std::string reason = OutsideReason(PercentDecoded(text), folder);
-      if (!reason.empty()) {
-        return Status::Error(path + ": " + Field(array, i, "uri") + ": '" + text + "' " + reason +
-                             "; gazebake reads only files in the folder of the glTF file or "
-                             "below it (copy the file there, or pack the character as a GLB)");
-      }
+      uris.push_back({array, i, text});
+    }
+  }
+  return uris;
+}
+
+std::filesystem::path ResourceFolderOf(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path) {
+  const std::filesystem::path folder = ResourceFolderOf(path);
+  for (const ExternalUri& external : ExternalUrisOf(document)) {
+    const std::string reason = OutsideReason(PercentDecoded(external.uri), folder);
+    if (!reason.empty()) {
+      return Status::Error(path + ": " + Field(external.array, external.index, "uri") + ": '" +
+                           external.uri + "' " + reason +
+                           "; gazebake reads only files in the folder of the glTF file or "
+                           "below it (copy the file there, or pack the character as a GLB)");
     }
   }
   return Status::Ok();
@@ -743,17 +752,9 @@ std::vector<std::string> ExternalFilesOf(const std::string& path) {
   if (!CheckJsonDepth(text, path).ok()) return files;
   const nlohmann::ordered_json document =
       nlohmann::ordered_json::parse(text.begin(), text.end(), nullptr, false);
-  if (!document.is_object()) return files;
   const std::filesystem::path folder = ResourceFolderOf(path);
-  for (const char* array : {"buffers", "images"}) {
-    const auto items = document.find(array);
-    if (items == document.end() || !items->is_array()) continue;
-    for (const nlohmann::ordered_json& item : *items) {
-      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
-      const std::string& uri = item["uri"].get_ref<const std::string&>();
-      if (uri.rfind("data:", 0) == 0) continue;
-      files.push_back((folder / PercentDecoded(uri)).string());
-    }
+  for (const ExternalUri& external : ExternalUrisOf(document)) {
+    files.push_back((folder / PercentDecoded(external.uri)).string());
   }
   return files;
 }

@@ -21,6 +21,15 @@ namespace gazebake::io {
 // are read only inside the file's folder (CheckUrisContained).
 Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path);
 
+// A buffer's or image's URI that names a file (not a data: URI), and where
+// it stands ("buffers" or "images", and the index).
+struct ExternalUri {
+  const char* array;
+  size_t index;
+  std::string uri;
+};
+// Every such URI of a glTF document, buffers first, each array in order.
+std::vector<ExternalUri> ExternalUrisOf(const nlohmann::ordered_json& document);
 // The folder a glTF file's relative URIs resolve in ("." for a bare name).
 std::filesystem::path ResourceFolderOf(const std::string& path);
 // Every external URI of buffers and images (percent-decoded, as tinygltf
