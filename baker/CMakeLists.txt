@@ -9,7 +9,10 @@ add_library(gazebake_io
   src/formats/face_regions.cpp
   src/formats/key_options.cpp
   src/formats/model_io.cpp
-  src/formats/track_io.cpp
+  src/formats/track_read.cpp
+  src/formats/track_stream_writer.cpp
+  src/formats/track_text.cpp
+  src/formats/track_write.cpp
   src/formats/viewer_io.cpp
   src/gltf/blink_keys.cpp
   src/gltf/character_support.cpp
