@@ -38,6 +38,7 @@ add_executable(gazebake_tests
   simulation_test.cpp
   test_support.cpp
   text_escape_test.cpp
+  track_read_test.cpp
   track_stats_test.cpp
   trajectory_test.cpp
   vrm_runtime_test.cpp

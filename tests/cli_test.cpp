@@ -276,29 +276,14 @@ TEST(Cli, ADiskThatFillsUpMidBakeLeavesNothingBehind) {
 namespace gazebake {
 namespace {
 
-// Built with AddressSanitizer, a process cannot run under an address-space
-// limit (the sanitizer reserves terabytes of shadow memory at start).
-bool BuiltWithAddressSanitizer() {
-#if defined(__SANITIZE_ADDRESS__)
-  return true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  return true;
-#else
-  return false;
-#endif
-#else
-  return false;
-#endif
-}
-
 // An input within the limits may still need more memory than the process is
-// allowed: under address-space caps from 60 to 250 MB, reading a 180,000-frame
-// track (27 MB; about 160 MB to read whole) ends with exit 2 and one line naming
-// the track, or succeeds; never an abort (exit 134, as before the memory
-// reserve: the unwinding itself allocated in nlohmann's destructor).
+// allowed: under address-space caps from 20 to 250 MB, `stats` and `preview`
+// of a 180,000-frame track (27 MB) end with exit 2 and one line naming the
+// track (or, for cairo drawing the preview, the picture), or succeed; never an
+// abort (exit 134, as before the memory reserve: the unwinding itself
+// allocated in nlohmann's destructor).
 TEST(Cli, OutOfMemoryIsOneLineNamingTheInputNeverAnAbort) {
-  if (BuiltWithAddressSanitizer()) GTEST_SKIP() << "no address-space limit under ASan";
+  if (testing::BuiltWithAddressSanitizer()) GTEST_SKIP() << "no address-space limit under ASan";
   const testing::TempDir dir;
   dir.Write("still.csv", "t,px,py,pz,qx,qy,qz,qw\n0,0,1.65,1.2,0,0,0,1\n600,0,1.65,1.2,0,0,0,1\n");
   const std::string track = dir.Path("big.json");
@@ -307,7 +292,7 @@ TEST(Cli, OutOfMemoryIsOneLineNamingTheInputNeverAnAbort) {
                 .exit_code,
             0);
   size_t refused = 0;
-  for (const char* cap_kb : {"60000", "100000", "130000", "160000", "250000"}) {
+  for (const char* cap_kb : {"20000", "30000", "40000", "60000", "100000", "250000"}) {
     for (const std::vector<std::string>& command :
          {std::vector<std::string>{"stats", track},
           std::vector<std::string>{"preview", track, "-o", dir.Path("p.svg")}}) {
@@ -318,12 +303,18 @@ TEST(Cli, OutOfMemoryIsOneLineNamingTheInputNeverAnAbort) {
       ASSERT_TRUE(result.exit_code == 0 || result.exit_code == 2)
           << command[0] << " under " << cap_kb << " kB: exit " << result.exit_code << "\n"
           << result.err;
-      if (result.exit_code == 0) continue;
+      if (result.exit_code == 0) {
+        std::filesystem::remove(dir.Path("p.svg"));  // a refused run must not make one
+        continue;
+      }
       ++refused;
+      EXPECT_FALSE(std::filesystem::exists(dir.Path("p.svg")));
+      const std::string drawing =
+          "gazebake: error: " + dir.Path("p.svg") + ": drawing failed (out of memory)\n";
+      if (command[0] == "preview" && result.err == drawing) continue;
       EXPECT_EQ(result.err, "gazebake: error: out of memory working on " + track +
                                 " (see docs/development.md, \"Limits\")\n")
           << command[0] << " under " << cap_kb << " kB";
-      EXPECT_FALSE(std::filesystem::exists(dir.Path("p.svg")));
     }
   }
   EXPECT_GE(refused, 6u);  // the smaller caps are too small for either command

@@ -2366,11 +2366,128 @@ std::vector<Hostile> TrustCases() {
   return cases;
 }
 
+// The track reader streams the frames' arrays, the events and the bones'
+// rotations (docs/track-format.md, "Reading"): each column, of each kind, with
+// an entry of the wrong shape, and given twice, read by the three commands that
+// keep different channels (stats, preview and view all check every one).
+std::vector<Hostile> StreamedTrackCases() {
+  struct Column {
+    const char* name;
+    enum Kind { kNumber, kQuaternion, kInteger } kind;
+  };
+  const Column columns[] = {{"t", Column::kNumber},
+                            {"eye_yaw_deg", Column::kNumber},
+                            {"eye_pitch_deg", Column::kNumber},
+                            {"head_yaw_deg", Column::kNumber},
+                            {"head_pitch_deg", Column::kNumber},
+                            {"blink", Column::kNumber},
+                            {"gaze_face_x", Column::kNumber},
+                            {"gaze_face_y", Column::kNumber},
+                            {"torso_yaw_deg", Column::kNumber},
+                            {"lid_pitch_deg", Column::kNumber},
+                            {"head_roll_deg", Column::kNumber},
+                            {"left_eye_rotation", Column::kQuaternion},
+                            {"right_eye_rotation", Column::kQuaternion},
+                            {"head_rotation", Column::kQuaternion},
+                            {"torso_rotation", Column::kQuaternion},
+                            {"gaze_target", Column::kInteger},
+                            {"gaze_averted", Column::kInteger}};
+  const std::vector<std::vector<std::string>> commands = {
+      {"stats", "{dir}/t.json"},
+      {"preview", "{dir}/t.json", "-o", "{dir}/p.svg"},
+      {"view", "{dir}/t.json", "-o", "{dir}/p.html"}};
+  // `text` with `insert` just after its first `after`.
+  auto inserted = [](std::string text, const std::string& after, const std::string& insert) {
+    text.insert(text.find(after) + after.size(), insert);
+    return text;
+  };
+  std::vector<Hostile> cases;
+  size_t command = 0;
+  for (const Column& column : columns) {
+    const std::string name = column.name;
+    // The scene track has every column (a version 2 track, a model turning the
+    // torso and lifting the lids).
+    const auto& track_with = SceneTrackWith;
+    const std::string bad_entry = column.kind == Column::kNumber       ? "expected a finite number"
+                                  : column.kind == Column::kQuaternion ? "expected [x, y, z, w]"
+                                                                       : "not an integer in [0, ";
+    // CamelCase of the column's name, for the cases' names.
+    std::string camel;
+    bool upper = true;
+    for (char c : name) {
+      if (c == '_') {
+        upper = true;
+        continue;
+      }
+      camel += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+      upper = false;
+    }
+    cases.push_back(
+        {"Streamed" + camel + "GivenTwice",
+         commands[command++ % 3],
+         "t.json: frames." + name + ": given twice",
+         {{"t.json", inserted(track_with([](json&) {}), "\"frames\":{", "\"" + name + "\":[],")}}});
+    cases.push_back(
+        {"Streamed" + camel + "EntryAnObject",
+         commands[command++ % 3],
+         "t.json: frames." + name + "[1]: " + bad_entry,
+         {{"t.json", track_with([&](json& d) { d["frames"][name][1] = json::object(); })}}});
+    // Two levels deep: nlohmann still reports what a refused entry holds.
+    const json nested = column.kind == Column::kQuaternion ? json::parse("[[[0]], 0, 0, 1]")
+                                                           : json::parse(R"([[1, {"a": [2]}]])");
+    cases.push_back({"Streamed" + camel + "EntryNested",
+                     commands[command++ % 3],
+                     "t.json: frames." + name + "[2]: " + bad_entry,
+                     {{"t.json", track_with([&](json& d) { d["frames"][name][2] = nested; })}}});
+  }
+  const std::string& good = GoodTrack();
+  const std::string bones = TrackWith([](json& d) {
+    d["bones"] = BonesWithKeys(d, {0, d["frames"]["t"].size() - 1});
+  });
+  cases.insert(cases.end(),
+               {{"StreamedEventsGivenTwice",
+                 commands[0],
+                 "t.json: events: given twice",
+                 {{"t.json", inserted(good, "{", "\"events\": [],")}}},
+                {"StreamedFramesGivenTwice",
+                 commands[1],
+                 "t.json: frames: given twice",
+                 {{"t.json", inserted(good, "{", "\"frames\": {},")}}},
+                {"StreamedEventAnArray",
+                 commands[2],
+                 "t.json: events[0]: expected a JSON object",
+                 {{"t.json", TrackWith([](json& d) { d["events"][0] = json::array({1}); })}}},
+                {"StreamedBonesGivenTwice",
+                 commands[0],
+                 "t.json: bones: given twice",
+                 {{"t.json", inserted(bones, "{", "\"bones\": [],")}}},
+                {"StreamedBoneRotationGivenTwice",
+                 commands[1],
+                 "t.json: bones[0].rotation: given twice",
+                 {{"t.json", inserted(bones, "\"bones\":[{", "\"rotation\":[],")}}},
+                {"StreamedBoneRotationFiveParts",
+                 commands[2],
+                 "t.json: bones[0].rotation[1]: expected [x, y, z, w]",
+                 {{"t.json", TrackWith([](json& d) {
+                     d["bones"] = BonesWithKeys(d, {0, d["frames"]["t"].size() - 1});
+                     d["bones"][0]["rotation"][1] = {0, 0, 0, 1, 0};
+                   })}}},
+                {"StreamedBoneRotationNotUnit",
+                 commands[0],
+                 "t.json: bones[0].rotation[0]: not a unit quaternion",
+                 {{"t.json", TrackWith([](json& d) {
+                     d["bones"] = BonesWithKeys(d, {0, d["frames"]["t"].size() - 1});
+                     d["bones"][0]["rotation"][0] = {0, 0, 0, 3};
+                   })}}}});
+  return cases;
+}
+
 std::vector<Hostile> AllCases() {
   std::vector<Hostile> all;
-  for (auto group : {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(),
-                     RigCases(), ModelAndLayoutCases(), TrackCases(), ManifestCases(),
-                     OutputSafetyCases(), MotionAndViewCases(), SceneCases(), TrustCases()}) {
+  for (auto group :
+       {CommandLineCases(), ViewerCases(), GltfViewerCases(), CharacterCases(), RigCases(),
+        ModelAndLayoutCases(), TrackCases(), ManifestCases(), OutputSafetyCases(),
+        MotionAndViewCases(), SceneCases(), TrustCases(), StreamedTrackCases()}) {
     all.insert(all.end(), group.begin(), group.end());
   }
   return all;
@@ -2428,7 +2545,7 @@ INSTANTIATE_TEST_SUITE_P(Cli, HostileInput, ::testing::ValuesIn(AllCases()),
                            return param_info.param.name;
                          });
 
-TEST(HostileInput, CoversAtLeast390Cases) { EXPECT_GE(AllCases().size(), 390u); }
+TEST(HostileInput, CoversAtLeast470Cases) { EXPECT_GE(AllCases().size(), 470u); }
 
 }  // namespace
 }  // namespace gazebake

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -147,13 +148,15 @@ TimedCliResult RunProgramWithTimeout(const std::string& program,
   }
   posix_spawn_file_actions_destroy(&actions);
   int status = 0;
+  struct rusage usage {};
   for (;;) {
-    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    // wait4: the child's own resource figures come with its status.
+    if (wait4(pid, &status, WNOHANG, &usage) == pid) break;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed > timeout_s) {
       kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+      wait4(pid, &status, 0, &usage);
       result.timed_out = true;
       break;
     }
@@ -162,6 +165,7 @@ TimedCliResult RunProgramWithTimeout(const std::string& program,
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.exit_code = !result.timed_out && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.peak_rss_kb = usage.ru_maxrss;
   result.out = ReadFile(out_path);
   result.err = ReadFile(err_path);
   return result;

@@ -36,6 +36,9 @@ struct CliResult {
   int exit_code = -1;
   std::string out;
   std::string err;
+  // The process's peak resident memory (the kernel's ru_maxrss, in KiB); 0
+  // where it is not measured (RunShell).
+  long peak_rss_kb = 0;
 };
 // Runs the gazebake binary with `args` (no shell quoting needed: each is passed as is).
 CliResult RunCli(const std::vector<std::string>& args);
@@ -52,6 +55,23 @@ TimedCliResult RunProgramWithTimeout(const std::string& program,
                                      const std::vector<std::string>& args, double timeout_s);
 
 std::string ReadFile(const std::string& path);
+
+// Built with AddressSanitizer, a process cannot run under an address-space
+// limit (the sanitizer reserves terabytes of shadow memory at start), and its
+// resident memory says little about the product's.
+constexpr bool BuiltWithAddressSanitizer() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#else
+  return false;
+#endif
+#else
+  return false;
+#endif
+}
 
 // Runs a shell command line, with stderr joined to stdout.
 CliResult RunShell(const std::string& command);

@@ -4,7 +4,10 @@
 // (times 1e-6 s, angles and blink 1e-4, face points 1e-5 m, quaternions
 // 1e-7 and then normalised by the reader), and its discrete parts exactly.
 // (Not the same bytes: the reader normalises each quaternion, so a rounded
-// one may come back one unit off in its last decimal.)
+// one may come back one unit off in its last decimal.) And what is kept does
+// not change the verdict: read keeping only what stats or the pictures use,
+// the same text is accepted or refused with the same message, and stats of
+// the lean read are those of the whole.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -69,7 +72,19 @@ bool SameWithinTheFormatsDecimals(const gazebake::io::LoadedTrack& a,
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto track = gazebake::io::ParseTrackJson(text, "fuzz.json");
+  for (const gazebake::io::TrackKeep& keep :
+       {gazebake::io::StatsTrackKeep(), gazebake::io::PictureTrackKeep()}) {
+    const auto lean = gazebake::io::ParseTrackJson(text, "fuzz.json", keep);
+    if (lean.ok() != track.ok()) std::abort();
+    if (!lean.ok() && lean.status().message() != track.status().message()) std::abort();
+  }
   if (track.ok()) {
+    const auto lean =
+        gazebake::io::ParseTrackJson(text, "fuzz.json", gazebake::io::StatsTrackKeep());
+    if (gazebake::io::StatsJson(gazebake::io::MeasureTrack(lean.value()), "fuzz.json") !=
+        gazebake::io::StatsJson(gazebake::io::MeasureTrack(track.value()), "fuzz.json")) {
+      std::abort();
+    }
     (void)gazebake::io::AccumulateHeatmap(track.value());
     (void)gazebake::io::RegionShares(track.value(), gazebake::io::DefaultFaceRegions());
     const gazebake::io::TrackStats stats = gazebake::io::MeasureTrack(track.value());

@@ -19,6 +19,28 @@ constexpr size_t kMaxInputBytes = size_t(2) << 30;
 // without blocking, and so are files over kMaxInputBytes.
 Result<std::string> ReadTextFile(const std::string& path);
 
+// The same file read a piece at a time, for readers that stream (LoadTrack):
+// opened with ReadTextFile's checks; Read fills at most `size` bytes, 0 at the
+// end, and fails on a read error or once the file grows past kMaxInputBytes.
+class InputFile {
+ public:
+  static Result<InputFile> Open(const std::string& path);
+  InputFile(InputFile&& other) noexcept;
+  InputFile& operator=(InputFile&&) = delete;
+  InputFile(const InputFile&) = delete;
+  ~InputFile();
+  Result<size_t> Read(char* data, size_t size);
+  const std::string& path() const { return path_; }
+  size_t size_at_open() const { return size_at_open_; }
+
+ private:
+  InputFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  int fd_ = -1;
+  std::string path_;
+  size_t size_at_open_ = 0;
+  size_t total_ = 0;
+};
+
 // Writes `content` to a temporary file beside `path`, then renames it over `path`.
 // On any failure nothing is left behind and an existing `path` is unchanged.
 Status WriteFileAtomically(const std::string& path, const std::string& content);

@@ -13,6 +13,9 @@
 namespace gazebake::io {
 
 Status WritePreview(const LoadedTrack& track, const std::string& out_path);
+// What WritePreview and WriteHeatmap read of a track: the angles, blink, gaze
+// point and scene channels, no rotations, torso, lids or bones (for LoadTrack).
+TrackKeep PictureTrackKeep();
 
 // Time spent by the gaze on each cell of the face plane.
 struct HeatmapGrid {

@@ -66,9 +66,36 @@ struct LoadedTrack {
   GazeTrack track;
   std::vector<TrackBone> bones;
 };
+// What a reader of a track keeps of its frames. Every array is read and
+// checked either way (a file is accepted or refused whatever is kept); one not
+// kept is left empty. frames.t is always kept. Commands keep what they use, so
+// that memory follows what they need (docs/development.md, "Limits").
+struct TrackKeep {
+  bool eye_angles = true;   // eye_yaw_deg, eye_pitch_deg
+  bool head_angles = true;  // head_yaw_deg, head_pitch_deg, head_roll_deg
+  bool blink = true;
+  bool gaze_face = true;  // gaze_face_x, gaze_face_y
+  bool rotations = true;  // the eyes', head's and torso's quaternions
+  bool torso_yaw = true;
+  bool lids = true;   // lid_pitch_deg
+  bool scene = true;  // gaze_target, gaze_averted
+  bool bones = true;  // the bones' rotations (their names, parts and keys are always kept)
+
+  // Only frames.t (and, as always, the header and the events).
+  static TrackKeep TimesOnly() {
+    TrackKeep keep;
+    keep.eye_angles = keep.head_angles = keep.blink = keep.gaze_face = false;
+    keep.rotations = keep.torso_yaw = keep.lids = keep.scene = keep.bones = false;
+    return keep;
+  }
+};
+
 // Reads a track file back (events and the frame arrays); errors name the field.
-Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source);
-Result<LoadedTrack> LoadTrack(const std::string& path);
+// LoadTrack streams the file: it holds neither its text nor a document of its
+// frames, only what `keep` keeps.
+Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source,
+                                   const TrackKeep& keep = {});
+Result<LoadedTrack> LoadTrack(const std::string& path, const TrackKeep& keep = {});
 
 // A track without bones whose frames and events come in chunks (BakeRun),
 // written holding none of them: each chunk's arrays and events go to scratch

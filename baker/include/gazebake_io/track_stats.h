@@ -29,6 +29,9 @@ struct TrackStats {
 Vec3 GazeInBody(const TrackFrames& frames, size_t i);
 
 TrackStats MeasureTrack(const LoadedTrack& track);
+// What MeasureTrack and StatsText read of a track: every channel but the
+// rotations and the bones (for LoadTrack).
+TrackKeep StatsTrackKeep();
 
 // A scene bake measured against its conversation (docs/stats.md, "Scenes").
 // A glance is a run of fixations on one person's face, not averted, with only

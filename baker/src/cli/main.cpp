@@ -199,7 +199,8 @@ gazebake::Status RunFit(const std::string& input, const std::string& out,
   if (auto s = io::CheckOutputPath(out); !s.ok()) return s;
   std::vector<io::Session> sessions;
   if (io::OutputExtension(input) == ".json") {
-    const auto track = io::LoadTrack(input);
+    // The fixations are all a fit reads: no frame channel is kept.
+    const auto track = io::LoadTrack(input, io::TrackKeep::TimesOnly());
     if (!track.ok()) return track.status();
     io::Session session{input, {}};
     for (const gazebake::GazeEvent& e : track.value().track.events) {
@@ -486,7 +487,7 @@ int Run(int argc, char** argv) {
         !s.ok()) {
       return Fail(s.message());
     }
-    const auto track = gazebake::io::LoadTrack(picture_track);
+    const auto track = gazebake::io::LoadTrack(picture_track, gazebake::io::PictureTrackKeep());
     if (!track.ok()) return Fail(track.status().message());
     gazebake::io::FaceRegions regions = gazebake::io::DefaultFaceRegions();
     if (!regions_path.empty()) {
@@ -518,7 +519,7 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (stats_command->parsed()) {
-    const auto track = gazebake::io::LoadTrack(stats_track);
+    const auto track = gazebake::io::LoadTrack(stats_track, gazebake::io::StatsTrackKeep());
     if (!track.ok()) return Fail(track.status().message());
     const gazebake::io::TrackStats stats = gazebake::io::MeasureTrack(track.value());
     // The table names the scene's targets as the file spells them: terminal-safe.

@@ -52,7 +52,10 @@ Status ParseBakedTarget(const JsonObject& object, const std::string& path, Scene
   if (Status s = object.UnitQuaternion("rotation", rotation, false); !s.ok()) return s;
   Result<std::string> bytes = ReadTextFile(path);
   if (!bytes.ok()) return bytes.status();
-  Result<LoadedTrack> track = ParseTrackJson(bytes.value(), path);
+  // The person's head is posed from its angles and torso: nothing else is kept.
+  TrackKeep keep = TrackKeep::TimesOnly();
+  keep.head_angles = keep.torso_yaw = true;
+  Result<LoadedTrack> track = ParseTrackJson(bytes.value(), path, keep);
   if (!track.ok()) return track.status();
   const TrackFrames& f = track.value().track.frames;
   if (f.size() == 0) return Status::Error(path + ": the track has no frames");

@@ -1,16 +1,23 @@
-// Reading a track file back: ParseTrackJson and LoadTrack.
+// Reading a track file back: ParseTrackJson and LoadTrack. The frames' arrays
+// and the events are taken as the parser meets them, so that neither the text
+// nor a document of the frames is ever held (memory follows what the caller
+// keeps: TrackKeep); everything else is a small document checked field by field.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
+#include <utility>
 
 #include "formats/track_text.h"
 #include "gazebake/limits.h"
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/track_io.h"
 #include "support/json_fields.h"
+#include "support/json_stream.h"
 
 namespace gazebake::io {
 
@@ -101,25 +108,9 @@ Status ParseTrackEvent(const nlohmann::json& value, const std::string& source,
 
 namespace {
 
-Status ParseQuaternionList(const nlohmann::json& list, const std::string& where,
-                           std::vector<Quat>& values) {
-  values.reserve(list.size());
-  for (size_t i = 0; i < list.size(); ++i) {
-    const nlohmann::json& q = list[i];
-    const std::string at = where + "[" + std::to_string(i) + "]";
-    if (!q.is_array() || q.size() != 4 ||
-        !std::all_of(q.begin(), q.end(), [](const nlohmann::json& v) { return v.is_number(); })) {
-      return Status::Error(at + ": expected [x, y, z, w]");
-    }
-    const Quat rotation(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(),
-                        q[2].get<double>());
-    if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
-      return Status::Error(at + ": not a unit quaternion");
-    }
-    values.push_back(rotation.normalized());
-  }
-  return Status::Ok();
-}
+using Json = nlohmann::json;
+using ParseEvent = Json::parse_event_t;
+constexpr size_t kNone = std::numeric_limits<size_t>::max();
 
 // Version 2's targets and conversation.
 Status ParseTrackScene(const JsonObject& root, TrackHeader& header,
@@ -185,9 +176,453 @@ Status ParseTrackScene(const JsonObject& root, TrackHeader& header,
   return Status::Ok();
 }
 
-// The optional "bones" list: per bone its name, part and rotations per frame.
-Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<TrackBone>& bones) {
-  const nlohmann::json* list = nullptr;
+enum class ColumnKind { kNumber, kQuaternion, kInteger };
+// What a number column's values must lie within (beyond being numbers).
+enum class ValueRange { kAny, kCore, kBlink, kDegrees };
+
+// One array of frames (or a bone's rotations) as it streamed past: how long
+// it is, its first bad entry and what was wrong, and its values when kept.
+struct StreamedColumn {
+  const char* name = "";
+  ColumnKind kind = ColumnKind::kNumber;
+  ValueRange range = ValueRange::kAny;
+  bool keep = true;
+  bool given = false;  // an array under its name was met
+  bool twice = false;  // ... and another one
+  size_t count = 0;
+  size_t first_bad = kNone;  // not a number / not [x, y, z, w] / not unit
+  std::string bad_what;
+  size_t first_out = kNone;  // a number outside `range`
+  std::vector<double> numbers;
+  std::vector<Quat> quaternions;
+  std::vector<int> integers;  // clamped to 65: no target index is larger
+  // Integers: the first entry of each (clamped) value, for a bound known at the end.
+  std::array<size_t, 66> first_of_value = MakeNone();
+
+  static std::array<size_t, 66> MakeNone() {
+    std::array<size_t, 66> none;
+    none.fill(kNone);
+    return none;
+  }
+  // The first entry above `high`, or kNone.
+  size_t FirstAbove(size_t high) const {
+    size_t first = kNone;
+    for (size_t v = high + 1; v < first_of_value.size(); ++v)
+      first = std::min(first, first_of_value[v]);
+    return first;
+  }
+};
+
+bool InRange(ValueRange range, double value) {
+  switch (range) {
+    case ValueRange::kAny:
+      return true;
+    case ValueRange::kCore:
+      return std::fabs(value) <= kMaxAbsoluteTimeS;
+    case ValueRange::kBlink:
+      return value >= 0.0 && value <= 1.0;
+    case ValueRange::kDegrees:
+      return std::fabs(value) <= 180.0;
+  }
+  return true;
+}
+
+StreamedColumn QuaternionColumn(const char* name) {
+  StreamedColumn column;
+  column.name = name;
+  column.kind = ColumnKind::kQuaternion;
+  return column;
+}
+
+struct BoneColumns {
+  StreamedColumn rotation = QuaternionColumn("rotation");
+  StreamedColumn world_rotation = QuaternionColumn("world_rotation");
+};
+
+// The nlohmann parser's callback (Handle) and the checks after it (Finish):
+// the messages and their order are those of a reader holding the document.
+class TrackReader {
+ public:
+  TrackReader(std::string source, const TrackKeep& keep);
+  bool Handle(int depth, ParseEvent event, Json& parsed);
+  Result<LoadedTrack> Finish(const Json& document);
+
+ private:
+  StreamedColumn* FrameColumnNamed(const std::string& name);
+  bool Element(ParseEvent event, Json& parsed);
+  void Number(StreamedColumn& column, const Json& value);
+  void Bad(StreamedColumn& column, const char* what);
+  void FinishQuaternion(StreamedColumn& column);
+  void Event(Json&& value);
+  void Reserve(StreamedColumn& column) const;
+  bool EventsReady() const { return version_ == 1 || (version_ == 2 && ids_ready_); }
+  Status FramesAndBones(const JsonObject& root, int64_t version, const TrackHeader& header,
+                        LoadedTrack& loaded);
+  Status Bones(const JsonObject& root, size_t frame_count, std::vector<TrackBone>& bones);
+
+  std::string source_;
+  TrackKeep keep_;
+  std::vector<std::string> keys_;  // keys_[d]: the key of the value at depth d
+  int skip_depth_ = -1;            // a container here follows a key not read: skipped
+  bool root_object_ = false;
+  bool in_frames_ = false, in_events_ = false, in_bones_ = false;
+  bool frames_twice_ = false, events_twice_ = false, bones_twice_ = false;
+  bool frames_seen_ = false, events_seen_ = false, bones_seen_ = false;
+  bool bone_object_ = false;  // the bones' entry being read is an object
+  std::vector<StreamedColumn> frame_columns_;
+  std::vector<BoneColumns> bone_columns_;
+  StreamedColumn* column_ = nullptr;  // the array being streamed
+  int column_depth_ = 0;              // its depth
+  bool in_quaternion_ = false, quaternion_ok_ = true;
+  int quaternion_count_ = 0;
+  std::array<double, 4> quaternion_{};
+  // Events are read as each one ends, once the version (and version 2's
+  // target ids) are known; those before are kept as documents until the end.
+  int64_t version_ = 0;
+  double fps_ = 0.0, duration_s_ = -1.0;  // for the frame count to expect
+  bool ids_ready_ = false;
+  std::map<std::string, int> ids_;
+  size_t event_count_ = 0;
+  std::vector<std::pair<size_t, Json>> deferred_events_;
+  std::vector<GazeEvent> events_;  // read as they came, up to the first bad one
+  size_t first_bad_event_ = kNone;
+  Status bad_event_ = Status::Ok();
+};
+
+TrackReader::TrackReader(std::string source, const TrackKeep& keep)
+    : source_(std::move(source)), keep_(keep) {
+  auto number = [](const char* name, ValueRange range, bool kept) {
+    StreamedColumn column;
+    column.name = name;
+    column.range = range;
+    column.keep = kept;
+    return column;
+  };
+  auto other = [](const char* name, ColumnKind kind, bool kept) {
+    StreamedColumn column;
+    column.name = name;
+    column.kind = kind;
+    column.keep = kept;
+    return column;
+  };
+  frame_columns_ = {number("t", ValueRange::kAny, true),
+                    number("eye_yaw_deg", ValueRange::kCore, keep.eye_angles),
+                    number("eye_pitch_deg", ValueRange::kCore, keep.eye_angles),
+                    number("head_yaw_deg", ValueRange::kCore, keep.head_angles),
+                    number("head_pitch_deg", ValueRange::kCore, keep.head_angles),
+                    number("blink", ValueRange::kBlink, keep.blink),
+                    number("gaze_face_x", ValueRange::kCore, keep.gaze_face),
+                    number("gaze_face_y", ValueRange::kCore, keep.gaze_face),
+                    number("torso_yaw_deg", ValueRange::kDegrees, keep.torso_yaw),
+                    number("lid_pitch_deg", ValueRange::kDegrees, keep.lids),
+                    number("head_roll_deg", ValueRange::kDegrees, keep.head_angles),
+                    other("left_eye_rotation", ColumnKind::kQuaternion, keep.rotations),
+                    other("right_eye_rotation", ColumnKind::kQuaternion, keep.rotations),
+                    other("head_rotation", ColumnKind::kQuaternion, keep.rotations),
+                    other("torso_rotation", ColumnKind::kQuaternion, keep.rotations),
+                    other("gaze_target", ColumnKind::kInteger, keep.scene),
+                    other("gaze_averted", ColumnKind::kInteger, keep.scene)};
+  keys_.resize(8);
+}
+
+StreamedColumn* TrackReader::FrameColumnNamed(const std::string& name) {
+  for (StreamedColumn& column : frame_columns_) {
+    if (name == column.name) return &column;
+  }
+  return nullptr;
+}
+
+bool IsRootKeyRead(const std::string& key) {
+  static const char* const kRead[] = {
+      "format",      "version",      "seed",    "model",      "model_hash",
+      "viewer_hash", "fps",          "start_s", "duration_s", "head_carries_gaze",
+      "targets",     "conversation", "events",  "frames",     "bones"};
+  return std::any_of(std::begin(kRead), std::end(kRead),
+                     [&](const char* name) { return key == name; });
+}
+
+void TrackReader::Bad(StreamedColumn& column, const char* what) {
+  if (column.first_bad == kNone) {
+    column.first_bad = column.count;
+    column.bad_what = what;
+  }
+}
+
+void TrackReader::Number(StreamedColumn& column, const Json& value) {
+  if (column.kind == ColumnKind::kInteger) {
+    // Checked against the target count at the end; anything above 64 is too large.
+    if (!value.is_number_unsigned()) {
+      Bad(column, "");
+    } else {
+      const int clamped = static_cast<int>(std::min<uint64_t>(value.get<uint64_t>(), 65));
+      if (column.keep) column.integers.push_back(clamped);
+      size_t& first = column.first_of_value[static_cast<size_t>(clamped)];
+      if (first == kNone) first = column.count;
+    }
+  } else if (!value.is_number() || !std::isfinite(value.get<double>())) {
+    Bad(column, "expected a finite number");
+  } else {
+    const double number = value.get<double>();
+    if (column.first_out == kNone && !InRange(column.range, number)) {
+      column.first_out = column.count;
+    }
+    if (column.keep) column.numbers.push_back(number);
+  }
+  ++column.count;
+}
+
+void TrackReader::FinishQuaternion(StreamedColumn& column) {
+  if (!quaternion_ok_ || quaternion_count_ != 4) {
+    Bad(column, "expected [x, y, z, w]");
+  } else {
+    const Quat rotation(quaternion_[3], quaternion_[0], quaternion_[1], quaternion_[2]);
+    if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
+      Bad(column, "not a unit quaternion");
+    } else if (column.keep) {
+      column.quaternions.push_back(rotation.normalized());
+    }
+  }
+  ++column.count;
+  in_quaternion_ = false;
+}
+
+// An entry of the array being streamed (depth column_depth_ + 1), or a part of
+// a quaternion entry (+ 2). Nothing of it is kept in the document.
+bool TrackReader::Element(ParseEvent event, Json& parsed) {
+  StreamedColumn& column = *column_;
+  const bool container = event == ParseEvent::array_start || event == ParseEvent::object_start;
+  if (in_quaternion_) {
+    // A part of [x, y, z, w]: a number, or something that makes it no quaternion.
+    if (container || !parsed.is_number()) {
+      quaternion_ok_ = false;
+    } else if (quaternion_count_ < 4) {
+      quaternion_[static_cast<size_t>(quaternion_count_)] = parsed.get<double>();
+    }
+    ++quaternion_count_;
+    return false;
+  }
+  if (column.kind == ColumnKind::kQuaternion) {
+    if (event == ParseEvent::array_start) {
+      in_quaternion_ = true;
+      quaternion_ok_ = true;
+      quaternion_count_ = 0;
+      return true;  // its end comes back here (Handle)
+    }
+    Bad(column, "expected [x, y, z, w]");
+    ++column.count;
+    return false;
+  }
+  if (container) {
+    Bad(column, column.kind == ColumnKind::kInteger ? "" : "expected a finite number");
+    ++column.count;
+    return false;
+  }
+  Number(column, parsed);
+  return false;
+}
+
+// A kept column's room for the frames the header promises (when it comes
+// first, as gazebake writes it), so that growing never holds a column twice.
+// Room promised and not used is never touched: it takes address space only.
+void TrackReader::Reserve(StreamedColumn& column) const {
+  if (!column.keep || !(fps_ >= 1.0 && fps_ <= 1000.0) ||
+      !(duration_s_ >= 0.0 && duration_s_ <= kMaxBakeDurationS)) {
+    return;
+  }
+  const size_t frames =
+      std::min(kMaxBakeFrames, static_cast<size_t>(std::floor(duration_s_ * fps_ + 1e-6)) + 1);
+  switch (column.kind) {
+    case ColumnKind::kNumber:
+      column.numbers.reserve(frames);
+      break;
+    case ColumnKind::kQuaternion:
+      column.quaternions.reserve(frames);
+      break;
+    case ColumnKind::kInteger:
+      column.integers.reserve(frames);
+      break;
+  }
+}
+
+void TrackReader::Event(Json&& value) {
+  const size_t index = event_count_++;
+  if (index >= kMaxBakeFrames) return;  // Finish says "too many events"
+  if (!EventsReady()) {
+    deferred_events_.emplace_back(index, std::move(value));
+    return;
+  }
+  if (first_bad_event_ != kNone) return;
+  GazeEvent event;
+  const std::string path = "events[" + std::to_string(index) + "]";
+  if (Status s = ParseTrackEvent(value, source_, path, version_ == 2 ? &ids_ : nullptr, event);
+      !s.ok()) {
+    first_bad_event_ = index;
+    bad_event_ = s;
+    return;
+  }
+  events_.push_back(event);
+}
+
+bool TrackReader::Handle(int depth, ParseEvent event, Json& parsed) {
+  const size_t d = static_cast<size_t>(depth);
+  // The arrays streamed, their entries first (the hot path). Inside an entry
+  // already refused, nlohmann still reports the starts and keys of what it
+  // holds: only the entries (one deeper) and a quaternion's parts (two) count.
+  if (column_ != nullptr) {
+    if (depth == column_depth_ + 1) {
+      if (in_quaternion_ && event == ParseEvent::array_end) {
+        FinishQuaternion(*column_);
+        return false;
+      }
+      return Element(event, parsed);
+    }
+    if (depth == column_depth_ + 2 && in_quaternion_) return Element(event, parsed);
+    if (depth > column_depth_) return false;
+    if (depth == column_depth_ && event == ParseEvent::array_end) column_ = nullptr;
+    return true;
+  }
+  if (event == ParseEvent::key) {
+    if (d >= keys_.size()) keys_.resize(d + 1);
+    keys_[d] = parsed.get_ref<const std::string&>();
+    bool read = true;
+    if (depth == 1 && root_object_) read = IsRootKeyRead(keys_[d]);
+    if (depth == 2 && in_frames_) read = FrameColumnNamed(keys_[d]) != nullptr;
+    if (!read) skip_depth_ = depth;  // not read: not kept
+    return read;
+  }
+  const bool start = event == ParseEvent::array_start || event == ParseEvent::object_start;
+  if (depth == skip_depth_ && (start || event == ParseEvent::value)) {
+    skip_depth_ = -1;
+    return false;
+  }
+  if (depth == 0) {
+    if (event == ParseEvent::object_start) root_object_ = true;
+    return true;
+  }
+  if (depth == 1 && root_object_) {
+    const std::string& key = keys_[1];
+    if (start) {
+      auto once = [](bool& seen, bool& twice) {
+        twice = twice || seen;
+        seen = true;
+        return !twice;
+      };
+      if (key == "frames" && event == ParseEvent::object_start) {
+        in_frames_ = once(frames_seen_, frames_twice_);
+        return in_frames_;
+      }
+      if (key == "events" && event == ParseEvent::array_start) {
+        in_events_ = once(events_seen_, events_twice_);
+        return in_events_;
+      }
+      if (key == "bones" && event == ParseEvent::array_start) {
+        in_bones_ = once(bones_seen_, bones_twice_);
+        return in_bones_;
+      }
+      return true;
+    }
+    if (event == ParseEvent::value && key == "version" && parsed.is_number_integer()) {
+      version_ = parsed.get<int64_t>();
+    }
+    if (event == ParseEvent::value && parsed.is_number()) {
+      if (key == "fps") fps_ = parsed.get<double>();
+      if (key == "duration_s") duration_s_ = parsed.get<double>();
+    }
+    if (event == ParseEvent::array_end && key == "targets") {
+      // The ids the events name (ParseTrackScene checks the targets at the end).
+      for (size_t i = 0; i < parsed.size(); ++i) {
+        const Json& target = parsed[i];
+        if (target.is_object() && target.contains("id") && target["id"].is_string()) {
+          ids_.emplace(target["id"].get<std::string>(), static_cast<int>(i));
+        }
+      }
+      ids_ready_ = true;
+    }
+    if (event == ParseEvent::object_end || event == ParseEvent::array_end) {
+      in_frames_ = in_events_ = in_bones_ = false;
+    }
+    return true;
+  }
+  if (in_events_ && depth == 2) {
+    // Each event is read as it ends; the array keeps none of them.
+    if (event == ParseEvent::object_start) return true;
+    if (event == ParseEvent::array_start) {
+      Event(Json::array());  // not an object: ParseTrackEvent says so
+      return false;
+    }
+    if (event == ParseEvent::object_end || event == ParseEvent::value) {
+      Event(std::move(parsed));
+      return false;
+    }
+    return true;
+  }
+  if (in_frames_ && depth == 2 && event == ParseEvent::array_start) {
+    StreamedColumn* column = FrameColumnNamed(keys_[2]);
+    if (column->given) {
+      column->twice = true;
+      return false;
+    }
+    column->given = true;
+    column_ = column;
+    column_depth_ = 2;
+    Reserve(*column);
+    return true;  // kept empty, for the checks of its presence and type
+  }
+  if (in_bones_ && depth == 2 && (start || event == ParseEvent::value)) {
+    bone_columns_.emplace_back();  // one per entry, in step with bones[i]
+    bone_object_ = event == ParseEvent::object_start;
+    return true;
+  }
+  if (in_bones_ && bone_object_ && depth == 3 && event == ParseEvent::array_start) {
+    BoneColumns& bone = bone_columns_.back();
+    StreamedColumn* column = keys_[3] == "rotation"         ? &bone.rotation
+                             : keys_[3] == "world_rotation" ? &bone.world_rotation
+                                                            : nullptr;
+    if (column == nullptr) return true;
+    if (column->given) {
+      column->twice = true;
+      return false;
+    }
+    column->given = true;
+    column->keep = keep_.bones;
+    column_ = column;
+    column_depth_ = 3;
+    Reserve(*column);
+    return true;
+  }
+  return true;
+}
+
+// A column's checks, in the order a reader of the whole document made them:
+// given (when required) and an array, not too long, each entry, as long as t.
+Status CheckColumn(const JsonObject& frames, const StreamedColumn& column, size_t frame_count,
+                   bool required) {
+  // (A second array of the name is checked first: it leaves no value behind.)
+  if (column.twice) return frames.Error(column.name, "given twice");
+  const Json* array = nullptr;
+  if (Status s = frames.Array(column.name, array, required); !s.ok()) return s;
+  if (array == nullptr) return Status::Ok();
+  if (column.kind == ColumnKind::kNumber) {
+    if (column.count > kMaxBakeFrames) {
+      return frames.Error(column.name, "more than " + std::to_string(kMaxBakeFrames) + " values");
+    }
+    if (column.first_bad != kNone) {
+      return frames.Error(std::string(column.name) + "[" + std::to_string(column.first_bad) + "]",
+                          column.bad_what);
+    }
+  }
+  if (column.count != frame_count) return frames.Error(column.name, "not as long as frames.t");
+  if (column.kind == ColumnKind::kQuaternion && column.first_bad != kNone) {
+    return frames.Error(std::string(column.name) + "[" + std::to_string(column.first_bad) + "]",
+                        column.bad_what);
+  }
+  return Status::Ok();
+}
+
+Status TrackReader::Bones(const JsonObject& root, size_t frame_count,
+                          std::vector<TrackBone>& bones) {
+  if (bones_twice_) return root.Error("bones", "given twice");
+  const Json* list = nullptr;
   if (Status s = root.Array("bones", list, false); !s.ok()) return s;
   if (list == nullptr) return Status::Ok();
   if (list->size() > 5) return root.Error("bones", "at most 5 bones");
@@ -205,24 +640,30 @@ Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<T
     const std::optional<RigPart> part = RigPartNamed(drives);
     if (!part) return entry.Error("drives", "unknown part '" + drives + "'");
     bone.drives = *part;
-    for (const auto& [key, values] :
-         {std::pair<const char*, std::vector<Quat>*>{"rotation", &bone.rotation},
-          {"world_rotation", &bone.world_rotation}}) {
-      const nlohmann::json* rotations = nullptr;
-      if (Status s = entry.Array(key, rotations, std::string(key) == "rotation"); !s.ok()) return s;
+    for (const auto& [column, values] :
+         {std::pair<StreamedColumn*, std::vector<Quat>*>{&bone_columns_[i].rotation,
+                                                         &bone.rotation},
+          {&bone_columns_[i].world_rotation, &bone.world_rotation}}) {
+      if (column->twice) return entry.Error(column->name, "given twice");
+      const Json* rotations = nullptr;
+      const bool required = std::string_view(column->name) == "rotation";
+      if (Status s = entry.Array(column->name, rotations, required); !s.ok()) return s;
       if (rotations == nullptr) continue;
-      if (rotations->size() != frame_count) return entry.Error(key, "not as long as frames.t");
-      if (Status s =
-              ParseQuaternionList(*rotations, root.source() + ": " + entry.FieldName(key), *values);
-          !s.ok())
-        return s;
+      if (column->count != frame_count) {
+        return entry.Error(column->name, "not as long as frames.t");
+      }
+      if (column->first_bad != kNone) {
+        return Status::Error(root.source() + ": " + entry.FieldName(column->name) + "[" +
+                             std::to_string(column->first_bad) + "]: " + column->bad_what);
+      }
+      *values = std::move(column->quaternions);
     }
-    const nlohmann::json* keys = nullptr;
+    const Json* keys = nullptr;
     if (Status s = entry.Array("keys", keys, false); !s.ok()) return s;
     if (keys != nullptr) {
       // Ascending frame indices from the first frame to the last.
       for (size_t k = 0; k < keys->size(); ++k) {
-        const nlohmann::json& key = (*keys)[k];
+        const Json& key = (*keys)[k];
         if (!key.is_number_unsigned() || key.get<uint64_t>() >= frame_count ||
             (k > 0 && key.get<uint64_t>() <= bone.keys.back())) {
           return entry.Error("keys", "entry " + std::to_string(k) +
@@ -239,14 +680,103 @@ Status ParseTrackBones(const JsonObject& root, size_t frame_count, std::vector<T
   return Status::Ok();
 }
 
-}  // namespace
+Status TrackReader::FramesAndBones(const JsonObject& root, int64_t version,
+                                   const TrackHeader& header, LoadedTrack& loaded) {
+  if (frames_twice_) return root.Error("frames", "given twice");
+  const Json* frames_json = nullptr;
+  if (Status s = root.Object("frames", frames_json, true); !s.ok()) return s;
+  const JsonObject frames(*frames_json, source_, "frames");
+  // frame_columns_: t, the seven other core arrays, the three optional angles,
+  // the four quaternion arrays, the two scene arrays (the constructor's order).
+  StreamedColumn* const columns = frame_columns_.data();
+  const size_t frame_count = columns[0].count;
+  for (size_t c = 0; c < 8; ++c) {
+    if (Status s = CheckColumn(frames, columns[c], frame_count, true); !s.ok()) return s;
+  }
+  // The channels of models that have them: absent, or one entry per frame.
+  for (size_t c = 8; c < 11; ++c) {
+    const StreamedColumn& column = columns[c];
+    if (!frames.Has(column.name)) continue;
+    if (Status s = CheckColumn(frames, column, frame_count, true); !s.ok()) return s;
+    if (column.first_out != kNone) {
+      return Status::Error(source_ + ": frames." + column.name + "[" +
+                           std::to_string(column.first_out) + "]: outside [-180, 180] degrees");
+    }
+  }
+  // The quaternions (optional: the angles above are the contract's core).
+  for (size_t c = 11; c < 15; ++c) {
+    if (Status s = CheckColumn(frames, columns[c], frame_count, false); !s.ok()) return s;
+  }
+  // A turning torso's rotation goes with its yaw (the rotation alone would be
+  // a channel no reader of the angles sees, and no writer writes).
+  if (frames.Has("torso_rotation") && !frames.Has("torso_yaw_deg")) {
+    return frames.Error("torso_rotation", "given without frames.torso_yaw_deg");
+  }
+  if (version == 2) {
+    // What the gaze is on, per frame.
+    const size_t targets = header.scene->targets.size();
+    for (const auto& [column, high] :
+         {std::pair<StreamedColumn*, size_t>{&columns[15], targets - 1}, {&columns[16], 1}}) {
+      if (Status s = CheckColumn(frames, *column, frame_count, true); !s.ok()) return s;
+      const size_t first = std::min(column->first_bad, column->FirstAbove(high));
+      if (first != kNone) {
+        return Status::Error(source_ + ": frames." + column->name + "[" + std::to_string(first) +
+                             "]: not an integer in [0, " + std::to_string(high) + "]");
+      }
+    }
+  }
+  if (Status s = Bones(root, frame_count, loaded.bones); !s.ok()) return s;
+  // Per frame: the times, then the values out of range.
+  std::vector<double> t = std::move(columns[0].numbers);
+  const double end_s = header.start_s + header.duration_s;
+  size_t first_t = kNone;
+  std::string t_what;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < header.start_s - 1e-3 || t[i] > end_s + 1e-3) {
+      first_t = i;
+      t_what = "outside the track's time span";
+      break;
+    }
+    if (i > 0 && !(t[i] > t[i - 1])) {
+      first_t = i;
+      t_what = "times do not increase";
+      break;
+    }
+  }
+  size_t first_out = first_t;
+  for (size_t c = 1; c < 8; ++c) first_out = std::min(first_out, columns[c].first_out);
+  if (first_out != kNone) {
+    const std::string at = "[" + std::to_string(first_out) + "]";
+    if (first_out == first_t) return Status::Error(source_ + ": frames.t" + at + ": " + t_what);
+    if (columns[5].first_out == first_out) {
+      return Status::Error(source_ + ": frames.blink" + at + ": outside [0, 1]");
+    }
+    for (size_t c = 1; c < 8; ++c) {
+      if (columns[c].first_out == first_out) {
+        return Status::Error(source_ + ": frames." + columns[c].name + at + ": out of range");
+      }
+    }
+  }
+  TrackFrames& f = loaded.track.frames;
+  f.t = std::move(t);
+  std::vector<double>* const numbers[] = {nullptr,          &f.eye_yaw_deg,    &f.eye_pitch_deg,
+                                          &f.head_yaw_deg,  &f.head_pitch_deg, &f.blink,
+                                          &f.gaze_face_x,   &f.gaze_face_y,    &f.torso_yaw_deg,
+                                          &f.lid_pitch_deg, &f.head_roll_deg};
+  for (size_t c = 1; c < 11; ++c) *numbers[c] = std::move(columns[c].numbers);
+  std::vector<Quat>* const quaternions[] = {&f.left_eye_rotation, &f.right_eye_rotation,
+                                            &f.head_rotation, &f.torso_rotation};
+  for (size_t c = 11; c < 15; ++c) *quaternions[c - 11] = std::move(columns[c].quaternions);
+  if (version == 2) {
+    f.gaze_target = std::move(columns[15].integers);
+    f.gaze_averted = std::move(columns[16].integers);
+  }
+  return Status::Ok();
+}
 
-Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source) {
-  Result<nlohmann::json> parsed = ParseJsonText(text, source);
-  if (!parsed.ok()) return parsed.status();
-  const nlohmann::json& document = parsed.value();
-  if (Status s = ExpectObject(document, source, ""); !s.ok()) return s;
-  const JsonObject root(document, source, "");
+Result<LoadedTrack> TrackReader::Finish(const Json& document) {
+  if (Status s = ExpectObject(document, source_, ""); !s.ok()) return s;
+  const JsonObject root(document, source_, "");
   std::string format;
   if (Status s = root.String("format", format, true); !s.ok()) return s;
   if (format != "gazebake-track") return root.Error("format", "expected \"gazebake-track\"");
@@ -275,120 +805,95 @@ Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& s
       !s.ok())
     return s;
   const double end_s = header.start_s + header.duration_s;
-  const nlohmann::json* events = nullptr;
+  if (events_twice_) return root.Error("events", "given twice");
+  const Json* events = nullptr;
   if (Status s = root.Array("events", events, true); !s.ok()) return s;
-  if (events->size() > kMaxBakeFrames) return root.Error("events", "too many events");
-  for (size_t i = 0; i < events->size(); ++i) {
-    const std::string path = "events[" + std::to_string(i) + "]";
-    GazeEvent event;
-    if (Status s =
-            ParseTrackEvent((*events)[i], source, path, version == 2 ? &ids : nullptr, event);
-        !s.ok())
-      return s;
+  if (event_count_ > kMaxBakeFrames) return root.Error("events", "too many events");
+  // Those read before the version and targets were known, then the others:
+  // the first bad one, or the first outside the bake, in the file's order.
+  std::vector<GazeEvent>& out = loaded.track.events;
+  out.reserve(deferred_events_.size() + events_.size());
+  auto within = [&](const GazeEvent& event, size_t index) -> Status {
     // Events lie within the bake (a millisecond of slack for rounding).
     if (event.t0 < header.start_s - 1e-3 || event.t1 > end_s + 1e-3) {
-      return Status::Error(source + ": " + path + ": outside the track's time span");
+      return Status::Error(source_ + ": events[" + std::to_string(index) +
+                           "]: outside the track's time span");
     }
-    loaded.track.events.push_back(event);
-  }
-  const nlohmann::json* frames_json = nullptr;
-  if (Status s = root.Object("frames", frames_json, true); !s.ok()) return s;
-  const JsonObject frames(*frames_json, source, "frames");
-  TrackFrames& f = loaded.track.frames;
-  const std::pair<const char*, std::vector<double>*> arrays[] = {
-      {"t", &f.t},
-      {"eye_yaw_deg", &f.eye_yaw_deg},
-      {"eye_pitch_deg", &f.eye_pitch_deg},
-      {"head_yaw_deg", &f.head_yaw_deg},
-      {"head_pitch_deg", &f.head_pitch_deg},
-      {"blink", &f.blink},
-      {"gaze_face_x", &f.gaze_face_x},
-      {"gaze_face_y", &f.gaze_face_y}};
-  for (const auto& [name, values] : arrays) {
-    if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
-    if (values->size() != f.t.size()) {
-      return frames.Error(name, "not as long as frames.t");
-    }
-  }
-  // The channels of models that have them: absent, or one entry per frame.
-  for (const auto& [name, values] :
-       {std::pair<const char*, std::vector<double>*>{"torso_yaw_deg", &f.torso_yaw_deg},
-        {"lid_pitch_deg", &f.lid_pitch_deg},
-        {"head_roll_deg", &f.head_roll_deg}}) {
-    if (!frames.Has(name)) continue;
-    if (Status s = frames.NumberArray(name, *values, kMaxBakeFrames, true); !s.ok()) return s;
-    if (values->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
-    for (size_t i = 0; i < values->size(); ++i) {
-      if (!(std::fabs((*values)[i]) <= 180.0)) {
-        return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
-                             "]: outside [-180, 180] degrees");
-      }
-    }
-  }
-  // The quaternions (optional: the angles above are the contract's core).
-  for (const auto& [name, values] :
-       {std::pair<const char*, std::vector<Quat>*>{"left_eye_rotation", &f.left_eye_rotation},
-        {"right_eye_rotation", &f.right_eye_rotation},
-        {"head_rotation", &f.head_rotation},
-        {"torso_rotation", &f.torso_rotation}}) {
-    const nlohmann::json* list = nullptr;
-    if (Status s = frames.Array(name, list, false); !s.ok()) return s;
-    if (list == nullptr) continue;
-    if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
-    if (Status s = ParseQuaternionList(*list, source + ": frames." + name, *values); !s.ok())
+    return Status::Ok();
+  };
+  for (const auto& [index, value] : deferred_events_) {
+    GazeEvent event;
+    const std::string path = "events[" + std::to_string(index) + "]";
+    if (Status s = ParseTrackEvent(value, source_, path, version == 2 ? &ids : nullptr, event);
+        !s.ok())
       return s;
+    if (Status s = within(event, index); !s.ok()) return s;
+    out.push_back(event);
   }
-  // A turning torso's rotation goes with its yaw (the rotation alone would be
-  // a channel no reader of the angles sees, and no writer writes).
-  if (!f.torso_rotation.empty() && f.torso_yaw_deg.empty()) {
-    return frames.Error("torso_rotation", "given without frames.torso_yaw_deg");
+  const size_t first_streamed = deferred_events_.size();
+  for (size_t k = 0; k < events_.size(); ++k) {
+    if (Status s = within(events_[k], first_streamed + k); !s.ok()) return s;
+    out.push_back(events_[k]);
   }
-  if (version == 2) {
-    // What the gaze is on, per frame.
-    const size_t targets = header.scene->targets.size();
-    for (const auto& [name, values, high] : {std::tuple<const char*, std::vector<int>*, size_t>{
-                                                 "gaze_target", &f.gaze_target, targets - 1},
-                                             {"gaze_averted", &f.gaze_averted, 1}}) {
-      const nlohmann::json* list = nullptr;
-      if (Status s = frames.Array(name, list, true); !s.ok()) return s;
-      if (list->size() != f.t.size()) return frames.Error(name, "not as long as frames.t");
-      values->reserve(list->size());
-      for (size_t i = 0; i < list->size(); ++i) {
-        const nlohmann::json& v = (*list)[i];
-        if (!v.is_number_unsigned() || v.get<uint64_t>() > high) {
-          return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
-                               "]: not an integer in [0, " + std::to_string(high) + "]");
-        }
-        values->push_back(static_cast<int>(v.get<uint64_t>()));
-      }
-    }
-  }
-  if (Status s = ParseTrackBones(root, f.t.size(), loaded.bones); !s.ok()) return s;
-  for (size_t i = 0; i < f.t.size(); ++i) {
-    const std::string at = "frames.t[" + std::to_string(i) + "]";
-    if (f.t[i] < header.start_s - 1e-3 || f.t[i] > end_s + 1e-3) {
-      return Status::Error(source + ": " + at + ": outside the track's time span");
-    }
-    if (i > 0 && !(f.t[i] > f.t[i - 1])) {
-      return Status::Error(source + ": " + at + ": times do not increase");
-    }
-    if (!(f.blink[i] >= 0.0 && f.blink[i] <= 1.0)) {
-      return Status::Error(source + ": frames.blink[" + std::to_string(i) + "]: outside [0, 1]");
-    }
-    for (const auto& [name, values] : arrays) {
-      if (std::fabs((*values)[i]) > kMaxAbsoluteTimeS) {
-        return Status::Error(source + ": frames." + name + "[" + std::to_string(i) +
-                             "]: out of range");
-      }
-    }
-  }
+  if (first_bad_event_ != kNone) return bad_event_;
+  if (Status s = FramesAndBones(root, version, header, loaded); !s.ok()) return s;
   return loaded;
 }
 
-Result<LoadedTrack> LoadTrack(const std::string& path) {
-  Result<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  return ParseTrackJson(text.value(), path);
+// nlohmann's exceptions as one message naming the place; `line_column` maps a
+// byte offset to "line:column".
+template <typename Parse, typename LineColumnOf>
+Result<Json> ParseWithCallback(const std::string& source, Parse parse, LineColumnOf line_column) {
+  try {
+    return parse();
+  } catch (const Json::parse_error& error) {
+    const size_t byte = error.byte == 0 ? 0 : error.byte - 1;
+    return Status::Error(source + ":" + line_column(byte) + ": invalid JSON");
+  } catch (const Json::out_of_range&) {
+    // nlohmann reports numbers beyond double's range (1e400) without a position.
+    return Status::Error(source + ": a number is out of range (beyond ±1.8e308)");
+  } catch (const Json::exception&) {
+    return Status::Error(source + ": invalid JSON");
+  }
+}
+
+}  // namespace
+
+Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source,
+                                   const TrackKeep& keep) {
+  if (Status s = CheckJsonDepth(text, source); !s.ok()) return s;
+  TrackReader reader(source, keep);
+  Result<Json> document = ParseWithCallback(
+      source,
+      [&] {
+        return Json::parse(text.begin(), text.end(),
+                           [&](int depth, ParseEvent event, Json& parsed) {
+                             return reader.Handle(depth, event, parsed);
+                           });
+      },
+      [&](size_t byte) { return LineColumn(text, byte); });
+  if (!document.ok()) return document.status();
+  return reader.Finish(document.value());
+}
+
+Result<LoadedTrack> LoadTrack(const std::string& path, const TrackKeep& keep) {
+  Result<InputFile> file = InputFile::Open(path);
+  if (!file.ok()) return file.status();
+  JsonFileStream bytes(std::move(file).value());
+  TrackReader reader(path, keep);
+  Result<Json> document = ParseWithCallback(
+      path,
+      [&] {
+        return Json::parse(std::istreambuf_iterator<char>(&bytes), std::istreambuf_iterator<char>(),
+                           [&](int depth, ParseEvent event, Json& parsed) {
+                             return reader.Handle(depth, event, parsed);
+                           });
+      },
+      [&](size_t byte) { return bytes.LineColumn(byte); });
+  // Bytes that stopped early (read error, size, nesting) explain the parser's error.
+  if (!bytes.status().ok()) return bytes.status();
+  if (!document.ok()) return document.status();
+  return reader.Finish(document.value());
 }
 
 }  // namespace gazebake::io

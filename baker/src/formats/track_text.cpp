@@ -103,7 +103,6 @@ void AppendEvent(std::string& out, const GazeEvent& event, const Scene* scene) {
   out += "}";
 }
 
-
 namespace {
 
 constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9, 1e10,
@@ -212,7 +211,6 @@ std::optional<RigPart> RigPartNamed(std::string_view name) {
   }
   return std::nullopt;
 }
-
 
 // The track's opening: format, provenance and settings, up to its events.
 void AppendTrackOpening(std::string& out, const TrackHeader& header) {
@@ -327,6 +325,5 @@ void AppendColumnStart(std::string& out, const FrameColumn& column) {
 }
 
 void AppendColumnEnd(std::string& out, bool last) { out += last ? "]\n" : "],\n"; }
-
 
 }  // namespace gazebake::io

@@ -354,23 +354,34 @@ class Measurer {
           0, land_ref, SparseNote());
       return;
     }
+    // Runs of frames whose gaze moves, with the gaze (in the body's frame) at
+    // their ends: posed once per frame as the scan goes, never held per frame.
     struct Run {
       size_t a, b;
+      Vec3 from, to;
     };
-    // The gaze in the body's frame, once per frame.
-    std::vector<Vec3> gaze(f_.size());
-    for (size_t i = 0; i < f_.size(); ++i) gaze[i] = GazeInBody(f_, i);
-    auto speed = [&](size_t k) { return AngleDeg(gaze[k], gaze[k + 1]) / (f_.t[k + 1] - f_.t[k]); };
-    auto amplitude_of = [&](size_t a, size_t b) { return AngleDeg(gaze[a], gaze[b]); };
+    auto speed = [&](const Vec3& here, const Vec3& next, size_t k) {
+      return AngleDeg(here, next) / (f_.t[k + 1] - f_.t[k]);
+    };
     std::vector<Run> runs;
+    Vec3 here = f_.size() > 0 ? GazeInBody(f_, 0) : Vec3::Zero();
     for (size_t i = 0; i + 1 < f_.size();) {
-      if (speed(i) <= kGazeMovingDegS) {
+      const Vec3 next = GazeInBody(f_, i + 1);
+      if (speed(here, next, i) <= kGazeMovingDegS) {
+        here = next;
         ++i;
         continue;
       }
       size_t b = i + 1;
-      while (b + 1 < f_.size() && speed(b) > kGazeMovingDegS) ++b;
-      if (amplitude_of(i, b) >= 1.0) runs.push_back({i, b});
+      Vec3 at_b = next;
+      while (b + 1 < f_.size()) {
+        const Vec3 after = GazeInBody(f_, b + 1);
+        if (speed(at_b, after, b) <= kGazeMovingDegS) break;
+        at_b = after;
+        ++b;
+      }
+      if (AngleDeg(here, at_b) >= 1.0) runs.push_back({i, b, here, at_b});
+      here = at_b;
       i = b;
     }
     size_t large = 0, single = 0;
@@ -380,13 +391,12 @@ class Measurer {
       // A later movement at least a fifth of the shift so far continues it (a
       // stall); a smaller one is a correction or a look within the face.
       while (last + 1 < runs.size() && f_.t[runs[last + 1].a] - f_.t[runs[last].b] < kStallS &&
-             amplitude_of(runs[last + 1].a, runs[last + 1].b) >=
-                 0.2 * amplitude_of(runs[r].a, runs[last].b) &&
-             (gaze[runs[last + 1].b] - gaze[runs[last + 1].a])
-                     .dot(gaze[runs[last].b] - gaze[runs[last].a]) > 0.0) {
+             AngleDeg(runs[last + 1].from, runs[last + 1].to) >=
+                 0.2 * AngleDeg(runs[r].from, runs[last].to) &&
+             (runs[last + 1].to - runs[last + 1].from).dot(runs[last].to - runs[last].from) > 0.0) {
         ++last;
       }
-      const double amplitude = amplitude_of(runs[r].a, runs[last].b);
+      const double amplitude = AngleDeg(runs[r].from, runs[last].to);
       if (amplitude > 25.0) {
         ++large;
         single += last == r;
@@ -662,6 +672,13 @@ void AddSceneMeasures(const LoadedTrack& loaded, TrackStats& stats) {
 }
 
 }  // namespace
+
+TrackKeep StatsTrackKeep() {
+  TrackKeep keep;
+  keep.rotations = false;
+  keep.bones = false;
+  return keep;
+}
 
 TrackStats MeasureTrack(const LoadedTrack& track) {
   if (track.track.frames.size() == 0) return {};

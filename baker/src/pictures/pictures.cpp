@@ -4,6 +4,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -229,6 +230,15 @@ void DrawSceneBands(cairo_t* cr, const LoadedTrack& loaded, const PlotArea& area
 
 }  // namespace
 
+TrackKeep PictureTrackKeep() {
+  TrackKeep keep;
+  keep.rotations = false;
+  keep.torso_yaw = false;
+  keep.lids = false;
+  keep.bones = false;
+  return keep;
+}
+
 Status WritePreview(const LoadedTrack& loaded, const std::string& out_path) {
   const GazeTrack& track = loaded.track;
   const TrackFrames& f = track.frames;
@@ -367,6 +377,8 @@ HeatmapGrid AccumulateHeatmap(const LoadedTrack& loaded, const std::string& targ
   HeatmapGrid grid;
   grid.seconds.assign(size_t(grid.width) * size_t(grid.height), 0.0);
   const TrackFrames& f = loaded.track.frames;
+  // The caller kept the gaze point (PictureTrackKeep).
+  assert(f.gaze_face_x.size() == f.size() && f.gaze_face_y.size() == f.size());
   const double dt = 1.0 / loaded.header.fps;
   const FaceFrames on_face(loaded, target_id);
   for (size_t i = 0; i < f.size(); ++i) {

@@ -170,7 +170,10 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   std::optional<LoadedTrack> track;
   const std::string track_path = is_track ? options.input_path : options.track_path;
   if (!track_path.empty()) {
-    Result<LoadedTrack> loaded = LoadTrack(track_path);
+    // The page plays the rotations and blink beside the pictures' heatmap.
+    TrackKeep keep = PictureTrackKeep();
+    keep.rotations = true;
+    Result<LoadedTrack> loaded = LoadTrack(track_path, keep);
     if (!loaded.ok()) return loaded.status();
     track = std::move(loaded).value();
   }

@@ -109,50 +109,68 @@ Status CheckReplaceable(const std::string& path, const std::filesystem::path& di
 
 }  // namespace
 
-Result<std::string> ReadTextFile(const std::string& path) {
+Result<InputFile> InputFile::Open(const std::string& path) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return Status::Error(path + ": cannot open (" + Reason() + ")");
+  InputFile file(fd, path);
   struct stat info {};
-  if (::fstat(fd, &info) != 0) {
-    const std::string reason = Reason();
-    ::close(fd);
-    return Status::Error(path + ": cannot read (" + reason + ")");
-  }
+  if (::fstat(fd, &info) != 0) return Status::Error(path + ": cannot read (" + Reason() + ")");
+  file.size_at_open_ = static_cast<size_t>(std::max<off_t>(info.st_size, 0));
   if (!S_ISREG(info.st_mode)) {
-    ::close(fd);
     return Status::Error(path + (S_ISDIR(info.st_mode) ? ": is a directory, not a file"
                                                        : ": is not a regular file"));
   }
   if (static_cast<unsigned long long>(info.st_size) > kMaxInputBytes) {
-    ::close(fd);
     return Status::Error(path + ": " + std::to_string(info.st_size) +
                          " bytes is larger than gazebake reads (" + std::to_string(kMaxInputBytes) +
                          " bytes)");
   }
-  std::string content;
-  content.resize(static_cast<size_t>(info.st_size));
-  size_t got = 0;
+  return file;
+}
+
+InputFile::InputFile(InputFile&& other) noexcept
+    : fd_(other.fd_),
+      path_(std::move(other.path_)),
+      size_at_open_(other.size_at_open_),
+      total_(other.total_) {
+  other.fd_ = -1;
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Result<size_t> InputFile::Read(char* data, size_t size) {
   for (;;) {
-    if (got == content.size()) {
-      // The file may have grown since fstat; read on, within the limit.
-      if (content.size() >= kMaxInputBytes + 1) break;
-      content.resize(std::min(kMaxInputBytes + 1, content.size() + 65536));
-    }
-    const ssize_t n = ::read(fd, content.data() + got, content.size() - got);
+    const ssize_t n = ::read(fd_, data, size);
     if (n < 0) {
       if (errno == EINTR || errno == EAGAIN) continue;
-      const std::string reason = Reason();
-      ::close(fd);
-      return Status::Error(path + ": read error (" + reason + ")");
+      return Status::Error(path_ + ": read error (" + Reason() + ")");
     }
-    if (n == 0) break;
-    got += static_cast<size_t>(n);
+    total_ += static_cast<size_t>(n);
+    // The file may have grown since it was opened.
+    if (total_ > kMaxInputBytes) {
+      return Status::Error(path_ + ": larger than gazebake reads (" +
+                           std::to_string(kMaxInputBytes) + " bytes)");
+    }
+    return static_cast<size_t>(n);
   }
-  ::close(fd);
-  if (got > kMaxInputBytes) {
-    return Status::Error(path + ": larger than gazebake reads (" + std::to_string(kMaxInputBytes) +
-                         " bytes)");
+}
+
+Result<std::string> ReadTextFile(const std::string& path) {
+  Result<InputFile> file = InputFile::Open(path);
+  if (!file.ok()) return file.status();
+  InputFile input = std::move(file).value();
+  std::string content(input.size_at_open(), '\0');
+  size_t got = 0;
+  for (;;) {
+    // Read lets the file grow until it passes kMaxInputBytes.
+    if (got == content.size()) content.resize(got + 65536);
+    Result<size_t> n = input.Read(content.data() + got, content.size() - got);
+    if (!n.ok()) return n.status();
+    if (n.value() == 0) break;
+    got += n.value();
   }
   content.resize(got);
   return content;

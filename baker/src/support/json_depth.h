@@ -17,4 +17,19 @@ constexpr int kMaxJsonDepth = 100;
 Status CheckJsonDepth(std::string_view text, const std::string& source,
                       int max_depth = kMaxJsonDepth);
 
+// CheckJsonDepth's scan a piece of text at a time (for readers that stream).
+class JsonDepthScan {
+ public:
+  explicit JsonDepthScan(int max_depth = kMaxJsonDepth) : max_depth_(max_depth) {}
+  // The offset in `piece` of the bracket that nests deeper than max_depth, or
+  // npos; the scan goes on from where the last piece ended.
+  size_t Feed(std::string_view piece);
+
+ private:
+  int max_depth_;
+  int depth_ = 0;
+  bool in_string_ = false;
+  bool escaped_ = false;  // the last piece ended inside a string on a backslash
+};
+
 }  // namespace gazebake::io

@@ -16,7 +16,8 @@ std::string FormatNumber(double value) {
   return text;
 }
 
-// 1-based line and column of byte `offset` in `text`.
+}  // namespace
+
 std::string LineColumn(std::string_view text, size_t offset) {
   offset = std::min(offset, text.size());
   const size_t line =
@@ -25,6 +26,8 @@ std::string LineColumn(std::string_view text, size_t offset) {
   const size_t column = line_start == std::string_view::npos ? offset + 1 : offset - line_start;
   return std::to_string(line) + ":" + std::to_string(column);
 }
+
+namespace {
 
 template <typename Json>
 Result<Json> ParseJsonAs(const std::string& text, const std::string& source) {
@@ -44,31 +47,36 @@ Result<Json> ParseJsonAs(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-Status CheckJsonDepth(std::string_view text, const std::string& source, int max_depth) {
-  int depth = 0;
-  bool in_string = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
+size_t JsonDepthScan::Feed(std::string_view piece) {
+  for (size_t i = 0; i < piece.size(); ++i) {
+    const char c = piece[i];
+    if (in_string_) {
+      if (escaped_) {
+        escaped_ = false;
+      } else if (c == '\\') {
+        escaped_ = true;
       } else if (c == '"') {
-        in_string = false;
+        in_string_ = false;
       }
       continue;
     }
     if (c == '"') {
-      in_string = true;
+      in_string_ = true;
     } else if (c == '[' || c == '{') {
-      if (++depth > max_depth) {
-        return Status::Error(source + ":" + LineColumn(text, i) + ": JSON nested deeper than " +
-                             std::to_string(max_depth) + " levels");
-      }
+      if (++depth_ > max_depth_) return i;
     } else if (c == ']' || c == '}') {
-      --depth;
+      --depth_;
     }
   }
-  return Status::Ok();
+  return std::string_view::npos;
+}
+
+Status CheckJsonDepth(std::string_view text, const std::string& source, int max_depth) {
+  JsonDepthScan scan(max_depth);
+  const size_t too_deep = scan.Feed(text);
+  if (too_deep == std::string_view::npos) return Status::Ok();
+  return Status::Error(source + ":" + LineColumn(text, too_deep) + ": JSON nested deeper than " +
+                       std::to_string(max_depth) + " levels");
 }
 
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source) {

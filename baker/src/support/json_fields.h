@@ -14,6 +14,9 @@
 
 namespace gazebake::io {
 
+// "line:column" (1-based) of byte `offset` in `text`.
+std::string LineColumn(std::string_view text, size_t offset);
+
 // Parses text as JSON; a syntax error, a number out of range (1e400) or nesting
 // deeper than kMaxJsonDepth names the source, line and column. Never throws.
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source);
