@@ -39,6 +39,7 @@ add_library(gazebake_io
   src/support/gltf_version.cpp
   src/support/json_fields.cpp
   src/support/json_stream.cpp
+  src/support/line_reader.cpp
   src/support/progress_line.cpp
   src/support/text_escape.cpp
   src/support/text_fields.cpp

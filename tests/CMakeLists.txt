@@ -41,6 +41,7 @@ add_executable(gazebake_tests
   track_read_test.cpp
   track_stats_test.cpp
   trajectory_test.cpp
+  viewer_read_test.cpp
   vrm_runtime_test.cpp
 )
 target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)

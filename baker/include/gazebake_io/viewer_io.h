@@ -43,6 +43,14 @@ Status CheckViewerSource(const ViewerSource& source);
 // Parses the file's bytes as the source says, converts and validates.
 Result<RawTrajectory> ParseViewerBytes(const std::string& bytes, const ViewerSource& source);
 Result<RawTrajectory> ReadViewer(const ViewerSource& source);
+// The same with the FNV-1a hash of the file's bytes (a track's viewer_hash).
+// The line-based formats (.csv, .txt) are read line by line from the file,
+// never holding its text.
+struct HashedViewer {
+  RawTrajectory raw;
+  std::string hash;
+};
+Result<HashedViewer> ReadHashedViewer(const ViewerSource& source);
 inline Result<RawTrajectory> ReadViewerFile(const std::string& path) {
   ViewerSource source;
   source.path = path;

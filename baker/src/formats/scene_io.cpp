@@ -148,11 +148,10 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
   if (Status s = CheckViewerSource(source); !s.ok()) {
     return object.Error("trajectory", s.message());
   }
-  Result<std::string> bytes = ReadTextFile(source.path);
-  if (!bytes.ok()) return bytes.status();
-  Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
-  if (!raw.ok()) return raw.status();
-  AddTrajectory(loaded, std::move(raw).value(), Fnv1aHex(bytes.value()), source.path);
+  Result<HashedViewer> viewer = ReadHashedViewer(source);
+  if (!viewer.ok()) return viewer.status();
+  std::string hash = viewer.value().hash;
+  AddTrajectory(loaded, std::move(viewer).value().raw, std::move(hash), source.path);
   return Status::Ok();
 }
 

@@ -10,8 +10,10 @@
 #include <vector>
 
 #include "gazebake_io/file_io.h"
+#include "gazebake_io/model_io.h"
 #include "gazebake_io/text_fields.h"
 #include "support/json_fields.h"
+#include "support/line_reader.h"
 
 namespace gazebake::io {
 namespace {
@@ -25,12 +27,13 @@ bool ParseDouble(std::string_view text, double& out) { return ParseDecimal(text,
 
 }  // namespace
 
-Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string& source) {
+namespace {
+
+Result<RawTrajectory> ParseViewerCsvLines(LineReader& lines, const std::string& source) {
   RawTrajectory raw;
-  size_t position = 0;
   int line_number = 0;
   bool header_seen = false;
-  for (std::string_view raw_line; NextLine(text, position, raw_line);) {
+  for (std::string_view raw_line; lines.Next(raw_line);) {
     ++line_number;
     const std::string where = source + ":" + std::to_string(line_number);
     if (raw_line.size() > kMaxLineBytes) return Status::Error(LineTooLong(where));
@@ -79,10 +82,18 @@ Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string&
     raw.keyframes.push_back(key);
     raw.source_lines.push_back(where);
   }
+  if (!lines.status().ok()) return lines.status();
   if (!header_seen) return Status::Error(source + ": empty file (expected a CSV header)");
   if (raw.keyframes.empty()) return Status::Error(source + ": no keyframes after the header");
   if (Status s = ValidateTrajectory(raw); !s.ok()) return s;
   return raw;
+}
+
+}  // namespace
+
+Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string& source) {
+  LineReader lines(text);
+  return ParseViewerCsvLines(lines, source);
 }
 
 Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string& source) {
@@ -156,11 +167,14 @@ Quat FromCorbillonEuler(double a, double b, double c) {
 
 }  // namespace
 
-Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::string& source,
+namespace {
+
+Result<RawTrajectory> ParseCorbillonLines(LineReader& lines, const std::string& source,
                                           const Vec3& position) {
-  size_t at = 0;
   std::string_view header_line;
-  if (!NextLine(text, at, header_line)) return Status::Error(source + ": empty file");
+  if (!lines.Next(header_line)) {
+    return lines.status().ok() ? Status::Error(source + ": empty file") : lines.status();
+  }
   if (header_line.size() > kMaxLineBytes) return Status::Error(LineTooLong(source + ":1"));
   std::istringstream header_stream{std::string(header_line)};
   std::vector<std::string> header;
@@ -177,7 +191,7 @@ Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::st
   const size_t columns = header.size();
   RawTrajectory raw;
   int line_number = 1;
-  for (std::string_view line; NextLine(text, at, line);) {
+  for (std::string_view line; lines.Next(line);) {
     ++line_number;
     const std::string where = source + ":" + std::to_string(line_number);
     if (line.size() > kMaxLineBytes) return Status::Error(LineTooLong(where));
@@ -210,9 +224,18 @@ Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::st
     raw.keyframes.push_back(key);
     raw.source_lines.push_back(where);
   }
+  if (!lines.status().ok()) return lines.status();
   if (raw.keyframes.empty()) return Status::Error(source + ": no samples after the header");
   if (Status s = ValidateTrajectory(raw); !s.ok()) return s;
   return raw;
+}
+
+}  // namespace
+
+Result<RawTrajectory> ParseCorbillonTrace(const std::string& text, const std::string& source,
+                                          const Vec3& position) {
+  LineReader lines(text);
+  return ParseCorbillonLines(lines, source, position);
 }
 
 Status CheckViewerSource(const ViewerSource& source) {
@@ -248,11 +271,35 @@ Result<RawTrajectory> ParseViewerBytes(const std::string& bytes, const ViewerSou
   return mirrored;
 }
 
-Result<RawTrajectory> ReadViewer(const ViewerSource& source) {
+Result<HashedViewer> ReadHashedViewer(const ViewerSource& source) {
   if (Status s = CheckViewerSource(source); !s.ok()) return s;
+  const std::string extension = ExtensionOf(source.path);
+  if (extension == ".csv" || extension == ".txt") {
+    // Line by line from the file: its text is never held.
+    Result<InputFile> file = InputFile::Open(source.path);
+    if (!file.ok()) return file.status();
+    LineReader lines(std::move(file).value());
+    Result<RawTrajectory> raw = extension == ".txt"
+                                    ? ParseCorbillonLines(lines, source.path, source.position)
+                                    : ParseViewerCsvLines(lines, source.path);
+    if (!raw.ok()) return raw.status();
+    HashedViewer viewer{std::move(raw).value(), lines.HashHex()};
+    if (extension == ".csv" && source.convention == ViewerConvention::kUnity) {
+      MirrorUnity(viewer.raw);
+    }
+    return viewer;
+  }
   Result<std::string> bytes = ReadTextFile(source.path);
   if (!bytes.ok()) return bytes.status();
-  return ParseViewerBytes(bytes.value(), source);
+  Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
+  if (!raw.ok()) return raw.status();
+  return HashedViewer{std::move(raw).value(), Fnv1aHex(bytes.value())};
+}
+
+Result<RawTrajectory> ReadViewer(const ViewerSource& source) {
+  Result<HashedViewer> viewer = ReadHashedViewer(source);
+  if (!viewer.ok()) return viewer.status();
+  return std::move(viewer).value().raw;
 }
 
 }  // namespace gazebake::io

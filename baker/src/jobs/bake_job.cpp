@@ -303,9 +303,7 @@ Status PrepareBodyMotion(const BakeOptions& options, PreparedBake& prepared) {
       return Status::Error(source.path +
                            ": a character motion is a .json or .csv file (the viewer formats)");
     }
-    Result<std::string> bytes = ReadTextFile(source.path);
-    if (!bytes.ok()) return bytes.status();
-    Result<RawTrajectory> poses = ParseViewerBytes(bytes.value(), source);
+    Result<RawTrajectory> poses = ReadViewer(source);
     if (!poses.ok()) return poses.status();
     motion.poses = std::move(poses).value();
   } else {
@@ -404,14 +402,12 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   } else {
     ViewerSource viewer_source = options.viewer;
     viewer_source.path = options.viewer_path;
-    if (Status s = CheckViewerSource(viewer_source); !s.ok()) return s;
-    Result<std::string> viewer_bytes = ReadTextFile(options.viewer_path);
-    if (!viewer_bytes.ok()) return viewer_bytes.status();
-    Result<RawTrajectory> raw = ParseViewerBytes(viewer_bytes.value(), viewer_source);
-    if (!raw.ok()) return raw.status();
-    moving_span = std::pair{raw.value().keyframes.front().t, raw.value().keyframes.back().t};
-    raws.push_back(std::move(raw).value());
-    target_hashes.push_back(Fnv1aHex(viewer_bytes.value()));
+    Result<HashedViewer> viewer = ReadHashedViewer(viewer_source);
+    if (!viewer.ok()) return viewer.status();
+    const RawTrajectory& raw = viewer.value().raw;
+    moving_span = std::pair{raw.keyframes.front().t, raw.keyframes.back().t};
+    target_hashes.push_back(viewer.value().hash);
+    raws.push_back(std::move(viewer).value().raw);
   }
   Result<GazeModel> model = LoadModel(options.model);
   if (!model.ok()) return model.status();

@@ -292,10 +292,7 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   if (!options.viewer_path.empty()) {
     ViewerSource source = options.viewer;
     source.path = options.viewer_path;
-    if (Status s = CheckViewerSource(source); !s.ok()) return s;
-    Result<std::string> bytes = ReadTextFile(options.viewer_path);
-    if (!bytes.ok()) return bytes.status();
-    Result<RawTrajectory> raw = ParseViewerBytes(bytes.value(), source);
+    Result<RawTrajectory> raw = ReadViewer(source);
     if (!raw.ok()) return raw.status();
     data["viewer"] = sampled(raw.value());
   }
