@@ -53,7 +53,7 @@ struct Checks {
   std::vector<Fixation> fixations;
   std::vector<double> blink_closed;  // the middle of each blink's closed phase
   std::vector<double> head_times;    // frame times, every 5th frame
-  std::vector<Vec3> head_forward;    // the baked head's forward at those frames
+  std::vector<Quat> head_rotation;   // the baked head's rotation (from rest, body frame) there
 };
 
 Checks MakeChecks(const GazeTrack& track) {
@@ -78,8 +78,7 @@ Checks MakeChecks(const GazeTrack& track) {
   }
   for (size_t i = 0; i < track.frames.size(); i += 5) {
     checks.head_times.push_back(track.frames.t[i]);
-    checks.head_forward.push_back(YawPitchDirection(
-        {DegToRad(track.frames.head_yaw_deg[i]), DegToRad(track.frames.head_pitch_deg[i])}));
+    checks.head_rotation.push_back(track.frames.head_rotation[i]);
     checks.times.push_back(track.frames.t[i]);
   }
   return checks;
@@ -111,24 +110,37 @@ struct Played {
 
 const nlohmann::json& At(const Played& played, double t) { return *played.at.at(t); }
 
-// A bone's rotation since rest, from its reported forward alone (the head has no roll in the
-// model).
+// A bone's forward: the avatar's forward turned by the bone's rotation since rest.
 Vec3 Forward(const nlohmann::json& sample, const char* bone) {
   return ToVec3(sample[bone]["forward"]).normalized();
 }
 
-// The runtime's head follows the bake: at every 5th frame the head's world
-// forward is the baked one (VRM 1.0 avatars face +Z, standing at the origin).
+// A bone's rotation since rest as the runtime reports it, in the frame of an
+// avatar facing +Z (the bake's character frame).
+Quat Rotation(const nlohmann::json& sample, const char* bone) {
+  const nlohmann::json& q = sample[bone]["rotation"];
+  return Quat(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+}
+
+double QuatDegrees(const Quat& a, const Quat& b) { return RadToDeg(a.angularDistance(b)); }
+
+// The runtime's head follows the bake: at every 5th frame the head's rotation
+// since rest is the baked one, roll included (VRM avatars stand at the origin).
+// The bound, 0.05°, is the take's key reduction (--max-error-deg 0.05); the
+// negative control: the same comparison against the bake turned by a 0.2° roll
+// about the head's forward must fail it.
 void ExpectHeadFollowsBake(const Played& played, const Checks& checks) {
-  double worst = 0.0;
-  double worst_t = 0.0;
+  double worst = 0.0, worst_t = 0.0, best_rolled = 180.0;
+  const Quat roll(Eigen::AngleAxisd(DegToRad(0.2), Vec3::UnitZ()));
   for (size_t i = 0; i < checks.head_times.size(); ++i) {
-    const Vec3& baked = checks.head_forward[i];
-    const double error = Degrees(Forward(At(played, checks.head_times[i]), "head"), baked);
+    const Quat played_head = Rotation(At(played, checks.head_times[i]), "head");
+    const double error = QuatDegrees(played_head, checks.head_rotation[i]);
     if (error > worst) std::tie(worst, worst_t) = std::pair(error, checks.head_times[i]);
+    best_rolled = std::min(best_rolled, QuatDegrees(played_head, checks.head_rotation[i] * roll));
   }
   EXPECT_LT(worst, 0.05) << "head off the baked rotation by " << worst
                          << " degrees at t=" << worst_t;
+  EXPECT_GT(best_rolled, 0.05) << "the comparison does not see a 0.2 degree roll";
 }
 
 // The viewer walks behind: the head turns toward them.
@@ -252,20 +264,17 @@ TEST_F(VrmRuntime, CubePlaysTheBakeThroughItsOwnLookAtRangeMaps) {
   double worst_map = 0.0;
   for (const Checks::Fixation& fixation : checks.fixations) {
     const nlohmann::json& sample = At(played, fixation.t);
-    const Vec3 head = Forward(sample, "head");
-    const Quat head_rotation = Quat::FromTwoVectors(Vec3::UnitZ(), head);
+    const Quat head_rotation = Rotation(sample, "head");
     const double yaw = sample["look_at_yaw"].get<double>() * 10.0 / 90.0;
     const double pitch = sample["look_at_pitch"].get<double>() * 10.0 / 90.0;
     // three-vrm's eye rotation: Euler YXZ (yaw about +Y, then pitch about +X, positive down).
     const Quat eye_in_head = Quat(Eigen::AngleAxisd(DegToRad(yaw), Vec3::UnitY())) *
                              Quat(Eigen::AngleAxisd(DegToRad(pitch), Vec3::UnitX()));
-    // The model's head has no roll, so its rotation from +Z to its forward
-    // differs from the real one by a roll about the forward only; compare
-    // angles from the head forward instead of full directions.
+    // The eye's direction in the head's frame, the head's full rotation (roll
+    // included) taken out.
     const Vec3 expected = eye_in_head * Vec3::UnitZ();
     const Vec3 eye = head_rotation.conjugate() * Forward(sample, "left_eye");
-    worst_map = std::max(worst_map,
-                         std::fabs(Degrees(eye, Vec3::UnitZ()) - Degrees(expected, Vec3::UnitZ())));
+    worst_map = std::max(worst_map, Degrees(eye, expected));
   }
   EXPECT_LT(worst_map, 0.1) << "the eyes are not where the cube's range maps put them";
 }

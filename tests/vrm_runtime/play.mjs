@@ -100,6 +100,12 @@ function boneState(bone) {
   return {
     position: vector(node.getWorldPosition(new THREE.Vector3())),
     forward: vector(new THREE.Vector3(0, 0, 1).applyQuaternion(faceFrontRotation).applyQuaternion(sinceRest(bone))),
+    // The rotation since rest in the frame of an avatar facing +Z (the bake's
+    // character frame): faceFront⁻¹ · sinceRest · faceFront, as [x, y, z, w].
+    rotation: (() => {
+      const q = faceFrontRotation.clone().invert().multiply(sinceRest(bone)).multiply(faceFrontRotation);
+      return [q.x, q.y, q.z, q.w];
+    })(),
   };
 }
 
