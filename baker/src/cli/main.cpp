@@ -3,14 +3,18 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <new>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "gazebake/model.h"
 #include "gazebake_io/bake_job.h"
@@ -242,13 +246,383 @@ gazebake::Status RunFit(const std::string& input, const std::string& out,
   return gazebake::Status::Ok();
 }
 
+namespace io = gazebake::io;
+
+// One subcommand: Register adds it and its options to the app; Run does its
+// job once the command line has parsed (the exit status).
+class Command {
+ public:
+  virtual ~Command() = default;
+  virtual void Register(CLI::App& app) = 0;
+  virtual int Run() = 0;
+  bool parsed() const { return command_ != nullptr && command_->parsed(); }
+
+ protected:
+  CLI::App* command_ = nullptr;
+};
+
+class BakeCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand("bake", "Bake gaze for a viewer trajectory");
+    flags_.Register(command_,
+                    "Output: a track (.json), a VRM Animation (.vrma) or, with --character, a "
+                    "character (.glb, .vrm, .gltf)",
+                    true);
+    command_->add_option("--seed", flags_.bake.seed, "Random seed (0 to 2^64-1)")
+        ->capture_default_str()
+        ->check(kSeed);
+  }
+  int Run() override {
+    if (const std::string error = flags_.Apply(); !error.empty()) return Fail(error);
+    const auto summary = io::RunBakeJob(flags_.bake);
+    if (!summary.ok()) return Fail(summary.status().message());
+    const auto& s = summary.value();
+    for (const std::string& warning : s.warnings) {
+      std::cerr << "gazebake: warning: " << io::TerminalSafe(warning) << "\n";
+    }
+    std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
+                flags_.bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
+                s.head_shifts);
+    return 0;
+  }
+
+ private:
+  BakeFlags flags_;
+};
+
+// A batch (`batch`, `rerun`) run with a progress line on a terminal only (a
+// log or a farm's capture stays clean), redrawn at most ten times a second
+// and at the end.
+int RunBatch(const io::BatchOptions& batch, bool quiet) {
+  const bool terminal = ::isatty(2) != 0 && !quiet;
+  const auto started = std::chrono::steady_clock::now();
+  auto last_drawn = started - std::chrono::seconds(1);
+  auto progress = [&](size_t done, size_t total) {
+    if (!terminal) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_drawn < std::chrono::milliseconds(100)) return;
+    last_drawn = now;
+    const double elapsed = std::chrono::duration<double>(now - started).count();
+    std::fprintf(stderr, "\r%s\033[K", io::ProgressLine(done, total, elapsed).c_str());
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  const auto summary = io::RunBatchJob(batch, progress);
+  if (!summary.ok()) return Fail(summary.status().message());
+  std::printf("wrote %zu variants", summary.value().variants);
+  if (!batch.single_file.empty()) std::printf(" into %s", batch.single_file.c_str());
+  if (!batch.manifest_path.empty()) std::printf("; manifest %s", batch.manifest_path.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+unsigned DefaultJobs() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+class BatchCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    batch_.jobs = DefaultJobs();
+    command_ = app.add_subcommand("batch", "Bake many seeded variants (docs/batch.md)");
+    flags_.Register(command_, "Output pattern containing {seed} (.json tracks or characters)",
+                    false);
+    command_->add_option("--seeds", batch_.seeds, "Seeds: A-B (inclusive) or a,b,c");
+    command_->add_option("--manifest", batch_.manifest_path, "Manifest to write (JSON)");
+    command_->add_option("--single-file", batch_.single_file,
+                         "All variants as named animations of one .glb");
+    command_
+        ->add_option("--jobs", batch_.jobs, "Threads (default: the machine's cores, at most 256)")
+        ->check(WholeNumber(1, io::kMaxBatchJobs));
+    command_->add_option("--shard", batch_.shard, "K/N: bake every N-th variant from the K-th")
+        ->capture_default_str();
+    command_->add_flag("--vary", batch_.vary,
+                       "Vary durations, blink rate and eye/mouth preference per variant");
+    command_->add_flag("--quiet", quiet_, "No progress line on a terminal");
+  }
+  int Run() override {
+    if (const std::string error = flags_.Apply(); !error.empty()) return Fail(error);
+    batch_.bake = flags_.bake;
+    if (batch_.seeds.empty()) return Fail("--seeds is required");
+    return RunBatch(batch_, quiet_);
+  }
+
+ private:
+  BakeFlags flags_;
+  io::BatchOptions batch_;
+  bool quiet_ = false;
+};
+
+class RerunCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand(
+        "rerun", "Bake variants of a batch again from its manifest (all, or --seeds)");
+    command_->add_option("manifest", manifest_, "Batch manifest")->required();
+    command_->add_option("--seeds", seeds_, "Only these seeds: A-B or a,b,c");
+    command_->add_option("--out", out_, "Another output pattern (default: the manifest's)");
+    command_->add_flag("--quiet", quiet_, "No progress line on a terminal");
+  }
+  int Run() override {
+    auto rerun = io::RerunOptions(manifest_, seeds_, out_);
+    if (!rerun.ok()) return Fail(rerun.status().message());
+    io::BatchOptions batch = std::move(rerun).value();
+    batch.jobs = DefaultJobs();
+    return RunBatch(batch, quiet_);
+  }
+
+ private:
+  std::string manifest_, seeds_, out_;
+  bool quiet_ = false;
+};
+
+class MergeCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand("merge-manifests", "Combine the manifests of a batch's shards");
+    command_->add_option("manifests", inputs_, "Shard manifests")->required();
+    command_->add_option("--out", out_, "Manifest of the whole batch")->required();
+  }
+  int Run() override {
+    if (auto s = io::MergeManifests(inputs_, out_); !s.ok()) return Fail(s.message());
+    std::printf("wrote %s\n", out_.c_str());
+    return 0;
+  }
+
+ private:
+  std::vector<std::string> inputs_;
+  std::string out_;
+};
+
+// `preview` and `heatmap`: a picture of a track.
+class PictureCommand : public Command {
+ public:
+  explicit PictureCommand(bool heatmap) : heatmap_(heatmap) {}
+  void Register(CLI::App& app) override {
+    if (!heatmap_) {
+      command_ = app.add_subcommand("preview",
+                                    "Draw a track's eyes, head and blinks over time (.svg, .png)");
+      command_->add_option("track", track_, "Track (.json)")->required();
+      command_->add_option("-o,--out", out_, "Picture (.svg or .png)")->required();
+      return;
+    }
+    command_ = app.add_subcommand(
+        "heatmap", "Draw where a track's gaze lands on the viewer's face (.png, .svg)");
+    command_->add_option("track", track_, "Track (.json)")->required();
+    command_->add_option("-o,--out", out_, "Picture (.png or .svg)")->required();
+    command_->add_option("--regions", regions_path_, "Face-region rectangles (JSON)");
+    command_->add_option("--target", target_,
+                         "A scene's track: only this person's face (default: every person's)");
+  }
+  int Run() override {
+    if (auto s = io::CheckOutputIsNotAnInput(out_, {track_, regions_path_}); !s.ok()) {
+      return Fail(s.message());
+    }
+    const auto track = io::LoadTrack(track_, io::PictureTrackKeep());
+    if (!track.ok()) return Fail(track.status().message());
+    io::FaceRegions regions = io::DefaultFaceRegions();
+    if (!regions_path_.empty()) {
+      auto loaded = io::LoadFaceRegions(regions_path_);
+      if (!loaded.ok()) return Fail(loaded.status().message());
+      regions = loaded.value();
+    }
+    const auto status = heatmap_ ? io::WriteHeatmap(track.value(), regions, out_, target_)
+                                 : io::WritePreview(track.value(), out_);
+    if (!status.ok()) return Fail(status.message());
+    std::printf("wrote %s\n", out_.c_str());
+    return 0;
+  }
+
+ private:
+  bool heatmap_;
+  std::string track_, out_, regions_path_, target_;
+};
+
+class FitCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand(
+        "fit",
+        "Fit a model from fixation sequences, raw gaze samples or a track (docs/fitting.md)");
+    command_
+        ->add_option(
+            "input", input_,
+            "session,t0,t1,region CSV; session,t,x,y CSV (with --regions); or a track .json")
+        ->required();
+    command_->add_option("-o,--out", out_, "Model file to write (.json)")->required();
+    command_->add_option("--regions", regions_,
+                         "Face-region rectangles for raw samples (default: gazebake's)");
+    command_->add_option("--smoothing", fit_.smoothing, "Additive smoothing per transition")
+        ->capture_default_str()
+        ->check(kDecimal);
+    command_->add_option("--bootstrap", fit_.bootstrap, "Bootstrap resamples for 95% intervals")
+        ->capture_default_str()
+        ->check(WholeNumber(0, 100000));
+    command_->add_option("--seed", fit_.seed, "Seed of the bootstrap")
+        ->capture_default_str()
+        ->check(kSeed);
+    command_->add_option("--name", fit_.name, "Name of the fitted model")->capture_default_str();
+    command_
+        ->add_option("--dispersion", detection_.max_dispersion,
+                     "Raw samples: largest dispersion of a fixation (m)")
+        ->capture_default_str()
+        ->check(kDecimal);
+    command_
+        ->add_option("--min-fixation", detection_.min_duration_s,
+                     "Raw samples: shortest fixation (s)")
+        ->capture_default_str()
+        ->check(kDecimal);
+    command_->add_flag("--allow-sparse", fit_.allow_sparse,
+                       "Regions seen fewer than twice take Table 1's durations");
+  }
+  int Run() override {
+    const auto status = RunFit(input_, out_, regions_, fit_, detection_);
+    return status.ok() ? 0 : Fail(status.message());
+  }
+
+ private:
+  std::string input_, out_, regions_;
+  io::FitOptions fit_;
+  io::FixationDetection detection_;
+};
+
+class InspectCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand("inspect", "Show what gazebake finds in a character file");
+    command_->add_option("file", path_, "Character (.glb, .vrm, .gltf)")->required();
+    command_->add_option("--rig", rig_path_,
+                         "Rig mapping file to check against the character (default: detect)");
+  }
+  int Run() override {
+    const auto character = io::LoadGltfCharacter(path_);
+    if (!character.ok()) return Fail(character.status().message());
+    io::RigDetection rig;
+    if (rig_path_.empty()) {
+      rig = io::DetectRig(character.value());
+      if (!rig.problems.empty()) return Fail(rig.problems.front());
+    } else {
+      auto loaded = io::LoadRig(rig_path_, character.value());
+      if (!loaded.ok()) return Fail(loaded.status().message());
+      rig = loaded.value();
+    }
+    std::cout << io::TerminalSafe(io::InspectReport(character.value(), rig));
+    return 0;
+  }
+
+ private:
+  std::string path_, rig_path_;
+};
+
+class ViewCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand(
+        "view",
+        "Write a self-contained HTML page that plays a bake in the browser (docs/pictures.md)");
+    command_
+        ->add_option("input", view_.input_path, "A track (.json) or a baked character (.glb, .vrm)")
+        ->required();
+    command_->add_option("-o,--out", view_.out_path, "Page (.html)")->required();
+    command_->add_option("--track", view_.track_path,
+                         "For a character: the same bake's track (events, heat map)");
+    command_->add_option("--animation", view_.animation, "For a character: the gaze animation")
+        ->capture_default_str();
+    command_->add_option("--rig", view_.rig_path,
+                         "For a character: its rig file (default: detect)");
+    command_->add_option("--viewer", view_.viewer_path, "The bake's viewer, shown on its path");
+    command_->add_option("--scene", view_.scene_path,
+                         "Or the bake's scene (.json): every target shown on its path");
+    command_
+        ->add_option("--viewer-convention", convention_,
+                     "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
+        ->check(CLI::IsMember({"gazebake", "unity"}))
+        ->capture_default_str();
+    command_
+        ->add_option("--viewer-position", viewer_position_,
+                     "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
+        ->expected(3)
+        ->check(kDecimal);
+    command_->add_option("--viewer-node", view_.viewer.node,
+                         "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
+    command_->add_option("--viewer-animation", view_.viewer.animation,
+                         "For a .glb/.gltf viewer: the animation (default: the first moving it)");
+    command_->add_option("--face-layout", view_.face_layout_path,
+                         "Face-layout file (viewer calibration)");
+  }
+  int Run() override {
+    if (convention_ == "unity") view_.viewer.convention = io::ViewerConvention::kUnity;
+    if (viewer_position_.size() == 3) {
+      view_.viewer.position = {viewer_position_[0], viewer_position_[1], viewer_position_[2]};
+    }
+    const auto status = io::RunViewJob(view_);
+    if (!status.ok()) return Fail(status.message());
+    std::printf("wrote %s\n", view_.out_path.c_str());
+    return 0;
+  }
+
+ private:
+  io::ViewOptions view_;
+  std::string convention_ = "gazebake";
+  std::vector<double> viewer_position_;
+};
+
+class StatsCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand(
+        "stats", "Measure a track as an eye-movement scientist would, beside human references");
+    command_->add_option("track", track_, "Track (.json)")->required();
+    command_->add_flag("--json", json_, "Print JSON (for scripts)");
+  }
+  int Run() override {
+    const auto track = io::LoadTrack(track_, io::StatsTrackKeep());
+    if (!track.ok()) return Fail(track.status().message());
+    const io::TrackStats stats = io::MeasureTrack(track.value());
+    // The table names the scene's targets as the file spells them: terminal-safe.
+    std::cout << (json_ ? io::StatsJson(stats, track_)
+                        : io::TerminalSafe(io::StatsText(stats, track.value(), track_)));
+    return 0;
+  }
+
+ private:
+  std::string track_;
+  bool json_ = false;
+};
+
+class ModelCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand("model", "Show the model presets");
+    command_->require_subcommand(1);
+    show_ = command_->add_subcommand("show", "Print a preset as a model file");
+    show_->add_option("name", name_, "Preset name")->required();
+    command_->add_subcommand("list", "List the presets");
+  }
+  int Run() override {
+    if (show_->parsed()) {
+      const auto model = gazebake::PresetModel(name_);
+      if (!model.ok()) return Fail(model.status().message());
+      std::cout << io::ModelToJson(model.value());
+      return 0;
+    }
+    for (const std::string& name : gazebake::PresetNames()) {
+      const auto model = gazebake::PresetModel(name);
+      std::cout << name << "\t" << model.value().description << "\n";
+    }
+    return 0;
+  }
+
+ private:
+  CLI::App* show_ = nullptr;
+  std::string name_;
+};
+
 }  // namespace
 
 int Run(int argc, char** argv) {
   // Names and paths go into JSON (tracks, manifests, provenance), which holds
   // UTF-8 only: an argument that is not is refused by position, shown escaped.
   for (int i = 1; i < argc; ++i) {
-    if (!gazebake::io::IsUtf8(argv[i])) {
+    if (!io::IsUtf8(argv[i])) {
       return Fail("argument " + std::to_string(i) + " ('" + std::string(argv[i]) +
                   "') is not UTF-8: gazebake records names and paths in JSON, which holds "
                   "UTF-8 only (rename the file, or give another path)");
@@ -257,158 +631,19 @@ int Run(int argc, char** argv) {
   CLI::App app{"gazebake: bakes natural, reproducible gaze (eyes, head, blinks) from a seed"};
   app.set_version_flag("--version", "gazebake " GAZEBAKE_VERSION);
   app.require_subcommand(1);
-
-  BakeFlags bake_flags;
-  CLI::App* bake_command = app.add_subcommand("bake", "Bake gaze for a viewer trajectory");
-  bake_flags.Register(bake_command,
-                      "Output: a track (.json), a VRM Animation (.vrma) or, with --character, a "
-                      "character (.glb, .vrm, .gltf)",
-                      true);
-  bake_command->add_option("--seed", bake_flags.bake.seed, "Random seed (0 to 2^64-1)")
-      ->capture_default_str()
-      ->check(kSeed);
-
-  BakeFlags batch_flags;
-  gazebake::io::BatchOptions batch;
-  batch.jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::string rerun_manifest;
-  CLI::App* batch_command =
-      app.add_subcommand("batch", "Bake many seeded variants (docs/batch.md)");
-  batch_flags.Register(batch_command,
-                       "Output pattern containing {seed} (.json tracks or characters)", false);
-  batch_command->add_option("--seeds", batch.seeds, "Seeds: A-B (inclusive) or a,b,c");
-  batch_command->add_option("--manifest", batch.manifest_path, "Manifest to write (JSON)");
-  batch_command->add_option("--single-file", batch.single_file,
-                            "All variants as named animations of one .glb");
-  batch_command
-      ->add_option("--jobs", batch.jobs, "Threads (default: the machine's cores, at most 256)")
-      ->check(WholeNumber(1, gazebake::io::kMaxBatchJobs));
-  batch_command->add_option("--shard", batch.shard, "K/N: bake every N-th variant from the K-th")
-      ->capture_default_str();
-  batch_command->add_flag("--vary", batch.vary,
-                          "Vary durations, blink rate and eye/mouth preference per variant");
-  bool batch_quiet = false;
-  batch_command->add_flag("--quiet", batch_quiet, "No progress line on a terminal");
-  std::vector<std::string> merge_inputs;
-  std::string merge_out;
-  CLI::App* rerun_command = app.add_subcommand(
-      "rerun", "Bake variants of a batch again from its manifest (all, or --seeds)");
-  rerun_command->add_option("manifest", rerun_manifest, "Batch manifest")->required();
-  std::string rerun_seeds;
-  std::string rerun_out;
-  rerun_command->add_option("--seeds", rerun_seeds, "Only these seeds: A-B or a,b,c");
-  rerun_command->add_option("--out", rerun_out, "Another output pattern (default: the manifest's)");
-  rerun_command->add_flag("--quiet", batch_quiet, "No progress line on a terminal");
-  CLI::App* merge_command =
-      app.add_subcommand("merge-manifests", "Combine the manifests of a batch's shards");
-  merge_command->add_option("manifests", merge_inputs, "Shard manifests")->required();
-  merge_command->add_option("--out", merge_out, "Manifest of the whole batch")->required();
-
-  std::string picture_track, picture_out, regions_path;
-  CLI::App* preview_command =
-      app.add_subcommand("preview", "Draw a track's eyes, head and blinks over time (.svg, .png)");
-  preview_command->add_option("track", picture_track, "Track (.json)")->required();
-  preview_command->add_option("-o,--out", picture_out, "Picture (.svg or .png)")->required();
-  CLI::App* heatmap_command = app.add_subcommand(
-      "heatmap", "Draw where a track's gaze lands on the viewer's face (.png, .svg)");
-  heatmap_command->add_option("track", picture_track, "Track (.json)")->required();
-  heatmap_command->add_option("-o,--out", picture_out, "Picture (.png or .svg)")->required();
-  heatmap_command->add_option("--regions", regions_path, "Face-region rectangles (JSON)");
-  std::string heatmap_target;
-  heatmap_command->add_option("--target", heatmap_target,
-                              "A scene's track: only this person's face (default: every person's)");
-
-  std::string fit_input, fit_out, fit_regions;
-  gazebake::io::FitOptions fit;
-  gazebake::io::FixationDetection detection;
-  CLI::App* fit_command = app.add_subcommand(
-      "fit", "Fit a model from fixation sequences, raw gaze samples or a track (docs/fitting.md)");
-  fit_command
-      ->add_option("input", fit_input,
-                   "session,t0,t1,region CSV; session,t,x,y CSV (with --regions); or a track .json")
-      ->required();
-  fit_command->add_option("-o,--out", fit_out, "Model file to write (.json)")->required();
-  fit_command->add_option("--regions", fit_regions,
-                          "Face-region rectangles for raw samples (default: gazebake's)");
-  fit_command->add_option("--smoothing", fit.smoothing, "Additive smoothing per transition")
-      ->capture_default_str()
-      ->check(kDecimal);
-  fit_command->add_option("--bootstrap", fit.bootstrap, "Bootstrap resamples for 95% intervals")
-      ->capture_default_str()
-      ->check(WholeNumber(0, 100000));
-  fit_command->add_option("--seed", fit.seed, "Seed of the bootstrap")
-      ->capture_default_str()
-      ->check(kSeed);
-  fit_command->add_option("--name", fit.name, "Name of the fitted model")->capture_default_str();
-  fit_command
-      ->add_option("--dispersion", detection.max_dispersion,
-                   "Raw samples: largest dispersion of a fixation (m)")
-      ->capture_default_str()
-      ->check(kDecimal);
-  fit_command
-      ->add_option("--min-fixation", detection.min_duration_s, "Raw samples: shortest fixation (s)")
-      ->capture_default_str()
-      ->check(kDecimal);
-  fit_command->add_flag("--allow-sparse", fit.allow_sparse,
-                        "Regions seen fewer than twice take Table 1's durations");
-
-  std::string inspect_path;
-  CLI::App* inspect_command =
-      app.add_subcommand("inspect", "Show what gazebake finds in a character file");
-  inspect_command->add_option("file", inspect_path, "Character (.glb, .vrm, .gltf)")->required();
-  std::string inspect_rig;
-  inspect_command->add_option("--rig", inspect_rig,
-                              "Rig mapping file to check against the character (default: detect)");
-
-  gazebake::io::ViewOptions view;
-  std::string view_convention = "gazebake";
-  std::vector<double> view_viewer_position;
-  CLI::App* view_command = app.add_subcommand(
-      "view",
-      "Write a self-contained HTML page that plays a bake in the browser (docs/pictures.md)");
-  view_command
-      ->add_option("input", view.input_path, "A track (.json) or a baked character (.glb, .vrm)")
-      ->required();
-  view_command->add_option("-o,--out", view.out_path, "Page (.html)")->required();
-  view_command->add_option("--track", view.track_path,
-                           "For a character: the same bake's track (events, heat map)");
-  view_command->add_option("--animation", view.animation, "For a character: the gaze animation")
-      ->capture_default_str();
-  view_command->add_option("--rig", view.rig_path,
-                           "For a character: its rig file (default: detect)");
-  view_command->add_option("--viewer", view.viewer_path, "The bake's viewer, shown on its path");
-  view_command->add_option("--scene", view.scene_path,
-                           "Or the bake's scene (.json): every target shown on its path");
-  view_command
-      ->add_option("--viewer-convention", view_convention,
-                   "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
-      ->check(CLI::IsMember({"gazebake", "unity"}))
-      ->capture_default_str();
-  view_command
-      ->add_option("--viewer-position", view_viewer_position,
-                   "X Y Z (m) of an orientation-only recording (.txt); default 0 1.65 1.2")
-      ->expected(3)
-      ->check(kDecimal);
-  view_command->add_option("--viewer-node", view.viewer.node,
-                           "For a .glb/.gltf viewer: the node (e.g. a camera) to follow");
-  view_command->add_option("--viewer-animation", view.viewer.animation,
-                           "For a .glb/.gltf viewer: the animation (default: the first moving it)");
-  view_command->add_option("--face-layout", view.face_layout_path,
-                           "Face-layout file (viewer calibration)");
-
-  std::string stats_track;
-  bool stats_json = false;
-  CLI::App* stats_command = app.add_subcommand(
-      "stats", "Measure a track as an eye-movement scientist would, beside human references");
-  stats_command->add_option("track", stats_track, "Track (.json)")->required();
-  stats_command->add_flag("--json", stats_json, "Print JSON (for scripts)");
-
-  std::string model_name;
-  CLI::App* model_command = app.add_subcommand("model", "Show the model presets");
-  model_command->require_subcommand(1);
-  CLI::App* model_show = model_command->add_subcommand("show", "Print a preset as a model file");
-  model_show->add_option("name", model_name, "Preset name")->required();
-  model_command->add_subcommand("list", "List the presets");
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(std::make_unique<BakeCommand>());
+  commands.push_back(std::make_unique<BatchCommand>());
+  commands.push_back(std::make_unique<RerunCommand>());
+  commands.push_back(std::make_unique<MergeCommand>());
+  commands.push_back(std::make_unique<PictureCommand>(false));
+  commands.push_back(std::make_unique<PictureCommand>(true));
+  commands.push_back(std::make_unique<FitCommand>());
+  commands.push_back(std::make_unique<InspectCommand>());
+  commands.push_back(std::make_unique<ViewCommand>());
+  commands.push_back(std::make_unique<StatsCommand>());
+  commands.push_back(std::make_unique<ModelCommand>());
+  for (const auto& command : commands) command->Register(app);
 
   if (argc <= 1) return Fail("no command given (bake, batch, rerun, ...); see gazebake --help");
   if (argv[1][0] != '-') {
@@ -427,133 +662,10 @@ int Run(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     return Fail(std::string(error.what()) + " (see gazebake --help)");
   }
-
-  if (bake_command->parsed()) {
-    if (const std::string error = bake_flags.Apply(); !error.empty()) return Fail(error);
-    const auto summary = gazebake::io::RunBakeJob(bake_flags.bake);
-    if (!summary.ok()) return Fail(summary.status().message());
-    const auto& s = summary.value();
-    for (const std::string& warning : s.warnings) {
-      std::cerr << "gazebake: warning: " << gazebake::io::TerminalSafe(warning) << "\n";
-    }
-    std::printf("wrote %s: %zu frames, %.3f s, %zu fixations, %zu blinks, %zu head shifts\n",
-                bake_flags.bake.out_path.c_str(), s.frames, s.duration_s, s.fixations, s.blinks,
-                s.head_shifts);
-    return 0;
+  for (const auto& command : commands) {
+    if (command->parsed()) return command->Run();
   }
-  if (batch_command->parsed() || rerun_command->parsed()) {
-    if (batch_command->parsed()) {
-      if (const std::string error = batch_flags.Apply(); !error.empty()) return Fail(error);
-      batch.bake = batch_flags.bake;
-      if (batch.seeds.empty()) return Fail("--seeds is required");
-    } else {
-      const unsigned jobs = batch.jobs;
-      auto rerun = gazebake::io::RerunOptions(rerun_manifest, rerun_seeds, rerun_out);
-      if (!rerun.ok()) return Fail(rerun.status().message());
-      batch = std::move(rerun).value();
-      batch.jobs = jobs;
-    }
-    // A progress line on a terminal only (a log or a farm's capture stays
-    // clean), redrawn at most ten times a second and at the end.
-    const bool terminal = ::isatty(2) != 0 && !batch_quiet;
-    const auto started = std::chrono::steady_clock::now();
-    auto last_drawn = started - std::chrono::seconds(1);
-    auto progress = [&](size_t done, size_t total) {
-      if (!terminal) return;
-      const auto now = std::chrono::steady_clock::now();
-      if (done < total && now - last_drawn < std::chrono::milliseconds(100)) return;
-      last_drawn = now;
-      const double elapsed = std::chrono::duration<double>(now - started).count();
-      std::fprintf(stderr, "\r%s\033[K", gazebake::io::ProgressLine(done, total, elapsed).c_str());
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-    const auto summary = gazebake::io::RunBatchJob(batch, progress);
-    if (!summary.ok()) return Fail(summary.status().message());
-    std::printf("wrote %zu variants", summary.value().variants);
-    if (!batch.single_file.empty()) std::printf(" into %s", batch.single_file.c_str());
-    if (!batch.manifest_path.empty()) std::printf("; manifest %s", batch.manifest_path.c_str());
-    std::printf("\n");
-    return 0;
-  }
-  if (merge_command->parsed()) {
-    if (auto s = gazebake::io::MergeManifests(merge_inputs, merge_out); !s.ok()) {
-      return Fail(s.message());
-    }
-    std::printf("wrote %s\n", merge_out.c_str());
-    return 0;
-  }
-  if (preview_command->parsed() || heatmap_command->parsed()) {
-    if (auto s = gazebake::io::CheckOutputIsNotAnInput(picture_out, {picture_track, regions_path});
-        !s.ok()) {
-      return Fail(s.message());
-    }
-    const auto track = gazebake::io::LoadTrack(picture_track, gazebake::io::PictureTrackKeep());
-    if (!track.ok()) return Fail(track.status().message());
-    gazebake::io::FaceRegions regions = gazebake::io::DefaultFaceRegions();
-    if (!regions_path.empty()) {
-      auto loaded = gazebake::io::LoadFaceRegions(regions_path);
-      if (!loaded.ok()) return Fail(loaded.status().message());
-      regions = loaded.value();
-    }
-    const auto status =
-        preview_command->parsed()
-            ? gazebake::io::WritePreview(track.value(), picture_out)
-            : gazebake::io::WriteHeatmap(track.value(), regions, picture_out, heatmap_target);
-    if (!status.ok()) return Fail(status.message());
-    std::printf("wrote %s\n", picture_out.c_str());
-    return 0;
-  }
-  if (fit_command->parsed()) {
-    const auto status = RunFit(fit_input, fit_out, fit_regions, fit, detection);
-    return status.ok() ? 0 : Fail(status.message());
-  }
-  if (view_command->parsed()) {
-    if (view_convention == "unity") view.viewer.convention = gazebake::io::ViewerConvention::kUnity;
-    if (view_viewer_position.size() == 3) {
-      view.viewer.position = {view_viewer_position[0], view_viewer_position[1],
-                              view_viewer_position[2]};
-    }
-    const auto status = gazebake::io::RunViewJob(view);
-    if (!status.ok()) return Fail(status.message());
-    std::printf("wrote %s\n", view.out_path.c_str());
-    return 0;
-  }
-  if (stats_command->parsed()) {
-    const auto track = gazebake::io::LoadTrack(stats_track, gazebake::io::StatsTrackKeep());
-    if (!track.ok()) return Fail(track.status().message());
-    const gazebake::io::TrackStats stats = gazebake::io::MeasureTrack(track.value());
-    // The table names the scene's targets as the file spells them: terminal-safe.
-    std::cout << (stats_json ? gazebake::io::StatsJson(stats, stats_track)
-                             : gazebake::io::TerminalSafe(
-                                   gazebake::io::StatsText(stats, track.value(), stats_track)));
-    return 0;
-  }
-  if (inspect_command->parsed()) {
-    const auto character = gazebake::io::LoadGltfCharacter(inspect_path);
-    if (!character.ok()) return Fail(character.status().message());
-    gazebake::io::RigDetection rig;
-    if (inspect_rig.empty()) {
-      rig = gazebake::io::DetectRig(character.value());
-      if (!rig.problems.empty()) return Fail(rig.problems.front());
-    } else {
-      auto loaded = gazebake::io::LoadRig(inspect_rig, character.value());
-      if (!loaded.ok()) return Fail(loaded.status().message());
-      rig = loaded.value();
-    }
-    std::cout << gazebake::io::TerminalSafe(gazebake::io::InspectReport(character.value(), rig));
-    return 0;
-  }
-  if (model_show->parsed()) {
-    const auto model = gazebake::PresetModel(model_name);
-    if (!model.ok()) return Fail(model.status().message());
-    std::cout << gazebake::io::ModelToJson(model.value());
-    return 0;
-  }
-  for (const std::string& name : gazebake::PresetNames()) {
-    const auto model = gazebake::PresetModel(name);
-    std::cout << name << "\t" << model.value().description << "\n";
-  }
-  return 0;
+  return Fail("no command given (bake, batch, rerun, ...); see gazebake --help");
 }
 
 // Memory held back from the start and given up when an allocation first
