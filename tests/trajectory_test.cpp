@@ -88,7 +88,8 @@ TEST(ValidateTrajectory, RejectsBadKeyframesNamingThem) {
   EXPECT_FALSE(ValidateTrajectory(empty).ok());
 
   RawTrajectory raw = TwoKeys(Quat::Identity(), Quat::Identity());
-  raw.source_lines = {"walk.csv:2", "walk.csv:3"};
+  raw.source = "walk.csv";
+  raw.source_line = {2, 3};
   EXPECT_TRUE(ValidateTrajectory(raw).ok());
 
   RawTrajectory same_time = raw;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "gazebake_io/model_io.h"
@@ -38,7 +39,8 @@ void ExpectSameKeyframes(const RawTrajectory& a, const RawTrajectory& b) {
     ASSERT_EQ(a.keyframes[i].position, b.keyframes[i].position) << i;
     ASSERT_EQ(a.keyframes[i].rotation.coeffs(), b.keyframes[i].rotation.coeffs()) << i;
   }
-  EXPECT_EQ(a.source_lines, b.source_lines);
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.source_line, b.source_line);
 }
 
 TEST(ViewerRead, ACsvStreamedReadsAsItsTextReadWhole) {
@@ -109,6 +111,29 @@ TEST(ViewerRead, MessagesPastTheFirstPieceNameTheSameLine) {
   long_line.insert(cut, std::string(200000, '7') + "\n");
   same_message(long_line,
                "bad.csv:" + std::to_string(line_number) + ": the line is longer than 65536 bytes");
+}
+
+// The memory test of the line reader: a bake from a viewer CSV of 2,000,000
+// keyframes (69 MB) holds the keyframes, 64 bytes each, twice (as read, and as
+// the trajectory sampled: 256 MB), and neither the text nor a label per line.
+// The bound leaves 64 MB for the rest of the process; a reader that held the
+// text and a "PATH:LINE" string per keyframe peaked at about 470 MB here.
+TEST(ViewerMemory, ABakeHoldsAViewerCsvAsItsKeyframesOnly) {
+  if (testing::BuiltWithAddressSanitizer()) GTEST_SKIP() << "resident memory under ASan";
+  const TempDir dir;
+  std::string text = "t,px,py,pz,qx,qy,qz,qw\n";
+  text.reserve(70u << 20);
+  char line[96];
+  for (int i = 0; i < 2000000; ++i) {
+    std::snprintf(line, sizeof line, "%.2f,%.6f,1.65,1.2,0,0,0,1\n", i * 0.01, i * 1e-6);
+    text += line;
+  }
+  dir.Write("walk.csv", text);
+  const auto bake = testing::RunCli({"bake", "--viewer", dir.Path("walk.csv"), "--model", "paper",
+                                     "--duration", "10", "--out", dir.Path("t.json")});
+  ASSERT_EQ(bake.exit_code, 0) << bake.err;
+  EXPECT_LT(bake.peak_rss_kb, 2 * 2000000L * 64 / 1000 + 64000) << "kB";
+  std::printf("peak resident memory of the bake: %ld kB\n", bake.peak_rss_kb);
 }
 
 }  // namespace

@@ -10,8 +10,9 @@ namespace gazebake {
 namespace {
 
 std::string Where(const RawTrajectory& raw, size_t i) {
-  if (i < raw.source_lines.size()) return raw.source_lines[i];
-  return "keyframe " + std::to_string(i);
+  if (raw.source.empty()) return "keyframe " + std::to_string(i);
+  if (i < raw.source_line.size()) return raw.source + ":" + std::to_string(raw.source_line[i]);
+  return raw.source + ": keyframes[" + std::to_string(i) + "]";
 }
 
 bool IsFinite(const Quat& q) {

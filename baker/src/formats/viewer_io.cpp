@@ -31,7 +31,8 @@ namespace {
 
 Result<RawTrajectory> ParseViewerCsvLines(LineReader& lines, const std::string& source) {
   RawTrajectory raw;
-  int line_number = 0;
+  raw.source = source;
+  uint32_t line_number = 0;  // a 2 GiB file has at most 2^31 lines
   bool header_seen = false;
   for (std::string_view raw_line; lines.Next(raw_line);) {
     ++line_number;
@@ -80,7 +81,7 @@ Result<RawTrajectory> ParseViewerCsvLines(LineReader& lines, const std::string& 
     key.position = Vec3(values[1], values[2], values[3]);
     key.rotation = Quat(values[7], values[4], values[5], values[6]);
     raw.keyframes.push_back(key);
-    raw.source_lines.push_back(where);
+    raw.source_line.push_back(line_number);
   }
   if (!lines.status().ok()) return lines.status();
   if (!header_seen) return Status::Error(source + ": empty file (expected a CSV header)");
@@ -106,6 +107,7 @@ Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string
   if (Status s = root.Array("keyframes", keyframes, true); !s.ok()) return s;
   if (keyframes->empty()) return root.Error("keyframes", "the array is empty");
   RawTrajectory raw;
+  raw.source = source;  // keyframe i is keyframes[i]
   for (size_t i = 0; i < keyframes->size(); ++i) {
     const std::string path = "keyframes[" + std::to_string(i) + "]";
     if (Status s = ExpectObject((*keyframes)[i], source, path); !s.ok()) return s;
@@ -126,7 +128,6 @@ Result<RawTrajectory> ParseViewerJson(const std::string& text, const std::string
     }
     key.rotation = Quat(q[3], q[0], q[1], q[2]);
     raw.keyframes.push_back(key);
-    raw.source_lines.push_back(source + ": " + path);
   }
   if (Status s = ValidateTrajectory(raw); !s.ok()) return s;
   return raw;
@@ -190,7 +191,8 @@ Result<RawTrajectory> ParseCorbillonLines(LineReader& lines, const std::string& 
   }
   const size_t columns = header.size();
   RawTrajectory raw;
-  int line_number = 1;
+  raw.source = source;
+  uint32_t line_number = 1;
   for (std::string_view line; lines.Next(line);) {
     ++line_number;
     const std::string where = source + ":" + std::to_string(line_number);
@@ -222,7 +224,7 @@ Result<RawTrajectory> ParseCorbillonLines(LineReader& lines, const std::string& 
       key.rotation = FromCorbillonQuaternion(values[2], values[3], values[4], values[5]);
     }
     raw.keyframes.push_back(key);
-    raw.source_lines.push_back(where);
+    raw.source_line.push_back(line_number);
   }
   if (!lines.status().ok()) return lines.status();
   if (raw.keyframes.empty()) return Status::Error(source + ": no samples after the header");

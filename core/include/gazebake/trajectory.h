@@ -2,6 +2,7 @@
 // The viewer's head trajectory: keyframes in seconds, interpolated in between
 // (positions linearly, rotations by slerp on a consistent hemisphere).
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,11 +31,15 @@ inline bool SamePose(const ViewerKeyframe& a, const ViewerKeyframe& b) {
   return a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs();
 }
 
-// Raw keyframes as read. `source_lines[i]`, when present, names where keyframe i
-// came from (e.g. "walk.csv:12") so errors can point there.
+// Raw keyframes as read, and where each came from so that errors can point
+// there: `source` (a file) and `source_line[i]`, keyframe i's line
+// ("walk.csv:12"), or for a format without lines its index in the file's
+// keyframes ("walk.json: keyframes[3]"). Without a source: "keyframe 3".
+// (Four bytes a keyframe, not a string each: a long recording holds millions.)
 struct RawTrajectory {
   std::vector<ViewerKeyframe> keyframes;
-  std::vector<std::string> source_lines;
+  std::string source;
+  std::vector<uint32_t> source_line;
 };
 
 // Checks: at least one keyframe, finite values, strictly increasing times,
