@@ -213,6 +213,10 @@ struct StreamedColumn {
   }
 };
 
+// Whether the entry being read is kept: never beyond the most frames a track
+// has (more is refused at the end, and must not be held on the way there).
+bool Kept(const StreamedColumn& column) { return column.keep && column.count < kMaxBakeFrames; }
+
 bool InRange(ValueRange range, double value) {
   switch (range) {
     case ValueRange::kAny:
@@ -355,7 +359,7 @@ void TrackReader::Number(StreamedColumn& column, const Json& value) {
       Bad(column, "");
     } else {
       const int clamped = static_cast<int>(std::min<uint64_t>(value.get<uint64_t>(), 65));
-      if (column.keep) column.integers.push_back(clamped);
+      if (Kept(column)) column.integers.push_back(clamped);
       size_t& first = column.first_of_value[static_cast<size_t>(clamped)];
       if (first == kNone) first = column.count;
     }
@@ -366,7 +370,7 @@ void TrackReader::Number(StreamedColumn& column, const Json& value) {
     if (column.first_out == kNone && !InRange(column.range, number)) {
       column.first_out = column.count;
     }
-    if (column.keep) column.numbers.push_back(number);
+    if (Kept(column)) column.numbers.push_back(number);
   }
   ++column.count;
 }
@@ -378,7 +382,7 @@ void TrackReader::FinishQuaternion(StreamedColumn& column) {
     const Quat rotation(quaternion_[3], quaternion_[0], quaternion_[1], quaternion_[2]);
     if (!std::isfinite(rotation.norm()) || std::fabs(rotation.norm() - 1.0) > 1e-3) {
       Bad(column, "not a unit quaternion");
-    } else if (column.keep) {
+    } else if (Kept(column)) {
       column.quaternions.push_back(rotation.normalized());
     }
   }
@@ -584,7 +588,7 @@ bool TrackReader::Handle(int depth, ParseEvent event, Json& parsed) {
       return false;
     }
     column->given = true;
-    column->keep = keep_.bones;
+    column->keep = keep_.bones && bone_columns_.size() <= 5;  // more are refused
     column_ = column;
     column_depth_ = 3;
     Reserve(*column);
