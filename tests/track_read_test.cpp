@@ -9,6 +9,7 @@
 #include <string>
 
 #include "gazebake/limits.h"
+#include "gazebake_io/file_io.h"
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/track_stats.h"
@@ -20,7 +21,7 @@ namespace {
 using testing::ReadFile;
 using testing::TempDir;
 
-constexpr size_t kPieceBytes = size_t(1) << 20;  // JsonFileStream's piece
+constexpr size_t kPieceBytes = io::kReadPieceBytes;
 
 // A natural bake of 30 s at 1000 fps (30,001 frames, about 6.3 MB: six pieces).
 std::string BakeLongTrack(const TempDir& dir) {

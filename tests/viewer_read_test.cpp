@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "gazebake_io/file_io.h"
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/viewer_io.h"
@@ -19,7 +20,7 @@ namespace {
 using testing::ReadFile;
 using testing::TempDir;
 
-constexpr size_t kPieceBytes = size_t(1) << 20;  // LineReader's piece
+constexpr size_t kPieceBytes = io::kReadPieceBytes;
 
 // A slow walk, one keyframe per line, padded with spaces so that lines are
 // of different lengths and some straddle each piece's edge; CRLF line ends.

@@ -19,6 +19,10 @@ constexpr size_t kMaxInputBytes = size_t(2) << 30;
 // without blocking, and so are files over kMaxInputBytes.
 Result<std::string> ReadTextFile(const std::string& path);
 
+// The piece a reader that streams takes at a time (LoadTrack, the line-based
+// viewer formats).
+constexpr size_t kReadPieceBytes = size_t(1) << 20;
+
 // The same file read a piece at a time, for readers that stream (LoadTrack):
 // opened with ReadTextFile's checks; Read fills at most `size` bytes, 0 at the
 // end, and fails on a read error or once the file grows past kMaxInputBytes.

@@ -1,6 +1,8 @@
 #pragma once
 // The model file format "gazebake-model" (docs/model-file.md).
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "gazebake/model.h"
 #include "gazebake/status.h"
@@ -18,5 +20,10 @@ bool IsModelFile(const std::string& name_or_path);
 // A stable 64-bit FNV-1a hash of the model's canonical file text, as 16 hex digits.
 std::string ModelHash(const GazeModel& model);
 std::string Fnv1aHex(const std::string& bytes);
+// The same a piece at a time: Fnv1a(piece, hash) continues `hash` (start from
+// kFnv1aStart), and HashHex writes a hash as Fnv1aHex does.
+constexpr uint64_t kFnv1aStart = 0xcbf29ce484222325ull;
+uint64_t Fnv1a(std::string_view bytes, uint64_t hash = kFnv1aStart);
+std::string HashHex(uint64_t hash);
 
 }  // namespace gazebake::io

@@ -610,16 +610,21 @@ Result<GazeModel> LoadModel(const std::string& name_or_path) {
   return ParseModelJson(text.value(), name_or_path);
 }
 
-std::string Fnv1aHex(const std::string& bytes) {
-  uint64_t hash = 0xcbf29ce484222325ull;
+uint64_t Fnv1a(std::string_view bytes, uint64_t hash) {
   for (unsigned char c : bytes) {
     hash ^= c;
     hash *= 0x100000001b3ull;
   }
+  return hash;
+}
+
+std::string HashHex(uint64_t hash) {
   char text[17];
   std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash));
   return text;
 }
+
+std::string Fnv1aHex(const std::string& bytes) { return HashHex(Fnv1a(bytes)); }
 
 std::string ModelHash(const GazeModel& model) { return Fnv1aHex(ModelToJson(model)); }
 

@@ -231,16 +231,20 @@ bool InRange(ValueRange range, double value) {
   return true;
 }
 
-StreamedColumn QuaternionColumn(const char* name) {
+StreamedColumn MakeColumn(const char* name, ColumnKind kind, ValueRange range, bool keep) {
   StreamedColumn column;
   column.name = name;
-  column.kind = ColumnKind::kQuaternion;
+  column.kind = kind;
+  column.range = range;
+  column.keep = keep;
   return column;
 }
 
+// (Whether a bone's rotations are kept is decided as each one starts.)
 struct BoneColumns {
-  StreamedColumn rotation = QuaternionColumn("rotation");
-  StreamedColumn world_rotation = QuaternionColumn("world_rotation");
+  StreamedColumn rotation = MakeColumn("rotation", ColumnKind::kQuaternion, ValueRange::kAny, true);
+  StreamedColumn world_rotation =
+      MakeColumn("world_rotation", ColumnKind::kQuaternion, ValueRange::kAny, true);
 };
 
 // The nlohmann parser's callback (Handle) and the checks after it (Finish):
@@ -296,18 +300,10 @@ class TrackReader {
 TrackReader::TrackReader(std::string source, const TrackKeep& keep)
     : source_(std::move(source)), keep_(keep) {
   auto number = [](const char* name, ValueRange range, bool kept) {
-    StreamedColumn column;
-    column.name = name;
-    column.range = range;
-    column.keep = kept;
-    return column;
+    return MakeColumn(name, ColumnKind::kNumber, range, kept);
   };
   auto other = [](const char* name, ColumnKind kind, bool kept) {
-    StreamedColumn column;
-    column.name = name;
-    column.kind = kind;
-    column.keep = kept;
-    return column;
+    return MakeColumn(name, kind, ValueRange::kAny, kept);
   };
   frame_columns_ = {number("t", ValueRange::kAny, true),
                     number("eye_yaw_deg", ValueRange::kCore, keep.eye_angles),
@@ -844,30 +840,13 @@ Result<LoadedTrack> TrackReader::Finish(const Json& document) {
   return loaded;
 }
 
-// nlohmann's exceptions as one message naming the place; `line_column` maps a
-// byte offset to "line:column".
-template <typename Parse, typename LineColumnOf>
-Result<Json> ParseWithCallback(const std::string& source, Parse parse, LineColumnOf line_column) {
-  try {
-    return parse();
-  } catch (const Json::parse_error& error) {
-    const size_t byte = error.byte == 0 ? 0 : error.byte - 1;
-    return Status::Error(source + ":" + line_column(byte) + ": invalid JSON");
-  } catch (const Json::out_of_range&) {
-    // nlohmann reports numbers beyond double's range (1e400) without a position.
-    return Status::Error(source + ": a number is out of range (beyond ±1.8e308)");
-  } catch (const Json::exception&) {
-    return Status::Error(source + ": invalid JSON");
-  }
-}
-
 }  // namespace
 
 Result<LoadedTrack> ParseTrackJson(const std::string& text, const std::string& source,
                                    const TrackKeep& keep) {
   if (Status s = CheckJsonDepth(text, source); !s.ok()) return s;
   TrackReader reader(source, keep);
-  Result<Json> document = ParseWithCallback(
+  Result<Json> document = ParseReportingPlace<Json>(
       source,
       [&] {
         return Json::parse(text.begin(), text.end(),
@@ -885,7 +864,7 @@ Result<LoadedTrack> LoadTrack(const std::string& path, const TrackKeep& keep) {
   if (!file.ok()) return file.status();
   JsonFileStream bytes(std::move(file).value());
   TrackReader reader(path, keep);
-  Result<Json> document = ParseWithCallback(
+  Result<Json> document = ParseReportingPlace<Json>(
       path,
       [&] {
         return Json::parse(std::istreambuf_iterator<char>(&bytes), std::istreambuf_iterator<char>(),

@@ -260,36 +260,51 @@ Status CheckViewerSource(const ViewerSource& source) {
   return Status::Ok();
 }
 
-Result<RawTrajectory> ParseViewerBytes(const std::string& bytes, const ViewerSource& source) {
-  if (Status s = CheckViewerSource(source); !s.ok()) return s;
-  const std::string extension = ExtensionOf(source.path);
-  if (extension == ".txt") return ParseCorbillonTrace(bytes, source.path, source.position);
-  if (extension == ".glb" || extension == ".gltf") return ParseGltfViewer(bytes, source);
-  Result<RawTrajectory> raw = extension == ".csv" ? ParseViewerCsv(bytes, source.path)
-                                                  : ParseViewerJson(bytes, source.path);
+namespace {
+
+bool IsLineBased(const std::string& extension) {
+  return extension == ".csv" || extension == ".txt";
+}
+
+// A CSV or JSON viewer in gazebake's frame: a Unity-convention file mirrored.
+Result<RawTrajectory> InGazebakeFrame(Result<RawTrajectory> raw, const ViewerSource& source) {
   if (!raw.ok() || source.convention != ViewerConvention::kUnity) return raw;
   RawTrajectory mirrored = std::move(raw).value();
   MirrorUnity(mirrored);
   return mirrored;
 }
 
-Result<HashedViewer> ReadHashedViewer(const ViewerSource& source) {
+// A line-based viewer (.csv, .txt), from text in memory or a file.
+Result<RawTrajectory> ParseLineViewer(LineReader& lines, const ViewerSource& source) {
+  if (ExtensionOf(source.path) == ".txt") {
+    return ParseCorbillonLines(lines, source.path, source.position);  // no convention
+  }
+  return InGazebakeFrame(ParseViewerCsvLines(lines, source.path), source);
+}
+
+}  // namespace
+
+Result<RawTrajectory> ParseViewerBytes(const std::string& bytes, const ViewerSource& source) {
   if (Status s = CheckViewerSource(source); !s.ok()) return s;
   const std::string extension = ExtensionOf(source.path);
-  if (extension == ".csv" || extension == ".txt") {
+  if (IsLineBased(extension)) {
+    LineReader lines(bytes);
+    return ParseLineViewer(lines, source);
+  }
+  if (extension == ".glb" || extension == ".gltf") return ParseGltfViewer(bytes, source);
+  return InGazebakeFrame(ParseViewerJson(bytes, source.path), source);
+}
+
+Result<HashedViewer> ReadHashedViewer(const ViewerSource& source) {
+  if (Status s = CheckViewerSource(source); !s.ok()) return s;
+  if (IsLineBased(ExtensionOf(source.path))) {
     // Line by line from the file: its text is never held.
     Result<InputFile> file = InputFile::Open(source.path);
     if (!file.ok()) return file.status();
     LineReader lines(std::move(file).value());
-    Result<RawTrajectory> raw = extension == ".txt"
-                                    ? ParseCorbillonLines(lines, source.path, source.position)
-                                    : ParseViewerCsvLines(lines, source.path);
+    Result<RawTrajectory> raw = ParseLineViewer(lines, source);
     if (!raw.ok()) return raw.status();
-    HashedViewer viewer{std::move(raw).value(), lines.HashHex()};
-    if (extension == ".csv" && source.convention == ViewerConvention::kUnity) {
-      MirrorUnity(viewer.raw);
-    }
-    return viewer;
+    return HashedViewer{std::move(raw).value(), lines.HashHex()};
   }
   Result<std::string> bytes = ReadTextFile(source.path);
   if (!bytes.ok()) return bytes.status();

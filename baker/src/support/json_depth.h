@@ -17,6 +17,9 @@ constexpr int kMaxJsonDepth = 100;
 Status CheckJsonDepth(std::string_view text, const std::string& source,
                       int max_depth = kMaxJsonDepth);
 
+// "SOURCE:LINE:COLUMN: JSON nested deeper than N levels".
+std::string NestedTooDeep(const std::string& source, const std::string& line_column, int max_depth);
+
 // CheckJsonDepth's scan a piece of text at a time (for readers that stream).
 class JsonDepthScan {
  public:

@@ -32,17 +32,9 @@ namespace {
 template <typename Json>
 Result<Json> ParseJsonAs(const std::string& text, const std::string& source) {
   if (Status s = CheckJsonDepth(text, source); !s.ok()) return s;
-  try {
-    return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    const size_t byte = error.byte == 0 ? 0 : error.byte - 1;
-    return Status::Error(source + ":" + LineColumn(text, byte) + ": invalid JSON");
-  } catch (const nlohmann::json::out_of_range&) {
-    // nlohmann reports numbers beyond double's range (1e400) without a position.
-    return Status::Error(source + ": a number is out of range (beyond ±1.8e308)");
-  } catch (const nlohmann::json::exception&) {
-    return Status::Error(source + ": invalid JSON");
-  }
+  return ParseReportingPlace<Json>(
+      source, [&] { return Json::parse(text); },
+      [&](size_t byte) { return LineColumn(text, byte); });
 }
 
 }  // namespace
@@ -75,8 +67,13 @@ Status CheckJsonDepth(std::string_view text, const std::string& source, int max_
   JsonDepthScan scan(max_depth);
   const size_t too_deep = scan.Feed(text);
   if (too_deep == std::string_view::npos) return Status::Ok();
-  return Status::Error(source + ":" + LineColumn(text, too_deep) + ": JSON nested deeper than " +
-                       std::to_string(max_depth) + " levels");
+  return Status::Error(NestedTooDeep(source, LineColumn(text, too_deep), max_depth));
+}
+
+std::string NestedTooDeep(const std::string& source, const std::string& line_column,
+                          int max_depth) {
+  return source + ":" + line_column + ": JSON nested deeper than " + std::to_string(max_depth) +
+         " levels";
 }
 
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source) {

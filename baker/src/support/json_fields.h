@@ -17,6 +17,23 @@ namespace gazebake::io {
 // "line:column" (1-based) of byte `offset` in `text`.
 std::string LineColumn(std::string_view text, size_t offset);
 
+// Runs `parse` (an nlohmann parse, which throws) and turns its exceptions into
+// ParseJsonText's messages: a syntax error names the place `line_column(byte)`
+// gives for the 0-based offset; a number out of range (1e400) has no position.
+template <typename Json, typename Parse, typename LineColumnOf>
+Result<Json> ParseReportingPlace(const std::string& source, Parse parse, LineColumnOf line_column) {
+  try {
+    return parse();
+  } catch (const nlohmann::json::parse_error& error) {
+    const size_t byte = error.byte == 0 ? 0 : error.byte - 1;
+    return Status::Error(source + ":" + line_column(byte) + ": invalid JSON");
+  } catch (const nlohmann::json::out_of_range&) {
+    return Status::Error(source + ": a number is out of range (beyond ±1.8e308)");
+  } catch (const nlohmann::json::exception&) {
+    return Status::Error(source + ": invalid JSON");
+  }
+}
+
 // Parses text as JSON; a syntax error, a number out of range (1e400) or nesting
 // deeper than kMaxJsonDepth names the source, line and column. Never throws.
 Result<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source);

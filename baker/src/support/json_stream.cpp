@@ -6,10 +6,6 @@
 
 namespace gazebake::io {
 
-namespace {
-constexpr size_t kPieceBytes = size_t(1) << 20;
-}  // namespace
-
 JsonFileStream::JsonFileStream(InputFile file, int max_depth)
     : file_(std::move(file)), depth_(max_depth), max_depth_(max_depth) {}
 
@@ -26,7 +22,7 @@ JsonFileStream::int_type JsonFileStream::underflow() {
     }
   }
   piece_start_ += piece_.size();
-  piece_.resize(kPieceBytes);
+  piece_.resize(kReadPieceBytes);
   Result<size_t> got = file_.Read(piece_.data(), piece_.size());
   if (!got.ok()) {
     status_ = got.status();
@@ -37,8 +33,8 @@ JsonFileStream::int_type JsonFileStream::underflow() {
   const size_t too_deep = depth_.Feed(std::string_view(piece_.data(), piece_.size()));
   if (too_deep != std::string_view::npos) {
     // The bytes before the bracket still reach the parser; positions name it.
-    status_ = Status::Error(file_.path() + ":" + LineColumn(piece_start_ + too_deep) +
-                            ": JSON nested deeper than " + std::to_string(max_depth_) + " levels");
+    status_ =
+        Status::Error(NestedTooDeep(file_.path(), LineColumn(piece_start_ + too_deep), max_depth_));
     piece_.resize(too_deep);
   }
   if (piece_.empty()) return traits_type::eof();

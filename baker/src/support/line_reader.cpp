@@ -1,19 +1,15 @@
 #include "support/line_reader.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <cstring>
 
+#include "gazebake_io/model_io.h"
 #include "gazebake_io/text_fields.h"
 
 namespace gazebake::io {
 
-namespace {
-constexpr size_t kPieceBytes = size_t(1) << 20;
-}  // namespace
-
 bool LineReader::Fill() {
-  piece_.resize(kPieceBytes);
+  piece_.resize(kReadPieceBytes);
   Result<size_t> got = file_->Read(piece_.data(), piece_.size());
   if (!got.ok()) {
     status_ = got.status();
@@ -23,10 +19,7 @@ bool LineReader::Fill() {
   }
   piece_.resize(got.value());
   piece_position_ = 0;
-  for (char c : piece_) {
-    hash_ ^= static_cast<unsigned char>(c);
-    hash_ *= 0x100000001b3ull;
-  }
+  hash_ = Fnv1a(std::string_view(piece_.data(), piece_.size()), hash_);
   if (piece_.empty()) at_end_ = true;
   return !piece_.empty();
 }
@@ -60,10 +53,6 @@ bool LineReader::Next(std::string_view& line) {
   }
 }
 
-std::string LineReader::HashHex() const {
-  char text[17];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash_));
-  return text;
-}
+std::string LineReader::HashHex() const { return io::HashHex(hash_); }
 
 }  // namespace gazebake::io

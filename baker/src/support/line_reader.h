@@ -11,6 +11,7 @@
 
 #include "gazebake/status.h"
 #include "gazebake_io/file_io.h"
+#include "gazebake_io/model_io.h"
 
 namespace gazebake::io {
 
@@ -38,7 +39,7 @@ class LineReader {
   size_t piece_position_ = 0;
   bool at_end_ = false;
   std::string line_;  // a line that spans pieces, or is cut
-  uint64_t hash_ = 0xcbf29ce484222325ull;
+  uint64_t hash_ = kFnv1aStart;
   Status status_ = Status::Ok();
 };
 
