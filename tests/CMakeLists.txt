@@ -26,6 +26,7 @@ add_executable(gazebake_tests
   io_test.cpp
   key_reduction_gltf_test.cpp
   key_reduction_test.cpp
+  look_at_origin_test.cpp
   model_test.cpp
   preview_page_test.cpp
   parts_test.cpp

@@ -156,9 +156,12 @@ TEST_P(CompressedCharacters, BakesIntoEveryContainerChangingNothingElse) {
   // paper: glTF-Transform drops the cube's VRMC_vrm, so its spine is found by
   // name and a turning torso would be retargeted differently; paper's torso
   // stays still, so the two bakes can be compared to the float.
+  // And without VRMC_vrm there is no lookAt origin for a .vrma to aim from:
+  // both takes aim from the eye bones (--vrma-aim eyes).
   auto bake = [&](const std::string& character, const std::string& out) {
-    const testing::CliResult run = RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--model",
-                                           "paper", "--character", character, "--out", out});
+    const testing::CliResult run =
+        RunCli({"bake", "--viewer", kWalk, "--seed", "3", "--model", "paper", "--character",
+                character, "--out", out, "--vrma-aim", "eyes"});
     EXPECT_EQ(run.exit_code, 0) << run.err;
   };
   for (const char* container : {".glb", ".gltf"}) {

@@ -166,6 +166,22 @@ std::string DemoVrm1ExpressionLookAt(const std::function<void(json&)>& patch) {
   });
 }
 
+// The demo character as a VRM 1.0 avatar with eye bones and a lookAt of type
+// bone, `patch` applied to its lookAt.
+std::string DemoVrm1BoneLookAt(const std::function<void(json&)>& patch) {
+  return DemoWith([&](json& d) {
+    d["extensionsUsed"] = {"VRMC_vrm"};
+    json look_at = {{"type", "bone"}, {"offsetFromHeadBone", {0, 0.08, 0.07}}};
+    patch(look_at);
+    d["extensions"]["VRMC_vrm"] = {
+        {"specVersion", "1.0"},
+        {"humanoid",
+         {{"humanBones",
+           {{"head", {{"node", 3}}}, {"leftEye", {{"node", 4}}}, {"rightEye", {{"node", 5}}}}}}},
+        {"lookAt", look_at}};
+  });
+}
+
 const json& Camera() {
   static const json camera = json::parse(ReadFile(SourcePath("examples/camera_orbit.gltf")));
   return camera;
@@ -777,6 +793,26 @@ std::vector<Hostile> CharacterCases() {
        "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: expected three numbers",
        {{"c.vrm", DemoVrm1ExpressionLookAt([](json& l) {
            l["offsetFromHeadBone"] = {0, "up", 0};
+         })}}},
+      // A VRM with eye bones: a .vrma aims from its lookAt origin, so the
+      // origin is checked (and refused by name) whatever the output.
+      {"CharacterBoneLookAtOffsetHuge",
+       bake("{dir}/c.vrm", "{dir}/out.vrma"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: farther than 1 m from the head",
+       {{"c.vrm", DemoVrm1BoneLookAt([](json& l) {
+           l["offsetFromHeadBone"] = {0, 1e30, 0};
+         })}}},
+      {"CharacterBoneLookAtOffsetNotNumbers",
+       bake("{dir}/c.vrm"),
+       "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: expected three numbers",
+       {{"c.vrm", DemoVrm1BoneLookAt([](json& l) {
+           l["offsetFromHeadBone"] = {0, 0.06};
+         })}}},
+      {"InspectBoneLookAtOffsetNotFinite",
+       {"inspect", "{dir}/c.vrm"},
+       "c.vrm: extensions.VRMC_vrm.lookAt.offsetFromHeadBone: farther than 1 m from the head",
+       {{"c.vrm", DemoVrm1BoneLookAt([](json& l) {
+           l["offsetFromHeadBone"] = {-1e308, 1e308, 0};
          })}}},
       {"CharacterLookExpressionMorphPastTheMesh",
        bake("{dir}/c.vrm"),
@@ -1407,6 +1443,14 @@ std::vector<Hostile> ManifestCases() {
        rerun("{dir}/m.json"),
        "m.json: options.keys: expected \"all\" or \"reduced\"",
        {{"m.json", ManifestWith([](json& d) { d["options"]["keys"] = "few"; })}}},
+      {"RerunUnknownVrmaAim",
+       rerun("{dir}/m.json"),
+       "m.json: options.vrma_aim: expected \"lookat\" or \"eyes\"",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["vrma_aim"] = "nose"; })}}},
+      {"RerunVrmaAimNotAString",
+       rerun("{dir}/m.json"),
+       "m.json: options.vrma_aim",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["vrma_aim"] = 1; })}}},
       {"RerunMaxErrorOutOfRange",
        rerun("{dir}/m.json"),
        "m.json: options.max_error_deg: must be in (0, 10] degrees",

@@ -68,6 +68,29 @@ TEST(RigFile, Version2OnAVrm0AvatarKeepsItsFacingNeckAndTorso) {
   const std::string v1 = Inspect(kVrm0, dir.Path("v1.json"));
   EXPECT_NE(Line(v1, "body forward:").find("(0, 0, 1)"), std::string::npos) << v1;
   EXPECT_EQ(Line(v1, "neck:"), "") << v1;
+  // ... and says what it left out, in inspect and in every bake with it.
+  const std::string dropped =
+      "is of version 1, which replaces detection: it leaves out the neck node 4 'neck' [VRM 0.x "
+      "humanoid], the torso node 3 'chest' [VRM 0.x humanoid], the lookAt origin a .vrma aims "
+      "from [VRM 0.x firstPersonBoneOffset], the facing (0, 0, -1) [VRM 0.x (faces -Z)] (a "
+      "version 2 file adds to detection";
+  EXPECT_NE(v1.find(dropped), std::string::npos) << v1;
+  const testing::CliResult baked =
+      RunCli({"bake", "--viewer", kWalk, "--character", kVrm0, "--rig", dir.Path("v1.json"),
+              "--duration", "1", "--out", dir.Path("v1.glb")});
+  ASSERT_EQ(baked.exit_code, 0) << baked.err;
+  EXPECT_NE(baked.err.find(dropped), std::string::npos) << baked.err;
+  // A version 1 file that names the parts it can drops only what it cannot name.
+  dir.Write("v1_all.json",
+            R"({"format": "gazebake-rig", "version": 1, "left_eye": {"node": "eye.L"},
+                               "right_eye": {"node": "eye.R"}, "head": {"node": "head"},
+                               "neck": {"node": "neck"}, "torso": {"node": "chest"},
+                               "body_forward": [0, 0, -1]})");
+  const std::string all = Inspect(kVrm0, dir.Path("v1_all.json"));
+  EXPECT_NE(all.find("replaces detection: it leaves out the lookAt origin a .vrma aims from [VRM "
+                     "0.x firstPersonBoneOffset] (a version 2"),
+            std::string::npos)
+      << all;
 }
 
 TEST(RigFile, Version2ReplacesOnlyWhatItNames) {

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "gazebake/blink.h"
 #include "gazebake/face_layout.h"
@@ -223,13 +224,20 @@ class VrmRuntime : public ::testing::Test {
   }
 
   // Bakes `character` (empty: none) to a .vrma and a track of the same run.
+  // (The cube's lookAt origin is 1 cm in front of its eye bones: its take is
+  // aimed from the eye bones, as its track is, for the head to be compared
+  // with the track's. FarLookAtOriginAimsTheTakeFromThatOrigin tests the aim.)
   void Bake(const std::string& character, const std::string& name, GazeTrack& track,
             const std::string& model = "paper") {
+    const std::vector<std::string> aim = character == kCube
+                                             ? std::vector<std::string>{"--vrma-aim", "eyes"}
+                                             : std::vector<std::string>{};
     for (const char* extension : {".vrma", ".json"}) {
       std::vector<std::string> args = {"bake",   "--viewer", SourcePath("examples/walkaround.json"),
                                        "--seed", "7",        "--model",
                                        model,    "--out",    dir_.Path(name + extension)};
       if (!character.empty()) args.insert(args.end(), {"--character", character});
+      args.insert(args.end(), aim.begin(), aim.end());
       const CliResult run = RunCli(args);
       ASSERT_EQ(run.exit_code, 0) << run.err;
     }
@@ -296,6 +304,100 @@ TEST_F(VrmRuntime, RotatedRestAvatarLooksAtTheFixatedRegion) {
   EXPECT_LT(aim.worst_eye, 1.0) << "at t=" << aim.worst_eye_t;
   std::printf("rotated-rest avatar: %zu fixations, lookAt worst %.3f deg, eyes worst %.3f deg\n",
               aim.checked, aim.worst_look_at, aim.worst_eye);
+}
+
+// An avatar whose lookAt origin stands 12 cm from its eye bones (its author's
+// offsetFromHeadBone moved up): a .vrma aims from that origin, as three-vrm
+// aims, so the runtime's lookAt looks at each fixated region from there. The
+// negative control: the same take aimed from the eye bones (--vrma-aim eyes)
+// misses by the parallax, about atan(0.12 / distance).
+TEST_F(VrmRuntime, FarLookAtOriginAimsTheTakeFromThatOrigin) {
+  nlohmann::json avatar = nlohmann::json::parse(testing::ReadFile(second_));
+  // 12 cm up in the world (across the line of sight to a viewer at eye
+  // height): the offset is in the head's space, turned by its rest rotation.
+  const nlohmann::json& nodes = avatar["nodes"];
+  std::map<size_t, size_t> parent_of;
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    for (const nlohmann::json& child : nodes[n].value("children", nlohmann::json::array()))
+      parent_of[child.get<size_t>()] = n;
+  }
+  const size_t head = avatar["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["head"]["node"];
+  Quat head_world = Quat::Identity();
+  for (std::optional<size_t> n = head; n;) {
+    const nlohmann::json& r = nodes[*n].value("rotation", nlohmann::json{0, 0, 0, 1});
+    head_world =
+        Quat(r[3].get<double>(), r[0].get<double>(), r[1].get<double>(), r[2].get<double>()) *
+        head_world;
+    const auto up = parent_of.find(*n);
+    n = up == parent_of.end() ? std::nullopt : std::optional<size_t>(up->second);
+  }
+  const Vec3 shift = head_world.conjugate() * Vec3(0.0, 0.12, 0.0);
+  nlohmann::json& offset = avatar["extensions"]["VRMC_vrm"]["lookAt"]["offsetFromHeadBone"];
+  for (int axis = 0; axis < 3; ++axis) offset[axis] = offset[axis].get<double>() + shift[axis];
+  const std::string far = dir_.Path("avatar/far_origin.gltf");
+  dir_.Write("avatar/far_origin.gltf", avatar.dump(1));
+  const CliResult inspected = RunCli({"inspect", far});
+  ASSERT_EQ(inspected.exit_code, 0) << inspected.err;
+  EXPECT_NE(inspected.out.find("lookAt origin: ("), std::string::npos) << inspected.out;
+  EXPECT_NE(inspected.out.find("12 cm from the eye bones' midpoint"), std::string::npos)
+      << inspected.out;
+
+  struct Measured {
+    double median_look_at = 0.0;
+    double median_eye = 0.0;
+  };
+  auto measure = [&](const std::string& name, const std::vector<std::string>& aim) {
+    Measured measured;
+    const std::string vrma = dir_.Path(name + ".vrma");
+    const std::vector<std::string> bake = {
+        "bake",   "--viewer",    SourcePath("examples/walkaround.json"),
+        "--seed", "7",           "--model",
+        "paper",  "--character", far};
+    std::vector<std::string> take = bake;
+    take.insert(take.end(), {"--out", vrma});
+    take.insert(take.end(), aim.begin(), aim.end());
+    const CliResult run = RunCli(take);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    // (The aim is the .vrma's: the track of the same run aims from the eyes.)
+    std::vector<std::string> track = bake;
+    track.insert(track.end(), {"--out", dir_.Path(name + ".json")});
+    EXPECT_EQ(RunCli(track).exit_code, 0);
+    auto loaded = io::LoadTrack(dir_.Path(name + ".json"));
+    EXPECT_TRUE(loaded.ok());
+    if (!loaded.ok()) return measured;
+    const Checks checks = MakeChecks(loaded.value().track);
+    Played played;
+    EXPECT_TRUE(Play(far, vrma, checks, dir_, played));
+    std::vector<double> look_at, eye;
+    for (const Checks::Fixation& fixation : checks.fixations) {
+      const nlohmann::json& sample = At(played, fixation.t);
+      if (!WithinEyeRange(sample, fixation.target)) continue;
+      look_at.push_back(Degrees(ToVec3(sample["look_at_direction"]),
+                                fixation.target - ToVec3(sample["look_at_origin"])));
+      const Vec3 eyes =
+          0.5 * (ToVec3(sample["left_eye"]["position"]) + ToVec3(sample["right_eye"]["position"]));
+      eye.push_back(Degrees(ToVec3(sample["look_at_direction"]), fixation.target - eyes));
+    }
+    EXPECT_GT(look_at.size(), 40u);
+    if (look_at.empty()) return measured;
+    std::sort(look_at.begin(), look_at.end());
+    std::sort(eye.begin(), eye.end());
+    measured.median_look_at = look_at[look_at.size() / 2];
+    measured.median_eye = eye[eye.size() / 2];
+    std::printf(
+        "far lookAt origin, %s: lookAt median %.3f deg from the origin, %.3f from the eyes\n",
+        name.c_str(), measured.median_look_at, measured.median_eye);
+    return measured;
+  };
+  const Measured from_origin = measure("from_origin", {});
+  const Measured from_eyes = measure("from_eyes", {"--vrma-aim", "eyes"});
+  // Keys within 0.05 deg for each of the head and the lookAt: 0.1 deg.
+  // (Measured here: 0.013 deg from the origin, 6.0 deg for the control.)
+  EXPECT_LT(from_origin.median_look_at, 0.1) << "the lookAt misses from its own origin";
+  // The parallax of 12 cm at the walkaround's 1-3 m is 2.3-6.8 deg.
+  EXPECT_GT(from_eyes.median_look_at, 2.0) << "the negative control does not miss";
+  EXPECT_GT(from_origin.median_eye, 2.0) << "the eye bones do not see the parallax";
+  EXPECT_LT(from_eyes.median_eye, 0.1) << "aimed from the eyes, the eyes' aim misses";
 }
 
 // A .vrma is for any avatar: the cube's bake on the other avatar turns its

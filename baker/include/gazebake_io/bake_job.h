@@ -17,6 +17,12 @@
 
 namespace gazebake::io {
 
+// Where a .vrma baked from a VRM with eye bones aims its lookAt from.
+enum class VrmaAim {
+  kEyeBones,      // the eye bones' midpoint (gazebake before 2026-12-25; older manifests)
+  kLookAtOrigin,  // the VRM's own lookAt origin, as its runtimes aim (Rig::look_at_origin)
+};
+
 struct BakeOptions {
   std::string viewer_path;
   ViewerSource viewer;  // how to read it (its path is viewer_path)
@@ -46,6 +52,10 @@ struct BakeOptions {
   bool replace = false;
   std::string out_path;  // .json: a track; .glb/.vrm/.gltf: the character with the animation
   KeyOptions keys;       // animations (.glb/.vrm/.gltf/.vrma); a track keeps every frame
+  // A .vrma from a VRM with eye bones (other outputs key the eye bones from the
+  // eyes). The command line's default is kLookAtOrigin; this library's stays
+  // the earlier behaviour.
+  VrmaAim vrma_aim = VrmaAim::kEyeBones;
 };
 
 struct BakeSummary {
@@ -75,6 +85,9 @@ struct PreparedBake {
   // With a scene: FNV-1a 64 of its file's hash and every target's trajectory hash.
   std::string scene_hash;
   std::vector<HeadBone> head_bones;  // the head file's bones: tracks give their rotations
+  // A .vrma aimed from the VRM's lookAt origin (VrmaAim::kLookAtOrigin): the
+  // spec's eyes stand about that point.
+  bool aimed_from_look_at_origin = false;
   // Every file the bake reads (BakeInputs, read once): no output may be one.
   std::vector<std::string> inputs;
 };

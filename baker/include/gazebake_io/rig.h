@@ -66,6 +66,7 @@ struct RigSources {
   std::string lids;
   std::string look_shapes;
   std::string gaze_origin;
+  std::string look_at_origin;
   std::string facing;
 };
 
@@ -82,7 +83,16 @@ struct Rig {
   // A VRM whose lookAt moves the eyes by shapes and has no eye bones: the
   // runtime's lookAt (a .vrma's) or the shapes move the eyes from gaze_origin.
   bool eyes_by_look_at = false;
-  // One-line notices a bake prints (e.g. a VRM lookAt origin far from the eyes).
+  // A VRM with eye bones: where its runtime's lookAt aims from (world, rest
+  // pose; the head + offsetFromHeadBone / firstPersonBoneOffset). A .vrma's
+  // gaze is aimed from here unless the bake asks for the eye bones
+  // (BakeOptions::vrma_aim).
+  std::optional<Vec3> look_at_origin;
+  // The one-line notice a bake into a .vrma prints when look_at_origin stands
+  // apart from the eye bones (empty: they are close, or there is no origin).
+  std::string look_at_origin_notice;
+  // One-line notices every bake with this rig prints (e.g. what a version 1
+  // rig file left out of detection).
   std::vector<std::string> notices;
   RigNode left_eye;
   RigNode right_eye;
@@ -124,5 +134,8 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
 
 // The character's head for the simulation, from the rest pose.
 CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& rig);
+// The same head with its eyes moved together, keeping their spacing, so that
+// their midpoint is `world_origin` (rest pose): the gaze then aims from there.
+CharacterHead WithEyesAbout(CharacterHead head, const Vec3& world_origin);
 
 }  // namespace gazebake::io

@@ -92,6 +92,7 @@ struct BakeFlags {
   std::vector<double> viewer_position;
   std::string motion_convention = "gazebake";
   std::string keys = "reduced";
+  std::string vrma_aim = "lookat";
   CLI::Option* start_option = nullptr;
   CLI::Option* duration_option = nullptr;
   CLI::Option* model_option = nullptr;
@@ -165,12 +166,20 @@ struct BakeFlags {
         command->add_option("--max-weight-error", bake.keys.max_weight_error,
                             "Reduced keys: largest error of a blink or lid weight at any instant");
     max_weight_option->capture_default_str()->check(kDecimal);
+    command
+        ->add_option("--vrma-aim", vrma_aim,
+                     "A .vrma from a VRM with eye bones aims from 'lookat' (the VRM's lookAt "
+                     "origin, as its runtimes aim) or 'eyes' (the eye bones)")
+        ->check(CLI::IsMember({"lookat", "eyes"}))
+        ->capture_default_str();
   }
 
   // After parsing: the values only the command line knew how to read. An
   // error when flags contradict each other.
   std::string Apply() {
     bake.keys.reduce = keys == "reduced";
+    bake.vrma_aim = vrma_aim == "eyes" ? gazebake::io::VrmaAim::kEyeBones
+                                       : gazebake::io::VrmaAim::kLookAtOrigin;
     if (!bake.keys.reduce && (*max_error_option || *max_weight_option)) {
       return std::string(*max_error_option ? "--max-error-deg" : "--max-weight-error") +
              " has no effect with --keys all (every frame is keyed)";

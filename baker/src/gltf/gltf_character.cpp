@@ -224,6 +224,14 @@ CharacterHead CharacterHeadFromRig(const GltfCharacter& character, const Rig& ri
   return head;
 }
 
+CharacterHead WithEyesAbout(CharacterHead head, const Vec3& world_origin) {
+  const Vec3 origin = head.body_rotation.conjugate() * (world_origin - head.head_pivot);
+  const Vec3 shift = origin - 0.5 * (head.left_eye_offset + head.right_eye_offset);
+  head.left_eye_offset += shift;
+  head.right_eye_offset += shift;
+  return head;
+}
+
 std::vector<std::string> ExternalResourceUris(const GltfCharacter& character) {
   std::vector<std::string> uris;
   for (ExternalUri& external : ExternalUrisOf(character.json))

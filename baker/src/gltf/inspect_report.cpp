@@ -48,6 +48,11 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     describe("right eye", rig.right_eye.node, rig.from.right_eye);
   }
   describe("head", rig.head.node, rig.from.head);
+  if (rig.look_at_origin) {
+    const Vec3& o = *rig.look_at_origin;
+    out << "  lookAt origin: (" << o.x() << ", " << o.y() << ", " << o.z()
+        << "): a .vrma aims from here" << from(rig.from.look_at_origin) << "\n";
+  }
   if (rig.neck) {
     describe("neck", rig.neck->node, rig.from.neck);
     out << "    takes " << rig.neck_share << " of the head's rotation\n";

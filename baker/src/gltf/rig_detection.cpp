@@ -130,6 +130,20 @@ Status CheckLookAtOffset(const ShapeLookAt& look_at, const std::string& path) {
   return Status::Ok();
 }
 
+// The one-line notice for a VRM whose lookAt origin stands `apart_m` from its
+// eye bones' midpoint: what each choice of aim does to the gaze.
+std::string LookAtOriginNotice(const std::string& field, double apart_m) {
+  std::ostringstream notice;
+  notice.precision(3);
+  notice << "the VRM lookAt aims from the head + " << field.substr(field.rfind('.') + 1) << ", "
+         << 100.0 * apart_m
+         << " cm from the eye bones' midpoint: a .vrma is aimed from there, as VRM runtimes aim, "
+            "so the eye bones miss by up to "
+         << RadToDeg(std::atan(apart_m))
+         << " degrees for a viewer 1 m away (--vrma-aim eyes aims from the eye bones)";
+  return notice.str();
+}
+
 // The four look expressions' binds as shapes of the cyclopean gaze.
 void AddLookShapes(const std::vector<BlinkBind>& binds, LookDirection direction, double input_max,
                    double output_scale, std::vector<LookShape>& out) {
@@ -202,6 +216,7 @@ bool DetectVrm1(const GltfCharacter& character, RigDetection& detection, ShapeLo
   // Where the runtime's lookAt aims from, whatever its type: the head and
   // offsetFromHeadBone (three-vrm's default 0.06 m up).
   look_at.vrm = true;
+  look_at.version = "VRM 1.0";
   const std::string look_at_field = "extensions.VRMC_vrm.lookAt";
   look_at.field = look_at_field + ".offsetFromHeadBone";
   bool offset_malformed = false;
@@ -336,6 +351,7 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
   // A BlendShape lookAt moves the eyes by those groups through its degree
   // maps (their curves are not read, as three-vrm reads them: linear).
   look_at.vrm = true;
+  look_at.version = "VRM 0.x";
   const auto first_person = vrm.find("firstPerson");
   if (first_person != vrm.end() && first_person->is_object()) {
     look_at.field = "extensions.VRM.firstPerson.firstPersonBoneOffset";
@@ -595,25 +611,27 @@ RigDetection DetectRig(const GltfCharacter& character) {
       rig.from.left_eye = rig.from.right_eye = "the VRM lookAt's origin (no eye bones)";
     }
   }
-  // A VRM runtime aims its lookAt (a .vrma's) from the head + offset, the bake
-  // from the eye bones: far apart, the runtime's gaze misses by the parallax.
-  if (look_at.vrm && look_at.offset_usable && rig.left_eye.node >= 0 && rig.right_eye.node >= 0 &&
-      rig.head.node >= 0) {
-    const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
-    const Vec3 runtime_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
-    const Vec3 eyes = 0.5 * (character.nodes[size_t(rig.left_eye.node)].rest_position +
-                             character.nodes[size_t(rig.right_eye.node)].rest_position);
-    const double apart_m = (runtime_origin - eyes).norm();
-    if (apart_m > kLookAtOriginNoticeM && std::isfinite(apart_m)) {
-      std::ostringstream notice;
-      notice.precision(3);
-      notice << "the VRM lookAt aims from the head + "
-             << look_at.field.substr(look_at.field.rfind('.') + 1) << ", " << 100.0 * apart_m
-             << " cm from the eye bones' midpoint, which the bake aims from: where a runtime aims "
-                "the eyes by the lookAt (a .vrma), the gaze is off by up to "
-             << RadToDeg(std::atan(apart_m)) << " degrees for a viewer 1 m away";
-      rig.notices.push_back(notice.str());
-      detection.notes.push_back(notice.str());
+  // A VRM runtime aims its lookAt from the head + offset: a .vrma's gaze is
+  // aimed from there, so it plays as the runtime aims; the eye bones, where
+  // they stand apart from that point, then miss by the parallax.
+  if (look_at.vrm && rig.left_eye.node >= 0 && rig.right_eye.node >= 0 && rig.head.node >= 0) {
+    const std::string field =
+        look_at.field.empty() ? "extensions.VRM.firstPerson.firstPersonBoneOffset" : look_at.field;
+    if (!look_at.offset_usable) {
+      detection.problems.push_back(character.path + ": " + field + ": expected three numbers");
+    } else if (Status s = CheckLookAtOffset(look_at, character.path); !s.ok()) {
+      detection.problems.push_back(s.message());
+    } else {
+      const GltfNodeInfo& head = character.nodes[size_t(rig.head.node)];
+      rig.look_at_origin = head.rest_position + head.rest_rotation * look_at.offset_from_head;
+      rig.from.look_at_origin = look_at.version + " " + field.substr(field.rfind('.') + 1);
+      const Vec3 eyes = 0.5 * (character.nodes[size_t(rig.left_eye.node)].rest_position +
+                               character.nodes[size_t(rig.right_eye.node)].rest_position);
+      const double apart_m = (*rig.look_at_origin - eyes).norm();
+      if (apart_m > kLookAtOriginNoticeM) {
+        rig.look_at_origin_notice = LookAtOriginNotice(field, apart_m);
+        detection.notes.push_back(rig.look_at_origin_notice);
+      }
     }
   }
   // No eyes at all, but a head: the head carries the gaze from a face point.

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <set>
+#include <sstream>
 
 #include "gazebake_io/file_io.h"
 #include "gazebake_io/rig.h"
@@ -235,6 +236,45 @@ Status GazeOrigin(const JsonObject& root, const nlohmann::json& document,
   return Status::Ok();
 }
 
+// What detection found that a version 1 file (which starts from nothing)
+// leaves out, e.g. "the neck node 4 'neck' [VRM 0.x humanoid]".
+std::vector<std::string> DisplacedParts(const Rig& detected, const Rig& rig,
+                                        const GltfCharacter& character) {
+  std::vector<std::string> parts;
+  auto from = [](const std::string& source) {
+    return source.empty() ? std::string() : " [" + source + "]";
+  };
+  if (detected.neck && !rig.neck) {
+    parts.push_back("the neck " + NodeLabel(character, detected.neck->node) +
+                    from(detected.from.neck));
+  }
+  if (detected.torso && !rig.torso) {
+    parts.push_back("the torso " + NodeLabel(character, detected.torso->node) +
+                    from(detected.from.torso));
+  }
+  if (!detected.blinks.empty() && rig.blinks.empty()) {
+    parts.push_back("the blink" + from(detected.from.blink));
+  }
+  if ((!detected.lid_up.empty() || !detected.lid_down.empty()) && rig.lid_up.empty() &&
+      rig.lid_down.empty()) {
+    parts.push_back("the lids" + from(detected.from.lids));
+  }
+  if (!detected.look_shapes.empty() && rig.look_shapes.empty()) {
+    parts.push_back("the eye shapes" + from(detected.from.look_shapes));
+  }
+  if (detected.look_at_origin && !rig.look_at_origin) {
+    parts.push_back("the lookAt origin a .vrma aims from" + from(detected.from.look_at_origin));
+  }
+  if ((detected.body_forward - rig.body_forward).norm() > 1e-9) {
+    const Vec3 f = detected.body_forward + Vec3::Zero();  // (-0 printed as 0)
+    std::ostringstream facing;
+    facing << "the facing (" << f.x() << ", " << f.y() << ", " << f.z() << ")"
+           << from(detected.from.facing);
+    parts.push_back(facing.str());
+  }
+  return parts;
+}
+
 }  // namespace
 
 Result<RigDetection> ParseRigJson(const std::string& text, const std::string& source,
@@ -334,6 +374,20 @@ Result<RigDetection> ParseRigJson(const std::string& text, const std::string& so
   if (rig.head.node < 0) {
     return root.Error(
         "head", "missing, and detection found none in " + character.path + " (name the node here)");
+  }
+  // Version 1 keeps its bytes, but says what it drops: a file naming two eyes
+  // on a VRM silently lost its blink and turned it to face +Z.
+  if (!adds_to_detection) {
+    const std::vector<std::string> dropped =
+        DisplacedParts(DetectRig(character).rig, rig, character);
+    if (!dropped.empty()) {
+      std::string notice =
+          "rig file " + source + " is of version 1, which replaces detection: it leaves out ";
+      for (size_t i = 0; i < dropped.size(); ++i) notice += (i ? ", " : "") + dropped[i];
+      notice += " (a version 2 file adds to detection: docs/characters.md)";
+      result.notes.push_back(notice);
+      rig.notices.push_back(notice);
+    }
   }
   const bool eyes = rig.left_eye.node >= 0 || rig.right_eye.node >= 0;
   if (eyes) {

@@ -436,6 +436,12 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
       }
     }
     spec.character = CharacterHeadFromRig(*prepared.character, *prepared.rig);
+    // A .vrma plays through the runtime's lookAt, which aims from its own origin.
+    if (extension == ".vrma" && options.vrma_aim == VrmaAim::kLookAtOrigin &&
+        prepared.rig->look_at_origin) {
+      spec.character = WithEyesAbout(spec.character, *prepared.rig->look_at_origin);
+      prepared.aimed_from_look_at_origin = true;
+    }
     if (IsCharacterExtension(extension) && !options.replace) {
       for (const std::string& name : prepared.character->animation_names) {
         if (name == options.animation_name) {
@@ -515,6 +521,10 @@ VrmaSkeleton VrmaSkeletonOf(const PreparedBake& prepared, const BakeSpec& spec) 
   if (!prepared.character) return VrmaSkeletonFromHead(spec.character);
   VrmaSkeleton skeleton = VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig);
   skeleton.head_carries_gaze = prepared.rig->head_carries_gaze;
+  if (prepared.aimed_from_look_at_origin) {
+    skeleton.look_at_offset =
+        0.5 * (spec.character.left_eye_offset + spec.character.right_eye_offset);
+  }
   return skeleton;
 }
 
@@ -524,6 +534,8 @@ VrmaOptions VrmaOptionsOf(const PreparedBake& prepared, const BakeSpec& spec,
   vrma.name = options.animation_name;
   vrma.start_s = spec.settings.start_s;
   vrma.provenance = Provenance(HeaderFor(prepared, spec), options);
+  // (Said only when it applies, so other .vrma files keep their bytes.)
+  if (prepared.aimed_from_look_at_origin) vrma.provenance["aimed_from"] = "VRM lookAt origin";
   vrma.keys = options.keys;
   return vrma;
 }
@@ -762,8 +774,11 @@ Result<BakeSummary> RunBakeJob(const BakeOptions& options) {
   Result<BakeSummary> summary = RunPreparedBake(prepared.value(), options);
   if (!summary.ok() || !prepared.value().rig) return summary;
   BakeSummary result = std::move(summary).value();
-  const std::vector<std::string>& notices = prepared.value().rig->notices;
-  result.warnings.insert(result.warnings.begin(), notices.begin(), notices.end());
+  const Rig& rig = *prepared.value().rig;
+  result.warnings.insert(result.warnings.begin(), rig.notices.begin(), rig.notices.end());
+  if (prepared.value().aimed_from_look_at_origin && !rig.look_at_origin_notice.empty()) {
+    result.warnings.insert(result.warnings.begin(), rig.look_at_origin_notice);
+  }
   return result;
 }
 

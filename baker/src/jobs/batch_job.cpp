@@ -84,6 +84,7 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
   json["keys"] = bake.keys.reduce ? "reduced" : "all";
   json["max_error_deg"] = bake.keys.max_rotation_error_deg;
   json["max_weight_error"] = bake.keys.max_weight_error;
+  json["vrma_aim"] = bake.vrma_aim == VrmaAim::kEyeBones ? "eyes" : "lookat";
   json["fps"] = bake.fps;
   json["start_s"] = prepared.spec.settings.start_s;
   json["duration_s"] = prepared.spec.settings.duration_s;
@@ -493,6 +494,13 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
     return o.Error("max_error_deg", "must be in (0, 10] degrees");
   }
   if (Status s = o.Number("max_weight_error", bake.keys.max_weight_error, false); !s.ok()) return s;
+  // Manifests from before the choice aimed a .vrma from the eye bones.
+  std::string vrma_aim = "eyes";
+  if (Status s = o.String("vrma_aim", vrma_aim, false); !s.ok()) return s;
+  if (vrma_aim != "eyes" && vrma_aim != "lookat") {
+    return o.Error("vrma_aim", "expected \"lookat\" or \"eyes\"");
+  }
+  bake.vrma_aim = vrma_aim == "eyes" ? VrmaAim::kEyeBones : VrmaAim::kLookAtOrigin;
   if (!WeightErrorInRange(bake.keys.max_weight_error)) {
     return o.Error("max_weight_error", "must be in (0, 0.5]");
   }
