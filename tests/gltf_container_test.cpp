@@ -346,7 +346,8 @@ TEST(ContainedUris, ASymbolicLinkOutOfTheFolderIsRefused) {
             dir.Path("character/c.gltf") +
                 ": buffers[0].uri: 'link.bin' resolves outside the file's folder (a symbolic "
                 "link); gazebake reads only files in the folder of the glTF file or below it "
-                "(copy the file there, or pack the character as a GLB)");
+                "(copy the file there, pack the character as a GLB, or pass "
+                "--allow-outside-uris)");
   std::filesystem::remove(dir.Path("character/link.bin"));
   std::filesystem::create_symlink(dir.Path("demo.bin"), dir.Path("character/link.bin"));
   EXPECT_FALSE(LoadGltfCharacter(dir.Path("character/c.gltf")).ok());
@@ -368,6 +369,81 @@ TEST(ContainedUris, AMissingBufferIsNotLookedForInTheWorkingFolder) {
   ASSERT_FALSE(loaded.ok());
   EXPECT_NE(loaded.status().message().find("demo.bin"), std::string::npos)
       << loaded.status().message();
+}
+
+// --allow-outside-uris: a file reference out of the folder ("..", a symbolic
+// link) is read; the refusal above is the control.
+TEST(ContainedUris, TheFlagLetsAFileOutsideTheFolderBeRead) {
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir.Path("character"));
+  WriteDemoGltf(dir, "character/up.gltf", "../demo.bin");
+  EXPECT_FALSE(LoadGltfCharacter(dir.Path("character/up.gltf")).ok());
+  const auto up = LoadGltfCharacter(dir.Path("character/up.gltf"), OutsideUris::kAllowed);
+  ASSERT_TRUE(up.ok()) << up.status().message();
+  WriteDemoGltf(dir, "character/link.gltf", "link.bin");
+  std::filesystem::create_symlink("../demo.bin", dir.Path("character/link.bin"));
+  EXPECT_TRUE(LoadGltfCharacter(dir.Path("character/link.gltf"), OutsideUris::kAllowed).ok());
+  // The same character, its buffer read from outside: the same nodes and bytes.
+  WriteDemoGltf(dir, "beside.gltf", "demo.bin");
+  const auto beside = LoadGltfCharacter(dir.Path("beside.gltf"));
+  ASSERT_TRUE(beside.ok());
+  EXPECT_EQ(up.value().nodes.size(), beside.value().nodes.size());
+  EXPECT_TRUE(up.value().buffer_bytes == beside.value().buffer_bytes);
+}
+
+// Through the command line: bake, inspect and batch take the flag, a batch's
+// manifest records it, and its rerun reads as the batch did; the same
+// manifest without it is refused by the URI.
+TEST(ContainedUris, TheFlagReachesEveryCommandAndTheManifest) {
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir.Path("character"));
+  WriteDemoGltf(dir, "character/c.gltf", "../demo.bin");
+  const std::string character = dir.Path("character/c.gltf");
+  const std::string walk = SourcePath("examples/walkaround.json");
+  const testing::CliResult refused =
+      RunCli({"bake", "--viewer", walk, "--character", character, "--out", dir.Path("a.glb")});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("or pass --allow-outside-uris)"), std::string::npos) << refused.err;
+  const testing::CliResult baked =
+      RunCli({"bake", "--viewer", walk, "--character", character, "--duration", "2", "--out",
+              dir.Path("a.glb"), "--allow-outside-uris"});
+  ASSERT_EQ(baked.exit_code, 0) << baked.err;
+  EXPECT_EQ(testing::Validate(dir.Path("a.glb")).rfind("errors=0 ", 0), 0u);
+  EXPECT_EQ(RunCli({"inspect", character}).exit_code, 2);
+  EXPECT_EQ(RunCli({"inspect", character, "--allow-outside-uris"}).exit_code, 0);
+
+  const testing::CliResult batch =
+      RunCli({"batch", "--viewer", walk, "--character", character, "--duration", "2", "--seeds",
+              "1-2", "--out", dir.Path("take_{seed}.glb"), "--manifest", dir.Path("m.json"),
+              "--allow-outside-uris"});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  nlohmann::json manifest = nlohmann::json::parse(ReadFile(dir.Path("m.json")));
+  EXPECT_EQ(manifest["options"]["allow_outside_uris"], true);
+  const std::string take = ReadFile(dir.Path("take_1.glb"));
+  std::filesystem::remove(dir.Path("take_1.glb"));
+  const testing::CliResult rerun = RunCli({"rerun", dir.Path("m.json"), "--seeds", "1"});
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  EXPECT_TRUE(ReadFile(dir.Path("take_1.glb")) == take);
+  // A glTF viewer whose buffer is outside its folder, for bake and view.
+  nlohmann::json camera = nlohmann::json::parse(ReadFile(SourcePath("examples/camera_orbit.gltf")));
+  dir.Write("cam.bin", testing::DataUriBytes(camera["buffers"][0]["uri"].get<std::string>()));
+  camera["buffers"][0]["uri"] = "../cam.bin";
+  dir.Write("character/cam.gltf", camera.dump());
+  const std::vector<std::string> view = {
+      "view",          dir.Path("a.glb"), "--viewer", dir.Path("character/cam.gltf"),
+      "--viewer-node", "ViewerCamera",    "-o",       dir.Path("a.html")};
+  EXPECT_EQ(RunCli(view).exit_code, 2);
+  std::vector<std::string> allowed = view;
+  allowed.push_back("--allow-outside-uris");
+  const testing::CliResult viewed = RunCli(allowed);
+  EXPECT_EQ(viewed.exit_code, 0) << viewed.err;
+
+  manifest["options"]["allow_outside_uris"] = false;
+  dir.Write("m.json", manifest.dump(2));
+  const testing::CliResult without = RunCli({"rerun", dir.Path("m.json"), "--seeds", "1"});
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_NE(without.err.find("'../demo.bin' leaves the file's folder (..)"), std::string::npos)
+      << without.err;
 }
 
 }  // namespace

@@ -1451,6 +1451,10 @@ std::vector<Hostile> ManifestCases() {
        rerun("{dir}/m.json"),
        "m.json: options.vrma_aim",
        {{"m.json", ManifestWith([](json& d) { d["options"]["vrma_aim"] = 1; })}}},
+      {"RerunAllowOutsideUrisNotABoolean",
+       rerun("{dir}/m.json"),
+       "m.json: options.allow_outside_uris",
+       {{"m.json", ManifestWith([](json& d) { d["options"]["allow_outside_uris"] = "yes"; })}}},
       {"RerunMaxErrorOutOfRange",
        rerun("{dir}/m.json"),
        "m.json: options.max_error_deg: must be in (0, 10] degrees",
@@ -1989,23 +1993,7 @@ std::string CameraWithBufferAt(const std::string& uri) {
 
 // The camera's buffer bytes (its data: URI decoded).
 std::string CameraBufferBytes() {
-  const std::string uri = Camera()["buffers"][0]["uri"].get<std::string>();
-  const std::string base64 = uri.substr(uri.find(',') + 1);
-  std::string bytes;
-  int bits = 0;
-  uint32_t accumulated = 0;
-  for (const char c : base64) {
-    const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    const char* at = std::strchr(alphabet, c);
-    if (c == '=' || at == nullptr) break;
-    accumulated = (accumulated << 6) | uint32_t(at - alphabet);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      bytes.push_back(static_cast<char>((accumulated >> bits) & 0xFF));
-    }
-  }
-  return bytes;
+  return testing::DataUriBytes(Camera()["buffers"][0]["uri"].get<std::string>());
 }
 
 // The demo character as a .gltf whose buffer is the file at `uri`.
@@ -2112,6 +2100,29 @@ std::vector<Hostile> TrustCases() {
       character_image("CharacterImageAbsolute", "/usr/share/pixmaps/debian-logo.png", absolute),
       character_image("CharacterImageUpThroughASubfolder", "tex/../../skin.png", parent),
       character_image("CharacterImageHttpScheme", "https://example.com/skin.png", scheme),
+      // --allow-outside-uris lets a file reference out by "..", never a
+      // scheme, an absolute path or a NUL byte.
+      Hostile("AllowedOutsideStillRefusesAScheme",
+              {"bake", "--viewer", "{dir}/v.gltf", "--viewer-node", "ViewerCamera", "--out",
+               "{dir}/out.json", "--allow-outside-uris"},
+              "v.gltf: buffers[0].uri: 'file:///etc/passwd' " + scheme + outside,
+              {{"v.gltf", CameraWithBufferAt("file:///etc/passwd")}}),
+      Hostile("AllowedOutsideStillRefusesAnAbsolutePath",
+              {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--duration",
+               "1", "--out", "{dir}/o.glb", "--allow-outside-uris"},
+              "c.gltf: buffers[0].uri: '/etc/hostname' " + absolute + outside,
+              {{"c.gltf", DemoGltfWithBufferAt("/etc/hostname")}, {"demo.bin", Demo().bin}}),
+      Hostile("AllowedOutsideStillRefusesANulByte",
+              {"inspect", "{dir}/c.gltf", "--allow-outside-uris"},
+              "c.gltf: images[0].uri: '../skin.png%00.bin' holds a NUL byte" + outside,
+              {{"c.gltf",
+                DemoGltfWithBufferAt("demo.bin", json::array({{{"uri", "../skin.png%00.bin"}}}))},
+               {"demo.bin", Demo().bin}}),
+      Hostile("AllowedOutsideBakeStillRefusesAMissingFile",
+              {"bake", "--viewer", "{dir}/walk.json", "--character", "{dir}/c.gltf", "--duration",
+               "1", "--out", "{dir}/o.glb", "--allow-outside-uris"},
+              "c.gltf: not a valid glTF file: File not found",
+              {{"c.gltf", DemoGltfWithBufferAt("../no_such_demo.bin")}}),
       Hostile("InspectCharacterBufferOutside", {"inspect", "{dir}/c.gltf"},
               "c.gltf: buffers[0].uri: '../demo.bin' " + parent,
               {{"c.gltf", DemoGltfWithBufferAt("../demo.bin")}}),

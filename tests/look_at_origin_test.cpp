@@ -32,8 +32,8 @@ const Vec3 kEyesFromHead(0.0, 0.035416603088378906, 0.0);
 const Vec3 kOriginFromHead(0.0, 0.05999999865889549, 0.0);
 
 std::vector<std::string> BakeArgs(const std::string& out, const std::vector<std::string>& more) {
-  std::vector<std::string> args = {"bake",  "--viewer",   kWalk, "--character", kVrm0,
-                                   "--out", out,          "--duration", "4"};
+  std::vector<std::string> args = {"bake", "--viewer",   kWalk, "--character", kVrm0, "--out",
+                                   out,    "--duration", "4"};
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
@@ -78,10 +78,10 @@ TEST(LookAtOrigin, AVrmaAimsFromTheOriginAndSaysSoAndEyesAimsFromTheEyeBones) {
       << origin.err;
   const nlohmann::json aimed = VrmaJson(dir.Path("origin.vrma"));
   EXPECT_LT((LookAtTranslation(aimed) - kOriginFromHead).norm(), 1e-6);
-  EXPECT_EQ(aimed["animations"][0]["extras"]["gazebake"].value("aimed_from", ""), "VRM lookAt origin");
+  EXPECT_EQ(aimed["animations"][0]["extras"]["gazebake"].value("aimed_from", ""),
+            "VRM lookAt origin");
 
-  const testing::CliResult eyes =
-      RunCli(BakeArgs(dir.Path("eyes.vrma"), {"--vrma-aim", "eyes"}));
+  const testing::CliResult eyes = RunCli(BakeArgs(dir.Path("eyes.vrma"), {"--vrma-aim", "eyes"}));
   ASSERT_EQ(eyes.exit_code, 0) << eyes.err;
   EXPECT_EQ(eyes.err.find("eye bones' midpoint"), std::string::npos) << eyes.err;
   const nlohmann::json from_eyes = VrmaJson(dir.Path("eyes.vrma"));
@@ -111,11 +111,19 @@ TEST(LookAtOrigin, OtherOutputsAimFromTheEyeBonesWhateverTheChoice) {
 TEST(LookAtOrigin, AManifestFromBeforeTheChoiceRerunsFromTheEyeBones) {
   const TempDir dir;
   auto batch = [&](const std::string& name, const std::vector<std::string>& aim) {
-    std::vector<std::string> args = {"batch",     "--viewer",  kWalk,
-                                     "--character", kVrm0,     "--duration",
-                                     "3",         "--seeds",   "1-2",
-                                     "--out",     dir.Path(name + "_{seed}.vrma"),
-                                     "--manifest", dir.Path(name + ".json")};
+    std::vector<std::string> args = {"batch",
+                                     "--viewer",
+                                     kWalk,
+                                     "--character",
+                                     kVrm0,
+                                     "--duration",
+                                     "3",
+                                     "--seeds",
+                                     "1-2",
+                                     "--out",
+                                     dir.Path(name + "_{seed}.vrma"),
+                                     "--manifest",
+                                     dir.Path(name + ".json")};
     args.insert(args.end(), aim.begin(), aim.end());
     const testing::CliResult run = RunCli(args);
     EXPECT_EQ(run.exit_code, 0) << run.err;

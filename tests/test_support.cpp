@@ -72,6 +72,25 @@ void TempDir::Write(const std::string& name, const std::string& content) const {
   out << content;
 }
 
+std::string DataUriBytes(const std::string& uri) {
+  const std::string base64 = uri.substr(uri.find(',') + 1);
+  const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string bytes;
+  int bits = 0;
+  uint32_t accumulated = 0;
+  for (const char c : base64) {
+    const char* at = std::strchr(alphabet, c);
+    if (c == '=' || c == '\0' || at == nullptr) break;
+    accumulated = (accumulated << 6) | uint32_t(at - alphabet);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<char>((accumulated >> bits) & 0xFF));
+    }
+  }
+  return bytes;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream content;

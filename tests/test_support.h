@@ -55,6 +55,8 @@ TimedCliResult RunProgramWithTimeout(const std::string& program,
                                      const std::vector<std::string>& args, double timeout_s);
 
 std::string ReadFile(const std::string& path);
+// The bytes of a base64 data: URI (as glTF files embed buffers).
+std::string DataUriBytes(const std::string& uri);
 
 // Built with AddressSanitizer, a process cannot run under an address-space
 // limit (the sanitizer reserves terabytes of shadow memory at start), and its

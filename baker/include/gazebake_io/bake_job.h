@@ -56,6 +56,9 @@ struct BakeOptions {
   // eyes). The command line's default is kLookAtOrigin; this library's stays
   // the earlier behaviour.
   VrmaAim vrma_aim = VrmaAim::kEyeBones;
+  // Every glTF input (character, viewer, a scene's glTF trajectories): may a
+  // .gltf's buffers and images lie outside its folder (--allow-outside-uris)?
+  OutsideUris outside_uris = OutsideUris::kRefused;
 };
 
 struct BakeSummary {

@@ -18,6 +18,7 @@
 #include "gazebake/character.h"
 #include "gazebake/status.h"
 #include "gazebake/track.h"
+#include "gazebake_io/outside_uris.h"
 
 namespace gazebake::io {
 
@@ -57,10 +58,13 @@ struct GltfCharacter {
   std::vector<std::string> buffer_bytes;
 };
 
-Result<GltfCharacter> LoadGltfCharacter(const std::string& path);
+// `outside`: whether a .gltf's buffers and images may lie outside its folder.
+Result<GltfCharacter> LoadGltfCharacter(const std::string& path,
+                                        OutsideUris outside = OutsideUris::kRefused);
 // The same from the file's bytes; `path` names it in messages and places a
 // .gltf's external buffers. Every index and size is checked (ValidateTinyGltf).
-Result<GltfCharacter> ParseGltfCharacter(const std::string& bytes, const std::string& path);
+Result<GltfCharacter> ParseGltfCharacter(const std::string& bytes, const std::string& path,
+                                         OutsideUris outside = OutsideUris::kRefused);
 
 // The external files (buffers, images) a glTF or GLB file at `path` names, as
 // paths; none for other files, or a file that cannot be read or parsed (its

@@ -7,6 +7,7 @@
 #include "gazebake/scene.h"
 #include "gazebake/status.h"
 #include "gazebake/trajectory.h"
+#include "gazebake_io/outside_uris.h"
 
 namespace gazebake::io {
 
@@ -25,8 +26,11 @@ struct LoadedScene {
 // `source` names the file in messages; trajectory paths are relative to
 // `folder`. Persons without their own face layout get `default_layout`.
 // Reads each target's trajectory file (any viewer format).
+// `outside` applies to glTF trajectories (docs/characters.md, "External files").
 Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& source,
-                                   const std::string& folder, const FaceLayout& default_layout);
-Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout);
+                                   const std::string& folder, const FaceLayout& default_layout,
+                                   OutsideUris outside = OutsideUris::kRefused);
+Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout,
+                              OutsideUris outside = OutsideUris::kRefused);
 
 }  // namespace gazebake::io

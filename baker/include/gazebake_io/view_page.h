@@ -25,6 +25,8 @@ struct ViewOptions {
   // looked at (when the track says; docs/scene-format.md).
   std::string scene_path;
   std::string face_layout_path;  // empty: the default layout
+  // The baked character, the viewer and a scene's glTF trajectories.
+  OutsideUris outside_uris = OutsideUris::kRefused;
 };
 
 // The page's bytes. Errors name the file and field.

@@ -7,6 +7,7 @@
 
 #include "gazebake/status.h"
 #include "gazebake/trajectory.h"
+#include "gazebake_io/outside_uris.h"
 
 namespace gazebake::io {
 
@@ -27,6 +28,7 @@ struct ViewerSource {
   int node_index = -1;                   // .glb/.gltf: the node by index instead (>= 0)
   std::string animation;                 // .glb/.gltf: default the first moving the node
   double sample_rate_hz = 60.0;          // .glb/.gltf: how often the node is sampled
+  OutsideUris outside_uris = OutsideUris::kRefused;  // .gltf: buffers outside its folder
 };
 
 Result<RawTrajectory> ParseViewerCsv(const std::string& text, const std::string& source);

@@ -83,6 +83,10 @@ CLI::Validator WholeNumber(uint64_t low, uint64_t high) {
 }
 const CLI::Validator kSeed = WholeNumber(0, UINT64_MAX);
 
+constexpr const char* kOutsideUrisHelp =
+    "Let a .gltf's buffers and images lie outside its folder (by '..' or a symbolic link); a "
+    "URI with a scheme, or an absolute path, is refused still";
+
 // The options `bake` and `batch` share, as the command line gives them.
 struct BakeFlags {
   gazebake::io::BakeOptions bake;
@@ -93,6 +97,7 @@ struct BakeFlags {
   std::string motion_convention = "gazebake";
   std::string keys = "reduced";
   std::string vrma_aim = "lookat";
+  bool outside_uris = false;
   CLI::Option* start_option = nullptr;
   CLI::Option* duration_option = nullptr;
   CLI::Option* model_option = nullptr;
@@ -172,6 +177,7 @@ struct BakeFlags {
                      "origin, as its runtimes aim) or 'eyes' (the eye bones)")
         ->check(CLI::IsMember({"lookat", "eyes"}))
         ->capture_default_str();
+    command->add_flag("--allow-outside-uris", outside_uris, kOutsideUrisHelp);
   }
 
   // After parsing: the values only the command line knew how to read. An
@@ -180,6 +186,7 @@ struct BakeFlags {
     bake.keys.reduce = keys == "reduced";
     bake.vrma_aim = vrma_aim == "eyes" ? gazebake::io::VrmaAim::kEyeBones
                                        : gazebake::io::VrmaAim::kLookAtOrigin;
+    if (outside_uris) bake.outside_uris = gazebake::io::OutsideUris::kAllowed;
     if (!bake.keys.reduce && (*max_error_option || *max_weight_option)) {
       return std::string(*max_error_option ? "--max-error-deg" : "--max-weight-error") +
              " has no effect with --keys all (every frame is keyed)";
@@ -500,9 +507,11 @@ class InspectCommand : public Command {
     command_->add_option("file", path_, "Character (.glb, .vrm, .gltf)")->required();
     command_->add_option("--rig", rig_path_,
                          "Rig mapping file to check against the character (default: detect)");
+    command_->add_flag("--allow-outside-uris", outside_uris_, kOutsideUrisHelp);
   }
   int Run() override {
-    const auto character = io::LoadGltfCharacter(path_);
+    const auto character = io::LoadGltfCharacter(
+        path_, outside_uris_ ? io::OutsideUris::kAllowed : io::OutsideUris::kRefused);
     if (!character.ok()) return Fail(character.status().message());
     io::RigDetection rig;
     if (rig_path_.empty()) {
@@ -519,6 +528,7 @@ class InspectCommand : public Command {
 
  private:
   std::string path_, rig_path_;
+  bool outside_uris_ = false;
 };
 
 class ViewCommand : public Command {
@@ -556,9 +566,11 @@ class ViewCommand : public Command {
                          "For a .glb/.gltf viewer: the animation (default: the first moving it)");
     command_->add_option("--face-layout", view_.face_layout_path,
                          "Face-layout file (viewer calibration)");
+    command_->add_flag("--allow-outside-uris", outside_uris_, kOutsideUrisHelp);
   }
   int Run() override {
     if (convention_ == "unity") view_.viewer.convention = io::ViewerConvention::kUnity;
+    if (outside_uris_) view_.outside_uris = io::OutsideUris::kAllowed;
     if (viewer_position_.size() == 3) {
       view_.viewer.position = {viewer_position_[0], viewer_position_[1], viewer_position_[2]};
     }
@@ -572,6 +584,7 @@ class ViewCommand : public Command {
   io::ViewOptions view_;
   std::string convention_ = "gazebake";
   std::vector<double> viewer_position_;
+  bool outside_uris_ = false;
 };
 
 class StatsCommand : public Command {

@@ -78,7 +78,8 @@ Status ParseBakedTarget(const JsonObject& object, const std::string& path, Scene
 }
 
 Status ParseTarget(const JsonObject& object, const std::string& folder,
-                   const FaceLayout& default_layout, SceneTarget& target, LoadedScene& loaded) {
+                   const FaceLayout& default_layout, OutsideUris outside, SceneTarget& target,
+                   LoadedScene& loaded) {
   if (Status s = object.OnlyFields({"id", "kind", "trajectory", "node", "convention", "position",
                                     "rotation", "face_layout", "salience", "bake"});
       !s.ok()) {
@@ -137,6 +138,7 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
   if (object.Has("rotation")) return object.Error("rotation", "only with a fixed position");
   ViewerSource source;
   source.path = Resolve(folder, trajectory);
+  source.outside_uris = outside;
   if (Status s = object.String("node", source.node, false); !s.ok()) return s;
   std::string convention = "gazebake";
   if (Status s = object.String("convention", convention, false); !s.ok()) return s;
@@ -158,7 +160,8 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
 }  // namespace
 
 Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& source,
-                                   const std::string& folder, const FaceLayout& default_layout) {
+                                   const std::string& folder, const FaceLayout& default_layout,
+                                   OutsideUris outside) {
   Result<nlohmann::json> parsed = ParseJsonText(text, source);
   if (!parsed.ok()) return parsed.status();
   if (Status s = ExpectObject(parsed.value(), source, ""); !s.ok()) return s;
@@ -189,7 +192,8 @@ Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& s
     if (Status s = ExpectObject((*targets)[i], source, path); !s.ok()) return s;
     const JsonObject object((*targets)[i], source, path);
     SceneTarget target;
-    if (Status s = ParseTarget(object, folder, default_layout, target, loaded); !s.ok()) return s;
+    if (Status s = ParseTarget(object, folder, default_layout, outside, target, loaded); !s.ok())
+      return s;
     if (target.id == "self") return object.Error("id", "\"self\" names the character itself");
     if (!index_of.emplace(target.id, static_cast<int>(i)).second) {
       return object.Error("id", "\"" + target.id + "\" is used twice");
@@ -245,11 +249,13 @@ Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& s
   return loaded;
 }
 
-Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout) {
+Result<LoadedScene> LoadScene(const std::string& path, const FaceLayout& default_layout,
+                              OutsideUris outside) {
   Result<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
-  Result<LoadedScene> parsed = ParseSceneJson(
-      text.value(), path, std::filesystem::path(path).parent_path().string(), default_layout);
+  Result<LoadedScene> parsed =
+      ParseSceneJson(text.value(), path, std::filesystem::path(path).parent_path().string(),
+                     default_layout, outside);
   if (!parsed.ok()) return parsed.status();
   LoadedScene loaded = std::move(parsed).value();
   loaded.file_hash = Fnv1aHex(text.value());

@@ -86,7 +86,7 @@ Status CheckAssetVersion(const ordered_json& document, const std::string& path) 
 
 }  // namespace
 
-Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
+Result<GltfCharacter> LoadGltfCharacter(const std::string& path, OutsideUris outside) {
   const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
   if (extension != ".glb" && extension != ".vrm" && extension != ".gltf") {
     return Status::Error(path + ": unknown character format '" + extension +
@@ -94,10 +94,11 @@ Result<GltfCharacter> LoadGltfCharacter(const std::string& path) {
   }
   Result<std::string> bytes = ReadTextFile(path);
   if (!bytes.ok()) return bytes.status();
-  return ParseGltfCharacter(bytes.value(), path);
+  return ParseGltfCharacter(bytes.value(), path, outside);
 }
 
-Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::string& path) {
+Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::string& path,
+                                         OutsideUris outside) {
   const std::string extension = LowerAscii(std::filesystem::path(path).extension().string());
 
   GltfCharacter character;
@@ -125,7 +126,7 @@ Result<GltfCharacter> ParseGltfCharacter(const std::string& data, const std::str
   if (Status s = CheckNodeJson(character.json, path); !s.ok()) return s;
 
   // tinygltf checks the rest: structure, indices, buffers present and long enough.
-  Result<tinygltf::Model> loaded = LoadTinyGltf(data, path);
+  Result<tinygltf::Model> loaded = LoadTinyGltf(data, path, outside);
   if (!loaded.ok()) return loaded.status();
   const tinygltf::Model& model = loaded.value();
 

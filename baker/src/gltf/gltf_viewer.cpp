@@ -154,7 +154,7 @@ Eigen::Vector4d Evaluate(const Channel& channel, double t) {
 }  // namespace
 
 Result<RawTrajectory> ParseGltfViewer(const std::string& bytes, const ViewerSource& source) {
-  Result<tinygltf::Model> loaded = LoadTinyGltf(bytes, source.path);
+  Result<tinygltf::Model> loaded = LoadTinyGltf(bytes, source.path, source.outside_uris);
   if (!loaded.ok()) return loaded.status();
   const tinygltf::Model& model = loaded.value();
   int node = -1;

@@ -313,6 +313,7 @@ Status PrepareBodyMotion(const BakeOptions& options, PreparedBake& prepared) {
     source.node_index = base;
     source.animation = options.body_animation;
     source.sample_rate_hz = 120.0;
+    source.outside_uris = options.outside_uris;
     Result<std::string> bytes = ReadTextFile(options.character_path);
     if (!bytes.ok()) return bytes.status();
     Result<RawTrajectory> poses = ParseGltfViewer(bytes.value(), source);
@@ -378,7 +379,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   std::vector<std::string> target_hashes;
   std::optional<std::pair<double, double>> moving_span;
   if (from_scene) {
-    Result<LoadedScene> scene = LoadScene(options.scene_path, spec.layout);
+    Result<LoadedScene> scene = LoadScene(options.scene_path, spec.layout, options.outside_uris);
     if (!scene.ok()) return scene.status();
     LoadedScene loaded = std::move(scene).value();
     for (const std::string& path : loaded.trajectory_paths) {
@@ -402,6 +403,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   } else {
     ViewerSource viewer_source = options.viewer;
     viewer_source.path = options.viewer_path;
+    viewer_source.outside_uris = options.outside_uris;
     Result<HashedViewer> viewer = ReadHashedViewer(viewer_source);
     if (!viewer.ok()) return viewer.status();
     const RawTrajectory& raw = viewer.value().raw;
@@ -422,7 +424,7 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     prepared.head_bones = std::move(head).value().bones;
   }
   if (!options.character_path.empty()) {
-    Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path);
+    Result<GltfCharacter> loaded = LoadGltfCharacter(options.character_path, options.outside_uris);
     if (!loaded.ok()) return loaded.status();
     prepared.character = std::move(loaded).value();
     Result<Rig> found = CharacterRig(*prepared.character, options.rig_path);

@@ -85,6 +85,7 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
   json["max_error_deg"] = bake.keys.max_rotation_error_deg;
   json["max_weight_error"] = bake.keys.max_weight_error;
   json["vrma_aim"] = bake.vrma_aim == VrmaAim::kEyeBones ? "eyes" : "lookat";
+  json["allow_outside_uris"] = bake.outside_uris == OutsideUris::kAllowed;
   json["fps"] = bake.fps;
   json["start_s"] = prepared.spec.settings.start_s;
   json["duration_s"] = prepared.spec.settings.duration_s;
@@ -501,6 +502,10 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
     return o.Error("vrma_aim", "expected \"lookat\" or \"eyes\"");
   }
   bake.vrma_aim = vrma_aim == "eyes" ? VrmaAim::kEyeBones : VrmaAim::kLookAtOrigin;
+  // (Manifests from before the flag read only inside each file's folder.)
+  bool outside = false;
+  if (Status s = o.Boolean("allow_outside_uris", outside, false); !s.ok()) return s;
+  bake.outside_uris = outside ? OutsideUris::kAllowed : OutsideUris::kRefused;
   if (!WeightErrorInRange(bake.keys.max_weight_error)) {
     return o.Error("max_weight_error", "must be in (0, 0.5]");
   }

@@ -201,7 +201,7 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
                       {"blink", frames.blink}};
     data["character"] = nullptr;
   } else {
-    Result<GltfCharacter> loaded = LoadGltfCharacter(options.input_path);
+    Result<GltfCharacter> loaded = LoadGltfCharacter(options.input_path, options.outside_uris);
     if (!loaded.ok()) return loaded.status();
     const GltfCharacter& character = loaded.value();
     Result<ordered_json> provenance = GazeProvenance(character, options.animation);
@@ -291,6 +291,7 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   data["others"] = ordered_json::array();
   if (!options.viewer_path.empty()) {
     ViewerSource source = options.viewer;
+    source.outside_uris = options.outside_uris;
     source.path = options.viewer_path;
     Result<RawTrajectory> raw = ReadViewer(source);
     if (!raw.ok()) return raw.status();
@@ -298,7 +299,7 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   }
   if (!options.scene_path.empty()) {
     // The scene's first target is the viewer; the others beside it.
-    Result<LoadedScene> scene = LoadScene(options.scene_path, layout);
+    Result<LoadedScene> scene = LoadScene(options.scene_path, layout, options.outside_uris);
     if (!scene.ok()) return scene.status();
     const LoadedScene& loaded = scene.value();
     data["viewer"] = sampled(loaded.trajectories.front());

@@ -25,12 +25,14 @@ bool KeepImageUndecoded(tinygltf::Image*, const int, std::string*, std::string*,
 
 struct ContainedFiles {
   std::filesystem::path folder;
+  OutsideUris outside = OutsideUris::kRefused;
 };
 
 bool ContainedFileExists(const std::string& file, void* user_data) {
   const auto* contained = static_cast<const ContainedFiles*>(user_data);
   std::error_code error;
-  return IsInsideFolder(file, contained->folder.string()) &&
+  return (contained->outside == OutsideUris::kAllowed ||
+          IsInsideFolder(file, contained->folder.string())) &&
          std::filesystem::is_regular_file(file, error);
 }
 
@@ -642,14 +644,18 @@ std::string PercentDecoded(const std::string& uri) {
 }
 
 // Why a (decoded) external URI does not name a file inside `folder`, or "".
-std::string OutsideReason(const std::string& decoded, const std::filesystem::path& folder) {
+std::string OutsideReason(const std::string& decoded, const std::filesystem::path& folder,
+                          OutsideUris outside) {
   namespace fs = std::filesystem;
   if (decoded.find('\0') != std::string::npos) return "holds a NUL byte";
   const size_t colon = decoded.find(':');
   if (colon != std::string::npos && decoded.find('/') > colon) {
     return "is not a relative file reference (it has a scheme)";
   }
+  // (Not allowed by the flag either: glTF URIs are relative references, and
+  // tinygltf resolves every one in the file's folder.)
   if (!decoded.empty() && decoded[0] == '/') return "is an absolute path";
+  if (outside == OutsideUris::kAllowed) return "";
   for (const fs::path& part : fs::path(decoded)) {
     if (part == "..") return "leaves the file's folder (..)";
   }
@@ -686,16 +692,25 @@ std::filesystem::path ResourceFolderOf(const std::string& path) {
   return parent.empty() ? std::filesystem::path(".") : parent;
 }
 
-Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path) {
+Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path,
+                          OutsideUris outside) {
   const std::filesystem::path folder = ResourceFolderOf(path);
   for (const ExternalUri& external : ExternalUrisOf(document)) {
-    const std::string reason = OutsideReason(PercentDecoded(external.uri), folder);
-    if (!reason.empty()) {
-      return Status::Error(path + ": " + Field(external.array, external.index, "uri") + ": '" +
-                           external.uri + "' " + reason +
+    const std::string decoded = PercentDecoded(external.uri);
+    const std::string reason = OutsideReason(decoded, folder, outside);
+    if (reason.empty()) continue;
+    const std::string where = path + ": " + Field(external.array, external.index, "uri") + ": '" +
+                              external.uri + "' " + reason;
+    // A file reference may be let out of the folder; a scheme or NUL never.
+    if (OutsideReason(decoded, folder, OutsideUris::kAllowed).empty()) {
+      return Status::Error(where +
                            "; gazebake reads only files in the folder of the glTF file or "
-                           "below it (copy the file there, or pack the character as a GLB)");
+                           "below it (copy the file there, pack the character as a GLB, or "
+                           "pass --allow-outside-uris)");
     }
+    return Status::Error(where +
+                         "; gazebake reads only files in the folder of the glTF file or "
+                         "below it (copy the file there, or pack the character as a GLB)");
   }
   return Status::Ok();
 }
@@ -724,7 +739,8 @@ namespace {
 
 // CheckUrisContained on a document not yet parsed; one without a "uri" key
 // (most GLBs) is not parsed again. Malformed JSON is tinygltf's to report.
-Status CheckUrisContainedInText(std::string_view json_text, const std::string& path) {
+Status CheckUrisContainedInText(std::string_view json_text, const std::string& path,
+                                OutsideUris outside) {
   if (json_text.find("uri") == std::string_view::npos &&
       json_text.find("\\u") == std::string_view::npos) {
     return Status::Ok();
@@ -732,7 +748,7 @@ Status CheckUrisContainedInText(std::string_view json_text, const std::string& p
   const nlohmann::ordered_json document =
       nlohmann::ordered_json::parse(json_text.begin(), json_text.end(), nullptr, false);
   if (document.is_discarded()) return Status::Ok();
-  return CheckUrisContained(document, path);
+  return CheckUrisContained(document, path, outside);
 }
 
 }  // namespace
@@ -759,13 +775,14 @@ std::vector<std::string> ExternalFilesOf(const std::string& path) {
   return files;
 }
 
-Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path) {
+Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path,
+                                     OutsideUris outside) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(KeepImageUndecoded, nullptr);
   // tinygltf's own file access, bounded: only files inside the folder (it also
   // looks in the working folder), read as gazebake reads (no FIFO, no device,
   // within kMaxInputBytes), never written.
-  ContainedFiles contained{ResourceFolderOf(path)};
+  ContainedFiles contained{ResourceFolderOf(path), outside};
   loader.SetFsCallbacks(
       {&ContainedFileExists, &UnexpandedPath, &ReadContainedFile, &WriteNoFile, &contained});
   tinygltf::Model model;
@@ -780,7 +797,8 @@ Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string
   if (glb) {
     if (Status s = CheckGlbVersion(bytes, path); !s.ok()) return s;
   }
-  if (Status s = CheckUrisContainedInText(GltfJsonText(bytes, glb), path); !s.ok()) return s;
+  if (Status s = CheckUrisContainedInText(GltfJsonText(bytes, glb), path, outside); !s.ok())
+    return s;
   Result<UndecodedParts> undecoded = FindUndecodedParts(bytes, glb, GltfJsonText(bytes, glb), path);
   if (!undecoded.ok()) return undecoded.status();
   const UndecodedParts& parts = undecoded.value();

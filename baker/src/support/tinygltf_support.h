@@ -13,13 +13,16 @@
 
 #include "gazebake/gaze_math.h"
 #include "gazebake/status.h"
+#include "gazebake_io/outside_uris.h"
 
 namespace gazebake::io {
 
 // A .gltf (JSON) or GLB file's bytes; `path` names it in errors and places its
 // external buffers. Images are kept as bytes, never decoded. External files
-// are read only inside the file's folder (CheckUrisContained).
-Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path);
+// are read only inside the file's folder (CheckUrisContained) unless
+// `outside` allows them anywhere.
+Result<tinygltf::Model> LoadTinyGltf(const std::string& bytes, const std::string& path,
+                                     OutsideUris outside = OutsideUris::kRefused);
 
 // A buffer's or image's URI that names a file (not a data: URI), and where
 // it stands ("buffers" or "images", and the index).
@@ -35,7 +38,9 @@ std::filesystem::path ResourceFolderOf(const std::string& path);
 // Every external URI of buffers and images (percent-decoded, as tinygltf
 // opens them) names a file in the folder of `path` or below it: no scheme, no
 // absolute path, no "..", no symbolic link out. An error names the field.
-Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path);
+// With OutsideUris::kAllowed only a scheme and a NUL byte are refused.
+Status CheckUrisContained(const nlohmann::ordered_json& document, const std::string& path,
+                          OutsideUris outside = OutsideUris::kRefused);
 
 // Every index, count and size in `model` is in range (messages name the field).
 // LoadTinyGltf runs it; readers may then follow indices without checks.
