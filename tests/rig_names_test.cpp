@@ -123,5 +123,70 @@ TEST(RigNames, EveryKnownRigIsDetectedFromItsBoneNames) {
   }
 }
 
+// The add-on finds the same bones by name as the C++ detector (both read
+// rig_names.json; each normalises names its own way), on names with Unicode
+// letters and digits, separators, prefixes and case. tests/addon/rig_answers.py
+// runs the add-on's bpy-free core on the same lists.
+TEST(RigNames, TheAddOnAndTheBakerFindTheSameBonesByName) {
+  const std::vector<std::vector<std::string>> cases = {
+      // Unicode beside ASCII: only the ASCII letters and digits count.
+      {"Head_\u00e4", "Eye_L_\u00e4", "Eye_R_\u00e4", "Neck"},
+      {"\u0130Head", "\u0130Eye.L", "\u0130Eye.R"},                 // Turkish capital I with dot
+      {"\uff28\uff45\uff41\uff44", "Head", "LeftEye", "RightEye"},  // fullwidth "Head" first
+      {"Kopf", "Auge_L", "Auge_R", "\u0394Head", "Eye\u2160L", "Eye\u2160R"},  // roman numeral
+      {"Head\u0663", "LeftEye\u00df", "RightEye\u00df"},  // Arabic-Indic digit, sharp s
+      // Separators, prefixes and case.
+      {"prefix:sub:Eye.L", "prefix:sub:Eye.R", "HEAD", "neck-01", "Spine_02"},
+      {"mixamorig:Head", "mixamorig:LeftEye", "mixamorig:RightEye", "mixamorig:Neck",
+       "mixamorig:Spine2"},
+      {"DEF-head", "DEF-eye.L", "DEF-eye.R", "DEF-neck"},
+      {"J_Bip_C_Head", "J_Adj_L_FaceEye", "J_Adj_R_FaceEye", "J_Bip_C_Neck", "J_Bip_C_Chest"},
+      {"head", "eye.l", "EYE.R", "eye_l"},  // two spellings of one eye: the first wins
+  };
+  const TempDir dir;
+  dir.Write("cases.json", json(cases).dump());
+  const testing::CliResult python =
+      testing::RunShell("python3 '" + SourcePath("tests/addon/rig_answers.py") + "' '" +
+                        dir.Path("cases.json") + "'");
+  ASSERT_EQ(python.exit_code, 0) << python.out;
+  const json answers = json::parse(python.out.substr(python.out.rfind("\n[") + 1));
+  ASSERT_EQ(answers.size(), cases.size());
+  for (size_t i = 0; i < cases.size(); ++i) {
+    // The same names as glTF nodes, in the same order, eyes apart (the
+    // detector reads positions too), all below one root.
+    json nodes = json::array({{{"name", "Root"}, {"children", json::array()}}});
+    for (size_t n = 0; n < cases[i].size(); ++n) {
+      nodes[0]["children"].push_back(nodes.size());
+      nodes.push_back({{"name", cases[i][n]}, {"translation", {0.01 * double(n), 1.5, 0.0}}});
+    }
+    dir.Write("rig.gltf", json{{"asset", {{"version", "2.0"}}},
+                               {"scene", 0},
+                               {"scenes", {{{"nodes", {0}}}}},
+                               {"nodes", nodes}}
+                              .dump());
+    auto character = io::LoadGltfCharacter(dir.Path("rig.gltf"));
+    ASSERT_TRUE(character.ok()) << character.status().message();
+    const io::RigDetection detection = io::DetectRig(character.value());
+    const io::Rig& rig = detection.rig;
+    auto name = [&](int node) {
+      return node < 0 ? std::string() : character.value().nodes[size_t(node)].name;
+    };
+    const json& bones = answers[i]["bones"];
+    const std::string where = "case " + std::to_string(i) + ": " + json(cases[i]).dump();
+    EXPECT_EQ(name(rig.left_eye.node), bones["left_eye"]) << where;
+    EXPECT_EQ(name(rig.right_eye.node), bones["right_eye"]) << where;
+    EXPECT_EQ(name(rig.head.node), bones["head"]) << where;
+    EXPECT_EQ(rig.neck ? name(rig.neck->node) : "", bones["neck"]) << where;
+    EXPECT_EQ(rig.torso ? name(rig.torso->node) : "", bones["torso"]) << where;
+    // A known rig is named in the source ("node names (Mixamo)"); generic names are not.
+    const std::string rig_name = answers[i]["rig"];
+    if (rig_name.empty()) {
+      EXPECT_EQ(rig.source.find('('), std::string::npos) << where << ": " << rig.source;
+    } else {
+      EXPECT_EQ(rig.source, "node names (" + rig_name + ")") << where;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gazebake

@@ -284,8 +284,11 @@ def rig_names():
 
 
 def normalised_name(name):
-    """Lower case, letters and digits only, after any "prefix:" (as the C++ detector)."""
-    return "".join(c for c in name.split(":")[-1].lower() if c.isalnum())
+    """Lower case, ASCII letters and digits only, after any "prefix:", as the C++
+    detector normalises (so "Head_\u00e4" is "head" in both; tests/rig_names_test.cpp
+    runs both on the same names). Each character is kept or dropped before it
+    is lowered: "\u0130".lower() is two characters, one of them ASCII."""
+    return "".join(c.lower() for c in name.split(":")[-1] if c.isascii() and c.isalnum())
 
 
 # The bones a rig's table entry names, as the C++ detector reads them.
