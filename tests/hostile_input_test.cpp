@@ -2447,6 +2447,12 @@ std::vector<Hostile> StreamedTrackCases() {
                             {"torso_rotation", Column::kQuaternion},
                             {"gaze_target", Column::kInteger},
                             {"gaze_averted", Column::kInteger}};
+  // (In the reader's order, for the commands' rotation; the channels are TrackFrames'.)
+  std::set<std::string> channels, listed;
+  const TrackFrames none;
+  ForEachTrackChannel([&](const char* name, const auto&) { channels.insert(name); }, none);
+  for (const Column& column : columns) listed.insert(column.name);
+  if (channels != listed) throw std::runtime_error("StreamedTrackCases: not TrackFrames' channels");
   const std::vector<std::vector<std::string>> commands = {
       {"stats", "{dir}/t.json"},
       {"preview", "{dir}/t.json", "-o", "{dir}/p.svg"},

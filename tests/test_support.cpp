@@ -237,11 +237,9 @@ bool SameBits(const std::vector<Quat>& a, const std::vector<Quat>& b) {
   return true;
 }
 
-// A field added to GazeEvent or TrackFrames must be added to the comparisons
-// below: these sizes change with it.
+// A field added to GazeEvent must be added to the comparison below: this
+// size changes with it. (TrackFrames' channels come from ForEachTrackChannel.)
 static_assert(sizeof(GazeEvent) == 120, "compare the new GazeEvent field in SameEvents");
-static_assert(sizeof(TrackFrames) == 17 * sizeof(std::vector<double>),
-              "compare the new TrackFrames channel in ExpectSameFrames");
 
 }  // namespace
 
@@ -266,27 +264,9 @@ bool SameEvents(const std::vector<GazeEvent>& a, const std::vector<GazeEvent>& b
 
 void ExpectSameFrames(const TrackFrames& a, const TrackFrames& b) {
   ASSERT_EQ(a.size(), b.size());
-  const std::pair<const char*, std::vector<double> TrackFrames::*> doubles[] = {
-      {"t", &TrackFrames::t},
-      {"eye_yaw_deg", &TrackFrames::eye_yaw_deg},
-      {"eye_pitch_deg", &TrackFrames::eye_pitch_deg},
-      {"head_yaw_deg", &TrackFrames::head_yaw_deg},
-      {"head_pitch_deg", &TrackFrames::head_pitch_deg},
-      {"blink", &TrackFrames::blink},
-      {"gaze_face_x", &TrackFrames::gaze_face_x},
-      {"gaze_face_y", &TrackFrames::gaze_face_y},
-      {"torso_yaw_deg", &TrackFrames::torso_yaw_deg},
-      {"lid_pitch_deg", &TrackFrames::lid_pitch_deg},
-      {"head_roll_deg", &TrackFrames::head_roll_deg}};
-  for (const auto& [name, member] : doubles) EXPECT_TRUE(SameBits(a.*member, b.*member)) << name;
-  const std::pair<const char*, std::vector<Quat> TrackFrames::*> rotations[] = {
-      {"left_eye_rotation", &TrackFrames::left_eye_rotation},
-      {"right_eye_rotation", &TrackFrames::right_eye_rotation},
-      {"head_rotation", &TrackFrames::head_rotation},
-      {"torso_rotation", &TrackFrames::torso_rotation}};
-  for (const auto& [name, member] : rotations) EXPECT_TRUE(SameBits(a.*member, b.*member)) << name;
-  EXPECT_TRUE(SameBits(a.gaze_target, b.gaze_target)) << "gaze_target";
-  EXPECT_TRUE(SameBits(a.gaze_averted, b.gaze_averted)) << "gaze_averted";
+  ForEachTrackChannel(
+      [](const char* name, const auto& x, const auto& y) { EXPECT_TRUE(SameBits(x, y)) << name; },
+      a, b);
 }
 
 }  // namespace gazebake::testing

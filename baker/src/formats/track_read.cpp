@@ -4,6 +4,7 @@
 // keeps: TrackKeep); everything else is a small document checked field by field.
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -240,6 +241,17 @@ StreamedColumn MakeColumn(const char* name, ColumnKind kind, ValueRange range, b
   return column;
 }
 
+// A column's values of the channel's type (the channel argument picks it).
+std::vector<double>& ColumnValues(StreamedColumn& column, const std::vector<double>&) {
+  return column.numbers;
+}
+std::vector<Quat>& ColumnValues(StreamedColumn& column, const std::vector<Quat>&) {
+  return column.quaternions;
+}
+std::vector<int>& ColumnValues(StreamedColumn& column, const std::vector<int>&) {
+  return column.integers;
+}
+
 // (Whether a bone's rotations are kept is decided as each one starts.)
 struct BoneColumns {
   StreamedColumn rotation = MakeColumn("rotation", ColumnKind::kQuaternion, ValueRange::kAny, true);
@@ -323,6 +335,17 @@ TrackReader::TrackReader(std::string source, const TrackKeep& keep)
                     other("gaze_target", ColumnKind::kInteger, keep.scene),
                     other("gaze_averted", ColumnKind::kInteger, keep.scene)};
   keys_.resize(8);
+  // The reader reads every channel there is, and no other.
+  const TrackFrames none;
+  size_t channels = 0, found = 0;
+  ForEachTrackChannel(
+      [&](const char* name, const auto&) {
+        found += FrameColumnNamed(name) != nullptr ? 1 : 0;
+        ++channels;
+      },
+      none);
+  assert(found == channels && channels == frame_columns_.size());
+  (void)found;
 }
 
 StreamedColumn* TrackReader::FrameColumnNamed(const std::string& name) {
@@ -757,20 +780,17 @@ Status TrackReader::FramesAndBones(const JsonObject& root, int64_t version,
       }
     }
   }
-  TrackFrames& f = loaded.track.frames;
-  f.t = std::move(t);
-  std::vector<double>* const numbers[] = {nullptr,          &f.eye_yaw_deg,    &f.eye_pitch_deg,
-                                          &f.head_yaw_deg,  &f.head_pitch_deg, &f.blink,
-                                          &f.gaze_face_x,   &f.gaze_face_y,    &f.torso_yaw_deg,
-                                          &f.lid_pitch_deg, &f.head_roll_deg};
-  for (size_t c = 1; c < 11; ++c) *numbers[c] = std::move(columns[c].numbers);
-  std::vector<Quat>* const quaternions[] = {&f.left_eye_rotation, &f.right_eye_rotation,
-                                            &f.head_rotation, &f.torso_rotation};
-  for (size_t c = 11; c < 15; ++c) *quaternions[c - 11] = std::move(columns[c].quaternions);
-  if (version == 2) {
-    f.gaze_target = std::move(columns[15].integers);
-    f.gaze_averted = std::move(columns[16].integers);
-  }
+  columns[0].numbers = std::move(t);
+  // Each column into its channel (by name: the reader's list is its own, for
+  // the order of its checks); version 1 has no scene channels.
+  ForEachTrackChannel(
+      [&](const char* name, auto& channel) {
+        StreamedColumn* column = FrameColumnNamed(name);
+        assert(column != nullptr);
+        if (column->kind == ColumnKind::kInteger && version != 2) return;
+        channel = std::move(ColumnValues(*column, channel));
+      },
+      loaded.track.frames);
   return Status::Ok();
 }
 

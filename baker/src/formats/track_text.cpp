@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 #include "gazebake_io/text_escape.h"
 
@@ -257,33 +258,47 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
 
 // The frames' arrays in the order they are written; those of models that
 // have them (head roll, torso, lids) only when present.
+namespace {
+
+// Whether a track writes the channel `name`: the core ones always, those of
+// models that have them (a torso, following lids, an idle roll, a scene) when
+// the frames have them.
+bool Written(std::string_view name, const TrackFrames& frames) {
+  if (name == "head_roll_deg") return !frames.head_roll_deg.empty();
+  if (name == "torso_yaw_deg" || name == "torso_rotation") return !frames.torso_yaw_deg.empty();
+  if (name == "lid_pitch_deg") return !frames.lid_pitch_deg.empty();
+  if (name == "gaze_target" || name == "gaze_averted") return !frames.gaze_target.empty();
+  return true;
+}
+
+// The decimals a number channel is written with.
+int DecimalsOf(std::string_view name) {
+  if (name == "t") return kTimeDecimals;
+  if (name == "blink") return kBlinkDecimals;
+  if (name.starts_with("gaze_face_")) return kFaceDecimals;
+  assert(name.ends_with("_deg"));
+  return kAngleDecimals;
+}
+
+FrameColumn ColumnOf(const char* name, const std::vector<double>& numbers) {
+  return {name, &numbers, DecimalsOf(name)};
+}
+FrameColumn ColumnOf(const char* name, const std::vector<Quat>& quaternions) {
+  return {name, nullptr, 0, &quaternions};
+}
+FrameColumn ColumnOf(const char* name, const std::vector<int>& integers) {
+  return {name, nullptr, 0, nullptr, &integers};
+}
+
+}  // namespace
+
 std::vector<FrameColumn> FrameColumns(const TrackFrames& frames) {
-  std::vector<FrameColumn> columns = {
-      {"t", &frames.t, kTimeDecimals},
-      {"eye_yaw_deg", &frames.eye_yaw_deg, kAngleDecimals},
-      {"eye_pitch_deg", &frames.eye_pitch_deg, kAngleDecimals},
-      {"head_yaw_deg", &frames.head_yaw_deg, kAngleDecimals},
-      {"head_pitch_deg", &frames.head_pitch_deg, kAngleDecimals},
-      {"blink", &frames.blink, kBlinkDecimals},
-      {"gaze_face_x", &frames.gaze_face_x, kFaceDecimals},
-      {"gaze_face_y", &frames.gaze_face_y, kFaceDecimals},
-      {"left_eye_rotation", nullptr, 0, &frames.left_eye_rotation},
-      {"right_eye_rotation", nullptr, 0, &frames.right_eye_rotation},
-      {"head_rotation", nullptr, 0, &frames.head_rotation}};
-  if (!frames.head_roll_deg.empty()) {
-    columns.push_back({"head_roll_deg", &frames.head_roll_deg, kAngleDecimals});
-  }
-  if (!frames.torso_yaw_deg.empty()) {
-    columns.push_back({"torso_yaw_deg", &frames.torso_yaw_deg, kAngleDecimals});
-    columns.push_back({"torso_rotation", nullptr, 0, &frames.torso_rotation});
-  }
-  if (!frames.lid_pitch_deg.empty()) {
-    columns.push_back({"lid_pitch_deg", &frames.lid_pitch_deg, kAngleDecimals});
-  }
-  if (!frames.gaze_target.empty()) {
-    columns.push_back({"gaze_target", nullptr, 0, nullptr, &frames.gaze_target});
-    columns.push_back({"gaze_averted", nullptr, 0, nullptr, &frames.gaze_averted});
-  }
+  std::vector<FrameColumn> columns;
+  ForEachTrackChannel(
+      [&](const char* name, const auto& channel) {
+        if (Written(name, frames)) columns.push_back(ColumnOf(name, channel));
+      },
+      frames);
   return columns;
 }
 

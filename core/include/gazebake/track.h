@@ -81,6 +81,34 @@ struct TrackFrames {
   size_t size() const { return t.size(); }
 };
 
+// f(name, a.channel, b.channel, ...) for every channel of the frames given, in
+// the order tracks write them (docs/track-format.md). The one list of the
+// channels: the sampler, the track writer and reader and the tests'
+// comparisons go through it, so a channel added here reaches all of them.
+template <typename F, typename... Frames>
+void ForEachTrackChannel(F&& f, Frames&... frames) {
+  f("t", frames.t...);
+  f("eye_yaw_deg", frames.eye_yaw_deg...);
+  f("eye_pitch_deg", frames.eye_pitch_deg...);
+  f("head_yaw_deg", frames.head_yaw_deg...);
+  f("head_pitch_deg", frames.head_pitch_deg...);
+  f("blink", frames.blink...);
+  f("gaze_face_x", frames.gaze_face_x...);
+  f("gaze_face_y", frames.gaze_face_y...);
+  f("left_eye_rotation", frames.left_eye_rotation...);
+  f("right_eye_rotation", frames.right_eye_rotation...);
+  f("head_rotation", frames.head_rotation...);
+  f("head_roll_deg", frames.head_roll_deg...);
+  f("torso_yaw_deg", frames.torso_yaw_deg...);
+  f("torso_rotation", frames.torso_rotation...);
+  f("lid_pitch_deg", frames.lid_pitch_deg...);
+  f("gaze_target", frames.gaze_target...);
+  f("gaze_averted", frames.gaze_averted...);
+}
+// A channel added to TrackFrames but not to ForEachTrackChannel changes this.
+static_assert(sizeof(TrackFrames) == 17 * sizeof(std::vector<double>),
+              "add the new TrackFrames channel to ForEachTrackChannel");
+
 struct GazeTrack {
   std::vector<GazeEvent> events;  // ordered by t0
   TrackFrames frames;

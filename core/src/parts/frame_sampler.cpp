@@ -41,38 +41,12 @@ FrameSampler::FrameSampler(const Geometry& geometry, const BakeSettings& setting
   }
 }
 
-namespace {
-
-// f(a.channel, b.channel, ...) for every channel of the frames given.
-template <typename F, typename... Frames>
-void ForEachChannel(F&& f, Frames&... frames) {
-  f(frames.t...);
-  f(frames.eye_yaw_deg...);
-  f(frames.eye_pitch_deg...);
-  f(frames.head_yaw_deg...);
-  f(frames.head_pitch_deg...);
-  f(frames.blink...);
-  f(frames.gaze_face_x...);
-  f(frames.gaze_face_y...);
-  f(frames.left_eye_rotation...);
-  f(frames.right_eye_rotation...);
-  f(frames.head_rotation...);
-  f(frames.torso_yaw_deg...);
-  f(frames.torso_rotation...);
-  f(frames.lid_pitch_deg...);
-  f(frames.head_roll_deg...);
-  f(frames.gaze_target...);
-  f(frames.gaze_averted...);
-}
-
-}  // namespace
-
 void FrameSampler::TakeFrames(TrackFrames& out) {
   std::swap(out, frames_);
   // The caller's old frames go; their room stays for the next chunk. (A
   // chunk's first frame is never a repeat: EmitHeld computes it afresh from
   // the same inputs, which gives the same bits.)
-  ForEachChannel([](auto& channel) { channel.clear(); }, frames_);
+  ForEachTrackChannel([](const char*, auto& channel) { channel.clear(); }, frames_);
 }
 
 void FrameSampler::RepeatFrame(double t) {
