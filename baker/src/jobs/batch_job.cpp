@@ -190,7 +190,16 @@ std::string OutputPathForSeed(const std::string& pattern, uint64_t seed) {
   return path;
 }
 
-Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgress& progress) {
+namespace {
+
+// What a batch will bake, from its options alone: checked before any file is read.
+struct BatchPlan {
+  Shard shard;
+  std::vector<uint64_t> seeds;  // this shard's variants
+  bool single = false;          // all variants as animations of one file
+};
+
+Result<BatchPlan> ValidateBatch(const BatchOptions& options) {
   Result<std::vector<uint64_t>> all_seeds = ParseSeeds(options.seeds);
   if (!all_seeds.ok()) return all_seeds.status();
   Result<Shard> shard = ParseShard(options.shard);
@@ -213,29 +222,30 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
     return Status::Error("--jobs: " + std::to_string(options.jobs) + " is outside [1, " +
                          std::to_string(kMaxBatchJobs) + "]");
   }
-
+  BatchPlan plan;
+  plan.shard = shard.value();
+  plan.single = single;
   // This shard's variants: every N-th of the list, starting at the K-th.
-  std::vector<uint64_t> seeds;
   for (size_t i = 0; i < all_seeds.value().size(); ++i) {
-    if (int(i % size_t(shard.value().count)) == shard.value().index - 1) {
-      seeds.push_back(all_seeds.value()[i]);
+    if (int(i % size_t(plan.shard.count)) == plan.shard.index - 1) {
+      plan.seeds.push_back(all_seeds.value()[i]);
     }
   }
+  return plan;
+}
 
-  BakeOptions bake = options.bake;
-  bake.out_path =
-      single ? options.single_file : OutputPathForSeed(pattern, seeds.empty() ? 0 : seeds[0]);
-  Result<PreparedBake> prepared_result = PrepareBake(bake);
-  if (!prepared_result.ok()) return prepared_result.status();
-  const PreparedBake& prepared = prepared_result.value();
-
-  std::vector<std::string> inputs = prepared.inputs;
-  inputs.insert(inputs.end(), options.input_paths.begin(), options.input_paths.end());
+// Each variant's output path, checked: distinct, not an input, writable; the
+// manifest too; a single file within its limits.
+Result<std::vector<std::string>> CheckedOutputs(const BatchOptions& options, const BatchPlan& plan,
+                                                const PreparedBake& prepared,
+                                                const std::vector<std::string>& inputs) {
+  const std::vector<uint64_t>& seeds = plan.seeds;
   std::vector<std::string> outputs;
   std::set<std::string> distinct;
   for (uint64_t seed : seeds) {
-    const std::string path = single ? options.single_file : OutputPathForSeed(pattern, seed);
-    if (!single || outputs.empty()) {
+    const std::string path =
+        plan.single ? options.single_file : OutputPathForSeed(options.bake.out_path, seed);
+    if (!plan.single || outputs.empty()) {
       if (!distinct.insert(path).second)
         return Status::Error(path + ": two variants would write it");
       if (Status s = CheckOutputIsNotAnInput(path, inputs); !s.ok()) return s;
@@ -250,20 +260,31 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
     if (Status s = CheckOutputIsNotAnInput(options.manifest_path, inputs); !s.ok()) return s;
     if (Status s = CheckOutputPath(options.manifest_path); !s.ok()) return s;
   }
-  if (single && seeds.size() > kMaxSingleFileVariants) {
+  if (plan.single && seeds.size() > kMaxSingleFileVariants) {
     return Status::Error(options.single_file + ": " + std::to_string(seeds.size()) +
                          " variants are more animations than one file holds (at most " +
                          std::to_string(kMaxSingleFileVariants) +
                          "); bake them as files of their own with --out PATTERN");
   }
-  if (single &&
+  if (plan.single &&
       double(seeds.size()) * prepared.spec.settings.duration_s * prepared.spec.settings.fps >
           double(kMaxSingleFileFrames)) {
     return Status::Error(options.single_file + ": " + std::to_string(seeds.size()) +
                          " variants are more frames than one file holds (at most " +
                          std::to_string(kMaxSingleFileFrames) + " in all)");
   }
+  return outputs;
+}
 
+// Bakes every variant on `options.jobs` threads into `results` (at their
+// index, so nothing depends on the number of threads), staging each file
+// (unless single) in `staged`. The first error, if any.
+Status BakeVariants(const BatchOptions& options, const BatchPlan& plan,
+                    const PreparedBake& prepared, const BakeOptions& bake,
+                    const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
+                    const BatchProgress& progress, std::vector<VariantResult>& results,
+                    StagedOutputs& staged) {
+  const std::vector<uint64_t>& seeds = plan.seeds;
   // What every variant's steps compute first (the viewer's pose, the face's
   // direction) is the same for all: computed once where it fits the budget.
   std::optional<SharedSteps> shared;
@@ -271,15 +292,11 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
       SharedSteps::BytesFor(prepared.spec, prepared.targets()) <= kSharedStepsBudgetBytes) {
     shared.emplace(prepared.spec, prepared.targets());
   }
-
-  // Workers take variants in order; results land at their index, so the
-  // outputs and the manifest do not depend on the number of threads.
-  std::vector<VariantResult> results(seeds.size());
+  results.assign(seeds.size(), VariantResult{});
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards: first_error, staged, done
   Status first_error = Status::Ok();
-  StagedOutputs staged;
   size_t done = 0;
   auto work = [&] {
     for (;;) {
@@ -301,7 +318,7 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
         result.blinks += event.type == EventType::kBlink;
         result.head_shifts += event.type == EventType::kHeadShift;
       }
-      if (single) {
+      if (plan.single) {
         result.frames = track.frames;
         result.model = spec.model;
         result.blink_closed_times = BlinkClosedTimes(track, spec.model.blinks);
@@ -348,65 +365,108 @@ Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgres
   };
   for (unsigned t = 0; t < thread_count; ++t) threads.emplace_back(guarded_work);
   for (std::thread& thread : threads) thread.join();
+  return first_error;
+}
 
-  if (!first_error.ok()) return first_error;  // `staged` removes what was written
-
-  if (single) {
-    std::vector<std::string> warnings;  // a missing image stays a reference, as in the input
-    Result<GltfOutputOptions> container =
-        OutputContainerFor(*prepared.character, options.single_file, warnings);
-    if (!container.ok()) return container.status();
-    GazeAnimationWriter writer(*prepared.character, container.value());
-    for (VariantResult& result : results) {
-      GazeAnimationOptions animation;
-      animation.name = options.bake.animation_name + "_" + std::to_string(result.seed);
-      animation.replace = options.bake.replace;
-      animation.start_s = prepared.spec.settings.start_s;
-      animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
-                              {"seed", result.seed},
-                              {"model", result.model.name},
-                              {"model_hash", ModelHash(result.model)},
-                              {"viewer_hash", prepared.header.viewer_hash},
-                              {"start_s", prepared.header.start_s},
-                              {"duration_s", prepared.header.duration_s},
-                              {"fps", prepared.header.fps},
-                              {"keys", KeysProvenance(options.bake.keys)}};
-      animation.blink_closed_times = result.blink_closed_times;
-      animation.keys = options.bake.keys;
-      if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
-      result.frames = TrackFrames{};
-    }
-    Result<GltfFiles> files = writer.Serialise();
-    if (!files.ok()) return files.status();
-    const std::string& bytes = files.value().main;
-    if (Status s = staged.Add(options.single_file, bytes); !s.ok()) return s;
-    // One hash of the file for every variant: hashing it per variant made
-    // single-file batches quadratic in the number of variants.
-    const std::string hash = Fnv1aHex(bytes);
-    for (VariantResult& result : results) {
-      result.output = options.single_file;
-      result.output_hash = hash;
-    }
+// The variants as animations of one file (--single-file), staged.
+Status StageSingleFile(const BatchOptions& options, const PreparedBake& prepared,
+                       std::vector<VariantResult>& results, StagedOutputs& staged) {
+  std::vector<std::string> warnings;  // a missing image stays a reference, as in the input
+  Result<GltfOutputOptions> container =
+      OutputContainerFor(*prepared.character, options.single_file, warnings);
+  if (!container.ok()) return container.status();
+  GazeAnimationWriter writer(*prepared.character, container.value());
+  for (VariantResult& result : results) {
+    GazeAnimationOptions animation;
+    animation.name = options.bake.animation_name + "_" + std::to_string(result.seed);
+    animation.replace = options.bake.replace;
+    animation.start_s = prepared.spec.settings.start_s;
+    animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
+                            {"seed", result.seed},
+                            {"model", result.model.name},
+                            {"model_hash", ModelHash(result.model)},
+                            {"viewer_hash", prepared.header.viewer_hash},
+                            {"start_s", prepared.header.start_s},
+                            {"duration_s", prepared.header.duration_s},
+                            {"fps", prepared.header.fps},
+                            {"keys", KeysProvenance(options.bake.keys)}};
+    animation.blink_closed_times = result.blink_closed_times;
+    animation.keys = options.bake.keys;
+    if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;
+    result.frames = TrackFrames{};
   }
+  Result<GltfFiles> files = writer.Serialise();
+  if (!files.ok()) return files.status();
+  const std::string& bytes = files.value().main;
+  if (Status s = staged.Add(options.single_file, bytes); !s.ok()) return s;
+  // One hash of the file for every variant: hashing it per variant made
+  // single-file batches quadratic in the number of variants.
+  const std::string hash = Fnv1aHex(bytes);
+  for (VariantResult& result : results) {
+    result.output = options.single_file;
+    result.output_hash = hash;
+  }
+  return Status::Ok();
+}
 
+std::string ManifestText(const BatchOptions& options, const BatchPlan& plan,
+                         const PreparedBake& prepared, const std::vector<VariantResult>& results) {
+  ordered_json manifest;
+  manifest["format"] = "gazebake-batch-manifest";
+  manifest["version"] = kManifestVersion;
+  manifest["generator"] = "gazebake " GAZEBAKE_VERSION;
+  manifest["options"] = OptionsJson(options, prepared);
+  if (plan.shard.count > 1) {
+    manifest["shard"] = {{"index", plan.shard.index}, {"count", plan.shard.count}};
+  }
+  manifest["variants"] = ordered_json::array();
+  for (const VariantResult& result : results)
+    manifest["variants"].push_back(VariantJson(result, options.vary));
+  return manifest.dump(2) + "\n";
+}
+
+}  // namespace
+
+// Validate (options, then the inputs read once, then every output), bake the
+// variants, write the single file and the manifest, commit all or nothing.
+Result<BatchSummary> RunBatchJob(const BatchOptions& options, const BatchProgress& progress) {
+  Result<BatchPlan> planned = ValidateBatch(options);
+  if (!planned.ok()) return planned.status();
+  const BatchPlan& plan = planned.value();
+  BakeOptions bake = options.bake;
+  bake.out_path = plan.single ? options.single_file
+                              : OutputPathForSeed(options.bake.out_path,
+                                                  plan.seeds.empty() ? 0 : plan.seeds[0]);
+  Result<PreparedBake> prepared_result = PrepareBake(bake);
+  if (!prepared_result.ok()) return prepared_result.status();
+  const PreparedBake& prepared = prepared_result.value();
+  std::vector<std::string> inputs = prepared.inputs;
+  inputs.insert(inputs.end(), options.input_paths.begin(), options.input_paths.end());
+  Result<std::vector<std::string>> outputs = CheckedOutputs(options, plan, prepared, inputs);
+  if (!outputs.ok()) return outputs.status();
+
+  StagedOutputs staged;  // removes what it staged unless committed
+  std::vector<VariantResult> results;
+  if (Status s = BakeVariants(options, plan, prepared, bake, outputs.value(), inputs, progress,
+                              results, staged);
+      !s.ok()) {
+    return s;
+  }
+  if (plan.single) {
+    if (Status s = StageSingleFile(options, prepared, results, staged); !s.ok()) return s;
+  }
   if (!options.manifest_path.empty()) {
-    ordered_json manifest;
-    manifest["format"] = "gazebake-batch-manifest";
-    manifest["version"] = kManifestVersion;
-    manifest["generator"] = "gazebake " GAZEBAKE_VERSION;
-    manifest["options"] = OptionsJson(options, prepared);
-    if (shard.value().count > 1) {
-      manifest["shard"] = {{"index", shard.value().index}, {"count", shard.value().count}};
+    if (Status s =
+            staged.Add(options.manifest_path, ManifestText(options, plan, prepared, results));
+        !s.ok()) {
+      return s;
     }
-    manifest["variants"] = ordered_json::array();
-    for (const VariantResult& result : results)
-      manifest["variants"].push_back(VariantJson(result, options.vary));
-    if (Status s = staged.Add(options.manifest_path, manifest.dump(2) + "\n"); !s.ok()) return s;
   }
   if (Status s = staged.Commit(); !s.ok()) return s;
   BatchSummary summary;
-  summary.variants = seeds.size();
-  summary.outputs = single ? std::vector<std::string>{options.single_file} : outputs;
+  summary.variants = plan.seeds.size();
+  summary.outputs =
+      plan.single ? std::vector<std::string>{options.single_file} : std::move(outputs).value();
   return summary;
 }
 
