@@ -143,7 +143,10 @@ constexpr const char* kPageBody = R"html(
 
 }  // namespace
 
-Result<std::string> RenderViewPage(const ViewOptions& options) {
+namespace {
+
+// The checks that need no file read: kinds, flags that contradict, the output.
+Status ValidateView(const ViewOptions& options) {
   if (OutputExtension(options.out_path) != ".html") {
     return Status::Error(options.out_path + ": the page must be .html");
   }
@@ -156,15 +159,169 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   if (is_track && !options.track_path.empty()) {
     return Status::Error("--track: the input is a track already");
   }
-  std::vector<std::string> inputs = {options.input_path, options.track_path,
-                                     options.rig_path,   options.viewer_path,
-                                     options.scene_path, options.face_layout_path};
+  const std::vector<std::string> inputs = {options.input_path, options.track_path,
+                                           options.rig_path,   options.viewer_path,
+                                           options.scene_path, options.face_layout_path};
   if (!options.viewer_path.empty() && !options.scene_path.empty()) {
     return Status::Error("--viewer and --scene both give what the character looks at: give one");
   }
   if (Status s = CheckOutputIsNotAnInput(options.out_path, inputs); !s.ok()) return s;
-  if (Status s = CheckOutputPath(options.out_path); !s.ok()) return s;
+  return CheckOutputPath(options.out_path);
+}
 
+// The span the page plays, and the head it draws the gaze from.
+struct Playback {
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  double fps = 30.0;
+  CharacterHead head = DefaultCharacterHead();
+};
+
+// A track played on a stand-in head: its rotations and blink.
+Status TrackPlayback(const LoadedTrack& track, const std::string& track_path, ordered_json& data,
+                     Playback& playback) {
+  const TrackFrames& frames = track.track.frames;
+  if (frames.size() < 2) return Status::Error(track_path + ": the track has fewer than two frames");
+  if (frames.head_rotation.empty() || frames.left_eye_rotation.empty() ||
+      frames.right_eye_rotation.empty()) {
+    return Status::Error(track_path +
+                         ": frames: the preview needs left_eye_rotation, right_eye_rotation and "
+                         "head_rotation");
+  }
+  playback.start_s = track.header.start_s;
+  playback.duration_s = track.header.duration_s;
+  playback.fps = track.header.fps;
+  data["frames"] = {{"t", frames.t},
+                    {"head_rotation", QuaternionsJson(frames.head_rotation)},
+                    {"left_eye_rotation", QuaternionsJson(frames.left_eye_rotation)},
+                    {"right_eye_rotation", QuaternionsJson(frames.right_eye_rotation)},
+                    {"blink", frames.blink}};
+  data["character"] = nullptr;
+  return Status::Ok();
+}
+
+// A baked character (GLB) played by the page itself: the file, its rig's eyes.
+Status CharacterPlayback(const ViewOptions& options, ordered_json& data, Playback& playback) {
+  Result<GltfCharacter> loaded = LoadGltfCharacter(options.input_path, options.outside_uris);
+  if (!loaded.ok()) return loaded.status();
+  const GltfCharacter& character = loaded.value();
+  Result<ordered_json> provenance = GazeProvenance(character, options.animation);
+  if (!provenance.ok()) return provenance.status();
+  playback.start_s = provenance.value()["start_s"].get<double>();
+  playback.duration_s = provenance.value()["duration_s"].get<double>();
+  playback.fps = provenance.value()["fps"].get<double>();
+  Rig rig;
+  if (!options.rig_path.empty()) {
+    Result<RigDetection> from_file = LoadRig(options.rig_path, character);
+    if (!from_file.ok()) return from_file.status();
+    rig = from_file.value().rig;
+  } else {
+    const RigDetection detection = DetectRig(character);
+    if (!detection.problems.empty()) return Status::Error(detection.problems.front());
+    if (!detection.missing.empty()) {
+      return Status::Error(options.input_path + ": found no " + detection.missing.front() +
+                           "; give the rig file the bake used with --rig");
+    }
+    rig = detection.rig;
+  }
+  // The page draws the gaze from the eye nodes as the file plays.
+  if (rig.left_eye.node < 0 || rig.right_eye.node < 0) {
+    return Status::Error(options.input_path + ": " +
+                         (rig.head_carries_gaze ? "has no eyes (its head carries the gaze)"
+                                                : "has no eye nodes (blend-shape eyes)") +
+                         ": the page draws the gaze from eye nodes; view the bake's track "
+                         "instead (gazebake view TRACK.json --viewer FILE)");
+  }
+  playback.head = CharacterHeadFromRig(character, rig);
+  // The page loads the file as a GLB; a .gltf's buffers would need its folder.
+  if (!character.is_glb) {
+    return Status::Error(options.input_path +
+                         ": view a .glb or .vrm (bake to one, or convert: gazebake bake "
+                         "writes any container)");
+  }
+  Result<std::string> bytes = ReadTextFile(options.input_path);
+  if (!bytes.ok()) return bytes.status();
+  data["character"] = {{"glb_base64", Base64(bytes.value())},
+                       {"animation", options.animation},
+                       {"left_eye_node", rig.left_eye.node},
+                       {"right_eye_node", rig.right_eye.node},
+                       {"body_forward", Vec3Json(rig.body_forward)}};
+  return Status::Ok();
+}
+
+// A trajectory sampled at the frames, for the page.
+ordered_json SampledTrajectory(const RawTrajectory& raw, const Playback& playback) {
+  const ViewerTrajectory viewer(raw);
+  const size_t count =
+      static_cast<size_t>(std::floor(playback.duration_s * playback.fps + 1e-9)) + 1;
+  ordered_json times = ordered_json::array();
+  ordered_json positions = ordered_json::array();
+  std::vector<Quat> rotations;
+  for (size_t i = 0; i < count; ++i) {
+    const double t = playback.start_s + double(i) / playback.fps;
+    const ViewerPose pose = viewer.Sample(t);
+    times.push_back(t);
+    for (double c : {pose.position.x(), pose.position.y(), pose.position.z()}) {
+      positions.push_back(c);
+    }
+    rotations.push_back(pose.rotation);
+  }
+  return ordered_json{
+      {"t", times}, {"position", positions}, {"rotation", QuaternionsJson(rotations)}};
+}
+
+// The viewer, or a scene's targets (its first the viewer), on their paths.
+Status TargetsJson(const ViewOptions& options, const FaceLayout& layout, const Playback& playback,
+                   ordered_json& data) {
+  data["viewer"] = nullptr;
+  data["others"] = ordered_json::array();
+  if (!options.viewer_path.empty()) {
+    ViewerSource source = options.viewer;
+    source.outside_uris = options.outside_uris;
+    source.path = options.viewer_path;
+    Result<RawTrajectory> raw = ReadViewer(source);
+    if (!raw.ok()) return raw.status();
+    data["viewer"] = SampledTrajectory(raw.value(), playback);
+  }
+  if (!options.scene_path.empty()) {
+    Result<LoadedScene> scene = LoadScene(options.scene_path, layout, options.outside_uris);
+    if (!scene.ok()) return scene.status();
+    const LoadedScene& loaded = scene.value();
+    data["viewer"] = SampledTrajectory(loaded.trajectories.front(), playback);
+    for (size_t i = 1; i < loaded.trajectories.size(); ++i) {
+      ordered_json other = SampledTrajectory(loaded.trajectories[i], playback);
+      other["id"] = loaded.scene.targets[i].id;
+      other["kind"] = loaded.scene.targets[i].kind == TargetKind::kPerson ? "person" : "object";
+      data["others"].push_back(other);
+    }
+  }
+  return Status::Ok();
+}
+
+// The page: its style, body and script, the data embedded so that no text in
+// it can end the script.
+std::string PageHtml(const ordered_json& data) {
+  std::string page = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  page += "<title>" + HtmlEscaped(data["title"].get<std::string>()) + "</title>\n";
+  page += "<style>";
+  page += kPageStyle;
+  page += "</style>\n</head>\n<body>\n<header id=\"title\"></header>";
+  page += kPageBody;
+  page += "<script>window.GAZEBAKE_DATA = ";
+  page += ScriptSafeJson(data.dump());
+  page += ";</script>\n<script>\n";
+  page.append(reinterpret_cast<const char*>(kPreviewBundle), kPreviewBundleSize);
+  page += "\n</script>\n</body>\n</html>\n";
+  return page;
+}
+
+}  // namespace
+
+// Validate, then read each input once into the page's data (its keys in the
+// order the page has always had them), then the page.
+Result<std::string> RenderViewPage(const ViewOptions& options) {
+  if (Status s = ValidateView(options); !s.ok()) return s;
+  const bool is_track = OutputExtension(options.input_path) == ".json";
   ordered_json data;
   data["title"] = "gazebake: " + std::filesystem::path(options.input_path).filename().string();
   std::optional<LoadedTrack> track;
@@ -177,78 +334,16 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
     if (!loaded.ok()) return loaded.status();
     track = std::move(loaded).value();
   }
-  CharacterHead head = DefaultCharacterHead();
-  double start_s = 0.0;
-  double duration_s = 0.0;
-  double fps = 30.0;
-  if (is_track) {
-    const TrackFrames& frames = track->track.frames;
-    if (frames.size() < 2)
-      return Status::Error(track_path + ": the track has fewer than two frames");
-    if (frames.head_rotation.empty() || frames.left_eye_rotation.empty() ||
-        frames.right_eye_rotation.empty()) {
-      return Status::Error(track_path +
-                           ": frames: the preview needs left_eye_rotation, right_eye_rotation and "
-                           "head_rotation");
-    }
-    start_s = track->header.start_s;
-    duration_s = track->header.duration_s;
-    fps = track->header.fps;
-    data["frames"] = {{"t", frames.t},
-                      {"head_rotation", QuaternionsJson(frames.head_rotation)},
-                      {"left_eye_rotation", QuaternionsJson(frames.left_eye_rotation)},
-                      {"right_eye_rotation", QuaternionsJson(frames.right_eye_rotation)},
-                      {"blink", frames.blink}};
-    data["character"] = nullptr;
-  } else {
-    Result<GltfCharacter> loaded = LoadGltfCharacter(options.input_path, options.outside_uris);
-    if (!loaded.ok()) return loaded.status();
-    const GltfCharacter& character = loaded.value();
-    Result<ordered_json> provenance = GazeProvenance(character, options.animation);
-    if (!provenance.ok()) return provenance.status();
-    start_s = provenance.value()["start_s"].get<double>();
-    duration_s = provenance.value()["duration_s"].get<double>();
-    fps = provenance.value()["fps"].get<double>();
-    Rig rig;
-    if (!options.rig_path.empty()) {
-      Result<RigDetection> from_file = LoadRig(options.rig_path, character);
-      if (!from_file.ok()) return from_file.status();
-      rig = from_file.value().rig;
-    } else {
-      const RigDetection detection = DetectRig(character);
-      if (!detection.problems.empty()) return Status::Error(detection.problems.front());
-      if (!detection.missing.empty()) {
-        return Status::Error(options.input_path + ": found no " + detection.missing.front() +
-                             "; give the rig file the bake used with --rig");
-      }
-      rig = detection.rig;
-    }
-    // The page draws the gaze from the eye nodes as the file plays.
-    if (rig.left_eye.node < 0 || rig.right_eye.node < 0) {
-      return Status::Error(options.input_path + ": " +
-                           (rig.head_carries_gaze ? "has no eyes (its head carries the gaze)"
-                                                  : "has no eye nodes (blend-shape eyes)") +
-                           ": the page draws the gaze from eye nodes; view the bake's track "
-                           "instead (gazebake view TRACK.json --viewer FILE)");
-    }
-    head = CharacterHeadFromRig(character, rig);
-    // The page loads the file as a GLB; a .gltf's buffers would need its folder.
-    if (!character.is_glb) {
-      return Status::Error(options.input_path +
-                           ": view a .glb or .vrm (bake to one, or convert: gazebake bake "
-                           "writes any container)");
-    }
-    Result<std::string> bytes = ReadTextFile(options.input_path);
-    if (!bytes.ok()) return bytes.status();
-    data["character"] = {{"glb_base64", Base64(bytes.value())},
-                         {"animation", options.animation},
-                         {"left_eye_node", rig.left_eye.node},
-                         {"right_eye_node", rig.right_eye.node},
-                         {"body_forward", Vec3Json(rig.body_forward)}};
+  Playback playback;
+  if (Status s = is_track ? TrackPlayback(*track, track_path, data, playback)
+                          : CharacterPlayback(options, data, playback);
+      !s.ok()) {
+    return s;
   }
-  data["start_s"] = start_s;
-  data["duration_s"] = duration_s;
-  data["fps"] = fps;
+  data["start_s"] = playback.start_s;
+  data["duration_s"] = playback.duration_s;
+  data["fps"] = playback.fps;
+  const CharacterHead& head = playback.head;
   data["head"] = {{"pivot", Vec3Json(head.head_pivot)},
                   {"left_eye", Vec3Json(head.left_eye_offset)},
                   {"right_eye", Vec3Json(head.right_eye_offset)},
@@ -267,75 +362,20 @@ Result<std::string> RenderViewPage(const ViewOptions& options) {
   }
   data["layout"] = {{"tracked_to_origin", Vec3Json(layout.tracked_to_origin)},
                     {"regions", regions}};
-
-  // A trajectory sampled at the frames, for the page.
-  auto sampled = [&](const RawTrajectory& raw) {
-    const ViewerTrajectory viewer(raw);
-    const size_t count = static_cast<size_t>(std::floor(duration_s * fps + 1e-9)) + 1;
-    ordered_json times = ordered_json::array();
-    ordered_json positions = ordered_json::array();
-    std::vector<Quat> rotations;
-    for (size_t i = 0; i < count; ++i) {
-      const double t = start_s + double(i) / fps;
-      const ViewerPose pose = viewer.Sample(t);
-      times.push_back(t);
-      for (double c : {pose.position.x(), pose.position.y(), pose.position.z()}) {
-        positions.push_back(c);
-      }
-      rotations.push_back(pose.rotation);
-    }
-    return ordered_json{
-        {"t", times}, {"position", positions}, {"rotation", QuaternionsJson(rotations)}};
-  };
-  data["viewer"] = nullptr;
-  data["others"] = ordered_json::array();
-  if (!options.viewer_path.empty()) {
-    ViewerSource source = options.viewer;
-    source.outside_uris = options.outside_uris;
-    source.path = options.viewer_path;
-    Result<RawTrajectory> raw = ReadViewer(source);
-    if (!raw.ok()) return raw.status();
-    data["viewer"] = sampled(raw.value());
-  }
-  if (!options.scene_path.empty()) {
-    // The scene's first target is the viewer; the others beside it.
-    Result<LoadedScene> scene = LoadScene(options.scene_path, layout, options.outside_uris);
-    if (!scene.ok()) return scene.status();
-    const LoadedScene& loaded = scene.value();
-    data["viewer"] = sampled(loaded.trajectories.front());
-    for (size_t i = 1; i < loaded.trajectories.size(); ++i) {
-      ordered_json other = sampled(loaded.trajectories[i]);
-      other["id"] = loaded.scene.targets[i].id;
-      other["kind"] = loaded.scene.targets[i].kind == TargetKind::kPerson ? "person" : "object";
-      data["others"].push_back(other);
-    }
-  }
+  if (Status s = TargetsJson(options, layout, playback, data); !s.ok()) return s;
   // What the gaze is on, per frame, for the rays' length (a scene's track).
   data["gaze_target"] = nullptr;
   if (track && track->track.frames.gaze_target.size() == track->track.frames.size()) {
     data["gaze_target"] = {{"t", track->track.frames.t},
                            {"target", track->track.frames.gaze_target}};
   }
-
   data["heatmap_svg_base64"] = nullptr;
   if (track) {
     Result<std::string> svg = RenderHeatmap(*track, DefaultFaceRegions(), "heatmap.svg");
     if (!svg.ok()) return svg.status();
     data["heatmap_svg_base64"] = Base64(svg.value());
   }
-
-  std::string page = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  page += "<title>" + HtmlEscaped(data["title"].get<std::string>()) + "</title>\n";
-  page += "<style>";
-  page += kPageStyle;
-  page += "</style>\n</head>\n<body>\n<header id=\"title\"></header>";
-  page += kPageBody;
-  page += "<script>window.GAZEBAKE_DATA = ";
-  page += ScriptSafeJson(data.dump());
-  page += ";</script>\n<script>\n";
-  page.append(reinterpret_cast<const char*>(kPreviewBundle), kPreviewBundleSize);
-  page += "\n</script>\n</body>\n</html>\n";
-  return page;
+  return PageHtml(data);
 }
 
 Status RunViewJob(const ViewOptions& options) {
