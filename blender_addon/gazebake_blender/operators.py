@@ -46,6 +46,20 @@ class Plan:
         self.scene = scene
         if s.armature is None or s.armature.type != "ARMATURE":
             raise core.BakeError("choose the character's armature")
+        # Each part in turn, in the order its errors are reported.
+        self._plan_bones(s)
+        self._plan_eyes(s)
+        self._plan_shapes(s)
+        self._plan_lid_bones(s)
+        self._plan_viewer(s)
+        self._plan_range(scene, s)
+        self._plan_scene(scene, s)
+        self._plan_keys(s)
+        self._plan_action(s)
+        self._plan_model(s)
+
+    def _plan_bones(self, s):
+        """The bones the gaze turns, each named once."""
         self.armature = s.armature
         bones = self.armature.data.bones
         self.bones = {}
@@ -68,6 +82,10 @@ class Plan:
                 raise core.BakeError("the %s and the %s are the same bone '%s': each needs its own"
                                      % (labels[seen[name]], labels[key], name))
             seen[name] = key
+
+    def _plan_eyes(self, s):
+        """The neck's share, and an aim rig's eye pivots."""
+        bones = self.armature.data.bones
         self.neck_share = s.neck_share if s.neck else 0.0
         self.aim = s.mode == "AIM"
         self.pivots = {}
@@ -80,6 +98,9 @@ class Plan:
                 if name == self.bones[key]:
                     raise core.BakeError("the %s is the target itself: choose the eye bone it turns" % label)
                 self.pivots[key] = name
+
+    def _plan_shapes(self, s):
+        """The blink shape key and the lid-follow shape keys."""
         self.shape = None
         self.lid_shapes = {}
         self.lid_range_deg = s.lid_range_deg
@@ -95,6 +116,10 @@ class Plan:
                     if name not in keys.key_blocks:
                         raise core.BakeError("the mesh %s has no shape key '%s'" % (s.blink_mesh.name, name))
                     self.lid_shapes[key] = name
+
+    def _plan_lid_bones(self, s):
+        """Lid bones and their captured closed pose."""
+        bones = self.armature.data.bones
         self.lids = []
         if s.use_lid_bones:
             if len(s.lid_bones) == 0:
@@ -104,6 +129,9 @@ class Plan:
                 if lid.name not in bones:
                     raise core.BakeError("the armature %s has no lid bone '%s'" % (self.armature.name, lid.name))
                 self.lids.append((lid.name, tuple(lid.location), tuple(lid.rotation), tuple(lid.scale)))
+
+    def _plan_viewer(self, s):
+        """The viewer: an object, or a bone of another armature."""
         if s.viewer is None:
             raise core.BakeError("choose the viewer (a camera, an empty or a bone)")
         if s.viewer == self.armature:
@@ -114,11 +142,16 @@ class Plan:
             if s.viewer_bone not in s.viewer.pose.bones:
                 raise core.BakeError("the viewer armature has no bone '%s'" % s.viewer_bone)
             self.viewer_bone = s.viewer_bone
+
+    def _plan_range(self, scene, s):
+        """The frames to bake and their rate."""
         self.start, self.end = (scene.frame_start, scene.frame_end) if s.use_scene_range else (s.frame_start, s.frame_end)
         if self.end <= self.start:
             raise core.BakeError("the frame range %d-%d is empty" % (self.start, self.end))
         self.fps = scene.render.fps / scene.render.fps_base
-        self._plan_scene(scene, s)
+
+    def _plan_keys(self, s):
+        """Where the keys go and the errors they may have."""
         self.into_action = s.key_into == "ACTION"
         # None: a key on every frame; else (rotation degrees, weight).
         self.key_errors = (s.max_error_deg, s.max_weight_error) if s.reduce_keys else None
@@ -129,6 +162,9 @@ class Plan:
         if self.aim and self.key_errors is not None:
             self.target_error_deg = self.key_errors[0] / 2.0
             self.baker_key_errors = (self.target_error_deg, self.key_errors[1])
+
+    def _plan_action(self, s):
+        """The action written (not replacing one unless asked)."""
         if not s.action_name:
             raise core.BakeError("name the action to write")
         self.action_name = s.action_name
@@ -139,6 +175,10 @@ class Plan:
             if self.shape and bpy.data.actions.get(s.action_name + "_blink") is not None and not s.overwrite:
                 raise core.BakeError("an action named '%s_blink' exists (tick Overwrite to replace it)"
                                      % s.action_name)
+
+    def _plan_model(self, s):
+        """The model and seed, the torso only for models that turn it, the neck base."""
+        bones = self.armature.data.bones
         # As the baker's own default: natural, or attentive for a scene.
         self.model = s.model or ("attentive" if self.targets else "natural")
         self.seed = s.seed
@@ -151,6 +191,7 @@ class Plan:
         top = bones[self.bones.get("torso", self.bones.get("neck", self.bones["head"]))]
         self.base_bone = top.parent.name if top.parent is not None else None
         self.rest_world = self.armature.matrix_world.copy()
+
 
     def _plan_scene(self, scene, s):
         """Other targets make a scene: the viewer is its first person, each
@@ -563,114 +604,148 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
     only, and if the head's parent is fixed and the targets' parents and the
     eye centres ride rigidly on the head there, those relations are used for
     every frame (else frame by frame)."""
-    scene, armature = plan.scene, plan.armature
-    bones = armature.data.bones
-    head = plan.bones["head"]
-    neck = plan.bones.get("neck")
-    eyes = ("left_eye", "right_eye")
-    wanted_head = oriented["head"]  # armature space, as the baker retargeted it
-    probes = _probe_frames(frames) if len(frames) > 10 and _only_the_gaze_animates(armature) else None
+    aim = _AimRig(plan, frames, oriented, keyed)
+    original = plan.scene.frame_current
+    try:
+        aim.correct_head(curves["head"])
+        riding = aim.riding_on_the_head()
+        values, reach = aim.eye_targets(viewer_samples, riding)
+    finally:
+        plan.scene.frame_set(original)
+    if plan.target_error_deg is None:
+        return {key: (values[key], None) for key in _EYES}
+    return {key: (values[key], core.key_target_tolerance(plan.target_error_deg, reach[key])) for key in _EYES}
 
-    def target_frame(key):
-        target_bone = plan.bones[key]
-        return _parent_pose(armature, target_bone) @ _rest_to_pose(bones, target_bone)
 
-    def body_turn():
+_EYES = ("left_eye", "right_eye")
+
+
+class _AimRig:
+    """An aim-target rig as _aim evaluates it, one step per method."""
+
+    def __init__(self, plan, frames, oriented, keyed):
+        self.plan, self.frames, self.oriented, self.keyed = plan, frames, oriented, keyed
+        self.scene, self.armature = plan.scene, plan.armature
+        self.bones = self.armature.data.bones
+        self.head = plan.bones["head"]
+        self.neck = plan.bones.get("neck")
+        self.wanted_head = oriented["head"]  # armature space, as the baker retargeted it
+        self.probes = (_probe_frames(frames) if len(frames) > 10 and _only_the_gaze_animates(self.armature)
+                       else None)
+
+    def target_frame(self, key):
+        target_bone = self.plan.bones[key]
+        return _parent_pose(self.armature, target_bone) @ _rest_to_pose(self.bones, target_bone)
+
+    def body_turn(self):
         """The body's rotation from its rest pose at the current frame
         (armature space): the baker aimed from the moved body, and the rig's
         head and eyes do not always hang from it (Rigify's head follows the torso)."""
-        if plan.base_bone is None:
+        base = self.plan.base_bone
+        if base is None:
             return mathutils.Quaternion()
-        return (armature.pose.bones[plan.base_bone].matrix.to_quaternion() @
-                bones[plan.base_bone].matrix_local.to_quaternion().inverted())
+        return (self.armature.pose.bones[base].matrix.to_quaternion() @
+                self.bones[base].matrix_local.to_quaternion().inverted())
 
-    original = scene.frame_current
-    try:
-        # The head as if it hung from the neck: rotate it from its real parent.
-        if neck is not None and bones[head].parent is not None and bones[head].parent.name != neck:
-            fixed_parent = None
-            if probes:
-                sampled = []
-                for frame in probes:
-                    scene.frame_set(frame)
-                    sampled.append(_parent_pose(armature, head) @ _rest_to_pose(bones, head))
-                if _rotation_close(sampled):  # only its rotation matters here
-                    fixed_parent = sampled[0]
-            values = [[], [], [], []]
-            previous = None
-            for k, frame in enumerate(frames):
-                if fixed_parent is None:
-                    scene.frame_set(frame)
-                    parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
-                    wanted = body_turn() @ wanted_head[k]
-                else:
-                    parent, wanted = fixed_parent, wanted_head[k]
-                basis = (parent.to_quaternion().inverted() @ wanted).normalized()
-                if previous is not None and basis.dot(previous) < 0.0:
-                    basis = -basis
-                previous = basis
-                for index in range(4):
-                    values[index].append(basis[index])
+    def correct_head(self, head_curves):
+        """The head as if it hung from the neck: rotated from its real parent."""
+        armature, bones, head, neck = self.armature, self.bones, self.head, self.neck
+        if neck is None or bones[head].parent is None or bones[head].parent.name == neck:
+            return
+        fixed_parent = None
+        if self.probes:
+            sampled = []
+            for frame in self.probes:
+                self.scene.frame_set(frame)
+                sampled.append(_parent_pose(armature, head) @ _rest_to_pose(bones, head))
+            if _rotation_close(sampled):  # only its rotation matters here
+                fixed_parent = sampled[0]
+        values = [[], [], [], []]
+        previous = None
+        for k, frame in enumerate(self.frames):
+            if fixed_parent is None:
+                self.scene.frame_set(frame)
+                parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
+                wanted = self.body_turn() @ self.wanted_head[k]
+            else:
+                parent, wanted = fixed_parent, self.wanted_head[k]
+            basis = (parent.to_quaternion().inverted() @ wanted).normalized()
+            if previous is not None and basis.dot(previous) < 0.0:
+                basis = -basis
+            previous = basis
             for index in range(4):
-                _replace_keys(curves["head"][index], frames, values[index])
-        # Rigid on the head? Then the targets' parents and the eye centres
-        # follow the head as asked, frame by frame, without evaluating the
-        # rig. The head's position rides on the neck (as keyed) when there is one.
-        riding = None
-        if probes:
-            neck_parents, head_offsets, relations, ok = [], [], {key: ([], []) for key in eyes}, True
-            for frame in probes:
-                scene.frame_set(frame)
-                k = frame - frames[0]
-                now = armature.pose.bones[head].matrix.copy()
-                ok = ok and _rotation_close([now, wanted_head[k].to_matrix().to_4x4()])
-                if neck is not None:
-                    neck_parents.append(_parent_pose(armature, neck) @ _rest_to_pose(bones, neck))
-                    head_offsets.append(mathutils.Matrix.Translation(
-                        armature.pose.bones[neck].matrix.inverted() @ now.translation))
-                else:
-                    head_offsets.append(mathutils.Matrix.Translation(now.translation))
-                inverse = now.inverted()
-                for key in eyes:
-                    relations[key][0].append(inverse @ target_frame(key))
-                    relations[key][1].append(mathutils.Matrix.Translation(
-                        inverse @ armature.pose.bones[plan.pivots[key]].matrix.translation))
-            ok = ok and _all_close(head_offsets) and (neck is None or _all_close(neck_parents))
-            ok = ok and all(_all_close(r[0]) and _all_close(r[1]) for r in relations.values())
-            if ok:
-                riding = (neck_parents[0] if neck is not None else None, head_offsets[0].to_translation(),
-                          {key: (relations[key][0][0], relations[key][1][0].to_translation()) for key in eyes})
+                values[index].append(basis[index])
+        for index in range(4):
+            _replace_keys(head_curves[index], self.frames, values[index])
+
+    def riding_on_the_head(self):
+        """Rigid on the head? Then the targets' parents and the eye centres
+        follow the head as asked, frame by frame, without evaluating the rig:
+        (the neck's parent or None, the head's offset, per eye (target
+        relation, eye centre)); None when they do not. The head's position
+        rides on the neck (as keyed) when there is one."""
+        if not self.probes:
+            return None
+        armature, bones, head, neck = self.armature, self.bones, self.head, self.neck
+        neck_parents, head_offsets, relations, ok = [], [], {key: ([], []) for key in _EYES}, True
+        for frame in self.probes:
+            self.scene.frame_set(frame)
+            k = frame - self.frames[0]
+            now = armature.pose.bones[head].matrix.copy()
+            ok = ok and _rotation_close([now, self.wanted_head[k].to_matrix().to_4x4()])
+            if neck is not None:
+                neck_parents.append(_parent_pose(armature, neck) @ _rest_to_pose(bones, neck))
+                head_offsets.append(mathutils.Matrix.Translation(
+                    armature.pose.bones[neck].matrix.inverted() @ now.translation))
+            else:
+                head_offsets.append(mathutils.Matrix.Translation(now.translation))
+            inverse = now.inverted()
+            for key in _EYES:
+                relations[key][0].append(inverse @ self.target_frame(key))
+                relations[key][1].append(mathutils.Matrix.Translation(
+                    inverse @ armature.pose.bones[self.plan.pivots[key]].matrix.translation))
+        ok = ok and _all_close(head_offsets) and (neck is None or _all_close(neck_parents))
+        ok = ok and all(_all_close(r[0]) and _all_close(r[1]) for r in relations.values())
+        if not ok:
+            return None
+        return (neck_parents[0] if neck is not None else None, head_offsets[0].to_translation(),
+                {key: (relations[key][0][0], relations[key][1][0].to_translation()) for key in _EYES})
+
+    def eye_targets(self, viewer_samples, riding):
+        """The eye targets on the gaze lines: per eye its locations (three
+        lists, in its parent's frame) and the least gaze distance per unit
+        of location."""
+        armature, head = self.armature, self.head
 
         def head_position(k):
             neck_parent, offset, _ = riding
             if neck_parent is None:
                 return offset
-            basis = mathutils.Quaternion(keyed["neck"][k]).to_matrix().to_4x4()
+            basis = mathutils.Quaternion(self.keyed["neck"][k]).to_matrix().to_4x4()
             return (neck_parent @ basis) @ offset
 
-        # The eye targets on the gaze lines.
-        values = {key: [[], [], []] for key in eyes}
-        reach = {key: math.inf for key in eyes}  # the least gaze distance per unit of location
+        values = {key: [[], [], []] for key in _EYES}
+        reach = {key: math.inf for key in _EYES}
         world_inverse = armature.matrix_world.inverted()
-        for k, frame in enumerate(frames):
+        for k, frame in enumerate(self.frames):
             if riding is None:
-                scene.frame_set(frame)
+                self.scene.frame_set(frame)
                 world_inverse = armature.matrix_world.inverted()  # the armature may walk
-                turn = body_turn()
+                turn = self.body_turn()
                 head_now = armature.pose.bones[head].matrix.to_quaternion()
                 # The head as evaluated, over what the bake asked of it.
-                residual = head_now @ (turn @ wanted_head[k]).inverted() @ turn
+                residual = head_now @ (turn @ self.wanted_head[k]).inverted() @ turn
             else:
-                head_now = mathutils.Matrix.Translation(head_position(k)) @ wanted_head[k].to_matrix().to_4x4()
+                head_now = mathutils.Matrix.Translation(head_position(k)) @ self.wanted_head[k].to_matrix().to_4x4()
                 residual = mathutils.Quaternion()
             viewer = world_inverse @ mathutils.Vector(viewer_samples[k][1])
-            for key in eyes:
-                pivot = plan.pivots[key]
-                eye = residual @ oriented[key][k]
+            for key in _EYES:
+                pivot = self.plan.pivots[key]
+                eye = residual @ self.oriented[key][k]
                 forward = (eye @ mathutils.Vector((0.0, 1.0, 0.0))).normalized()
                 if riding is None:
                     centre = armature.pose.bones[pivot].matrix.translation
-                    frame_of_target = target_frame(key)
+                    frame_of_target = self.target_frame(key)
                 else:
                     relation, offset = riding[2][key]
                     centre = head_now @ offset
@@ -681,11 +756,7 @@ def _aim(plan, frames, oriented, curves, viewer_samples, keyed):
                 for index in range(3):
                     values[key][index].append(location[index])
                 reach[key] = min(reach[key], distance / _frobenius(frame_of_target.to_3x3()))
-    finally:
-        scene.frame_set(original)
-    if plan.target_error_deg is None:
-        return {key: (values[key], None) for key in eyes}
-    return {key: (values[key], core.key_target_tolerance(plan.target_error_deg, reach[key])) for key in eyes}
+        return values, reach
 
 
 def _frobenius(matrix):
