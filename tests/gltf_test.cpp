@@ -447,12 +447,49 @@ TEST(GltfBake, BlenderImportsTheAnimation) {
       expect["blink_times"].push_back(t);
   }
   ASSERT_GT(expect["blink_times"].size(), expect["times"].size());
+  // What the nodes' world rotations must be as Blender plays the import: the
+  // track of the same bake, its rule written out here. A node's world
+  // orientation is the gaze's turn (the head's rotation, then the eye's, in
+  // the body's frame; the demo faces +Z, so the body's is identity) times
+  // its own rest orientation. (The neck and head share the head's turn, so
+  // the head's world orientation is the whole of it.)
+  const std::string track_path = dir.Path("demo.json");
+  ASSERT_EQ(RunCli({"bake", "--character", kDemo, "--viewer", kWalk, "--duration", "6", "--fps",
+                    "24", "--out", track_path})
+                .exit_code,
+            0);
+  auto track = io::LoadTrack(track_path);
+  ASSERT_TRUE(track.ok()) << track.status().message();
+  const TrackFrames& frames = track.value().track.frames;
+  ASSERT_EQ(frames.size(), expect["times"].size());
+  for (const char* node : {"LeftEye", "RightEye", "Head"}) {
+    const auto found = std::find_if(baked.nodes.begin(), baked.nodes.end(),
+                                    [&](const io::GltfNodeInfo& n) { return n.name == node; });
+    ASSERT_NE(found, baked.nodes.end()) << node;
+    nlohmann::json rotations = nlohmann::json::array();
+    for (size_t i = 0; i < frames.size(); ++i) {
+      Quat turn = frames.head_rotation[i];
+      if (std::string(node) == "LeftEye") turn = turn * frames.left_eye_rotation[i];
+      if (std::string(node) == "RightEye") turn = turn * frames.right_eye_rotation[i];
+      const Quat world = (turn * found->rest_rotation).normalized();
+      rotations.push_back({world.w(), world.x(), world.y(), world.z()});
+    }
+    expect["world_rotations"][node] = rotations;
+  }
+  // The bound: float32 keys and the import's own arithmetic (0.01 degree);
+  // the script also checks that the same rotations turned by 0.05 degree fail it.
+  expect["world_tolerance_deg"] = 0.01;
   dir.Write("expect.json", expect.dump());
   const auto blender = testing::RunShell("blender -b --factory-startup --python '" +
                                          SourcePath("tests/blender/check_gltf_import.py") +
                                          "' -- '" + out + "' '" + dir.Path("expect.json") + "'");
   EXPECT_EQ(blender.exit_code, 0) << blender.out;
   EXPECT_NE(blender.out.find("PASS"), std::string::npos) << blender.out;
+  for (const char* node : {"LeftEye", "RightEye", "Head"}) {
+    const size_t at = blender.out.find(std::string("ok: ") + node + " world rotation within");
+    ASSERT_NE(at, std::string::npos) << node << ": no world rotations checked\n" << blender.out;
+    std::printf("%s\n", blender.out.substr(at, blender.out.find('\n', at) - at).c_str());
+  }
 }
 
 struct BadCharacterRun {

@@ -6,7 +6,10 @@ on the blink shape key, at the frames the animation's times give.
 
 EXPECT.json: {"animation": "gaze", "nodes": ["LeftEye", ...], "shape_key": "Blink",
               "times": [t0, t1, ...], "blink_times": [...]} (seconds; blink_times
-              default to times). Exit status 0 when all holds.
+              default to times), and optionally "world_rotations": {node: [[w, x, y,
+              z] per time, glTF's frame]} with "world_tolerance_deg": the rotations
+              the nodes must have as Blender plays the import. Exit status 0 when
+              all holds.
 """
 import json
 import os
@@ -15,7 +18,54 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from gltf_import_support import fail  # noqa: E402  (and numpy made fit for the 3.4 importer)
 
+import math  # noqa: E402
+
 import bpy  # noqa: E402
+import mathutils  # noqa: E402
+
+
+# glTF's +Y up is Blender's +Z: the importer turns the scene by 90 degrees about X.
+Y_UP_TO_Z_UP = mathutils.Quaternion((1.0, 0.0, 0.0), math.radians(90.0))
+
+
+def _mul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw)
+
+
+def degrees_between(a, b):
+    """The angle between two rotations (w, x, y, z), in Python's doubles:
+    mathutils works in single precision, whose acos near 1 cannot tell 0.01
+    degree from 0."""
+    w, x, y, z = _mul((a[0], -a[1], -a[2], -a[3]), b)
+    return math.degrees(2.0 * math.atan2(math.sqrt(x * x + y * y + z * z), abs(w)))
+
+
+def check_world_rotations(obj, expected, frames, offset, tolerance_deg):
+    """The object's world rotation at each frame, as Blender plays the import,
+    against the expected one (glTF's frame, [w, x, y, z]): within tolerance_deg,
+    and a copy turned by five times that fails (the check can see an error)."""
+    scene = bpy.context.scene
+    worst, worst_frame, control = 0.0, None, math.inf
+    half = math.radians(5.0 * tolerance_deg) / 2.0
+    nudge = (math.cos(half), 0.0, 0.0, math.sin(half))
+    for frame, wxyz in zip(frames, expected):
+        at = frame + offset
+        scene.frame_set(int(math.floor(at)), subframe=at - math.floor(at))
+        played = tuple(obj.matrix_world.to_quaternion())
+        up = tuple(Y_UP_TO_Z_UP)
+        wanted = _mul(_mul(up, tuple(wxyz)), (up[0], -up[1], -up[2], -up[3]))
+        error = degrees_between(played, wanted)
+        if error > worst:
+            worst, worst_frame = error, at
+        control = min(control, degrees_between(played, _mul(wanted, nudge)))
+    if worst > tolerance_deg:
+        fail("%s: world rotation %.4f degrees off the track at frame %g" % (obj.name, worst, worst_frame))
+    if control <= tolerance_deg:
+        fail("%s: a rotation %.3f degrees off passes the check" % (obj.name, 5.0 * tolerance_deg))
+    print("ok: %s world rotation within %.5f degrees of the track at %d frames" % (obj.name, worst, len(frames)))
 
 
 def main():
@@ -67,6 +117,10 @@ def main():
         if max(values) - min(values) < 1e-3:
             fail(name + ": rotation keys are constant")
         print("ok: %s action %s, %d keys" % (name, action.name, len(curves[0].keyframe_points)))
+        if name in expect.get("world_rotations", {}):
+            offset = curves[0].keyframe_points[0].co.x - expected_frames[0]
+            check_world_rotations(obj, expect["world_rotations"][name], expected_frames, offset,
+                                  expect["world_tolerance_deg"])
 
     if expect.get("shape_key"):
         found = False
