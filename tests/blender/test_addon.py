@@ -6,8 +6,8 @@ Builds a scene (an armature with neck, head and eye bones, a mesh with a Blink
 shape key, a camera flying around the character), bakes, and checks: the
 Action and its curves, that the evaluated eyes point at the camera's face region
 at fixation frames, the blink keys, that other actions are untouched, that the
-add-on's bake equals the CLI's, and that each error path reports and changes
-nothing. Prints PASS and exits 0 when all holds.
+CLI given a viewer file made here from the camera bakes the add-on's track, and
+that each error path reports and changes nothing. Prints PASS and exits 0 when all holds.
 """
 import json
 import math
@@ -68,6 +68,25 @@ def build_scene():
     prop.keyframe_insert("location", frame=1)
     prop.animation_data.action.name = "UserAction"
     return scene, rig, face, camera
+
+
+def matrix_to_xyzw(r):
+    """A rotation matrix (rows) as a unit quaternion [x, y, z, w], in doubles."""
+    trace = r[0][0] + r[1][1] + r[2][2]
+    if trace > 0.0:
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = ((r[2][1] - r[1][2]) / s, (r[0][2] - r[2][0]) / s, (r[1][0] - r[0][1]) / s, 0.25 * s)
+    elif r[0][0] > r[1][1] and r[0][0] > r[2][2]:
+        s = 2.0 * math.sqrt(1.0 + r[0][0] - r[1][1] - r[2][2])
+        q = (0.25 * s, (r[0][1] + r[1][0]) / s, (r[0][2] + r[2][0]) / s, (r[2][1] - r[1][2]) / s)
+    elif r[1][1] > r[2][2]:
+        s = 2.0 * math.sqrt(1.0 + r[1][1] - r[0][0] - r[2][2])
+        q = ((r[0][1] + r[1][0]) / s, 0.25 * s, (r[1][2] + r[2][1]) / s, (r[0][2] - r[2][0]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2][2] - r[0][0] - r[1][1])
+        q = ((r[0][2] + r[2][0]) / s, (r[1][2] + r[2][1]) / s, 0.25 * s, (r[1][0] - r[0][1]) / s)
+    n = math.sqrt(sum(c * c for c in q))
+    return [c / n for c in q]
 
 
 def action_state(name):
@@ -225,15 +244,57 @@ def main():
     check(checked > 100, "too few fixation frames checked: %d" % checked)
     check(worst < 0.2, "eyes miss the fixated region by up to %.4f degrees" % worst)
 
-    # The same request through the CLI gives the same answer, byte for byte.
+    # The CLI, given a viewer file made here from the camera (not the add-on's
+    # request), bakes the add-on's track. The rule, written out: Blender's
+    # (x, y, z) is gazebake's (x, z, -y), and an orientation R becomes C R,
+    # C the 3x3 matrix of that change; times from the scene's first frame.
+    C = ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, -1.0, 0.0))
+    keyframes = []
+    for k in range(frames):
+        scene.frame_set(scene.frame_start + k)
+        m = camera.matrix_world
+        r = [[sum(C[i][j] * m[j][c] for j in range(3)) for c in range(3)] for i in range(3)]
+        for c in range(3):  # (no scale: the columns are unit length)
+            n = math.sqrt(sum(r[i][c] ** 2 for i in range(3)))
+            for i in range(3):
+                r[i][c] /= n
+        keyframes.append({"t": k / 24.0, "position": [m[0][3], m[2][3], -m[1][3]],
+                          "rotation": matrix_to_xyzw(r)})
+    scene.frame_set(scene.frame_start)
+    own_viewer = os.path.join(WORK, "own_viewer.json")
+    with open(own_viewer, "w") as f:
+        json.dump({"keyframes": keyframes}, f)
+    # The add-on's request says the same, to float32 (the scene's precision).
+    with open(os.path.join(kept, "viewer.json")) as f:
+        requested = json.load(f)["keyframes"]
+    check(len(requested) == len(keyframes), "the add-on sampled %d frames of %d" % (len(requested), len(keyframes)))
+    worst_pose = 0.0
+    for a, b in zip(requested, keyframes):
+        dot = abs(sum(x * y for x, y in zip(a["rotation"], b["rotation"])))
+        worst_pose = max(worst_pose, abs(a["t"] - b["t"]), max(abs(x - y) for x, y in zip(a["position"], b["position"])),
+                         math.degrees(2.0 * math.acos(min(1.0, dot))))
+    print("viewer request: within %.2e of the camera sampled here" % worst_pose)
+    check(worst_pose < 1e-4, "the add-on's viewer is %.2e off the camera" % worst_pose)
     cli_track = os.path.join(WORK, "cli_track.json")
-    subprocess.run([BAKER, "bake", "--viewer", os.path.join(kept, "viewer.json"), "--head",
+    subprocess.run([BAKER, "bake", "--viewer", own_viewer, "--head",
                     os.path.join(kept, "head.json"), "--character-motion", os.path.join(kept, "motion.json"),
                     "--seed", "5", "--model", "paper", "--fps", "24.0", "--start", "0",
                     "--duration", repr((frames - 1) / 24.0), "--out", cli_track], check=True,
                    capture_output=True)
     with open(cli_track) as a, open(os.path.join(kept, "track.json")) as b:
-        check(a.read() == b.read(), "the add-on's track differs from the CLI's")
+        ours, theirs = json.load(a), json.load(b)
+    # The same events (a pose a float32 apart moves no decision) and frames
+    # within what that moves: 1e-4 degrees, 1e-6 of a blink.
+    check([(e["type"], e.get("region")) for e in ours["events"]] ==
+          [(e["type"], e.get("region")) for e in theirs["events"]], "the CLI's events differ from the add-on's")
+    worst_time = max(abs(x["t0"] - y["t0"]) + abs(x["t1"] - y["t1"]) for x, y in zip(ours["events"], theirs["events"]))
+    worst_angle = max(abs(x - y) for key in ("eye_yaw_deg", "eye_pitch_deg", "head_yaw_deg", "head_pitch_deg")
+                      for x, y in zip(ours["frames"][key], theirs["frames"][key]))
+    worst_blink = max(abs(x - y) for x, y in zip(ours["frames"]["blink"], theirs["frames"]["blink"]))
+    print("CLI from the camera: events within %.2e s, angles %.2e deg, blink %.2e of the add-on's"
+          % (worst_time, worst_angle, worst_blink))
+    check(worst_time < 1e-4 and worst_angle < 1e-4 and worst_blink < 1e-6,
+          "the CLI's track from the camera differs from the add-on's")
 
     # Error paths: each reports and changes nothing.
     def unchanged_after(setup, undo, label):
