@@ -2,9 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
+#include "gazebake/model.h"
 #include "gazebake/random.h"
+#include "test_support.h"
 
 namespace gazebake {
 namespace {
@@ -162,6 +168,69 @@ TEST(KeyReduction, AngleIsAccurateForTinyRotationsAndIgnoresTheSign) {
   const Quat half = BlendRotations(Quat::Identity(), Quat(-std::cos(0.1), 0.0, -std::sin(0.1), 0.0),
                                    0.5, RotationBlend::kSlerp);
   EXPECT_NEAR(RotationAngleDeg(half, Quat(Eigen::AngleAxisd(0.1, Vec3::UnitY()))), 0.0, 1e-9);
+}
+
+// The Blender add-on keeps its own key reduction (it reduces channels only
+// Blender has: aim targets, lid bones); on the same channels it keeps the
+// same keys as the baker. tests/addon/key_answers.py runs the add-on's
+// bpy-free core in plain Python.
+TEST(KeyReduction, TheAddOnKeepsTheSameKeysAsTheBaker) {
+  struct Case {
+    std::string what;
+    std::vector<double> values;
+    double max_error;
+  };
+  std::vector<Case> cases;
+  // A natural bake's blink and lid weights at 30 and 24 fps (the add-on's use).
+  for (double fps : {30.0, 24.0}) {
+    const GazeTrack track = testing::Bake(NaturalModel(), testing::Walkaround(), 11, 40.0, fps);
+    cases.push_back({"blink", track.frames.blink, kDefaultMaxWeightError});
+    std::vector<double> up, down;
+    for (double lid : track.frames.lid_pitch_deg) {
+      up.push_back(std::clamp(lid / 20.0, 0.0, 1.0));
+      down.push_back(std::clamp(-lid / 20.0, 0.0, 1.0));
+    }
+    cases.push_back({"lid up", up, kDefaultMaxWeightError});
+    cases.push_back({"lid down", down, 0.02});
+  }
+  // A random walk with holds, a sine and a square wave, at two errors.
+  Rng rng(5, RandomStream::kBlink);
+  std::vector<double> walk(600, 0.0), sine(600), square(600);
+  for (size_t i = 1; i < walk.size(); ++i) {
+    walk[i] = rng.Uniform01() < 0.3 ? walk[i - 1] : walk[i - 1] + rng.Uniform(-0.02, 0.02);
+  }
+  for (size_t i = 0; i < sine.size(); ++i) {
+    sine[i] = 0.5 + 0.5 * std::sin(double(i) * 0.05);
+    square[i] = (i / 37) % 2 == 0 ? 0.0 : 1.0;
+  }
+  for (double error : {0.005, 0.05}) {
+    cases.push_back({"walk", walk, error});
+    cases.push_back({"sine", sine, error});
+    cases.push_back({"square", square, error});
+  }
+  const testing::TempDir dir;
+  nlohmann::json input = nlohmann::json::array();
+  for (const Case& c : cases) input.push_back({{"values", c.values}, {"max_error", c.max_error}});
+  dir.Write("cases.json", input.dump());
+  const testing::CliResult python =
+      testing::RunShell("python3 '" + testing::SourcePath("tests/addon/key_answers.py") + "' '" +
+                        dir.Path("cases.json") + "'");
+  ASSERT_EQ(python.exit_code, 0) << python.out;
+  const nlohmann::json answers =
+      nlohmann::json::parse(python.out.substr(python.out.rfind("\n[") + 1));
+  ASSERT_EQ(answers.size(), cases.size());
+  size_t compared = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    // Frames are evenly spaced: the baker's times are the frames' (as its track's).
+    const Case& c = cases[i];
+    const std::vector<double> t = Times(c.values.size(), 1.0 / 30.0);
+    const std::vector<size_t> baker = ReduceLinearKeys(t, c.values, 1, c.max_error);
+    EXPECT_EQ(answers[i].get<std::vector<size_t>>(), baker)
+        << c.what << " at " << c.max_error << ": the add-on keeps other keys";
+    EXPECT_LT(baker.size(), c.values.size()) << c.what;  // a case that reduces
+    compared += baker.size();
+  }
+  EXPECT_GT(compared, 200u);
 }
 
 }  // namespace
