@@ -10,6 +10,7 @@
 
 #include "gazebake/model.h"
 #include "gazebake/random.h"
+#include "gazebake/retarget.h"
 #include "test_support.h"
 
 namespace gazebake {
@@ -170,6 +171,37 @@ TEST(KeyReduction, AngleIsAccurateForTinyRotationsAndIgnoresTheSign) {
   EXPECT_NEAR(RotationAngleDeg(half, Quat(Eigen::AngleAxisd(0.1, Vec3::UnitY()))), 0.0, 1e-9);
 }
 
+// The add-on's answers (tests/addon/key_answers.py) for `cases`.
+nlohmann::json AddOnAnswers(const nlohmann::json& cases) {
+  const testing::TempDir dir;
+  dir.Write("cases.json", cases.dump());
+  const testing::CliResult python =
+      testing::RunShell("python3 '" + testing::SourcePath("tests/addon/key_answers.py") + "' '" +
+                        dir.Path("cases.json") + "'");
+  EXPECT_EQ(python.exit_code, 0) << python.out;
+  if (python.exit_code != 0) return nlohmann::json::array();
+  return nlohmann::json::parse(python.out.substr(python.out.rfind("\n[") + 1));
+}
+
+// The Blender add-on keys the lids' shape keys as the baker weighs its lid
+// morphs and VRM lookUp/lookDown (LidShapes), to the bit.
+TEST(KeyReduction, TheAddOnWeighsTheLidsAsTheBaker) {
+  std::vector<double> pitches;
+  for (int i = -400; i <= 400; ++i) pitches.push_back(0.0731 * double(i));  // +-29 degrees
+  nlohmann::json cases = nlohmann::json::array();
+  const std::vector<double> ranges = {kDefaultLidRangeDeg, 7.5, 45.0};
+  for (double range : ranges) cases.push_back({{"lid_pitch_deg", pitches}, {"range_deg", range}});
+  const nlohmann::json answers = AddOnAnswers(cases);
+  ASSERT_EQ(answers.size(), ranges.size());
+  for (size_t r = 0; r < ranges.size(); ++r) {
+    for (size_t i = 0; i < pitches.size(); ++i) {
+      const LidShapeWeights baker = LidShapes(pitches[i], ranges[r]);
+      ASSERT_EQ(answers[r][0][i].get<double>(), baker.up) << pitches[i] << " at " << ranges[r];
+      ASSERT_EQ(answers[r][1][i].get<double>(), baker.down) << pitches[i] << " at " << ranges[r];
+    }
+  }
+}
+
 // The Blender add-on keeps its own key reduction (it reduces channels only
 // Blender has: aim targets, lid bones); on the same channels it keeps the
 // same keys as the baker. tests/addon/key_answers.py runs the add-on's
@@ -208,16 +240,9 @@ TEST(KeyReduction, TheAddOnKeepsTheSameKeysAsTheBaker) {
     cases.push_back({"sine", sine, error});
     cases.push_back({"square", square, error});
   }
-  const testing::TempDir dir;
   nlohmann::json input = nlohmann::json::array();
   for (const Case& c : cases) input.push_back({{"values", c.values}, {"max_error", c.max_error}});
-  dir.Write("cases.json", input.dump());
-  const testing::CliResult python =
-      testing::RunShell("python3 '" + testing::SourcePath("tests/addon/key_answers.py") + "' '" +
-                        dir.Path("cases.json") + "'");
-  ASSERT_EQ(python.exit_code, 0) << python.out;
-  const nlohmann::json answers =
-      nlohmann::json::parse(python.out.substr(python.out.rfind("\n[") + 1));
+  const nlohmann::json answers = AddOnAnswers(input);
   ASSERT_EQ(answers.size(), cases.size());
   size_t compared = 0;
   for (size_t i = 0; i < cases.size(); ++i) {

@@ -1,5 +1,6 @@
 #include "gazebake/retarget.h"
 
+#include <algorithm>
 #include <cassert>
 
 namespace gazebake {
@@ -15,6 +16,10 @@ Eigen::Matrix3d LookFrame(const Vec3& forward, const Vec3& up) {
   m.col(1) = y;
   m.col(2) = z;
   return m;
+}
+
+LidShapeWeights LidShapes(double lid_deg, double range_deg) {
+  return {std::clamp(lid_deg / range_deg, 0.0, 1.0), std::clamp(-lid_deg / range_deg, 0.0, 1.0)};
 }
 
 Quat BodyRotation(const Vec3& body_forward) { return Quat(LookFrame(body_forward, Vec3::UnitY())); }

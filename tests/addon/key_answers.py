@@ -1,7 +1,8 @@
-"""The Blender add-on's key reduction for key_reduction_test.cpp to compare with
-the baker's: its bpy-free core's reduce_linear_keys, run by plain Python, on
-each {"values": [...], "max_error": e} of the JSON file argv[1]; prints the
-kept indices of each."""
+"""The Blender add-on's key reduction and lid weights for key_reduction_test.cpp
+to compare with the baker's: its bpy-free core run by plain Python on each case
+of the JSON file argv[1]: {"values": [...], "max_error": e} gives the kept
+indices (reduce_linear_keys), {"lid_pitch_deg": [...], "range_deg": r} the
+[up, down] shape key values (lid_weights)."""
 import importlib.util
 import json
 import os
@@ -15,4 +16,11 @@ spec.loader.exec_module(core)
 
 with open(sys.argv[1], encoding="utf-8") as f:
     cases = json.load(f)
-json.dump([core.reduce_linear_keys(case["values"], case["max_error"]) for case in cases], sys.stdout)
+
+def answer(case):
+    if "lid_pitch_deg" in case:
+        return list(core.lid_weights(case["lid_pitch_deg"], case["range_deg"]))
+    return core.reduce_linear_keys(case["values"], case["max_error"])
+
+
+json.dump([answer(case) for case in cases], sys.stdout)

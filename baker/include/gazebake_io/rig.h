@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gazebake/character.h"
+#include "gazebake/retarget.h"
 #include "gazebake/status.h"
 #include "gazebake_io/gltf_character.h"
 
@@ -107,7 +108,7 @@ struct Rig {
   // the lids, at full weight when the lids' offset is lid_range_deg.
   std::vector<BlinkBind> lid_up;
   std::vector<BlinkBind> lid_down;
-  double lid_range_deg = 20.0;
+  double lid_range_deg = kDefaultLidRangeDeg;
   Vec3 body_forward = Vec3::UnitZ();  // world; up is +Y
 };
 

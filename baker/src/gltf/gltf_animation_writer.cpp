@@ -391,8 +391,7 @@ Status SetUpAnimation(const GltfCharacter& character, ordered_json& document,
     sampler.weights = [defaults, drives = std::move(binds), lid_range_deg](
                           const MorphInputs& inputs, std::vector<float>& out) {
       std::vector<double> weights = defaults;
-      const double up = std::clamp(inputs.lid_deg / lid_range_deg, 0.0, 1.0);
-      const double down = std::clamp(-inputs.lid_deg / lid_range_deg, 0.0, 1.0);
+      const auto [up, down] = LidShapes(inputs.lid_deg, lid_range_deg);
       for (const MorphDrive& drive : drives) {
         const double amount = drive.by == MorphDrive::By::kBlink   ? inputs.blink
                               : drive.by == MorphDrive::By::kLidUp ? up

@@ -118,8 +118,6 @@ constexpr struct {
     {"rightHand", -0.70, 1.40, 0},
 };
 constexpr double kDefaultHeadHeight = 1.52;
-// The lids' offset at which the lookUp/lookDown expressions are full (as a rig's lid_range_deg).
-constexpr double kVrmaLidRangeDeg = 20.0;
 
 // Default bones under a head pivot and an optional neck pivot (body frame).
 std::vector<std::pair<std::string, Vec3>> DefaultBones(const Vec3& head_pivot,
@@ -484,10 +482,10 @@ Status SetUpVrma(VrmaWriter::State& state, const TrackFrames& frames) {
   if (lids) {
     // Full at the eyes' 20° range.
     samplers.push_back(expression(look_up_node, false, [](double, double lid) {
-      return std::clamp(lid / kVrmaLidRangeDeg, 0.0, 1.0);
+      return LidShapes(lid, kDefaultLidRangeDeg).up;
     }));
     samplers.push_back(expression(look_down_node, false, [](double, double lid) {
-      return std::clamp(-lid / kVrmaLidRangeDeg, 0.0, 1.0);
+      return LidShapes(lid, kDefaultLidRangeDeg).down;
     }));
   }
   state.windows =

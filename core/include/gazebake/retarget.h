@@ -12,6 +12,16 @@ namespace gazebake {
 
 enum class RigPart { kTorso, kNeck, kHead, kLeftEye, kRightEye };
 
+// The lids' shapes (glTF morph targets, VRM lookUp/lookDown, Blender shape
+// keys) for the lids' offset `lid_deg` (+ up): each at full weight when the
+// offset reaches range_deg, within [0, 1]. Every writer weighs them so.
+struct LidShapeWeights {
+  double up = 0.0;
+  double down = 0.0;
+};
+inline constexpr double kDefaultLidRangeDeg = 20.0;  // about the eyes' range
+LidShapeWeights LidShapes(double lid_deg, double range_deg);
+
 // Orthonormal frame (columns x, y, z) with +Z along `forward` and +Y toward `up`.
 Eigen::Matrix3d LookFrame(const Vec3& forward, const Vec3& up);
 
