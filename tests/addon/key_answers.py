@@ -3,16 +3,14 @@ to compare with the baker's: its bpy-free core run by plain Python on each case
 of the JSON file argv[1]: {"values": [...], "max_error": e} gives the kept
 indices (reduce_linear_keys), {"lid_pitch_deg": [...], "range_deg": r} the
 [up, down] shape key values (lid_weights)."""
-import importlib.util
 import json
 import os
 import sys
 
-CORE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "blender_addon",
-                    "gazebake_blender", "core.py")
-spec = importlib.util.spec_from_file_location("gazebake_core", CORE)
-core = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(core)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_core import load_core  # noqa: E402
+
+core = load_core()
 
 with open(sys.argv[1], encoding="utf-8") as f:
     cases = json.load(f)

@@ -2,16 +2,14 @@
 the C++ detector's: its bpy-free core (core.py), run by plain Python, on each
 list of bone names in the JSON file argv[1]; prints, per list, the bones
 detect_rig finds and the known rig it matched."""
-import importlib.util
 import json
 import os
 import sys
 
-CORE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "blender_addon",
-                    "gazebake_blender", "core.py")
-spec = importlib.util.spec_from_file_location("gazebake_core", CORE)
-core = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(core)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from addon_core import load_core  # noqa: E402
+
+core = load_core()
 
 with open(sys.argv[1], encoding="utf-8") as f:
     cases = json.load(f)
