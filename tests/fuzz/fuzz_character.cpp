@@ -38,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!detection.problems.empty()) return 0;
   (void)gazebake::io::InspectReport(character.value(), detection);
   if (!detection.missing.empty()) return 0;
-  (void)gazebake::io::CharacterHeadFromRig(character.value(), detection.rig);
+  const gazebake::CharacterHead head =
+      gazebake::io::CharacterHeadFromRig(character.value(), detection.rig);
   (void)gazebake::io::BakeGazeAnimation(character.value(), detection.rig, ShortFrames(), {});
   // The other container (a .gltf as GLB, a GLB as .gltf), and a VRM Animation.
   if (gazebake::io::CheckAnimatedNodes(character.value(), detection.rig).ok()) {
@@ -51,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gazebake::GazeTrack track;
   track.frames = ShortFrames();
   (void)gazebake::io::WriteVrma(
-      gazebake::io::VrmaSkeletonFromCharacter(character.value(), detection.rig), track,
+      gazebake::io::VrmaSkeletonFromCharacter(character.value(), detection.rig, head), track,
       gazebake::BlinkModel{}, {}, "/nonexistent/fuzz.vrma");
   return 0;
 }

@@ -131,6 +131,10 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
                                   const GazeTrack& track, const BakeOptions& options,
                                   const std::string& out_path);
 
+// What a glTF or VRMA animation records of its bake in its extras.gazebake:
+// the generator, the header's seed, model, hashes and span, and the keys.
+nlohmann::ordered_json BakeProvenance(const TrackHeader& header, const KeyOptions& keys);
+
 BakeSummary SummariseTrack(const GazeTrack& track, double duration_s);
 
 // On error nothing is written and an existing output is unchanged.

@@ -39,8 +39,11 @@ struct VrmaSkeleton {
 };
 
 // The humanoid of a VRM 1.0 or 0.x character (its bones' rest positions), or,
-// for any other character, a default humanoid placed under its head and eyes.
-VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig& rig);
+// for any other character, a default humanoid placed under its head and eyes;
+// `head` is the one the bake aims (CharacterHeadFromRig, its eyes perhaps
+// moved to the lookAt origin): the lookAt sits between its eyes.
+VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig& rig,
+                                       const CharacterHead& head);
 // A default humanoid whose head and eyes are `head`'s (no character file).
 VrmaSkeleton VrmaSkeletonFromHead(const CharacterHead& head);
 

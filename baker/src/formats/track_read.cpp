@@ -335,7 +335,9 @@ TrackReader::TrackReader(std::string source, const TrackKeep& keep)
                     other("gaze_target", ColumnKind::kInteger, keep.scene),
                     other("gaze_averted", ColumnKind::kInteger, keep.scene)};
   keys_.resize(8);
-  // The reader reads every channel there is, and no other.
+#ifndef NDEBUG
+  // The reader reads every channel there is, and no other (checked where
+  // assertions run: it is the code's promise, not the input's).
   const TrackFrames none;
   size_t channels = 0, found = 0;
   ForEachTrackChannel(
@@ -345,7 +347,7 @@ TrackReader::TrackReader(std::string source, const TrackKeep& keep)
       },
       none);
   assert(found == channels && channels == frame_columns_.size());
-  (void)found;
+#endif
 }
 
 StreamedColumn* TrackReader::FrameColumnNamed(const std::string& name) {

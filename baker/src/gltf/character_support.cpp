@@ -17,6 +17,10 @@ std::string NormalisedName(const std::string& name) {
   return out;
 }
 
+std::string SourceSuffix(const std::string& source) {
+  return source.empty() ? std::string() : " [" + source + "]";
+}
+
 std::string NodeLabel(const GltfCharacter& character, int node) {
   const std::string& name = character.nodes[size_t(node)].name;
   return "node " + std::to_string(node) + (name.empty() ? "" : " '" + name + "'");

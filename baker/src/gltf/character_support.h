@@ -16,6 +16,9 @@ std::string NormalisedName(const std::string& name);
 
 // "node 3 'Head'", for messages and reports.
 std::string NodeLabel(const GltfCharacter& character, int node);
+// " [VRM 1.0 humanoid]": where a rig part came from, after it in reports; ""
+// for no source.
+std::string SourceSuffix(const std::string& source);
 
 // A JSON integer as an index below `count`, checked as the 64-bit integer it
 // is (4294967299 is not 3); empty for anything else.

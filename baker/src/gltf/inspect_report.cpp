@@ -20,15 +20,12 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
   out << "rig found from: " << rig.source << "\n";
   // Each part says where it came from: a rig file adds to detection, so a
   // part can come from either.
-  auto from = [](const std::string& source) {
-    return source.empty() ? std::string() : " [" + source + "]";
-  };
   auto describe = [&](const char* what, int node, const std::string& source) {
     out << "  " << what << ": ";
     if (node < 0 && rig.gaze_origin) {
       const Vec3& o = *rig.gaze_origin;
       out << "no node: moved by shapes, aiming from (" << o.x() << ", " << o.y() << ", " << o.z()
-          << ")" << from(source) << "\n";
+          << ")" << SourceSuffix(source) << "\n";
       return;
     }
     if (node < 0) {
@@ -37,12 +34,12 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     }
     const Vec3& p = character.nodes[size_t(node)].rest_position;
     out << NodeLabel(character, node) << " at (" << p.x() << ", " << p.y() << ", " << p.z() << ")"
-        << from(source) << "\n";
+        << SourceSuffix(source) << "\n";
   };
   if (rig.head_carries_gaze) {
     const Vec3& o = *rig.gaze_origin;
     out << "  eyes: none: the head carries the gaze, aimed from (" << o.x() << ", " << o.y() << ", "
-        << o.z() << ")" << from(rig.from.gaze_origin) << "\n";
+        << o.z() << ")" << SourceSuffix(rig.from.gaze_origin) << "\n";
   } else {
     describe("left eye", rig.left_eye.node, rig.from.left_eye);
     describe("right eye", rig.right_eye.node, rig.from.right_eye);
@@ -51,7 +48,7 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
   if (rig.look_at_origin) {
     const Vec3& o = *rig.look_at_origin;
     out << "  lookAt origin: (" << o.x() << ", " << o.y() << ", " << o.z()
-        << "): a .vrma aims from here" << from(rig.from.look_at_origin) << "\n";
+        << "): a .vrma aims from here" << SourceSuffix(rig.from.look_at_origin) << "\n";
   }
   if (rig.neck) {
     describe("neck", rig.neck->node, rig.from.neck);
@@ -62,7 +59,7 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     out << "    turns for models whose torso turns (natural)\n";
   }
   out << "  body forward: (" << rig.body_forward.x() << ", " << rig.body_forward.y() << ", "
-      << rig.body_forward.z() << ")" << from(rig.from.facing) << "\n";
+      << rig.body_forward.z() << ")" << SourceSuffix(rig.from.facing) << "\n";
   for (const auto& [what, binds] :
        {std::pair<const char*, const std::vector<BlinkBind>*>{"blink", &rig.blinks},
         {"lids up", &rig.lid_up},
@@ -74,7 +71,7 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
                                           : "";
       out << "  " << what << ": " << NodeLabel(character, bind.node) << " morph target "
           << bind.target << target_name << " weight " << bind.weight
-          << from(std::string(what) == "blink" ? rig.from.blink : rig.from.lids) << "\n";
+          << SourceSuffix(std::string(what) == "blink" ? rig.from.blink : rig.from.lids) << "\n";
     }
   }
   for (const LookShape& shape : rig.look_shapes) {
@@ -93,7 +90,7 @@ std::string InspectReport(const GltfCharacter& character, const RigDetection& de
     out << "  eye shape: " << NodeLabel(character, bind.node) << " morph target " << bind.target
         << target_name << ": " << eye << " looking " << direction << ", "
         << shape.output_scale * bind.weight << " at " << shape.input_max_deg << " degrees"
-        << from(rig.from.look_shapes) << "\n";
+        << SourceSuffix(rig.from.look_shapes) << "\n";
   }
   if (!rig.lid_up.empty() || !rig.lid_down.empty()) {
     out << "    the lids' morphs reach full weight at " << rig.lid_range_deg << " degrees\n";

@@ -352,9 +352,9 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
   // maps (their curves are not read, as three-vrm reads them: linear).
   look_at.vrm = true;
   look_at.version = "VRM 0.x";
+  look_at.field = "extensions.VRM.firstPerson.firstPersonBoneOffset";
   const auto first_person = vrm.find("firstPerson");
   if (first_person != vrm.end() && first_person->is_object()) {
-    look_at.field = "extensions.VRM.firstPerson.firstPersonBoneOffset";
     if (first_person->contains("firstPersonBoneOffset")) {
       const ordered_json& offset = (*first_person)["firstPersonBoneOffset"];
       auto axis = [&](const char* key, double fallback) {
@@ -615,8 +615,7 @@ RigDetection DetectRig(const GltfCharacter& character) {
   // aimed from there, so it plays as the runtime aims; the eye bones, where
   // they stand apart from that point, then miss by the parallax.
   if (look_at.vrm && rig.left_eye.node >= 0 && rig.right_eye.node >= 0 && rig.head.node >= 0) {
-    const std::string field =
-        look_at.field.empty() ? "extensions.VRM.firstPerson.firstPersonBoneOffset" : look_at.field;
+    const std::string& field = look_at.field;
     if (!look_at.offset_usable) {
       detection.problems.push_back(character.path + ": " + field + ": expected three numbers");
     } else if (Status s = CheckLookAtOffset(look_at, character.path); !s.ok()) {

@@ -241,35 +241,33 @@ Status GazeOrigin(const JsonObject& root, const nlohmann::json& document,
 std::vector<std::string> DisplacedParts(const Rig& detected, const Rig& rig,
                                         const GltfCharacter& character) {
   std::vector<std::string> parts;
-  auto from = [](const std::string& source) {
-    return source.empty() ? std::string() : " [" + source + "]";
-  };
   if (detected.neck && !rig.neck) {
     parts.push_back("the neck " + NodeLabel(character, detected.neck->node) +
-                    from(detected.from.neck));
+                    SourceSuffix(detected.from.neck));
   }
   if (detected.torso && !rig.torso) {
     parts.push_back("the torso " + NodeLabel(character, detected.torso->node) +
-                    from(detected.from.torso));
+                    SourceSuffix(detected.from.torso));
   }
   if (!detected.blinks.empty() && rig.blinks.empty()) {
-    parts.push_back("the blink" + from(detected.from.blink));
+    parts.push_back("the blink" + SourceSuffix(detected.from.blink));
   }
   if ((!detected.lid_up.empty() || !detected.lid_down.empty()) && rig.lid_up.empty() &&
       rig.lid_down.empty()) {
-    parts.push_back("the lids" + from(detected.from.lids));
+    parts.push_back("the lids" + SourceSuffix(detected.from.lids));
   }
   if (!detected.look_shapes.empty() && rig.look_shapes.empty()) {
-    parts.push_back("the eye shapes" + from(detected.from.look_shapes));
+    parts.push_back("the eye shapes" + SourceSuffix(detected.from.look_shapes));
   }
   if (detected.look_at_origin && !rig.look_at_origin) {
-    parts.push_back("the lookAt origin a .vrma aims from" + from(detected.from.look_at_origin));
+    parts.push_back("the lookAt origin a .vrma aims from" +
+                    SourceSuffix(detected.from.look_at_origin));
   }
   if ((detected.body_forward - rig.body_forward).norm() > 1e-9) {
     const Vec3 f = detected.body_forward + Vec3::Zero();  // (-0 printed as 0)
     std::ostringstream facing;
     facing << "the facing (" << f.x() << ", " << f.y() << ", " << f.z() << ")"
-           << from(detected.from.facing);
+           << SourceSuffix(detected.from.facing);
     parts.push_back(facing.str());
   }
   return parts;

@@ -229,8 +229,8 @@ VrmaSkeleton VrmaSkeletonFromHead(const CharacterHead& head) {
   return skeleton;
 }
 
-VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig& rig) {
-  const CharacterHead head = CharacterHeadFromRig(character, rig);
+VrmaSkeleton VrmaSkeletonFromCharacter(const GltfCharacter& character, const Rig& rig,
+                                       const CharacterHead& head) {
   VrmaSkeleton skeleton = VrmaSkeletonFromHead(head);
   const std::map<std::string, int> vrm_bones = VrmHumanBones(character);
   bool complete = true;

@@ -506,27 +506,11 @@ TrackHeader HeaderFor(const PreparedBake& prepared, const BakeSpec& spec) {
   return header;
 }
 
-// What a glTF or VRMA output records of the bake in its extras.gazebake.
-nlohmann::ordered_json Provenance(const TrackHeader& header, const BakeOptions& options) {
-  return {{"generator", "gazebake " GAZEBAKE_VERSION},
-          {"seed", header.seed},
-          {"model", header.model_name},
-          {"model_hash", header.model_hash},
-          {"viewer_hash", header.viewer_hash},
-          {"start_s", header.start_s},
-          {"duration_s", header.duration_s},
-          {"fps", header.fps},
-          {"keys", KeysProvenance(options.keys)}};
-}
-
 VrmaSkeleton VrmaSkeletonOf(const PreparedBake& prepared, const BakeSpec& spec) {
   if (!prepared.character) return VrmaSkeletonFromHead(spec.character);
-  VrmaSkeleton skeleton = VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig);
+  VrmaSkeleton skeleton =
+      VrmaSkeletonFromCharacter(*prepared.character, *prepared.rig, spec.character);
   skeleton.head_carries_gaze = prepared.rig->head_carries_gaze;
-  if (prepared.aimed_from_look_at_origin) {
-    skeleton.look_at_offset =
-        0.5 * (spec.character.left_eye_offset + spec.character.right_eye_offset);
-  }
   return skeleton;
 }
 
@@ -535,7 +519,7 @@ VrmaOptions VrmaOptionsOf(const PreparedBake& prepared, const BakeSpec& spec,
   VrmaOptions vrma;
   vrma.name = options.animation_name;
   vrma.start_s = spec.settings.start_s;
-  vrma.provenance = Provenance(HeaderFor(prepared, spec), options);
+  vrma.provenance = BakeProvenance(HeaderFor(prepared, spec), options.keys);
   // (Said only when it applies, so other .vrma files keep their bytes.)
   if (prepared.aimed_from_look_at_origin) vrma.provenance["aimed_from"] = "VRM lookAt origin";
   vrma.keys = options.keys;
@@ -549,7 +533,7 @@ GazeAnimationOptions AnimationOptions(const PreparedBake& prepared, const BakeSp
   animation.name = options.animation_name;
   animation.replace = options.replace;
   animation.start_s = spec.settings.start_s;
-  animation.provenance = Provenance(HeaderFor(prepared, spec), options);
+  animation.provenance = BakeProvenance(HeaderFor(prepared, spec), options.keys);
   animation.keys = options.keys;
   return animation;
 }
@@ -589,6 +573,18 @@ Result<RenderedOutput> RenderBake(const PreparedBake& prepared, const BakeSpec& 
     rendered.beside.emplace_back((folder / uri).string(), std::move(bytes));
   }
   return rendered;
+}
+
+nlohmann::ordered_json BakeProvenance(const TrackHeader& header, const KeyOptions& keys) {
+  return {{"generator", "gazebake " GAZEBAKE_VERSION},
+          {"seed", header.seed},
+          {"model", header.model_name},
+          {"model_hash", header.model_hash},
+          {"viewer_hash", header.viewer_hash},
+          {"start_s", header.start_s},
+          {"duration_s", header.duration_s},
+          {"fps", header.fps},
+          {"keys", KeysProvenance(keys)}};
 }
 
 BakeSummary SummariseTrack(const GazeTrack& track, double duration_s) {

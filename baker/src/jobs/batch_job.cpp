@@ -381,15 +381,11 @@ Status StageSingleFile(const BatchOptions& options, const PreparedBake& prepared
     animation.name = options.bake.animation_name + "_" + std::to_string(result.seed);
     animation.replace = options.bake.replace;
     animation.start_s = prepared.spec.settings.start_s;
-    animation.provenance = {{"generator", "gazebake " GAZEBAKE_VERSION},
-                            {"seed", result.seed},
-                            {"model", result.model.name},
-                            {"model_hash", ModelHash(result.model)},
-                            {"viewer_hash", prepared.header.viewer_hash},
-                            {"start_s", prepared.header.start_s},
-                            {"duration_s", prepared.header.duration_s},
-                            {"fps", prepared.header.fps},
-                            {"keys", KeysProvenance(options.bake.keys)}};
+    TrackHeader header = prepared.header;  // the variant's seed and model
+    header.seed = result.seed;
+    header.model_name = result.model.name;
+    header.model_hash = ModelHash(result.model);
+    animation.provenance = BakeProvenance(header, options.bake.keys);
     animation.blink_closed_times = result.blink_closed_times;
     animation.keys = options.bake.keys;
     if (Status s = writer.Add(*prepared.rig, result.frames, animation); !s.ok()) return s;

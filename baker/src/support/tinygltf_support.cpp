@@ -699,18 +699,16 @@ Status CheckUrisContained(const nlohmann::ordered_json& document, const std::str
     const std::string decoded = PercentDecoded(external.uri);
     const std::string reason = OutsideReason(decoded, folder, outside);
     if (reason.empty()) continue;
-    const std::string where = path + ": " + Field(external.array, external.index, "uri") + ": '" +
-                              external.uri + "' " + reason;
-    // A file reference may be let out of the folder; a scheme or NUL never.
-    if (OutsideReason(decoded, folder, OutsideUris::kAllowed).empty()) {
-      return Status::Error(where +
-                           "; gazebake reads only files in the folder of the glTF file or "
-                           "below it (copy the file there, pack the character as a GLB, or "
-                           "pass --allow-outside-uris)");
-    }
-    return Status::Error(where +
-                         "; gazebake reads only files in the folder of the glTF file or "
-                         "below it (copy the file there, or pack the character as a GLB)");
+    // The flag can let a file reference out of the folder; a scheme, an
+    // absolute path or a NUL byte never.
+    const bool flag_would_read = OutsideReason(decoded, folder, OutsideUris::kAllowed).empty();
+    return Status::Error(path + ": " + Field(external.array, external.index, "uri") + ": '" +
+                         external.uri + "' " + reason +
+                         "; gazebake reads only files in the folder of the glTF file or below it "
+                         "(copy the file there, " +
+                         (flag_would_read ? "pack the character as a GLB, or pass "
+                                            "--allow-outside-uris)"
+                                          : "or pack the character as a GLB)"));
   }
   return Status::Ok();
 }
