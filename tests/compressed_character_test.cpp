@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -37,18 +36,8 @@ struct GlbParts {
 };
 
 GlbParts ReadGlbParts(const std::string& path) {
-  const std::string bytes = ReadFile(path);
-  auto u32 = [&](size_t at) {
-    uint32_t v = 0;
-    std::memcpy(&v, bytes.data() + at, 4);
-    return v;
-  };
-  GlbParts parts;
-  const uint32_t json_length = u32(12);
-  parts.json = ordered_json::parse(bytes.substr(20, json_length));
-  const size_t bin_at = 20 + json_length;
-  if (bin_at + 8 <= bytes.size()) parts.bin = bytes.substr(bin_at + 8, u32(bin_at));
-  return parts;
+  testing::GlbSplit split = testing::SplitGlb(ReadFile(path));
+  return {ordered_json::parse(split.json), std::move(split.bin)};
 }
 
 // The validator's messages as "code pointer" lines (the counts line left out).

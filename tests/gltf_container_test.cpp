@@ -310,15 +310,11 @@ namespace {
 void WriteDemoGltf(const testing::TempDir& dir, const std::string& name, const std::string& uri) {
   const std::string glb =
       testing::ReadFile(testing::SourcePath("examples/character/demo_head.glb"));
-  uint32_t json_length = 0;
-  std::memcpy(&json_length, glb.data() + 12, 4);
-  nlohmann::json document = nlohmann::json::parse(glb.substr(20, json_length));
+  const testing::GlbSplit split = testing::SplitGlb(glb);
+  nlohmann::json document = nlohmann::json::parse(split.json);
   document["buffers"][0]["uri"] = uri;
   dir.Write(name, document.dump());
-  uint32_t bin_length = 0;
-  std::memcpy(&bin_length, glb.data() + 20 + json_length, 4);
-  const std::string bin = glb.substr(20 + json_length + 8, bin_length);
-  dir.Write("demo.bin", bin);
+  dir.Write("demo.bin", split.bin);
 }
 
 // Inside the folder is read, below it too (the control for the refusals).

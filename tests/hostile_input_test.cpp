@@ -80,17 +80,8 @@ struct Glb {
 };
 
 Glb ReadGlb(const std::string& bytes) {
-  auto u32 = [&](size_t at) {
-    uint32_t v = 0;
-    std::memcpy(&v, bytes.data() + at, 4);
-    return v;
-  };
-  const uint32_t json_length = u32(12);
-  Glb glb;
-  glb.document = json::parse(bytes.substr(20, json_length));
-  const size_t bin_at = 20 + json_length;
-  if (bin_at + 8 <= bytes.size()) glb.bin = bytes.substr(bin_at + 8, u32(bin_at));
-  return glb;
+  testing::GlbSplit split = testing::SplitGlb(bytes);
+  return {json::parse(split.json), std::move(split.bin)};
 }
 
 std::string WriteGlbText(std::string text, const std::string& bin) {

@@ -7,8 +7,6 @@
 // eye bones 3.5 cm above it (2.46 cm apart).
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -38,14 +36,12 @@ std::vector<std::string> BakeArgs(const std::string& out, const std::vector<std:
   return args;
 }
 
-// A .vrma's JSON chunk (a GLB: a 12-byte header, then the chunk's length and type).
+// A .vrma's JSON chunk.
 nlohmann::json VrmaJson(const std::string& path) {
   const std::string bytes = ReadFile(path);
   EXPECT_GT(bytes.size(), 20u);
   if (bytes.size() <= 20) return nlohmann::json();
-  uint32_t length = 0;
-  std::memcpy(&length, bytes.data() + 12, 4);
-  return nlohmann::json::parse(bytes.substr(20, length));
+  return nlohmann::json::parse(testing::SplitGlb(bytes).json);
 }
 
 // The .vrma's lookAt node (a child of the head at the origin it aims from).

@@ -72,6 +72,21 @@ void TempDir::Write(const std::string& name, const std::string& content) const {
   out << content;
 }
 
+GlbSplit SplitGlb(const std::string& bytes) {
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  GlbSplit split;
+  if (bytes.size() < 20) return split;
+  const uint32_t json_length = u32(12);
+  split.json = bytes.substr(20, json_length);
+  const size_t bin_at = 20 + size_t(json_length);
+  if (bin_at + 8 <= bytes.size()) split.bin = bytes.substr(bin_at + 8, u32(bin_at));
+  return split;
+}
+
 std::string DataUriBytes(const std::string& uri) {
   const std::string base64 = uri.substr(uri.find(',') + 1);
   const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -57,6 +57,13 @@ TimedCliResult RunProgramWithTimeout(const std::string& program,
 std::string ReadFile(const std::string& path);
 // The bytes of a base64 data: URI (as glTF files embed buffers).
 std::string DataUriBytes(const std::string& uri);
+// A GLB's JSON chunk text and BIN chunk bytes (empty without one): a 12-byte
+// header, then each chunk after its length and type.
+struct GlbSplit {
+  std::string json;
+  std::string bin;
+};
+GlbSplit SplitGlb(const std::string& bytes);
 
 // Built with AddressSanitizer, a process cannot run under an address-space
 // limit (the sanitizer reserves terabytes of shadow memory at start), and its

@@ -13,11 +13,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "gazebake/blink.h"
 #include "gazebake/face_layout.h"
@@ -315,22 +313,8 @@ TEST_F(VrmRuntime, FarLookAtOriginAimsTheTakeFromThatOrigin) {
   nlohmann::json avatar = nlohmann::json::parse(testing::ReadFile(second_));
   // 12 cm up in the world (across the line of sight to a viewer at eye
   // height): the offset is in the head's space, turned by its rest rotation.
-  const nlohmann::json& nodes = avatar["nodes"];
-  std::map<size_t, size_t> parent_of;
-  for (size_t n = 0; n < nodes.size(); ++n) {
-    for (const nlohmann::json& child : nodes[n].value("children", nlohmann::json::array()))
-      parent_of[child.get<size_t>()] = n;
-  }
   const size_t head = avatar["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["head"]["node"];
-  Quat head_world = Quat::Identity();
-  for (std::optional<size_t> n = head; n;) {
-    const nlohmann::json& r = nodes[*n].value("rotation", nlohmann::json{0, 0, 0, 1});
-    head_world =
-        Quat(r[3].get<double>(), r[0].get<double>(), r[1].get<double>(), r[2].get<double>()) *
-        head_world;
-    const auto up = parent_of.find(*n);
-    n = up == parent_of.end() ? std::nullopt : std::optional<size_t>(up->second);
-  }
+  const Quat head_world = testing::LoadCharacter(second_).nodes[head].rest_rotation;
   const Vec3 shift = head_world.conjugate() * Vec3(0.0, 0.12, 0.0);
   nlohmann::json& offset = avatar["extensions"]["VRMC_vrm"]["lookAt"]["offsetFromHeadBone"];
   for (int axis = 0; axis < 3; ++axis) offset[axis] = offset[axis].get<double>() + shift[axis];
@@ -439,12 +423,9 @@ TEST_F(VrmRuntime, NaturalTakeTurnsTheChestAndTheHeadFollowsTheBake) {
     most_turned = std::max(most_turned, std::fabs(RadToDeg(std::atan2(head.x(), head.z()))));
   }
   EXPECT_GT(most_turned, 90.0);
-  // The take's JSON chunk (a GLB: 12-byte header, then the chunk's length and type).
   const std::string glb = testing::ReadFile(dir_.Path("natural.vrma"));
   ASSERT_GT(glb.size(), 20u);
-  uint32_t json_length = 0;
-  std::memcpy(&json_length, glb.data() + 12, 4);
-  const nlohmann::json take = nlohmann::json::parse(glb.substr(20, json_length));
+  const nlohmann::json take = nlohmann::json::parse(testing::SplitGlb(glb).json);
   const nlohmann::json& expressions =
       take["extensions"]["VRMC_vrm_animation"]["expressions"]["preset"];
   EXPECT_TRUE(expressions.contains("lookUp"));
@@ -506,15 +487,8 @@ struct GlbParts {
 };
 
 GlbParts ReadGlbParts(const std::string& bytes) {
-  uint32_t json_length = 0;
-  std::memcpy(&json_length, bytes.data() + 12, 4);
-  GlbParts parts;
-  parts.json = nlohmann::json::parse(bytes.substr(20, json_length));
-  const size_t bin_at = 20 + json_length;
-  uint32_t bin_length = 0;
-  if (bin_at + 8 <= bytes.size()) std::memcpy(&bin_length, bytes.data() + bin_at, 4);
-  if (bin_at + 8 <= bytes.size()) parts.bin = bytes.substr(bin_at + 8, bin_length);
-  return parts;
+  testing::GlbSplit split = testing::SplitGlb(bytes);
+  return {nlohmann::json::parse(split.json), std::move(split.bin)};
 }
 
 std::string GlbBytes(const GlbParts& parts) {
