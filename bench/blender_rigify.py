@@ -33,7 +33,7 @@ sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
 os.environ["PATH"] = os.path.dirname(os.path.abspath(BAKER)) + os.pathsep + os.environ.get("PATH", "")
 
 import gazebake_blender  # noqa: E402
-from gazebake_blender import core, operators  # noqa: E402
+from gazebake_blender import aim, compat, core, keying, sampling  # noqa: E402
 
 
 def build():
@@ -66,17 +66,17 @@ s = scene.gazebake
 s.armature, s.viewer = rig, camera
 assert s.mode == "AIM", s.mode
 timings = {}
-original_sampling = operators.Plan.sampling
+original_sampling = sampling.sample
 
 
-def timed_sampling(self, *args, **kwargs):
+def timed_sampling(plan, *args, **kwargs):
     start = time.perf_counter()
-    yield from original_sampling(self, *args, **kwargs)
+    yield from original_sampling(plan, *args, **kwargs)
     timings["sampling"] = time.perf_counter() - start
 
 
-operators.Plan.sampling = timed_sampling
-original_aim = operators._aim
+sampling.sample = timed_sampling
+original_aim = aim.aim
 
 
 def timed_aim(*args, **kwargs):
@@ -86,7 +86,7 @@ def timed_aim(*args, **kwargs):
     return placed
 
 
-operators._aim = timed_aim
+aim.aim = timed_aim
 original_start, original_answer = core.BakerRun.start, core.BakerRun._answer
 
 
@@ -126,7 +126,7 @@ track = head.constraints.new("DAMPED_TRACK")
 track.target = camera
 track.track_axis = "TRACK_NEGATIVE_Z"
 for pose_bone in rig.pose.bones:
-    operators.compat.set_selected(pose_bone, pose_bone.name in ("eyes", "head"))
+    compat.set_selected(pose_bone, pose_bone.name in ("eyes", "head"))
 start = time.perf_counter()
 bpy.ops.nla.bake(frame_start=1, frame_end=FRAMES, only_selected=True, visual_keying=True,
                  clear_constraints=True, bake_types={"POSE"})

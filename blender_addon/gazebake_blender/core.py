@@ -18,6 +18,10 @@ import tempfile
 C = ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, -1.0, 0.0))
 
 
+# The NLA track the gaze is placed on (the add-on's own; replaced by each bake).
+GAZE_TRACK = "gazebake"
+
+
 class BakeError(Exception):
     """A bake that cannot be done; the message is for the user."""
 

@@ -144,10 +144,10 @@ def main():
         keyed.keyframe_insert("location", frame=frame)
         keyed.keyframe_insert("rotation_euler", frame=frame)
     s.viewer = keyed
-    plan = gazebake_blender.operators.Plan(bpy.context, s)
-    list(plan.sampling())
+    plan = gazebake_blender.plan.Plan(bpy.context, s)
+    list(gazebake_blender.sampling.sample(plan))
     fast = plan.viewer_samples
-    list(plan.sampling(evaluate_everything=True))
+    list(gazebake_blender.sampling.sample(plan, evaluate_everything=True))
     slow = plan.viewer_samples
     scene.frame_set(1)
     difference = max(abs(a - b) for p, q in zip(fast, slow) for u, v in zip(p[1:], q[1:]) for a, b in zip(u, v))

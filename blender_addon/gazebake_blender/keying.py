@@ -1,0 +1,178 @@
+"""Writing the bake into the scene: the gaze Action (or keys merged into the
+user's), lid bones and shape keys, and the gaze's own NLA track."""
+import bpy
+import mathutils
+
+from . import aim, compat, core, fcurves
+
+GAZE_TRACK = core.GAZE_TRACK
+
+
+def write_actions(plan, track, viewer_samples=None):
+    """Writes the bake into the scene: the only step that changes it. The
+    baker did the retargeting (the track's "bones"); this keys its answer."""
+    frames = [plan.start + k for k in range(len(track["frames"]["t"]))]
+    baked = {bone["name"]: bone for bone in track["bones"]}
+    # Rotation keys: every chosen bone, but aim targets, which get locations.
+    rotated = {key: name for key, name in plan.bones.items()
+               if not (plan.aim and key in ("left_eye", "right_eye"))}
+    into = plan.into_action
+    action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
+    new_curve = compat.ensure_fcurve if into else compat.new_fcurve
+    set_keys = fcurves.merge_keys if into else fcurves.set_keys
+    bone_paths = ['pose.bones["%s"]' % name for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
+    curves = {}
+    keyed = {}
+    with compat.keying(plan.armature, action):
+        for key, name in rotated.items():
+            rotations = [(q[3], q[0], q[1], q[2]) for q in baked[name]["rotation"]]
+            plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
+            path = 'pose.bones["%s"].rotation_quaternion' % name
+            keyed[key] = rotations
+            curves[key] = []
+            # The frames the baker kept for this bone (reduced keys), or all.
+            kept = baked[name].get("keys", range(len(frames)))
+            for index in range(4):
+                curve = new_curve(action, plan.armature, path, index)
+                set_keys(curve, [frames[k] for k in kept], [rotations[k][index] for k in kept])
+                curves[key].append(curve)
+        if plan.aim:
+            # Keyed once placed (below); made here, with the other curves.
+            for key in ("left_eye", "right_eye"):
+                path = 'pose.bones["%s"].location' % plan.bones[key]
+                curves[key] = [new_curve(action, plan.armature, path, index) for index in range(3)]
+        _key_lids(plan, action, frames, track["frames"]["blink"], new_curve, set_keys)
+    if not into:
+        place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
+    if plan.aim:
+        to_armature = plan.rest_world.to_quaternion().inverted()  # the armature when the bake began
+        oriented = {key: [to_armature @ mathutils.Quaternion(core.orientation_from_track(q))
+                          for q in baked[name]["world_rotation"]]
+                    for key, name in (("head", plan.bones["head"]), ("left_eye", plan.pivots["left_eye"]),
+                                      ("right_eye", plan.pivots["right_eye"]))}
+        located = aim.aim(plan, frames, oriented, curves, viewer_samples, keyed)
+        for key in ("left_eye", "right_eye"):
+            values, tolerance = located[key]
+            for index in range(3):
+                set_keys(curves[key][index], *fcurves.kept_keys(frames, values[index], tolerance))
+    if plan.shape:
+        keys, shape = plan.shape
+        name = plan.action_name + "_blink"
+        blink_action = _user_action(keys, name) if into else _fresh_action(name)
+        path = 'key_blocks["%s"].value' % shape
+        paths = [path]
+        with compat.keying(keys, blink_action):
+            curve = new_curve(blink_action, keys, path, 0)
+            set_keys(*_weight_keys(plan, curve, frames, track["frames"]["blink"]))
+            lid_pitch = track["frames"].get("lid_pitch_deg")
+            if lid_pitch and plan.lid_shapes:
+                up, down = core.lid_weights(lid_pitch, plan.lid_range_deg)
+                for key, values in (("up", up), ("down", down)):
+                    if key in plan.lid_shapes:
+                        lid_path = 'key_blocks["%s"].value' % plan.lid_shapes[key]
+                        set_keys(*_weight_keys(plan, new_curve(blink_action, keys, lid_path, 0), frames, values))
+                        paths.append(lid_path)
+        if not into:
+            place_on_gaze_track(keys, blink_action, frames[0], paths)
+    return action
+
+
+def _weight_error(plan):
+    return plan.key_errors[1] if plan.key_errors is not None else None
+
+
+def _weight_keys(plan, curve, frames, values):
+    """(curve, frames, values) of a weight channel: the keys within the weight
+    error (holds exact), or every frame."""
+    return (curve,) + fcurves.kept_keys(frames, values, _weight_error(plan))
+
+
+def _key_lids(plan, action, frames, blink, new_curve, set_keys):
+    """Lid bones blend from their rest pose to the captured closed pose by the
+    blink curve: location and scale linearly, rotation by slerp; keyed where the
+    blink keeps keys (its weight error bounds the blend's)."""
+    if plan.lids:
+        frames, blink = fcurves.kept_keys(frames, blink, _weight_error(plan))
+    for name, location, rotation, scale in plan.lids:
+        pose_bone = plan.armature.pose.bones[name]
+        pose_bone.rotation_mode = "QUATERNION"
+        closed = mathutils.Quaternion(rotation)
+        rotations = [mathutils.Quaternion().slerp(closed, w) for w in blink]
+        channels = (("location", [[w * location[i] for w in blink] for i in range(3)]),
+                    ("rotation_quaternion", [[q[i] for q in rotations] for i in range(4)]),
+                    ("scale", [[1.0 + w * (scale[i] - 1.0) for w in blink] for i in range(3)]))
+        for prop, per_index in channels:
+            path = 'pose.bones["%s"].%s' % (name, prop)
+            for index, values in enumerate(per_index):
+                set_keys(new_curve(action, plan.armature, path, index), frames, values)
+
+
+def _user_action(datablock, name):
+    """The datablock's active action, or a new one called `name` made active."""
+    data = datablock.animation_data or datablock.animation_data_create()
+    if data.action is None:
+        compat.assign_action(datablock, bpy.data.actions.new(name))
+    return data.action
+
+
+def _fresh_action(name):
+    """A new, empty action called `name`; a previous gaze action of that name
+    is removed (the bake replaces it, and only it)."""
+    old = bpy.data.actions.get(name)
+    if old is not None:
+        for datablock in _users_of(old):
+            _forget_gaze(datablock, old)
+        bpy.data.actions.remove(old)
+    return bpy.data.actions.new(name)
+
+
+def _users_of(action):
+    found = []
+    for collection in (bpy.data.objects, bpy.data.shape_keys):
+        for datablock in collection:
+            data = datablock.animation_data
+            if data is None:
+                continue
+            if data.action == action or any(strip.action == action
+                                            for track in data.nla_tracks for strip in track.strips):
+                found.append(datablock)
+    return found
+
+
+def _forget_gaze(datablock, action):
+    data = datablock.animation_data
+    if data.action == action:
+        data.action = None
+    for track in list(data.nla_tracks):
+        if track.name == GAZE_TRACK or any(strip.action == action for strip in track.strips):
+            data.nla_tracks.remove(track)
+
+
+def place_on_gaze_track(datablock, action, first_frame, driven_paths):
+    """Puts the gaze `action` on its own NLA track, above everything the user
+    has. The user's active action stays active unless it animates what the gaze
+    drives; then it is pushed down into a strip of its own (as Blender's Push
+    Down does), so the rig plays both and the gaze wins where they overlap."""
+    data = datablock.animation_data or datablock.animation_data_create()
+    user_action = data.action
+    for track in list(data.nla_tracks):
+        if track.name == GAZE_TRACK:
+            data.nla_tracks.remove(track)
+    if user_action is not None and user_action != action:
+        touched = any(curve.data_path.startswith(tuple(driven_paths))
+                      for curve in compat.fcurves(user_action, datablock))
+        if touched:
+            slot = compat.active_slot(datablock)
+            down = data.nla_tracks.new()
+            down.name = user_action.name
+            strip = down.strips.new(user_action.name, int(user_action.frame_range[0]), user_action)
+            compat.set_strip_slot(strip, slot)
+            data.action = None
+            user_action = None
+    track = data.nla_tracks.new()
+    track.name = GAZE_TRACK
+    strip = track.strips.new(action.name, int(first_frame), action)
+    compat.set_strip_slot(strip, compat.slot_for(action, datablock))
+    strip.blend_type = "REPLACE"
+    strip.extrapolation = "NOTHING"
+
