@@ -131,6 +131,20 @@ TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
 }
 
 // One undo step undoes a bake: this needs a window, so it runs under Xvfb.
+// Rotation modes (tests/blender/test_rotation_modes.py): a head keyed in Euler,
+// quaternions or axis-angle, baked over part of its action, as its own NLA
+// track and into the action: outside the bake, and everywhere with the gaze
+// muted or deleted, every bone plays as before within 1e-5.
+TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
+  const TempDir dir;
+  const auto blender =
+      Run("blender -b --factory-startup --python '" +
+          SourcePath("tests/blender/test_rotation_modes.py") + "' -- '" +
+          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
+
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   const TempDir dir;
   const auto blender =

@@ -117,7 +117,7 @@ class _AimRig:
                 sampled.append(_parent_pose(armature, head) @ _rest_to_pose(bones, head))
             if _rotation_close(sampled):  # only its rotation matters here
                 fixed_parent = sampled[0]
-        values = [[], [], [], []]
+        bases = []
         previous = None
         for k, frame in enumerate(self.frames):
             if fixed_parent is None:
@@ -130,10 +130,10 @@ class _AimRig:
             if previous is not None and basis.dot(previous) < 0.0:
                 basis = -basis
             previous = basis
-            for index in range(4):
-                values[index].append(basis[index])
-        for index in range(4):
-            fcurves.replace_keys(head_curves[index], self.frames, values[index])
+            bases.append(tuple(basis))
+        _, channels = fcurves.rotation_channels(armature.pose.bones[head].rotation_mode, bases)
+        for curve, values in zip(head_curves, channels):
+            fcurves.replace_keys(curve, self.frames, values)
 
     def riding_on_the_head(self):
         """Rigid on the head? Then the targets' parents and the eye centres

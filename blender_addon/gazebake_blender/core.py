@@ -414,3 +414,47 @@ def guess_blink_shape(names):
         if match:
             return match
     return ""
+
+
+# A Bezier F-curve segment as Blender plays it: from key (x0, y0) with its
+# right handle to key (x3, y3) with its left handle, points (x, y).
+def corrected_bezier(p0, p1, p2, p3):
+    """The handles Blender plays the segment with: where their time spans
+    overlap (more than the segment's), both are shortened by one factor
+    (Blender's BKE_fcurve_correct_bezpart), so that time never runs back."""
+    h1 = (p0[0] - p1[0], p0[1] - p1[1])
+    h2 = (p3[0] - p2[0], p3[1] - p2[1])
+    span, len1, len2 = p3[0] - p0[0], abs(h1[0]), abs(h2[0])
+    if len1 + len2 == 0.0 or len1 + len2 <= span:
+        return p0, p1, p2, p3
+    factor = span / (len1 + len2)
+    return (p0, (p0[0] - factor * h1[0], p0[1] - factor * h1[1]),
+            (p3[0] - factor * h2[0], p3[1] - factor * h2[1]), p3)
+
+
+def split_bezier(p0, p1, p2, p3, x):
+    """The segment cut at time `x` (strictly inside it) into two that play as
+    it did (de Casteljau at the parameter where its time is x): ((p0, q0, r0,
+    s), (s, r1, q2, p3)), s the new key with its handles r0 and r1."""
+    p0, p1, p2, p3 = corrected_bezier(p0, p1, p2, p3)
+
+    def lerp(a, b, u):
+        return (a[0] + (b[0] - a[0]) * u, a[1] + (b[1] - a[1]) * u)
+
+    def time_at(u):
+        v = 1.0 - u
+        return v * v * v * p0[0] + 3 * v * v * u * p1[0] + 3 * v * u * u * p2[0] + u * u * u * p3[0]
+
+    low, high = 0.0, 1.0  # time rises with u on a corrected segment
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        if time_at(middle) < x:
+            low = middle
+        else:
+            high = middle
+    u = 0.5 * (low + high)
+    q0, q1, q2 = lerp(p0, p1, u), lerp(p1, p2, u), lerp(p2, p3, u)
+    r0, r1 = lerp(q0, q1, u), lerp(q1, q2, u)
+    s = lerp(r0, r1, u)
+    s = (x, s[1])
+    return (p0, q0, r0, s), (s, r1, q2, p3)

@@ -19,22 +19,26 @@ def write_actions(plan, track, viewer_samples=None):
     into = plan.into_action
     action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
     new_curve = compat.ensure_fcurve if into else compat.new_fcurve
-    set_keys = fcurves.merge_keys if into else fcurves.set_keys
+    set_keys = _key_writer(into, plan.armature)
     bone_paths = ['pose.bones["%s"]' % name for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
     curves = {}
     keyed = {}
     with compat.keying(plan.armature, action):
         for key, name in rotated.items():
             rotations = [(q[3], q[0], q[1], q[2]) for q in baked[name]["rotation"]]
-            plan.armature.pose.bones[name].rotation_mode = "QUATERNION"
-            path = 'pose.bones["%s"].rotation_quaternion' % name
+            # In the bone's own rotation mode: the user's keys keep playing
+            # outside the bake and wherever the gaze is muted.
+            mode = plan.armature.pose.bones[name].rotation_mode
+            prop, channels = fcurves.rotation_channels(mode, rotations)
+            path = 'pose.bones["%s"].%s' % (name, prop)
             keyed[key] = rotations
             curves[key] = []
             # The frames the baker kept for this bone (reduced keys), or all.
-            kept = baked[name].get("keys", range(len(frames)))
-            for index in range(4):
+            kept = baked[name].get("keys", range(len(frames))) if fcurves.keeps_reduced_rotation_keys(mode) \
+                else range(len(frames))
+            for index, values in enumerate(channels):
                 curve = new_curve(action, plan.armature, path, index)
-                set_keys(curve, [frames[k] for k in kept], [rotations[k][index] for k in kept])
+                set_keys(curve, [frames[k] for k in kept], [values[k] for k in kept])
                 curves[key].append(curve)
         if plan.aim:
             # Keyed once placed (below); made here, with the other curves.
@@ -61,6 +65,7 @@ def write_actions(plan, track, viewer_samples=None):
         blink_action = _user_action(keys, name) if into else _fresh_action(name)
         path = 'key_blocks["%s"].value' % shape
         paths = [path]
+        set_keys = _key_writer(into, keys)
         with compat.keying(keys, blink_action):
             curve = new_curve(blink_action, keys, path, 0)
             set_keys(*_weight_keys(plan, curve, frames, track["frames"]["blink"]))
@@ -77,6 +82,27 @@ def write_actions(plan, track, viewer_samples=None):
     return action
 
 
+def _key_writer(into, datablock):
+    """How keys go onto a curve of `datablock`'s: merged into the user's
+    action over the range (which plays as before outside it), or set on a
+    fresh curve."""
+    if not into:
+        return fcurves.set_keys
+
+    def merge(curve, frames, values):
+        fcurves.merge_keys(curve, frames, values, static=_property_value(datablock, curve))
+    return merge
+
+
+def _property_value(datablock, curve):
+    """The value of the property `curve` animates, as it stands unanimated."""
+    value = datablock.path_resolve(curve.data_path)
+    try:
+        return value[curve.array_index]
+    except TypeError:
+        return value
+
+
 def _weight_error(plan):
     return plan.key_errors[1] if plan.key_errors is not None else None
 
@@ -89,17 +115,16 @@ def _weight_keys(plan, curve, frames, values):
 
 def _key_lids(plan, action, frames, blink, new_curve, set_keys):
     """Lid bones blend from their rest pose to the captured closed pose by the
-    blink curve: location and scale linearly, rotation by slerp; keyed where the
-    blink keeps keys (its weight error bounds the blend's)."""
+    blink curve: location and scale linearly, rotation by slerp (in the bone's
+    own rotation mode); keyed where the blink keeps keys (its weight error
+    bounds the blend's)."""
     if plan.lids:
         frames, blink = fcurves.kept_keys(frames, blink, _weight_error(plan))
     for name, location, rotation, scale in plan.lids:
-        pose_bone = plan.armature.pose.bones[name]
-        pose_bone.rotation_mode = "QUATERNION"
         closed = mathutils.Quaternion(rotation)
-        rotations = [mathutils.Quaternion().slerp(closed, w) for w in blink]
+        rotations = [tuple(mathutils.Quaternion().slerp(closed, w)) for w in blink]
         channels = (("location", [[w * location[i] for w in blink] for i in range(3)]),
-                    ("rotation_quaternion", [[q[i] for q in rotations] for i in range(4)]),
+                    fcurves.rotation_channels(plan.armature.pose.bones[name].rotation_mode, rotations),
                     ("scale", [[1.0 + w * (scale[i] - 1.0) for w in blink] for i in range(3)]))
         for prop, per_index in channels:
             path = 'pose.bones["%s"].%s' % (name, prop)

@@ -33,7 +33,7 @@ def run():
         s = scene.gazebake
         s.armature, s.blink_mesh, s.viewer = rig, face, camera
         for bone in rig.pose.bones:
-            bone.rotation_mode = "XYZ"  # the bake switches them to quaternions; undo must not
+            bone.rotation_mode = "XYZ"  # the bake keys them in their own mode; undo keeps it too
         with bpy.context.temp_override(window=window):
             # The first push records the initial state; the second the state to return to.
             bpy.ops.ed.undo_push(message="scene built")

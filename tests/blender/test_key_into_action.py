@@ -4,8 +4,9 @@
 
 The rig's action keys the head (frames 1 and 200) and an arm; the bake covers
 frames 30-90 with Keys = Your Action. Checks that no new action or NLA track
-appears, the action stays active, the head's keys outside 30-90 are kept and
-the range has one key per frame, the arm's curve is untouched, the evaluated
+appears, the action stays active, the head's keys outside 30-90 are kept (with
+a key one frame either side holding what the curve played there) and the range
+has the baker's keys, the arm's curve is untouched, the evaluated
 eyes point at the camera's face region, and all of it survives save and
 reopen. Prints PASS and exits 0 when all holds.
 """
@@ -83,14 +84,15 @@ def main():
     check(len(rig.animation_data.nla_tracks) == 0, "an NLA track appeared")
     check(keys(action, rig, 'pose.bones["Arm.L"].rotation_euler') == arm_before, "the arm's keys changed")
     # Inside the range, the keys the baker kept (reduced: fewer than the 61
-    # frames, the range's ends always); outside it, the user's.
+    # frames, the range's ends always); one frame either side, a key holding
+    # the curve's own value (so it plays as before outside); the user's beyond.
     with open(os.path.join(kept, "track.json")) as f:
         kept_keys = {bone["name"]: bone["keys"] for bone in json.load(f)["bones"]}
     for curve_keys in keys(action, rig, 'pose.bones["Head"].rotation_quaternion'):
         frames = [round(f) for f, _ in curve_keys]
-        check(frames == [1] + [30 + k for k in kept_keys["Head"]] + [200], "head keys at %s" % frames)
+        check(frames == [1, 29] + [30 + k for k in kept_keys["Head"]] + [91, 200], "head keys at %s" % frames)
     eye_curves = keys(action, rig, 'pose.bones["Eye.L"].rotation_quaternion')
-    check(len(eye_curves) == 4 and all(len(c) == len(kept_keys["Eye.L"]) < 61 for c in eye_curves),
+    check(len(eye_curves) == 4 and all(len(c) == len(kept_keys["Eye.L"]) + 2 < 63 for c in eye_curves),
           "eye keys: %s, kept %d" % ([len(c) for c in eye_curves], len(kept_keys["Eye.L"])))
 
     with open(os.path.join(kept, "track.json")) as f:
