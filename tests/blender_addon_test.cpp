@@ -104,6 +104,8 @@ TEST_P(BlenderAddon, NaturalTurnsTheChestAndMovesTheLids) {
       "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
   EXPECT_EQ(blender.exit_code, 0) << blender.out;
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  // Its face has a blink shape key: no warning about blinks.
+  EXPECT_EQ(blender.out.find("wrote no blinks"), std::string::npos) << blender.out;
 }
 
 // A scene (tests/blender/test_scene.py): the viewer and another person, a
@@ -134,7 +136,8 @@ TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
 // Rotation modes (tests/blender/test_rotation_modes.py): a head keyed in Euler,
 // quaternions or axis-angle, baked over part of its action, as its own NLA
 // track and into the action: outside the bake, and everywhere with the gaze
-// muted or deleted, every bone plays as before within 1e-5.
+// muted or deleted, every bone plays as before within 1e-5. Without a blink
+// shape or lid bones, the bake warns that it wrote no blinks.
 TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
   const TempDir dir;
   const auto blender =
@@ -143,6 +146,10 @@ TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
           SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
   EXPECT_EQ(blender.exit_code, 0) << blender.out;
   EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  // Its rig has no blink shape key or lid bones: each bake says so, in one line.
+  EXPECT_NE(blender.out.find("Warning: Bake Gaze: wrote no blinks: choose a Blink Mesh"),
+            std::string::npos)
+      << blender.out;
 }
 
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {

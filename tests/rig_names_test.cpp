@@ -123,6 +123,45 @@ TEST(RigNames, EveryKnownRigIsDetectedFromItsBoneNames) {
   }
 }
 
+// Bones named after a prefix the table does not know ("mixamorig_Head", as
+// re-exports write Mixamo's "mixamorig:Head"; "CC_Base_L_Eye"; "Bip01 Head")
+// answer to the table by the name after the prefix; a profile's "prefix:" name
+// also matches written with '_', so a re-exported Mixamo rig is still Mixamo;
+// a whole name that matches wins over one after a prefix.
+TEST(RigNames, NamesAfterAPrefixAnswerToTheTable) {
+  struct Case {
+    std::vector<std::string> nodes;
+    std::string left, right, head, neck, source;
+  };
+  const std::vector<Case> cases = {
+      {{"mixamorig_Head", "mixamorig_LeftEye", "mixamorig_RightEye", "mixamorig_Neck"},
+       "mixamorig_LeftEye", "mixamorig_RightEye", "mixamorig_Head", "mixamorig_Neck",
+       "node names (Mixamo)"},
+      {{"CC_Base_Head", "CC_Base_L_Eye", "CC_Base_R_Eye", "CC_Base_Neck"},
+       "CC_Base_L_Eye", "CC_Base_R_Eye", "CC_Base_Head", "CC_Base_Neck", ""},
+      {{"Bip01 Head", "Bip01 L Eye", "Bip01 R Eye", "Bip01 Neck"}, "Bip01 L Eye", "Bip01 R Eye",
+       "Bip01 Head", "Bip01 Neck", ""},
+      {{"Hair_Head", "Head", "Eye_L", "Eye_R"}, "Eye_L", "Eye_R", "Head", "", ""},
+  };
+  for (const Case& c : cases) {
+    const TempDir dir;
+    auto character = io::LoadGltfCharacter(CharacterWithNodes(dir, c.nodes, c.left, c.right));
+    ASSERT_TRUE(character.ok()) << character.status().message();
+    const io::RigDetection detection = io::DetectRig(character.value());
+    auto name = [&](int node) {
+      return node < 0 ? std::string() : character.value().nodes[size_t(node)].name;
+    };
+    const std::string where = json(c.nodes).dump();
+    EXPECT_EQ(name(detection.rig.left_eye.node), c.left) << where;
+    EXPECT_EQ(name(detection.rig.right_eye.node), c.right) << where;
+    EXPECT_EQ(name(detection.rig.head.node), c.head) << where;
+    EXPECT_EQ(detection.rig.neck ? name(detection.rig.neck->node) : "", c.neck) << where;
+    if (!c.source.empty()) {
+      EXPECT_EQ(detection.rig.source, c.source) << where;
+    }
+  }
+}
+
 // The add-on finds the same bones by name as the C++ detector (both read
 // rig_names.json; each normalises names its own way), on names with Unicode
 // letters and digits, separators, prefixes and case. tests/addon/rig_answers.py
@@ -142,6 +181,13 @@ TEST(RigNames, TheAddOnAndTheBakerFindTheSameBonesByName) {
       {"DEF-head", "DEF-eye.L", "DEF-eye.R", "DEF-neck"},
       {"J_Bip_C_Head", "J_Adj_L_FaceEye", "J_Adj_R_FaceEye", "J_Bip_C_Neck", "J_Bip_C_Chest"},
       {"head", "eye.l", "EYE.R", "eye_l"},  // two spellings of one eye: the first wins
+      // Names after a prefix: re-exported Mixamo, Character Creator, 3ds Max Biped.
+      {"mixamorig_Head", "mixamorig_LeftEye", "mixamorig_RightEye", "mixamorig_Neck",
+       "mixamorig_Spine2"},
+      {"mixamorig1_Head", "mixamorig1_LeftEye", "mixamorig1_RightEye", "mixamorig1_Neck"},
+      {"CC_Base_Head", "CC_Base_L_Eye", "CC_Base_R_Eye", "CC_Base_NeckTwist01"},
+      {"Bip01 Head", "Bip01 L Eye", "Bip01 R Eye", "Bip01 Neck", "Bip01 Spine2"},
+      {"Hair_Head", "Head", "Eye_L", "Eye_R"},  // a whole name wins over one after a prefix
   };
   const TempDir dir;
   dir.Write("cases.json", json(cases).dump());

@@ -295,6 +295,22 @@ def normalised_name(name):
     return "".join(c.lower() for c in name.split(":")[-1] if c.isascii() and c.isalnum())
 
 
+def prefix_free_names(name):
+    """The normalised names after each separator ('_', '.', '-', ' ', '|') of
+    the part after any "prefix:", longest first: what a bone answers to when
+    its whole name matches nothing ("mixamorig_Head" is "head"), as the C++
+    detector's PrefixFreeNames."""
+    tail = name.split(":")[-1]
+    names = [normalised_name(tail[i + 1:]) for i, c in enumerate(tail) if c in "_.- |"]
+    return [n for n in names if n]
+
+
+def profile_name_spellings(name):
+    """A profile's bone name as files spell it: exactly, or with the prefix's
+    ':' written '_' (after re-exports), as the C++ detector's ProfileNameSpellings."""
+    return [name] + ([name.replace(":", "_")] if ":" in name else [])
+
+
 # The bones a rig's table entry names, as the C++ detector reads them.
 BONE_KEYS = ("left_eye", "right_eye", "head", "neck", "torso")
 
@@ -387,23 +403,28 @@ def detect_rig(names, table=None):
     note for the panel."""
     table = table or rig_names()
     present = set(names)
+
+    def spelled(name):  # the bone a profile's name is, or ""
+        return next((s for s in profile_name_spellings(name) if name and s in present), "")
+
     found = {"left_eye": "", "right_eye": "", "head": "", "neck": "", "torso": "", "rig": "", "mode": "rotation",
              "note": "", "eye_bones": []}
     for profile in table["profiles"]:
-        if all(name in present for name in profile["when"]):
+        if all(spelled(name) for name in profile["when"]):
             found["rig"] = profile["name"]
             found["mode"] = profile["mode"]
             found["note"] = profile.get("note", "")
-            found["eye_bones"] = [b for b in profile.get("eye_bones", []) if b in present]
+            found["eye_bones"] = [spelled(b) for b in profile.get("eye_bones", []) if spelled(b)]
             for key in BONE_KEYS:
                 candidates = [profile.get(key, "")] + (profile.get("neck_alternatives", []) if key == "neck" else [])
-                found[key] = next((c for c in candidates if c and c in present), "")
+                found[key] = next((spelled(c) for c in candidates if spelled(c)), "")
             break
     generic = table["generic"]
     for key in BONE_KEYS:
         if not found[key]:
             wanted = set(generic[key])
-            found[key] = next((n for n in names if normalised_name(n) in wanted), "")
+            found[key] = next((n for n in names if normalised_name(n) in wanted), "") or \
+                next((n for n in names if any(p in wanted for p in prefix_free_names(n))), "")
     return found
 
 

@@ -24,6 +24,9 @@ class Plan:
         self._plan_eyes(s)
         self._plan_shapes(s)
         self._plan_lid_bones(s)
+        # Said after the bake: a take without blinks looks dead, and nothing else shows why.
+        self.blink_warning = None if self.shape or self.lids else (
+            "wrote no blinks: choose a Blink Mesh and its shape key, or capture the closed lid bones")
         self._plan_viewer(s)
         self._plan_range(scene, s)
         self._plan_scene(scene, s)

@@ -1,4 +1,6 @@
 """The settings of a bake, stored on the scene."""
+import json
+
 import bpy
 
 from . import core
@@ -12,21 +14,40 @@ def _is_mesh(_self, obj):
     return obj.type == "MESH" and obj.data.shape_keys is not None
 
 
+# The fields a rig's detection fills (pivots for aim rigs, and the eyes' mode).
+_GUESSED_FIELDS = core.BONE_KEYS + ("left_eye_pivot", "right_eye_pivot", "mode")
+
+
 def _guess_bones(self, _context):
-    if self.armature is None:
-        self.detected_rig = ""
+    """Fills the bone fields from the armature's names. Another armature
+    refreshes every field the last guess filled (and clears those it cannot
+    fill now); a field the user typed or changed stays as it is."""
+    try:
+        previous = json.loads(self.guessed) if self.guessed else {}
+    except ValueError:
+        previous = {}
+    found = core.detect_rig([b.name for b in self.armature.data.bones]) if self.armature is not None else None
+    guesses = {}
+    if found is not None:
+        guesses = {key: found[key] for key in core.BONE_KEYS}
+        guesses["mode"] = "AIM" if found["mode"] == "aim" else "ROTATION"
+        pivots = found["eye_bones"] if found["mode"] == "aim" and len(found["eye_bones"]) == 2 else ("", "")
+        guesses["left_eye_pivot"], guesses["right_eye_pivot"] = pivots
+    defaults = {"mode": "ROTATION"}
+    filled = {}
+    for key in _GUESSED_FIELDS:
+        now = getattr(self, key)
+        untouched = now == defaults.get(key, "") or (key in previous and now == previous[key])
+        wanted = guesses.get(key, defaults.get(key, ""))
+        if untouched:
+            if now != wanted:
+                setattr(self, key, wanted)
+            if wanted != defaults.get(key, ""):
+                filled[key] = wanted
+    self.guessed = json.dumps(filled, sort_keys=True)
+    if found is None:
+        self.detected_rig, self.detected_note = "", ""
         return
-    found = core.detect_rig([b.name for b in self.armature.data.bones])
-    for key in core.BONE_KEYS:
-        if found[key] and not getattr(self, key):
-            setattr(self, key, found[key])
-    if found["mode"] == "aim":
-        self.mode = "AIM"
-        if len(found["eye_bones"]) == 2:
-            if not self.left_eye_pivot:
-                self.left_eye_pivot = found["eye_bones"][0]
-            if not self.right_eye_pivot:
-                self.right_eye_pivot = found["eye_bones"][1]
     self.detected_rig = found["rig"] or ("bone names" if any(found[k] for k in ("left_eye", "head")) else "")
     self.detected_note = found["note"]
 
@@ -71,6 +92,9 @@ class GazebakeSettings(bpy.types.PropertyGroup):
         name="Left Eye Pivot", description="Aim targets: the bone the left target turns (its head is the eye centre)")
     right_eye_pivot: bpy.props.StringProperty(
         name="Right Eye Pivot", description="Aim targets: the bone the right target turns (its head is the eye centre)")
+    # What the last guess filled (JSON: field -> value): those fields follow
+    # the next armature; the others are the user's.
+    guessed: bpy.props.StringProperty(name="Guessed Fields", default="", options={"HIDDEN"})
     detected_rig: bpy.props.StringProperty(name="Detected Rig", default="")
     detected_note: bpy.props.StringProperty(name="Detected Note", default="")
     head: bpy.props.StringProperty(name="Head")

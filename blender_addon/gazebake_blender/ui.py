@@ -39,13 +39,14 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
             if s.detected_note:
                 layout.label(text=s.detected_note)
             layout.prop(s, "mode")
-            for key in ("left_eye", "right_eye"):
-                layout.prop_search(s, key, bones, "bones")
+            # Short labels: in the default sidebar width longer ones all read "Left ..."
+            for key, label in (("left_eye", "Eye L"), ("right_eye", "Eye R")):
+                layout.prop_search(s, key, bones, "bones", text=label)
             if s.mode == "AIM":
                 layout.label(text="Aim: the targets get location keys at the gaze point;")
                 layout.label(text="the pivots are the eye bones the targets turn.")
-                for key in ("left_eye_pivot", "right_eye_pivot"):
-                    layout.prop_search(s, key, bones, "bones")
+                for key, label in (("left_eye_pivot", "Pivot L"), ("right_eye_pivot", "Pivot R")):
+                    layout.prop_search(s, key, bones, "bones", text=label)
             else:
                 layout.label(text="Rotate: the eye bones get rotation keys.")
             for key in ("head", "neck", "torso"):

@@ -186,18 +186,25 @@ def main():
     check(turned > 30.0, "metarig: the head turned only %.1f degrees toward the viewer behind" % turned)
 
     # The generated rig: aim targets, through the rig's own constraints.
-    s.armature = None
+    # Picked straight after the metarig, as a user does: every guessed field
+    # follows the new armature; one the user typed (here the neck) stays as typed.
     check(s.torso == "spine.003", "metarig torso: '%s'" % s.torso)
-    for key in ("left_eye", "right_eye", "head", "neck", "torso", "left_eye_pivot", "right_eye_pivot"):
-        setattr(s, key, "")
-    s.mode = "ROTATION"
+    s.neck = "spine.004"  # typed by the user
     s.armature = rig
     check(s.detected_rig == "Rigify (generated rig)", "generated rig detected as '%s'" % s.detected_rig)
     check((s.mode, s.left_eye, s.right_eye, s.left_eye_pivot, s.right_eye_pivot, s.head, s.neck) ==
-          ("AIM", "eye.L", "eye.R", "ORG-eye.L", "ORG-eye.R", "head", "neck"),
+          ("AIM", "eye.L", "eye.R", "ORG-eye.L", "ORG-eye.R", "head", "spine.004"),
           "generated rig fields: %s" % [s.mode, s.left_eye, s.right_eye, s.left_eye_pivot,
                                         s.right_eye_pivot, s.head, s.neck])
     check(s.torso == "chest", "generated rig torso: '%s'" % s.torso)
+    # Back to the metarig and again to the rig: the guesses follow each time.
+    s.neck = ""
+    s.armature = metarig
+    check((s.mode, s.left_eye, s.head, s.neck, s.left_eye_pivot) == ("ROTATION", "eye.L", "spine.006", "spine.005", ""),
+          "metarig fields again: %s" % [s.mode, s.left_eye, s.head, s.neck, s.left_eye_pivot])
+    s.armature = rig
+    check((s.mode, s.head, s.neck, s.left_eye_pivot) == ("AIM", "head", "neck", "ORG-eye.L"),
+          "generated rig fields again: %s" % [s.mode, s.head, s.neck, s.left_eye_pivot])
     track = bake(scene, rig, camera, "gaze_rig")
     worst, checked, turned = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
     print("generated rig: %d eye frames, worst %.4f degrees, head turned %.1f degrees behind" % (checked, worst, turned))

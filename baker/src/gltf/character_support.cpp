@@ -1,6 +1,7 @@
 #include "gltf/character_support.h"
 
 #include <cctype>
+#include <string_view>
 
 namespace gazebake::io {
 
@@ -15,6 +16,30 @@ std::string NormalisedName(const std::string& name) {
     }
   }
   return out;
+}
+
+std::vector<std::string> PrefixFreeNames(const std::string& name) {
+  const size_t colon = name.rfind(':');
+  const std::string tail = colon == std::string::npos ? name : name.substr(colon + 1);
+  std::vector<std::string> names;
+  for (size_t i = 0; i < tail.size(); ++i) {
+    if (std::string_view("_.- |").find(tail[i]) == std::string_view::npos) continue;
+    if (std::string rest = NormalisedName(tail.substr(i + 1)); !rest.empty()) {
+      names.push_back(std::move(rest));
+    }
+  }
+  return names;
+}
+
+std::vector<std::string> ProfileNameSpellings(const std::string& name) {
+  std::vector<std::string> spellings = {name};
+  if (std::string underscored = name; name.find(':') != std::string::npos) {
+    for (char& c : underscored) {
+      if (c == ':') c = '_';
+    }
+    spellings.push_back(std::move(underscored));
+  }
+  return spellings;
 }
 
 std::string SourceSuffix(const std::string& source) {

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gazebake/character.h"
 #include "gazebake/retarget.h"  // LookFrame, BodyRotation
@@ -13,6 +14,14 @@ namespace gazebake::io {
 
 // Lower case, letters and digits only, after any "prefix:" (e.g. mixamorig:).
 std::string NormalisedName(const std::string& name);
+// The normalised names after each separator ('_', '.', '-', ' ', '|') of the
+// part after any "prefix:", longest first: what a bone answers to when its
+// whole name matches nothing ("mixamorig_Head" is "head", "CC_Base_L_Eye"
+// "baseleye", "leye", "eye"). The add-on's core.prefix_free_names is the same rule.
+std::vector<std::string> PrefixFreeNames(const std::string& name);
+// A profile's node name as files spell it: exactly, or with the prefix's ':'
+// written '_' ("mixamorig:Head" as "mixamorig_Head", after re-exports).
+std::vector<std::string> ProfileNameSpellings(const std::string& name);
 
 // "node 3 'Head'", for messages and reports.
 std::string NodeLabel(const GltfCharacter& character, int node);

@@ -34,11 +34,19 @@ std::vector<MorphMatch> FindMorphs(const GltfCharacter& character,
   return matches;
 }
 
+// The first node whose whole name matches, else the first whose name after a
+// prefix does ("mixamorig_Head"; PrefixFreeNames).
 int FindNodeByNames(const GltfCharacter& character, const std::set<std::string>& names) {
   for (size_t n = 0; n < character.nodes.size(); ++n) {
     // A skinned mesh named "Head" is the mesh, not its bone (it can move nothing).
     if (character.nodes[n].skinned) continue;
     if (names.contains(NormalisedName(character.nodes[n].name))) return static_cast<int>(n);
+  }
+  for (size_t n = 0; n < character.nodes.size(); ++n) {
+    if (character.nodes[n].skinned) continue;
+    for (const std::string& name : PrefixFreeNames(character.nodes[n].name)) {
+      if (names.contains(name)) return static_cast<int>(n);
+    }
   }
   return -1;
 }
@@ -396,10 +404,13 @@ bool DetectVrm0(const GltfCharacter& character, RigDetection& detection, ShapeLo
   return true;
 }
 
+// A profile's node: its name exactly, or as re-exports spell it (ProfileNameSpellings).
 int FindNodeExactly(const GltfCharacter& character, const std::string& name) {
   if (name.empty()) return -1;
-  for (size_t n = 0; n < character.nodes.size(); ++n) {
-    if (character.nodes[n].name == name) return static_cast<int>(n);
+  for (const std::string& spelling : ProfileNameSpellings(name)) {
+    for (size_t n = 0; n < character.nodes.size(); ++n) {
+      if (character.nodes[n].name == spelling) return static_cast<int>(n);
+    }
   }
   return -1;
 }
