@@ -21,7 +21,6 @@ def _parent_pose(armature, name):
     return armature.pose.bones[parent.name].matrix.copy() if parent is not None else mathutils.Matrix.Identity(4)
 
 
-
 def _only_the_gaze_animates(armature):
     """Nothing but the gaze track animates the armature (drivers on constant
     inputs, as Rigify's, allowed): its bones' relations are the same on every
@@ -72,7 +71,6 @@ def aim(plan, frames, oriented, curves, viewer_samples, keyed):
     if plan.target_error_deg is None:
         return {key: (values[key], None) for key in _EYES}
     return {key: (values[key], core.key_target_tolerance(plan.target_error_deg, reach[key])) for key in _EYES}
-
 
 _EYES = ("left_eye", "right_eye")
 

@@ -175,7 +175,6 @@ def kept_keys(frames, values, max_error):
     kept = core.reduce_linear_keys(values, max_error)
     return [frames[k] for k in kept], [values[k] for k in kept]
 
-
 EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 
 

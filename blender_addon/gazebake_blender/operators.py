@@ -34,7 +34,6 @@ def baker_path(context):
     return shutil.which("gazebake") or ""
 
 
-
 class GAZEBAKE_OT_capture_lids(bpy.types.Operator):
     """Store the selected pose bones' current pose as the closed lids (pose the lids closed first)"""
 

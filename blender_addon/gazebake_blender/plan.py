@@ -10,7 +10,6 @@ def _wxyz(q):
     return (q.w, q.x, q.y, q.z)
 
 
-
 class Plan:
     """Everything a bake needs, checked before the scene is touched."""
 
@@ -167,7 +166,6 @@ class Plan:
         top = bones[self.bones.get("torso", self.bones.get("neck", self.bones["head"]))]
         self.base_bone = top.parent.name if top.parent is not None else None
         self.rest_world = self.armature.matrix_world.copy()
-
 
     def _plan_scene(self, scene, s):
         """Other targets make a scene: the viewer is its first person, each

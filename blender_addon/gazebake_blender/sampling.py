@@ -15,6 +15,7 @@ def _base_world(plan):
         return plan.armature.matrix_world.copy()
     return plan.armature.matrix_world @ plan.armature.pose.bones[plan.base_bone].matrix
 
+
 def _viewer_from_keys(plan):
     """A function of the frame giving the viewer's world matrix from its
     F-curves, when keys alone move it (no parent, constraints, drivers,
@@ -43,11 +44,9 @@ def _viewer_from_keys(plan):
                 if curve.data_path in static and not curve.mute:
                     curves[(curve.data_path, curve.array_index)] = curve
 
-
     def channel(path, frame):
         return [curves[(path, i)].evaluate(frame) if (path, i) in curves else value
                 for i, value in enumerate(static[path])]
-
 
     def matrix(frame):
         rotation = channel(rotation_path, frame)
@@ -61,8 +60,8 @@ def _viewer_from_keys(plan):
         return (mathutils.Matrix.Translation(channel("location", frame)) @ turn @
                 mathutils.Matrix.Diagonal((scale[0], scale[1], scale[2], 1.0)))
 
-
     return matrix
+
 
 def _body_is_still(plan):
     """Nothing moves the armature's body: no action or NLA track of the
@@ -79,13 +78,13 @@ def _body_is_still(plan):
         return False
     return not any("frame" in driver.driver.expression for driver in data.drivers)
 
+
 def sample(plan, evaluate_everything=False):
     """Samples frame by frame (a generator, so a modal bake can stop
     between frames): per frame the viewer's world pose, and the body's
     motion (the neck base's world transform relative to its rest pose at
     bake time), appended to plan.viewer_samples and plan.body_samples.
     Yields the fraction done; the caller restores the current frame.
-
 
     The scene is evaluated (frame_set) only when it must be: a viewer moved
     by keys alone is read from its F-curves, and a still body is sampled once."""
