@@ -152,6 +152,22 @@ TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
       << blender.out;
 }
 
+// Gaze over the user's animation (tests/blender/test_gaze_over_animation.py):
+// a chest sway, a neck lean and a +-30 degree head turn kept; the chest and
+// neck exactly, the head within the head law's limits of the user's, the
+// eyes on the fixated region (p95 within 0.5 degrees); Replace as the control.
+TEST_P(BlenderAddon, LaysTheGazeOverTheUsersAnimation) {
+  const TempDir dir;
+  const auto blender =
+      Run("blender -b --factory-startup --python '" +
+          SourcePath("tests/blender/test_gaze_over_animation.py") + "' -- '" +
+          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  EXPECT_NE(blender.out.find("kept your animation of Head, Neck;"), std::string::npos)
+      << blender.out;
+}
+
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   const TempDir dir;
   const auto blender =

@@ -92,20 +92,25 @@ class _AimRig:
         target_bone = self.plan.bones[key]
         return _parent_pose(self.armature, target_bone) @ _rest_to_pose(self.bones, target_bone)
 
-    def body_turn(self):
-        """The body's rotation from its rest pose at the current frame
+    def body_turn(self, k):
+        """The body's rotation from its rest pose at the current frame k
         (armature space): the baker aimed from the moved body, and the rig's
-        head and eyes do not always hang from it (Rigify's head follows the torso)."""
+        head and eyes do not always hang from it (Rigify's head follows the
+        torso). Over the user's animation the body is the user's head, as
+        sampled before the gaze was keyed."""
         base = self.plan.base_bone
+        if self.plan.layered:
+            return self.plan.user_head_pose[k] @ self.bones[base].matrix_local.to_quaternion().inverted()
         if base is None:
             return mathutils.Quaternion()
         return (self.armature.pose.bones[base].matrix.to_quaternion() @
                 self.bones[base].matrix_local.to_quaternion().inverted())
 
     def correct_head(self, head_curves):
-        """The head as if it hung from the neck: rotated from its real parent."""
+        """The head as if it hung from the neck: rotated from its real parent.
+        (Over the user's animation the head rides on its own parent already.)"""
         armature, bones, head, neck = self.armature, self.bones, self.head, self.neck
-        if neck is None or bones[head].parent is None or bones[head].parent.name == neck:
+        if neck is None or bones[head].parent is None or bones[head].parent.name == neck or self.plan.layered:
             return
         fixed_parent = None
         if self.probes:
@@ -121,7 +126,7 @@ class _AimRig:
             if fixed_parent is None:
                 self.scene.frame_set(frame)
                 parent = _parent_pose(armature, head) @ _rest_to_pose(bones, head)
-                wanted = self.body_turn() @ self.wanted_head[k]
+                wanted = self.body_turn(k) @ self.wanted_head[k]
             else:
                 parent, wanted = fixed_parent, self.wanted_head[k]
             basis = (parent.to_quaternion().inverted() @ wanted).normalized()
@@ -186,7 +191,7 @@ class _AimRig:
             if riding is None:
                 self.scene.frame_set(frame)
                 world_inverse = armature.matrix_world.inverted()  # the armature may walk
-                turn = self.body_turn()
+                turn = self.body_turn(k)
                 head_now = armature.pose.bones[head].matrix.to_quaternion()
                 # The head as evaluated, over what the bake asked of it.
                 residual = head_now @ (turn @ self.wanted_head[k]).inverted() @ turn

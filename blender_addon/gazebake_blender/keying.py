@@ -26,6 +26,9 @@ def write_actions(plan, track, viewer_samples=None):
     with compat.keying(plan.armature, action):
         for key, name in rotated.items():
             rotations = [(q[3], q[0], q[1], q[2]) for q in baked[name]["rotation"]]
+            layered = plan.layered and key == "head"
+            if layered:
+                rotations = _head_over_user(plan, baked[name])
             # In the bone's own rotation mode: the user's keys keep playing
             # outside the bake and wherever the gaze is muted.
             mode = plan.armature.pose.bones[name].rotation_mode
@@ -34,8 +37,8 @@ def write_actions(plan, track, viewer_samples=None):
             keyed[key] = rotations
             curves[key] = []
             # The frames the baker kept for this bone (reduced keys), or all.
-            kept = baked[name].get("keys", range(len(frames))) if fcurves.keeps_reduced_rotation_keys(mode) \
-                else range(len(frames))
+            kept = baked[name].get("keys", range(len(frames))) \
+                if fcurves.keeps_reduced_rotation_keys(mode) and not layered else range(len(frames))
             for index, values in enumerate(channels):
                 curve = new_curve(action, plan.armature, path, index)
                 set_keys(curve, [frames[k] for k in kept], [values[k] for k in kept])
@@ -80,6 +83,20 @@ def write_actions(plan, track, viewer_samples=None):
         if not into:
             place_on_gaze_track(keys, blink_action, frames[0], paths)
     return action
+
+
+def _head_over_user(plan, baked_head):
+    """The head's basis per frame over the user's animation: the user's own
+    basis, then the turn the baker added (its world orientation relative to
+    the head's rest, the baker having aimed from the user's animated head),
+    so the head's pose is the user's pose turned by what the gaze needs."""
+    rest_inverse = plan.armature.data.bones[plan.bones["head"]].matrix_local.to_quaternion().inverted()
+    to_armature = plan.rest_world.to_quaternion().inverted()
+    rotations = []
+    for user, world in zip(plan.user_head_basis, baked_head["world_rotation"]):
+        added = rest_inverse @ to_armature @ mathutils.Quaternion(core.orientation_from_track(world))
+        rotations.append(tuple((user @ added).normalized()))
+    return rotations
 
 
 def _key_writer(into, datablock):

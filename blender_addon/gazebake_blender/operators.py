@@ -184,6 +184,9 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
         """Writes the bake: the only step that changes the scene."""
         action = keying.write_actions(self.plan, track, self.plan.viewer_samples)
         self.report({"INFO"}, "Bake Gaze: wrote %s (%d frames)" % (action.name, self.plan.end - self.plan.start + 1))
+        if self.plan.layered:
+            self.report({"INFO"}, "Bake Gaze: kept your animation of %s; the gaze adds the head's turn over it "
+                        "(Head: Replace to drive them instead)" % ", ".join(self.plan.animated))
         if self.plan.blink_warning:
             self.report({"WARNING"}, "Bake Gaze: %s" % self.plan.blink_warning)
         return {"FINISHED"}

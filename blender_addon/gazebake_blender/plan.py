@@ -3,7 +3,7 @@ viewer, range, scene, keys, action and model (Plan), and the baker's request."""
 import bpy
 import mathutils
 
-from . import core
+from . import compat, core
 
 
 def _wxyz(q):
@@ -166,6 +166,24 @@ class Plan:
         top = bones[self.bones.get("torso", self.bones.get("neck", self.bones["head"]))]
         self.base_bone = top.parent.name if top.parent is not None else None
         self.rest_world = self.armature.matrix_world.copy()
+        self._plan_layer(s)
+
+    def _plan_layer(self, s):
+        """Gaze over the user's animation: where the user (or mocap) animates
+        a bone the gaze would drive (head, neck, the torso for models that
+        turn it) and Head Motion is Over Your Animation, those keep their motion; the baker aims from the animated head (the body's
+        motion is the head's) and the head bone gets only the turn the gaze
+        adds (keyed on every frame: it rides on the user's keys)."""
+        # The bones the gaze would drive (the torso only for models that turn it).
+        chain = [self.bones[key] for key in ("head", "neck", "torso") if key in self.bones]
+        self.animated = _animated_bones(self.armature, chain) if s.head_motion == "OVER" else []
+        self.layered = bool(self.animated)
+        if not self.layered:
+            return
+        self.bones.pop("neck", None)
+        self.bones.pop("torso", None)
+        self.neck_share = 0.0
+        self.base_bone = self.bones["head"]
 
     def _plan_scene(self, scene, s):
         """Other targets make a scene: the viewer is its first person, each
@@ -221,13 +239,14 @@ class Plan:
         """The bones the baker retargets to (the head file's "bones"): the
         rotated ones (neck, head, and the eyes unless they are aim targets),
         parents first; with aim targets also the eye pivots, and the world
-        orientations of those and of the head, which the targets are placed from."""
+        orientations of those and of the head, which the targets are placed
+        from (and the head's when it turns over the user's animation)."""
         bones = self.armature.data.bones
         armature = self.armature.matrix_world.to_quaternion()
         listed, out = [], []
         rotated = [key for key in ("torso", "neck", "head", "left_eye", "right_eye")
                    if key in self.bones and not (self.aim and key in ("left_eye", "right_eye"))]
-        entries = [(key, self.bones[key], self.aim and key == "head") for key in rotated]
+        entries = [(key, self.bones[key], (self.aim or self.layered) and key == "head") for key in rotated]
         entries += [(key, self.pivots[key], True) for key in ("left_eye", "right_eye") if self.aim]
         for key, name, world in entries:
             bone = bones[name]
@@ -255,3 +274,17 @@ class Plan:
                              self.model, self.seed, self.fps, (self.end - self.start) / self.fps,
                              motion=core.motion_request(self.body_samples), key_errors=self.baker_key_errors,
                              scene=scene, targets=[core.viewer_request(s) for s in self.target_samples])
+
+
+def _animated_bones(armature, names):
+    """Those of the bones `names` that the armature's own animation moves: F-curves
+    of its active action or of its NLA strips (not the gaze's), or drivers."""
+    data = armature.animation_data
+    if data is None:
+        return []
+    actions = [data.action] if data.action is not None else []
+    actions += [strip.action for track in data.nla_tracks if track.name != core.GAZE_TRACK
+                for strip in track.strips if strip.action is not None]
+    paths = [curve.data_path for action in actions for curve in compat.fcurves(action, armature)]
+    paths += [driver.data_path for driver in data.drivers]
+    return [name for name in names if any(path.startswith('pose.bones["%s"].' % name) for path in paths)]

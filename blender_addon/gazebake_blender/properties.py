@@ -101,6 +101,13 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     neck: bpy.props.StringProperty(name="Neck", description="Optional")
     torso: bpy.props.StringProperty(
         name="Torso", description="Optional: the chest bone, turned by models whose torso turns (natural)")
+    head_motion: bpy.props.EnumProperty(
+        name="Head Motion", default="OVER",
+        items=(("OVER", "Over Your Animation",
+                "Where you (or mocap) animate the head, neck or torso, keep that motion and add only the head "
+                "turn the gaze needs, on the head bone (the eyes on top); otherwise as Replace"),
+               ("REPLACE", "Replace", "The gaze drives the head, neck and torso, replacing their animation "
+                "over the baked range")))
     neck_share: bpy.props.FloatProperty(name="Neck Share", default=0.3, min=0.0, max=1.0,
                                         description="Part of the head's rotation the neck takes")
     blink_mesh: bpy.props.PointerProperty(name="Blink Mesh", type=bpy.types.Object, poll=_is_mesh,

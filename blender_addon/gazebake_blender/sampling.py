@@ -88,7 +88,6 @@ def sample(plan, evaluate_everything=False):
 
     The scene is evaluated (frame_set) only when it must be: a viewer moved
     by keys alone is read from its F-curves, and a still body is sampled once."""
-    scene = plan.scene
     if plan.base_bone is None:
         rest = plan.rest_world
     else:
@@ -100,6 +99,29 @@ def sample(plan, evaluate_everything=False):
     still_body = _base_world(plan) @ rest_inverse if still else None
     plan.viewer_samples, plan.body_samples = [], []
     plan.target_samples = [[] for _ in plan.targets]
+    # Over the user's animation: the head's own keys per frame (its basis,
+    # armature-space pose), the gaze of an earlier bake muted meanwhile.
+    plan.user_head_basis, plan.user_head_pose = [], []
+    muted = _mute_gaze(plan.armature) if plan.layered else []
+    try:
+        yield from _sample_frames(plan, from_keys, still, still_body, rest_inverse)
+    finally:
+        for track in muted:
+            track.mute = False
+
+
+def _mute_gaze(armature):
+    """Mutes the armature's gaze tracks that play; gives them, to unmute."""
+    data = armature.animation_data
+    tracks = [t for t in data.nla_tracks if t.name == core.GAZE_TRACK and not t.mute] if data else []
+    for track in tracks:
+        track.mute = True
+    return tracks
+
+
+def _sample_frames(plan, from_keys, still, still_body, rest_inverse):
+    scene = plan.scene
+    head = plan.armature.pose.bones[plan.bones["head"]]
     for frame in range(plan.start, plan.end + 1):
         if from_keys is None or not still:
             scene.frame_set(frame)
@@ -118,5 +140,8 @@ def sample(plan, evaluate_everything=False):
         moved = still_body if still else _base_world(plan) @ rest_inverse
         location, rotation, _ = moved.decompose()
         plan.body_samples.append((t, tuple(location), _wxyz(rotation)))
+        if plan.layered:
+            plan.user_head_basis.append(head.matrix_basis.to_quaternion())
+            plan.user_head_pose.append(head.matrix.to_quaternion())
         yield (frame - plan.start + 1) / (plan.end - plan.start + 1)
 

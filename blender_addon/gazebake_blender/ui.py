@@ -51,6 +51,7 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
                 layout.label(text="Rotate: the eye bones get rotation keys.")
             for key in ("head", "neck", "torso"):
                 layout.prop_search(s, key, bones, "bones")
+            layout.prop(s, "head_motion", text="Head")
             if s.neck:
                 layout.prop(s, "neck_share")
         if s.armature is not None:

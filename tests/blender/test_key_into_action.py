@@ -72,6 +72,8 @@ def main():
     s.use_scene_range = False
     s.frame_start, s.frame_end = 30, 90
     s.key_into = "ACTION"
+    # Replace: the head's keys are the baker's (reduced), which this test counts.
+    s.head_motion = "REPLACE"
     action = rig.animation_data.action
     arm_before = keys(action, rig, 'pose.bones["Arm.L"].rotation_euler')
     actions_before = sorted(a.name for a in bpy.data.actions)

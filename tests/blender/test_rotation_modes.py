@@ -6,10 +6,11 @@ the user animated outside it, whatever the bones' rotation modes.
 For the head keyed in XYZ Euler, in quaternions and in axis-angle (the neck in
 ZXY Euler, an arm in XYZ Euler throughout), each with the user's action over
 frames 1-240 and a bake of frames 61-150, as its own NLA track and into the
-user's action: the bones keep their rotation modes; outside the baked range
+user's action, the head replaced and over the user's animation: the bones
+keep their rotation modes; outside the baked range
 every bone's evaluated pose equals the unbaked scene's within 1e-5; with the
 gaze track muted, and with it deleted, on every frame; inside the range the
-head plays the baked rotation (the track's, within 1e-5). Prints PASS and
+replaced head plays the baked rotation (the track's, within 1e-5). Prints PASS and
 exits 0 when all holds.
 """
 import json
@@ -95,16 +96,16 @@ def worst_difference(now, before, frames):
     return worst, where
 
 
-def bake_and_check(head_mode, key_into):
-    label = "%s head, keys %s" % (head_mode, key_into)
+def bake_and_check(head_mode, key_into, head_motion):
+    label = "%s head, keys %s, head %s" % (head_mode, key_into, head_motion)
     scene, rig, camera, modes = build_scene(head_mode)
     unbaked = poses(scene, rig)
     s = scene.gazebake
     s.armature, s.viewer = rig, camera
     s.model, s.seed = "paper", 5
     s.use_scene_range, s.frame_start, s.frame_end = False, FIRST, LAST
-    s.key_into = key_into
-    kept = os.path.join(WORK, "%s-%s" % (head_mode, key_into))
+    s.key_into, s.head_motion = key_into, head_motion
+    kept = os.path.join(WORK, "%s-%s-%s" % (head_mode, key_into, head_motion))
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
     check(result == {"FINISHED"}, "%s: bake returned %s" % (label, result))
     if result != {"FINISHED"}:
@@ -116,7 +117,9 @@ def bake_and_check(head_mode, key_into):
     print("%s: outside the bake the pose differs by %.2g (at %s)" % (label, worst, where))
     check(worst <= TOLERANCE, "%s: outside the bake the pose moved by %g at %s" % (label, worst, where))
 
-    # Inside the range the head plays the baked rotation, in its own mode.
+    # Inside the range the head plays the baked rotation, in its own mode
+    # (replaced; over the user's animation it is the user's turned, which
+    # test_gaze_over_animation.py measures).
     with open(os.path.join(kept, "track.json")) as f:
         track = json.load(f)
     head_track = next(b for b in track["bones"] if b["name"] == "Head")
@@ -126,8 +129,9 @@ def bake_and_check(head_mode, key_into):
         wanted = mathutils.Quaternion((q[3], q[0], q[1], q[2]))
         worst_head = max(worst_head, rig.pose.bones["Head"].matrix_basis.to_quaternion().rotation_difference(
             wanted).angle)
-    print("%s: the head plays the track within %.2g rad" % (label, worst_head))
-    check(worst_head <= TOLERANCE, "%s: the head is %g rad off the track" % (label, worst_head))
+    if head_motion == "REPLACE":
+        print("%s: the head plays the track within %.2g rad" % (label, worst_head))
+        check(worst_head <= TOLERANCE, "%s: the head is %g rad off the track" % (label, worst_head))
     check(max(worst_difference(poses(scene, rig), unbaked, range(FIRST, LAST + 1))[0], 0.0) > 1e-3,
           "%s: the bake did not move the head" % label)
 
@@ -147,7 +151,8 @@ def main():
     gazebake_blender.register()
     for head_mode in ("XYZ", "QUATERNION", "AXIS_ANGLE"):
         for key_into in ("TRACK", "ACTION"):
-            bake_and_check(head_mode, key_into)
+            for head_motion in ("REPLACE", "OVER"):
+                bake_and_check(head_mode, key_into, head_motion)
 
 
 main()
