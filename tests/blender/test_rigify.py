@@ -312,6 +312,34 @@ def main():
     check(rig.animation_data.action is not None and rig.animation_data.action.users >= 1,
           "the rig's own action is gone after the bake")
 
+    # The user turns the generated rig's head control +-30 degrees too: the
+    # gaze goes over that animation (Head: Over Your Animation, the default),
+    # the eye targets placed from the head as it then plays.
+    head = rig.pose.bones["head"]
+    head.rotation_mode = "QUATERNION"
+    for frame, yaw in ((1, 0.0), (90, 30.0), (180, -30.0), (240, 0.0)):
+        head.rotation_quaternion = mathutils.Quaternion((0, 1, 0), math.radians(yaw))
+        head.keyframe_insert("rotation_quaternion", frame=frame)
+    rig.animation_data.nla_tracks["gazebake"].mute = True
+    users = {}
+    for frame in range(1, 241):
+        scene.frame_set(frame)
+        users[frame] = rig.pose.bones["head"].matrix.to_quaternion()
+    track = bake(scene, rig, camera, "gaze_over")
+    check(gazebake_blender.plan.Plan(bpy.context, s).animated == ["head"],
+          "over the head turn: animated %s" % gazebake_blender.plan.Plan(bpy.context, s).animated)
+    worst, checked, _ = aim_and_turn(scene, rig, camera, track, "head", ("ORG-eye.L", "ORG-eye.R"))
+    departure = 0.0
+    for frame in range(1, 241):
+        scene.frame_set(frame)
+        departure = max(departure, math.degrees(users[frame].rotation_difference(
+            rig.pose.bones["head"].matrix.to_quaternion()).angle))
+    print("generated rig over the user's head turn: %d eye frames, worst %.4f degrees; the head departs "
+          "from the user's by at most %.2f degrees" % (checked, worst, departure))
+    check(checked > 100, "over the head turn: too few fixation frames checked: %d" % checked)
+    check(worst < 0.5, "over the head turn: eyes miss the fixated region by up to %.4f degrees" % worst)
+    check(departure <= 76.4 + 30.0, "over the head turn: the head departs by %.2f degrees" % departure)
+
 
 main()
 finish()
