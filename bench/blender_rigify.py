@@ -3,13 +3,17 @@
 instead: the rig's eye target and head aimed at the camera by constraints,
 baked with Blender's Bake Action (visual keying).
 
-    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES] [--addon-only [KEEP]]
+    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES] [--animated] [--addon-only [KEEP]]
 
 FRAMES defaults to 10,000; --addon-only times the add-on alone (for profiling
 it: no ratio), keeping the baker's request and answer in the folder KEEP if
 given. The camera is moved by keys alone (no constraints),
-as a recorded or hand-keyed viewer is. Prints both times, where the add-on's
-time goes, and the ratio (docs/performance.md).
+as a recorded or hand-keyed viewer is. With --animated the scene is a
+realistic one instead: the rig has its own action (torso, chest and hips
+sway, the head turns +-30 degrees), and the camera walks a +-90 degree arc
+keyed by location only, aimed by a Track To constraint; so the rig is
+evaluated on every frame. Prints both times, where the add-on's time goes,
+and the ratio (docs/performance.md).
 """
 import math
 import os
@@ -18,6 +22,7 @@ import time
 
 import addon_utils
 import bpy
+import mathutils
 
 ARGS = sys.argv[sys.argv.index("--") + 1:]
 BAKER = ARGS[0]
@@ -27,6 +32,8 @@ if ADDON_ONLY:
     where = ARGS.index("--addon-only")
     KEEP = ARGS[where + 1] if where + 1 < len(ARGS) else ""
     ARGS = ARGS[:where]
+ANIMATED = "--animated" in ARGS
+ARGS = [a for a in ARGS if a != "--animated"]
 FRAMES = int(ARGS[1]) if len(ARGS) > 1 else 10000
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
@@ -51,6 +58,20 @@ def build():
     camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
     scene.collection.objects.link(camera)
     camera.rotation_mode = "XYZ"
+    if ANIMATED:
+        animate_body(rig)
+        target = bpy.data.objects.new("LookTarget", None)
+        target.location = (0.0, 0.0, height)
+        scene.collection.objects.link(target)
+        for i, frame in enumerate(range(1, FRAMES + 1, 120)):
+            angle = math.radians(90.0 * math.sin(0.7 * i))
+            camera.location = (1.6 * math.sin(angle), -1.6 * math.cos(angle), height)
+            camera.keyframe_insert("location", frame=frame)
+        constraint = camera.constraints.new("TRACK_TO")
+        constraint.target = target
+        constraint.track_axis = "TRACK_NEGATIVE_Z"
+        constraint.up_axis = "UP_Y"
+        return scene, rig, camera
     for i, frame in enumerate(range(1, FRAMES + 1, 120)):
         angle = math.radians(40.0 * math.sin(i))
         camera.location = (1.3 * math.sin(angle), -1.3 * math.cos(angle), height)
@@ -58,6 +79,17 @@ def build():
         camera.keyframe_insert("location", frame=frame)
         camera.keyframe_insert("rotation_euler", frame=frame)
     return scene, rig, camera
+
+
+def animate_body(rig):
+    """The rig's own action: the torso, chest and hips sway, the head turns."""
+    for name, axis, amplitude in (("torso", (0, 0, 1), 8.0), ("chest", (0, 1, 0), 10.0),
+                                  ("hips", (0, 1, 0), -6.0), ("head", (0, 1, 0), 30.0)):
+        bone = rig.pose.bones[name]
+        bone.rotation_mode = "QUATERNION"
+        for i, frame in enumerate(range(1, FRAMES + 1, 60)):
+            bone.rotation_quaternion = mathutils.Quaternion(axis, math.radians(amplitude * math.sin(0.9 * i)))
+            bone.keyframe_insert("rotation_quaternion", frame=frame)
 
 
 gazebake_blender.register()
@@ -95,11 +127,11 @@ def timed_start(self):
     return original_start(self)
 
 
-def timed_answer(self, stderr):
+def timed_answer(self, *args):
     # The baker has ended when its answer is read (the add-on waits on its pipes).
     start = time.perf_counter()
     timings["baker"] = start - timings["baker started"]
-    answer = original_answer(self, stderr)
+    answer = original_answer(self, *args)
     timings["reading the answer"] = time.perf_counter() - start
     return answer
 

@@ -5,6 +5,7 @@ import math
 import mathutils
 
 from . import core, fcurves
+from .plan import animated_bones
 
 
 def _rest_to_pose(bones, name):
@@ -85,8 +86,30 @@ class _AimRig:
         self.head = plan.bones["head"]
         self.neck = plan.bones.get("neck")
         self.wanted_head = oriented["head"]  # armature space, as the baker retargeted it
-        self.probes = (_probe_frames(frames) if len(frames) > 10 and _only_the_gaze_animates(self.armature)
-                       else None)
+        # Probed (the rig evaluated at a few frames only) when nothing but the
+        # gaze animates the armature, or when the gaze goes over the user's
+        # animation and that animation moves nothing on the eyes' side.
+        self.layered = plan.layered
+        self.probes = (_probe_frames(frames) if len(frames) > 10 and (
+            _only_the_gaze_animates(self.armature) or (self.layered and not self._eye_side_animated()))
+            else None)
+
+    def _eye_side_animated(self):
+        """Whether the user's animation moves a bone between the eyes and the
+        head: the eye targets and pivots and their parents, up to the head
+        and its parents (which the samples follow)."""
+        bones, head_side = self.bones, set()
+        bone = bones[self.head]
+        while bone is not None:
+            head_side.add(bone.name)
+            bone = bone.parent
+        eye_side = set()
+        for name in [self.plan.bones[key] for key in _EYES] + [self.plan.pivots[key] for key in _EYES]:
+            bone = bones[name]
+            while bone is not None and bone.name not in head_side:
+                eye_side.add(bone.name)
+                bone = bone.parent
+        return bool(animated_bones(self.armature, sorted(eye_side)))
 
     def target_frame(self, key):
         target_bone = self.plan.bones[key]
@@ -143,7 +166,8 @@ class _AimRig:
         follow the head as asked, frame by frame, without evaluating the rig:
         (the neck's parent or None, the head's offset, per eye (target
         relation, eye centre)); None when they do not. The head's position
-        rides on the neck (as keyed) when there is one."""
+        rides on the neck (as keyed) when there is one; over the user's
+        animation it is where the user's animation puts it (sampled)."""
         if not self.probes:
             return None
         armature, bones, head, neck = self.armature, self.bones, self.head, self.neck
@@ -152,23 +176,30 @@ class _AimRig:
             self.scene.frame_set(frame)
             k = frame - self.frames[0]
             now = armature.pose.bones[head].matrix.copy()
-            ok = ok and _rotation_close([now, self.wanted_head[k].to_matrix().to_4x4()])
-            if neck is not None:
-                neck_parents.append(_parent_pose(armature, neck) @ _rest_to_pose(bones, neck))
-                head_offsets.append(mathutils.Matrix.Translation(
-                    armature.pose.bones[neck].matrix.inverted() @ now.translation))
+            if self.layered:
+                # The head as sampled from the user's animation, turned by the gaze.
+                wanted = self.body_turn(k) @ self.wanted_head[k]
+                ok = ok and _rotation_close([now, wanted.to_matrix().to_4x4()])
+                ok = ok and (now.translation - self.plan.user_head_position[k]).length <= 1e-5
             else:
-                head_offsets.append(mathutils.Matrix.Translation(now.translation))
+                ok = ok and _rotation_close([now, self.wanted_head[k].to_matrix().to_4x4()])
+                if neck is not None:
+                    neck_parents.append(_parent_pose(armature, neck) @ _rest_to_pose(bones, neck))
+                    head_offsets.append(mathutils.Matrix.Translation(
+                        armature.pose.bones[neck].matrix.inverted() @ now.translation))
+                else:
+                    head_offsets.append(mathutils.Matrix.Translation(now.translation))
             inverse = now.inverted()
             for key in _EYES:
                 relations[key][0].append(inverse @ self.target_frame(key))
                 relations[key][1].append(mathutils.Matrix.Translation(
                     inverse @ armature.pose.bones[self.plan.pivots[key]].matrix.translation))
-        ok = ok and _all_close(head_offsets) and (neck is None or _all_close(neck_parents))
+        ok = ok and (self.layered or _all_close(head_offsets)) and (neck is None or _all_close(neck_parents))
         ok = ok and all(_all_close(r[0]) and _all_close(r[1]) for r in relations.values())
         if not ok:
             return None
-        return (neck_parents[0] if neck is not None else None, head_offsets[0].to_translation(),
+        return (neck_parents[0] if neck is not None else None,
+                None if self.layered else head_offsets[0].to_translation(),
                 {key: (relations[key][0][0], relations[key][1][0].to_translation()) for key in _EYES})
 
     def eye_targets(self, viewer_samples, riding):
@@ -179,6 +210,8 @@ class _AimRig:
 
         def head_position(k):
             neck_parent, offset, _ = riding
+            if self.layered:
+                return self.plan.user_head_position[k]
             if neck_parent is None:
                 return offset
             basis = mathutils.Quaternion(self.keyed["neck"][k]).to_matrix().to_4x4()
@@ -195,6 +228,12 @@ class _AimRig:
                 head_now = armature.pose.bones[head].matrix.to_quaternion()
                 # The head as evaluated, over what the bake asked of it.
                 residual = head_now @ (turn @ self.wanted_head[k]).inverted() @ turn
+            elif self.layered:
+                world_inverse = self.plan.armature_world[k].inverted()
+                turn = self.body_turn(k)
+                head_now = mathutils.Matrix.Translation(head_position(k)) @ \
+                    (turn @ self.wanted_head[k]).to_matrix().to_4x4()
+                residual = turn
             else:
                 head_now = mathutils.Matrix.Translation(head_position(k)) @ self.wanted_head[k].to_matrix().to_4x4()
                 residual = mathutils.Quaternion()

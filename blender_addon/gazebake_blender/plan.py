@@ -176,7 +176,7 @@ class Plan:
         adds (keyed on every frame: it rides on the user's keys)."""
         # The bones the gaze would drive (the torso only for models that turn it).
         chain = [self.bones[key] for key in ("head", "neck", "torso") if key in self.bones]
-        self.animated = _animated_bones(self.armature, chain) if s.head_motion == "OVER" else []
+        self.animated = animated_bones(self.armature, chain) if s.head_motion == "OVER" else []
         self.layered = bool(self.animated)
         if not self.layered:
             return
@@ -276,9 +276,11 @@ class Plan:
                              scene=scene, targets=[core.viewer_request(s) for s in self.target_samples])
 
 
-def _animated_bones(armature, names):
+def animated_bones(armature, names):
     """Those of the bones `names` that the armature's own animation moves: F-curves
-    of its active action or of its NLA strips (not the gaze's), or drivers."""
+    of its active action or of its NLA strips (not the gaze's), or drivers that
+    read the frame (Rigify's many drivers read its switches, which are keyed
+    on the bones they belong to when animated)."""
     data = armature.animation_data
     if data is None:
         return []
@@ -286,5 +288,5 @@ def _animated_bones(armature, names):
     actions += [strip.action for track in data.nla_tracks if track.name != core.GAZE_TRACK
                 for strip in track.strips if strip.action is not None]
     paths = [curve.data_path for action in actions for curve in compat.fcurves(action, armature)]
-    paths += [driver.data_path for driver in data.drivers]
+    paths += [driver.data_path for driver in data.drivers if "frame" in driver.driver.expression]
     return [name for name in names if any(path.startswith('pose.bones["%s"].' % name) for path in paths)]

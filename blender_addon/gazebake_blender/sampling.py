@@ -100,8 +100,9 @@ def sample(plan, evaluate_everything=False):
     plan.viewer_samples, plan.body_samples = [], []
     plan.target_samples = [[] for _ in plan.targets]
     # Over the user's animation: the head's own keys per frame (its basis,
-    # armature-space pose), the gaze of an earlier bake muted meanwhile.
-    plan.user_head_basis, plan.user_head_pose = [], []
+    # armature-space pose and position) and the armature's world matrix, the
+    # gaze of an earlier bake muted meanwhile.
+    plan.user_head_basis, plan.user_head_pose, plan.user_head_position, plan.armature_world = [], [], [], []
     muted = _mute_gaze(plan.armature) if plan.layered else []
     try:
         yield from _sample_frames(plan, from_keys, still, still_body, rest_inverse)
@@ -143,5 +144,7 @@ def _sample_frames(plan, from_keys, still, still_body, rest_inverse):
         if plan.layered:
             plan.user_head_basis.append(head.matrix_basis.to_quaternion())
             plan.user_head_pose.append(head.matrix.to_quaternion())
+            plan.user_head_position.append(head.matrix.translation.copy())
+            plan.armature_world.append(plan.armature.matrix_world.copy())
         yield (frame - plan.start + 1) / (plan.end - plan.start + 1)
 
