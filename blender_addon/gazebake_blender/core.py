@@ -226,8 +226,13 @@ class BakerRun:
         except OSError as error:
             raise BakeError("could not run the baker: %s" % error)
 
-    def poll(self):
-        """None while the baker runs; then the track (or a BakeError)."""
+    def poll(self, within=0.0):
+        """None while the baker runs (waiting up to `within` seconds for it to
+        end); then the track (or a BakeError)."""
+        try:
+            self.process.wait(timeout=within) if within > 0 else None
+        except subprocess.TimeoutExpired:
+            return None
         if self.process.poll() is None:
             return None
         return self._answer()

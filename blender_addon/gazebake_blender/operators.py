@@ -233,9 +233,12 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
         self.steps = sampling.sample(self.plan)
         wm = context.window_manager
         wm.progress_begin(0, 100)
+        # Seconds of sampling per step: the first quarter second here, before
+        # any redraw; the others as _sample_some sets them.
+        self.chunk, self.chunk_end = 0.25, None
+        self._sample_some(context)
         self.timer = wm.event_timer_add(0.001, window=context.window)
         wm.modal_handler_add(self)
-        self._status(context, "sampling the viewer, 0%")
         return {"RUNNING_MODAL"}
 
     def _status(self, context, text):
@@ -256,23 +259,24 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
             return {"CANCELLED"}
         if event.type != "TIMER":
             return {"RUNNING_MODAL"}
+        return self._step(context)
+
+    def _step(self, context):
+        """One step of the modal bake: some sampling, or the baker's run, or
+        writing its answer; RUNNING_MODAL until the end."""
         wm = context.window_manager
         try:
             if self.steps is not None:
-                # About a twentieth of a second of sampling per timer event.
-                deadline = time.monotonic() + 0.05
-                for fraction in self.steps:
-                    wm.progress_update(50 * fraction)
-                    if time.monotonic() > deadline:
-                        self._status(context, "sampling the viewer, %d%%" % (100 * fraction))
-                        return {"RUNNING_MODAL"}
+                if not self._sample_some(context):
+                    return {"RUNNING_MODAL"}
                 self.steps = None
                 context.scene.frame_set(self.original_frame)
                 self.run = self.plan.baker_run(self.baker, self.folder)
                 self.run.start()
                 self._status(context, "baking")
-                return {"RUNNING_MODAL"}
-            track = self.run.poll()
+            # A short wait for the baker here saves the redraw before the next
+            # step (the baker of a few thousand frames is done within it).
+            track = self.run.poll(within=0.5)
             if track is None:
                 return {"RUNNING_MODAL"}
             self.run = None
@@ -284,3 +288,23 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
             return {"CANCELLED"}
         self._end_modal(context)
         return result
+
+    def _sample_some(self, context):
+        """Samples for one chunk of time; True when every frame is sampled.
+        Each frame sampled moves the scene, so Blender redraws it between
+        steps, and a heavy rig takes a fifth of a second to draw in software
+        GL: each chunk lasts eight times the last redraw (0.05 to 2 s, so Esc
+        still answers within 2 s; at most twice the last chunk, as the first
+        redraw of a window is slower than the others), and redraws cost at
+        most an eighth more."""
+        now = time.monotonic()
+        if self.chunk_end is not None:
+            self.chunk = min(2.0, 2.0 * self.chunk, max(0.05, 8.0 * (now - self.chunk_end)))
+        deadline = now + self.chunk
+        for fraction in self.steps:
+            if time.monotonic() > deadline:
+                context.window_manager.progress_update(50 * fraction)
+                self._status(context, "sampling the viewer, %d%%" % (100 * fraction))
+                self.chunk_end = time.monotonic()
+                return False
+        return True

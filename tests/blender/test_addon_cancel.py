@@ -54,24 +54,15 @@ def start():
             result = bpy.ops.gazebake.bake_gaze("INVOKE_DEFAULT")
         if result != {"RUNNING_MODAL"}:
             finish(False, "invoke returned %s" % result)
-        STATE["ticks"] = 0
-        bpy.app.timers.register(press_escape, first_interval=0.2)
+        # The bake samples its first steps in invoke: sampling has begun when
+        # the current frame has moved. Esc goes to the modal bake's next step.
+        STATE["sampling_seen"] = scene.frame_current != 7
+        window.event_simulate(type="ESC", value="PRESS")
+        window.event_simulate(type="ESC", value="RELEASE")
+        bpy.app.timers.register(after_cancel, first_interval=0.5)
     except Exception:  # noqa: BLE001
         traceback.print_exc()
         finish(False, "setting up failed")
-
-
-def press_escape():
-    scene = STATE["scene"]
-    STATE["ticks"] += 1
-    # Sampling has begun when the current frame has moved.
-    if scene.frame_current == 7 and STATE["ticks"] < 100:
-        return 0.05
-    STATE["sampling_seen"] = scene.frame_current != 7
-    STATE["window"].event_simulate(type="ESC", value="PRESS")
-    STATE["window"].event_simulate(type="ESC", value="RELEASE")
-    bpy.app.timers.register(after_cancel, first_interval=0.5)
-    return None
 
 
 def after_cancel():
