@@ -46,7 +46,21 @@ class BlenderAddon : public ::testing::TestWithParam<Blender> {
     return RunShell(GetParam().prefix + "env PATH=/usr/bin:/bin " + env + " " + args);
   }
   std::string Version() const { return Run("blender --version").out; }
+  // A headless script of tests/blender/ given the add-on, the baker and a fresh
+  // work folder (SCRIPT -- ADDON_DIR BAKER WORK_DIR), as most tests here run.
+  testing::CliResult RunScript(const std::string& script) const {
+    const TempDir dir;
+    return Run("blender -b --factory-startup --python '" + SourcePath("tests/blender/" + script) +
+               "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" +
+               dir.Path("") + "'");
+  }
 };
+
+// The script ended with PASS on a line of its own and exit code 0.
+void ExpectPassed(const testing::CliResult& blender) {
+  EXPECT_EQ(blender.exit_code, 0) << blender.out;
+  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+}
 
 // The add-on's reading of the baker's answers (tests/blender/test_baker_answers.py,
 // fake bakers): every bad answer one BakeError, a chatty baker never blocking.
@@ -63,47 +77,31 @@ TEST_P(BlenderAddon, TurnsEveryBadAnswerOfTheBakerIntoOneError) {
 // aim, blinks, nothing of the user's animation lost (NLA track, push-down, save
 // and reopen), the add-on's track equal to the CLI's, the error paths.
 TEST_P(BlenderAddon, BakesWithoutLosingAnimation) {
-  const TempDir dir;
-  const auto blender = Run(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_addon.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_addon.py");
+  ExpectPassed(blender);
 }
 
 // A chest that twists and an armature that walks (tests/blender/test_body_motion.py):
 // the eyes aim from where the head really is.
 TEST_P(BlenderAddon, AimsFromTheMovingBody) {
-  const TempDir dir;
-  const auto blender = Run(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_body_motion.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_body_motion.py");
+  ExpectPassed(blender);
 }
 
 // Blender's own Rigify human (tests/blender/test_rigify.py): the metarig and a
 // rig generated from it, every field found, the eyes on the region through the
 // rig's own constraints, the head turning toward a viewer behind.
 TEST_P(BlenderAddon, DrivesRigifyMetarigAndGeneratedRig) {
-  const TempDir dir;
-  const auto blender = Run(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_rigify.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_rigify.py");
+  ExpectPassed(blender);
 }
 
 // The natural preset on a rig with a chest (tests/blender/test_natural.py): the
 // chest keyed with the torso's turn, the head where the track says, the lid
 // shape keys following the lid offsets; a paper bake leaves chest and lids alone.
 TEST_P(BlenderAddon, NaturalTurnsTheChestAndMovesTheLids) {
-  const TempDir dir;
-  const auto blender = Run(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_natural.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_natural.py");
+  ExpectPassed(blender);
   // Its face has a blink shape key: no warning about blinks.
   EXPECT_EQ(blender.out.find("wrote no blinks"), std::string::npos) << blender.out;
 }
@@ -112,24 +110,15 @@ TEST_P(BlenderAddon, NaturalTurnsTheChestAndMovesTheLids) {
 // ball, who speaks from timeline markers or a file; the eyes look at the
 // speaker through the rig; a target twice and a paper model are refused.
 TEST_P(BlenderAddon, BakesAConversationWithTheViewerAnotherPersonAndABall) {
-  const TempDir dir;
-  const auto blender = Run(
-      "blender -b --factory-startup --python '" + SourcePath("tests/blender/test_scene.py") +
-      "' -- '" + SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_scene.py");
+  ExpectPassed(blender);
 }
 
 // Keys = Your Action (tests/blender/test_key_into_action.py): keys replaced over
 // the frame range only, no new action or track, saved and reopened.
 TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
-  const TempDir dir;
-  const auto blender =
-      Run("blender -b --factory-startup --python '" +
-          SourcePath("tests/blender/test_key_into_action.py") + "' -- '" +
-          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_key_into_action.py");
+  ExpectPassed(blender);
 }
 
 // One undo step undoes a bake: this needs a window, so it runs under Xvfb.
@@ -139,13 +128,8 @@ TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
 // muted or deleted, every bone plays as before within 1e-5. Without a blink
 // shape or lid bones, the bake warns that it wrote no blinks.
 TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
-  const TempDir dir;
-  const auto blender =
-      Run("blender -b --factory-startup --python '" +
-          SourcePath("tests/blender/test_rotation_modes.py") + "' -- '" +
-          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_rotation_modes.py");
+  ExpectPassed(blender);
   // Its rig has no blink shape key or lid bones: each bake says so, in one line.
   EXPECT_NE(blender.out.find("Warning: Bake Gaze: wrote no blinks: choose a Blink Mesh"),
             std::string::npos)
@@ -157,13 +141,8 @@ TEST_P(BlenderAddon, KeepsTheUsersAnimationInEveryRotationMode) {
 // neck exactly, the head within the head law's limits of the user's, the
 // eyes on the fixated region (p95 within 0.5 degrees); Replace as the control.
 TEST_P(BlenderAddon, LaysTheGazeOverTheUsersAnimation) {
-  const TempDir dir;
-  const auto blender =
-      Run("blender -b --factory-startup --python '" +
-          SourcePath("tests/blender/test_gaze_over_animation.py") + "' -- '" +
-          SourcePath("blender_addon") + "' '" + GAZEBAKE_CLI + "' '" + dir.Path("") + "'");
-  EXPECT_EQ(blender.exit_code, 0) << blender.out;
-  EXPECT_NE(blender.out.find("\nPASS"), std::string::npos) << blender.out;
+  const auto blender = RunScript("test_gaze_over_animation.py");
+  ExpectPassed(blender);
   EXPECT_NE(blender.out.find("kept your animation of Head, Neck;"), std::string::npos)
       << blender.out;
 }

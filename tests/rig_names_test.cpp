@@ -135,12 +135,23 @@ TEST(RigNames, NamesAfterAPrefixAnswerToTheTable) {
   };
   const std::vector<Case> cases = {
       {{"mixamorig_Head", "mixamorig_LeftEye", "mixamorig_RightEye", "mixamorig_Neck"},
-       "mixamorig_LeftEye", "mixamorig_RightEye", "mixamorig_Head", "mixamorig_Neck",
+       "mixamorig_LeftEye",
+       "mixamorig_RightEye",
+       "mixamorig_Head",
+       "mixamorig_Neck",
        "node names (Mixamo)"},
       {{"CC_Base_Head", "CC_Base_L_Eye", "CC_Base_R_Eye", "CC_Base_Neck"},
-       "CC_Base_L_Eye", "CC_Base_R_Eye", "CC_Base_Head", "CC_Base_Neck", ""},
-      {{"Bip01 Head", "Bip01 L Eye", "Bip01 R Eye", "Bip01 Neck"}, "Bip01 L Eye", "Bip01 R Eye",
-       "Bip01 Head", "Bip01 Neck", ""},
+       "CC_Base_L_Eye",
+       "CC_Base_R_Eye",
+       "CC_Base_Head",
+       "CC_Base_Neck",
+       ""},
+      {{"Bip01 Head", "Bip01 L Eye", "Bip01 R Eye", "Bip01 Neck"},
+       "Bip01 L Eye",
+       "Bip01 R Eye",
+       "Bip01 Head",
+       "Bip01 Neck",
+       ""},
       {{"Hair_Head", "Head", "Eye_L", "Eye_R"}, "Eye_L", "Eye_R", "Head", "", ""},
   };
   for (const Case& c : cases) {

@@ -1,7 +1,7 @@
 """What the add-on's test scripts share (imported from their own folder):
 their arguments (the add-on made importable, the baker put on PATH), checks
 and the ending the C++ tests read, the default face layout, and the small
-rigs they build."""
+rigs and the walking viewer they build."""
 import os
 import sys
 
@@ -78,3 +78,22 @@ def new_rig(scene, bones, name="Rig", data_name="RigData"):
             bone.parent = data.edit_bones[parent]
     bpy.ops.object.mode_set(mode="OBJECT")
     return rig
+
+
+def walking_viewer(scene, keys, look_at=(0, 0, 1.6)):
+    """The viewer most tests use: a camera ("ViewerCam") keyed by location at
+    `keys` ((frame, location), ...) and aimed by a Track To constraint at an
+    empty ("LookTarget") at `look_at`, as a person walking around the character."""
+    target = bpy.data.objects.new("LookTarget", None)
+    target.location = look_at
+    scene.collection.objects.link(target)
+    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
+    scene.collection.objects.link(camera)
+    for frame, location in keys:
+        camera.location = location
+        camera.keyframe_insert("location", frame=frame)
+    constraint = camera.constraints.new("TRACK_TO")
+    constraint.target = target
+    constraint.track_axis = "TRACK_NEGATIVE_Z"
+    constraint.up_axis = "UP_Y"
+    return camera

@@ -19,7 +19,7 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig  # noqa: E402
+from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig, walking_viewer  # noqa: E402
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -49,19 +49,8 @@ def build_scene():
     scene.collection.objects.link(face)
     face.shape_key_add(name="Basis")
     face.shape_key_add(name="Blink")
-    target = bpy.data.objects.new("LookTarget", None)
-    target.location = (0, 0, 1.6)
-    scene.collection.objects.link(target)
-    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
-    scene.collection.objects.link(camera)
-    for frame, location in ((1, (0, -1.2, 1.65)), (40, (0.9, -0.8, 1.7)), (80, (-0.7, -1.0, 1.6)),
-                            (120, (0, -1.3, 1.65))):
-        camera.location = location
-        camera.keyframe_insert("location", frame=frame)
-    constraint = camera.constraints.new("TRACK_TO")
-    constraint.target = target
-    constraint.track_axis = "TRACK_NEGATIVE_Z"
-    constraint.up_axis = "UP_Y"
+    camera = walking_viewer(scene, ((1, (0, -1.2, 1.65)), (40, (0.9, -0.8, 1.7)), (80, (-0.7, -1.0, 1.6)),
+                                    (120, (0, -1.3, 1.65))))
     prop = bpy.data.objects.new("Prop", None)
     scene.collection.objects.link(prop)
     prop.location = (1, 2, 3)

@@ -17,7 +17,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
+                                 new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -38,19 +39,8 @@ def build_scene():
     for frame, x in ((1, 0.0), (120, 0.6)):
         rig.location = (x, 0.0, 0.0)
         rig.keyframe_insert("location", frame=frame)
-    target = bpy.data.objects.new("LookTarget", None)
-    target.location = (0.3, 0, 1.6)
-    scene.collection.objects.link(target)
-    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
-    scene.collection.objects.link(camera)
-    for frame, location in ((1, (0, -1.2, 1.65)), (40, (0.9, -0.9, 1.7)), (80, (-0.4, -1.1, 1.6)),
-                            (120, (0.6, -1.3, 1.65))):
-        camera.location = location
-        camera.keyframe_insert("location", frame=frame)
-    constraint = camera.constraints.new("TRACK_TO")
-    constraint.target = target
-    constraint.track_axis = "TRACK_NEGATIVE_Z"
-    constraint.up_axis = "UP_Y"
+    camera = walking_viewer(scene, ((1, (0, -1.2, 1.65)), (40, (0.9, -0.9, 1.7)), (80, (-0.4, -1.1, 1.6)),
+                                    (120, (0.6, -1.3, 1.65))), look_at=(0.3, 0, 1.6))
     return scene, rig, camera
 
 

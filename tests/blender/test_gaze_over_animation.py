@@ -26,7 +26,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
+                                 new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -53,19 +54,9 @@ def build_scene():
         head.rotation_quaternion = mathutils.Quaternion((0, 1, 0), math.radians(yaw))
         head.keyframe_insert("rotation_quaternion", frame=frame)
     rig.animation_data.action.name = "Mocap"
-    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
-    scene.collection.objects.link(camera)
-    target = bpy.data.objects.new("LookTarget", None)
-    target.location = (0, 0, 1.6)
-    scene.collection.objects.link(target)
-    for frame, angle in ((1, -40.0), (120, 40.0), (240, -20.0)):
-        a = math.radians(angle)
-        camera.location = (1.3 * math.sin(a), -1.3 * math.cos(a), 1.65)
-        camera.keyframe_insert("location", frame=frame)
-    constraint = camera.constraints.new("TRACK_TO")
-    constraint.target = target
-    constraint.track_axis = "TRACK_NEGATIVE_Z"
-    constraint.up_axis = "UP_Y"
+    arc = [(frame, (1.3 * math.sin(math.radians(a)), -1.3 * math.cos(math.radians(a)), 1.65))
+           for frame, a in ((1, -40.0), (120, 40.0), (240, -20.0))]
+    camera = walking_viewer(scene, arc)
     return scene, rig, camera
 
 
@@ -135,7 +126,8 @@ def main():
     departures = [math.degrees(unbaked[f]["Head"].rotation_difference(baked[f]["Head"]).angle) for f in baked]
     print("over: the head departs from the user's by at most %.2f degrees (frame %d)"
           % (max(departures), 1 + departures.index(max(departures))))
-    check(max(departures) <= YAW_LIMIT_DEG + PITCH_LIMIT_DEG, "over: the head departs by %.2f degrees" % max(departures))
+    check(max(departures) <= YAW_LIMIT_DEG + PITCH_LIMIT_DEG,
+          "over: the head departs by %.2f degrees" % max(departures))
     user_yaw = [head_yaw(unbaked[f]["Head"], rest) for f in range(1, FRAMES + 1)]
     baked_yaw = [head_yaw(baked[f]["Head"], rest) for f in range(1, FRAMES + 1)]
     swing = max(baked_yaw) - min(baked_yaw)

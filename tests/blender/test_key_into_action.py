@@ -19,7 +19,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
+                                 new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -40,18 +41,7 @@ def build_scene():
         arm.rotation_euler = (0.0, angle, 0.0)
         arm.keyframe_insert("rotation_euler", frame=frame)
     rig.animation_data.action.name = "RigAction"
-    target = bpy.data.objects.new("LookTarget", None)
-    target.location = (0, 0, 1.6)
-    scene.collection.objects.link(target)
-    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
-    scene.collection.objects.link(camera)
-    for frame, location in ((1, (0, -1.2, 1.65)), (60, (0.7, -0.9, 1.7)), (120, (-0.6, -1.0, 1.6))):
-        camera.location = location
-        camera.keyframe_insert("location", frame=frame)
-    constraint = camera.constraints.new("TRACK_TO")
-    constraint.target = target
-    constraint.track_axis = "TRACK_NEGATIVE_Z"
-    constraint.up_axis = "UP_Y"
+    camera = walking_viewer(scene, ((1, (0, -1.2, 1.65)), (60, (0.7, -0.9, 1.7)), (120, (-0.6, -1.0, 1.6))))
     return scene, rig, camera
 
 

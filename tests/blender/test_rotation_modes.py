@@ -22,7 +22,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig, new_scene  # noqa: E402
+from addon_test_support import (ROOT, arguments, check, finish, head_bones, new_rig, new_scene,  # noqa: E402
+                                 walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -61,18 +62,7 @@ def build_scene(head_mode):
         key_rotation(rig.pose.bones["Neck"], frame, mathutils.Quaternion((1, 0, 0), math.radians(nod / 2)))
         key_rotation(rig.pose.bones["Arm.L"], frame, mathutils.Quaternion((0, 1, 0), math.radians(yaw)))
     rig.animation_data.action.name = "UserAction"
-    camera = bpy.data.objects.new("ViewerCam", bpy.data.cameras.new("ViewerCamData"))
-    scene.collection.objects.link(camera)
-    target = bpy.data.objects.new("LookTarget", None)
-    target.location = (0, 0, 1.6)
-    scene.collection.objects.link(target)
-    for frame, location in ((1, (0, -1.2, 1.65)), (120, (0.9, -0.8, 1.7)), (240, (-0.8, -1.0, 1.6))):
-        camera.location = location
-        camera.keyframe_insert("location", frame=frame)
-    constraint = camera.constraints.new("TRACK_TO")
-    constraint.target = target
-    constraint.track_axis = "TRACK_NEGATIVE_Z"
-    constraint.up_axis = "UP_Y"
+    camera = walking_viewer(scene, ((1, (0, -1.2, 1.65)), (120, (0.9, -0.8, 1.7)), (240, (-0.8, -1.0, 1.6))))
     return scene, rig, camera, modes
 
 
