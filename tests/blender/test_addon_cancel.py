@@ -42,7 +42,10 @@ def start():
         window = bpy.context.window_manager.windows[0]
         with bpy.context.temp_override(window=window):
             scene, rig, face, camera = build_scene()  # noqa: F821
-        scene.frame_end = 6000  # long enough to be cancelled while sampling
+        # Long enough (about 4 s of sampling) that the steps after invoke's
+        # quarter second (each at most twice the one before) cannot finish it
+        # before Esc is read.
+        scene.frame_end = 40000
         scene.frame_set(7)
         s = scene.gazebake
         s.armature, s.blink_mesh, s.viewer = rig, face, camera
