@@ -57,10 +57,11 @@ def aim(plan, frames, oriented, curves, viewer_samples, keyed):
     without key reduction).
 
     Through the evaluated rig: frame by frame in general; when nothing but the
-    gaze animates the armature, the rig is evaluated at five probe frames
-    only, and if the head's parent is fixed and the targets' parents and the
-    eye centres ride rigidly on the head there, those relations are used for
-    every frame (else frame by frame)."""
+    gaze animates the armature, or the gaze goes over the user's animation
+    and that moves nothing on the eyes' side, the rig is evaluated at five
+    probe frames only, and if the head's parent is fixed and the targets'
+    parents and the eye centres ride rigidly on the head there, those
+    relations are used for every frame (else frame by frame)."""
     aim = _AimRig(plan, frames, oriented, keyed)
     original = plan.scene.frame_current
     try:
@@ -72,6 +73,7 @@ def aim(plan, frames, oriented, curves, viewer_samples, keyed):
     if plan.target_error_deg is None:
         return {key: (values[key], None) for key in _EYES}
     return {key: (values[key], core.key_target_tolerance(plan.target_error_deg, reach[key])) for key in _EYES}
+
 
 _EYES = ("left_eye", "right_eye")
 
@@ -122,8 +124,8 @@ class _AimRig:
         torso). Over the user's animation the body is the user's head, as
         sampled before the gaze was keyed."""
         base = self.plan.base_bone
-        if self.plan.layered:
-            return self.plan.user_head_pose[k] @ self.bones[base].matrix_local.to_quaternion().inverted()
+        if self.layered:
+            return self.plan.user_head[k].to_quaternion() @ self.bones[base].matrix_local.to_quaternion().inverted()
         if base is None:
             return mathutils.Quaternion()
         return (self.armature.pose.bones[base].matrix.to_quaternion() @
@@ -133,7 +135,7 @@ class _AimRig:
         """The head as if it hung from the neck: rotated from its real parent.
         (Over the user's animation the head rides on its own parent already.)"""
         armature, bones, head, neck = self.armature, self.bones, self.head, self.neck
-        if neck is None or bones[head].parent is None or bones[head].parent.name == neck or self.plan.layered:
+        if neck is None or bones[head].parent is None or bones[head].parent.name == neck or self.layered:
             return
         fixed_parent = None
         if self.probes:
@@ -180,7 +182,7 @@ class _AimRig:
                 # The head as sampled from the user's animation, turned by the gaze.
                 wanted = self.body_turn(k) @ self.wanted_head[k]
                 ok = ok and _rotation_close([now, wanted.to_matrix().to_4x4()])
-                ok = ok and (now.translation - self.plan.user_head_position[k]).length <= 1e-5
+                ok = ok and (now.translation - self.plan.user_head[k].translation).length <= 1e-5
             else:
                 ok = ok and _rotation_close([now, self.wanted_head[k].to_matrix().to_4x4()])
                 if neck is not None:
@@ -211,7 +213,7 @@ class _AimRig:
         def head_position(k):
             neck_parent, offset, _ = riding
             if self.layered:
-                return self.plan.user_head_position[k]
+                return self.plan.user_head[k].translation
             if neck_parent is None:
                 return offset
             basis = mathutils.Quaternion(self.keyed["neck"][k]).to_matrix().to_4x4()

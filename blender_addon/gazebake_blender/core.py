@@ -229,11 +229,12 @@ class BakerRun:
     def poll(self, within=0.0):
         """None while the baker runs (waiting up to `within` seconds for it to
         end); then the track (or a BakeError)."""
-        try:
-            self.process.wait(timeout=within) if within > 0 else None
-        except subprocess.TimeoutExpired:
-            return None
-        if self.process.poll() is None:
+        if within > 0:
+            try:
+                self.process.wait(timeout=within)
+            except subprocess.TimeoutExpired:
+                return None
+        elif self.process.poll() is None:
             return None
         return self._answer()
 
@@ -419,10 +420,10 @@ def detect_rig(names, table=None):
             found["rig"] = profile["name"]
             found["mode"] = profile["mode"]
             found["note"] = profile.get("note", "")
-            found["eye_bones"] = [spelled(b) for b in profile.get("eye_bones", []) if spelled(b)]
+            found["eye_bones"] = [b for b in map(spelled, profile.get("eye_bones", [])) if b]
             for key in BONE_KEYS:
                 candidates = [profile.get(key, "")] + (profile.get("neck_alternatives", []) if key == "neck" else [])
-                found[key] = next((spelled(c) for c in candidates if spelled(c)), "")
+                found[key] = next((b for b in map(spelled, candidates) if b), "")
             break
     generic = table["generic"]
     for key in BONE_KEYS:

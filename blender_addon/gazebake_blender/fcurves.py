@@ -15,8 +15,7 @@ def set_keys(curve, frames, values):
     coordinates[0::2] = frames
     coordinates[1::2] = values
     curve.keyframe_points.foreach_set("co", coordinates)
-    linear = bpy.types.Keyframe.bl_rna.properties["interpolation"].enum_items["LINEAR"].value
-    curve.keyframe_points.foreach_set("interpolation", [linear] * len(frames))
+    curve.keyframe_points.foreach_set("interpolation", [_enum_value("interpolation", "LINEAR")] * len(frames))
     curve.update()
 
 
@@ -110,16 +109,16 @@ def merge_keys(curve, frames, values, static=None):
     if after is not None and abs(times[after] - after_frame) < 1e-6:
         pass
     elif after is not None and last_below(after_frame - 1e-6) is not None:
-        left = _segment_key(points[last_below(after_frame - 1e-6)])
-        _, tail, after_handle = _cut(curve, left, _segment_key(points[after]), after_frame)
+        spanning = _segment_key(points[last_below(after_frame - 1e-6)])
+        _, tail, after_handle = _cut(curve, spanning, _segment_key(points[after]), after_frame)
     else:
         tail = [(after_frame, at(after_frame), None, None, "LINEAR")]
     lead, before_handle, before_interpolation = [], None, "LINEAR"  # the user's key on to ours
     if before is not None and abs(times[before] - before_frame) < 1e-6:
         pass
     elif before is not None and first_above(before_frame + 1e-6) is not None:
-        before_handle, lead, _ = _cut(curve, _segment_key(points[before]),
-                                      _segment_key(points[first_above(before_frame + 1e-6)]), before_frame)
+        spanning = _segment_key(points[first_above(before_frame + 1e-6)])
+        before_handle, lead, _ = _cut(curve, _segment_key(points[before]), spanning, before_frame)
         before_interpolation = None  # the cut keeps the segment's
     else:
         lead = [(before_frame, at(before_frame), None, None, "LINEAR")]
@@ -174,6 +173,7 @@ def kept_keys(frames, values, max_error):
         return frames, values
     kept = core.reduce_linear_keys(values, max_error)
     return [frames[k] for k in kept], [values[k] for k in kept]
+
 
 EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 

@@ -5,8 +5,6 @@ import mathutils
 
 from . import aim, compat, core, fcurves
 
-GAZE_TRACK = core.GAZE_TRACK
-
 
 def write_actions(plan, track, viewer_samples=None):
     """Writes the bake into the scene: the only step that changes it. The
@@ -52,9 +50,7 @@ def write_actions(plan, track, viewer_samples=None):
     if not into:
         place_on_gaze_track(plan.armature, action, frames[0], bone_paths)
     if plan.aim:
-        to_armature = plan.rest_world.to_quaternion().inverted()  # the armature when the bake began
-        oriented = {key: [to_armature @ mathutils.Quaternion(core.orientation_from_track(q))
-                          for q in baked[name]["world_rotation"]]
+        oriented = {key: _armature_orientations(plan, baked[name])
                     for key, name in (("head", plan.bones["head"]), ("left_eye", plan.pivots["left_eye"]),
                                       ("right_eye", plan.pivots["right_eye"]))}
         located = aim.aim(plan, frames, oriented, curves, viewer_samples, keyed)
@@ -91,12 +87,15 @@ def _head_over_user(plan, baked_head):
     the head's rest, the baker having aimed from the user's animated head),
     so the head's pose is the user's pose turned by what the gaze needs."""
     rest_inverse = plan.armature.data.bones[plan.bones["head"]].matrix_local.to_quaternion().inverted()
+    return [tuple((user @ rest_inverse @ wanted).normalized())
+            for user, wanted in zip(plan.user_head_basis, _armature_orientations(plan, baked_head))]
+
+
+def _armature_orientations(plan, baked_bone):
+    """A baked bone's world orientations per frame (the track's
+    "world_rotation"), in the armature's space when the bake began."""
     to_armature = plan.rest_world.to_quaternion().inverted()
-    rotations = []
-    for user, world in zip(plan.user_head_basis, baked_head["world_rotation"]):
-        added = rest_inverse @ to_armature @ mathutils.Quaternion(core.orientation_from_track(world))
-        rotations.append(tuple((user @ added).normalized()))
-    return rotations
+    return [to_armature @ mathutils.Quaternion(core.orientation_from_track(q)) for q in baked_bone["world_rotation"]]
 
 
 def _key_writer(into, datablock):
@@ -186,7 +185,7 @@ def _forget_gaze(datablock, action):
     if data.action == action:
         data.action = None
     for track in list(data.nla_tracks):
-        if track.name == GAZE_TRACK or any(strip.action == action for strip in track.strips):
+        if track.name == core.GAZE_TRACK or any(strip.action == action for strip in track.strips):
             data.nla_tracks.remove(track)
 
 
@@ -198,7 +197,7 @@ def place_on_gaze_track(datablock, action, first_frame, driven_paths):
     data = datablock.animation_data or datablock.animation_data_create()
     user_action = data.action
     for track in list(data.nla_tracks):
-        if track.name == GAZE_TRACK:
+        if track.name == core.GAZE_TRACK:
             data.nla_tracks.remove(track)
     if user_action is not None and user_action != action:
         touched = any(curve.data_path.startswith(tuple(driven_paths))
@@ -212,7 +211,7 @@ def place_on_gaze_track(datablock, action, first_frame, driven_paths):
             data.action = None
             user_action = None
     track = data.nla_tracks.new()
-    track.name = GAZE_TRACK
+    track.name = core.GAZE_TRACK
     strip = track.strips.new(action.name, int(first_frame), action)
     compat.set_strip_slot(strip, compat.slot_for(action, datablock))
     strip.blend_type = "REPLACE"

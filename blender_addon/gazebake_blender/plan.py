@@ -6,7 +6,8 @@ import mathutils
 from . import compat, core
 
 
-def _wxyz(q):
+def wxyz(q):
+    """A mathutils quaternion as the (w, x, y, z) tuple core.py takes."""
     return (q.w, q.x, q.y, q.z)
 
 
@@ -252,8 +253,8 @@ class Plan:
             bone = bones[name]
             parent = bone.parent
             entry = {"name": name, "drives": key,
-                     "rest_rotation": core.orientation_request(_wxyz(armature @ bone.matrix_local.to_quaternion())),
-                     "parent_rest_rotation": core.orientation_request(_wxyz(
+                     "rest_rotation": core.orientation_request(wxyz(armature @ bone.matrix_local.to_quaternion())),
+                     "parent_rest_rotation": core.orientation_request(wxyz(
                          armature @ parent.matrix_local.to_quaternion() if parent is not None else armature))}
             while parent is not None and parent.name not in listed:
                 parent = parent.parent

@@ -3,10 +3,7 @@ and the body's motion, frame by frame, evaluating the scene only where it must."
 import mathutils
 
 from . import compat, core
-
-
-def _wxyz(q):
-    return (q.w, q.x, q.y, q.z)
+from .plan import wxyz
 
 
 def _base_world(plan):
@@ -99,10 +96,10 @@ def sample(plan, evaluate_everything=False):
     still_body = _base_world(plan) @ rest_inverse if still else None
     plan.viewer_samples, plan.body_samples = [], []
     plan.target_samples = [[] for _ in plan.targets]
-    # Over the user's animation: the head's own keys per frame (its basis,
-    # armature-space pose and position) and the armature's world matrix, the
-    # gaze of an earlier bake muted meanwhile.
-    plan.user_head_basis, plan.user_head_pose, plan.user_head_position, plan.armature_world = [], [], [], []
+    # Over the user's animation: the head's own keys per frame (its basis and
+    # its armature-space pose) and the armature's world matrix, the gaze of
+    # an earlier bake muted meanwhile.
+    plan.user_head_basis, plan.user_head, plan.armature_world = [], [], []
     muted = _mute_gaze(plan.armature) if plan.layered else []
     try:
         yield from _sample_frames(plan, from_keys, still, still_body, rest_inverse)
@@ -134,17 +131,16 @@ def _sample_frames(plan, from_keys, still, still_body, rest_inverse):
             if plan.viewer_bone:
                 matrix = matrix @ plan.viewer.pose.bones[plan.viewer_bone].matrix
         location, rotation, _ = matrix.decompose()
-        plan.viewer_samples.append((t, tuple(location), _wxyz(rotation)))
+        plan.viewer_samples.append((t, tuple(location), wxyz(rotation)))
         for samples, (obj, _id, _kind, _salience) in zip(plan.target_samples, plan.targets):
             location, rotation, _ = obj.matrix_world.decompose()
-            samples.append((t, tuple(location), _wxyz(rotation)))
+            samples.append((t, tuple(location), wxyz(rotation)))
         moved = still_body if still else _base_world(plan) @ rest_inverse
         location, rotation, _ = moved.decompose()
-        plan.body_samples.append((t, tuple(location), _wxyz(rotation)))
+        plan.body_samples.append((t, tuple(location), wxyz(rotation)))
         if plan.layered:
             plan.user_head_basis.append(head.matrix_basis.to_quaternion())
-            plan.user_head_pose.append(head.matrix.to_quaternion())
-            plan.user_head_position.append(head.matrix.translation.copy())
+            plan.user_head.append(head.matrix.copy())
             plan.armature_world.append(plan.armature.matrix_world.copy())
         yield (frame - plan.start + 1) / (plan.end - plan.start + 1)
 

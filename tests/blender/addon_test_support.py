@@ -2,6 +2,7 @@
 their arguments (the add-on made importable, the baker put on PATH), checks
 and the ending the C++ tests read, the default face layout, and the small
 rigs and the walking viewer they build."""
+import math
 import os
 import sys
 
@@ -97,3 +98,13 @@ def walking_viewer(scene, keys, look_at=(0, 0, 1.6)):
     constraint.track_axis = "TRACK_NEGATIVE_Z"
     constraint.up_axis = "UP_Y"
     return camera
+
+
+def fixation_frames(track, fps):
+    """(k, region) for each whole frame k (from the bake's first) inside each
+    fixation of the baker's track that is not truncated by the bake's ends."""
+    for event in track["events"]:
+        if event["type"] != "fixation" or event.get("truncated"):
+            continue
+        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
+            yield k, event["region"]

@@ -19,7 +19,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import ROOT, arguments, check, finish, head_bones, new_rig, walking_viewer  # noqa: E402
+from addon_test_support import (ROOT, arguments, check, finish, fixation_frames, head_bones, new_rig,  # noqa: E402
+                                 walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -201,34 +202,29 @@ def main():
               "PM": (0, -0.075, 0), "PDN": (0, -0.115, 0.01), "PFL": (-0.06, -0.04, 0.02), "PFR": (0.06, -0.04, 0.02)}
     fps = scene.render.fps
     worst, checked = 0.0, 0
-    for event in track["events"]:
-        if event["type"] != "fixation" or event.get("truncated"):
+    for k, region in fixation_frames(track, fps):
+        scene.frame_set(scene.frame_start + k)
+        cam = camera.matrix_world
+        target = cam @ mathutils.Vector(layout[region])
+        head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+        # The head's forward now: its rest forward (-Y) turned by the head's delta.
+        head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
+        # Targets near or past the eye range (from between the eyes, or from
+        # either eye) are not reachable by the eyes alone.
+        between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                         (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+        if math.degrees(head_forward.angle(target - between)) > 19.5:
             continue
-        first = math.ceil(event["t0"] * fps - 1e-9)
-        last = math.floor(event["t1"] * fps + 1e-9)
-        for k in range(first, last + 1):
-            scene.frame_set(scene.frame_start + k)
-            cam = camera.matrix_world
-            target = cam @ mathutils.Vector(layout[event["region"]])
-            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
-            # The head's forward now: its rest forward (-Y) turned by the head's delta.
-            head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
-            # Targets near or past the eye range (from between the eyes, or from
-            # either eye) are not reachable by the eyes alone.
-            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
-                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
-            if math.degrees(head_forward.angle(target - between)) > 19.5:
+        for eye in ("Eye.L", "Eye.R"):
+            m = rig.matrix_world @ rig.pose.bones[eye].matrix
+            centre = m.translation
+            wanted = (target - centre).normalized()
+            if math.degrees(head_forward.angle(wanted)) > 19.5:
                 continue
-            for eye in ("Eye.L", "Eye.R"):
-                m = rig.matrix_world @ rig.pose.bones[eye].matrix
-                centre = m.translation
-                wanted = (target - centre).normalized()
-                if math.degrees(head_forward.angle(wanted)) > 19.5:
-                    continue
-                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
-                error = math.degrees(direction.angle(wanted))
-                worst = max(worst, error)
-                checked += 1
+            direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
+            error = math.degrees(direction.angle(wanted))
+            worst = max(worst, error)
+            checked += 1
     print("aim: %d eye frames checked, worst %.4f degrees" % (checked, worst))
     check(checked > 100, "too few fixation frames checked: %d" % checked)
     check(worst < 0.2, "eyes miss the fixated region by up to %.4f degrees" % worst)

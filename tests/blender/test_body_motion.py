@@ -17,8 +17,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
-                                 new_scene, walking_viewer)
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, fixation_frames, head_bones,  # noqa: E402
+                                 new_rig, new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -47,29 +47,24 @@ def build_scene():
 def worst_aim(scene, rig, camera, track):
     fps = scene.render.fps
     worst, checked = 0.0, 0
-    for event in track["events"]:
-        if event["type"] != "fixation" or event.get("truncated"):
+    for k, region in fixation_frames(track, fps):
+        scene.frame_set(scene.frame_start + k)
+        target = camera.matrix_world @ mathutils.Vector(LAYOUT[region])
+        head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+        head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ \
+            (rig.matrix_world.to_quaternion() @ mathutils.Vector((0, -1, 0)))
+        between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                         (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+        if math.degrees(head_forward.angle(target - between)) > 19.5:
             continue
-        first = math.ceil(event["t0"] * fps - 1e-9)
-        last = math.floor(event["t1"] * fps + 1e-9)
-        for k in range(first, last + 1):
-            scene.frame_set(scene.frame_start + k)
-            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
-            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
-            head_forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ \
-                (rig.matrix_world.to_quaternion() @ mathutils.Vector((0, -1, 0)))
-            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
-                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
-            if math.degrees(head_forward.angle(target - between)) > 19.5:
+        for eye in ("Eye.L", "Eye.R"):
+            m = rig.matrix_world @ rig.pose.bones[eye].matrix
+            wanted = (target - m.translation).normalized()
+            if math.degrees(head_forward.angle(wanted)) > 19.5:
                 continue
-            for eye in ("Eye.L", "Eye.R"):
-                m = rig.matrix_world @ rig.pose.bones[eye].matrix
-                wanted = (target - m.translation).normalized()
-                if math.degrees(head_forward.angle(wanted)) > 19.5:
-                    continue
-                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
-                worst = max(worst, math.degrees(direction.angle(wanted)))
-                checked += 1
+            direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))  # eye bones point forward
+            worst = max(worst, math.degrees(direction.angle(wanted)))
+            checked += 1
     return worst, checked
 
 

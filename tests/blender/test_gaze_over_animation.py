@@ -26,8 +26,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
-                                 new_scene, walking_viewer)
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, fixation_frames, head_bones,  # noqa: E402
+                                 new_rig, new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -91,20 +91,17 @@ def eye_errors(scene, rig, camera, track):
     errors = []
     fps = scene.render.fps
     rest = rig.data.bones["Head"].matrix_local.to_quaternion()
-    for event in track["events"]:
-        if event["type"] != "fixation" or event.get("truncated"):
-            continue
-        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
-            scene.frame_set(1 + k)
-            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
-            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
-            forward = head @ rest.inverted() @ mathutils.Vector((0, -1, 0))
-            for eye in ("Eye.L", "Eye.R"):
-                m = rig.matrix_world @ rig.pose.bones[eye].matrix
-                wanted = (target - m.translation).normalized()
-                if math.degrees(forward.angle(wanted)) > 19.0:
-                    continue  # near the eye range's edge the eyes stop short, by the model
-                errors.append(math.degrees((m.to_3x3() @ mathutils.Vector((0, 1, 0))).angle(wanted)))
+    for k, region in fixation_frames(track, fps):
+        scene.frame_set(1 + k)
+        target = camera.matrix_world @ mathutils.Vector(LAYOUT[region])
+        head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+        forward = head @ rest.inverted() @ mathutils.Vector((0, -1, 0))
+        for eye in ("Eye.L", "Eye.R"):
+            m = rig.matrix_world @ rig.pose.bones[eye].matrix
+            wanted = (target - m.translation).normalized()
+            if math.degrees(forward.angle(wanted)) > 19.0:
+                continue  # near the eye range's edge the eyes stop short, by the model
+            errors.append(math.degrees((m.to_3x3() @ mathutils.Vector((0, 1, 0))).angle(wanted)))
     return sorted(errors)
 
 

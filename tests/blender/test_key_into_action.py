@@ -19,8 +19,8 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, head_bones, new_rig,  # noqa: E402
-                                 new_scene, walking_viewer)
+from addon_test_support import (LAYOUT, ROOT, arguments, check, finish, fixation_frames, head_bones,  # noqa: E402
+                                 new_rig, new_scene, walking_viewer)
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -91,25 +91,22 @@ def main():
         track = json.load(f)
     worst, checked = 0.0, 0
     fps = scene.render.fps
-    for event in track["events"]:
-        if event["type"] != "fixation" or event.get("truncated"):
-            continue
-        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
-            scene.frame_set(30 + k)
-            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
-            head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
-            forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
-            between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
-                             (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
-            if math.degrees(forward.angle(target - between)) > 19.0:
-                continue  # near the eye range's edge the eyes stop short, by the model
-            for eye in ("Eye.L", "Eye.R"):
-                m = rig.matrix_world @ rig.pose.bones[eye].matrix
-                wanted = (target - m.translation).normalized()
-                if math.degrees(forward.angle(wanted)) > 19.0:
-                    continue
-                worst = max(worst, math.degrees((m.to_3x3() @ mathutils.Vector((0, 1, 0))).angle(wanted)))
-                checked += 1
+    for k, region in fixation_frames(track, fps):
+        scene.frame_set(30 + k)
+        target = camera.matrix_world @ mathutils.Vector(LAYOUT[region])
+        head = (rig.matrix_world @ rig.pose.bones["Head"].matrix).to_quaternion()
+        forward = head @ rig.data.bones["Head"].matrix_local.to_quaternion().inverted() @ mathutils.Vector((0, -1, 0))
+        between = 0.5 * ((rig.matrix_world @ rig.pose.bones["Eye.L"].matrix).translation +
+                         (rig.matrix_world @ rig.pose.bones["Eye.R"].matrix).translation)
+        if math.degrees(forward.angle(target - between)) > 19.0:
+            continue  # near the eye range's edge the eyes stop short, by the model
+        for eye in ("Eye.L", "Eye.R"):
+            m = rig.matrix_world @ rig.pose.bones[eye].matrix
+            wanted = (target - m.translation).normalized()
+            if math.degrees(forward.angle(wanted)) > 19.0:
+                continue
+            worst = max(worst, math.degrees((m.to_3x3() @ mathutils.Vector((0, 1, 0))).angle(wanted)))
+            checked += 1
     print("aim: %d eye frames, worst %.4f degrees" % (checked, worst))
     check(checked > 40, "too few fixation frames: %d" % checked)
     check(worst < 0.2, "eyes miss by %.4f degrees" % worst)

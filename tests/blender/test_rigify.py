@@ -20,7 +20,7 @@ import bpy
 import mathutils
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from addon_test_support import LAYOUT, arguments, check, finish  # noqa: E402
+from addon_test_support import LAYOUT, arguments, check, finish, fixation_frames  # noqa: E402
 
 ADDON_DIR, BAKER, WORK = arguments()
 
@@ -64,26 +64,23 @@ def aim_and_turn(scene, rig, camera, track, head_bone, eye_bones):
     worst, checked = 0.0, 0
     forward_rest = rig.matrix_world.to_quaternion() @ mathutils.Vector((0, -1, 0))
     head_rest = rig.data.bones[head_bone].matrix_local.to_quaternion()
-    for event in track["events"]:
-        if event["type"] != "fixation" or event.get("truncated"):
+    for k, region in fixation_frames(track, fps):
+        scene.frame_set(scene.frame_start + k)
+        target = camera.matrix_world @ mathutils.Vector(LAYOUT[region])
+        head = rig.matrix_world.to_quaternion() @ rig.pose.bones[head_bone].matrix.to_quaternion()
+        head_forward = head @ head_rest.inverted() @ rig.matrix_world.to_quaternion().inverted() @ forward_rest
+        centres = [(rig.matrix_world @ rig.pose.bones[b].matrix).translation for b in eye_bones]
+        between = 0.5 * (centres[0] + centres[1])
+        if math.degrees(head_forward.angle(target - between)) > 19.0:
             continue
-        for k in range(math.ceil(event["t0"] * fps - 1e-9), math.floor(event["t1"] * fps + 1e-9) + 1):
-            scene.frame_set(scene.frame_start + k)
-            target = camera.matrix_world @ mathutils.Vector(LAYOUT[event["region"]])
-            head = rig.matrix_world.to_quaternion() @ rig.pose.bones[head_bone].matrix.to_quaternion()
-            head_forward = head @ head_rest.inverted() @ rig.matrix_world.to_quaternion().inverted() @ forward_rest
-            centres = [(rig.matrix_world @ rig.pose.bones[b].matrix).translation for b in eye_bones]
-            between = 0.5 * (centres[0] + centres[1])
-            if math.degrees(head_forward.angle(target - between)) > 19.0:
+        for name, centre in zip(eye_bones, centres):
+            wanted = (target - centre).normalized()
+            if math.degrees(head_forward.angle(wanted)) > 19.0:
                 continue
-            for name, centre in zip(eye_bones, centres):
-                wanted = (target - centre).normalized()
-                if math.degrees(head_forward.angle(wanted)) > 19.0:
-                    continue
-                m = rig.matrix_world @ rig.pose.bones[name].matrix
-                direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))
-                worst = max(worst, math.degrees(direction.angle(wanted)))
-                checked += 1
+            m = rig.matrix_world @ rig.pose.bones[name].matrix
+            direction = m.to_3x3() @ mathutils.Vector((0, 1, 0))
+            worst = max(worst, math.degrees(direction.angle(wanted)))
+            checked += 1
     turned = 0.0
     for frame in range(140, 161):
         scene.frame_set(frame)

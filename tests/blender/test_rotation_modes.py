@@ -122,7 +122,7 @@ def bake_and_check(head_mode, key_into, head_motion):
     if head_motion == "REPLACE":
         print("%s: the head plays the track within %.2g rad" % (label, worst_head))
         check(worst_head <= TOLERANCE, "%s: the head is %g rad off the track" % (label, worst_head))
-    check(max(worst_difference(poses(scene, rig), unbaked, range(FIRST, LAST + 1))[0], 0.0) > 1e-3,
+    check(worst_difference(poses(scene, rig), unbaked, range(FIRST, LAST + 1))[0] > 1e-3,
           "%s: the bake did not move the head" % label)
 
     if key_into != "TRACK":
