@@ -147,6 +147,12 @@ TEST_P(BlenderAddon, LaysTheGazeOverTheUsersAnimation) {
       << blender.out;
 }
 
+// Names with a quote or a backslash (tests/blender/test_bone_names.py): the
+// bones and the blink shape key they name are driven (their data paths escaped).
+TEST_P(BlenderAddon, DrivesBonesAndShapeKeysWhoseNamesHoldQuotes) {
+  ExpectPassed(RunScript("test_bone_names.py"));
+}
+
 TEST_P(BlenderAddon, OneUndoStepUndoesTheBake) {
   const TempDir dir;
   const auto blender =

@@ -9,6 +9,19 @@ import mathutils
 from . import core
 
 
+def bone_path(name, prop=None):
+    """The data path of a pose bone (or of its property `prop`), the name
+    escaped as Blender stores it: a name with a quote or a backslash would
+    otherwise give a path that drives nothing."""
+    path = 'pose.bones["%s"]' % bpy.utils.escape_identifier(name)
+    return path + "." + prop if prop else path
+
+
+def shape_key_path(name):
+    """The data path of a shape key's value, the name escaped (as bone_path)."""
+    return 'key_blocks["%s"].value' % bpy.utils.escape_identifier(name)
+
+
 def set_keys(curve, frames, values):
     curve.keyframe_points.add(len(frames))
     coordinates = [0.0] * (2 * len(frames))

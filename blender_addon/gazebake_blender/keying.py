@@ -18,7 +18,7 @@ def write_actions(plan, track, viewer_samples=None):
     action = _user_action(plan.armature, plan.action_name) if into else _fresh_action(plan.action_name)
     new_curve = compat.ensure_fcurve if into else compat.new_fcurve
     set_keys = _key_writer(into, plan.armature)
-    bone_paths = ['pose.bones["%s"]' % name for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
+    bone_paths = [fcurves.bone_path(name) for name in list(plan.bones.values()) + [l[0] for l in plan.lids]]
     curves = {}
     keyed = {}
     with compat.keying(plan.armature, action):
@@ -31,7 +31,7 @@ def write_actions(plan, track, viewer_samples=None):
             # outside the bake and wherever the gaze is muted.
             mode = plan.armature.pose.bones[name].rotation_mode
             prop, channels = fcurves.rotation_channels(mode, rotations)
-            path = 'pose.bones["%s"].%s' % (name, prop)
+            path = fcurves.bone_path(name, prop)
             keyed[key] = rotations
             curves[key] = []
             # The frames the baker kept for this bone (reduced keys), or all.
@@ -44,7 +44,7 @@ def write_actions(plan, track, viewer_samples=None):
         if plan.aim:
             # Keyed once placed (below); made here, with the other curves.
             for key in ("left_eye", "right_eye"):
-                path = 'pose.bones["%s"].location' % plan.bones[key]
+                path = fcurves.bone_path(plan.bones[key], "location")
                 curves[key] = [new_curve(action, plan.armature, path, index) for index in range(3)]
         _key_lids(plan, action, frames, track["frames"]["blink"], new_curve, set_keys)
     if not into:
@@ -62,7 +62,7 @@ def write_actions(plan, track, viewer_samples=None):
         keys, shape = plan.shape
         name = plan.action_name + "_blink"
         blink_action = _user_action(keys, name) if into else _fresh_action(name)
-        path = 'key_blocks["%s"].value' % shape
+        path = fcurves.shape_key_path(shape)
         paths = [path]
         set_keys = _key_writer(into, keys)
         with compat.keying(keys, blink_action):
@@ -73,7 +73,7 @@ def write_actions(plan, track, viewer_samples=None):
                 up, down = core.lid_weights(lid_pitch, plan.lid_range_deg)
                 for key, values in (("up", up), ("down", down)):
                     if key in plan.lid_shapes:
-                        lid_path = 'key_blocks["%s"].value' % plan.lid_shapes[key]
+                        lid_path = fcurves.shape_key_path(plan.lid_shapes[key])
                         set_keys(*_weight_keys(plan, new_curve(blink_action, keys, lid_path, 0), frames, values))
                         paths.append(lid_path)
         if not into:
@@ -143,7 +143,7 @@ def _key_lids(plan, action, frames, blink, new_curve, set_keys):
                     fcurves.rotation_channels(plan.armature.pose.bones[name].rotation_mode, rotations),
                     ("scale", [[1.0 + w * (scale[i] - 1.0) for w in blink] for i in range(3)]))
         for prop, per_index in channels:
-            path = 'pose.bones["%s"].%s' % (name, prop)
+            path = fcurves.bone_path(name, prop)
             for index, values in enumerate(per_index):
                 set_keys(new_curve(action, plan.armature, path, index), frames, values)
 

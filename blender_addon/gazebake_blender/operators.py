@@ -6,7 +6,7 @@ import time
 import bpy
 import mathutils
 
-from . import compat, core, keying, sampling
+from . import compat, core, fcurves, keying, sampling
 from .plan import Plan
 
 
@@ -64,7 +64,7 @@ class GAZEBAKE_OT_capture_lids(bpy.types.Operator):
 def _pose_from_action(action, armature, name, frame):
     """A bone's basis (location, rotation quaternion, scale) as `action` keys
     it at `frame`, or None when the action does not animate the bone."""
-    prefix = 'pose.bones["%s"].' % name
+    prefix = fcurves.bone_path(name) + "."
     values = {}
     for curve in compat.fcurves(action, armature):
         if curve.data_path.startswith(prefix):

@@ -3,7 +3,7 @@ viewer, range, scene, keys, action and model (Plan), and the baker's request."""
 import bpy
 import mathutils
 
-from . import compat, core
+from . import compat, core, fcurves
 
 
 def wxyz(q):
@@ -290,4 +290,4 @@ def animated_bones(armature, names):
                 for strip in track.strips if strip.action is not None]
     paths = [curve.data_path for action in actions for curve in compat.fcurves(action, armature)]
     paths += [driver.data_path for driver in data.drivers if "frame" in driver.driver.expression]
-    return [name for name in names if any(path.startswith('pose.bones["%s"].' % name) for path in paths)]
+    return [name for name in names if any(path.startswith(fcurves.bone_path(name) + ".") for path in paths)]
