@@ -3,7 +3,7 @@
 instead: the rig's eye target and head aimed at the camera by constraints,
 baked with Blender's Bake Action (visual keying).
 
-    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES] [--animated] [--addon-only [KEEP]]
+    blender -b --factory-startup --python bench/blender_rigify.py -- BAKER [FRAMES] [--animated] [--sampling-error] [--addon-only [KEEP]]
 
 FRAMES defaults to 10,000; --addon-only times the add-on alone (for profiling
 it: no ratio), keeping the baker's request and answer in the folder KEEP if
@@ -13,7 +13,9 @@ realistic one instead: the rig has its own action (torso, chest and hips
 sway, the head turns +-30 degrees), and the camera walks a +-90 degree arc
 keyed by location only, aimed by a Track To constraint; so the rig is
 evaluated on every frame. Prints both times, where the add-on's time goes,
-and the ratio (docs/performance.md).
+and the ratio (docs/performance.md). With --sampling-error it also samples
+the scene on every frame after the bake and prints how many frames the bake
+evaluated and the worst error of what it interpolated (not timed).
 """
 import math
 import os
@@ -33,14 +35,15 @@ if ADDON_ONLY:
     KEEP = ARGS[where + 1] if where + 1 < len(ARGS) else ""
     ARGS = ARGS[:where]
 ANIMATED = "--animated" in ARGS
-ARGS = [a for a in ARGS if a != "--animated"]
+SAMPLING_ERROR = "--sampling-error" in ARGS
+ARGS = [a for a in ARGS if a not in ("--animated", "--sampling-error")]
 FRAMES = int(ARGS[1]) if len(ARGS) > 1 else 10000
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "blender_addon"))
 os.environ["PATH"] = os.path.dirname(os.path.abspath(BAKER)) + os.pathsep + os.environ.get("PATH", "")
 
 import gazebake_blender  # noqa: E402
-from gazebake_blender import aim, compat, core, keying, sampling  # noqa: E402
+from gazebake_blender import aim, compat, core, interpolation, sampling  # noqa: E402
 
 
 def build():
@@ -105,6 +108,27 @@ def timed_sampling(plan, *args, **kwargs):
     start = time.perf_counter()
     yield from original_sampling(plan, *args, **kwargs)
     timings["sampling"] = time.perf_counter() - start
+    timings["plan"] = plan
+
+
+def sampling_error(plan):
+    """How many frames the bake evaluated, and the worst position and
+    rotation error of its samples against sampling every frame."""
+    samples = lambda: [plan.viewer_samples, plan.body_samples] + plan.target_samples  # noqa: E731
+    fast, evaluated = [list(s) for s in samples()], len(plan.evaluated_frames)
+    list(original_sampling(plan, evaluate_everything=True))
+    worst_position, worst_rotation = (0.0, 0), (0.0, 0)
+    for mine, every in zip(fast, samples()):
+        for k, ((_, p, q), (_, p_every, q_every)) in enumerate(zip(mine, every)):
+            position = (mathutils.Vector(p) - mathutils.Vector(p_every)).length
+            rotation = math.degrees(interpolation.rotation_angles(
+                interpolation.numpy.array([q]), interpolation.numpy.array([q_every]))[0])
+            worst_position = max(worst_position, (position, plan.start + k))
+            worst_rotation = max(worst_rotation, (rotation, plan.start + k))
+    print("sampling: %d of %d frames evaluated; worst error %.5f deg (frame %d), %.2e (frame %d); tolerance "
+          "%.4f deg, %.2e" % (evaluated, len(fast[0]), worst_rotation[0], worst_rotation[1], worst_position[0],
+                              worst_position[1], math.degrees(sampling.tolerances(plan).rotation),
+                              sampling.tolerances(plan).position))
 
 
 sampling.sample = timed_sampling
@@ -145,6 +169,9 @@ breakdown = ", ".join("%s %.2f s" % (name, timings[name])
                       for name in ("sampling", "baker", "reading the answer", "aim passes") if name in timings)
 if ADDON_ONLY:
     print("add-on Bake Gaze (aim targets), %d frames: %.2f s (%s)" % (FRAMES, addon_seconds, breakdown))
+if SAMPLING_ERROR:
+    sampling_error(timings["plan"])
+if ADDON_ONLY:
     sys.exit(0)
 
 scene, rig, camera = build()

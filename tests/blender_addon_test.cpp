@@ -121,6 +121,15 @@ TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {
   ExpectPassed(blender);
 }
 
+// Sampling (tests/blender/test_sampling.py): the scene evaluated at some frames
+// and the rest interpolated, every sample within the stated tolerances of
+// evaluating every frame, on a rig with a step, a nod between the evaluated
+// frames and a noise modifier; without the key check the nod is missed.
+TEST_P(BlenderAddon, SamplesSomeFramesWithinTheToleranceOfEveryFrame) {
+  const auto blender = RunScript("test_sampling.py");
+  ExpectPassed(blender);
+}
+
 // One undo step undoes a bake: this needs a window, so it runs under Xvfb.
 // Rotation modes (tests/blender/test_rotation_modes.py): a head keyed in Euler,
 // quaternions or axis-angle, baked over part of its action, as its own NLA

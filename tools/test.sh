@@ -48,7 +48,14 @@ stage "build and test with sanitizers and assertions"
 CXX=g++ tools/build.sh build-sanitize $werror -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DGAZEBAKE_SANITIZE=ON -DGAZEBAKE_BUILD_BENCHMARKS=OFF
 stage "  ctest (sanitizers)"
-ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+# The statistical tests (many seeds of long bakes, measured against stated
+# rates) run in the Release build below: under the sanitizers they took a
+# fifth of this stage (6.5 of 16.5 minutes), and the smaller tests of each of
+# their suites run the same code under the sanitizers.
+statistical='^(Conversation\.TheBundledExampleShows|TurnTaking\.|Conversation\.AnObjectThatStartsToMove'
+statistical+='|Conversation\.PersonalitiesDiffer|SceneCli\.StatsMeasuresPersonalities|GazeShifts\.TheEyesStayNear'
+statistical+='|GazeShifts\.LargeShiftsBetweenListeners|TrackStats\.NaturalPreset|Conversation\.AttentionReachesEach)'
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -E "$statistical"
 
 stage "Blender chroots: waiting"
 if ! wait "$chroots_pid"; then

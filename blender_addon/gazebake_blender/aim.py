@@ -32,7 +32,8 @@ def _only_the_gaze_animates(armature):
     return all(track.name == core.GAZE_TRACK for track in data.nla_tracks)
 
 
-def _probe_frames(frames):
+def probe_frames(frames):
+    """The frames the rig is checked at (sampling evaluates them too)."""
     count = len(frames)
     return sorted({frames[0], frames[count // 4], frames[count // 2], frames[(3 * count) // 4], frames[-1]})
 
@@ -92,7 +93,7 @@ class _AimRig:
         # gaze animates the armature, or when the gaze goes over the user's
         # animation and that animation moves nothing on the eyes' side.
         self.layered = plan.layered
-        self.probes = (_probe_frames(frames) if len(frames) > 10 and (
+        self.probes = (probe_frames(frames) if len(frames) > 10 and (
             _only_the_gaze_animates(self.armature) or (self.layered and not self._eye_side_animated()))
             else None)
 

@@ -125,6 +125,7 @@ class Plan:
         if self.end <= self.start:
             raise core.BakeError("the frame range %d-%d is empty" % (self.start, self.end))
         self.fps = scene.render.fps / scene.render.fps_base
+        self.every_frame = s.sample_every_frame
 
     def _plan_keys(self, s):
         """Where the keys go and the errors they may have."""

@@ -148,6 +148,12 @@ class GazebakeSettings(bpy.types.PropertyGroup):
     use_scene_range: bpy.props.BoolProperty(name="Scene Frame Range", default=True)
     frame_start: bpy.props.IntProperty(name="Start", default=1)
     frame_end: bpy.props.IntProperty(name="End", default=250)
+    sample_every_frame: bpy.props.BoolProperty(
+        name="Sample Every Frame", default=False,
+        description="Evaluate the scene on every frame, for rigs whose pose depends on the order frames "
+        "play in (physics, simulations, frame handlers). Off: the scene is evaluated at some frames and "
+        "the rest interpolated, where checks show it is within half the Max Rotation Error (0.01 degrees "
+        "without Reduce Keys)")
     key_into: bpy.props.EnumProperty(
         name="Keys", default="TRACK",
         items=(("TRACK", "Own NLA Track", "A new action on the 'gazebake' NLA track, above your animation"),

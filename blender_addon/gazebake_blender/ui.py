@@ -98,6 +98,7 @@ class GAZEBAKE_PT_panel(bpy.types.Panel):
             row = layout.row(align=True)
             row.prop(s, "frame_start")
             row.prop(s, "frame_end")
+        layout.prop(s, "sample_every_frame")
         layout.prop(s, "key_into")
         layout.prop(s, "reduce_keys")
         if s.reduce_keys:

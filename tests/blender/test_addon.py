@@ -145,6 +145,10 @@ def main():
           "keyed viewer: F-curve samples differ from the evaluated scene by %g" % difference)
     s.viewer = camera
 
+    # Every frame evaluated, so the request is the scene's own, frame by frame,
+    # which the checks below compare with the camera and with the CLI's bake
+    # (interpolated samples are tested in test_sampling.py).
+    s.sample_every_frame = True
     kept = os.path.join(WORK, "kept")
     result = bpy.ops.gazebake.bake_gaze(keep_files=kept)
     check(result == {"FINISHED"}, "bake returned %s" % result)
