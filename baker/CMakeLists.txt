@@ -6,6 +6,7 @@ add_library(gazebake_io
   src/formats/character_head_io.cpp
   src/formats/face_layout_io.cpp
   src/formats/scene_io.cpp
+  src/formats/speech.cpp
   src/formats/face_regions.cpp
   src/formats/key_options.cpp
   src/formats/model_io.cpp
@@ -70,7 +71,10 @@ add_custom_command(
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::CAIRO)
+# libsndfile reads the dialogue's recordings (WAV, FLAC, OGG, ...) for --speech.
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+target_link_libraries(gazebake_io PUBLIC gazebake_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::CAIRO
+                      PkgConfig::SNDFILE)
 target_compile_definitions(gazebake_io PUBLIC GAZEBAKE_VERSION="${PROJECT_VERSION}")
 
 add_executable(gazebake src/cli/main.cpp)

@@ -37,6 +37,7 @@ add_executable(gazebake_tests
   rig_names_test.cpp
   simulation_statistics_test.cpp
   simulation_test.cpp
+  speech_test.cpp
   test_support.cpp
   text_escape_test.cpp
   track_read_test.cpp
@@ -45,7 +46,10 @@ add_executable(gazebake_tests
   viewer_read_test.cpp
   vrm_runtime_test.cpp
 )
-target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main)
+# libsndfile: the speech tests write and read the dialogues they make.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+target_link_libraries(gazebake_tests PRIVATE gazebake_io GTest::gtest_main PkgConfig::TEST_SNDFILE)
 # The simulation's parts are private to core; their unit tests reach them here.
 target_include_directories(gazebake_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 # GCC 12 at -O3 warns falsely on "literal" + std::string (GCC bug 105329), which

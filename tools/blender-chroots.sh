@@ -49,19 +49,27 @@ mount_into() {
   done
 }
 echo "Blender chroots in $root (first run: a few minutes, the suites side by side)" >&2
-ready() { [ -x "$1/usr/bin/blender" ] && [ -f "$1/.gazebake-ready" ]; }
+# What each chroot installs: Blender, and what the gazebake binary and the
+# tests need to run inside it. A chroot made with another list gets this one.
+chroot_packages="blender python3-numpy libcairo2 libsndfile1 libstdc++6 xvfb xauth"
+ready() {
+  [ -x "$1/usr/bin/blender" ] && [ -f "$1/.gazebake-ready" ] &&
+    [ "$(cat "$1/.gazebake-packages" 2>/dev/null)" = "$chroot_packages" ]
+}
 make_chroot() {
   local suite="$1" dir="$root/$1"
   if [ ! -x "$dir/usr/bin/apt-get" ]; then
     $sudo debootstrap --variant=minbase "$suite" "$dir" http://deb.debian.org/debian >"$root/$suite.log" 2>&1
   fi
   $sudo chroot "$dir" apt-get -o Acquire::Check-Valid-Until=false update -qq >>"$root/$suite.log" 2>&1
+  # shellcheck disable=SC2086 # the list is words
   DEBIAN_FRONTEND=noninteractive $sudo chroot "$dir" apt-get install -y -qq --no-install-recommends \
-    blender python3-numpy libcairo2 libstdc++6 xvfb xauth >>"$root/$suite.log" 2>&1
+    $chroot_packages >>"$root/$suite.log" 2>&1
   local version
   version="$($sudo chroot "$dir" blender --version 2>/dev/null | head -n 1)"
   [ -n "$version" ] || return 1
   echo "$version" | $sudo tee "$dir/.gazebake-ready" >/dev/null
+  echo "$chroot_packages" | $sudo tee "$dir/.gazebake-packages" >/dev/null
 }
 # Made side by side: each waits mostly on the network and the disk.
 pids=()

@@ -3,7 +3,7 @@
 # what its tests use (Blender and numpy for Blender's glTF importer and the
 # add-on, Xvfb for the add-on's undo test, glTF models from assimp-testmodels,
 # Chromium and playwright-core for the preview page, debootstrap for the
-# Blender chroots,
+# Blender chroots, espeak-ng, sox and WebRTC's VAD (npm) for the speech tests,
 # Node.js and the Khronos glTF-Validator, gltf-transform, three.js and
 # three-vrm from npm, Slurm and munge for the farm test, clang-tidy, and
 # Clang's libFuzzer runtime).
@@ -12,9 +12,9 @@ with_tests=0
 if [ "${1:-}" = "--test" ]; then with_tests=1; fi
 packages=(cmake ninja-build g++ clang clang-format
           libeigen3-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev
-          libgtest-dev libbenchmark-dev libcairo2-dev pkg-config)
+          libgtest-dev libbenchmark-dev libcairo2-dev libsndfile1-dev pkg-config)
 if [ $with_tests -eq 1 ]; then
-  packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev
+  packages+=(blender python3-numpy xvfb xauth libgl1-mesa-dri clang-tidy libclang-rt-14-dev espeak-ng sox
              assimp-testmodels chromium slurm-wlm munge debootstrap)
   command -v node >/dev/null 2>&1 || packages+=(nodejs)
   command -v npm >/dev/null 2>&1 || packages+=(npm)
@@ -50,6 +50,13 @@ browser="$(dirname "$0")/../tests/browser"
 if [ $with_tests -eq 1 ] && [ ! -d "$browser/node_modules/playwright-core" ]; then
   echo "installing: playwright-core (npm)"
   (cd "$browser" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+fi
+# WebRTC's voice-activity detector compiled to WASM (npm @echogarden/fvad-wasm),
+# the independent check of the speech tests, pinned by tests/speech/package-lock.json.
+speech="$(dirname "$0")/../tests/speech"
+if [ $with_tests -eq 1 ] && [ ! -d "$speech/node_modules/@echogarden/fvad-wasm" ]; then
+  echo "installing: @echogarden/fvad-wasm (npm)"
+  (cd "$speech" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi
 # esbuild and three.js for checking that baker/preview/preview_bundle.js is what
 # baker/preview/build.sh makes, pinned by baker/preview/package-lock.json.

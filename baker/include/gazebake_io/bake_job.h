@@ -12,6 +12,7 @@
 #include "gazebake/status.h"
 #include "gazebake_io/character_head_io.h"
 #include "gazebake_io/gltf_animation_writer.h"
+#include "gazebake_io/speech.h"
 #include "gazebake_io/track_io.h"
 #include "gazebake_io/viewer_io.h"
 
@@ -29,6 +30,10 @@ struct BakeOptions {
   // Or a scene (docs/scene-format.md): several people and things to look at,
   // and who speaks when. One of viewer_path and scene_path is given.
   std::string scene_path;
+  // Each speaker's recording (--speech NAME=FILE), from which the scene's
+  // conversation is detected (docs/speech.md); with a viewer, its one person
+  // is "viewer".
+  std::vector<SpeechSource> speech;
   // Preset name or model file. (The command line's default is natural, or
   // attentive for a scene; this library's stays the paper's.)
   std::string model = "paper";
@@ -87,6 +92,8 @@ struct PreparedBake {
   std::string character_hash;  // of the character file's bytes, when there is one
   // With a scene: FNV-1a 64 of its file's hash and every target's trajectory hash.
   std::string scene_hash;
+  // The recordings the conversation was detected from (their hashes are in header.speech).
+  std::vector<SpeechSource> speech;
   std::vector<HeadBone> head_bones;  // the head file's bones: tracks give their rotations
   // A .vrma aimed from the VRM's lookAt origin (VrmaAim::kLookAtOrigin): the
   // spec's eyes stand about that point.

@@ -8,6 +8,7 @@
 #include "gazebake/status.h"
 #include "gazebake/trajectory.h"
 #include "gazebake_io/outside_uris.h"
+#include "gazebake_io/speech.h"
 
 namespace gazebake::io {
 
@@ -21,6 +22,9 @@ struct LoadedScene {
   std::vector<RawTrajectory> trajectories;
   std::vector<std::string> trajectory_hashes;
   std::vector<std::string> trajectory_paths;
+  // "speech": each speaker's recording (resolved against the scene's
+  // folder), from which the conversation is detected (docs/speech.md).
+  std::vector<SpeechSource> speech;
 };
 
 // `source` names the file in messages; trajectory paths are relative to

@@ -34,6 +34,13 @@ struct TrackHeader {
   // exactly when the bake has scene channels (HasSceneChannels).
   std::optional<Scene> scene;
   std::vector<std::string> target_hashes;
+  // A conversation detected from recordings (--speech): each speaker and the
+  // FNV-1a 64 hash of its file's bytes, in the order given. Version 2 only.
+  struct SpeechRecording {
+    std::string speaker;
+    std::string hash;
+  };
+  std::vector<SpeechRecording> speech;
 };
 
 // The names the track format (and the head file) give event types and rig

@@ -25,6 +25,8 @@
 #include "gazebake_io/model_io.h"
 #include "gazebake_io/pictures.h"
 #include "gazebake_io/progress_line.h"
+#include "gazebake_io/scene_io.h"
+#include "gazebake_io/speech.h"
 #include "gazebake_io/text_escape.h"
 #include "gazebake_io/text_fields.h"
 #include "gazebake_io/track_io.h"
@@ -94,6 +96,7 @@ struct BakeFlags {
   double duration_s = 0.0;
   std::string viewer_convention = "gazebake";
   std::vector<double> viewer_position;
+  std::vector<std::string> speech;
   std::string motion_convention = "gazebake";
   std::string keys = "reduced";
   std::string vrma_aim = "lookat";
@@ -109,6 +112,9 @@ struct BakeFlags {
                         "Viewer: trajectory (.csv, .json), headset recording (.txt) or glTF scene");
     command->add_option("--scene", bake.scene_path,
                         "Or a scene (.json): people and objects to look at, and who speaks when");
+    command->add_option("--speech", speech,
+                        "NAME=FILE: a speaker's recording (a target's id, viewer with --viewer, or "
+                        "self); who speaks when is detected from them (docs/speech.md)");
     command
         ->add_option("--viewer-convention", viewer_convention,
                      "Frame of a .csv/.json viewer: gazebake (right-handed) or unity (left-handed)")
@@ -200,6 +206,11 @@ struct BakeFlags {
       bake.viewer.convention = gazebake::io::ViewerConvention::kUnity;
     if (motion_convention == "unity")
       bake.character_motion_convention = gazebake::io::ViewerConvention::kUnity;
+    for (const std::string& argument : speech) {
+      const auto source = gazebake::io::ParseSpeechArgument(argument);
+      if (!source.ok()) return source.status().message();
+      bake.speech.push_back(source.value());
+    }
     if (viewer_position.size() == 3) {
       bake.viewer.position =
           gazebake::Vec3(viewer_position[0], viewer_position[1], viewer_position[2]);
@@ -610,6 +621,69 @@ class StatsCommand : public Command {
   bool json_ = false;
 };
 
+// `gazebake speech NAME=FILE ...`: who speaks when, detected from each
+// speaker's recording, printed as a scene file's conversation (docs/speech.md).
+class SpeechCommand : public Command {
+ public:
+  void Register(CLI::App& app) override {
+    command_ = app.add_subcommand(
+        "speech",
+        "Print who speaks when, from each speaker's recording, as a scene's conversation");
+    command_
+        ->add_option("recordings", recordings_,
+                     "NAME=FILE for each speaker (a target's id, or self: the character)")
+        ->required();
+    command_->add_option("--scene", scene_path_,
+                         "The scene the names must be persons of (default: any names)");
+  }
+  int Run() override {
+    std::vector<io::SpeechSource> sources;
+    for (const std::string& argument : recordings_) {
+      auto source = io::ParseSpeechArgument(argument);
+      if (!source.ok()) return Fail(source.status().message());
+      sources.push_back(source.value());
+    }
+    std::vector<gazebake::SceneTarget> targets;
+    if (!scene_path_.empty()) {
+      const auto scene = io::LoadScene(scene_path_, gazebake::DefaultFaceLayout());
+      if (!scene.ok()) return Fail(scene.status().message());
+      targets = scene.value().scene.targets;
+    } else {
+      for (const io::SpeechSource& source : sources) {
+        if (source.speaker == "self") continue;
+        gazebake::SceneTarget target;
+        target.id = source.speaker;
+        targets.push_back(target);
+      }
+    }
+    const auto spoken = io::ConversationFromSpeech(sources, targets, io::SpeechSettings{});
+    if (!spoken.ok()) return Fail(spoken.status().message());
+    std::cout << io::ConversationJson(spoken.value().conversation, targets);
+    for (size_t i = 0; i < sources.size(); ++i) {
+      const int speaker = sources[i].speaker == "self"
+                              ? gazebake::kCharacterSpeaks
+                              : int(std::find_if(targets.begin(), targets.end(),
+                                                 [&](const gazebake::SceneTarget& t) {
+                                                   return t.id == sources[i].speaker;
+                                                 }) -
+                                    targets.begin());
+      const auto count =
+          std::count_if(spoken.value().conversation.begin(), spoken.value().conversation.end(),
+                        [&](const gazebake::Utterance& u) { return u.speaker == speaker; });
+      std::cerr << "gazebake: " << io::TerminalSafe(sources[i].path) << " ("
+                << io::TerminalSafe(sources[i].speaker) << "): "
+                << (count == 0 ? std::string("no speech found: an empty timeline")
+                               : std::to_string(count) + " utterances")
+                << "\n";
+    }
+    return 0;
+  }
+
+ private:
+  std::vector<std::string> recordings_;
+  std::string scene_path_;
+};
+
 class ModelCommand : public Command {
  public:
   void Register(CLI::App& app) override {
@@ -664,6 +738,7 @@ int Run(int argc, char** argv) {
   commands.push_back(std::make_unique<InspectCommand>());
   commands.push_back(std::make_unique<ViewCommand>());
   commands.push_back(std::make_unique<StatsCommand>());
+  commands.push_back(std::make_unique<SpeechCommand>());
   commands.push_back(std::make_unique<ModelCommand>());
   for (const auto& command : commands) command->Register(app);
 
@@ -674,7 +749,7 @@ int Run(int argc, char** argv) {
     if (!known) {
       return Fail(std::string("unknown command '") + argv[1] +
                   "' (bake, batch, rerun, merge-manifests, preview, heatmap, view, fit, "
-                  "stats, inspect, model); see gazebake --help");
+                  "stats, speech, inspect, model); see gazebake --help");
     }
   }
   try {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "gazebake/limits.h"
 #include "gazebake/simulation.h"
@@ -157,6 +158,49 @@ Status ParseTarget(const JsonObject& object, const std::string& folder,
   return Status::Ok();
 }
 
+// "speech": [{"speaker": ID or "self", "file": PATH}, ...], instead of a
+// conversation.
+Status ParseSpeech(const JsonObject& root, const std::string& folder,
+                   const std::map<std::string, int>& index_of, LoadedScene& loaded) {
+  const nlohmann::json* speech = nullptr;
+  if (Status s = root.Array("speech", speech, false); !s.ok()) return s;
+  if (speech == nullptr) return Status::Ok();
+  if (!loaded.scene.conversation.empty()) {
+    return root.Error("speech",
+                      "the scene has a conversation already: give who speaks when, or the "
+                      "recordings it is detected from, not both");
+  }
+  if (speech->size() > kMaxTargets + 1) {
+    return root.Error("speech", "more recordings than the scene has persons and self");
+  }
+  std::set<std::string> speakers;
+  for (size_t i = 0; i < speech->size(); ++i) {
+    const std::string path = "speech[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*speech)[i], root.source(), path); !s.ok()) return s;
+    const JsonObject object((*speech)[i], root.source(), path);
+    if (Status s = object.OnlyFields({"speaker", "file"}); !s.ok()) return s;
+    SpeechSource source;
+    if (Status s = object.String("speaker", source.speaker, true); !s.ok()) return s;
+    if (Status s = object.String("file", source.path, true); !s.ok()) return s;
+    if (source.speaker != "self") {
+      const auto found = index_of.find(source.speaker);
+      if (found == index_of.end()) {
+        return object.Error("speaker", "\"" + source.speaker + "\" is not a target of the scene");
+      }
+      if (loaded.scene.targets[size_t(found->second)].kind != TargetKind::kPerson) {
+        return object.Error("speaker", "\"" + source.speaker + "\" is an object");
+      }
+    }
+    if (!speakers.insert(source.speaker).second) {
+      return object.Error("speaker", "\"" + source.speaker + "\" has a recording already");
+    }
+    if (source.path.empty()) return object.Error("file", "empty");
+    source.path = (std::filesystem::path(folder) / source.path).string();
+    loaded.speech.push_back(std::move(source));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& source,
@@ -166,7 +210,8 @@ Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& s
   if (!parsed.ok()) return parsed.status();
   if (Status s = ExpectObject(parsed.value(), source, ""); !s.ok()) return s;
   const JsonObject root(parsed.value(), source, "");
-  if (Status s = root.OnlyFields({"format", "version", "description", "targets", "conversation"});
+  if (Status s = root.OnlyFields(
+          {"format", "version", "description", "targets", "conversation", "speech"});
       !s.ok()) {
     return s;
   }
@@ -243,6 +288,7 @@ Result<LoadedScene> ParseSceneJson(const std::string& text, const std::string& s
       loaded.scene.conversation.push_back(utterance);
     }
   }
+  if (Status s = ParseSpeech(root, folder, index_of, loaded); !s.ok()) return s;
   if (Status s = ValidateScene(loaded.scene); !s.ok()) {
     return Status::Error(source + ": " + s.message());
   }

@@ -173,6 +173,21 @@ Status ParseTrackScene(const JsonObject& root, TrackHeader& header,
   if (Status s = ValidateScene(scene); !s.ok()) {
     return Status::Error(root.source() + ": " + s.message());
   }
+  const nlohmann::json* speech = nullptr;
+  if (Status s = root.Array("speech", speech, false); !s.ok()) return s;
+  if (speech != nullptr) {
+    if (speech->size() > scene.targets.size() + 1) return root.Error("speech", "too many speakers");
+    for (size_t i = 0; i < speech->size(); ++i) {
+      const std::string path = "speech[" + std::to_string(i) + "]";
+      if (Status s = ExpectObject((*speech)[i], root.source(), path); !s.ok()) return s;
+      const JsonObject entry((*speech)[i], root.source(), path);
+      if (Status s = entry.OnlyFields({"speaker", "hash"}); !s.ok()) return s;
+      TrackHeader::SpeechRecording recording;
+      if (Status s = entry.String("speaker", recording.speaker, true); !s.ok()) return s;
+      if (Status s = entry.String("hash", recording.hash, true); !s.ok()) return s;
+      header.speech.push_back(std::move(recording));
+    }
+  }
   header.scene = std::move(scene);
   return Status::Ok();
 }
@@ -361,7 +376,8 @@ bool IsRootKeyRead(const std::string& key) {
   static const char* const kRead[] = {
       "format",      "version",      "seed",    "model",      "model_hash",
       "viewer_hash", "fps",          "start_s", "duration_s", "head_carries_gaze",
-      "targets",     "conversation", "events",  "frames",     "bones"};
+      "targets",     "conversation", "speech",  "events",     "frames",
+      "bones"};
   return std::any_of(std::begin(kRead), std::end(kRead),
                      [&](const char* name) { return key == name; });
 }

@@ -254,6 +254,14 @@ void AppendTrackOpening(std::string& out, const TrackHeader& header) {
     out += ", \"t1\": " + FormatFixed(u.t1, kTimeDecimals) + "}";
   }
   out += scene.conversation.empty() ? "],\n" : "\n  ],\n";
+  if (header.speech.empty()) return;
+  out += "  \"speech\": [\n";
+  for (size_t i = 0; i < header.speech.size(); ++i) {
+    out += "    {\"speaker\": " + JsonQuoted(header.speech[i].speaker) +
+           ", \"hash\": " + JsonQuoted(header.speech[i].hash);
+    out += i + 1 < header.speech.size() ? "},\n" : "}\n";
+  }
+  out += "  ],\n";
 }
 
 // The frames' arrays in the order they are written; those of models that

@@ -343,6 +343,34 @@ Status CheckBakeSettings(const BakeOptions& options) {
 
 }  // namespace
 
+namespace {
+
+// The conversation detected from the recordings `speech` (docs/speech.md)
+// into `scene`, whose own must be empty; their hashes into the header.
+Status ConversationFromRecordings(const std::vector<SpeechSource>& speech,
+                                  const std::string& scene_source, const BakeOptions& options,
+                                  Scene& scene, PreparedBake& prepared) {
+  if (speech.empty()) return Status::Ok();
+  if (!scene.conversation.empty()) {
+    return Status::Error(scene_source +
+                         ": has a conversation already; --speech would detect another: give one");
+  }
+  for (const SpeechSource& source : speech) {
+    if (Status s = CheckOutputIsNotAnInput(options.out_path, {source.path}); !s.ok()) return s;
+  }
+  Result<SpokenConversation> spoken =
+      ConversationFromSpeech(speech, scene.targets, SpeechSettings{});
+  if (!spoken.ok()) return spoken.status();
+  scene.conversation = spoken.value().conversation;
+  for (size_t i = 0; i < spoken.value().speakers.size(); ++i) {
+    prepared.header.speech.push_back({spoken.value().speakers[i], spoken.value().hashes[i]});
+  }
+  prepared.speech = speech;
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<PreparedBake> PrepareBake(const BakeOptions& options) {
   if (Status s = CheckBakeSettings(options); !s.ok()) return s;
   const std::string extension = OutputExtension(options.out_path);
@@ -394,8 +422,21 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
                                             std::max(moving_span->second, last)}
                                 : std::pair{first, last};
     }
+    if (!loaded.speech.empty() && !options.speech.empty()) {
+      return Status::Error(options.scene_path +
+                           ": gives its recordings (speech), and so does --speech: give one");
+    }
+    if (Status s =
+            ConversationFromRecordings(loaded.speech.empty() ? options.speech : loaded.speech,
+                                       options.scene_path, options, loaded.scene, prepared);
+        !s.ok()) {
+      return s;
+    }
     std::string hashes = loaded.file_hash;
     for (const std::string& hash : loaded.trajectory_hashes) hashes += hash;
+    for (const TrackHeader::SpeechRecording& recording : prepared.header.speech) {
+      hashes += recording.hash;
+    }
     prepared.scene_hash = Fnv1aHex(hashes);
     raws = std::move(loaded.trajectories);
     target_hashes = std::move(loaded.trajectory_hashes);
@@ -410,6 +451,16 @@ Result<PreparedBake> PrepareBake(const BakeOptions& options) {
     moving_span = std::pair{raw.keyframes.front().t, raw.keyframes.back().t};
     target_hashes.push_back(viewer.value().hash);
     raws.push_back(std::move(viewer).value().raw);
+    if (!options.speech.empty()) {
+      // One viewer is a scene of one person (docs/scene-format.md), who may speak.
+      Scene scene = SceneOf(spec);
+      if (Status s = ConversationFromRecordings(options.speech, options.viewer_path, options, scene,
+                                                prepared);
+          !s.ok()) {
+        return s;
+      }
+      spec.scene = std::move(scene);
+    }
   }
   Result<GazeModel> model = LoadModel(options.model);
   if (!model.ok()) return model.status();

@@ -68,6 +68,15 @@ ordered_json OptionsJson(const BatchOptions& options, const PreparedBake& prepar
     json["scene"] = bake.scene_path;
     json["scene_hash"] = prepared.scene_hash;
   }
+  // Written only with --speech: each speaker's recording and its hash.
+  if (!bake.speech.empty()) {
+    json["speech"] = ordered_json::array();
+    for (size_t i = 0; i < bake.speech.size(); ++i) {
+      json["speech"].push_back({{"speaker", bake.speech[i].speaker},
+                                {"file", bake.speech[i].path},
+                                {"hash", prepared.header.speech[i].hash}});
+    }
+  }
   json["model"] = bake.model;
   json["model_hash"] = prepared.header.model_hash;
   json["face_layout"] = bake.face_layout_path;
@@ -473,6 +482,7 @@ struct ManifestOptions {
   BatchOptions options;
   std::string viewer_hash;
   std::string scene_hash;
+  std::vector<std::string> speech_hashes;  // per options.bake.speech
   std::string model_hash;
   std::string character_hash;
 };
@@ -531,6 +541,21 @@ Result<ManifestOptions> ParseManifestOptions(const nlohmann::json& manifest,
   }
   if (motion_convention != "gazebake" && motion_convention != "unity") {
     return o.Error("character_motion_convention", "expected \"gazebake\" or \"unity\"");
+  }
+  const nlohmann::json* speech = nullptr;
+  if (Status s = o.Array("speech", speech, false); !s.ok()) return s;
+  for (size_t i = 0; speech != nullptr && i < speech->size(); ++i) {
+    const std::string path = "options.speech[" + std::to_string(i) + "]";
+    if (Status s = ExpectObject((*speech)[i], source, path); !s.ok()) return s;
+    const JsonObject entry((*speech)[i], source, path);
+    if (Status s = entry.OnlyFields({"speaker", "file", "hash"}); !s.ok()) return s;
+    SpeechSource recording;
+    std::string hash;
+    if (Status s = entry.String("speaker", recording.speaker, true); !s.ok()) return s;
+    if (Status s = entry.String("file", recording.path, true); !s.ok()) return s;
+    if (Status s = entry.String("hash", hash, true); !s.ok()) return s;
+    bake.speech.push_back(std::move(recording));
+    result.speech_hashes.push_back(std::move(hash));
   }
   bake.character_motion_convention =
       motion_convention == "unity" ? ViewerConvention::kUnity : ViewerConvention::kGazebake;
@@ -633,6 +658,13 @@ Result<CheckedManifest> ReadCheckedManifest(const std::string& manifest_path) {
   if (prepared.value().scene_hash != manifest.scene_hash) {
     return Status::Error(manifest_path + ": the scene " + options.bake.scene_path +
                          " or a trajectory it names has changed since the manifest was written");
+  }
+  for (size_t i = 0; i < manifest.speech_hashes.size(); ++i) {
+    if (prepared.value().header.speech[i].hash != manifest.speech_hashes[i]) {
+      return Status::Error(manifest_path + ": the recording " + options.bake.speech[i].path + " (" +
+                           options.bake.speech[i].speaker +
+                           ") has changed since the manifest was written");
+    }
   }
   if (prepared.value().header.viewer_hash != manifest.viewer_hash) {
     return Status::Error(manifest_path + ": the viewer " + options.bake.viewer_path +
