@@ -10,6 +10,7 @@
 #include "gazebake/simulation.h"
 #include "gazebake_io/bake_job.h"
 #include "gazebake_io/batch_job.h"
+#include "gazebake_io/speech.h"
 
 namespace {
 
@@ -251,6 +252,50 @@ BENCHMARK(BM_BatchSingleFileVsSeparate)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+
+// A 16-bit mono WAV in memory: 10 minutes at 48 kHz of a voice-like signal
+// (bursts of a buzzing tone, 1 to 3 s on and off) in quiet noise.
+std::string TenMinuteRecording48k() {
+  constexpr int kRate = 48000;
+  const auto samples = size_t(kTenMinutes * kRate);
+  std::string wav = "RIFF";
+  auto u32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) wav += char((v >> (8 * i)) & 0xff);
+  };
+  auto u16 = [&](uint16_t v) { wav += char(v & 0xff), wav += char(v >> 8); };
+  u32(uint32_t(36 + 2 * samples));
+  wav += "WAVEfmt ";
+  u32(16), u16(1), u16(1), u32(kRate), u32(2 * kRate), u16(2), u16(16);
+  wav += "data";
+  u32(uint32_t(2 * samples));
+  uint64_t noise = 12345;
+  for (size_t i = 0; i < samples; ++i) {
+    const double t = double(i) / kRate;
+    noise = noise * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double hiss = (double(noise >> 40) / double(1 << 24) - 0.5) * 0.002;
+    const bool voiced = std::fmod(t, 4.0 + std::fmod(t / 7.0, 1.0)) < 2.0;
+    const double voice =
+        voiced ? 0.3 * std::sin(2 * M_PI * 140 * t) * std::sin(2 * M_PI * 3 * t) : 0.0;
+    const auto v = int16_t(std::lround((voice + hiss) * 32767.0));
+    wav += char(v & 0xff), wav += char((v >> 8) & 0xff);
+  }
+  return wav;
+}
+
+// Reading a 10-minute 48 kHz recording and detecting its speech, as
+// `gazebake speech` and --speech do for each file (one core).
+void BM_Speech10Min48k(benchmark::State& state) {
+  const std::string wav = TenMinuteRecording48k();
+  const io::SpeechSettings settings;
+  size_t utterances = 0;
+  for (auto _ : state) {
+    auto levels = io::ParseAudioLevels(wav, "ten_minutes.wav", settings);
+    if (!levels.ok()) state.SkipWithError(levels.status().message().c_str());
+    utterances = io::DetectSpeech({levels.value()}, settings)[0].size();
+  }
+  state.counters["utterances"] = double(utterances);
+}
+BENCHMARK(BM_Speech10Min48k)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

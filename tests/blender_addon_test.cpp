@@ -114,6 +114,14 @@ TEST_P(BlenderAddon, BakesAConversationWithTheViewerAnotherPersonAndABall) {
   ExpectPassed(blender);
 }
 
+// Speaking: Sound Strips (tests/blender/test_speech_strips.py): the sequencer's
+// recordings named after a person or self give who speaks when, placed and
+// cut as their strips are; a missing recording is refused, naming it.
+TEST_P(BlenderAddon, DetectsWhoSpeaksFromTheSequencersSoundStrips) {
+  const auto blender = RunScript("test_speech_strips.py");
+  ExpectPassed(blender);
+}
+
 // Keys = Your Action (tests/blender/test_key_into_action.py): keys replaced over
 // the frame range only, no new action or track, saved and reopened.
 TEST_P(BlenderAddon, KeysIntoTheUsersActionOverTheRangeOnly) {

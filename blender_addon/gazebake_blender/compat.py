@@ -115,3 +115,13 @@ class keying:
         if self.previous is not None and self.previous_slot is not None:
             data.action_slot = self.previous_slot
         return False
+
+
+def sound_strips(scene):
+    """The sequencer's sound strips that play (every meta strip's too):
+    Blender 4.4 renamed sequences to strips, and 5.0 dropped the old names."""
+    editor = scene.sequence_editor
+    if editor is None:
+        return []
+    strips = editor.strips_all if hasattr(editor, "strips_all") else editor.sequences_all
+    return [strip for strip in strips if strip.type == "SOUND" and not strip.mute]

@@ -163,6 +163,41 @@ def conversation_from_text(text, source, speakers):
     return utterances
 
 
+def speech_conversation(baker, strips, fps, start_frame):
+    """Utterances (seconds from the bake's first frame) detected by the
+    baker (`gazebake speech`) in sound strips: (speaker, file, the frame its
+    sound starts at, the first frame shown, the last shown + 1). Strips whose
+    sounds start together are read together, so one speaker's voice leaking
+    into another's microphone is told apart; each utterance is cut to the
+    part of its strip that is shown."""
+    if not baker or not os.path.isfile(baker) or not os.access(baker, os.X_OK):
+        raise BakeError("gazebake baker not found at '%s' (set it in the add-on's preferences)" % baker)
+    together = {}
+    for strip in strips:
+        together.setdefault(strip[2], []).append(strip)
+    utterances = []
+    for sound_start in sorted(together):
+        group = together[sound_start]
+        command = [baker, "speech"] + ["%s=%s" % (speaker, path) for speaker, path, *_ in group]
+        try:
+            done = subprocess.run(command, stdin=subprocess.DEVNULL, capture_output=True, timeout=600)
+        except (OSError, subprocess.TimeoutExpired) as error:
+            raise BakeError("could not run the baker: %s" % error)
+        if done.returncode != 0:
+            message = done.stderr.decode("utf-8", "replace").strip().splitlines()
+            raise BakeError(message[-1] if message else "gazebake speech failed (%d)" % done.returncode)
+        offset = (sound_start - start_frame) / fps
+        shown = {speaker: ((first - start_frame) / fps, (end - start_frame) / fps)
+                 for speaker, _path, _start, first, end in group}
+        for u in json.loads(done.stdout.decode("utf-8"))["conversation"]:
+            low, high = shown[u["speaker"]]
+            t0, t1 = max(u["t0"] + offset, low, 0.0), min(u["t1"] + offset, high)
+            if t1 > t0:
+                utterances.append({"speaker": u["speaker"], "t0": round(t0, 6), "t1": round(t1, 6)})
+    utterances.sort(key=lambda u: (u["t0"], u["speaker"]))
+    return utterances
+
+
 def scene_request(targets, conversation):
     """A scene file for the baker: targets as (id, kind "person"/"object",
     salience), each with its trajectory in target_<index>.json beside it."""

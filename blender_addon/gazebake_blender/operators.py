@@ -175,6 +175,9 @@ class GAZEBAKE_OT_bake_gaze(bpy.types.Operator):
     def _begin(self, context):
         self.plan = Plan(context, context.scene.gazebake)
         self.baker = baker_path(context)
+        if self.plan.sound_strips is not None:
+            self.plan.conversation = core.speech_conversation(self.baker, self.plan.sound_strips, self.plan.fps,
+                                                              self.plan.start)
         self.folder = self.keep_files or core.new_request_folder()
         os.makedirs(self.folder, exist_ok=True)
         self.original_frame = context.scene.frame_current

@@ -193,6 +193,8 @@ class Plan:
         or a text file."""
         self.targets = []  # (object, id, kind, salience) after the viewer
         self.conversation = []
+        # With Sound Strips: the recordings, for the conversation the baker detects (speech.py).
+        self.sound_strips = None
         if len(s.targets) == 0:
             return
         used = {self.viewer.name}
@@ -212,6 +214,8 @@ class Plan:
         if s.conversation == "MARKERS":
             markers = [(m.frame, m.name) for m in scene.timeline_markers]
             self.conversation = core.conversation_from_markers(markers, self.fps, self.start, self.end, speakers)
+        elif s.conversation == "SOUND":
+            self.sound_strips = self._speaking_strips(scene, speakers)
         elif s.conversation == "FILE":
             path = bpy.path.abspath(s.conversation_file)
             try:
@@ -220,6 +224,23 @@ class Plan:
             except OSError as error:
                 raise core.BakeError("cannot read the speaking file '%s': %s" % (path, error.strerror))
             self.conversation = core.conversation_from_text(text, path, speakers)
+
+    def _speaking_strips(self, scene, speakers):
+        """The sound strips named after a speaker: (speaker, file, the frame
+        its sound starts at, its first and last frame shown + 1)."""
+        out = []
+        for strip in compat.sound_strips(scene):
+            if strip.name not in speakers or strip.sound is None:
+                continue
+            if strip.sound.packed_file is not None:
+                raise core.BakeError("the sound of strip '%s' is packed into the .blend: unpack it to a file "
+                                     "(File > External Data > Unpack Resources)" % strip.name)
+            out.append((strip.name, bpy.path.abspath(strip.sound.filepath, library=strip.sound.library),
+                        strip.frame_start, strip.frame_final_start, strip.frame_final_end))
+        if not out:
+            raise core.BakeError("no sound strip is named after the viewer, a target or 'self' "
+                                 "(Speaking: Sound Strips)")
+        return out
 
     def head_request(self):
         world = self.armature.matrix_world

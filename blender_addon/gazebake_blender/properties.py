@@ -138,6 +138,8 @@ class GazebakeSettings(bpy.types.PropertyGroup):
         items=(("MARKERS", "Timeline Markers", "A marker named after the viewer, a target or 'self' starts "
                 "their utterance, until the next such marker or one named '-'"),
                ("FILE", "Text File", "A CSV file: speaker,t0,t1 (seconds from the first frame)"),
+               ("SOUND", "Sound Strips", "The sequencer's sound strips named after the viewer, a target or "
+                "'self': who speaks when is detected from each recording"),
                ("NONE", "Nobody Speaks", "No conversation")))
     conversation_file: bpy.props.StringProperty(name="Speaking File", subtype="FILE_PATH")
     model: bpy.props.StringProperty(name="Model", default="",

@@ -2,5 +2,5 @@
 # tests/fuzz/CMakeLists.txt (tools/fuzz.sh), and as replay programs run by
 # ctest over their corpus and regression inputs (tests/CMakeLists.txt).
 set(GAZEBAKE_FUZZ_TARGETS
-  character corbillon face_layout face_regions fit gltf_viewer head manifest model rig scene track
+  audio character corbillon face_layout face_regions fit gltf_viewer head manifest model rig scene track
   text_escape viewer_csv viewer_json)
