@@ -277,7 +277,9 @@ namespace gazebake {
 namespace {
 
 // An input within the limits may still need more memory than the process is
-// allowed: under address-space caps from 20 to 250 MB, `stats` and `preview`
+// allowed: under address-space caps from 25 to 250 MB (the binary and its
+// libraries, cairo's and libsndfile's codecs among them, map 21 MB before
+// main runs: below that the loader refuses it), `stats` and `preview`
 // of a 180,000-frame track (27 MB) end with exit 2 and one line naming the
 // track (or, for cairo drawing the preview, the picture), or succeed; never an
 // abort (exit 134, as before the memory reserve: the unwinding itself
@@ -292,7 +294,7 @@ TEST(Cli, OutOfMemoryIsOneLineNamingTheInputNeverAnAbort) {
                 .exit_code,
             0);
   size_t refused = 0;
-  for (const char* cap_kb : {"20000", "30000", "40000", "60000", "100000", "250000"}) {
+  for (const char* cap_kb : {"25000", "30000", "40000", "60000", "100000", "250000"}) {
     for (const std::vector<std::string>& command :
          {std::vector<std::string>{"stats", track},
           std::vector<std::string>{"preview", track, "-o", dir.Path("p.svg")}}) {

@@ -256,6 +256,7 @@ std::vector<Run> Joined(const std::vector<Run>& runs, size_t gap) {
 std::vector<std::vector<SpeechSpan>> DetectSpeech(const std::vector<AudioLevels>& files,
                                                   const SpeechSettings& settings) {
   std::vector<std::vector<float>> floors;
+  floors.reserve(files.size());
   for (const AudioLevels& file : files) floors.push_back(NoiseFloor(file.level_db, settings));
   auto above = [&](size_t i, size_t k, double margin_db) {
     return k < files[i].level_db.size() &&
