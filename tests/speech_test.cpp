@@ -313,12 +313,12 @@ TEST_P(SpeechConditions, OnsetsAndOffsetsWithin60MsAndNoCrosstalk) {
 INSTANTIATE_TEST_SUITE_P(
     Dialogues, SpeechConditions,
     ::testing::Values(Condition{"clean", Noise::kNone, 0.0, -20.0, "", 0.95},
-                      Condition{"white20", Noise::kWhite, 20.0, -20.0, "", 0.85},
+                      Condition{"white20", Noise::kWhite, 20.0, -20.0, "", 0.95},
                       Condition{"white10", Noise::kWhite, 10.0, -20.0, "", 0.70},
-                      Condition{"pink20", Noise::kPink, 20.0, -20.0, "", 0.85},
-                      Condition{"pink10", Noise::kPink, 10.0, -20.0, "", 0.70},
-                      Condition{"stereo44k", Noise::kWhite, 20.0, -20.0, "-r 44100 -c 2", 0.85},
-                      Condition{"mono8k", Noise::kPink, 20.0, -20.0, "-r 8000 -c 1", 0.85}),
+                      Condition{"pink20", Noise::kPink, 20.0, -20.0, "", 0.95},
+                      Condition{"pink10", Noise::kPink, 10.0, -20.0, "", 0.80},
+                      Condition{"stereo44k", Noise::kWhite, 20.0, -20.0, "-r 44100 -c 2", 0.95},
+                      Condition{"mono8k", Noise::kPink, 20.0, -20.0, "-r 8000 -c 1", 0.93}),
     [](const ::testing::TestParamInfo<Condition>& param) { return std::string(param.param.name); });
 
 // WebRTC's VAD (npm @echogarden/fvad-wasm 0.2.0, pinned by

@@ -31,6 +31,12 @@ struct SpeechSettings {
   // and over frames at most this far under the loudest of its run: a voice's
   // own edges, not the breath and room after it.
   double edge_below_peak_db = 30.0;
+  // Where the floor is noise (above silence_dbfs), the extension decides on
+  // the mean power of the frames within noisy_edge_window_s either side,
+  // over frames down to noisy_edge_slack_db under that bound: a quiet
+  // syllable in noise shows in the mean before it does in one frame.
+  double noisy_edge_window_s = 0.02;
+  double noisy_edge_slack_db = 10.0;
   double silence_dbfs = -70.0;  // nothing quieter is speech, whatever the floor
   // Another file this much louder at a frame: this file hears that voice
   // leaking into its microphone (crosstalk), not its own speaker.

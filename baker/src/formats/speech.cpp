@@ -236,6 +236,17 @@ float LevelAt(const AudioLevels& file, size_t k) {
   return k < file.level_db.size() ? file.level_db[k] : -200.0f;
 }
 
+// The level (dB) of the mean power of the frames within `half` of frame k.
+double Smoothed(const std::vector<float>& level, size_t k, size_t half) {
+  double power = 0.0;
+  size_t count = 0;
+  for (size_t j = k > half ? k - half : 0; j <= k + half && j < level.size(); ++j) {
+    power += std::pow(10.0, double(level[j]) / 10.0);
+    ++count;
+  }
+  return 10.0 * std::log10(power / double(count));
+}
+
 using Run = std::pair<size_t, size_t>;  // frames [first, end)
 
 // Joins runs separated by fewer than `gap` frames.
@@ -299,8 +310,15 @@ std::vector<std::vector<SpeechSpan>> DetectSpeech(const std::vector<AudioLevels>
         --run.second;
       }
       auto extendable = [&](size_t k) {
-        return above(i, k, settings.extend_above_noise_db) && files[i].level_db[k] >= quietest &&
-               !crosstalk(i, k);
+        if (crosstalk(i, k)) return false;
+        // Where noise is heard, a quiet syllable shows in the level's mean over
+        // the frames around it before in any one of them.
+        if (floors[i][k] > settings.silence_dbfs) {
+          return Smoothed(files[i].level_db, k, size_t(Frames(settings.noisy_edge_window_s))) >=
+                     double(floors[i][k]) + settings.extend_above_noise_db &&
+                 files[i].level_db[k] >= quietest - settings.noisy_edge_slack_db;
+        }
+        return above(i, k, settings.extend_above_noise_db) && files[i].level_db[k] >= quietest;
       };
       for (size_t steps = 0; steps < max_extend && run.first > 0 && extendable(run.first - 1);
            ++steps) {
